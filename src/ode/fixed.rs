@@ -1,0 +1,55 @@
+//! Fixed-step integrators: classical RK4 (the comparison peer of the benchmarks) and the
+//! DP5 tableau at a fixed step (for convergence-order tests). Neither locates events.
+
+use super::{OdeSystem, Vector, dp5_step};
+
+/// Integrates from `t0` to `t1` in `steps` equal classical RK4 steps.
+pub fn rk4_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    y0: &Vector<N>,
+    t1: f64,
+    steps: usize,
+) -> Vector<N> {
+    let steps = steps.max(1);
+    let h = (t1 - t0) / steps as f64;
+    let mut y = *y0;
+    let (mut k1, mut k2, mut k3, mut k4) = (
+        Vector::<N>::zeros(),
+        Vector::<N>::zeros(),
+        Vector::<N>::zeros(),
+        Vector::<N>::zeros(),
+    );
+    for i in 0..steps {
+        // Recompute t from the index so that rounding does not accumulate.
+        let t = t0 + i as f64 * h;
+        sys.rhs(t, &y, &mut k1);
+        sys.rhs(t + 0.5 * h, &(y + k1 * (0.5 * h)), &mut k2);
+        sys.rhs(t + 0.5 * h, &(y + k2 * (0.5 * h)), &mut k3);
+        sys.rhs(t + h, &(y + k3 * h), &mut k4);
+        y += (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+    }
+    y
+}
+
+/// Integrates from `t0` to `t1` in `steps` equal Dormand–Prince 5th-order steps
+/// (no error control, no events).
+pub fn dp5_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    y0: &Vector<N>,
+    t1: f64,
+    steps: usize,
+) -> Vector<N> {
+    let steps = steps.max(1);
+    let h = (t1 - t0) / steps as f64;
+    let mut y = *y0;
+    let mut k1 = Vector::<N>::zeros();
+    sys.rhs(t0, &y, &mut k1);
+    for i in 0..steps {
+        let s = dp5_step(sys, t0 + i as f64 * h, &y, &k1, h);
+        y = s.y1;
+        k1 = s.k7;
+    }
+    y
+}

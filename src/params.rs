@@ -1,0 +1,410 @@
+//! SI parameters (MODEL.md §4) and their dimensionless groups (§3).
+//!
+//! Every parameter is defined once, in [`PARAMETERS`]: its name, symbol, unit, default,
+//! validity rule and description. The struct, the defaults, validation, the CLI's
+//! `--set name=value` and the FMU's variable table all come from that one table.
+//!
+//! Damping is given as ratios, as MODEL.md §4 gives it: the mesh damping ratio ξp (the
+//! study's parameter), one ratio ζ for each support mode (C = 2 ζ sqrt(K M)) and the two
+//! torsional ratios ξ7 = Cθ1 / (2 I1 ωn), ξ8 = Cθ2 / (2 I2 ωn).
+
+use crate::error::{Error, Result};
+use std::f64::consts::FRAC_PI_2;
+
+/// Which equations of motion to integrate.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Formulation {
+    /// MODEL.md §3: derived from Newton's second law; conserves energy without damping.
+    #[default]
+    NewtonConsistent,
+    /// MODEL.md §2: the seed's rows exactly as printed. Kept for comparison: its in-contact
+    /// stiffness matrix has a negative eigenvalue, so it diverges for the defaults.
+    SeedLiteral,
+}
+
+impl Formulation {
+    pub const ALL: [Formulation; 2] = [Formulation::NewtonConsistent, Formulation::SeedLiteral];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Formulation::NewtonConsistent => "newton-consistent",
+            Formulation::SeedLiteral => "seed-literal",
+        }
+    }
+
+    /// The integer code used by the FMU's enumeration (1-based, as FMI enumerations usually are).
+    pub fn code(self) -> i32 {
+        match self {
+            Formulation::NewtonConsistent => 1,
+            Formulation::SeedLiteral => 2,
+        }
+    }
+
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.code() == code)
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+/// How a parameter value is checked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Any finite value.
+    Finite,
+    /// Finite and > 0 (masses, stiffnesses, lengths).
+    Positive,
+    /// Finite and >= 0 (clearances, damping ratios, amplitudes).
+    NonNegative,
+    /// 0 <= v < 1 (a fluctuation that keeps the stiffness positive).
+    UnitFraction,
+    /// 0 < v < π/2 (the pressure angle).
+    AcuteAngle,
+    /// An integer >= 1 (tooth and thread counts).
+    Count,
+}
+
+impl Rule {
+    fn check(self, v: f64) -> std::result::Result<(), &'static str> {
+        if !v.is_finite() {
+            return Err("must be a finite number");
+        }
+        let ok = match self {
+            Rule::Finite => true,
+            Rule::Positive => v > 0.0,
+            Rule::NonNegative => v >= 0.0,
+            Rule::UnitFraction => (0.0..1.0).contains(&v),
+            Rule::AcuteAngle => v > 0.0 && v < FRAC_PI_2,
+            Rule::Count => v >= 1.0 && v.fract() == 0.0,
+        };
+        if ok { Ok(()) } else { Err(self.requirement()) }
+    }
+
+    pub fn requirement(self) -> &'static str {
+        match self {
+            Rule::Finite => "must be a finite number",
+            Rule::Positive => "must be > 0",
+            Rule::NonNegative => "must be >= 0",
+            Rule::UnitFraction => "must be in [0, 1)",
+            Rule::AcuteAngle => "must be in (0, pi/2) rad",
+            Rule::Count => "must be an integer >= 1",
+        }
+    }
+}
+
+/// One row of the parameter table.
+#[derive(Clone, Copy, Debug)]
+pub struct ParamSpec {
+    /// Name used by the API, the CLI and the FMU.
+    pub name: &'static str,
+    /// Symbol in MODEL.md.
+    pub symbol: &'static str,
+    /// SI unit, spelled as in modelDescription.xml (`1` for dimensionless).
+    pub unit: &'static str,
+    pub default: f64,
+    pub rule: Rule,
+    pub description: &'static str,
+    pub get: fn(&Params) -> f64,
+    pub set: fn(&mut Params, f64),
+}
+
+macro_rules! parameter_table {
+    ($( $field:ident, $sym:literal, $unit:literal, $default:expr, $rule:ident, $desc:literal; )*) => {
+        /// SI parameters of the worm-gear pair. Build with `Params::default()` and change
+        /// fields, or use [`Params::set`] by name; [`Params::validate`] checks every field.
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct Params {
+            $( #[doc = $desc] pub $field: f64, )*
+            /// Which equations to integrate.
+            pub formulation: Formulation,
+        }
+
+        impl Default for Params {
+            fn default() -> Self {
+                Self { $( $field: $default, )* formulation: Formulation::default() }
+            }
+        }
+
+        /// The parameter table: one row per SI parameter, in a stable order.
+        pub static PARAMETERS: &[ParamSpec] = &[
+            $( ParamSpec {
+                name: stringify!($field),
+                symbol: $sym,
+                unit: $unit,
+                default: $default,
+                rule: Rule::$rule,
+                description: $desc,
+                get: |p| p.$field,
+                set: |p, v| p.$field = v,
+            }, )*
+        ];
+    };
+}
+
+/// Default worm speed: the one that puts the seed's ω = 1.2 on the defaults,
+/// Ω = z1 · speed = 1.2 · sqrt(Km / M1).
+pub const DEFAULT_WORM_SPEED: f64 = 16329.93161855452;
+
+parameter_table! {
+    characteristic_length, "b_c", "m", 1e-4, Positive, "Characteristic length b_c that makes displacements dimensionless";
+    backlash, "B", "m", 1e-4, NonNegative, "Half-width B of the mesh backlash (dead zone of the mesh spring)";
+    support_clearance, "Bj", "m", 1e-4, NonNegative, "Half-width Bj of the radial/axial clearance of every support";
+    input_torque, "Tg", "N.m", 300.0, Finite, "Input torque Tg on the worm";
+    load_torque, "Te", "N.m", 3700.0, Finite, "Load torque Te on the wheel, positive when it resists; static balance is Tg z2/z1 = 3700 N.m";
+    load_torque_fluctuation, "eps_e", "1", 0.0, Finite, "Relative fluctuation eps_e of the load torque, Te (1 + eps_e cos(omega tau))";
+    transmission_error_amplitude, "Em", "m", 2e-5, NonNegative, "Amplitude Em of the comprehensive transmission error";
+    transmission_error_phase, "psi1", "rad", 0.0, Finite, "Phase psi1 of the transmission error";
+    mesh_stiffness, "Km", "N/m", 2e9, Positive, "Mean mesh stiffness Km";
+    mesh_stiffness_fluctuation, "ka", "1", 0.2, UnitFraction, "Relative fluctuation ka of the mesh stiffness, Km (1 + ka cos(Omega t + phi1))";
+    mesh_stiffness_phase, "phi1", "rad", 0.0, Finite, "Phase phi1 of the mesh stiffness fluctuation";
+    mesh_damping_ratio, "xi_p", "1", 0.08, NonNegative, "Mesh damping ratio xi_p = Cn / (2 M1 omega_n)";
+    normal_module, "m_n", "m", 0.004, Positive, "Normal module of the gear pair";
+    worm_threads, "z1", "1", 3.0, Count, "Number of worm threads (starts) z1";
+    wheel_teeth, "z2", "1", 37.0, Count, "Number of wheel teeth z2";
+    worm_pitch_diameter, "d1", "m", 0.044, Positive, "Worm pitch diameter d1 (R1 = d1/2, lead angle beta = atan(z1 m / d1))";
+    normal_pressure_angle, "alpha_n", "rad", 0.3490658503988659, AcuteAngle, "Normal pressure angle alpha_n (20 deg)";
+    worm_mass, "M1", "kg", 1.2, Positive, "Worm mass M1";
+    worm_inertia, "I1", "kg.m2", 2.9e-4, Positive, "Worm polar moment of inertia I1";
+    wheel_mass, "M2", "kg", 5.9, Positive, "Wheel mass M2";
+    wheel_inertia, "I2", "kg.m2", 0.016, Positive, "Wheel polar moment of inertia I2";
+    worm_support_stiffness_x, "Kx1", "N/m", 1e8, Positive, "Worm support stiffness along x";
+    worm_support_stiffness_y, "Ky1", "N/m", 1e8, Positive, "Worm support stiffness along y";
+    worm_support_stiffness_z, "Kz1", "N/m", 1e8, Positive, "Worm support stiffness along z (axial)";
+    wheel_support_stiffness_x, "Kx2", "N/m", 1e8, Positive, "Wheel support stiffness along x (axial)";
+    wheel_support_stiffness_y, "Ky2", "N/m", 1e8, Positive, "Wheel support stiffness along y";
+    wheel_support_stiffness_z, "Kz2", "N/m", 1e8, Positive, "Wheel support stiffness along z";
+    support_damping_ratio, "zeta", "1", 0.05, NonNegative, "Damping ratio zeta of every support mode, C = 2 zeta sqrt(K M)";
+    worm_torsional_damping_ratio, "xi_7", "1", 0.05, NonNegative, "Worm torsional damping ratio xi_7 = C_theta1 / (2 I1 omega_n)";
+    wheel_torsional_damping_ratio, "xi_8", "1", 0.05, NonNegative, "Wheel torsional damping ratio xi_8 = C_theta2 / (2 I2 omega_n)";
+    natural_frequency, "omega_n", "rad/s", 0.0, NonNegative, "Reference frequency omega_n of the time scale; 0 means sqrt(Km / M1)";
+    worm_speed, "n1", "rad/s", DEFAULT_WORM_SPEED, Finite, "Worm shaft speed; the mesh frequency is Omega = z1 * speed";
+}
+
+impl Params {
+    /// Looks a parameter up by name.
+    pub fn spec(name: &str) -> Result<&'static ParamSpec> {
+        PARAMETERS
+            .iter()
+            .find(|s| s.name == name)
+            .ok_or_else(|| Error::UnknownParameter {
+                name: name.to_string(),
+                valid: PARAMETERS.iter().map(|s| s.name).collect::<Vec<_>>().join(", "),
+            })
+    }
+
+    pub fn get(&self, name: &str) -> Result<f64> {
+        Ok((Self::spec(name)?.get)(self))
+    }
+
+    /// Sets one parameter by name, checking the value against its rule first (the
+    /// parameter is left unchanged when the value is refused).
+    pub fn set(&mut self, name: &str, value: f64) -> Result<()> {
+        let spec = Self::spec(name)?;
+        spec.rule.check(value).map_err(|reason| Error::InvalidParameter {
+            field: spec.name,
+            value,
+            reason,
+        })?;
+        (spec.set)(self, value);
+        Ok(())
+    }
+
+    /// Checks every field; the error names the first offending one.
+    pub fn validate(&self) -> Result<()> {
+        for spec in PARAMETERS {
+            let v = (spec.get)(self);
+            spec.rule.check(v).map_err(|reason| Error::InvalidParameter {
+                field: spec.name,
+                value: v,
+                reason,
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The reference frequency ω_n (rad/s).
+    pub fn omega_n(&self) -> f64 {
+        if self.natural_frequency > 0.0 {
+            self.natural_frequency
+        } else {
+            (self.mesh_stiffness / self.worm_mass).sqrt()
+        }
+    }
+
+    /// Sets the worm speed that gives the dimensionless mesh frequency `omega`.
+    pub fn set_omega(&mut self, omega: f64) -> Result<()> {
+        if !omega.is_finite() {
+            return Err(Error::InvalidParameter {
+                field: "omega",
+                value: omega,
+                reason: "must be a finite number",
+            });
+        }
+        self.worm_speed = omega * self.omega_n() / self.worm_threads;
+        Ok(())
+    }
+
+    /// Static torque balance (frictionless): the load torque that balances `input_torque`.
+    pub fn balanced_load_torque(&self) -> Result<f64> {
+        let g = Groups::new(self)?;
+        Ok(self.input_torque * g.a3 * g.r2 / (g.a1 * g.r1))
+    }
+
+    /// The dimensionless groups of MODEL.md §3 (validates first).
+    pub fn groups(&self) -> Result<Groups> {
+        Groups::new(self)
+    }
+}
+
+/// Dimensionless groups and derived geometry (MODEL.md §3). Index `i` runs over the
+/// generalised coordinates x1, y1, z1, x2, y2, z2, u1, u2 (u_i = R_i θ_i / b_c).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Groups {
+    /// Reference frequency (rad/s).
+    pub omega_n: f64,
+    /// Lead angle β (rad).
+    pub lead_angle: f64,
+    /// Worm pitch radius R1 = d1/2 (m).
+    pub r1: f64,
+    /// Wheel pitch radius R2 = m z2 / 2 (m).
+    pub r2: f64,
+    /// Direction cosines a1 = cos αn sin β, a2 = sin αn, a3 = cos αn cos β.
+    pub a1: f64,
+    pub a2: f64,
+    pub a3: f64,
+    /// Mass of every coordinate (kg); the rotations use m_θi = I_i / R_i².
+    pub mass: [f64; 8],
+    /// μ_i = M1 / m_i.
+    pub mu: [f64; 8],
+    /// ξ_i = C_i / (2 m_i ω_n).
+    pub xi: [f64; 8],
+    /// k_i = K_i / (m_i ω_n²) for the six supports.
+    pub k: [f64; 6],
+    /// Mean mesh stiffness km = Km / (M1 ω_n²) (1 when ω_n is left automatic).
+    pub km: f64,
+    pub ka: f64,
+    pub phi1: f64,
+    pub xi_p: f64,
+    /// Transmission error em = Em / b_c and its phase.
+    pub em: f64,
+    pub psi1: f64,
+    /// Backlash b = B / b_c and support clearance bj = Bj / b_c.
+    pub b: f64,
+    pub bj: f64,
+    /// fg = Tg / (M1 R1 b_c ω_n²).
+    pub fg: f64,
+    /// fe = Te / (M1 R2 b_c ω_n²) (Newton-consistent normalisation).
+    pub fe: f64,
+    /// The seed's fe = Te / (M2 R2 b_c ω_n²), used only by the seed-literal rows.
+    pub fe_seed: f64,
+    pub eps_e: f64,
+    /// Dimensionless mesh frequency ω = z1 · speed / ω_n.
+    pub omega: f64,
+    /// R1 / b_c and R2 / b_c: the seed-literal rows use R_i θ_i with R in units of b_c.
+    pub r1_bc: f64,
+    pub r2_bc: f64,
+    /// Characteristic length b_c (m).
+    pub bc: f64,
+    /// Force scale M1 ω_n² b_c (N): Fm = P · force_scale.
+    pub force_scale: f64,
+}
+
+impl Groups {
+    pub fn new(p: &Params) -> Result<Self> {
+        p.validate()?;
+        let wn = p.omega_n();
+        let bc = p.characteristic_length;
+        let beta = (p.worm_threads * p.normal_module / p.worm_pitch_diameter).atan();
+        let r1 = p.worm_pitch_diameter / 2.0;
+        let r2 = p.normal_module * p.wheel_teeth / 2.0;
+        let (sa, ca) = p.normal_pressure_angle.sin_cos();
+        let (sb, cb) = beta.sin_cos();
+        let m1 = p.worm_mass;
+        let m2 = p.wheel_mass;
+        let mass = [
+            m1,
+            m1,
+            m1,
+            m2,
+            m2,
+            m2,
+            p.worm_inertia / (r1 * r1),
+            p.wheel_inertia / (r2 * r2),
+        ];
+        let kk = [
+            p.worm_support_stiffness_x,
+            p.worm_support_stiffness_y,
+            p.worm_support_stiffness_z,
+            p.wheel_support_stiffness_x,
+            p.wheel_support_stiffness_y,
+            p.wheel_support_stiffness_z,
+        ];
+        let mu = mass.map(|m| m1 / m);
+        let k: [f64; 6] = std::array::from_fn(|i| kk[i] / (mass[i] * wn * wn));
+        // C = 2 ζ sqrt(K m)  =>  ξ = C / (2 m ωn) = ζ sqrt(K / m) / ωn.
+        let mut xi = [0.0; 8];
+        for i in 0..6 {
+            xi[i] = p.support_damping_ratio * (kk[i] / mass[i]).sqrt() / wn;
+        }
+        xi[6] = p.worm_torsional_damping_ratio;
+        xi[7] = p.wheel_torsional_damping_ratio;
+        let w2 = wn * wn;
+        Ok(Self {
+            omega_n: wn,
+            lead_angle: beta,
+            r1,
+            r2,
+            a1: ca * sb,
+            a2: sa,
+            a3: ca * cb,
+            mass,
+            mu,
+            xi,
+            k,
+            km: p.mesh_stiffness / (m1 * w2),
+            ka: p.mesh_stiffness_fluctuation,
+            phi1: p.mesh_stiffness_phase,
+            xi_p: p.mesh_damping_ratio,
+            em: p.transmission_error_amplitude / bc,
+            psi1: p.transmission_error_phase,
+            b: p.backlash / bc,
+            bj: p.support_clearance / bc,
+            fg: p.input_torque / (m1 * r1 * bc * w2),
+            fe: p.load_torque / (m1 * r2 * bc * w2),
+            fe_seed: p.load_torque / (m2 * r2 * bc * w2),
+            eps_e: p.load_torque_fluctuation,
+            omega: p.worm_threads * p.worm_speed / wn,
+            r1_bc: r1 / bc,
+            r2_bc: r2 / bc,
+            bc,
+            force_scale: m1 * w2 * bc,
+        })
+    }
+
+    /// Mean dimensionless mesh force in a periodic steady state (MODEL.md §3, "Mean load
+    /// path"): the torsional dampers share any torque imbalance.
+    pub fn mean_mesh_force(&self) -> f64 {
+        let (a1, a3) = (self.a1, self.a3);
+        let (mu7, mu8) = (self.mu[6], self.mu[7]);
+        let (x7, x8) = (self.xi[6], self.xi[7]);
+        if x7 == 0.0 || x8 == 0.0 {
+            // Without torsional damping only a balanced pair has a steady state: P = fg / a1.
+            return self.fg / a1;
+        }
+        (a1 * mu7 * self.fg / x7 + a3 * mu8 * self.fe / x8) / (a1 * a1 * mu7 / x7 + a3 * a3 * mu8 / x8)
+    }
+}
+
+/// The parameter table as Markdown, as the README shows it.
+pub fn markdown_table() -> String {
+    let mut s = String::from("| name | symbol | unit | default | description |\n|---|---|---|---|---|\n");
+    for p in PARAMETERS {
+        s.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            p.name, p.symbol, p.unit, p.default, p.description
+        ));
+    }
+    s
+}

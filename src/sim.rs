@@ -1,0 +1,304 @@
+//! The simulation API shared by the analysis tools, the CLI and the FMU: advance to a time,
+//! sample through the dense output, and read events and derived outputs.
+//!
+//! Time here is dimensionless, τ = ω_n t; [`Simulation::tau_of_seconds`] converts.
+
+use crate::error::{Error, Result};
+use crate::model::{Contact, Outputs, STATE_DIM, SiState, State, Surface, WormGearModel};
+use crate::ode::{Direction, Dopri5, Dopri5Options, SolverStats};
+use crate::params::Params;
+use std::f64::consts::TAU;
+
+/// Solver settings of a simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimOptions {
+    /// Relative tolerance, every component.
+    pub rtol: f64,
+    /// Absolute tolerance, every component (dimensionless units of b_c).
+    pub atol: f64,
+    /// Largest step as a fraction of the forcing period 2π/ω.
+    pub max_step_fraction: f64,
+    /// Largest number of accepted steps in one `advance_to`/`sample` call.
+    pub max_steps: u64,
+    /// Any |state| beyond this (in units of b_c) is divergence.
+    pub divergence_bound: f64,
+    /// Keep a log of contact events (impact counters are kept either way).
+    pub record_events: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-8,
+            atol: 1e-10,
+            max_step_fraction: 0.1,
+            max_steps: 50_000_000,
+            divergence_bound: 1e10,
+            record_events: true,
+        }
+    }
+}
+
+impl SimOptions {
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &'static str, reason: &str| {
+            Err(Error::InvalidOption {
+                field,
+                reason: reason.into(),
+            })
+        };
+        if !(self.max_step_fraction.is_finite() && self.max_step_fraction > 0.0) {
+            return bad("max_step_fraction", "must be finite and > 0");
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", "must be >= 1");
+        }
+        self.solver_options(1.0).validate()
+    }
+
+    fn solver_options(&self, omega: f64) -> Dopri5Options<STATE_DIM> {
+        let mut o = Dopri5Options::uniform(self.rtol, self.atol);
+        o.h_max = max_step(omega, self.max_step_fraction);
+        o.divergence_bound = self.divergence_bound;
+        o
+    }
+}
+
+fn max_step(omega: f64, fraction: f64) -> f64 {
+    if omega == 0.0 {
+        f64::INFINITY
+    } else {
+        fraction * TAU / omega.abs()
+    }
+}
+
+/// One located crossing of a switching surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactEvent {
+    pub tau: f64,
+    pub surface: Surface,
+    pub direction: Direction,
+}
+
+impl ContactEvent {
+    /// An impact is an entry into flank contact: xn rising through +b (drive side) or
+    /// falling through -b (back side).
+    pub fn impact(&self) -> Option<Contact> {
+        match (self.surface, self.direction) {
+            (Surface::MeshDrive, Direction::Rising) => Some(Contact::DriveSide),
+            (Surface::MeshBack, Direction::Falling) => Some(Contact::BackSide),
+            _ => None,
+        }
+    }
+}
+
+/// Impact counters since the start (or the last reset).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ImpactCount {
+    pub drive_side: u64,
+    pub back_side: u64,
+}
+
+impl ImpactCount {
+    pub fn total(&self) -> u64 {
+        self.drive_side + self.back_side
+    }
+}
+
+/// A running simulation of the worm-gear pair.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    model: WormGearModel,
+    solver: Dopri5<STATE_DIM>,
+    opts: SimOptions,
+    events: Vec<ContactEvent>,
+    impacts: ImpactCount,
+}
+
+impl Simulation {
+    /// Starts at τ = 0 from the static equilibrium (Newton-consistent) or from rest
+    /// (seed-literal).
+    pub fn new(params: &Params, opts: &SimOptions) -> Result<Self> {
+        let model = WormGearModel::new(params)?;
+        let y0 = model.equilibrium_state();
+        Self::from_model(model, opts, 0.0, y0)
+    }
+
+    /// Starts from a given point.
+    pub fn with_state(params: &Params, opts: &SimOptions, tau0: f64, y0: State) -> Result<Self> {
+        Self::from_model(WormGearModel::new(params)?, opts, tau0, y0)
+    }
+
+    pub fn from_model(model: WormGearModel, opts: &SimOptions, tau0: f64, y0: State) -> Result<Self> {
+        opts.validate()?;
+        let solver = Dopri5::new(&model, tau0, y0, opts.solver_options(model.omega()))?;
+        Ok(Self {
+            model,
+            solver,
+            opts: opts.clone(),
+            events: Vec::new(),
+            impacts: ImpactCount::default(),
+        })
+    }
+
+    pub fn model(&self) -> &WormGearModel {
+        &self.model
+    }
+    pub fn options(&self) -> &SimOptions {
+        &self.opts
+    }
+    pub fn tau(&self) -> f64 {
+        self.solver.t()
+    }
+    pub fn state(&self) -> &State {
+        self.solver.y()
+    }
+    pub fn stats(&self) -> SolverStats {
+        self.solver.stats()
+    }
+    /// Events recorded so far (if `record_events`).
+    pub fn events(&self) -> &[ContactEvent] {
+        &self.events
+    }
+    /// Removes and returns the recorded events.
+    pub fn take_events(&mut self) -> Vec<ContactEvent> {
+        std::mem::take(&mut self.events)
+    }
+    pub fn impacts(&self) -> ImpactCount {
+        self.impacts
+    }
+    /// Forcing period 2π/ω in τ.
+    pub fn forcing_period(&self) -> f64 {
+        TAU / self.model.omega()
+    }
+    pub fn tau_of_seconds(&self, t: f64) -> f64 {
+        t * self.model.groups().omega_n
+    }
+    pub fn seconds_of_tau(&self, tau: f64) -> f64 {
+        tau / self.model.groups().omega_n
+    }
+
+    /// Derived outputs at the current point.
+    pub fn outputs(&self) -> Outputs {
+        self.model.outputs(self.tau(), self.state())
+    }
+    pub fn si_state(&self) -> SiState {
+        self.model.si_state(self.state())
+    }
+
+    /// Moves to a new point (restored snapshot, new initial condition).
+    pub fn set_state(&mut self, tau: f64, y: State) -> Result<()> {
+        if !tau.is_finite() || y.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidArgument("state and time must be finite".into()));
+        }
+        self.solver.reset(&self.model, tau, y);
+        Ok(())
+    }
+
+    pub fn reset_impacts(&mut self) {
+        self.impacts = ImpactCount::default();
+    }
+
+    /// Changes the operating point (torques, speed, ...) at the current time, keeping the
+    /// mesh phase continuous. The reference frequency ω_n must not change, since the state
+    /// is scaled by it.
+    pub fn set_params(&mut self, params: &Params) -> Result<()> {
+        let new_wn = params.omega_n();
+        if (new_wn - self.model.groups().omega_n).abs() > 1e-12 * new_wn {
+            return Err(Error::InvalidArgument(
+                "the reference frequency omega_n (mesh stiffness / worm mass) cannot change during a run".into(),
+            ));
+        }
+        let mut model = self.model.clone();
+        model.set_operating_point(params, self.tau())?;
+        self.solver
+            .set_h_max(max_step(model.omega(), self.opts.max_step_fraction))?;
+        self.model = model;
+        self.solver.restart(&self.model);
+        Ok(())
+    }
+
+    fn record(&mut self, ev: crate::ode::EventHit) {
+        let e = ContactEvent {
+            tau: ev.t,
+            surface: Surface::from_index(ev.index),
+            direction: ev.direction,
+        };
+        match e.impact() {
+            Some(Contact::DriveSide) => self.impacts.drive_side += 1,
+            Some(Contact::BackSide) => self.impacts.back_side += 1,
+            _ => {}
+        }
+        if self.opts.record_events {
+            self.events.push(e);
+        }
+    }
+
+    /// Integrates to exactly `tau_end` (the last step lands on it).
+    pub fn advance_to(&mut self, tau_end: f64) -> Result<()> {
+        self.sample_with(&[], tau_end, |_, _| {})
+    }
+
+    /// Integrates to `tau_end`, calling `f(τ_k, y(τ_k))` at every requested time on the
+    /// dense output, without shortening steps to hit them. `times` must be ascending and
+    /// within [τ, tau_end].
+    pub fn sample_with(&mut self, times: &[f64], tau_end: f64, mut f: impl FnMut(f64, &State)) -> Result<()> {
+        let t_now = self.tau();
+        if !tau_end.is_finite() || tau_end < t_now {
+            return Err(Error::InvalidArgument(format!(
+                "target time {tau_end} is not finite or is before the current time {t_now}"
+            )));
+        }
+        if times.iter().any(|t| t.is_nan()) || times.windows(2).any(|w| w[0] > w[1]) {
+            return Err(Error::InvalidArgument("sample times must be ascending".into()));
+        }
+        if let (Some(&first), Some(&last)) = (times.first(), times.last())
+            && (first < t_now || last > tau_end)
+        {
+            return Err(Error::InvalidArgument(format!(
+                "sample times must lie within [{t_now}, {tau_end}]"
+            )));
+        }
+        let mut next = 0;
+        while next < times.len() && times[next] == t_now {
+            f(times[next], self.solver.y());
+            next += 1;
+        }
+        let mut steps = 0u64;
+        while self.solver.t() < tau_end {
+            if steps >= self.opts.max_steps {
+                return Err(Error::StepBudgetExhausted {
+                    t: self.solver.t(),
+                    target: tau_end,
+                    budget: self.opts.max_steps,
+                });
+            }
+            let out = self.solver.step(&self.model, tau_end)?;
+            steps += 1;
+            if let Some(ev) = out.event {
+                self.record(ev);
+            }
+            let dense = self.solver.dense();
+            while next < times.len() && times[next] <= out.t_end {
+                let t = times[next];
+                if t == out.t_end {
+                    f(t, self.solver.y());
+                } else {
+                    f(t, &dense.eval(t));
+                }
+                next += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// Samples the state at `times` (ascending), ending at the last of them.
+    pub fn sample(&mut self, times: &[f64]) -> Result<Vec<State>> {
+        let mut out = Vec::with_capacity(times.len());
+        let Some(&end) = times.last() else {
+            return Ok(out);
+        };
+        self.sample_with(times, end, |_, y| out.push(*y))?;
+        Ok(out)
+    }
+}

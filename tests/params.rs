@@ -1,0 +1,183 @@
+//! Parameters: defaults, dimensionless groups against hand-computed values, validation.
+
+use approx::assert_relative_eq;
+use wormgear::{Error, Formulation, PARAMETERS, Params};
+
+#[test]
+fn groups_match_hand_computed_values_for_the_defaults() {
+    let g = Params::default().groups().unwrap();
+    // ω_n = sqrt(2e9 / 1.2) = 40824.83 rad/s (MODEL.md §4: 40825).
+    assert_relative_eq!(g.omega_n, 40824.829, max_relative = 1e-6);
+    assert!((g.omega_n - 40825.0).abs() < 0.5);
+    // β = atan(3 * 4 mm / 44 mm) = 15.2551°.
+    assert_relative_eq!(g.lead_angle.to_degrees(), 15.2551, epsilon = 1e-4);
+    // a1 = cos 20° sin β, a2 = sin 20°, a3 = cos 20° cos β.
+    // By hand: cos 20° = 0.9396926, sin β = 0.2631174, cos β = 0.9647638.
+    assert_relative_eq!(g.a1, 0.9396926 * 0.2631174, epsilon = 1e-6);
+    assert_relative_eq!(g.a2, 0.3420201, epsilon = 1e-6);
+    assert_relative_eq!(g.a3, 0.9396926 * 0.9647638, epsilon = 1e-6);
+    // MODEL.md's rounded figures (its a1 = 0.2473 rounds 0.247250 up).
+    assert_relative_eq!(g.a1, 0.2473, epsilon = 1e-4);
+    assert_relative_eq!(g.a2, 0.3420, epsilon = 1e-4);
+    assert_relative_eq!(g.a3, 0.9066, epsilon = 1e-4);
+    assert_relative_eq!(g.r1, 0.022, max_relative = 1e-12);
+    assert_relative_eq!(g.r2, 0.074, max_relative = 1e-12);
+    // fg = 300 / (1.2 * 0.022 * 1e-4 * ωn²) = 300 / 4400 = 0.068182.
+    assert_relative_eq!(g.fg, 300.0 / 4400.0, max_relative = 1e-12);
+    assert!((g.fg - 0.0682).abs() < 5e-5);
+    // fe = 3700 / (1.2 * 0.074 * 1e-4 * ωn²) = 3700 / 14800 = 0.25.
+    assert_relative_eq!(g.fe, 0.25, max_relative = 1e-12);
+    // The seed's fe uses M2: 3700 / (5.9 * 0.074 * 1e-4 * ωn²).
+    assert_relative_eq!(g.fe_seed, 3700.0 / (5.9 * 0.074e-4 * 2e9 / 1.2), max_relative = 1e-12);
+    // km = Km / (M1 ωn²) = 1 with ωn automatic.
+    assert_relative_eq!(g.km, 1.0, max_relative = 1e-12);
+    assert_relative_eq!(g.ka, 0.2);
+    assert_relative_eq!(g.xi_p, 0.08);
+    assert_relative_eq!(g.em, 0.2, max_relative = 1e-12);
+    assert_relative_eq!(g.b, 1.0, max_relative = 1e-12);
+    assert_relative_eq!(g.bj, 1.0, max_relative = 1e-12);
+    // Support stiffness: worm 1e8 / (1.2 * ωn²) = 0.05, wheel 1e8 / (5.9 * ωn²) = 0.0101695.
+    for i in 0..3 {
+        assert_relative_eq!(g.k[i], 0.05, max_relative = 1e-12);
+        assert_relative_eq!(g.k[i + 3], 0.6 / 59.0, max_relative = 1e-12);
+        // ξ = ζ sqrt(k) for C = 2 ζ sqrt(K M).
+        assert_relative_eq!(g.xi[i], 0.05 * 0.05f64.sqrt(), max_relative = 1e-12);
+        assert_relative_eq!(g.xi[i + 3], 0.05 * (0.6f64 / 59.0).sqrt(), max_relative = 1e-12);
+    }
+    assert_relative_eq!(g.xi[6], 0.05);
+    assert_relative_eq!(g.xi[7], 0.05);
+    // μ7 = M1 R1² / I1 = 1.2 * 0.022² / 2.9e-4 = 2.002759, μ8 = 1.2 * 0.074² / 0.016 = 0.41070.
+    assert_relative_eq!(g.mu[6], 1.2 * 0.000484 / 2.9e-4, max_relative = 1e-12);
+    assert_relative_eq!(g.mu[7], 1.2 * 0.005476 / 0.016, max_relative = 1e-12);
+    assert_relative_eq!(g.mu[3], 1.2 / 5.9, max_relative = 1e-12);
+    // The default speed puts the seed's ω = 1.2 on the defaults.
+    assert_relative_eq!(g.omega, 1.2, max_relative = 1e-12);
+    // Static deflection beyond the backlash: fg / a1 = 0.2758 (MODEL.md: 0.276).
+    assert_relative_eq!(g.mean_mesh_force(), g.fg / g.a1, max_relative = 1e-12);
+    assert!((g.fg / g.a1 - 0.276).abs() < 1e-3);
+    // Force scale M1 ωn² b_c = 2e5 N, so the static mesh force is Tg / (a1 R1) = 55.14 kN.
+    assert_relative_eq!(g.force_scale, 2e5, max_relative = 1e-12);
+    assert_relative_eq!(
+        g.mean_mesh_force() * g.force_scale,
+        300.0 / (g.a1 * 0.022),
+        max_relative = 1e-12
+    );
+    // 300 / (0.2472495 * 0.022) = 55 152 N; the 55.14 kN uses a1 rounded to 0.2473.
+    assert!((g.mean_mesh_force() * g.force_scale - 55_152.2).abs() < 0.5);
+    assert!((g.mean_mesh_force() * g.force_scale / 55_140.0 - 1.0).abs() < 5e-4);
+}
+
+#[test]
+fn default_load_torque_is_the_static_balance() {
+    let p = Params::default();
+    // Tg a3 R2 / (a1 R1) = Tg cot β R2 / R1 = Tg z2 / z1.
+    assert_relative_eq!(
+        p.balanced_load_torque().unwrap(),
+        300.0 * 37.0 / 3.0,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(p.load_torque, 3700.0);
+}
+
+#[test]
+fn mean_load_path_shares_an_imbalance_between_the_dampers() {
+    // fe 20 % above balance: P̄ = (a1 μ7 fg/ξ7 + a3 μ8 fe/ξ8) / (a1² μ7/ξ7 + a3² μ8/ξ8).
+    let mut p = Params::default();
+    p.load_torque *= 1.2;
+    let g = p.groups().unwrap();
+    let (a1, a3, m7, m8) = (g.a1, g.a3, g.mu[6], g.mu[7]);
+    let expected = (a1 * m7 * g.fg / 0.05 + a3 * m8 * g.fe / 0.05) / (a1 * a1 * m7 / 0.05 + a3 * a3 * m8 / 0.05);
+    assert_relative_eq!(g.mean_mesh_force(), expected, max_relative = 1e-12);
+    // MODEL.md §3 quotes 0.316236 for this case (from its rounded a's).
+    assert!((g.mean_mesh_force() - 0.316236).abs() < 2e-3, "{}", g.mean_mesh_force());
+}
+
+#[test]
+fn every_parameter_is_settable_by_name_and_table_defaults_match_the_struct() {
+    use wormgear::params::Rule;
+    let d = Params::default();
+    for spec in PARAMETERS {
+        assert_eq!((spec.get)(&d), spec.default, "{}", spec.name);
+        // A valid value different from the default, for every rule.
+        let v = match spec.rule {
+            Rule::UnitFraction | Rule::AcuteAngle => 0.5,
+            Rule::Count => spec.default + 1.0,
+            _ => spec.default * 1.5 + 1.0,
+        };
+        let mut p = Params::default();
+        p.set(spec.name, v).unwrap_or_else(|e| panic!("{}: {e}", spec.name));
+        assert_eq!(p.get(spec.name).unwrap(), v);
+        assert_ne!(p, d, "{} did not change", spec.name);
+    }
+}
+
+fn field_of(err: Error) -> &'static str {
+    match err {
+        Error::InvalidParameter { field, .. } => field,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+}
+
+#[test]
+fn invalid_values_are_rejected_with_the_field_name() {
+    let cases: &[(&str, f64)] = &[
+        ("worm_mass", 0.0),
+        ("wheel_mass", -1.0),
+        ("worm_inertia", 0.0),
+        ("mesh_stiffness", -2e9),
+        ("worm_support_stiffness_y", 0.0),
+        ("wheel_support_stiffness_z", -5.0),
+        ("backlash", -1e-6),
+        ("support_clearance", -1e-6),
+        ("input_torque", f64::NAN),
+        ("load_torque", f64::INFINITY),
+        ("mesh_damping_ratio", f64::NAN),
+        ("mesh_stiffness_fluctuation", 1.0),
+        ("worm_threads", 2.5),
+        ("normal_pressure_angle", 2.0),
+        ("characteristic_length", 0.0),
+    ];
+    for &(name, value) in cases {
+        // Through the name-based setter: refused, and nothing changes.
+        let mut p = Params::default();
+        let before = p.clone();
+        let err = p.set(name, value).unwrap_err();
+        assert_eq!(p, before);
+        let msg = err.to_string();
+        assert_eq!(field_of(err), name);
+        assert!(msg.contains(name), "{msg}");
+        // Through a field written directly: validate (and every constructor) refuses.
+        let mut q = Params::default();
+        (wormgear::params::Params::spec(name).unwrap().set)(&mut q, value);
+        assert_eq!(field_of(q.validate().unwrap_err()), name);
+        assert_eq!(field_of(wormgear::WormGearModel::new(&q).unwrap_err()), name);
+    }
+}
+
+#[test]
+fn unknown_names_list_the_valid_ones() {
+    let err = Params::default().set("worm_mas", 1.0).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, Error::UnknownParameter { .. }));
+    assert!(
+        msg.contains("worm_mas") && msg.contains("worm_mass") && msg.contains("mesh_damping_ratio"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn formulation_codes_round_trip() {
+    for f in Formulation::ALL {
+        assert_eq!(Formulation::from_code(f.code()), Some(f));
+        assert_eq!(Formulation::from_name(f.name()), Some(f));
+    }
+    assert_eq!(Formulation::default(), Formulation::NewtonConsistent);
+    assert_eq!(Formulation::from_code(0), None);
+}
+
+#[test]
+fn readme_parameter_table_matches_the_code() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let table = wormgear::params::markdown_table();
+    assert!(readme.contains(&table), "README's parameter table is stale: run `cargo run --example param_table`");
+}
