@@ -68,17 +68,26 @@ fn main() {
     }
     while hi - lo > hi / 50 + 1 {
         let mid = (lo + hi) / 2;
-        if err(&rk4(&model, mid).0) > e_dp { lo = mid } else { hi = mid }
+        if err(&rk4(&model, mid).0) > e_dp {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     let n_rk = hi;
     let t_rk = median((0..REPEATS).map(|_| rk4(&model, n_rk).1).collect());
     let e_rk = err(&rk4(&model, n_rk).0);
 
     let per = PERIODS as f64;
-    println!("wormgear core benchmark: defaults, omega = 1.2, {PERIODS} forcing periods from equilibrium, median of {REPEATS}");
+    println!(
+        "wormgear core benchmark: defaults, omega = 1.2, {PERIODS} forcing periods from equilibrium, median of {REPEATS}"
+    );
     println!("reference: adaptive DP5 at rtol 1e-12, atol 1e-14; error = max |y - y_ref| at the end (units of b_c)");
     println!();
-    println!("{:<34} {:>14} {:>16} {:>12}", "solver", "ns / period", "rhs / period", "error");
+    println!(
+        "{:<34} {:>14} {:>16} {:>12}",
+        "solver", "ns / period", "rhs / period", "error"
+    );
     println!(
         "{:<34} {:>14.0} {:>16.1} {:>12.2e}",
         "DP5 adaptive + events, rtol 1e-8",
@@ -95,5 +104,8 @@ fn main() {
     );
     println!();
     println!("ratio at equal accuracy: RK4 time / DP5 time = {:.2}", t_rk / t_dp);
-    println!("                         RK4 rhs  / DP5 rhs  = {:.2}", (4 * n_rk * PERIODS) as f64 / evals as f64);
+    println!(
+        "                         RK4 rhs  / DP5 rhs  = {:.2}",
+        (4 * n_rk * PERIODS) as f64 / evals as f64
+    );
 }

@@ -13,11 +13,17 @@ fn main() -> Result<(), wormgear::Error> {
     let times: Vec<f64> = (1..=50).map(|k| sim.tau() + k as f64 * period).collect();
     let section = sim.sample(&times)?;
     let g = sim.model().groups().clone();
-    println!("wormgear quickstart: defaults, omega = {:.3}, omega_n = {:.1} rad/s", g.omega, g.omega_n);
+    println!(
+        "wormgear quickstart: defaults, omega = {:.3}, omega_n = {:.1} rad/s",
+        g.omega, g.omega_n
+    );
     println!("Poincare section (every forcing period) of the last 50 periods, first 8:");
     for (t, y) in times.iter().zip(&section).take(8) {
         let o = sim.model().outputs(*t, y);
-        println!("  tau = {:10.3}  xn = {:+.6}  xn' = {:+.6}  Fm = {:9.1} N", t, o.xn, o.xn_dot, o.mesh_force);
+        println!(
+            "  tau = {:10.3}  xn = {:+.6}  xn' = {:+.6}  Fm = {:9.1} N",
+            t, o.xn, o.xn_dot, o.mesh_force
+        );
     }
     let imp = sim.impacts();
     println!(

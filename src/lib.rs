@@ -10,11 +10,15 @@
 //! - [`ode`]: the integrators, generic over the right-hand side.
 //! - [`sim`]: the simulation API used by the analysis tools and the FMU.
 
+pub mod analysis;
+pub mod capi;
 pub mod error;
+pub mod fmi;
 pub mod model;
 pub mod ode;
 pub mod params;
 pub mod sim;
+pub mod stepper;
 
 pub use error::{Error, Result};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};

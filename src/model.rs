@@ -252,6 +252,16 @@ impl WormGearModel {
         self.phase0 + self.groups.omega * (tau - self.tau0)
     }
 
+    /// The mesh phase anchor (phase0, tau0): φ(τ) = phase0 + ω (τ - tau0).
+    pub fn phase_anchor(&self) -> (f64, f64) {
+        (self.phase0, self.tau0)
+    }
+
+    pub fn set_phase_anchor(&mut self, phase0: f64, tau0: f64) {
+        self.phase0 = phase0;
+        self.tau0 = tau0;
+    }
+
     /// Replaces the operating point (torques, speed) at time `tau`, keeping the mesh phase
     /// continuous. Every other parameter must be unchanged; `params` is validated.
     pub fn set_operating_point(&mut self, params: &Params, tau: f64) -> Result<()> {

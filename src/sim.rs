@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::{Contact, Outputs, STATE_DIM, SiState, State, Surface, WormGearModel};
-use crate::ode::{Direction, Dopri5, Dopri5Options, SolverStats};
+use crate::ode::{Direction, Dopri5, Dopri5Options, SolverSnapshot, SolverStats};
 use crate::params::Params;
 use std::f64::consts::TAU;
 
@@ -18,6 +18,8 @@ pub struct SimOptions {
     pub atol: f64,
     /// Largest step as a fraction of the forcing period 2π/ω.
     pub max_step_fraction: f64,
+    /// Largest step in τ, on top of `max_step_fraction` (infinite: no extra limit).
+    pub max_step: f64,
     /// Largest number of accepted steps in one `advance_to`/`sample` call.
     pub max_steps: u64,
     /// Any |state| beyond this (in units of b_c) is divergence.
@@ -32,6 +34,7 @@ impl Default for SimOptions {
             rtol: 1e-8,
             atol: 1e-10,
             max_step_fraction: 0.1,
+            max_step: f64::INFINITY,
             max_steps: 50_000_000,
             divergence_bound: 1e10,
             record_events: true,
@@ -50,6 +53,9 @@ impl SimOptions {
         if !(self.max_step_fraction.is_finite() && self.max_step_fraction > 0.0) {
             return bad("max_step_fraction", "must be finite and > 0");
         }
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
+            return bad("max_step", "must be > 0");
+        }
         if self.max_steps == 0 {
             return bad("max_steps", "must be >= 1");
         }
@@ -58,17 +64,21 @@ impl SimOptions {
 
     fn solver_options(&self, omega: f64) -> Dopri5Options<STATE_DIM> {
         let mut o = Dopri5Options::uniform(self.rtol, self.atol);
-        o.h_max = max_step(omega, self.max_step_fraction);
+        o.h_max = self.h_max(omega);
         o.divergence_bound = self.divergence_bound;
         o
     }
 }
 
-fn max_step(omega: f64, fraction: f64) -> f64 {
-    if omega == 0.0 {
-        f64::INFINITY
-    } else {
-        fraction * TAU / omega.abs()
+impl SimOptions {
+    /// The maximum step in τ at mesh frequency `omega`.
+    pub fn h_max(&self, omega: f64) -> f64 {
+        let by_period = if omega == 0.0 {
+            f64::INFINITY
+        } else {
+            self.max_step_fraction * TAU / omega.abs()
+        };
+        by_period.min(self.max_step)
     }
 }
 
@@ -102,6 +112,21 @@ pub struct ImpactCount {
 impl ImpactCount {
     pub fn total(&self) -> u64 {
         self.drive_side + self.back_side
+    }
+}
+
+/// Continuation state of a [`Simulation`] (see [`Simulation::snapshot`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimSnapshot {
+    pub solver: SolverSnapshot<STATE_DIM>,
+    pub impacts: ImpactCount,
+    pub phase_anchor: (f64, f64),
+}
+
+impl SimSnapshot {
+    fn clamp_h(mut s: SolverSnapshot<STATE_DIM>, h_max: f64) -> SolverSnapshot<STATE_DIM> {
+        s.h = s.h.min(h_max);
+        s
     }
 }
 
@@ -211,10 +236,46 @@ impl Simulation {
         }
         let mut model = self.model.clone();
         model.set_operating_point(params, self.tau())?;
-        self.solver
-            .set_h_max(max_step(model.omega(), self.opts.max_step_fraction))?;
+        self.solver.set_h_max(self.opts.h_max(model.omega()))?;
         self.model = model;
         self.solver.restart(&self.model);
+        Ok(())
+    }
+
+    /// Changes the solver settings mid-run (tolerances, maximum step).
+    pub fn set_options(&mut self, opts: &SimOptions) -> Result<()> {
+        opts.validate()?;
+        let snap = self.solver.snapshot();
+        let mut solver = Dopri5::new(&self.model, snap.t, snap.y, opts.solver_options(self.model.omega()))?;
+        solver.restore(&self.model, &SimSnapshot::clamp_h(snap, opts.h_max(self.model.omega())))?;
+        self.solver = solver;
+        self.opts = opts.clone();
+        Ok(())
+    }
+
+    /// The complete continuation state (without the event log).
+    pub fn snapshot(&self) -> SimSnapshot {
+        SimSnapshot {
+            solver: self.solver.snapshot(),
+            impacts: self.impacts,
+            phase_anchor: self.model.phase_anchor(),
+        }
+    }
+
+    /// Continues from a snapshot taken on a simulation with the same parameters and options.
+    pub fn restore(&mut self, snap: &SimSnapshot) -> Result<()> {
+        let (p0, t0) = snap.phase_anchor;
+        if !(p0.is_finite() && t0.is_finite()) {
+            return Err(Error::InvalidArgument("non-finite phase anchor in snapshot".into()));
+        }
+        let mut model = self.model.clone();
+        model.set_phase_anchor(p0, t0);
+        let mut solver = self.solver.clone();
+        solver.restore(&model, &snap.solver)?;
+        self.model = model;
+        self.solver = solver;
+        self.impacts = snap.impacts;
+        self.events.clear();
         Ok(())
     }
 

@@ -179,5 +179,8 @@ fn formulation_codes_round_trip() {
 fn readme_parameter_table_matches_the_code() {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let table = wormgear::params::markdown_table();
-    assert!(readme.contains(&table), "README's parameter table is stale: run `cargo run --example param_table`");
+    assert!(
+        readme.contains(&table),
+        "README's parameter table is stale: run `cargo run --example param_table`"
+    );
 }

@@ -174,6 +174,18 @@ const FAC_MAX_GROW: f64 = 0.1; // and grow by at most 10x
 /// crossing and recrossing inside one step (grazing) is still seen.
 const EVENT_SAMPLES: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
 
+/// Everything needed to continue an integration bit for bit: the point, the controller's
+/// memory and the side of every switching surface. `f(t, y)` is recomputed on restore.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverSnapshot<const N: usize> {
+    pub t: f64,
+    pub y: Vector<N>,
+    pub h: f64,
+    pub facold: f64,
+    pub last_rejected: bool,
+    pub g_sign: Vec<f64>,
+}
+
 /// Adaptive Dormand–Prince 5(4) integrator state.
 #[derive(Clone, Debug)]
 pub struct Dopri5<const N: usize> {
@@ -257,6 +269,38 @@ impl<const N: usize> Dopri5<N> {
         self.t = t;
         self.y = y;
         self.restart(sys);
+    }
+
+    pub fn snapshot(&self) -> SolverSnapshot<N> {
+        SolverSnapshot {
+            t: self.t,
+            y: self.y,
+            h: self.h,
+            facold: self.facold,
+            last_rejected: self.last_rejected,
+            g_sign: self.g_sign.clone(),
+        }
+    }
+
+    /// Continues from a snapshot exactly as the solver that took it would have.
+    pub fn restore<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, snap: &SolverSnapshot<N>) -> Result<(), Error> {
+        let finite = snap.t.is_finite() && snap.y.iter().all(|v| v.is_finite());
+        let controller_ok = snap.h.is_finite() && snap.h > 0.0 && snap.facold.is_finite() && snap.facold > 0.0;
+        let signs_ok = snap.g_sign.len() == self.g_sign.len() && snap.g_sign.iter().all(|s| *s == 1.0 || *s == -1.0);
+        if !(finite && controller_ok && signs_ok) {
+            return Err(Error::InvalidArgument("inconsistent solver snapshot".into()));
+        }
+        self.t = snap.t;
+        self.y = snap.y;
+        sys.rhs(self.t, &self.y, &mut self.k1);
+        self.stats.rhs_evals += 1;
+        sys.event_functions(self.t, &self.y, &mut self.g_now);
+        self.g_sign.copy_from_slice(&snap.g_sign);
+        self.h = snap.h;
+        self.facold = snap.facold;
+        self.last_rejected = snap.last_rejected;
+        self.dense = DenseStep::point(self.t, &self.y);
+        Ok(())
     }
 
     pub fn t(&self) -> f64 {
@@ -416,6 +460,7 @@ impl<const N: usize> Dopri5<N> {
             let event = self.locate_event(sys, &dense);
             let outcome = match event {
                 None => {
+                    self.check_divergence(t1, &s.y1)?;
                     self.t = t1;
                     self.y = s.y1;
                     self.k1 = s.k7;
@@ -434,6 +479,7 @@ impl<const N: usize> Dopri5<N> {
                         // Retake the step so that no stage samples the far side of the kink.
                         let r = dp5_step(sys, t0, &self.y, &self.k1, he);
                         self.stats.rhs_evals += 6;
+                        self.check_divergence(ev.t, &r.y1)?;
                         self.dense = DenseStep::new(t0, he, &self.y, &self.k1, &r.y1, &r.k7, r.dense5);
                         self.t = ev.t;
                         self.y = r.y1;
@@ -448,30 +494,24 @@ impl<const N: usize> Dopri5<N> {
                 }
             };
             self.h = h_new;
-            self.check_divergence()?;
             return Ok(outcome);
         }
     }
 
-    fn check_divergence(&self) -> Result<(), Error> {
-        let worst = self
-            .y
+    /// Refuses a candidate step end that left every physical bound; the solver then keeps
+    /// the last good point.
+    fn check_divergence(&self, t: f64, y: &Vector<N>) -> Result<(), Error> {
+        let worst = y
             .iter()
             .fold(0.0_f64, |m, v| if v.is_nan() { f64::NAN } else { m.max(v.abs()) });
-        if worst.is_nan() || worst.is_infinite() {
-            return Err(Error::Diverged {
-                t: self.t,
-                reason: "the state is no longer finite".into(),
-            });
+        if !worst.is_finite() {
+            let reason = "the state is no longer finite".to_string();
+            return Err(Error::Diverged { t, reason });
         }
         if worst > self.opts.divergence_bound {
-            return Err(Error::Diverged {
-                t: self.t,
-                reason: format!(
-                    "a state component reached {worst:.3e}, beyond the divergence bound {:.1e}",
-                    self.opts.divergence_bound
-                ),
-            });
+            let bound = self.opts.divergence_bound;
+            let reason = format!("a state component reached {worst:.3e}, beyond the divergence bound {bound:.1e}");
+            return Err(Error::Diverged { t, reason });
         }
         Ok(())
     }

@@ -14,7 +14,7 @@
 mod dopri5;
 mod fixed;
 
-pub use dopri5::{DenseStep, Direction, Dopri5, Dopri5Options, EventHit, SolverStats, StepOutcome};
+pub use dopri5::{DenseStep, Direction, Dopri5, Dopri5Options, EventHit, SolverSnapshot, SolverStats, StepOutcome};
 pub use fixed::{dp5_fixed, rk4_fixed};
 
 use nalgebra::SVector;

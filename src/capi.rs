@@ -1,0 +1,434 @@
+//! The native C API (`wg_*`): create a model from a parameter struct, step it in SI time,
+//! read its outputs, run one bifurcation point, free it. Errors are status codes; the
+//! message of the last failure on the calling thread comes from `wg_last_error()`.
+//!
+//! Like `fmi/ffi.rs`, this is FFI layer: every function runs in a panic boundary.
+
+#![allow(clippy::missing_safety_doc)]
+
+use crate::analysis::{PointOptions, run_point};
+use crate::error::Error;
+use crate::params::{Formulation, Params};
+use crate::sim::SimOptions;
+use crate::stepper::Stepper;
+use std::cell::RefCell;
+use std::ffi::{CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// Result codes of the native API.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WgStatus {
+    Ok = 0,
+    /// A null pointer, a non-finite or negative step, a bad option.
+    InvalidArgument = 1,
+    /// A parameter out of range (the message names it).
+    InvalidParameter = 2,
+    /// The trajectory diverged; the model keeps its last good state.
+    Diverged = 3,
+    /// The solver's step budget ran out before the target time.
+    StepBudgetExhausted = 4,
+    /// A bug: a panic was caught at the boundary.
+    InternalError = 5,
+}
+
+/// SI parameters (see the README's parameter table; same names, same units).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WgParams {
+    pub characteristic_length: f64,
+    pub backlash: f64,
+    pub support_clearance: f64,
+    pub input_torque: f64,
+    pub load_torque: f64,
+    pub load_torque_fluctuation: f64,
+    pub transmission_error_amplitude: f64,
+    pub transmission_error_phase: f64,
+    pub mesh_stiffness: f64,
+    pub mesh_stiffness_fluctuation: f64,
+    pub mesh_stiffness_phase: f64,
+    pub mesh_damping_ratio: f64,
+    pub normal_module: f64,
+    pub worm_threads: f64,
+    pub wheel_teeth: f64,
+    pub worm_pitch_diameter: f64,
+    pub normal_pressure_angle: f64,
+    pub worm_mass: f64,
+    pub worm_inertia: f64,
+    pub wheel_mass: f64,
+    pub wheel_inertia: f64,
+    pub worm_support_stiffness_x: f64,
+    pub worm_support_stiffness_y: f64,
+    pub worm_support_stiffness_z: f64,
+    pub wheel_support_stiffness_x: f64,
+    pub wheel_support_stiffness_y: f64,
+    pub wheel_support_stiffness_z: f64,
+    pub support_damping_ratio: f64,
+    pub worm_torsional_damping_ratio: f64,
+    pub wheel_torsional_damping_ratio: f64,
+    pub natural_frequency: f64,
+    pub worm_speed: f64,
+    /// 1 = Newton-consistent (default), 2 = seed-literal.
+    pub formulation: i32,
+}
+
+/// Converts between the C struct and `Params` field by field; a field missing on either
+/// side is a compile error.
+macro_rules! convert_params {
+    ($($f:ident),* $(,)?) => {
+        impl From<&Params> for WgParams {
+            fn from(p: &Params) -> Self {
+                Self { $($f: p.$f,)* formulation: p.formulation.code() }
+            }
+        }
+        impl WgParams {
+            /// The parameters, validated.
+            pub fn to_params(&self) -> Result<Params, Error> {
+                let formulation = Formulation::from_code(self.formulation).ok_or(Error::InvalidParameter {
+                    field: "formulation",
+                    value: f64::from(self.formulation),
+                    reason: "must be 1 (Newton-consistent) or 2 (seed-literal)",
+                })?;
+                let p = Params { $($f: self.$f,)* formulation };
+                p.validate()?;
+                Ok(p)
+            }
+        }
+    };
+}
+
+convert_params!(
+    characteristic_length,
+    backlash,
+    support_clearance,
+    input_torque,
+    load_torque,
+    load_torque_fluctuation,
+    transmission_error_amplitude,
+    transmission_error_phase,
+    mesh_stiffness,
+    mesh_stiffness_fluctuation,
+    mesh_stiffness_phase,
+    mesh_damping_ratio,
+    normal_module,
+    worm_threads,
+    wheel_teeth,
+    worm_pitch_diameter,
+    normal_pressure_angle,
+    worm_mass,
+    worm_inertia,
+    wheel_mass,
+    wheel_inertia,
+    worm_support_stiffness_x,
+    worm_support_stiffness_y,
+    worm_support_stiffness_z,
+    wheel_support_stiffness_x,
+    wheel_support_stiffness_y,
+    wheel_support_stiffness_z,
+    support_damping_ratio,
+    worm_torsional_damping_ratio,
+    wheel_torsional_damping_ratio,
+    natural_frequency,
+    worm_speed,
+);
+
+/// Solver settings; pass NULL for the defaults (rtol 1e-8, atol 1e-10, automatic max step).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WgSolverOptions {
+    pub relative_tolerance: f64,
+    /// In units of the characteristic length.
+    pub absolute_tolerance: f64,
+    /// Largest internal step (s); 0 = a tenth of the forcing period.
+    pub max_step: f64,
+}
+
+/// Outputs in SI units (the FMU's outputs).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WgOutputs {
+    /// Time (s).
+    pub time: f64,
+    /// Dynamic mesh deflection (m) and its dimensionless value xn.
+    pub mesh_deflection: f64,
+    pub xn: f64,
+    pub xn_dot: f64,
+    /// Dynamic mesh force (N), dynamic factor, static mesh force (N).
+    pub mesh_force: f64,
+    pub dynamic_factor: f64,
+    pub static_mesh_force: f64,
+    /// Support forces (N): worm x, y, z, wheel x, y, z.
+    pub support_forces: [f64; 6],
+    /// Displacements (m) and velocities (m/s), same order.
+    pub displacements: [f64; 6],
+    pub velocities: [f64; 6],
+    /// Vibratory rotations (rad) and rates (rad/s): worm, wheel.
+    pub rotations: [f64; 2],
+    pub rotation_rates: [f64; 2],
+    /// Dimensionless mesh frequency.
+    pub omega: f64,
+    /// 1 drive side, 0 separated, -1 back side.
+    pub contact_state: i32,
+    /// Impacts since the start.
+    pub impact_count: u64,
+}
+
+/// Summary of one bifurcation point.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WgPointSummary {
+    /// Period n of the response (section recurrence), 0 if none up to 16.
+    pub period: u32,
+    /// Section points written to the caller's arrays.
+    pub points_written: usize,
+    pub impacts_drive_per_period: f64,
+    pub impacts_back_per_period: f64,
+    pub xn_min: f64,
+    pub xn_max: f64,
+}
+
+/// An opaque model handle.
+pub struct WgModel {
+    stepper: Stepper,
+}
+
+thread_local! {
+    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+}
+
+fn remember(msg: &str) {
+    let c = CString::new(msg.replace('\0', " ")).unwrap_or_default();
+    LAST_ERROR.with(|e| *e.borrow_mut() = c);
+}
+
+fn status_of(e: &Error) -> WgStatus {
+    match e {
+        Error::InvalidParameter { .. } | Error::UnknownParameter { .. } => WgStatus::InvalidParameter,
+        Error::Diverged { .. } | Error::StepSizeUnderflow { .. } => WgStatus::Diverged,
+        Error::StepBudgetExhausted { .. } => WgStatus::StepBudgetExhausted,
+        Error::InvalidOption { .. } | Error::InvalidArgument(_) => WgStatus::InvalidArgument,
+    }
+}
+
+fn fail(e: Error) -> WgStatus {
+    remember(&e.to_string());
+    status_of(&e)
+}
+
+fn null(what: &str) -> WgStatus {
+    remember(&format!("{what} is a null pointer"));
+    WgStatus::InvalidArgument
+}
+
+/// Runs `f` in a panic boundary; a panic is `InternalError` with its message remembered.
+fn boundary(f: impl FnOnce() -> WgStatus) -> WgStatus {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(s) => {
+            if s == WgStatus::Ok {
+                remember("");
+            }
+            s
+        }
+        Err(_) => {
+            remember("internal error: a panic was caught at the C boundary (please report it)");
+            WgStatus::InternalError
+        }
+    }
+}
+
+fn sim_options(opts: Option<&WgSolverOptions>, omega_n: f64) -> SimOptions {
+    let mut s = SimOptions {
+        record_events: false,
+        ..SimOptions::default()
+    };
+    if let Some(o) = opts {
+        s.rtol = o.relative_tolerance;
+        s.atol = o.absolute_tolerance;
+        s.max_step = if o.max_step > 0.0 {
+            o.max_step * omega_n
+        } else {
+            f64::INFINITY
+        };
+    }
+    s
+}
+
+/// Fills `out` with the default parameters (MODEL.md section 4).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn wg_params_default(out: *mut WgParams) -> WgStatus {
+    boundary(|| {
+        // SAFETY: a non-null `out` points to a writable WgParams (the API contract).
+        let Some(out) = (unsafe { out.as_mut() }) else {
+            return null("out");
+        };
+        *out = WgParams::from(&Params::default());
+        WgStatus::Ok
+    })
+}
+
+/// Creates a model at time 0 in static equilibrium. `options` may be NULL.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn wg_model_new(
+    params: *const WgParams,
+    options: *const WgSolverOptions,
+    out: *mut *mut WgModel,
+) -> WgStatus {
+    boundary(|| {
+        // SAFETY: non-null pointers point to valid values (the API contract).
+        let (Some(p), Some(out)) = (unsafe { params.as_ref() }, unsafe { out.as_mut() }) else {
+            return null(if params.is_null() { "params" } else { "out" });
+        };
+        // SAFETY: as above; NULL selects the defaults.
+        let opts = unsafe { options.as_ref() };
+        let params = match p.to_params() {
+            Ok(p) => p,
+            Err(e) => return fail(e),
+        };
+        match Stepper::new(&params, &sim_options(opts, params.omega_n()), 0.0) {
+            Ok(stepper) => {
+                *out = Box::into_raw(Box::new(WgModel { stepper }));
+                WgStatus::Ok
+            }
+            Err(e) => fail(e),
+        }
+    })
+}
+
+/// Advances by `dt` seconds (> 0), landing exactly on the new time.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn wg_model_step(model: *mut WgModel, dt: f64) -> WgStatus {
+    boundary(|| {
+        // SAFETY: a non-null model came from wg_model_new and is not freed or shared.
+        let Some(m) = (unsafe { model.as_mut() }) else {
+            return null("model");
+        };
+        match m.stepper.step(dt) {
+            Ok(()) => WgStatus::Ok,
+            Err(e) => fail(e),
+        }
+    })
+}
+
+/// Reads the outputs at the model's current time.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn wg_model_outputs(model: *const WgModel, out: *mut WgOutputs) -> WgStatus {
+    boundary(|| {
+        // SAFETY: non-null pointers from wg_model_new / the caller (the API contract).
+        let (Some(m), Some(out)) = (unsafe { model.as_ref() }, unsafe { out.as_mut() }) else {
+            return null(if model.is_null() { "model" } else { "out" });
+        };
+        let o = m.stepper.outputs();
+        *out = WgOutputs {
+            time: o.time,
+            mesh_deflection: o.mesh_deflection,
+            xn: o.xn,
+            xn_dot: o.xn_dot,
+            mesh_force: o.mesh_force,
+            dynamic_factor: o.dynamic_factor,
+            static_mesh_force: o.static_mesh_force,
+            support_forces: o.support_forces,
+            displacements: o.displacements,
+            velocities: o.velocities,
+            rotations: o.rotations,
+            rotation_rates: o.rotation_rates,
+            omega: o.omega,
+            contact_state: o.contact.code(),
+            impact_count: o.impacts,
+        };
+        WgStatus::Ok
+    })
+}
+
+/// Frees a model (NULL is ignored).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn wg_model_free(model: *mut WgModel) {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        if !model.is_null() {
+            // SAFETY: `model` came from Box::into_raw in wg_model_new and is freed only here.
+            drop(unsafe { Box::from_raw(model) });
+        }
+    }));
+}
+
+/// Runs one bifurcation point at dimensionless mesh frequency `omega` from the static
+/// equilibrium: `transient_periods` discarded, then `record_periods` section points
+/// (xn, xn') written to `xn` and `xn_dot` (up to `capacity` each; either may be NULL when
+/// `capacity` is 0), and a summary.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn wg_bifurcation_point(
+    params: *const WgParams,
+    omega: f64,
+    transient_periods: u32,
+    record_periods: u32,
+    xn: *mut f64,
+    xn_dot: *mut f64,
+    capacity: usize,
+    summary: *mut WgPointSummary,
+) -> WgStatus {
+    boundary(|| {
+        // SAFETY: non-null pointers point to valid values (the API contract).
+        let (Some(p), Some(summary)) = (unsafe { params.as_ref() }, unsafe { summary.as_mut() }) else {
+            return null(if params.is_null() { "params" } else { "summary" });
+        };
+        if capacity > 0 && (xn.is_null() || xn_dot.is_null()) {
+            return null("xn or xn_dot (with capacity > 0)");
+        }
+        let params = match p.to_params() {
+            Ok(p) => p,
+            Err(e) => return fail(e),
+        };
+        let opts = PointOptions {
+            transient_periods,
+            record_periods,
+            ..PointOptions::default()
+        };
+        let r = match run_point(&params, omega, None, &opts) {
+            Ok(r) => r,
+            Err(e) => return fail(e),
+        };
+        let n = r.section.len().min(capacity);
+        if n > 0 {
+            // SAFETY: the caller provides `capacity` writable doubles in each array.
+            let (a, b) = unsafe {
+                (
+                    std::slice::from_raw_parts_mut(xn, n),
+                    std::slice::from_raw_parts_mut(xn_dot, n),
+                )
+            };
+            for (k, pt) in r.section.iter().take(n).enumerate() {
+                a[k] = pt[0];
+                b[k] = pt[1];
+            }
+        }
+        *summary = WgPointSummary {
+            period: r.period,
+            points_written: n,
+            impacts_drive_per_period: r.impacts_drive_per_period,
+            impacts_back_per_period: r.impacts_back_per_period,
+            xn_min: r.xn_min,
+            xn_max: r.xn_max,
+        };
+        WgStatus::Ok
+    })
+}
+
+/// The message of the last failed wg_* call on this thread ("" after a success). The
+/// pointer stays valid until the next wg_* call on the same thread.
+#[unsafe(no_mangle)]
+pub extern "C" fn wg_last_error() -> *const c_char {
+    LAST_ERROR.with(|e| e.borrow().as_ptr())
+}
+
+/// A static name for a status code (an int, so that any value a caller passes is safe).
+#[unsafe(no_mangle)]
+pub extern "C" fn wg_status_name(status: std::ffi::c_int) -> *const c_char {
+    match status {
+        0 => c"ok".as_ptr(),
+        1 => c"invalid argument".as_ptr(),
+        2 => c"invalid parameter".as_ptr(),
+        3 => c"diverged".as_ptr(),
+        4 => c"step budget exhausted".as_ptr(),
+        5 => c"internal error".as_ptr(),
+        _ => c"unknown status".as_ptr(),
+    }
+}

@@ -1,0 +1,345 @@
+//! The worm-gear co-simulation slave: values by value reference, the communication step and
+//! the snapshot. It knows the variable table but not the FMI state machine or C types; the
+//! generic wrapper in `instance.rs` enforces the call sequence.
+
+use super::variables::{
+    Binding, Causality, DEFAULT_ABSOLUTE_TOLERANCE, DEFAULT_RELATIVE_TOLERANCE, Kind, Variability, Variable, find,
+};
+use crate::params::{Formulation, PARAMETERS, Params};
+use crate::sim::{ContactEvent, SimOptions};
+use crate::stepper::{SiOutputs, Stepper};
+
+/// Solver settings as the FMU exposes them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSettings {
+    pub rtol: f64,
+    pub atol: f64,
+    /// Largest internal step (s); 0 = a tenth of the forcing period.
+    pub max_step: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            rtol: DEFAULT_RELATIVE_TOLERANCE,
+            atol: DEFAULT_ABSOLUTE_TOLERANCE,
+            max_step: 0.0,
+        }
+    }
+}
+
+impl SolverSettings {
+    pub fn sim_options(&self, omega_n: f64) -> SimOptions {
+        SimOptions {
+            rtol: self.rtol,
+            atol: self.atol,
+            max_step: if self.max_step > 0.0 {
+                self.max_step * omega_n
+            } else {
+                f64::INFINITY
+            },
+            ..SimOptions::default()
+        }
+    }
+}
+
+/// What a communication step did.
+#[derive(Debug)]
+pub enum StepResult {
+    Ok(Vec<ContactEvent>),
+    /// The trajectory diverged (or the step budget ran out) part-way.
+    Discard(String),
+    Error(String),
+}
+
+/// Where in its life the slave is, for the rules on which variables may be set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Before `fmi2ExitInitializationMode`: every parameter and input may be set.
+    Configuring,
+    /// After initialization: only inputs and tunable parameters.
+    Running,
+}
+
+#[derive(Clone, Debug)]
+pub struct Slave {
+    pub(super) params: Params,
+    pub(super) solver: SolverSettings,
+    /// The running model; built on entering initialization.
+    pub(super) stepper: Option<Stepper>,
+    /// Values were set that the stepper has not taken up yet.
+    pub(super) pending: bool,
+    pub(super) start_time: f64,
+    pub(super) terminated: bool,
+    pub(super) last_successful_time: f64,
+}
+
+impl Default for Slave {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn finite(name: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("`{name}` = {v}: the value must be finite"))
+    }
+}
+
+impl Slave {
+    pub fn new() -> Self {
+        Self {
+            params: Params::default(),
+            solver: SolverSettings::default(),
+            stepper: None,
+            pending: false,
+            start_time: 0.0,
+            terminated: false,
+            last_successful_time: 0.0,
+        }
+    }
+
+    pub fn time(&self) -> f64 {
+        self.stepper.as_ref().map_or(self.start_time, |s| s.time())
+    }
+
+    pub fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), String> {
+        finite("startTime", start_time)?;
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+                return Err(format!("tolerance {tol} must be in (0, 1)"));
+            }
+            // The absolute tolerance follows at 1 % of it, in units of b_c.
+            self.solver.rtol = tol;
+            self.solver.atol = tol * 1e-2;
+        }
+        self.start_time = start_time;
+        self.last_successful_time = start_time;
+        Ok(())
+    }
+
+    fn build(&mut self) -> Result<(), String> {
+        let opts = self.solver.sim_options(self.params.omega_n());
+        let stepper = Stepper::new(&self.params, &opts, self.start_time).map_err(|e| e.to_string())?;
+        self.stepper = Some(stepper);
+        self.pending = false;
+        Ok(())
+    }
+
+    pub fn enter_initialization(&mut self) -> Result<(), String> {
+        self.build()
+    }
+
+    pub fn exit_initialization(&mut self) -> Result<(), String> {
+        if self.pending || self.stepper.is_none() {
+            self.build()?;
+        }
+        self.last_successful_time = self.time();
+        Ok(())
+    }
+
+    /// During initialization values set since the last build are taken up before reading.
+    fn refresh(&mut self, phase: Phase) -> Result<(), String> {
+        if phase == Phase::Configuring && (self.pending || self.stepper.is_none()) {
+            self.build()?;
+        }
+        Ok(())
+    }
+
+    fn outputs(&mut self, phase: Phase) -> Result<SiOutputs, String> {
+        self.refresh(phase)?;
+        self.stepper
+            .as_ref()
+            .map(|s| s.outputs())
+            .ok_or_else(|| "outputs are available from initialization mode on".to_string())
+    }
+
+    fn lookup(api: Kind, vr: u32) -> Result<&'static Variable, String> {
+        find(api, vr).ok_or_else(|| format!("unknown {} value reference {vr}", api.xml_element()))
+    }
+
+    /// Reads `vrs` into `out` (same length).
+    pub fn get_real(&mut self, phase: Phase, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        let vars: Vec<&Variable> = vrs
+            .iter()
+            .map(|&vr| Self::lookup(Kind::Real, vr))
+            .collect::<Result<_, _>>()?;
+        let needs_outputs = vars.iter().any(|v| v.causality == Causality::Output);
+        let o = if needs_outputs {
+            Some(self.outputs(phase)?)
+        } else {
+            None
+        };
+        for (slot, v) in out.iter_mut().zip(vars) {
+            *slot = match v.binding {
+                Binding::Param(i) => (PARAMETERS[i].get)(&self.params),
+                Binding::RelativeTolerance => self.solver.rtol,
+                Binding::AbsoluteTolerance => self.solver.atol,
+                Binding::MaxStep => self.solver.max_step,
+                Binding::Output(k) => k.real(o.as_ref().expect("outputs computed")).expect("real output"),
+                Binding::Formulation => unreachable!("formulation is an Integer"),
+            };
+        }
+        Ok(())
+    }
+
+    pub fn get_integer(&mut self, phase: Phase, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
+        let vars: Vec<&Variable> = vrs
+            .iter()
+            .map(|&vr| Self::lookup(Kind::Integer, vr))
+            .collect::<Result<_, _>>()?;
+        let needs_outputs = vars.iter().any(|v| v.causality == Causality::Output);
+        let o = if needs_outputs {
+            Some(self.outputs(phase)?)
+        } else {
+            None
+        };
+        for (slot, v) in out.iter_mut().zip(vars) {
+            *slot = match v.binding {
+                Binding::Formulation => self.params.formulation.code(),
+                Binding::Output(k) => k
+                    .integer(o.as_ref().expect("outputs computed"))
+                    .expect("integer output"),
+                _ => unreachable!("only integer bindings have Integer kinds"),
+            };
+        }
+        Ok(())
+    }
+
+    pub fn get_boolean(&mut self, phase: Phase, vrs: &[u32], out: &mut [bool]) -> Result<(), String> {
+        let vars: Vec<&Variable> = vrs
+            .iter()
+            .map(|&vr| Self::lookup(Kind::Boolean, vr))
+            .collect::<Result<_, _>>()?;
+        let o = self.outputs(phase)?;
+        for (slot, v) in out.iter_mut().zip(vars) {
+            *slot = match v.binding {
+                Binding::Output(k) => k.boolean(&o).expect("boolean output"),
+                _ => unreachable!("only outputs are Boolean"),
+            };
+        }
+        Ok(())
+    }
+
+    fn check_settable(v: &Variable, phase: Phase) -> Result<(), String> {
+        match (v.causality, v.variability, phase) {
+            (Causality::Output, _, _) => Err(format!("`{}` is an output and cannot be set", v.name)),
+            (Causality::Parameter, Variability::Fixed, Phase::Running) => Err(format!(
+                "`{}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode",
+                v.name
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Sets Real values; all or nothing.
+    pub fn set_real(&mut self, phase: Phase, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        let mut params = self.params.clone();
+        let mut solver = self.solver;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = Self::lookup(Kind::Real, vr)?;
+            Self::check_settable(v, phase)?;
+            finite(&v.name, value)?;
+            match v.binding {
+                Binding::Param(i) => params.set(PARAMETERS[i].name, value).map_err(|e| e.to_string())?,
+                Binding::RelativeTolerance if value > 0.0 && value < 1.0 => solver.rtol = value,
+                Binding::AbsoluteTolerance if value > 0.0 => solver.atol = value,
+                Binding::MaxStep if value >= 0.0 => solver.max_step = value,
+                Binding::RelativeTolerance => return Err(format!("`{}` = {value} must be in (0, 1)", v.name)),
+                Binding::AbsoluteTolerance => return Err(format!("`{}` = {value} must be > 0", v.name)),
+                Binding::MaxStep => return Err(format!("`{}` = {value} must be >= 0", v.name)),
+                Binding::Formulation | Binding::Output(_) => unreachable!("not Real parameters"),
+            }
+        }
+        params.validate().map_err(|e| e.to_string())?;
+        self.params = params;
+        self.solver = solver;
+        self.pending = true;
+        Ok(())
+    }
+
+    pub fn set_integer(&mut self, phase: Phase, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+        let mut params = self.params.clone();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = Self::lookup(Kind::Integer, vr)?;
+            Self::check_settable(v, phase)?;
+            match v.binding {
+                Binding::Formulation => {
+                    params.formulation = Formulation::from_code(value)
+                        .ok_or_else(|| format!("`formulation` = {value}: valid values are 1 and 2"))?;
+                }
+                _ => unreachable!("only the formulation is a settable Integer"),
+            }
+        }
+        self.params = params;
+        self.pending = true;
+        Ok(())
+    }
+
+    pub fn set_boolean(&mut self, phase: Phase, vrs: &[u32], _values: &[bool]) -> Result<(), String> {
+        for &vr in vrs {
+            Self::check_settable(Self::lookup(Kind::Boolean, vr)?, phase)?;
+        }
+        Ok(())
+    }
+
+    /// One communication step from `t_c` to `t_c + h`.
+    pub fn do_step(&mut self, t_c: f64, h: f64) -> StepResult {
+        if !t_c.is_finite() || !h.is_finite() {
+            return StepResult::Error(format!("communication point {t_c} and step size {h} must be finite"));
+        }
+        if h <= 0.0 {
+            return StepResult::Error(format!("communication step size {h} must be > 0"));
+        }
+        let Some(stepper) = self.stepper.as_mut() else {
+            return StepResult::Error("the model is not initialized".into());
+        };
+        let t = stepper.time();
+        // Rounding in the importer's time grid is tolerated; a different point is not.
+        let tolerance = 1e-12 * t.abs().max(1.0) + 1e-6 * h;
+        if (t_c - t).abs() > tolerance {
+            return StepResult::Error(format!(
+                "communication point {t_c} does not match the instance time {t} (use fmi2SetFMUstate to go back)"
+            ));
+        }
+        if self.pending {
+            let opts = self.solver.sim_options(self.params.omega_n());
+            if let Err(e) = stepper
+                .set_params(&self.params)
+                .and_then(|_| stepper.set_options(&opts))
+            {
+                return StepResult::Error(e.to_string());
+            }
+            self.pending = false;
+        }
+        match stepper.step(h) {
+            Ok(()) => {
+                self.last_successful_time = stepper.time();
+                StepResult::Ok(stepper.take_events())
+            }
+            Err(e) if e.is_divergence() || matches!(e, crate::Error::StepBudgetExhausted { .. }) => {
+                self.terminated = true;
+                self.last_successful_time = stepper.reached_time();
+                StepResult::Discard(format!(
+                    "{e}; the last good time is t = {} s. The state stays there.",
+                    self.last_successful_time
+                ))
+            }
+            Err(e) => StepResult::Error(e.to_string()),
+        }
+    }
+
+    pub fn solver_stats(&self) -> Option<crate::ode::SolverStats> {
+        self.stepper.as_ref().map(|s| s.simulation().stats())
+    }
+}

@@ -1,0 +1,187 @@
+//! A [`Simulation`] in SI time: what the FMU's `fmi2DoStep` and the native C API drive.
+//!
+//! Time is t (s); internally τ = ω_n (t - t_start), so the excitation phase is zero at the
+//! start time. Inputs (torques, speed) are held constant over each step (zero-order hold).
+
+use crate::error::{Error, Result};
+use crate::model::{Contact, State};
+use crate::params::Params;
+use crate::sim::{ContactEvent, SimOptions, SimSnapshot, Simulation};
+
+/// Outputs in SI units at the stepper's current time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SiOutputs {
+    pub time: f64,
+    /// Dynamic mesh deflection Xn (m) and its dimensionless value xn = Xn / b_c.
+    pub mesh_deflection: f64,
+    pub xn: f64,
+    /// dxn/dτ (dimensionless).
+    pub xn_dot: f64,
+    /// Dynamic mesh force Fm (N).
+    pub mesh_force: f64,
+    /// Fm over the static (mean load path) mesh force; 0 when that is 0.
+    pub dynamic_factor: f64,
+    /// Static mesh force of the mean load path (N).
+    pub static_mesh_force: f64,
+    /// Support forces (N): worm x, y, z, wheel x, y, z.
+    pub support_forces: [f64; 6],
+    /// Translational displacements (m) and velocities (m/s), same order.
+    pub displacements: [f64; 6],
+    pub velocities: [f64; 6],
+    /// Vibratory rotations (rad) and their rates (rad/s): worm, wheel.
+    pub rotations: [f64; 2],
+    pub rotation_rates: [f64; 2],
+    pub contact: Contact,
+    /// Impacts (entries into flank contact, both sides) since the start.
+    pub impacts: u64,
+    /// Dimensionless mesh frequency ω.
+    pub omega: f64,
+}
+
+/// Continuation state of a [`Stepper`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepperSnapshot {
+    pub t_start: f64,
+    pub t: f64,
+    pub sim: SimSnapshot,
+}
+
+#[derive(Clone, Debug)]
+pub struct Stepper {
+    params: Params,
+    sim: Simulation,
+    t_start: f64,
+    t: f64,
+}
+
+impl Stepper {
+    /// Starts at `t_start` from the static equilibrium.
+    pub fn new(params: &Params, opts: &SimOptions, t_start: f64) -> Result<Self> {
+        if !t_start.is_finite() {
+            return Err(Error::InvalidArgument(format!("start time {t_start} is not finite")));
+        }
+        Ok(Self {
+            params: params.clone(),
+            sim: Simulation::new(params, opts)?,
+            t_start,
+            t: t_start,
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    pub fn start_time(&self) -> f64 {
+        self.t_start
+    }
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+    pub fn state(&self) -> &State {
+        self.sim.state()
+    }
+
+    fn omega_n(&self) -> f64 {
+        self.sim.model().groups().omega_n
+    }
+
+    /// The SI time the integration actually reached (after a failed step: the last good point).
+    pub fn reached_time(&self) -> f64 {
+        self.t_start + self.sim.tau() / self.omega_n()
+    }
+
+    /// Advances by `dt` seconds, landing exactly on `time() + dt`. On failure the stepper
+    /// keeps the last good point ([`Stepper::reached_time`]) and `time()` is unchanged.
+    pub fn step(&mut self, dt: f64) -> Result<()> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::InvalidArgument(format!("step size {dt} must be finite and > 0")));
+        }
+        let t1 = self.t + dt;
+        self.sim.advance_to((t1 - self.t_start) * self.omega_n())?;
+        self.t = t1;
+        Ok(())
+    }
+
+    /// New parameters from the current time on. Only values that leave the time and length
+    /// scales alone (inputs, damping, excitation) may change; see [`Simulation::set_params`].
+    pub fn set_params(&mut self, params: &Params) -> Result<()> {
+        let before = self.sim.model().groups();
+        let after = params.groups()?;
+        let same_scale = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+        let geometry_kept = same_scale(before.bc, after.bc)
+            && same_scale(before.r1, after.r1)
+            && same_scale(before.r2, after.r2)
+            && same_scale(before.a1, after.a1)
+            && same_scale(before.a2, after.a2)
+            && params.formulation == self.params.formulation;
+        if !geometry_kept {
+            return Err(Error::InvalidArgument(
+                "geometry, characteristic length and formulation cannot change during a run".into(),
+            ));
+        }
+        self.sim.set_params(params)?;
+        self.params = params.clone();
+        Ok(())
+    }
+
+    pub fn set_options(&mut self, opts: &SimOptions) -> Result<()> {
+        self.sim.set_options(opts)
+    }
+
+    /// Removes and returns the contact events located since the last call.
+    pub fn take_events(&mut self) -> Vec<ContactEvent> {
+        self.sim.take_events()
+    }
+
+    pub fn outputs(&self) -> SiOutputs {
+        let model = self.sim.model();
+        let g = model.groups();
+        let tau = self.sim.tau();
+        let y = self.sim.state();
+        let o = model.outputs(tau, y);
+        let si = model.si_state(y);
+        let static_force = g.mean_mesh_force() * g.force_scale;
+        SiOutputs {
+            time: self.reached_time(),
+            mesh_deflection: o.xn * g.bc,
+            xn: o.xn,
+            xn_dot: o.xn_dot,
+            mesh_force: o.mesh_force,
+            dynamic_factor: if static_force.abs() > 0.0 {
+                o.mesh_force / static_force
+            } else {
+                0.0
+            },
+            static_mesh_force: static_force,
+            support_forces: o.support_forces,
+            displacements: si.displacements,
+            velocities: si.velocities,
+            rotations: si.rotations,
+            rotation_rates: si.rotation_rates,
+            contact: o.contact,
+            impacts: self.sim.impacts().total(),
+            omega: g.omega,
+        }
+    }
+
+    pub fn snapshot(&self) -> StepperSnapshot {
+        StepperSnapshot {
+            t_start: self.t_start,
+            t: self.t,
+            sim: self.sim.snapshot(),
+        }
+    }
+
+    pub fn restore(&mut self, snap: &StepperSnapshot) -> Result<()> {
+        if !(snap.t_start.is_finite() && snap.t.is_finite()) {
+            return Err(Error::InvalidArgument("non-finite time in snapshot".into()));
+        }
+        self.sim.restore(&snap.sim)?;
+        self.t_start = snap.t_start;
+        self.t = snap.t;
+        Ok(())
+    }
+}
