@@ -1,7 +1,24 @@
 #!/usr/bin/env bash
-# The README's test command: formatting, lints, and every test.
+# The README's test command: sets up what the tests need, then runs every check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo fmt --check
-cargo clippy --all-targets -- -D warnings
-cargo test --release
+bash .ci/venv.sh
+
+echo "== format and lints"
+cargo fmt --all --check
+cargo clippy --workspace --all-targets -- -D warnings
+
+echo "== Rust tests"
+cargo test --release --workspace
+
+echo "== header freshness (build.rs regenerates include/wormgear.h with cbindgen)"
+if ! git ls-files --error-unmatch include/wormgear.h >/dev/null 2>&1 || ! git diff --exit-code HEAD -- include/wormgear.h; then
+    echo "include/wormgear.h is stale: commit the regenerated header" >&2
+    exit 1
+fi
+
+echo "== fmu-pack"
+cargo run --release -p fmu-pack
+
+echo "== fmpy, C and C++ tests"
+.venv/bin/python -m pytest -q tests/python

@@ -1,0 +1,94 @@
+"""Shared fixtures: the packed FMU, the native library through ctypes, helpers."""
+
+import ctypes
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _fmu_path() -> Path:
+    return Path(os.environ.get("WORMGEAR_FMU", ROOT / "WormGear.fmu"))
+
+
+@pytest.fixture(scope="session")
+def fmu() -> str:
+    path = _fmu_path()
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} is missing: run `cargo run --release -p fmu-pack` first")
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def model_description(fmu):
+    from fmpy import read_model_description
+
+    return read_model_description(fmu)
+
+
+@pytest.fixture(scope="session")
+def vr(model_description):
+    """Value reference by variable name."""
+    table = {v.name: v.valueReference for v in model_description.modelVariables}
+    return lambda name: table[name]
+
+
+def _struct_from_header(name: str) -> type:
+    """A ctypes mirror of `typedef struct {...} name;` parsed from the generated header, so
+    that the Python view cannot drift from the C declaration."""
+    header = (ROOT / "include" / "wormgear.h").read_text()
+    m = re.search(r"typedef struct \{([^{}]*)\}\s*" + name + ";", header)
+    assert m, f"{name} not in the header"
+    ctypes_of = {"double": ctypes.c_double, "int32_t": ctypes.c_int32, "uint32_t": ctypes.c_uint32,
+                 "uint64_t": ctypes.c_uint64, "size_t": ctypes.c_size_t}
+    fields = []
+    for ty, field, n in re.findall(r"^\s*(\w+)\s+(\w+)(?:\[(\d+)\])?;", m.group(1), re.M):
+        t = ctypes_of[ty]
+        fields.append((field, t * int(n) if n else t))
+    return type(name, (ctypes.Structure,), {"_fields_": fields})
+
+
+class Native:
+    """The native wg_* API of libwormgear.so."""
+
+    def __init__(self, path: Path):
+        self.lib = ctypes.CDLL(str(path))
+        self.Params = _struct_from_header("WgParams")
+        self.Options = _struct_from_header("WgSolverOptions")
+        self.Outputs = _struct_from_header("WgOutputs")
+        self.Summary = _struct_from_header("WgPointSummary")
+        L = self.lib
+        L.wg_params_default.argtypes = [ctypes.POINTER(self.Params)]
+        L.wg_model_new.argtypes = [ctypes.POINTER(self.Params), ctypes.POINTER(self.Options),
+                                   ctypes.POINTER(ctypes.c_void_p)]
+        L.wg_model_step.argtypes = [ctypes.c_void_p, ctypes.c_double]
+        L.wg_model_outputs.argtypes = [ctypes.c_void_p, ctypes.POINTER(self.Outputs)]
+        L.wg_model_free.argtypes = [ctypes.c_void_p]
+        L.wg_model_free.restype = None
+        L.wg_last_error.restype = ctypes.c_char_p
+        L.wg_bifurcation_point.argtypes = [ctypes.POINTER(self.Params), ctypes.c_double, ctypes.c_uint32,
+                                           ctypes.c_uint32, ctypes.POINTER(ctypes.c_double),
+                                           ctypes.POINTER(ctypes.c_double), ctypes.c_size_t,
+                                           ctypes.POINTER(self.Summary)]
+
+    def params(self, **changes):
+        p = self.Params()
+        assert self.lib.wg_params_default(ctypes.byref(p)) == 0
+        for k, v in changes.items():
+            setattr(p, k, v)
+        return p
+
+    def error(self) -> str:
+        return self.lib.wg_last_error().decode()
+
+
+@pytest.fixture(scope="session")
+def native() -> Native:
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    path = target / "release" / "libwormgear.so"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} is missing: run `cargo build --release --lib` first")
+    return Native(path)

@@ -1,0 +1,70 @@
+"""The generated header against the official FMI headers, and the C / C++ examples, built
+with -Wall -Wextra -Werror and run."""
+
+import os
+import re
+import subprocess
+from pathlib import Path
+
+import fmpy
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"
+LIB_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release"
+WARN = ["-Wall", "-Wextra", "-Werror"]
+
+
+def build(cmd):
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, f"{' '.join(map(str, cmd))}\n{r.stderr}"
+
+
+def test_header_matches_the_official_fmi2_declarations(tmp_path):
+    assert (FMI_HEADERS / "fmi2Functions.h").is_file()
+    build(["cc", "-std=c11", *WARN, "-pedantic", f"-I{FMI_HEADERS}", "-Iinclude", "-c",
+           "tests/c/header_check.c", "-o", tmp_path / "check.o"])
+
+
+def test_a_wrong_prototype_would_be_caught(tmp_path):
+    """The check is real: a header whose fmi2DoStep takes a float instead of a double fails."""
+    bad = (ROOT / "include" / "wormgear.h").read_text().replace(
+        "fmi2Status fmi2DoStep(fmi2Component c,\n                      fmi2Real currentCommunicationPoint",
+        "fmi2Status fmi2DoStep(fmi2Component c,\n                      float currentCommunicationPoint")
+    assert "float currentCommunicationPoint" in bad
+    (tmp_path / "wormgear.h").write_text(bad)
+    r = subprocess.run(["cc", "-std=c11", *WARN, f"-I{FMI_HEADERS}", f"-I{tmp_path}", "-c",
+                        str(ROOT / "tests/c/header_check.c"), "-o", str(tmp_path / "x.o")],
+                       capture_output=True, text=True)
+    assert r.returncode != 0 and "conflicting types" in r.stderr
+
+
+def test_header_compiles_alone_as_c_and_cpp(tmp_path):
+    src = tmp_path / "alone.c"
+    src.write_text('#include "wormgear.h"\nint main(void) { return fmi2GetVersion()[0] == 0; }\n')
+    build(["cc", "-std=c11", *WARN, "-pedantic", "-Iinclude", "-c", src, "-o", tmp_path / "a.o"])
+    build(["c++", "-std=c++17", *WARN, "-Iinclude", "-x", "c++", "-c", src, "-o", tmp_path / "b.o"])
+
+
+def link_flags():
+    return [f"-L{LIB_DIR}", "-lwormgear", f"-Wl,-rpath,{LIB_DIR}", "-lm"]
+
+
+def test_c_cosimulation_example(tmp_path):
+    exe = tmp_path / "cosim"
+    build(["cc", "-std=c11", *WARN, "-Iinclude", "examples/c/cosim.c", *link_flags(), "-o", exe])
+    r = subprocess.run([exe, ROOT / "modelDescription.xml"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    mean = float(re.search(r"mean mesh force \(second half\): ([\d.]+) N", r.stdout).group(1))
+    assert abs(mean / 55152.24 - 1) < 5e-3, mean  # balanced torques: Tg / (a1 R1)
+    assert int(re.search(r"impacts: (\d+)", r.stdout).group(1)) > 100
+    assert "reproduces the saved output: yes" in r.stdout
+
+
+def test_cpp_native_api_example(tmp_path):
+    exe = tmp_path / "native"
+    build(["c++", "-std=c++17", *WARN, "-Iinclude", "examples/cpp/native.cpp", *link_flags(), "-o", exe])
+    r = subprocess.run([exe], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert re.search(r"omega 0\.30: period 1, impacts/period 0\.00", r.stdout), r.stdout
+    assert "rejected as expected: invalid parameter" in r.stdout and "worm_mass" in r.stdout
