@@ -19,6 +19,10 @@ pub struct PointOptions {
     pub period_tolerance: f64,
     /// Dense samples per period for the extrema of xn.
     pub samples_per_period: u32,
+    /// Compute the largest Lyapunov exponent over the recorded periods.
+    pub lyapunov: bool,
+    /// Initial separation of the nearby trajectory (units of b_c).
+    pub lyapunov_d0: f64,
     pub sim: SimOptions,
 }
 
@@ -29,7 +33,9 @@ impl Default for PointOptions {
             record_periods: 100,
             max_period: 16,
             period_tolerance: 1e-3,
-            samples_per_period: 64,
+            samples_per_period: 32,
+            lyapunov: true,
+            lyapunov_d0: 1e-7,
             sim: SimOptions {
                 record_events: false,
                 ..SimOptions::default()
@@ -58,6 +64,9 @@ impl PointOptions {
         if self.samples_per_period == 0 {
             return bad("samples_per_period", "must be >= 1");
         }
+        if !(self.lyapunov_d0.is_finite() && self.lyapunov_d0 > 0.0) {
+            return bad("lyapunov_d0", "must be finite and > 0");
+        }
         self.sim.validate()
     }
 }
@@ -70,6 +79,8 @@ pub struct PointResult {
     pub section: Vec<[f64; 2]>,
     /// Smallest n <= max_period with x_{k+n} = x_k on the section; 0 if none.
     pub period: u32,
+    /// Largest Lyapunov exponent per unit τ (if computed).
+    pub lyapunov: Option<f64>,
     /// Impacts (entries into flank contact) per forcing period, drive side and back side.
     pub impacts_drive_per_period: f64,
     pub impacts_back_per_period: f64,
@@ -85,12 +96,15 @@ impl PointResult {
     pub fn impacts_per_period(&self) -> f64 {
         self.impacts_drive_per_period + self.impacts_back_per_period
     }
+    pub fn motion(&self) -> Motion {
+        classify(self.period, self.lyapunov)
+    }
 }
 
 /// Features compared for recurrence: xn, xn' and the support coordinates. The rotations are
 /// left out: they have no stiffness, so an unbalanced torque makes them drift.
-fn features(sim: &Simulation, tau: f64, y: &State) -> [f64; 14] {
-    let (_, xn, xn_dot) = sim.model().mesh_force(tau, y);
+fn features(model: &crate::model::WormGearModel, tau: f64, y: &State) -> [f64; 14] {
+    let (_, xn, xn_dot) = model.mesh_force(tau, y);
     let mut f = [0.0; 14];
     f[0] = xn;
     f[1] = xn_dot;
@@ -133,8 +147,10 @@ pub fn detect_period<const K: usize>(points: &[[f64; K]], max_n: u32, tol: f64) 
     0
 }
 
-/// Runs one ω: transient, then `record_periods` section points, period and impacts.
-/// `start` continues from a previous state (continuation); `None` starts from equilibrium.
+/// Runs one ω: transient, then `record_periods` section points, period, impacts, extrema
+/// and (optionally) the largest Lyapunov exponent from a nearby trajectory integrated in
+/// lockstep. `start` continues from a previous state (continuation); `None` starts from the
+/// static equilibrium.
 pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &PointOptions) -> Result<PointResult> {
     opts.validate()?;
     if !(omega.is_finite() && omega > 0.0) {
@@ -148,35 +164,56 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
         Some(y) => Simulation::with_state(&p, &opts.sim, 0.0, *y)?,
         None => Simulation::new(&p, &opts.sim)?,
     };
+    let model = sim.model().clone();
     let period = sim.forcing_period();
     let t0 = opts.transient_periods as f64 * period;
     sim.advance_to(t0)?;
     sim.reset_impacts();
+    let mut twin = None;
+    let d0 = opts.lyapunov_d0;
+    let mut dir = State::repeat(1.0);
+    model.remove_neutral_rotation(&mut dir);
+    let dir = dir / dir.norm();
+    if opts.lyapunov {
+        twin = Some(Simulation::with_state(&p, &opts.sim, t0, sim.state() + dir * d0)?);
+    }
     let n = opts.record_periods as usize;
     let m = opts.samples_per_period as usize;
-    let times: Vec<f64> = (0..=n * m).map(|i| t0 + i as f64 * period / m as f64).collect();
-    let mut section = Vec::with_capacity(n + 1);
-    let mut feats = Vec::with_capacity(n + 1);
+    let mut section = Vec::with_capacity(n);
+    let mut feats = Vec::with_capacity(n);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut i = 0usize;
-    let end = *times.last().expect("non-empty");
-    // The sample closure cannot borrow `sim`; section features are computed from a model copy.
-    let model = sim.model().clone();
-    sim.sample_with(&times, end, |tau, y| {
-        let (_, xn, xn_dot) = model.mesh_force(tau, y);
-        lo = lo.min(xn);
-        hi = hi.max(xn);
-        if i.is_multiple_of(m) && i > 0 {
-            section.push([xn, xn_dot]);
-            feats.push((tau, *y));
+    let mut log_sum = 0.0;
+    let mut times = vec![0.0; m];
+    for k in 1..=n {
+        let t_end = t0 + k as f64 * period;
+        for (j, t) in times.iter_mut().enumerate() {
+            *t = t0 + ((k - 1) as f64 + (j + 1) as f64 / m as f64) * period;
         }
-        i += 1;
-    })?;
-    let fpoints: Vec<[f64; 14]> = feats.iter().map(|(t, y)| features(&sim, *t, y)).collect();
+        times[m - 1] = t_end;
+        sim.sample_with(&times, t_end, |tau, y| {
+            let (_, xn, _) = model.mesh_force(tau, y);
+            lo = lo.min(xn);
+            hi = hi.max(xn);
+        })?;
+        let y = *sim.state();
+        let f = features(&model, t_end, &y);
+        section.push([f[0], f[1]]);
+        feats.push(f);
+        if let Some(tw) = twin.as_mut() {
+            tw.advance_to(t_end)?;
+            let mut diff = tw.state() - y;
+            model.remove_neutral_rotation(&mut diff);
+            let d = diff.norm();
+            log_sum += renormalised(d, d0);
+            let next = if d > 0.0 { y + diff * (d0 / d) } else { y + dir * d0 };
+            tw.set_state(t_end, next)?;
+        }
+    }
     let imp = sim.impacts();
     Ok(PointResult {
         omega,
-        period: detect_period(&fpoints, opts.max_period, opts.period_tolerance),
+        period: detect_period(&feats, opts.max_period, opts.period_tolerance),
+        lyapunov: opts.lyapunov.then(|| log_sum / (n as f64 * period)),
         section,
         impacts_drive_per_period: imp.drive_side as f64 / n as f64,
         impacts_back_per_period: imp.back_side as f64 / n as f64,
@@ -185,4 +222,147 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
         end_state: *sim.state(),
         end_tau: sim.tau(),
     })
+}
+
+// ---------------------------------------------------------------- generic tools
+
+use crate::ode::{Dopri5, Dopri5Options, OdeSystem, Vector};
+
+/// Integrates `sys` to exactly `t_end` (the last step lands on it).
+pub fn integrate_to<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    solver: &mut Dopri5<N>,
+    t_end: f64,
+    max_steps: u64,
+) -> Result<()> {
+    let mut steps = 0u64;
+    while solver.t() < t_end {
+        if steps >= max_steps {
+            return Err(Error::StepBudgetExhausted {
+                t: solver.t(),
+                target: t_end,
+                budget: max_steps,
+            });
+        }
+        solver.step(sys, t_end)?;
+        steps += 1;
+    }
+    Ok(())
+}
+
+/// Poincaré section of a periodically forced system: the state at t0 + k·period for
+/// k = transient+1 ..= transient+record, read from the dense output.
+pub fn poincare_section<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    y0: Vector<N>,
+    period: f64,
+    transient: u32,
+    record: u32,
+    opts: Dopri5Options<N>,
+) -> Result<(Vec<Vector<N>>, Dopri5<N>)> {
+    let mut s = Dopri5::new(sys, t0, y0, opts)?;
+    integrate_to(sys, &mut s, t0 + transient as f64 * period, u64::MAX)?;
+    let times: Vec<f64> = (1..=record).map(|k| t0 + (transient + k) as f64 * period).collect();
+    let end = *times.last().unwrap_or(&s.t());
+    let mut out = Vec::with_capacity(times.len());
+    let mut next = 0;
+    while next < times.len() {
+        s.step(sys, end)?;
+        while next < times.len() && times[next] <= s.t() {
+            let t = times[next];
+            out.push(if t == s.t() { *s.y() } else { s.dense().eval(t) });
+            next += 1;
+        }
+    }
+    Ok((out, s))
+}
+
+/// Largest Lyapunov exponent by Benettin's method with a nearby trajectory: both are
+/// integrated by the same event-locating solver; once per `period` the separation is
+/// measured and renormalised to `d0`. `project` removes directions that must not count
+/// (symmetries with a neutral exponent); pass `|_| {}` for none. Returns the exponent per
+/// unit time.
+#[allow(clippy::too_many_arguments)]
+pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    y0: Vector<N>,
+    period: f64,
+    periods: u32,
+    d0: f64,
+    project: impl Fn(&mut Vector<N>),
+    opts: &Dopri5Options<N>,
+) -> Result<f64> {
+    if !(d0.is_finite() && d0 > 0.0) || periods == 0 || period.is_nan() || period <= 0.0 {
+        return Err(Error::InvalidArgument(
+            "lyapunov: d0 > 0, periods >= 1 and period > 0 are required".into(),
+        ));
+    }
+    let mut dir = Vector::<N>::repeat(1.0);
+    project(&mut dir);
+    let norm = dir.norm();
+    if norm == 0.0 {
+        return Err(Error::InvalidArgument(
+            "lyapunov: the projection removes every direction".into(),
+        ));
+    }
+    let dir = dir / norm;
+    let mut a = Dopri5::new(sys, t0, y0, opts.clone())?;
+    let mut b = Dopri5::new(sys, t0, y0 + dir * d0, opts.clone())?;
+    let mut sum = 0.0;
+    for k in 1..=periods {
+        let t = t0 + k as f64 * period;
+        integrate_to(sys, &mut a, t, u64::MAX)?;
+        integrate_to(sys, &mut b, t, u64::MAX)?;
+        let mut diff = b.y() - a.y();
+        project(&mut diff);
+        let d = diff.norm();
+        sum += renormalised(d, d0);
+        let next = if d > 0.0 {
+            a.y() + diff * (d0 / d)
+        } else {
+            a.y() + dir * d0
+        };
+        b.reset(sys, t, next);
+    }
+    Ok(sum / (periods as f64 * period))
+}
+
+/// ln(d / d0), with trajectories that merged to rounding counted as a strong contraction.
+fn renormalised(d: f64, d0: f64) -> f64 {
+    (d.max(f64::MIN_POSITIVE) / d0).ln()
+}
+
+/// How a response is classified.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Motion {
+    /// Period-n (n forcing periods).
+    Periodic(u32),
+    /// No period up to the limit and a Lyapunov exponent at or below the threshold.
+    QuasiPeriodic,
+    /// No period up to the limit and a positive Lyapunov exponent.
+    Chaotic,
+}
+
+/// Exponents (per unit time) above this are chaos; numerical noise on periodic and
+/// quasi-periodic motion stays well below it over 100 periods.
+pub const CHAOS_THRESHOLD: f64 = 0.01;
+
+pub fn classify(period: u32, lyapunov: Option<f64>) -> Motion {
+    match (period, lyapunov) {
+        (n, _) if n > 0 => Motion::Periodic(n),
+        (_, Some(l)) if l > CHAOS_THRESHOLD => Motion::Chaotic,
+        _ => Motion::QuasiPeriodic,
+    }
+}
+
+impl Motion {
+    pub fn label(&self) -> String {
+        match self {
+            Motion::Periodic(n) => format!("period-{n}"),
+            Motion::QuasiPeriodic => "quasi-periodic".into(),
+            Motion::Chaotic => "chaotic".into(),
+        }
+    }
 }

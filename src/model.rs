@@ -363,6 +363,19 @@ impl WormGearModel {
         h
     }
 
+    /// Removes from a state difference its component along the neutral direction of the
+    /// rotations: shifting u1, u2 along (g8, -g7) leaves xn, and so every force, unchanged
+    /// (the rotations have no stiffness). That symmetry has exponent zero and would hide a
+    /// negative largest exponent; its velocity counterpart is kept (it is measured).
+    pub fn remove_neutral_rotation(&self, d: &mut State) {
+        let (g7, g8) = (self.g[6], self.g[7]);
+        let norm = (g7 * g7 + g8 * g8).sqrt();
+        let (m7, m8) = (g8 / norm, -g7 / norm);
+        let along = d[6] * m7 + d[7] * m8;
+        d[6] -= along * m7;
+        d[7] -= along * m8;
+    }
+
     /// Static equilibrium under the mean mesh force (a good start that shortens transients):
     /// every support carries its share of P̄, and the rotations put xn at b + P̄ / km.
     /// The seed-literal form has no such equilibrium; it starts from rest at zero.

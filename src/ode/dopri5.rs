@@ -172,7 +172,7 @@ const FAC_MAX_SHRINK: f64 = 5.0; // h may shrink by at most 5x per step
 const FAC_MAX_GROW: f64 = 0.1; // and grow by at most 10x
 /// Interior points of each step at which switching functions are sampled, so that a
 /// crossing and recrossing inside one step (grazing) is still seen.
-const EVENT_SAMPLES: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
+const EVENT_SAMPLES: [f64; 3] = [1.0 / 3.0, 2.0 / 3.0, 1.0];
 
 /// Everything needed to continue an integration bit for bit: the point, the controller's
 /// memory and the side of every switching surface. `f(t, y)` is recomputed on restore.
@@ -387,6 +387,17 @@ impl<const N: usize> Dopri5<N> {
         }
     }
 
+    /// Takes the switching-function values `locate_event` left in `g_buf` (at the step end)
+    /// as the current ones.
+    fn adopt_end_values(&mut self) {
+        std::mem::swap(&mut self.g_now, &mut self.g_buf);
+        for (s, g) in self.g_sign.iter_mut().zip(&self.g_now) {
+            if *g != 0.0 {
+                *s = g.signum();
+            }
+        }
+    }
+
     /// Takes one accepted step towards `t_limit` (never past it). The step ends early at the
     /// first located event. Returns an error on divergence.
     pub fn step<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t_limit: f64) -> Result<StepOutcome, Error> {
@@ -457,7 +468,7 @@ impl<const N: usize> Dopri5<N> {
             self.stats.accepted += 1;
             let t1 = if last { t_limit } else { t0 + h };
             let dense = DenseStep::new(t0, t1 - t0, &self.y, &self.k1, &s.y1, &s.k7, s.dense5);
-            let event = self.locate_event(sys, &dense);
+            let event = self.locate_event(sys, &dense, &s.y1);
             let outcome = match event {
                 None => {
                     self.check_divergence(t1, &s.y1)?;
@@ -465,7 +476,7 @@ impl<const N: usize> Dopri5<N> {
                     self.y = s.y1;
                     self.k1 = s.k7;
                     self.dense = dense;
-                    self.refresh_signs(sys, None);
+                    self.adopt_end_values();
                     StepOutcome {
                         t_start: t0,
                         t_end: t1,
@@ -517,7 +528,14 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Finds the earliest sign change of any switching function inside `dense`.
-    fn locate_event<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, dense: &DenseStep<N>) -> Option<EventHit> {
+    /// Without an event, `g_buf` holds the switching functions at the step end `(t1, y1)`
+    /// afterwards (the last sample is taken on `y1` itself, not on the interpolant).
+    fn locate_event<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        dense: &DenseStep<N>,
+        y1: &Vector<N>,
+    ) -> Option<EventHit> {
         let n = self.g_sign.len();
         if n == 0 {
             return None;
@@ -531,8 +549,11 @@ impl<const N: usize> Dopri5<N> {
         let mut th_left = 0.0;
         let mut found = [false; 64];
         for &th in &EVENT_SAMPLES {
-            let t = dense.t0 + th * dense.h;
-            let y = dense.eval_theta(th);
+            let (t, y) = if th == 1.0 {
+                (dense.t_end(), *y1)
+            } else {
+                (dense.t0 + th * dense.h, dense.eval_theta(th))
+            };
             sys.event_functions(t, &y, &mut self.g_buf);
             for k in 0..n {
                 if found[k] {
