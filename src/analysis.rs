@@ -115,9 +115,16 @@ fn features(model: &crate::model::WormGearModel, tau: f64, y: &State) -> [f64; 1
     f
 }
 
-/// Smallest n in 1..=max_n with |p_{k+n} - p_k| <= tol · size for every k, where size is
-/// the largest extent of the point cloud in any coordinate; 0 if no n qualifies.
-pub fn detect_period<const K: usize>(points: &[[f64; K]], max_n: u32, tol: f64) -> u32 {
+/// Smallest n in 1..=max_n with |p_{k+n} - p_k| <= tol · size for every k; 0 if none.
+/// `size` is the attractor's extent: the largest range of any coordinate over the whole
+/// orbit if `orbit_ranges` is given (the right scale: a period-1 section cloud has no
+/// extent of its own), else over the section points themselves.
+pub fn detect_period<const K: usize>(
+    points: &[[f64; K]],
+    max_n: u32,
+    tol: f64,
+    orbit_ranges: Option<&[f64; K]>,
+) -> u32 {
     if points.len() < 2 {
         return 0;
     }
@@ -127,7 +134,7 @@ pub fn detect_period<const K: usize>(points: &[[f64; K]], max_n: u32, tol: f64) 
         let (lo, hi) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
             (lo.min(p[j]), hi.max(p[j]))
         });
-        size = size.max(hi - lo);
+        size = size.max(orbit_ranges.map_or(hi - lo, |r| r[j]));
         magnitude = magnitude.max(lo.abs()).max(hi.abs());
     }
     // A fixed point has size ~0: fall back to a scale of the values themselves.
@@ -182,6 +189,8 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     let mut section = Vec::with_capacity(n);
     let mut feats = Vec::with_capacity(n);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut f_lo = [f64::INFINITY; 14];
+    let mut f_hi = [f64::NEG_INFINITY; 14];
     let mut log_sum = 0.0;
     let mut times = vec![0.0; m];
     for k in 1..=n {
@@ -191,9 +200,13 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
         }
         times[m - 1] = t_end;
         sim.sample_with(&times, t_end, |tau, y| {
-            let (_, xn, _) = model.mesh_force(tau, y);
-            lo = lo.min(xn);
-            hi = hi.max(xn);
+            let f = features(&model, tau, y);
+            lo = lo.min(f[0]);
+            hi = hi.max(f[0]);
+            for j in 0..14 {
+                f_lo[j] = f_lo[j].min(f[j]);
+                f_hi[j] = f_hi[j].max(f[j]);
+            }
         })?;
         let y = *sim.state();
         let f = features(&model, t_end, &y);
@@ -212,7 +225,12 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     let imp = sim.impacts();
     Ok(PointResult {
         omega,
-        period: detect_period(&feats, opts.max_period, opts.period_tolerance),
+        period: detect_period(
+            &feats,
+            opts.max_period,
+            opts.period_tolerance,
+            Some(&std::array::from_fn(|j| f_hi[j] - f_lo[j])),
+        ),
         lyapunov: opts.lyapunov.then(|| log_sum / (n as f64 * period)),
         section,
         impacts_drive_per_period: imp.drive_side as f64 / n as f64,

@@ -11,6 +11,7 @@
 //! - [`sim`]: the simulation API used by the analysis tools and the FMU.
 
 pub mod analysis;
+pub mod bifurcation;
 pub mod capi;
 pub mod error;
 pub mod fmi;

@@ -1,0 +1,84 @@
+//! Parameters from the command line: `--params FILE` (TOML) then `--set name=value`.
+
+use std::path::Path;
+use wormgear::params::{Formulation, PARAMETERS, Params};
+
+fn valid_names() -> String {
+    let mut v: Vec<&str> = PARAMETERS.iter().map(|p| p.name).collect();
+    v.push("formulation");
+    v.join(", ")
+}
+
+fn set_one(p: &mut Params, name: &str, value: &str, origin: &str) -> Result<(), String> {
+    if name == "formulation" {
+        p.formulation = Formulation::from_name(value)
+            .or_else(|| value.parse::<i32>().ok().and_then(Formulation::from_code))
+            .ok_or_else(|| {
+                format!("{origin}: formulation `{value}` must be newton-consistent (1) or seed-literal (2)")
+            })?;
+        return Ok(());
+    }
+    if !PARAMETERS.iter().any(|s| s.name == name) {
+        return Err(format!(
+            "{origin}: unknown parameter `{name}`; valid names are: {}",
+            valid_names()
+        ));
+    }
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("{origin}: `{name}` = `{value}` is not a number"))?;
+    p.set(name, v).map_err(|e| format!("{origin}: {e}"))
+}
+
+/// Applies a TOML file of `name = value` pairs.
+pub fn apply_file(p: &mut Params, path: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e| format!("{}: invalid TOML: {e}", path.display()))?;
+    for (k, v) in &table {
+        let value = match v {
+            toml::Value::Float(f) => f.to_string(),
+            toml::Value::Integer(i) => i.to_string(),
+            toml::Value::String(s) => s.clone(),
+            other => {
+                return Err(format!(
+                    "{}: `{k}` has a {} value; numbers expected",
+                    path.display(),
+                    other.type_str()
+                ));
+            }
+        };
+        set_one(p, k, &value, &path.display().to_string())?;
+    }
+    Ok(())
+}
+
+/// Applies `name=value` assignments.
+pub fn apply_sets(p: &mut Params, sets: &[String]) -> Result<(), String> {
+    for s in sets {
+        let (k, v) = s
+            .split_once('=')
+            .ok_or_else(|| format!("--set `{s}`: expected name=value"))?;
+        set_one(p, k.trim(), v.trim(), "--set")?;
+    }
+    Ok(())
+}
+
+/// Parses `MIN:MAX:POINTS`.
+pub fn parse_range(s: &str) -> Result<(f64, f64, usize), String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let bad =
+        || format!("--omega `{s}`: expected MIN:MAX:POINTS, e.g. 0.1:2.5:1000, with 0 < MIN < MAX and POINTS >= 2");
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let min: f64 = parts[0].parse().map_err(|_| bad())?;
+    let max: f64 = parts[1].parse().map_err(|_| bad())?;
+    let n: usize = parts[2].parse().map_err(|_| bad())?;
+    if !(min.is_finite() && max.is_finite() && min > 0.0 && max > min && n >= 2) {
+        return Err(bad());
+    }
+    Ok((min, max, n))
+}

@@ -1,0 +1,270 @@
+//! PNG figures with plotters (bitmap backend, pure-Rust text rendering). Text needs a
+//! TrueType font: `WORMGEAR_FONT`, else DejaVu Sans or Liberation Sans from the usual
+//! system locations (Debian: package fonts-dejavu-core).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::OnceLock;
+use wormgear::analysis::Motion;
+use wormgear::bifurcation::{Branch, SweepPoint};
+
+const FONT_PATHS: &[&str] = &[
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/liberation/LiberationSans-Regular.ttf",
+    "/Library/Fonts/Arial.ttf",
+    "C:\\Windows\\Fonts\\arial.ttf",
+];
+
+/// Registers the font once; the error says how to provide one.
+pub fn init_font() -> Result<(), String> {
+    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        let candidates: Vec<String> = std::env::var("WORMGEAR_FONT")
+            .ok()
+            .into_iter()
+            .chain(FONT_PATHS.iter().map(|s| s.to_string()))
+            .collect();
+        for path in &candidates {
+            if let Ok(bytes) = std::fs::read(path) {
+                // The font lives for the whole process (plotters keeps a &'static).
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
+                    return Ok(());
+                }
+            }
+        }
+        Err(format!(
+            "no TrueType font found for the plots (tried {}); install fonts-dejavu-core or set WORMGEAR_FONT to a .ttf file",
+            candidates.join(", ")
+        ))
+    })
+    .clone()
+}
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    format!("plot: {e}")
+}
+
+fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9);
+    (lo - pad, hi + pad)
+}
+
+/// The phase portrait (xn, xn'), with optional Poincaré section points on top.
+pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, title: &str) -> Result<(), String> {
+    init_font()?;
+    let root = BitMapBackend::new(path, (1000, 760)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (x0, x1) = bounds(orbit.iter().map(|p| p.0));
+    let (y0, y1) = bounds(orbit.iter().map(|p| p.1));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 24))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("xn (mesh deflection / b_c)")
+        .y_desc("dxn/dtau")
+        .label_style(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+    let line_color = if section.is_some() {
+        RGBColor(170, 190, 230)
+    } else {
+        BLUE
+    };
+    chart
+        .draw_series(LineSeries::new(orbit.iter().copied(), line_color.stroke_width(1)))
+        .map_err(err)?
+        .label("phase portrait")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], line_color));
+    if let Some(pts) = section {
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(*p, 4, RED.filled())))
+            .map_err(err)?
+            .label(format!("Poincare section ({} points)", pts.len()))
+            .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// xn over time with the backlash limits ±b.
+pub fn time(path: &Path, series: &[(f64, f64)], b: f64, title: &str) -> Result<(), String> {
+    init_font()?;
+    let root = BitMapBackend::new(path, (1200, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (x0, x1) = bounds(series.iter().map(|p| p.0));
+    let (y0, y1) = bounds(series.iter().map(|p| p.1).chain([b * 1.1, -b * 1.1]));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 24))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("tau = omega_n t")
+        .y_desc("xn")
+        .label_style(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+    for (level, label) in [(b, "+b (drive-side contact)"), (-b, "-b (back-side contact)")] {
+        chart
+            .draw_series(LineSeries::new([(x0, level), (x1, level)], RED.stroke_width(2)))
+            .map_err(err)?
+            .label(label)
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    }
+    chart
+        .draw_series(LineSeries::new(series.iter().copied(), BLUE.stroke_width(2)))
+        .map_err(err)?
+        .label("xn")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+fn region_color(m: Motion) -> Option<RGBColor> {
+    match m {
+        Motion::Periodic(1) => None,
+        Motion::Periodic(2) => Some(RGBColor(214, 240, 214)),
+        Motion::Periodic(_) => Some(RGBColor(250, 240, 200)),
+        Motion::QuasiPeriodic => Some(RGBColor(228, 220, 245)),
+        Motion::Chaotic => Some(RGBColor(250, 215, 215)),
+    }
+}
+
+/// One bifurcation diagram in `area`: section xn against ω, up and down branches in two
+/// colours, background coloured by the classification of the up branch (down if alone).
+fn bifurcation_panel(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    points: &[SweepPoint],
+    title: &str,
+) -> Result<(), String> {
+    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+    let (y0, y1) = bounds(points.iter().flat_map(|p| p.result.section.iter().map(|s| s[0])));
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(65)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("omega (mesh frequency / omega_n)")
+        .y_desc("xn at the section")
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    let base = if points.iter().any(|p| p.branch == Branch::Up) {
+        Branch::Up
+    } else {
+        Branch::Down
+    };
+    let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
+    for (i, p) in bp.iter().enumerate() {
+        if let Some(c) = region_color(p.motion()) {
+            let lo = if i > 0 {
+                0.5 * (bp[i - 1].omega() + p.omega())
+            } else {
+                p.omega()
+            };
+            let hi = if i + 1 < bp.len() {
+                0.5 * (p.omega() + bp[i + 1].omega())
+            } else {
+                p.omega()
+            };
+            chart
+                .draw_series([Rectangle::new([(lo, y0), (hi, y1)], c.filled())])
+                .map_err(err)?;
+        }
+    }
+    for (branch, color) in [
+        (Branch::Up, RGBColor(20, 60, 200)),
+        (Branch::Down, RGBColor(220, 60, 20)),
+    ] {
+        let pts: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.branch == branch)
+            .flat_map(|p| p.result.section.iter().map(move |s| (p.omega(), s[0])))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(*p, 2, color.filled())))
+            .map_err(err)?
+            .label(format!("{} sweep", branch.name()))
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+    }
+    for (label, c) in [
+        ("period-2", region_color(Motion::Periodic(2))),
+        ("period-n > 2", region_color(Motion::Periodic(3))),
+        ("quasi-periodic", region_color(Motion::QuasiPeriodic)),
+        ("chaotic", region_color(Motion::Chaotic)),
+    ] {
+        let c = c.expect("coloured");
+        chart
+            .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], c.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+pub fn bifurcation(path: &Path, points: &[SweepPoint], title: &str) -> Result<(), String> {
+    init_font()?;
+    let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    bifurcation_panel(&root, points, title)?;
+    root.present().map_err(err)
+}
+
+/// Several diagrams stacked in one figure.
+pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)]) -> Result<(), String> {
+    init_font()?;
+    let root = BitMapBackend::new(path, (1400, 600 * panels.len() as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    for (area, (title, pts)) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+        bifurcation_panel(area, pts, title)?;
+    }
+    root.present().map_err(err)
+}
