@@ -2,7 +2,7 @@
 # The README's test command: sets up what the tests need, then runs every check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash .ci/venv.sh
+bash .ci/setup.sh
 
 echo "== format and lints"
 cargo fmt --all --check

@@ -129,13 +129,26 @@ fn out_dir(dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
 }
 
-fn print_params() {
-    println!("{:<34} {:>8} {:>22}  description", "name", "unit", "default");
-    for p in PARAMETERS {
-        println!("{:<34} {:>8} {:>22}  {}", p.name, p.unit, p.default, p.description);
+fn print_params(p: &Params) {
+    println!(
+        "{:<30} {:>6} {:>20} {:>20}  description",
+        "name", "unit", "default", "value"
+    );
+    for spec in PARAMETERS {
+        let v = (spec.get)(p);
+        println!(
+            "{:<30} {:>6} {:>20} {:>20}  {}",
+            spec.name, spec.unit, spec.default, v, spec.description
+        );
     }
     let desc = "Equations: newton-consistent (MODEL.md section 3) or seed-literal (section 2)";
-    println!("{:<34} {:>8} {:>22}  {desc}", "formulation", "-", "newton-consistent");
+    println!(
+        "{:<30} {:>6} {:>20} {:>20}  {desc}",
+        "formulation",
+        "-",
+        "newton-consistent",
+        p.formulation.name()
+    );
 }
 
 fn contact_label(c: Contact) -> &'static str {
@@ -505,9 +518,8 @@ fn run(cli: Cli) -> Result<(), String> {
     let c = &cli.common;
     match cli.command {
         Command::Params => {
-            // Validate --set/--params even here, so that a bad name is reported.
-            load_params(c)?;
-            print_params();
+            // With --set/--params the effective values are shown next to the defaults.
+            print_params(&load_params(c)?);
             Ok(())
         }
         Command::Simulate {
