@@ -448,7 +448,7 @@ fn bifurcation_cmd(
     w.file(c.out.join("bifurcations.txt"), &table)?;
     w.report();
     print!("{table}");
-    println!("{} omega points in {elapsed:.2} s", pts.len());
+    println!("{} omega points in {elapsed:.4} s", pts.len());
     Ok(())
 }
 
