@@ -168,18 +168,26 @@ impl Slave {
         find(api, vr).ok_or_else(|| format!("unknown {} value reference {vr}", api.xml_element()))
     }
 
-    /// Reads `vrs` into `out` (same length).
-    pub fn get_real(&mut self, phase: Phase, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
-        let vars: Vec<&Variable> = vrs
-            .iter()
-            .map(|&vr| Self::lookup(Kind::Real, vr))
-            .collect::<Result<_, _>>()?;
+    /// The variables behind `vrs`, and the outputs if any of them is an output.
+    fn resolve(
+        &mut self,
+        phase: Phase,
+        api: Kind,
+        vrs: &[u32],
+    ) -> Result<(Vec<&'static Variable>, Option<SiOutputs>), String> {
+        let vars: Vec<&Variable> = vrs.iter().map(|&vr| Self::lookup(api, vr)).collect::<Result<_, _>>()?;
         let needs_outputs = vars.iter().any(|v| v.causality == Causality::Output);
-        let o = if needs_outputs {
+        let outputs = if needs_outputs {
             Some(self.outputs(phase)?)
         } else {
             None
         };
+        Ok((vars, outputs))
+    }
+
+    /// Reads `vrs` into `out` (same length).
+    pub fn get_real(&mut self, phase: Phase, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        let (vars, o) = self.resolve(phase, Kind::Real, vrs)?;
         for (slot, v) in out.iter_mut().zip(vars) {
             *slot = match v.binding {
                 Binding::Param(i) => (PARAMETERS[i].get)(&self.params),
@@ -194,16 +202,7 @@ impl Slave {
     }
 
     pub fn get_integer(&mut self, phase: Phase, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
-        let vars: Vec<&Variable> = vrs
-            .iter()
-            .map(|&vr| Self::lookup(Kind::Integer, vr))
-            .collect::<Result<_, _>>()?;
-        let needs_outputs = vars.iter().any(|v| v.causality == Causality::Output);
-        let o = if needs_outputs {
-            Some(self.outputs(phase)?)
-        } else {
-            None
-        };
+        let (vars, o) = self.resolve(phase, Kind::Integer, vrs)?;
         for (slot, v) in out.iter_mut().zip(vars) {
             *slot = match v.binding {
                 Binding::Formulation => self.params.formulation.code(),
@@ -217,14 +216,12 @@ impl Slave {
     }
 
     pub fn get_boolean(&mut self, phase: Phase, vrs: &[u32], out: &mut [bool]) -> Result<(), String> {
-        let vars: Vec<&Variable> = vrs
-            .iter()
-            .map(|&vr| Self::lookup(Kind::Boolean, vr))
-            .collect::<Result<_, _>>()?;
-        let o = self.outputs(phase)?;
+        let (vars, o) = self.resolve(phase, Kind::Boolean, vrs)?;
         for (slot, v) in out.iter_mut().zip(vars) {
             *slot = match v.binding {
-                Binding::Output(k) => k.boolean(&o).expect("boolean output"),
+                Binding::Output(k) => k
+                    .boolean(o.as_ref().expect("outputs computed"))
+                    .expect("boolean output"),
                 _ => unreachable!("only outputs are Boolean"),
             };
         }

@@ -8,85 +8,52 @@
 #include "fmi2Functions.h"
 #include "wormgear.h"
 
-#define CHECK(name) fmi2##name##TYPE *name;
+/* The 34 functions of FMI 2.0 Co-Simulation, named once. */
+#define FMI2_CS_FUNCTIONS(X) \
+    X(GetTypesPlatform) \
+    X(GetVersion) \
+    X(SetDebugLogging) \
+    X(Instantiate) \
+    X(FreeInstance) \
+    X(SetupExperiment) \
+    X(EnterInitializationMode) \
+    X(ExitInitializationMode) \
+    X(Terminate) \
+    X(Reset) \
+    X(GetReal) \
+    X(GetInteger) \
+    X(GetBoolean) \
+    X(GetString) \
+    X(SetReal) \
+    X(SetInteger) \
+    X(SetBoolean) \
+    X(SetString) \
+    X(GetFMUstate) \
+    X(SetFMUstate) \
+    X(FreeFMUstate) \
+    X(SerializedFMUstateSize) \
+    X(SerializeFMUstate) \
+    X(DeSerializeFMUstate) \
+    X(GetDirectionalDerivative) \
+    X(SetRealInputDerivatives) \
+    X(GetRealOutputDerivatives) \
+    X(DoStep) \
+    X(CancelStep) \
+    X(GetStatus) \
+    X(GetRealStatus) \
+    X(GetIntegerStatus) \
+    X(GetBooleanStatus) \
+    X(GetStringStatus)
+
+#define AS_MEMBER(name) fmi2##name##TYPE *name;
+#define AS_VALUE(name) fmi2##name,
 
 struct all_fmi2_functions {
-    CHECK(GetTypesPlatform)
-    CHECK(GetVersion)
-    CHECK(SetDebugLogging)
-    CHECK(Instantiate)
-    CHECK(FreeInstance)
-    CHECK(SetupExperiment)
-    CHECK(EnterInitializationMode)
-    CHECK(ExitInitializationMode)
-    CHECK(Terminate)
-    CHECK(Reset)
-    CHECK(GetReal)
-    CHECK(GetInteger)
-    CHECK(GetBoolean)
-    CHECK(GetString)
-    CHECK(SetReal)
-    CHECK(SetInteger)
-    CHECK(SetBoolean)
-    CHECK(SetString)
-    CHECK(GetFMUstate)
-    CHECK(SetFMUstate)
-    CHECK(FreeFMUstate)
-    CHECK(SerializedFMUstateSize)
-    CHECK(SerializeFMUstate)
-    CHECK(DeSerializeFMUstate)
-    CHECK(GetDirectionalDerivative)
-    CHECK(SetRealInputDerivatives)
-    CHECK(GetRealOutputDerivatives)
-    CHECK(DoStep)
-    CHECK(CancelStep)
-    CHECK(GetStatus)
-    CHECK(GetRealStatus)
-    CHECK(GetIntegerStatus)
-    CHECK(GetBooleanStatus)
-    CHECK(GetStringStatus)
+    FMI2_CS_FUNCTIONS(AS_MEMBER)
 };
-
-#undef CHECK
-#define CHECK(name) fmi2##name,
 
 int wormgear_header_check(void);
 int wormgear_header_check(void) {
-    const struct all_fmi2_functions f = {
-    CHECK(GetTypesPlatform)
-    CHECK(GetVersion)
-    CHECK(SetDebugLogging)
-    CHECK(Instantiate)
-    CHECK(FreeInstance)
-    CHECK(SetupExperiment)
-    CHECK(EnterInitializationMode)
-    CHECK(ExitInitializationMode)
-    CHECK(Terminate)
-    CHECK(Reset)
-    CHECK(GetReal)
-    CHECK(GetInteger)
-    CHECK(GetBoolean)
-    CHECK(GetString)
-    CHECK(SetReal)
-    CHECK(SetInteger)
-    CHECK(SetBoolean)
-    CHECK(SetString)
-    CHECK(GetFMUstate)
-    CHECK(SetFMUstate)
-    CHECK(FreeFMUstate)
-    CHECK(SerializedFMUstateSize)
-    CHECK(SerializeFMUstate)
-    CHECK(DeSerializeFMUstate)
-    CHECK(GetDirectionalDerivative)
-    CHECK(SetRealInputDerivatives)
-    CHECK(GetRealOutputDerivatives)
-    CHECK(DoStep)
-    CHECK(CancelStep)
-    CHECK(GetStatus)
-    CHECK(GetRealStatus)
-    CHECK(GetIntegerStatus)
-    CHECK(GetBooleanStatus)
-    CHECK(GetStringStatus)
-    };
+    const struct all_fmi2_functions f = {FMI2_CS_FUNCTIONS(AS_VALUE)};
     return sizeof f == 34 * sizeof(void *) ? 0 : 1;
 }
