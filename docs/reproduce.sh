@@ -5,7 +5,7 @@ cd "$(dirname "$0")/.."
 cargo build --release --quiet --bin wormgear --example sensitivity
 W=target/release/wormgear
 OUT=target/reproduction
-for xi in 0.08 1.0 1.2; do
+for xi in 0.08 1.0 1.2 0.04; do
     "$W" bifurcation --omega 0.1:2.5:1000 --xi-p "$xi" --both-directions --out "$OUT/xi_$xi" > "$OUT.xi_$xi.log"
     cp "$OUT/xi_$xi/bifurcation.png" "docs/img/bifurcation_xi_$xi.png"
     cp "$OUT/xi_$xi/bifurcations.txt" "docs/img/bifurcations_xi_$xi.txt"

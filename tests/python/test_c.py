@@ -68,3 +68,11 @@ def test_cpp_native_api_example(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert re.search(r"omega 0\.30: period 1, impacts/period 0\.00", r.stdout), r.stdout
     assert "rejected as expected: invalid parameter" in r.stdout and "worm_mass" in r.stdout
+
+
+def test_bad_calls_at_the_c_boundary(tmp_path, model_description):
+    exe = tmp_path / "bad_calls"
+    build(["cc", "-std=c11", *WARN, "-Iinclude", "tests/c/bad_calls.c", *link_flags(), "-o", exe])
+    r = subprocess.run([exe, model_description.guid], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "0 failures" in r.stdout and r.stdout.count("ok: ") >= 20

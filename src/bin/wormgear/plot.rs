@@ -220,8 +220,15 @@ fn bifurcation_panel(
         if pts.is_empty() {
             continue;
         }
+        // Up: rings, down: dots, so that coinciding branches both stay visible.
+        let style = if branch == Branch::Up {
+            color.stroke_width(1)
+        } else {
+            color.filled()
+        };
+        let radius = if branch == Branch::Up { 3 } else { 1 };
         chart
-            .draw_series(pts.iter().map(|p| Circle::new(*p, 2, color.filled())))
+            .draw_series(pts.iter().map(|p| Circle::new(*p, radius, style)))
             .map_err(err)?
             .label(format!("{} sweep", branch.name()))
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
