@@ -219,7 +219,7 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
             let d = diff.norm();
             log_sum += renormalised(d, d0);
             let next = if d > 0.0 { y + diff * (d0 / d) } else { y + dir * d0 };
-            tw.set_state(t_end, next)?;
+            tw.nudge_state(t_end, next)?;
         }
     }
     let imp = sim.impacts();
@@ -342,7 +342,7 @@ pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
         } else {
             a.y() + dir * d0
         };
-        b.reset(sys, t, next);
+        b.jump_to(sys, t, next);
     }
     Ok(sum / (periods as f64 * period))
 }

@@ -220,6 +220,15 @@ impl Simulation {
         Ok(())
     }
 
+    /// Moves to a nearby point keeping the solver's step size (for a renormalised twin).
+    pub fn nudge_state(&mut self, tau: f64, y: State) -> Result<()> {
+        if !tau.is_finite() || y.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidArgument("state and time must be finite".into()));
+        }
+        self.solver.jump_to(&self.model, tau, y);
+        Ok(())
+    }
+
     pub fn reset_impacts(&mut self) {
         self.impacts = ImpactCount::default();
     }

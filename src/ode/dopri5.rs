@@ -168,6 +168,8 @@ impl<const N: usize> DenseStep<N> {
 const BETA: f64 = 0.04;
 const EXPO1: f64 = 0.2 - BETA * 0.75;
 const SAFETY: f64 = 0.9;
+/// ln(1e-4): facold is bounded below by 1e-4.
+const LN_FACOLD_MIN: f64 = -9.210340371976184;
 const FAC_MAX_SHRINK: f64 = 5.0; // h may shrink by at most 5x per step
 const FAC_MAX_GROW: f64 = 0.1; // and grow by at most 10x
 /// Interior points of each step at which switching functions are sampled, so that a
@@ -197,6 +199,8 @@ pub struct Dopri5<const N: usize> {
     /// Proposed size of the next step.
     h: f64,
     facold: f64,
+    /// ln(facold), so that the controller needs one logarithm per step.
+    ln_facold: f64,
     last_rejected: bool,
     dense: DenseStep<N>,
     /// Sign (+1/-1) of every switching function on the side the trajectory is on.
@@ -237,6 +241,7 @@ impl<const N: usize> Dopri5<N> {
             k1: Vector::<N>::zeros(),
             h: 0.0,
             facold: 1e-4,
+            ln_facold: LN_FACOLD_MIN,
             last_rejected: false,
             dense: DenseStep::point(t0, &y0),
             g_sign: vec![1.0; n_ev],
@@ -256,11 +261,23 @@ impl<const N: usize> Dopri5<N> {
         self.stats.rhs_evals += 1;
         self.refresh_signs(sys, None);
         self.facold = 1e-4;
+        self.ln_facold = LN_FACOLD_MIN;
         self.last_rejected = false;
         self.h = match self.opts.h_init {
             Some(h) => h.min(self.opts.h_max),
             None => self.initial_step(sys),
         };
+        self.dense = DenseStep::point(self.t, &self.y);
+    }
+
+    /// Moves to a nearby point without forgetting the step size and controller state (a
+    /// renormalised twin trajectory): recomputes f and the switching-function signs only.
+    pub fn jump_to<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t: f64, y: Vector<N>) {
+        self.t = t;
+        self.y = y;
+        sys.rhs(self.t, &self.y, &mut self.k1);
+        self.stats.rhs_evals += 1;
+        self.refresh_signs(sys, None);
         self.dense = DenseStep::point(self.t, &self.y);
     }
 
@@ -298,6 +315,11 @@ impl<const N: usize> Dopri5<N> {
         self.g_sign.copy_from_slice(&snap.g_sign);
         self.h = snap.h;
         self.facold = snap.facold;
+        self.ln_facold = if snap.facold > 1e-4 {
+            snap.facold.ln()
+        } else {
+            LN_FACOLD_MIN
+        };
         self.last_rejected = snap.last_rejected;
         self.dense = DenseStep::point(self.t, &self.y);
         Ok(())
@@ -458,12 +480,19 @@ impl<const N: usize> Dopri5<N> {
                 continue;
             }
             // Accepted: PI controller proposal for the next step.
-            let fac = (err.powf(EXPO1) / self.facold.powf(BETA) / SAFETY).clamp(FAC_MAX_GROW, FAC_MAX_SHRINK);
+            // err^EXPO1 / facold^BETA with one logarithm: ln(facold) is kept from the last step.
+            let ln_err = err.max(1e-300).ln();
+            let fac = ((EXPO1 * ln_err - BETA * self.ln_facold).exp() / SAFETY).clamp(FAC_MAX_GROW, FAC_MAX_SHRINK);
             let mut h_new = h / fac;
             if self.last_rejected {
                 h_new = h_new.min(h);
             }
-            self.facold = err.max(1e-4);
+            // Computed exactly as `restore` does, so that a restored run continues bit for bit.
+            (self.facold, self.ln_facold) = if err > 1e-4 {
+                (err, ln_err)
+            } else {
+                (1e-4, LN_FACOLD_MIN)
+            };
             self.last_rejected = false;
             self.stats.accepted += 1;
             let t1 = if last { t_limit } else { t0 + h };
@@ -512,19 +541,21 @@ impl<const N: usize> Dopri5<N> {
     /// Refuses a candidate step end that left every physical bound; the solver then keeps
     /// the last good point.
     fn check_divergence(&self, t: f64, y: &Vector<N>) -> Result<(), Error> {
+        // One comparison per component on the hot path (NaN fails it too); the reason is
+        // worked out only on failure.
+        let bound = self.opts.divergence_bound;
+        if y.iter().all(|v| v.abs() <= bound) {
+            return Ok(());
+        }
         let worst = y
             .iter()
             .fold(0.0_f64, |m, v| if v.is_nan() { f64::NAN } else { m.max(v.abs()) });
-        if !worst.is_finite() {
-            let reason = "the state is no longer finite".to_string();
-            return Err(Error::Diverged { t, reason });
-        }
-        if worst > self.opts.divergence_bound {
-            let bound = self.opts.divergence_bound;
-            let reason = format!("a state component reached {worst:.3e}, beyond the divergence bound {bound:.1e}");
-            return Err(Error::Diverged { t, reason });
-        }
-        Ok(())
+        let reason = if worst.is_finite() {
+            format!("a state component reached {worst:.3e}, beyond the divergence bound {bound:.1e}")
+        } else {
+            "the state is no longer finite".to_string()
+        };
+        Err(Error::Diverged { t, reason })
     }
 
     /// Finds the earliest sign change of any switching function inside `dense`.
