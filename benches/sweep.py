@@ -10,7 +10,9 @@ Per sampled omega both sides run on one core: wormgear runs that omega alone (tw
 omega and omega + 1e-6, one branch, one chunk, RAYON_NUM_THREADS=1, including the Lyapunov
 twin and dense sampling that the sweep does), scipy integrates the same 400 periods without
 events (it does less work). scipy is timed over --peer-periods periods and scaled to 400 (its
-cost per period is steady). The sweep's average cost per point is reported too.
+cost per period is steady). Each per-omega figure is the minimum of --repeats runs on both
+sides (these machines are shared; the minimum is the least disturbed run). The sweep's
+average cost per point is reported too.
 """
 
 import argparse
@@ -110,6 +112,7 @@ def main():
     ap.add_argument("--points", type=int, default=1000)
     ap.add_argument("--peer-periods", type=int, default=20)
     ap.add_argument("--sample", type=float, nargs="*", default=[0.3, 1.2, 2.0])
+    ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
 
     subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "wormgear"], cwd=ROOT, check=True)
@@ -135,13 +138,15 @@ def main():
     print(f"  per omega point: {wall_per_point * 1e3:.2f} ms wall, {cpu_per_point * 1e3:.2f} ms CPU")
     print()
     print(f"peer: scipy solve_ivp RK45, rtol {RTOL}, atol {ATOL}, numpy RHS, {args.peer_periods} periods per omega,")
+    print(f"  minimum of {args.repeats} runs on both sides,")
     print(f"  scaled to {periods_per_point} periods per point")
     print(f"{'omega':>7} {'scipy s/point':>14} {'rhs/period':>11} {'wormgear ms/point':>18} {'ratio':>8}")
     ratios = []
     for omega in args.sample:
-        spp, nfev = scipy_seconds_per_period(omega, args.peer_periods)
+        runs = [scipy_seconds_per_period(omega, args.peer_periods) for _ in range(args.repeats)]
+        spp, nfev = min(r[0] for r in runs), runs[0][1]
         per_point = spp * periods_per_point
-        ours = wormgear_seconds_per_point(exe, omega, out / "single")
+        ours = min(wormgear_seconds_per_point(exe, omega, out / "single") for _ in range(args.repeats))
         ratios.append(per_point / ours)
         print(f"{omega:7.2f} {per_point:14.2f} {nfev:11.0f} {ours * 1e3:18.2f} {ratios[-1]:8.0f}")
     worst = min(ratios)

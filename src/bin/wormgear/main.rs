@@ -288,10 +288,8 @@ fn progress(total: u64) -> ProgressBar {
     if std::io::stderr().is_terminal() {
         pb.set_draw_target(ProgressDrawTarget::stderr());
         pb.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} omega points ({eta} left)",
-            )
-            .expect("valid template"),
+            ProgressStyle::with_template("{spinner} {elapsed_precise} {bar:30} {pos}/{len} omega points, {eta} left")
+                .expect("valid template"),
         );
     } else {
         pb.set_draw_target(ProgressDrawTarget::hidden());
