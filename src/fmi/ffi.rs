@@ -48,8 +48,8 @@ const FMI2_FALSE: fmi2Boolean = 0;
 const FMI2_CO_SIMULATION: fmi2Type = 1;
 const ERROR: fmi2Status = Status::Error as fmi2Status;
 
-/// The importer's logger, called with a fixed "%s" format so that a '%' in a message can
-/// never be read as a conversion.
+/// The importer's logger. Messages are passed as the format with every '%' doubled, so
+/// that no part of a message can be read as a conversion.
 struct CLogger {
     logger: unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
     env: fmi2ComponentEnvironment,
@@ -68,17 +68,18 @@ fn c_text(s: &str) -> CString {
 impl CLogger {
     fn emit(&self, status: Status, category: &str, message: &str) {
         let cat = c_text(category);
-        let msg = c_text(message);
+        // The message is the format itself, with '%' escaped: importers that printf their
+        // callback arguments and importers that show the string as it is both see the text.
+        let msg = c_text(&message.replace('%', "%%"));
         // SAFETY: the logger and environment come from the importer's callback struct
-        // (valid for the instance's lifetime); all strings are NUL-terminated CStrings
-        // that outlive the call; the format "%s" consumes exactly one char* argument.
+        // (valid for the instance's lifetime); both strings are NUL-terminated CStrings that
+        // outlive the call; the format holds no conversion, so no variadic argument is read.
         unsafe {
             (self.logger)(
                 self.env,
                 self.name.as_ptr(),
                 status as fmi2Status,
                 cat.as_ptr(),
-                c"%s".as_ptr(),
                 msg.as_ptr(),
             );
         }

@@ -347,3 +347,41 @@ def test_model_description_declares_units_and_structure(model_description):
     assert len(model_description.outputs) == len(outputs)
     assert len(model_description.initialUnknowns) == len(outputs)
     assert {c for c in model_description.logCategories} or True
+
+
+def test_messages_reach_the_importers_logger(fmu, unzipped, model_description, vr):
+    msgs = []
+
+    def logger(component, instance, status, category, message):
+        msgs.append((status, category.decode(), message.decode()))
+
+    simulate_fmu(fmu, stop_time=3e-3, output_interval=1e-5, debug_logging=True, logger=logger, output=["xn"])
+    events = [m for m in msgs if m[1] == "logEvents"]
+    assert any("impact" in m[2] and "mesh+b" in m[2] for m in events), msgs[:5]
+    assert any(m[1] == "logSolver" for m in msgs)
+    # Errors are passed on even with debug logging off.
+    errors = []
+    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
+        fmi2CallbackFreeMemoryTYPE
+    from fmpy import calloc, free
+
+    def err_logger(component, instance, status, category, message):
+        errors.append((status, category.decode(), message.decode()))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(err_logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    s = FMU2Slave(guid=model_description.guid, unzipDirectory=unzipped,
+                  modelIdentifier=model_description.coSimulation.modelIdentifier, instanceName="quiet")
+    s.instantiate(callbacks=callbacks, loggingOn=False)
+    with pytest.raises(FMICallException):
+        s.getReal([vr("mesh_force")])
+    assert "illegal call sequence" in errors[-1][2], errors
+    s.reset()
+    start(s, vr)
+    with pytest.raises(FMICallException):
+        s.getReal([987654])
+    assert errors and errors[-1][0] == 3 and errors[-1][1] == "logStatusError"
+    assert "unknown Real value reference 987654" in errors[-1][2]
+    s.freeInstance()
