@@ -25,3 +25,8 @@ pub use error::{Error, Result};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};
 pub use params::{Formulation, Groups, PARAMETERS, Params};
 pub use sim::{ContactEvent, ImpactCount, SimOptions, Simulation};
+
+/// The README's Rust example runs as a doctest, so that it cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
