@@ -3,6 +3,7 @@
 //! system locations (Debian: package fonts-dejavu-core).
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -60,14 +61,18 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// The phase portrait (xn, xn'), with optional Poincaré section points on top.
-pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, title: &str) -> Result<(), String> {
-    init_font()?;
-    let root = BitMapBackend::new(path, (1000, 760)).into_drawing_area();
+type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A line chart with a caption, axis labels and a light mesh, on the whole of `root`.
+fn line_chart<'a, 'b>(
+    root: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    title: &str,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (x_desc, y_desc): (&str, &str),
+) -> Result<Chart<'a, 'b>, String> {
     root.fill(&WHITE).map_err(err)?;
-    let (x0, x1) = bounds(orbit.iter().map(|p| p.0));
-    let (y0, y1) = bounds(orbit.iter().map(|p| p.1));
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 24))
         .margin(20)
         .x_label_area_size(50)
@@ -76,11 +81,32 @@ pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, 
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("xn (mesh deflection / b_c)")
-        .y_desc("dxn/dtau")
+        .x_desc(x_desc)
+        .y_desc(y_desc)
         .label_style(("sans-serif", 16))
         .draw()
         .map_err(err)?;
+    Ok(chart)
+}
+
+/// The legend box of every figure.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, font: u32) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font))
+        .draw()
+        .map_err(err)
+}
+
+/// The phase portrait (xn, xn'), with optional Poincaré section points on top.
+pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, title: &str) -> Result<(), String> {
+    init_font()?;
+    let root = BitMapBackend::new(path, (1000, 760)).into_drawing_area();
+    let xr = bounds(orbit.iter().map(|p| p.0));
+    let yr = bounds(orbit.iter().map(|p| p.1));
+    let mut chart = line_chart(&root, title, xr, yr, ("xn (mesh deflection / b_c)", "dxn/dtau"))?;
     let line_color = if section.is_some() {
         RGBColor(170, 190, 230)
     } else {
@@ -98,13 +124,7 @@ pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, 
             .label(format!("Poincare section ({} points)", pts.len()))
             .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, 16)?;
     root.present().map_err(err)
 }
 
@@ -112,23 +132,9 @@ pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, 
 pub fn time(path: &Path, series: &[(f64, f64)], b: f64, title: &str) -> Result<(), String> {
     init_font()?;
     let root = BitMapBackend::new(path, (1200, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
     let (x0, x1) = bounds(series.iter().map(|p| p.0));
-    let (y0, y1) = bounds(series.iter().map(|p| p.1).chain([b * 1.1, -b * 1.1]));
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(20)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("tau = omega_n t")
-        .y_desc("xn")
-        .label_style(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
+    let yr = bounds(series.iter().map(|p| p.1).chain([b * 1.1, -b * 1.1]));
+    let mut chart = line_chart(&root, title, (x0, x1), yr, ("tau = omega_n t", "xn"))?;
     for (level, label) in [(b, "+b (drive-side contact)"), (-b, "-b (back-side contact)")] {
         chart
             .draw_series(LineSeries::new([(x0, level), (x1, level)], RED.stroke_width(2)))
@@ -141,13 +147,7 @@ pub fn time(path: &Path, series: &[(f64, f64)], b: f64, title: &str) -> Result<(
         .map_err(err)?
         .label("xn")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, 16)?;
     root.present().map_err(err)
 }
 
@@ -246,15 +246,7 @@ fn bifurcation_panel(
             .label(label)
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(err)?;
-    Ok(())
+    legend(&mut chart, 14)
 }
 
 pub fn bifurcation(path: &Path, points: &[SweepPoint], title: &str) -> Result<(), String> {
