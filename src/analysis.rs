@@ -178,9 +178,8 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     sim.reset_impacts();
     let mut twin = None;
     let d0 = opts.lyapunov_d0;
-    let mut dir = State::repeat(1.0);
-    model.remove_neutral_rotation(&mut dir);
-    let dir = dir / dir.norm();
+    let project = |d: &mut State| model.remove_neutral_rotation(d);
+    let dir = twin_direction(project)?;
     if opts.lyapunov {
         twin = Some(Simulation::with_state(&p, &opts.sim, t0, sim.state() + dir * d0)?);
     }
@@ -188,7 +187,6 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     let m = opts.samples_per_period as usize;
     let mut section = Vec::with_capacity(n);
     let mut feats = Vec::with_capacity(n);
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut f_lo = [f64::INFINITY; 14];
     let mut f_hi = [f64::NEG_INFINITY; 14];
     let mut log_sum = 0.0;
@@ -201,8 +199,6 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
         times[m - 1] = t_end;
         sim.sample_with(&times, t_end, |tau, y| {
             let f = features(&model, tau, y);
-            lo = lo.min(f[0]);
-            hi = hi.max(f[0]);
             for j in 0..14 {
                 f_lo[j] = f_lo[j].min(f[j]);
                 f_hi[j] = f_hi[j].max(f[j]);
@@ -214,11 +210,8 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
         feats.push(f);
         if let Some(tw) = twin.as_mut() {
             tw.advance_to(t_end)?;
-            let mut diff = tw.state() - y;
-            model.remove_neutral_rotation(&mut diff);
-            let d = diff.norm();
-            log_sum += renormalised(d, d0);
-            let next = if d > 0.0 { y + diff * (d0 / d) } else { y + dir * d0 };
+            let (ln, next) = renormalise(&y, tw.state(), d0, &dir, project);
+            log_sum += ln;
             tw.nudge_state(t_end, next)?;
         }
     }
@@ -235,8 +228,8 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
         section,
         impacts_drive_per_period: imp.drive_side as f64 / n as f64,
         impacts_back_per_period: imp.back_side as f64 / n as f64,
-        xn_min: lo,
-        xn_max: hi,
+        xn_min: f_lo[0],
+        xn_max: f_hi[0],
         end_state: *sim.state(),
         end_tau: sim.tau(),
     })
@@ -317,6 +310,23 @@ pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
             "lyapunov: d0 > 0, periods >= 1 and period > 0 are required".into(),
         ));
     }
+    let dir = twin_direction(&project)?;
+    let mut a = Dopri5::new(sys, t0, y0, opts.clone())?;
+    let mut b = Dopri5::new(sys, t0, y0 + dir * d0, opts.clone())?;
+    let mut sum = 0.0;
+    for k in 1..=periods {
+        let t = t0 + k as f64 * period;
+        integrate_to(sys, &mut a, t, u64::MAX)?;
+        integrate_to(sys, &mut b, t, u64::MAX)?;
+        let (ln, next) = renormalise(a.y(), b.y(), d0, &dir, &project);
+        sum += ln;
+        b.jump_to(sys, t, next);
+    }
+    Ok(sum / (periods as f64 * period))
+}
+
+/// The initial offset direction of a twin trajectory: all components, projected, unit length.
+fn twin_direction<const N: usize>(project: impl Fn(&mut Vector<N>)) -> Result<Vector<N>> {
     let mut dir = Vector::<N>::repeat(1.0);
     project(&mut dir);
     let norm = dir.norm();
@@ -325,31 +335,24 @@ pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
             "lyapunov: the projection removes every direction".into(),
         ));
     }
-    let dir = dir / norm;
-    let mut a = Dopri5::new(sys, t0, y0, opts.clone())?;
-    let mut b = Dopri5::new(sys, t0, y0 + dir * d0, opts.clone())?;
-    let mut sum = 0.0;
-    for k in 1..=periods {
-        let t = t0 + k as f64 * period;
-        integrate_to(sys, &mut a, t, u64::MAX)?;
-        integrate_to(sys, &mut b, t, u64::MAX)?;
-        let mut diff = b.y() - a.y();
-        project(&mut diff);
-        let d = diff.norm();
-        sum += renormalised(d, d0);
-        let next = if d > 0.0 {
-            a.y() + diff * (d0 / d)
-        } else {
-            a.y() + dir * d0
-        };
-        b.jump_to(sys, t, next);
-    }
-    Ok(sum / (periods as f64 * period))
+    Ok(dir / norm)
 }
 
-/// ln(d / d0), with trajectories that merged to rounding counted as a strong contraction.
-fn renormalised(d: f64, d0: f64) -> f64 {
-    (d.max(f64::MIN_POSITIVE) / d0).ln()
+/// One Benettin renormalisation of twin `b` against `a`: ln(d / d0) of their (projected)
+/// separation d, and b's new state at distance d0 from a along it. Trajectories that merged
+/// to rounding count as a strong contraction and restart along `dir`.
+fn renormalise<const N: usize>(
+    a: &Vector<N>,
+    b: &Vector<N>,
+    d0: f64,
+    dir: &Vector<N>,
+    project: impl Fn(&mut Vector<N>),
+) -> (f64, Vector<N>) {
+    let mut diff = b - a;
+    project(&mut diff);
+    let d = diff.norm();
+    let next = if d > 0.0 { a + diff * (d0 / d) } else { a + dir * d0 };
+    ((d.max(f64::MIN_POSITIVE) / d0).ln(), next)
 }
 
 /// How a response is classified.

@@ -115,6 +115,13 @@ impl ImpactCount {
     }
 }
 
+fn check_point(tau: f64, y: &State) -> Result<()> {
+    if !tau.is_finite() || y.iter().any(|v| !v.is_finite()) {
+        return Err(Error::InvalidArgument("state and time must be finite".into()));
+    }
+    Ok(())
+}
+
 /// Continuation state of a [`Simulation`] (see [`Simulation::snapshot`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimSnapshot {
@@ -213,18 +220,14 @@ impl Simulation {
 
     /// Moves to a new point (restored snapshot, new initial condition).
     pub fn set_state(&mut self, tau: f64, y: State) -> Result<()> {
-        if !tau.is_finite() || y.iter().any(|v| !v.is_finite()) {
-            return Err(Error::InvalidArgument("state and time must be finite".into()));
-        }
+        check_point(tau, &y)?;
         self.solver.reset(&self.model, tau, y);
         Ok(())
     }
 
     /// Moves to a nearby point keeping the solver's step size (for a renormalised twin).
     pub fn nudge_state(&mut self, tau: f64, y: State) -> Result<()> {
-        if !tau.is_finite() || y.iter().any(|v| !v.is_finite()) {
-            return Err(Error::InvalidArgument("state and time must be finite".into()));
-        }
+        check_point(tau, &y)?;
         self.solver.jump_to(&self.model, tau, y);
         Ok(())
     }
@@ -233,14 +236,23 @@ impl Simulation {
         self.impacts = ImpactCount::default();
     }
 
-    /// Changes the operating point (torques, speed, ...) at the current time, keeping the
-    /// mesh phase continuous. The reference frequency ω_n must not change, since the state
-    /// is scaled by it.
+    /// Changes the operating point (torques, speed, damping, excitation) at the current time,
+    /// keeping the mesh phase continuous. What gives the state its meaning must stay: the
+    /// scales ω_n and b_c, the geometry (R1, R2, the direction cosines) and the formulation.
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
-        let new_wn = params.omega_n();
-        if (new_wn - self.model.groups().omega_n).abs() > 1e-12 * new_wn {
+        let (before, after) = (self.model.groups(), params.groups()?);
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+        let kept = same(before.omega_n, after.omega_n)
+            && same(before.bc, after.bc)
+            && same(before.r1, after.r1)
+            && same(before.r2, after.r2)
+            && same(before.a1, after.a1)
+            && same(before.a2, after.a2)
+            && params.formulation == self.model.formulation();
+        if !kept {
             return Err(Error::InvalidArgument(
-                "the reference frequency omega_n (mesh stiffness / worm mass) cannot change during a run".into(),
+                "omega_n, the characteristic length, the geometry and the formulation cannot change during a run"
+                    .into(),
             ));
         }
         let mut model = self.model.clone();

@@ -105,23 +105,9 @@ impl Stepper {
         Ok(())
     }
 
-    /// New parameters from the current time on. Only values that leave the time and length
-    /// scales alone (inputs, damping, excitation) may change; see [`Simulation::set_params`].
+    /// New parameters from the current time on (see [`Simulation::set_params`] for what
+    /// may change).
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
-        let before = self.sim.model().groups();
-        let after = params.groups()?;
-        let same_scale = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
-        let geometry_kept = same_scale(before.bc, after.bc)
-            && same_scale(before.r1, after.r1)
-            && same_scale(before.r2, after.r2)
-            && same_scale(before.a1, after.a1)
-            && same_scale(before.a2, after.a2)
-            && params.formulation == self.params.formulation;
-        if !geometry_kept {
-            return Err(Error::InvalidArgument(
-                "geometry, characteristic length and formulation cannot change during a run".into(),
-            ));
-        }
         self.sim.set_params(params)?;
         self.params = params.clone();
         Ok(())

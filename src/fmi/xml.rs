@@ -4,7 +4,7 @@
 //! a file with serde_xml_rs and lists every difference from the table; the tests and
 //! `fmu-pack` both run it.
 
-use super::variables::{Binding, Causality, Kind, Variability, Variable, index_of, variables};
+use super::variables::{Causality, Kind, Variable, index_of, variables};
 use serde::Deserialize;
 use std::fmt::Write;
 use std::sync::OnceLock;
@@ -434,17 +434,4 @@ pub fn check_model_description(xml: &str) -> Vec<String> {
         listed(&md.model_structure.initial_unknowns) == Some(outputs)
     );
     diffs
-}
-
-/// Variability helpers used by the FMI layer.
-pub fn is_settable_after_init(v: &Variable) -> bool {
-    v.causality == Causality::Input || v.variability == Variability::Tunable
-}
-
-/// True for variables bound to a model parameter row.
-pub fn param_row(v: &Variable) -> Option<usize> {
-    match v.binding {
-        Binding::Param(i) => Some(i),
-        _ => None,
-    }
 }

@@ -257,9 +257,7 @@ impl<const N: usize> Dopri5<N> {
     /// Re-initialises after the right-hand side changed discontinuously at the current
     /// point (new inputs): recomputes `f`, the switching-function signs and the first step.
     pub fn restart<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
-        sys.rhs(self.t, &self.y, &mut self.k1);
-        self.stats.rhs_evals += 1;
-        self.refresh_signs(sys, None);
+        self.evaluate_point(sys);
         self.facold = 1e-4;
         self.ln_facold = LN_FACOLD_MIN;
         self.last_rejected = false;
@@ -267,6 +265,14 @@ impl<const N: usize> Dopri5<N> {
             Some(h) => h.min(self.opts.h_max),
             None => self.initial_step(sys),
         };
+    }
+
+    /// f, the switching functions and their signs at the current point; the interpolant
+    /// shrinks to the point.
+    fn evaluate_point<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
+        sys.rhs(self.t, &self.y, &mut self.k1);
+        self.stats.rhs_evals += 1;
+        self.refresh_signs(sys, None);
         self.dense = DenseStep::point(self.t, &self.y);
     }
 
@@ -275,10 +281,7 @@ impl<const N: usize> Dopri5<N> {
     pub fn jump_to<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t: f64, y: Vector<N>) {
         self.t = t;
         self.y = y;
-        sys.rhs(self.t, &self.y, &mut self.k1);
-        self.stats.rhs_evals += 1;
-        self.refresh_signs(sys, None);
-        self.dense = DenseStep::point(self.t, &self.y);
+        self.evaluate_point(sys);
     }
 
     /// Moves the solver to a new point (for example a restored snapshot) and restarts.
@@ -309,9 +312,9 @@ impl<const N: usize> Dopri5<N> {
         }
         self.t = snap.t;
         self.y = snap.y;
-        sys.rhs(self.t, &self.y, &mut self.k1);
-        self.stats.rhs_evals += 1;
-        sys.event_functions(self.t, &self.y, &mut self.g_now);
+        self.evaluate_point(sys);
+        // The side of each surface is the snapshot's (it may differ from the signs of g by
+        // rounding right after a located crossing).
         self.g_sign.copy_from_slice(&snap.g_sign);
         self.h = snap.h;
         self.facold = snap.facold;
@@ -321,7 +324,6 @@ impl<const N: usize> Dopri5<N> {
             LN_FACOLD_MIN
         };
         self.last_rejected = snap.last_rejected;
-        self.dense = DenseStep::point(self.t, &self.y);
         Ok(())
     }
 
@@ -572,13 +574,10 @@ impl<const N: usize> Dopri5<N> {
             return None;
         }
         let tol = self.opts.event_time_tol * dense.t0.abs().max(1.0);
-        // Bracket per surface: (theta_left, g_left, theta_right, g_right) of the first sign change.
         let mut best: Option<EventHit> = None;
         // g at the left end of the current sample interval, per surface.
         self.root_buf.copy_from_slice(&self.g_now);
-        let mut g_left = std::mem::take(&mut self.root_buf);
         let mut th_left = 0.0;
-        let mut found = [false; 64];
         for &th in &EVENT_SAMPLES {
             let (t, y) = if th == 1.0 {
                 (dense.t_end(), *y1)
@@ -587,16 +586,12 @@ impl<const N: usize> Dopri5<N> {
             };
             sys.event_functions(t, &y, &mut self.g_buf);
             for k in 0..n {
-                if found[k] {
-                    continue;
-                }
                 let g = self.g_buf[k];
                 let expected = self.g_sign[k];
                 if g * expected < 0.0 {
-                    found[k] = true;
                     // Left end keeps the side we were on (a signed zero at the start).
-                    let gl = if g_left[k] * expected > 0.0 {
-                        g_left[k]
+                    let gl = if self.root_buf[k] * expected > 0.0 {
+                        self.root_buf[k]
                     } else {
                         expected * f64::MIN_POSITIVE
                     };
@@ -627,7 +622,7 @@ impl<const N: usize> Dopri5<N> {
                         });
                     }
                 } else {
-                    g_left[k] = g;
+                    self.root_buf[k] = g;
                 }
             }
             th_left = th;
@@ -636,7 +631,6 @@ impl<const N: usize> Dopri5<N> {
                 break;
             }
         }
-        self.root_buf = g_left;
         best
     }
 }
