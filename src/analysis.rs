@@ -237,12 +237,12 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
 
 // ---------------------------------------------------------------- generic tools
 
-use crate::ode::{Dopri5, Dopri5Options, OdeSystem, Vector};
+use crate::ode::{OdeSystem, Solver, SolverOptions, Vector};
 
 /// Integrates `sys` to exactly `t_end` (the last step lands on it).
 pub fn integrate_to<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
-    solver: &mut Dopri5<N>,
+    solver: &mut Solver<N>,
     t_end: f64,
     max_steps: u64,
 ) -> Result<()> {
@@ -270,9 +270,9 @@ pub fn poincare_section<S: OdeSystem<N> + ?Sized, const N: usize>(
     period: f64,
     transient: u32,
     record: u32,
-    opts: Dopri5Options<N>,
-) -> Result<(Vec<Vector<N>>, Dopri5<N>)> {
-    let mut s = Dopri5::new(sys, t0, y0, opts)?;
+    opts: SolverOptions<N>,
+) -> Result<(Vec<Vector<N>>, Solver<N>)> {
+    let mut s = Solver::new(sys, t0, y0, opts)?;
     integrate_to(sys, &mut s, t0 + transient as f64 * period, u64::MAX)?;
     let times: Vec<f64> = (1..=record).map(|k| t0 + (transient + k) as f64 * period).collect();
     let end = *times.last().unwrap_or(&s.t());
@@ -303,7 +303,7 @@ pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
     periods: u32,
     d0: f64,
     project: impl Fn(&mut Vector<N>),
-    opts: &Dopri5Options<N>,
+    opts: &SolverOptions<N>,
 ) -> Result<f64> {
     if !(d0.is_finite() && d0 > 0.0) || periods == 0 || period.is_nan() || period <= 0.0 {
         return Err(Error::InvalidArgument(
@@ -311,8 +311,8 @@ pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
         ));
     }
     let dir = twin_direction(&project)?;
-    let mut a = Dopri5::new(sys, t0, y0, opts.clone())?;
-    let mut b = Dopri5::new(sys, t0, y0 + dir * d0, opts.clone())?;
+    let mut a = Solver::new(sys, t0, y0, opts.clone())?;
+    let mut b = Solver::new(sys, t0, y0 + dir * d0, opts.clone())?;
     let mut sum = 0.0;
     for k in 1..=periods {
         let t = t0 + k as f64 * period;

@@ -20,6 +20,7 @@ pub mod ode;
 pub mod params;
 pub mod sim;
 pub mod stepper;
+pub mod trig;
 
 pub use error::{Error, Result};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};

@@ -19,6 +19,7 @@
 use crate::error::Result;
 use crate::ode::{OdeSystem, Vector};
 use crate::params::{Formulation, Groups, Params};
+use std::cell::Cell;
 
 pub const DOF: usize = 8;
 pub const STATE_DIM: usize = 16;
@@ -170,6 +171,10 @@ pub struct WormGearModel {
     /// excitation stays continuous.
     phase0: f64,
     tau0: f64,
+    /// (τ, cos, sin) of the phase at the last τ asked for. Dormand–Prince's last two stages
+    /// and the step-end event sample share one τ, so this saves two of every nine phase
+    /// evaluations. It holds exactly what recomputation gives, so no result depends on it.
+    phase_memo: Cell<(f64, f64, f64)>,
 }
 
 impl WormGearModel {
@@ -229,6 +234,7 @@ impl WormGearModel {
             sin_psi1,
             phase0: 0.0,
             tau0: 0.0,
+            phase_memo: Cell::new((f64::NAN, 1.0, 0.0)),
         })
     }
 
@@ -260,6 +266,7 @@ impl WormGearModel {
     pub fn set_phase_anchor(&mut self, phase0: f64, tau0: f64) {
         self.phase0 = phase0;
         self.tau0 = tau0;
+        self.phase_memo.set((f64::NAN, 1.0, 0.0));
     }
 
     /// Replaces the operating point (torques, speed) at time `tau`, keeping the mesh phase
@@ -297,7 +304,12 @@ impl WormGearModel {
 
     #[inline]
     fn cos_sin(&self, tau: f64) -> (f64, f64) {
-        let (s, c) = self.phase(tau).sin_cos();
+        let (t, c, s) = self.phase_memo.get();
+        if t == tau {
+            return (c, s);
+        }
+        let (s, c) = crate::trig::sin_cos(self.phase(tau));
+        self.phase_memo.set((tau, c, s));
         (c, s)
     }
 
@@ -425,6 +437,25 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
 
     fn event_count(&self) -> usize {
         EVENT_COUNT
+    }
+
+    #[inline]
+    fn event_function(&self, k: usize, tau: f64, y: &State, _scratch: &mut [f64]) -> f64 {
+        // Only the mesh surfaces need the excitation phase.
+        match k {
+            0 | 1 => {
+                let (xn, _) = self.mesh(y, self.cos_sin(tau));
+                if k == 0 { xn - self.groups.b } else { xn + self.groups.b }
+            }
+            _ => {
+                let j = (k - 2) / 2;
+                if k.is_multiple_of(2) {
+                    y[j] - self.groups.bj
+                } else {
+                    y[j] + self.groups.bj
+                }
+            }
+        }
     }
 
     #[inline]

@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::{Contact, Outputs, STATE_DIM, SiState, State, Surface, WormGearModel};
-use crate::ode::{Direction, Dopri5, Dopri5Options, SolverSnapshot, SolverStats};
+use crate::ode::{Direction, EventSet, Method, Solver, SolverOptions, SolverSnapshot, SolverStats};
 use crate::params::Params;
 use std::f64::consts::TAU;
 
@@ -26,7 +26,14 @@ pub struct SimOptions {
     pub divergence_bound: f64,
     /// Keep a log of contact events (impact counters are kept either way).
     pub record_events: bool,
+    /// The Runge–Kutta pair; `None` chooses by the tolerance: DOP853 when
+    /// `rtol <` [`DOP853_BELOW_RTOL`], Dormand–Prince 5(4) otherwise.
+    pub method: Option<Method>,
 }
+
+/// Below this relative tolerance DOP853 needs fewer evaluations per forcing period than
+/// Dormand–Prince 5(4) on the gear (measured by `benches/sweep.py`'s work-precision table).
+pub const DOP853_BELOW_RTOL: f64 = 3e-9;
 
 impl Default for SimOptions {
     fn default() -> Self {
@@ -38,6 +45,7 @@ impl Default for SimOptions {
             max_steps: 50_000_000,
             divergence_bound: 1e10,
             record_events: true,
+            method: None,
         }
     }
 }
@@ -62,8 +70,17 @@ impl SimOptions {
         self.solver_options(1.0).validate()
     }
 
-    fn solver_options(&self, omega: f64) -> Dopri5Options<STATE_DIM> {
-        let mut o = Dopri5Options::uniform(self.rtol, self.atol);
+    /// The pair that integrates: the chosen one, or the cheaper one at this tolerance.
+    pub fn resolved_method(&self) -> Method {
+        self.method.unwrap_or(if self.rtol < DOP853_BELOW_RTOL {
+            Method::Dop853
+        } else {
+            Method::Dopri5
+        })
+    }
+
+    fn solver_options(&self, omega: f64) -> SolverOptions<STATE_DIM> {
+        let mut o = SolverOptions::uniform(self.rtol, self.atol).with_method(self.resolved_method());
         o.h_max = self.h_max(omega);
         o.divergence_bound = self.divergence_bound;
         o
@@ -141,7 +158,7 @@ impl SimSnapshot {
 #[derive(Clone, Debug)]
 pub struct Simulation {
     model: WormGearModel,
-    solver: Dopri5<STATE_DIM>,
+    solver: Solver<STATE_DIM>,
     opts: SimOptions,
     events: Vec<ContactEvent>,
     impacts: ImpactCount,
@@ -163,7 +180,7 @@ impl Simulation {
 
     pub fn from_model(model: WormGearModel, opts: &SimOptions, tau0: f64, y0: State) -> Result<Self> {
         opts.validate()?;
-        let solver = Dopri5::new(&model, tau0, y0, opts.solver_options(model.omega()))?;
+        let solver = Solver::new(&model, tau0, y0, opts.solver_options(model.omega()))?;
         Ok(Self {
             model,
             solver,
@@ -267,7 +284,7 @@ impl Simulation {
     pub fn set_options(&mut self, opts: &SimOptions) -> Result<()> {
         opts.validate()?;
         let snap = self.solver.snapshot();
-        let mut solver = Dopri5::new(&self.model, snap.t, snap.y, opts.solver_options(self.model.omega()))?;
+        let mut solver = Solver::new(&self.model, snap.t, snap.y, opts.solver_options(self.model.omega()))?;
         solver.restore(&self.model, &SimSnapshot::clamp_h(snap, opts.h_max(self.model.omega())))?;
         self.solver = solver;
         self.opts = opts.clone();
@@ -300,19 +317,21 @@ impl Simulation {
         Ok(())
     }
 
-    fn record(&mut self, ev: crate::ode::EventHit) {
-        let e = ContactEvent {
-            tau: ev.t,
-            surface: Surface::from_index(ev.index),
-            direction: ev.direction,
-        };
-        match e.impact() {
-            Some(Contact::DriveSide) => self.impacts.drive_side += 1,
-            Some(Contact::BackSide) => self.impacts.back_side += 1,
-            _ => {}
-        }
-        if self.opts.record_events {
-            self.events.push(e);
+    fn record(&mut self, set: &EventSet) {
+        for ev in set.hits() {
+            let e = ContactEvent {
+                tau: ev.t,
+                surface: Surface::from_index(ev.index),
+                direction: ev.direction,
+            };
+            match e.impact() {
+                Some(Contact::DriveSide) => self.impacts.drive_side += 1,
+                Some(Contact::BackSide) => self.impacts.back_side += 1,
+                _ => {}
+            }
+            if self.opts.record_events {
+                self.events.push(e);
+            }
         }
     }
 
@@ -357,8 +376,8 @@ impl Simulation {
             }
             let out = self.solver.step(&self.model, tau_end)?;
             steps += 1;
-            if let Some(ev) = out.event {
-                self.record(ev);
+            if let Some(set) = &out.events {
+                self.record(set);
             }
             let dense = self.solver.dense();
             while next < times.len() && times[next] <= out.t_end {

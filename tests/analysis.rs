@@ -7,7 +7,7 @@ use wormgear::analysis::{
 };
 use wormgear::bifurcation::{Branch, Kind, SweepPoint, chaotic_intervals, detect};
 use wormgear::model::State;
-use wormgear::ode::{Dopri5Options, OdeSystem, Vector};
+use wormgear::ode::{OdeSystem, SolverOptions, Vector};
 use wormgear::{Params, SimOptions, Simulation};
 
 /// x'' + 0.3 x' - x + x^3 = gamma cos(1.2 t).
@@ -25,7 +25,7 @@ impl OdeSystem<2> for Duffing {
 fn duffing_motion(gamma: f64) -> (Motion, f64) {
     let sys = Duffing { gamma };
     let period = std::f64::consts::TAU / 1.2;
-    let opts = Dopri5Options::uniform(1e-10, 1e-12);
+    let opts = SolverOptions::uniform(1e-10, 1e-12);
     let (sec, _) = poincare_section(&sys, 0.0, Vector::<2>::new(1.0, 0.0), period, 500, 200, opts.clone()).unwrap();
     let pts: Vec<[f64; 2]> = sec.iter().map(|v| [v[0], v[1]]).collect();
     let n = detect_period(&pts, 16, 1e-4, None);

@@ -3,7 +3,7 @@
 mod common;
 use common::loglog_slope;
 use wormgear::Error;
-use wormgear::ode::{Direction, Dopri5, Dopri5Options, OdeSystem, Vector, dp5_fixed, rk4_fixed};
+use wormgear::ode::{Direction, OdeSystem, Solver, SolverOptions, Vector, dp5_fixed, rk4_fixed};
 
 /// Damped oscillator x'' + 2ζ x' + x = 0 (smooth, linear, analytic solution).
 struct Damped {
@@ -61,10 +61,10 @@ fn dense_output_has_local_error_of_order_5() {
     let hs = [0.4, 0.2, 0.1, 0.05];
     let mut errs = Vec::new();
     for &h in &hs {
-        let mut opts = Dopri5Options::<2>::uniform(0.5, 1.0);
+        let mut opts = SolverOptions::<2>::uniform(0.5, 1.0);
         opts.h_init = Some(h);
         opts.h_max = h;
-        let mut s = Dopri5::new(&sys, 0.0, sys.exact(0.0), opts).unwrap();
+        let mut s = Solver::new(&sys, 0.0, sys.exact(0.0), opts).unwrap();
         let out = s.step(&sys, 10.0).unwrap();
         assert!((out.t_end - h).abs() < 1e-15);
         let worst = [0.3, 0.5, 0.7]
@@ -85,7 +85,7 @@ fn adaptive_error_follows_the_tolerance() {
     let sys = Damped { zeta: 0.05 };
     let mut last = f64::INFINITY;
     for rtol in [1e-6, 1e-8, 1e-10] {
-        let mut s = Dopri5::new(&sys, 0.0, sys.exact(0.0), Dopri5Options::uniform(rtol, rtol * 1e-2)).unwrap();
+        let mut s = Solver::new(&sys, 0.0, sys.exact(0.0), SolverOptions::uniform(rtol, rtol * 1e-2)).unwrap();
         while s.t() < 20.0 {
             s.step(&sys, 20.0).unwrap();
         }
@@ -135,19 +135,20 @@ fn events_are_located_at_the_analytic_crossing_times() {
         (t3, 1, Direction::Rising),
         (t4, 0, Direction::Rising),
     ];
-    let mut s = Dopri5::new(
+    let mut s = Solver::new(
         &sys,
         0.0,
         Vector::<2>::new(b + a, 0.0),
-        Dopri5Options::uniform(1e-12, 1e-14),
+        SolverOptions::uniform(1e-12, 1e-14),
     )
     .unwrap();
     let mut hits = Vec::new();
     while s.t() < t4 + 0.5 {
         let out = s.step(&sys, t4 + 0.5).unwrap();
-        if let Some(ev) = out.event {
-            assert_eq!(out.t_end, ev.t, "the step ends at the event");
-            hits.push(ev);
+        if let Some(set) = out.events {
+            assert_eq!(out.t_end, set.t, "the step ends at the event");
+            assert_eq!(set.len(), 1, "one surface at a time here");
+            hits.extend(set.hits());
         }
     }
     assert_eq!(hits.len(), 4, "{hits:?}");
@@ -165,11 +166,11 @@ fn events_are_located_at_the_analytic_crossing_times() {
 fn a_step_never_straddles_a_kink() {
     // Coarse tolerance: steps are long, but each still ends at the crossing.
     let sys = Clearance { b: 0.5 };
-    let mut s = Dopri5::new(
+    let mut s = Solver::new(
         &sys,
         0.0,
         Vector::<2>::new(1.5, 0.0),
-        Dopri5Options::uniform(1e-4, 1e-6),
+        SolverOptions::uniform(1e-4, 1e-6),
     )
     .unwrap();
     let mut prev_side = (s.y()[0] - 0.5).signum();
@@ -186,14 +187,14 @@ fn a_step_never_straddles_a_kink() {
             out.t_start,
             out.t_end
         );
-        if out.event.is_none() {
+        if out.events.is_none() {
             assert_eq!(signs[0], prev_side);
         }
         prev_side = (s.y()[0] - 0.5).signum();
-        if let Some(ev) = out.event
-            && ev.index == 0
-        {
-            prev_side = if ev.direction == Direction::Rising { 1.0 } else { -1.0 };
+        for ev in out.events.iter().flat_map(|set| set.hits()) {
+            if ev.index == 0 {
+                prev_side = if ev.direction == Direction::Rising { 1.0 } else { -1.0 };
+            }
         }
     }
 }
@@ -210,11 +211,11 @@ impl OdeSystem<1> for Explode {
 #[test]
 fn finite_time_blow_up_is_a_typed_error() {
     // y' = y², y(0) = 1 blows up at t = 1.
-    let mut s = Dopri5::new(
+    let mut s = Solver::new(
         &Explode,
         0.0,
         Vector::<1>::new(1.0),
-        Dopri5Options::uniform(1e-8, 1e-10),
+        SolverOptions::uniform(1e-8, 1e-10),
     )
     .unwrap();
     let mut steps = 0;
@@ -244,18 +245,18 @@ fn bad_options_and_arguments_are_rejected() {
         (1e-6, 0.0),
         (1e-6, f64::INFINITY),
     ] {
-        let e = Dopri5::new(&sys, 0.0, y0, Dopri5Options::uniform(rtol, atol)).unwrap_err();
+        let e = Solver::new(&sys, 0.0, y0, SolverOptions::uniform(rtol, atol)).unwrap_err();
         assert!(matches!(e, Error::InvalidOption { .. }), "{e}");
     }
-    let e = Dopri5::new(
+    let e = Solver::new(
         &sys,
         0.0,
         Vector::<2>::new(f64::NAN, 0.0),
-        Dopri5Options::uniform(1e-6, 1e-8),
+        SolverOptions::uniform(1e-6, 1e-8),
     )
     .unwrap_err();
     assert!(matches!(e, Error::InvalidArgument(_)));
-    let mut s = Dopri5::new(&sys, 1.0, y0, Dopri5Options::uniform(1e-6, 1e-8)).unwrap();
+    let mut s = Solver::new(&sys, 1.0, y0, SolverOptions::uniform(1e-6, 1e-8)).unwrap();
     assert!(matches!(s.step(&sys, 0.5), Err(Error::InvalidArgument(_))));
     assert_eq!(s.t(), 1.0);
 }

@@ -17,6 +17,7 @@
 use super::slave::{Slave, SolverSettings};
 use crate::model::STATE_DIM;
 use crate::ode::SolverSnapshot;
+use crate::ode::controller::ControllerState;
 use crate::params::{Formulation, PARAMETERS, Params};
 use crate::sim::{ImpactCount, SimSnapshot};
 use crate::stepper::{Stepper, StepperSnapshot};
@@ -173,10 +174,10 @@ fn write_payload(w: &mut Writer, s: &Slave) {
             w.f64(*v);
         }
         w.f64(so.h);
-        w.f64(so.facold);
-        w.bool(so.last_rejected);
-        w.u32(so.g_sign.len() as u32);
-        for g in &so.g_sign {
+        w.f64(so.controller.err_prev);
+        w.bool(so.controller.last_rejected);
+        w.u32(so.signs.len() as u32);
+        for g in &so.signs {
             w.f64(*g);
         }
         w.u64(snap.sim.impacts.drive_side);
@@ -211,8 +212,10 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
             y[i] = r.finite()?;
         }
         let h = r.finite()?;
-        let facold = r.finite()?;
-        let last_rejected = r.bool()?;
+        let controller = ControllerState {
+            err_prev: r.finite()?,
+            last_rejected: r.bool()?,
+        };
         let n = r.u32()? as usize;
         if n != crate::model::EVENT_COUNT {
             return Err(format!("{n} switching functions in the state"));
@@ -235,9 +238,8 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
                     t: tau,
                     y,
                     h,
-                    facold,
-                    last_rejected,
-                    g_sign,
+                    controller,
+                    signs: g_sign,
                 },
                 impacts,
                 phase_anchor,

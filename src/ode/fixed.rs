@@ -1,7 +1,8 @@
 //! Fixed-step integrators: classical RK4 (the comparison peer of the benchmarks) and the
-//! DP5 tableau at a fixed step (for convergence-order tests). Neither locates events.
+//! two adaptive methods' tableaux at a fixed step (for convergence-order tests). None
+//! locates events.
 
-use super::{OdeSystem, Vector, dp5_step};
+use super::{OdeSystem, Vector, dop853, dopri5};
 
 /// Integrates from `t0` to `t1` in `steps` equal classical RK4 steps.
 pub fn rk4_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
@@ -32,14 +33,14 @@ pub fn rk4_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
     y
 }
 
-/// Integrates from `t0` to `t1` in `steps` equal Dormand–Prince 5th-order steps
-/// (no error control, no events).
-pub fn dp5_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
+/// `steps` equal steps of a method given as one FSAL step function.
+fn fixed_fsal<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
     t0: f64,
     y0: &Vector<N>,
     t1: f64,
     steps: usize,
+    step: impl Fn(&S, f64, &Vector<N>, &Vector<N>, f64) -> (Vector<N>, Vector<N>),
 ) -> Vector<N> {
     let steps = steps.max(1);
     let h = (t1 - t0) / steps as f64;
@@ -47,9 +48,35 @@ pub fn dp5_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
     let mut k1 = Vector::<N>::zeros();
     sys.rhs(t0, &y, &mut k1);
     for i in 0..steps {
-        let s = dp5_step(sys, t0 + i as f64 * h, &y, &k1, h);
-        y = s.y1;
-        k1 = s.k7;
+        (y, k1) = step(sys, t0 + i as f64 * h, &y, &k1, h);
     }
     y
+}
+
+/// Integrates from `t0` to `t1` in `steps` equal Dormand–Prince 5th-order steps.
+pub fn dp5_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    y0: &Vector<N>,
+    t1: f64,
+    steps: usize,
+) -> Vector<N> {
+    fixed_fsal(sys, t0, y0, t1, steps, |s, t, y, k, h| {
+        let r = dopri5::step(s, t, y, k, h);
+        (r.y1, r.k7)
+    })
+}
+
+/// Integrates from `t0` to `t1` in `steps` equal DOP853 8th-order steps.
+pub fn dop853_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    y0: &Vector<N>,
+    t1: f64,
+    steps: usize,
+) -> Vector<N> {
+    fixed_fsal(sys, t0, y0, t1, steps, |s, t, y, k, h| {
+        let r = dop853::step(s, t, y, k, h);
+        (r.y1, *r.k_end())
+    })
 }

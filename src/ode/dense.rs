@@ -1,0 +1,95 @@
+//! Continuous (dense) output of one accepted step.
+//!
+//! Both methods use Hairer's factorised form: with θ = (t − t0)/h and θ' = 1 − θ,
+//!
+//! ```text
+//! y(θ) = r0 + θ (r1 + θ' (r2 + θ (r3 + θ' (r4 + θ (r5 + θ' (r6 + θ r7))))))
+//! ```
+//!
+//! where r0..r3 make the cubic Hermite interpolant of (y0, f0, y1, f1) and the further
+//! coefficients raise the order: one for Dormand–Prince 5(4) (Shampine's quartic, local
+//! error O(h⁵)), four for DOP853 (order 7). The interpolant matches y and f at both ends,
+//! so it is C¹ across steps.
+
+use super::Vector;
+
+/// Largest number of coefficients (DOP853's degree-7 polynomial).
+const MAX_COEFF: usize = 8;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DenseStep<const N: usize> {
+    pub t0: f64,
+    pub h: f64,
+    len: usize,
+    coeff: [Vector<N>; MAX_COEFF],
+}
+
+impl<const N: usize> DenseStep<N> {
+    /// The interpolant built on the cubic Hermite part of (y0, k1 = f0, y1, k_end = f1)
+    /// and the method's higher-order coefficients `extra`.
+    pub(crate) fn hermite_based(
+        t0: f64,
+        h: f64,
+        y0: &Vector<N>,
+        k1: &Vector<N>,
+        y1: &Vector<N>,
+        k_end: &Vector<N>,
+        extra: &[Vector<N>],
+    ) -> Self {
+        debug_assert!(extra.len() <= MAX_COEFF - 4);
+        let diff = y1 - y0;
+        let bspl = k1 * h - diff;
+        let mut coeff = [Vector::<N>::zeros(); MAX_COEFF];
+        coeff[0] = *y0;
+        coeff[1] = diff;
+        coeff[2] = bspl;
+        coeff[3] = diff - k_end * h - bspl;
+        coeff[4..4 + extra.len()].copy_from_slice(extra);
+        Self {
+            t0,
+            h,
+            len: 4 + extra.len(),
+            coeff,
+        }
+    }
+
+    /// A zero-length step at `(t, y)`.
+    pub(crate) fn point(t: f64, y: &Vector<N>) -> Self {
+        let mut coeff = [Vector::<N>::zeros(); MAX_COEFF];
+        coeff[0] = *y;
+        Self {
+            t0: t,
+            h: 0.0,
+            len: 1,
+            coeff,
+        }
+    }
+
+    pub fn t_end(&self) -> f64 {
+        self.t0 + self.h
+    }
+
+    /// The interpolated state at `t` (meant for `t` inside the step; it extrapolates outside).
+    pub fn eval(&self, t: f64) -> Vector<N> {
+        if self.h == 0.0 {
+            return self.coeff[0];
+        }
+        self.eval_theta((t - self.t0) / self.h)
+    }
+
+    /// The interpolated state at the fraction `th` of the step.
+    #[inline]
+    pub fn eval_theta(&self, th: f64) -> Vector<N> {
+        let th1 = 1.0 - th;
+        let c = &self.coeff;
+        // Unrolled per degree: this runs at every event sample and Illinois iteration.
+        match self.len {
+            5 => c[0] + (c[1] + (c[2] + (c[3] + c[4] * th1) * th) * th1) * th,
+            8 => {
+                let inner = c[4] + (c[5] + (c[6] + c[7] * th) * th1) * th;
+                c[0] + (c[1] + (c[2] + (c[3] + inner * th1) * th) * th1) * th
+            }
+            _ => c[0],
+        }
+    }
+}

@@ -1,0 +1,350 @@
+//! Event location on the switching functions g_k(t, y) of a piecewise-smooth system.
+//!
+//! The locator keeps, for every surface, the side the trajectory is on (`sign`). That side
+//! changes **only** through a located crossing (or a restart), never by re-reading a
+//! switching function that sits a rounding error away from zero: re-reading is what let
+//! two surfaces at the same instant take turns forever.
+//!
+//! After each trial step the switching functions are sampled at θ = 1/3, 2/3 and 1 of the
+//! step (so that a crossing and recrossing inside one step, a grazing, is still seen). In
+//! the first sample interval that shows a sign change, every surface that changed sign is
+//! located by the Illinois iteration; the earliest root t* ends the step.
+//!
+//! Rules that keep this finite:
+//! - **Simultaneous crossings switch together.** Every surface whose root lies within the
+//!   resolvable time `Δ = 16 · time_tol` of t* switches at t*, in one [`EventSet`].
+//! - **A switched surface is not detected again at the same instant.** Its new side is
+//!   recorded even if the state is a rounding error short of the surface, and the next step
+//!   starts from that side.
+//! - **Chattering.** If more than `2 n + 2` consecutive steps (n surfaces) end in events
+//!   shorter than Δ (each surface may switch and, at a tangency, switch back at one instant,
+//!   so fewer are legitimate), the surfaces involved are not located during the next step.
+//!   Their sides are re-read at its end and any change is reported there, one step late.
+//!   Because the right-hand side is continuous across every surface here (a dead zone is
+//!   continuous, only its slope jumps), this costs local accuracy at one kink, never
+//!   correctness, and the error controller still sees the kink.
+
+use super::dense::DenseStep;
+use super::{OdeSystem, Vector};
+
+/// Direction of a switching function's sign change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Direction {
+    /// `g` went from negative to positive.
+    Rising,
+    /// `g` went from positive to negative.
+    Falling,
+}
+
+impl Direction {
+    pub fn sign(self) -> f64 {
+        match self {
+            Direction::Rising => 1.0,
+            Direction::Falling => -1.0,
+        }
+    }
+}
+
+/// A located crossing of switching function `index`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventHit {
+    pub t: f64,
+    pub index: usize,
+    pub direction: Direction,
+}
+
+/// The surfaces that switched together at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventSet {
+    pub t: f64,
+    /// Bit k: surface k switched.
+    pub switched: u64,
+    /// Bit k: surface k switched from negative to positive.
+    pub rising: u64,
+}
+
+impl EventSet {
+    /// The crossings, in surface order.
+    pub fn hits(&self) -> impl Iterator<Item = EventHit> + '_ {
+        (0..64).filter(|k| self.switched >> k & 1 == 1).map(|k| EventHit {
+            t: self.t,
+            index: k,
+            direction: if self.rising >> k & 1 == 1 {
+                Direction::Rising
+            } else {
+                Direction::Falling
+            },
+        })
+    }
+
+    pub fn len(&self) -> u32 {
+        self.switched.count_ones()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.switched == 0
+    }
+}
+
+/// Fractions of a step at which the switching functions are sampled.
+const SAMPLES: [f64; 3] = [1.0 / 3.0, 2.0 / 3.0, 1.0];
+/// The resolvable time, in multiples of the location tolerance.
+const RESOLVABLE: f64 = 16.0;
+/// Most surfaces supported (one bit each in an [`EventSet`]).
+pub const MAX_SURFACES: usize = 64;
+
+#[derive(Clone, Debug)]
+pub(crate) struct EventLocator {
+    /// ±1: the side of every surface the trajectory is on.
+    sign: Vec<f64>,
+    /// g at the current point (the next step's start).
+    g_now: Vec<f64>,
+    /// g at the latest sample (at the step end after a step without event).
+    g_buf: Vec<f64>,
+    /// g at the left end of the current sample interval.
+    g_left: Vec<f64>,
+    scratch: Vec<f64>,
+    /// Consecutive event steps shorter than the resolvable time, and who fired in them.
+    burst: u32,
+    burst_mask: u64,
+    /// Surfaces not located during the current step (chattering).
+    masked: u64,
+    /// How often the chattering rule was applied.
+    pub chatter_resolutions: u64,
+}
+
+impl EventLocator {
+    pub fn new(n: usize) -> Self {
+        Self {
+            sign: vec![1.0; n],
+            g_now: vec![0.0; n],
+            g_buf: vec![0.0; n],
+            g_left: vec![0.0; n],
+            scratch: vec![0.0; n],
+            burst: 0,
+            burst_mask: 0,
+            masked: 0,
+            chatter_resolutions: 0,
+        }
+    }
+
+    pub fn count(&self) -> usize {
+        self.sign.len()
+    }
+
+    pub fn signs(&self) -> &[f64] {
+        &self.sign
+    }
+
+    /// Takes the sides from a snapshot (they may differ from the signs of g by rounding
+    /// right after a located crossing). `g_now` must be current.
+    pub fn set_signs(&mut self, signs: &[f64]) {
+        self.sign.copy_from_slice(signs);
+    }
+
+    /// Re-reads every side at `(t, y)`, after a restart: a surface exactly at zero keeps its
+    /// side. Forgets any chattering history.
+    pub fn reset<S: OdeSystem<N> + ?Sized, const N: usize>(&mut self, sys: &S, t: f64, y: &Vector<N>) {
+        self.evaluate(sys, t, y);
+        for (s, g) in self.sign.iter_mut().zip(&self.g_now) {
+            if *g != 0.0 {
+                *s = g.signum();
+            }
+        }
+        self.burst = 0;
+        self.burst_mask = 0;
+        self.masked = 0;
+    }
+
+    /// g at `(t, y)` into `g_now`, sides unchanged (a renormalised twin keeps its sides).
+    pub fn evaluate<S: OdeSystem<N> + ?Sized, const N: usize>(&mut self, sys: &S, t: f64, y: &Vector<N>) {
+        if !self.sign.is_empty() {
+            sys.event_functions(t, y, &mut self.g_now);
+        }
+    }
+
+    /// Finds the earliest crossing inside `dense`, whose end state is `y1` (sampled
+    /// exactly, not interpolated). Without one, `g_buf` holds g at `(t_end, y1)`.
+    pub fn locate<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &mut self,
+        sys: &S,
+        dense: &DenseStep<N>,
+        y1: &Vector<N>,
+        time_tol: f64,
+    ) -> Option<EventSet> {
+        let n = self.sign.len();
+        if n == 0 {
+            return None;
+        }
+        let tol = time_tol * dense.t0.abs().max(1.0);
+        let window = RESOLVABLE * tol;
+        self.g_left.copy_from_slice(&self.g_now);
+        let mut th_left = 0.0;
+        for &th in &SAMPLES {
+            let (t, y) = if th == 1.0 {
+                (dense.t_end(), *y1)
+            } else {
+                (dense.t0 + th * dense.h, dense.eval_theta(th))
+            };
+            sys.event_functions(t, &y, &mut self.g_buf);
+            let crossed = |k: usize| self.masked >> k & 1 == 0 && self.g_buf[k] * self.sign[k] < 0.0;
+            if !(0..n).any(crossed) {
+                self.g_left.copy_from_slice(&self.g_buf);
+                th_left = th;
+                continue;
+            }
+            let mut roots = [f64::INFINITY; MAX_SURFACES];
+            let mut first = f64::INFINITY;
+            for k in 0..n {
+                let g = self.g_buf[k];
+                let expected = self.sign[k];
+                if self.masked >> k & 1 == 1 || g * expected >= 0.0 {
+                    continue;
+                }
+                // The left end is on the recorded side by the invariant, even when g there
+                // is a rounding error short of (or exactly on) the surface.
+                let gl = if self.g_left[k] * expected > 0.0 {
+                    self.g_left[k]
+                } else {
+                    expected * f64::MIN_POSITIVE
+                };
+                let scratch = &mut self.scratch;
+                let th_root = illinois(
+                    |x| sys.event_function(k, dense.t0 + x * dense.h, &dense.eval_theta(x), scratch),
+                    th_left,
+                    gl,
+                    th,
+                    g,
+                    tol / dense.h,
+                );
+                roots[k] = dense.t0 + th_root * dense.h;
+                first = first.min(roots[k]);
+            }
+            // Roots in later sample intervals cannot be earlier than these.
+            let mut set = EventSet {
+                t: first,
+                switched: 0,
+                rising: 0,
+            };
+            for (k, r) in roots.iter().enumerate().take(n) {
+                if *r <= first + window {
+                    set.switched |= 1 << k;
+                    if self.sign[k] < 0.0 {
+                        set.rising |= 1 << k;
+                    }
+                }
+            }
+            return Some(set);
+        }
+        None
+    }
+
+    /// Ends a step without a located event at `(t1, y1)`: `g_buf` (from [`locate`]) becomes
+    /// current. Surfaces that were masked for chattering are re-read; a changed side is
+    /// reported as a crossing at `t1`.
+    pub fn finish_step(&mut self, t1: f64) -> Option<EventSet> {
+        std::mem::swap(&mut self.g_now, &mut self.g_buf);
+        self.burst = 0;
+        self.burst_mask = 0;
+        self.take_masked(t1)
+    }
+
+    /// Ends a step at a located event, at the point `(t, y)` the step was retaken to:
+    /// switches the surfaces of `set` and applies the chattering rule. `step_len` is the
+    /// length of the step that ended there. Returns `set` with any masked surface whose side
+    /// changed added to it.
+    pub fn finish_event<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &mut self,
+        sys: &S,
+        y: &Vector<N>,
+        mut set: EventSet,
+        step_len: f64,
+        time_tol: f64,
+    ) -> EventSet {
+        self.evaluate(sys, set.t, y);
+        for k in 0..self.sign.len() {
+            if set.switched >> k & 1 == 1 {
+                self.sign[k] = -self.sign[k];
+            }
+        }
+        if let Some(extra) = self.take_masked(set.t) {
+            set.switched |= extra.switched;
+            set.rising |= extra.rising;
+        }
+        let resolvable = RESOLVABLE * time_tol * set.t.abs().max(1.0);
+        if step_len <= resolvable {
+            self.burst += 1;
+            self.burst_mask |= set.switched;
+            if self.burst as usize > 2 * self.sign.len() + 2 {
+                self.masked = self.burst_mask;
+                self.burst = 0;
+                self.burst_mask = 0;
+                self.chatter_resolutions += 1;
+            }
+        } else {
+            self.burst = 0;
+            self.burst_mask = 0;
+        }
+        set
+    }
+
+    /// Re-reads the sides of the masked surfaces from `g_now` and unmasks them.
+    fn take_masked(&mut self, t: f64) -> Option<EventSet> {
+        if self.masked == 0 {
+            return None;
+        }
+        let mut set = EventSet {
+            t,
+            switched: 0,
+            rising: 0,
+        };
+        for k in 0..self.sign.len() {
+            let g = self.g_now[k];
+            if self.masked >> k & 1 == 1 && g * self.sign[k] < 0.0 {
+                set.switched |= 1 << k;
+                if g > 0.0 {
+                    set.rising |= 1 << k;
+                }
+                self.sign[k] = g.signum();
+            }
+        }
+        self.masked = 0;
+        (!set.is_empty()).then_some(set)
+    }
+}
+
+/// Illinois (modified regula falsi) on a bracket `[a, b]` with `fa`, `fb` of opposite
+/// signs. Returns a point on the `b` side of the root (the post-crossing side) within `tol`.
+pub fn illinois(mut f: impl FnMut(f64) -> f64, mut a: f64, mut fa: f64, mut b: f64, mut fb: f64, tol: f64) -> f64 {
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if (b - a).abs() <= tol {
+            break;
+        }
+        let mut c = (a * fb - b * fa) / (fb - fa);
+        if !(c > a.min(b) && c < a.max(b)) {
+            c = 0.5 * (a + b);
+        }
+        let fc = f(c);
+        if fc == 0.0 {
+            // Exactly on the surface: step a hair past it, onto the new side.
+            return c + (b - c).signum() * tol.min((b - c).abs());
+        }
+        if fc.signum() == fb.signum() {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    b
+}

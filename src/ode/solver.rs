@@ -1,0 +1,519 @@
+//! The adaptive integrator: one accept/reject loop for either Runge–Kutta pair, with the
+//! step-size controller ([`super::controller`]), the dense output ([`super::dense`]) and
+//! event location ([`super::events`]) each in its own module.
+
+use super::controller::{ControllerState, StepController};
+use super::dense::DenseStep;
+use super::events::{EventLocator, EventSet, MAX_SURFACES};
+use super::{OdeSystem, Vector, dop853, dopri5};
+use crate::error::Error;
+
+/// The Runge–Kutta pair.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Dormand–Prince 5(4), 6 evaluations per step, quartic dense output: the choice for
+    /// moderate tolerances.
+    #[default]
+    Dopri5,
+    /// DOP853, order 8 with 5th- and 3rd-order estimates, 12 evaluations per step and 3 more
+    /// for its order-7 dense output: fewer evaluations at tight tolerances.
+    Dop853,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+        }
+    }
+
+    /// The order of the propagated solution (used by the starting-step heuristic).
+    fn order(self) -> i32 {
+        match self {
+            Method::Dopri5 => 5,
+            Method::Dop853 => 8,
+        }
+    }
+
+    fn controller(self) -> StepController {
+        match self {
+            Method::Dopri5 => StepController::new(dopri5::ERROR_ORDER, 0.04),
+            Method::Dop853 => StepController::new(dop853::ERROR_ORDER, 0.0),
+        }
+    }
+}
+
+/// Solver settings. Tolerances are per component.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverOptions<const N: usize> {
+    pub method: Method,
+    pub rtol: Vector<N>,
+    pub atol: Vector<N>,
+    /// Smallest step the controller may propose before the run is declared divergent.
+    /// A value of 0 means "a few ulps of t".
+    pub h_min: f64,
+    /// Largest step (for the gear pair: a fraction of the forcing period).
+    pub h_max: f64,
+    /// First step; `None` lets the solver choose (Hairer's starting-step heuristic).
+    pub h_init: Option<f64>,
+    /// Any state component beyond this magnitude is reported as divergence. The state is
+    /// dimensionless here, so the default 1e10 is far beyond any physical response.
+    pub divergence_bound: f64,
+    /// Event times are located to `event_time_tol * max(1, |t|)`.
+    pub event_time_tol: f64,
+}
+
+impl<const N: usize> SolverOptions<N> {
+    /// The same `rtol` and `atol` for every component, Dormand–Prince 5(4).
+    pub fn uniform(rtol: f64, atol: f64) -> Self {
+        Self {
+            method: Method::Dopri5,
+            rtol: Vector::<N>::repeat(rtol),
+            atol: Vector::<N>::repeat(atol),
+            h_min: 0.0,
+            h_max: f64::INFINITY,
+            h_init: None,
+            divergence_bound: 1e10,
+            event_time_tol: 1e-14,
+        }
+    }
+
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+
+    pub fn validate(&self) -> Result<(), Error> {
+        let bad = |field: &'static str, reason: &str| {
+            Err(Error::InvalidOption {
+                field,
+                reason: reason.to_string(),
+            })
+        };
+        // Below ~100 ulp no step can meet the tolerance; above 1 it means nothing.
+        if self.rtol.iter().any(|r| !r.is_finite() || *r < 1e-14 || *r >= 1.0) {
+            return bad("rtol", "every relative tolerance must be in [1e-14, 1)");
+        }
+        if self.atol.iter().any(|a| !a.is_finite() || *a < 1e-300) {
+            return bad("atol", "every absolute tolerance must be finite and >= 1e-300");
+        }
+        if !(self.h_min.is_finite() && self.h_min >= 0.0) {
+            return bad("h_min", "must be finite and >= 0");
+        }
+        if self.h_max.is_nan() || self.h_max <= self.h_min {
+            return bad("h_max", "must be > h_min");
+        }
+        if let Some(h) = self.h_init
+            && !(h.is_finite() && h > 0.0)
+        {
+            return bad("h_init", "must be finite and > 0");
+        }
+        if self.divergence_bound.is_nan() || self.divergence_bound <= 0.0 {
+            return bad("divergence_bound", "must be > 0");
+        }
+        if !(self.event_time_tol.is_finite() && self.event_time_tol > 0.0) {
+            return bad("event_time_tol", "must be finite and > 0");
+        }
+        Ok(())
+    }
+}
+
+/// What one call to [`Solver::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepOutcome {
+    pub t_start: f64,
+    pub t_end: f64,
+    /// The surfaces that switched at the end of the step (the step was cut short at a
+    /// located crossing, `t_end == events.t`, or a surface masked for chattering changed
+    /// side during it).
+    pub events: Option<EventSet>,
+}
+
+/// Work counters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolverStats {
+    pub rhs_evals: u64,
+    pub accepted: u64,
+    pub rejected: u64,
+    /// Steps that ended at a located crossing.
+    pub events: u64,
+    /// How often the chattering rule of [`super::events`] was applied.
+    pub chatter_resolutions: u64,
+}
+
+/// Everything needed to continue an integration bit for bit: the point, the controller's
+/// memory and the side of every switching surface. `f(t, y)` is recomputed on restore.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverSnapshot<const N: usize> {
+    pub t: f64,
+    pub y: Vector<N>,
+    /// The proposed next step.
+    pub h: f64,
+    pub controller: ControllerState,
+    /// ±1 per switching surface.
+    pub signs: Vec<f64>,
+}
+
+/// A trial step of either method.
+enum Trial<const N: usize> {
+    Dopri5(dopri5::Dp5Step<N>),
+    Dop853(Box<dop853::Dop853Step<N>>),
+}
+
+impl<const N: usize> Trial<N> {
+    fn y1(&self) -> &Vector<N> {
+        match self {
+            Trial::Dopri5(s) => &s.y1,
+            Trial::Dop853(s) => &s.y1,
+        }
+    }
+
+    fn k_end(&self) -> &Vector<N> {
+        match self {
+            Trial::Dopri5(s) => &s.k7,
+            Trial::Dop853(s) => s.k_end(),
+        }
+    }
+}
+
+/// Adaptive explicit Runge–Kutta integrator with dense output and event location.
+#[derive(Clone, Debug)]
+pub struct Solver<const N: usize> {
+    opts: SolverOptions<N>,
+    t: f64,
+    y: Vector<N>,
+    /// `f(t, y)`: first stage of the next step (FSAL).
+    k1: Vector<N>,
+    /// Proposed size of the next step.
+    h: f64,
+    controller: StepController,
+    dense: DenseStep<N>,
+    events: EventLocator,
+    stats: SolverStats,
+}
+
+impl<const N: usize> Solver<N> {
+    pub fn new<S: OdeSystem<N> + ?Sized>(
+        sys: &S,
+        t0: f64,
+        y0: Vector<N>,
+        opts: SolverOptions<N>,
+    ) -> Result<Self, Error> {
+        opts.validate()?;
+        if !t0.is_finite() {
+            return Err(Error::InvalidArgument(format!("initial time {t0} is not finite")));
+        }
+        if y0.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidArgument("initial state is not finite".into()));
+        }
+        let n_ev = sys.event_count();
+        if n_ev > MAX_SURFACES {
+            return Err(Error::InvalidArgument(format!(
+                "{n_ev} switching functions; at most {MAX_SURFACES} are supported"
+            )));
+        }
+        let mut s = Self {
+            controller: opts.method.controller(),
+            opts,
+            t: t0,
+            y: y0,
+            k1: Vector::<N>::zeros(),
+            h: 0.0,
+            dense: DenseStep::point(t0, &y0),
+            events: EventLocator::new(n_ev),
+            stats: SolverStats::default(),
+        };
+        s.restart(sys);
+        Ok(s)
+    }
+
+    /// Re-initialises after the right-hand side changed discontinuously at the current
+    /// point (new inputs): recomputes `f`, the sides of the surfaces and the first step.
+    pub fn restart<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
+        self.evaluate_point(sys);
+        self.events.reset(sys, self.t, &self.y);
+        self.controller = self.opts.method.controller();
+        self.h = match self.opts.h_init {
+            Some(h) => h.min(self.opts.h_max),
+            None => self.initial_step(sys),
+        };
+    }
+
+    /// f at the current point; the interpolant shrinks to the point.
+    fn evaluate_point<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
+        sys.rhs(self.t, &self.y, &mut self.k1);
+        self.stats.rhs_evals += 1;
+        self.dense = DenseStep::point(self.t, &self.y);
+    }
+
+    /// Moves to a nearby point without forgetting the step size and controller state (a
+    /// renormalised twin trajectory): recomputes f and re-reads the sides of the surfaces.
+    pub fn jump_to<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t: f64, y: Vector<N>) {
+        self.t = t;
+        self.y = y;
+        self.evaluate_point(sys);
+        self.events.reset(sys, t, &y);
+    }
+
+    /// Moves the solver to a new point (for example a new initial condition) and restarts.
+    pub fn reset<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t: f64, y: Vector<N>) {
+        self.t = t;
+        self.y = y;
+        self.restart(sys);
+    }
+
+    pub fn snapshot(&self) -> SolverSnapshot<N> {
+        SolverSnapshot {
+            t: self.t,
+            y: self.y,
+            h: self.h,
+            controller: self.controller.state(),
+            signs: self.events.signs().to_vec(),
+        }
+    }
+
+    /// Continues from a snapshot exactly as the solver that took it would have.
+    pub fn restore<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, snap: &SolverSnapshot<N>) -> Result<(), Error> {
+        let finite = snap.t.is_finite() && snap.y.iter().all(|v| v.is_finite());
+        let c = &snap.controller;
+        let controller_ok = snap.h.is_finite() && snap.h > 0.0 && c.err_prev.is_finite() && c.err_prev > 0.0;
+        let signs_ok = snap.signs.len() == self.events.count() && snap.signs.iter().all(|s| *s == 1.0 || *s == -1.0);
+        if !(finite && controller_ok && signs_ok) {
+            return Err(Error::InvalidArgument("inconsistent solver snapshot".into()));
+        }
+        self.t = snap.t;
+        self.y = snap.y;
+        self.evaluate_point(sys);
+        self.events.reset(sys, self.t, &self.y);
+        self.events.set_signs(&snap.signs);
+        self.h = snap.h;
+        self.controller.restore(snap.controller);
+        Ok(())
+    }
+
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+    pub fn y(&self) -> &Vector<N> {
+        &self.y
+    }
+    /// `f(t, y)` at the current point.
+    pub fn dy(&self) -> &Vector<N> {
+        &self.k1
+    }
+    pub fn dense(&self) -> &DenseStep<N> {
+        &self.dense
+    }
+    pub fn stats(&self) -> SolverStats {
+        SolverStats {
+            chatter_resolutions: self.events.chatter_resolutions,
+            ..self.stats
+        }
+    }
+    pub fn options(&self) -> &SolverOptions<N> {
+        &self.opts
+    }
+    /// Proposed size of the next step.
+    pub fn next_step_size(&self) -> f64 {
+        self.h
+    }
+    /// Changes the maximum step (the forcing period may change between steps).
+    pub fn set_h_max(&mut self, h_max: f64) -> Result<(), Error> {
+        let mut o = self.opts.clone();
+        o.h_max = h_max;
+        o.validate()?;
+        self.opts = o;
+        self.h = self.h.min(h_max);
+        Ok(())
+    }
+
+    /// Hairer's starting-step heuristic (one extra evaluation).
+    fn initial_step<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) -> f64 {
+        let scale = |i: usize, y: &Vector<N>| self.opts.atol[i] + self.opts.rtol[i] * y[i].abs();
+        let norm = |v: &Vector<N>, y: &Vector<N>| {
+            ((0..N).map(|i| (v[i] / scale(i, y)).powi(2)).sum::<f64>() / N as f64).sqrt()
+        };
+        let d0 = norm(&self.y, &self.y);
+        let d1 = norm(&self.k1, &self.y);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let h0 = h0.min(self.opts.h_max);
+        let y1 = self.y + self.k1 * h0;
+        let mut f1 = Vector::<N>::zeros();
+        sys.rhs(self.t + h0, &y1, &mut f1);
+        self.stats.rhs_evals += 1;
+        let d2 = norm(&(f1 - self.k1), &self.y) / h0;
+        let dmax = d1.max(d2);
+        let h1 = if dmax <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / dmax).powf(1.0 / f64::from(self.opts.method.order()))
+        };
+        (100.0 * h0).min(h1).min(self.opts.h_max)
+    }
+
+    fn attempt<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t0: f64, h: f64) -> Trial<N> {
+        match self.opts.method {
+            Method::Dopri5 => {
+                self.stats.rhs_evals += 6;
+                Trial::Dopri5(dopri5::step(sys, t0, &self.y, &self.k1, h))
+            }
+            Method::Dop853 => {
+                self.stats.rhs_evals += 12;
+                Trial::Dop853(Box::new(dop853::step(sys, t0, &self.y, &self.k1, h)))
+            }
+        }
+    }
+
+    fn error_norm(&self, trial: &Trial<N>, h: f64) -> f64 {
+        match trial {
+            Trial::Dopri5(s) => {
+                let mut acc = 0.0;
+                for i in 0..N {
+                    let sc = self.opts.atol[i] + self.opts.rtol[i] * self.y[i].abs().max(s.y1[i].abs());
+                    let e = s.err[i] / sc;
+                    acc += e * e;
+                }
+                (acc / N as f64).sqrt()
+            }
+            Trial::Dop853(s) => s.error_norm(h, &self.y, &self.opts.rtol, &self.opts.atol),
+        }
+    }
+
+    /// The interpolant of an accepted trial of size `h` from the current point, spanning
+    /// `[t0, t0 + span]` (`span` is `h` up to the rounding of a step that lands on a target).
+    fn interpolant<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        trial: &mut Trial<N>,
+        t0: f64,
+        h: f64,
+        span: f64,
+    ) -> DenseStep<N> {
+        let mut d = match trial {
+            Trial::Dopri5(s) => s.dense(t0, h, &self.y, &self.k1),
+            Trial::Dop853(s) => {
+                self.stats.rhs_evals += 3;
+                s.dense(sys, t0, h, &self.y)
+            }
+        };
+        d.h = span;
+        d
+    }
+
+    /// Takes one accepted step towards `t_limit` (never past it). The step ends early at the
+    /// first located crossing. Returns an error on divergence.
+    pub fn step<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t_limit: f64) -> Result<StepOutcome, Error> {
+        if t_limit.is_nan() || t_limit < self.t {
+            return Err(Error::InvalidArgument(format!(
+                "target time {t_limit} is before the current time {}",
+                self.t
+            )));
+        }
+        let t0 = self.t;
+        let ulp_floor = 16.0 * f64::EPSILON * t0.abs().max(1.0);
+        if t_limit - t0 <= ulp_floor {
+            // Closer than rounding can resolve: snap onto the target.
+            self.t = t_limit;
+            self.dense = DenseStep::point(t_limit, &self.y);
+            return Ok(StepOutcome {
+                t_start: t0,
+                t_end: t_limit,
+                events: None,
+            });
+        }
+        let h_floor = self.opts.h_min.max(ulp_floor);
+        loop {
+            let remaining = t_limit - t0;
+            let mut h = self.h.min(self.opts.h_max);
+            // Stretch by up to 1 % rather than leave a sliver before the target.
+            let last = h * 1.01 >= remaining;
+            if last {
+                h = remaining;
+            }
+            if h < h_floor && !last {
+                return Err(Error::StepSizeUnderflow {
+                    t: t0,
+                    h,
+                    h_min: h_floor,
+                });
+            }
+            let mut trial = self.attempt(sys, t0, h);
+            let err = self.error_norm(&trial, h);
+            if err.is_nan() || err > 1.0 {
+                // Rejected (err > 1 or NaN from an overflowing trial).
+                self.stats.rejected += 1;
+                self.h = self.controller.rejected(h, err);
+                if self.h < h_floor {
+                    return Err(Error::StepSizeUnderflow {
+                        t: t0,
+                        h: self.h,
+                        h_min: h_floor,
+                    });
+                }
+                continue;
+            }
+            let h_new = self.controller.accepted(h, err);
+            self.stats.accepted += 1;
+            let t1 = if last { t_limit } else { t0 + h };
+            let dense = self.interpolant(sys, &mut trial, t0, h, t1 - t0);
+            let y1 = *trial.y1();
+            let outcome = match self.events.locate(sys, &dense, &y1, self.opts.event_time_tol) {
+                None => {
+                    check_divergence(self.opts.divergence_bound, t1, &y1)?;
+                    self.t = t1;
+                    self.y = y1;
+                    self.k1 = *trial.k_end();
+                    self.dense = dense;
+                    StepOutcome {
+                        t_start: t0,
+                        t_end: t1,
+                        events: self.events.finish_step(t1),
+                    }
+                }
+                Some(set) => {
+                    self.stats.events += 1;
+                    let he = set.t - t0;
+                    if he > 0.0 {
+                        // Retake the step so that no stage samples the far side of the kink.
+                        let mut retake = self.attempt(sys, t0, he);
+                        check_divergence(self.opts.divergence_bound, set.t, retake.y1())?;
+                        self.dense = self.interpolant(sys, &mut retake, t0, he, he);
+                        self.t = set.t;
+                        self.y = *retake.y1();
+                        self.k1 = *retake.k_end();
+                    }
+                    let set = self
+                        .events
+                        .finish_event(sys, &self.y, set, he, self.opts.event_time_tol);
+                    StepOutcome {
+                        t_start: t0,
+                        t_end: self.t,
+                        events: Some(set),
+                    }
+                }
+            };
+            self.h = h_new;
+            return Ok(outcome);
+        }
+    }
+}
+
+/// Refuses a candidate step end that left every physical bound; the solver then keeps
+/// the last good point.
+fn check_divergence<const N: usize>(bound: f64, t: f64, y: &Vector<N>) -> Result<(), Error> {
+    // One comparison per component on the hot path (NaN fails it too); the reason is
+    // worked out only on failure.
+    if y.iter().all(|v| v.abs() <= bound) {
+        return Ok(());
+    }
+    let worst = y
+        .iter()
+        .fold(0.0_f64, |m, v| if v.is_nan() { f64::NAN } else { m.max(v.abs()) });
+    let reason = if worst.is_finite() {
+        format!("a state component reached {worst:.3e}, beyond the divergence bound {bound:.1e}")
+    } else {
+        "the state is no longer finite".to_string()
+    };
+    Err(Error::Diverged { t, reason })
+}
