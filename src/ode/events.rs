@@ -195,7 +195,7 @@ impl EventLocator {
             }
             let mut roots = [f64::INFINITY; MAX_SURFACES];
             let mut first = f64::INFINITY;
-            for k in 0..n {
+            for (k, root) in roots.iter_mut().enumerate().take(n) {
                 let g = self.g_buf[k];
                 let expected = self.sign[k];
                 if self.masked >> k & 1 == 1 || g * expected >= 0.0 {
@@ -217,8 +217,8 @@ impl EventLocator {
                     g,
                     tol / dense.h,
                 );
-                roots[k] = dense.t0 + th_root * dense.h;
-                first = first.min(roots[k]);
+                *root = dense.t0 + th_root * dense.h;
+                first = first.min(*root);
             }
             // Roots in later sample intervals cannot be earlier than these.
             let mut set = EventSet {
