@@ -10,8 +10,6 @@
 //! - [`ode`]: the integrators, generic over the right-hand side.
 //! - [`sim`]: the simulation API used by the analysis tools and the FMU.
 
-pub mod analysis;
-pub mod bifurcation;
 pub mod capi;
 pub mod error;
 pub mod fmi;
@@ -20,9 +18,11 @@ pub mod ode;
 pub mod params;
 pub mod sim;
 pub mod stepper;
+pub mod study;
 pub mod trig;
 
 pub use error::{Error, Result};
+pub use study::{analysis, bifurcation};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};
 pub use params::{Formulation, Groups, PARAMETERS, Params};
 pub use sim::{ContactEvent, ImpactCount, SimOptions, Simulation};
