@@ -11,7 +11,7 @@ fn summary(p: &Params, points: usize) -> String {
         chunks: 1,
         ..SweepOptions::default()
     };
-    let pts = sweep(p, &grid, &[Branch::Up], &opts, &|| {}).unwrap();
+    let pts = sweep(p, &grid, &[Branch::Up], &opts, &|_| {}).unwrap();
     let b = p.groups().unwrap().b;
     let found = detect(&pts, b, 0.05 * b);
     let first = |k: Kind| {

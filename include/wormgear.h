@@ -79,6 +79,20 @@ typedef enum {
 } WgStatus;
 
 /**
+ * Whether a bifurcation point's classification is established.
+ */
+typedef enum {
+  /**
+   * Periodic (confirmed), chaotic (established) or quasi-periodic.
+   */
+  WG_POINT_STATUS_OK = 0,
+  /**
+   * Neither a period nor chaos was established within the bounds.
+   */
+  WG_POINT_STATUS_UNSETTLED = 1,
+} WgPointStatus;
+
+/**
  * An opaque model handle.
  */
 typedef struct WgModel WgModel;
@@ -193,9 +207,29 @@ typedef struct {
  */
 typedef struct {
   /**
-   * Period n of the response (section recurrence), 0 if none up to 16.
+   * Whether the classification is established.
+   */
+  WgPointStatus status;
+  /**
+   * Period n of the response (section recurrence), 0 unless periodic.
    */
   uint32_t period;
+  /**
+   * 1 if chaos was established (the Lyapunov exponent's lower bound is above the
+   * threshold), else 0.
+   */
+  int32_t chaotic;
+  /**
+   * The largest Lyapunov exponent per unit τ and the half-width of its uncertainty;
+   * NaN where it was not computed (periodic points).
+   */
+  double lyapunov;
+  double lyapunov_half_width;
+  /**
+   * Periods actually run: the transient, then the record.
+   */
+  uint32_t transient_periods;
+  uint32_t record_periods;
   /**
    * Section points written to the caller's arrays.
    */
@@ -241,9 +275,11 @@ void wg_model_free(WgModel *model);
 
 /**
  * Runs one bifurcation point at dimensionless mesh frequency `omega` from the static
- * equilibrium: `transient_periods` discarded, then `record_periods` section points
- * (xn, xn') written to `xn` and `xn_dot` (up to `capacity` each; either may be NULL when
- * `capacity` is 0), and a summary.
+ * equilibrium, with the adaptive settling of the CLI's sweeps: the transient ends when the
+ * Poincaré section has settled (at most `transient_periods`), the record goes on until the
+ * period is confirmed or chaos is established (at most `record_periods`). The recorded
+ * section points (xn, xn') are written to `xn` and `xn_dot` (up to `capacity` each; either
+ * may be NULL when `capacity` is 0), and a summary.
  */
 WgStatus wg_bifurcation_point(const WgParams *params,
                               double omega,

@@ -6,11 +6,12 @@
 
 #![allow(clippy::missing_safety_doc)]
 
-use crate::analysis::{PointOptions, run_point};
+use crate::analysis::Motion;
 use crate::error::Error;
 use crate::params::{Formulation, Params};
 use crate::sim::SimOptions;
 use crate::stepper::Stepper;
+use crate::study::settle::{PointOptions, Status, run_point};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -177,14 +178,36 @@ pub struct WgOutputs {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WgPointSummary {
-    /// Period n of the response (section recurrence), 0 if none up to 16.
+    /// Whether the classification is established.
+    pub status: WgPointStatus,
+    /// Period n of the response (section recurrence), 0 unless periodic.
     pub period: u32,
+    /// 1 if chaos was established (the Lyapunov exponent's lower bound is above the
+    /// threshold), else 0.
+    pub chaotic: i32,
+    /// The largest Lyapunov exponent per unit τ and the half-width of its uncertainty;
+    /// NaN where it was not computed (periodic points).
+    pub lyapunov: f64,
+    pub lyapunov_half_width: f64,
+    /// Periods actually run: the transient, then the record.
+    pub transient_periods: u32,
+    pub record_periods: u32,
     /// Section points written to the caller's arrays.
     pub points_written: usize,
     pub impacts_drive_per_period: f64,
     pub impacts_back_per_period: f64,
     pub xn_min: f64,
     pub xn_max: f64,
+}
+
+/// Whether a bifurcation point's classification is established.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WgPointStatus {
+    /// Periodic (confirmed), chaotic (established) or quasi-periodic.
+    Ok = 0,
+    /// Neither a period nor chaos was established within the bounds.
+    Unsettled = 1,
 }
 
 /// An opaque model handle.
@@ -351,9 +374,11 @@ pub unsafe extern "C" fn wg_model_free(model: *mut WgModel) {
 }
 
 /// Runs one bifurcation point at dimensionless mesh frequency `omega` from the static
-/// equilibrium: `transient_periods` discarded, then `record_periods` section points
-/// (xn, xn') written to `xn` and `xn_dot` (up to `capacity` each; either may be NULL when
-/// `capacity` is 0), and a summary.
+/// equilibrium, with the adaptive settling of the CLI's sweeps: the transient ends when the
+/// Poincaré section has settled (at most `transient_periods`), the record goes on until the
+/// period is confirmed or chaos is established (at most `record_periods`). The recorded
+/// section points (xn, xn') are written to `xn` and `xn_dot` (up to `capacity` each; either
+/// may be NULL when `capacity` is 0), and a summary.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_bifurcation_point(
     params: *const WgParams,
@@ -377,10 +402,12 @@ pub unsafe extern "C" fn wg_bifurcation_point(
             Ok(p) => p,
             Err(e) => return fail(e),
         };
+        let defaults = PointOptions::default();
         let opts = PointOptions {
-            transient_periods,
-            record_periods,
-            ..PointOptions::default()
+            transient_max: transient_periods,
+            record_max: record_periods,
+            record_min: defaults.record_min.min(record_periods),
+            ..defaults
         };
         let r = match run_point(&params, omega, None, &opts) {
             Ok(r) => r,
@@ -400,8 +427,19 @@ pub unsafe extern "C" fn wg_bifurcation_point(
                 b[k] = pt[1];
             }
         }
+        let lyap = r.lyapunov.map_or((f64::NAN, f64::NAN), |l| (l.mean, l.half_width));
         *summary = WgPointSummary {
+            status: if r.status == Status::Ok {
+                WgPointStatus::Ok
+            } else {
+                WgPointStatus::Unsettled
+            },
             period: r.period,
+            chaotic: i32::from(r.motion == Motion::Chaotic),
+            lyapunov: lyap.0,
+            lyapunov_half_width: lyap.1,
+            transient_periods: r.transient_periods,
+            record_periods: r.record_periods,
             points_written: n,
             impacts_drive_per_period: r.impacts_drive_per_period,
             impacts_back_per_period: r.impacts_back_per_period,

@@ -22,10 +22,10 @@ pub mod study;
 pub mod trig;
 
 pub use error::{Error, Result};
-pub use study::{analysis, bifurcation};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};
 pub use params::{Formulation, Groups, PARAMETERS, Params};
 pub use sim::{ContactEvent, ImpactCount, SimOptions, Simulation};
+pub use study::{analysis, bifurcation};
 
 /// The README's Rust example runs as a doctest, so that it cannot go stale.
 #[cfg(doctest)]

@@ -2,12 +2,11 @@
 
 mod common;
 use common::Rng;
-use wormgear::analysis::{
-    Motion, PointOptions, PointResult, classify, detect_period, lyapunov_exponent, poincare_section, run_point,
-};
-use wormgear::bifurcation::{Branch, Kind, SweepPoint, chaotic_intervals, detect};
+use wormgear::analysis::{Motion, classify, detect_period, lyapunov_exponent, poincare_section};
+use wormgear::bifurcation::{Branch, Kind, Start, SweepPoint, chaotic_intervals, detect};
 use wormgear::model::State;
 use wormgear::ode::{OdeSystem, SolverOptions, Vector};
+use wormgear::study::settle::{LyapunovEstimate, LyapunovMode, PointOptions, PointResult, Status, run_point};
 use wormgear::{Params, SimOptions, Simulation};
 
 /// x'' + 0.3 x' - x + x^3 = gamma cos(1.2 t).
@@ -74,11 +73,20 @@ fn linear_in_contact() -> Params {
 #[test]
 fn a_linear_in_contact_system_is_period_one_without_impacts_and_a_negative_exponent() {
     let p = linear_in_contact();
+    // The twin runs only where it decides something: not on a settled period-1 point...
     let r = run_point(&p, 0.3, None, &PointOptions::default()).unwrap();
+    assert_eq!((r.period, &r.status), (1, &Status::Ok));
+    assert!(r.lyapunov.is_none());
+    // ...unless asked for.
+    let always = PointOptions {
+        lyapunov: LyapunovMode::Always,
+        ..PointOptions::default()
+    };
+    let r = run_point(&p, 0.3, None, &always).unwrap();
     assert_eq!(r.period, 1);
     assert_eq!(r.impacts_per_period(), 0.0);
     let lam = r.lyapunov.unwrap();
-    assert!(lam < 0.0, "exponent {lam}");
+    assert!(lam.mean + lam.half_width < 0.0, "exponent {lam:?}");
     assert_eq!(r.motion(), Motion::Periodic(1));
     assert!(r.xn_min > 1.0, "always in contact: {}", r.xn_min);
     // No switching surface is ever crossed after the transient.
@@ -134,15 +142,27 @@ fn synthetic(branch: Branch, omega: f64, period: u32, mean: f64, xn_min: f64) ->
         .collect();
     SweepPoint {
         branch,
+        start: Start::Continued,
         result: PointResult {
             omega,
+            status: Status::Ok,
+            motion: if period == 0 {
+                Motion::Chaotic
+            } else {
+                Motion::Periodic(period)
+            },
             section,
             period,
-            lyapunov: Some(if period == 0 { 0.1 } else { -0.01 }),
+            lyapunov: Some(LyapunovEstimate {
+                mean: if period == 0 { 0.1 } else { -0.01 },
+                half_width: 0.001,
+            }),
             impacts_drive_per_period: 0.0,
             impacts_back_per_period: 0.0,
             xn_min,
             xn_max: mean + 1.0,
+            transient_periods: 10,
+            record_periods: 12,
             end_state: State::zeros(),
             end_tau: 0.0,
         },

@@ -348,3 +348,83 @@ pub fn illinois(mut f: impl FnMut(f64) -> f64, mut a: f64, mut fa: f64, mut b: f
     }
     b
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One surface, g = y.
+    struct Plane;
+    impl OdeSystem<1> for Plane {
+        fn rhs(&self, _t: f64, _y: &Vector<1>, dy: &mut Vector<1>) {
+            dy[0] = 1.0;
+        }
+        fn event_count(&self) -> usize {
+            1
+        }
+        fn event_functions(&self, _t: f64, y: &Vector<1>, g: &mut [f64]) {
+            g[0] = y[0];
+        }
+    }
+
+    #[test]
+    fn chattering_masks_the_surfaces_of_a_burst_for_one_step_then_rereads_them() {
+        let mut loc = EventLocator::new(1);
+        let y = Vector::<1>::new(-1.0);
+        loc.reset(&Plane, 0.0, &y);
+        assert_eq!(loc.signs(), &[-1.0]);
+        let set = EventSet {
+            t: 0.0,
+            switched: 1,
+            rising: 1,
+        };
+        // 2 n + 2 = 4 zero-length events are tolerated (switch, switch back, ...).
+        for _ in 0..4 {
+            loc.finish_event(&Plane, &y, set, 0.0, 1e-14);
+            assert_eq!(loc.masked, 0);
+        }
+        // The fifth in a row masks the surface.
+        loc.finish_event(&Plane, &y, set, 0.0, 1e-14);
+        assert_eq!(loc.masked, 1);
+        assert_eq!(loc.chatter_resolutions, 1);
+        // A masked surface is not located: a step across it finds nothing...
+        let side = loc.signs()[0];
+        let y1 = Vector::<1>::new(-side * 2.0);
+        let dense = DenseStep::hermite_based(
+            0.0,
+            1.0,
+            &Vector::<1>::new(side),
+            &Vector::<1>::new(0.0),
+            &y1,
+            &Vector::<1>::new(0.0),
+            &[],
+        );
+        // (a cubic Hermite interpolant is enough for the locator)
+        let found = loc.locate(&Plane, &dense, &y1, 1e-14);
+        assert!(found.is_none());
+        // ...and at the step end its side is re-read and the change reported there.
+        let set = loc.finish_step(1.0).expect("the masked surface changed side");
+        assert_eq!((set.t, set.switched), (1.0, 1));
+        assert_eq!(loc.signs()[0], -side);
+        assert_eq!(loc.masked, 0);
+    }
+
+    #[test]
+    fn a_real_step_between_zero_length_events_resets_the_burst() {
+        let mut loc = EventLocator::new(1);
+        let y = Vector::<1>::new(-1.0);
+        loc.reset(&Plane, 0.0, &y);
+        let set = EventSet {
+            t: 0.0,
+            switched: 1,
+            rising: 1,
+        };
+        for _ in 0..20 {
+            for _ in 0..4 {
+                loc.finish_event(&Plane, &y, set, 0.0, 1e-14);
+            }
+            loc.finish_event(&Plane, &y, set, 0.5, 1e-14);
+        }
+        assert_eq!(loc.chatter_resolutions, 0);
+    }
+}

@@ -1,109 +1,14 @@
-//! Nonlinear analysis on the simulation API: Poincaré sections at the meshing period (from
-//! the dense output), period detection by recurrence, impacts per period, extrema of xn.
+//! Nonlinear analysis tools: the features a gear section point is compared on, period
+//! detection by recurrence, Poincaré sections and Benettin's Lyapunov exponent for any
+//! [`OdeSystem`], and the classification of a response.
 
 use crate::error::{Error, Result};
 use crate::model::{DOF, State};
-use crate::params::Params;
-use crate::sim::{SimOptions, Simulation};
-
-/// Settings of one bifurcation point.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PointOptions {
-    /// Forcing periods discarded before recording.
-    pub transient_periods: u32,
-    /// Forcing periods recorded (one section point each).
-    pub record_periods: u32,
-    /// Largest period searched for.
-    pub max_period: u32,
-    /// Recurrence tolerance, relative to the attractor's size.
-    pub period_tolerance: f64,
-    /// Dense samples per period for the extrema of xn.
-    pub samples_per_period: u32,
-    /// Compute the largest Lyapunov exponent over the recorded periods.
-    pub lyapunov: bool,
-    /// Initial separation of the nearby trajectory (units of b_c).
-    pub lyapunov_d0: f64,
-    pub sim: SimOptions,
-}
-
-impl Default for PointOptions {
-    fn default() -> Self {
-        Self {
-            transient_periods: 300,
-            record_periods: 100,
-            max_period: 16,
-            period_tolerance: 1e-3,
-            samples_per_period: 32,
-            lyapunov: true,
-            lyapunov_d0: 1e-7,
-            sim: SimOptions {
-                record_events: false,
-                ..SimOptions::default()
-            },
-        }
-    }
-}
-
-impl PointOptions {
-    pub fn validate(&self) -> Result<()> {
-        let bad = |field: &'static str, reason: &str| {
-            Err(Error::InvalidOption {
-                field,
-                reason: reason.into(),
-            })
-        };
-        if self.record_periods < 2 {
-            return bad("record_periods", "must be >= 2");
-        }
-        if self.max_period == 0 {
-            return bad("max_period", "must be >= 1");
-        }
-        if !(self.period_tolerance.is_finite() && self.period_tolerance > 0.0) {
-            return bad("period_tolerance", "must be finite and > 0");
-        }
-        if self.samples_per_period == 0 {
-            return bad("samples_per_period", "must be >= 1");
-        }
-        if !(self.lyapunov_d0.is_finite() && self.lyapunov_d0 > 0.0) {
-            return bad("lyapunov_d0", "must be finite and > 0");
-        }
-        self.sim.validate()
-    }
-}
-
-/// The response at one ω.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PointResult {
-    pub omega: f64,
-    /// Section points (xn, xn') at τ_k = τ_0 + k T.
-    pub section: Vec<[f64; 2]>,
-    /// Smallest n <= max_period with x_{k+n} = x_k on the section; 0 if none.
-    pub period: u32,
-    /// Largest Lyapunov exponent per unit τ (if computed).
-    pub lyapunov: Option<f64>,
-    /// Impacts (entries into flank contact) per forcing period, drive side and back side.
-    pub impacts_drive_per_period: f64,
-    pub impacts_back_per_period: f64,
-    /// Extrema of xn over the recorded periods (dense samples and section points).
-    pub xn_min: f64,
-    pub xn_max: f64,
-    /// State at the end, for continuation to the next ω.
-    pub end_state: State,
-    pub end_tau: f64,
-}
-
-impl PointResult {
-    pub fn impacts_per_period(&self) -> f64 {
-        self.impacts_drive_per_period + self.impacts_back_per_period
-    }
-    pub fn motion(&self) -> Motion {
-        classify(self.period, self.lyapunov)
-    }
-}
+use crate::ode::{OdeSystem, Solver, SolverOptions, Vector};
 
 /// Features compared for recurrence: xn, xn' and the support coordinates. The rotations are
 /// left out: they have no stiffness, so an unbalanced torque makes them drift.
-fn features(model: &crate::model::WormGearModel, tau: f64, y: &State) -> [f64; 14] {
+pub fn features(model: &crate::model::WormGearModel, tau: f64, y: &State) -> [f64; 14] {
     let (_, xn, xn_dot) = model.mesh_force(tau, y);
     let mut f = [0.0; 14];
     f[0] = xn;
@@ -154,90 +59,7 @@ pub fn detect_period<const K: usize>(
     0
 }
 
-/// Runs one ω: transient, then `record_periods` section points, period, impacts, extrema
-/// and (optionally) the largest Lyapunov exponent from a nearby trajectory integrated in
-/// lockstep. `start` continues from a previous state (continuation); `None` starts from the
-/// static equilibrium.
-pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &PointOptions) -> Result<PointResult> {
-    opts.validate()?;
-    if !(omega.is_finite() && omega > 0.0) {
-        return Err(Error::InvalidArgument(format!(
-            "omega = {omega} must be finite and > 0"
-        )));
-    }
-    let mut p = params.clone();
-    p.set_omega(omega)?;
-    let mut sim = match start {
-        Some(y) => Simulation::with_state(&p, &opts.sim, 0.0, *y)?,
-        None => Simulation::new(&p, &opts.sim)?,
-    };
-    let model = sim.model().clone();
-    let period = sim.forcing_period();
-    let t0 = opts.transient_periods as f64 * period;
-    sim.advance_to(t0)?;
-    sim.reset_impacts();
-    let mut twin = None;
-    let d0 = opts.lyapunov_d0;
-    let project = |d: &mut State| model.remove_neutral_rotation(d);
-    let dir = twin_direction(project)?;
-    if opts.lyapunov {
-        twin = Some(Simulation::with_state(&p, &opts.sim, t0, sim.state() + dir * d0)?);
-    }
-    let n = opts.record_periods as usize;
-    let m = opts.samples_per_period as usize;
-    let mut section = Vec::with_capacity(n);
-    let mut feats = Vec::with_capacity(n);
-    let mut f_lo = [f64::INFINITY; 14];
-    let mut f_hi = [f64::NEG_INFINITY; 14];
-    let mut log_sum = 0.0;
-    let mut times = vec![0.0; m];
-    for k in 1..=n {
-        let t_end = t0 + k as f64 * period;
-        for (j, t) in times.iter_mut().enumerate() {
-            *t = t0 + ((k - 1) as f64 + (j + 1) as f64 / m as f64) * period;
-        }
-        times[m - 1] = t_end;
-        sim.sample_with(&times, t_end, |tau, y| {
-            let f = features(&model, tau, y);
-            for j in 0..14 {
-                f_lo[j] = f_lo[j].min(f[j]);
-                f_hi[j] = f_hi[j].max(f[j]);
-            }
-        })?;
-        let y = *sim.state();
-        let f = features(&model, t_end, &y);
-        section.push([f[0], f[1]]);
-        feats.push(f);
-        if let Some(tw) = twin.as_mut() {
-            tw.advance_to(t_end)?;
-            let (ln, next) = renormalise(&y, tw.state(), d0, &dir, project);
-            log_sum += ln;
-            tw.nudge_state(t_end, next)?;
-        }
-    }
-    let imp = sim.impacts();
-    Ok(PointResult {
-        omega,
-        period: detect_period(
-            &feats,
-            opts.max_period,
-            opts.period_tolerance,
-            Some(&std::array::from_fn(|j| f_hi[j] - f_lo[j])),
-        ),
-        lyapunov: opts.lyapunov.then(|| log_sum / (n as f64 * period)),
-        section,
-        impacts_drive_per_period: imp.drive_side as f64 / n as f64,
-        impacts_back_per_period: imp.back_side as f64 / n as f64,
-        xn_min: f_lo[0],
-        xn_max: f_hi[0],
-        end_state: *sim.state(),
-        end_tau: sim.tau(),
-    })
-}
-
 // ---------------------------------------------------------------- generic tools
-
-use crate::ode::{OdeSystem, Solver, SolverOptions, Vector};
 
 /// Integrates `sys` to exactly `t_end` (the last step lands on it).
 pub fn integrate_to<S: OdeSystem<N> + ?Sized, const N: usize>(
@@ -326,7 +148,7 @@ pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
 }
 
 /// The initial offset direction of a twin trajectory: all components, projected, unit length.
-fn twin_direction<const N: usize>(project: impl Fn(&mut Vector<N>)) -> Result<Vector<N>> {
+pub(crate) fn twin_direction<const N: usize>(project: impl Fn(&mut Vector<N>)) -> Result<Vector<N>> {
     let mut dir = Vector::<N>::repeat(1.0);
     project(&mut dir);
     let norm = dir.norm();
@@ -341,7 +163,7 @@ fn twin_direction<const N: usize>(project: impl Fn(&mut Vector<N>)) -> Result<Ve
 /// One Benettin renormalisation of twin `b` against `a`: ln(d / d0) of their (projected)
 /// separation d, and b's new state at distance d0 from a along it. Trajectories that merged
 /// to rounding count as a strong contraction and restart along `dir`.
-fn renormalise<const N: usize>(
+pub(crate) fn renormalise<const N: usize>(
     a: &Vector<N>,
     b: &Vector<N>,
     d0: f64,
@@ -364,6 +186,9 @@ pub enum Motion {
     QuasiPeriodic,
     /// No period up to the limit and a positive Lyapunov exponent.
     Chaotic,
+    /// Neither established within the bounds of the run (a point that did not settle, or
+    /// whose integration failed).
+    Undetermined,
 }
 
 /// Exponents (per unit time) above this are chaos; numerical noise on periodic and
@@ -384,6 +209,7 @@ impl Motion {
             Motion::Periodic(n) => format!("period-{n}"),
             Motion::QuasiPeriodic => "quasi-periodic".into(),
             Motion::Chaotic => "chaotic".into(),
+            Motion::Undetermined => "undetermined".into(),
         }
     }
 }

@@ -1,15 +1,22 @@
-//! Bifurcation diagrams over the mesh frequency: parallel sweeps with continuation, and the
-//! detection of grazing, jumps, period doubling and chaos from the swept points.
+//! Bifurcation diagrams over the mesh frequency: sweeps with continuation, and the detection
+//! of grazing, jumps, period doubling and chaos from the swept points.
 //!
 //! Continuation: along a branch each ω starts from its neighbour's end state, so that the
-//! up and down sweeps follow coexisting attractors and hysteresis shows. For parallelism the
-//! grid of each branch is split into contiguous chunks (one task each, run by rayon); the
-//! first point of a chunk starts from the static equilibrium with a doubled transient. That
-//! seam is the one place where a branch may switch attractor; with `chunks = 1` there is none.
+//! up and down sweeps follow coexisting attractors and hysteresis shows. By default each
+//! branch is one seamless continuation, so the result does not depend on the machine: the
+//! parallelism comes from independent sequences (the two branches here; the damping values
+//! of a damping study, the other parameter of a map). [`SweepOptions::chunks`] > 1 splits
+//! each branch into contiguous chunks that run in parallel, each starting from the static
+//! equilibrium: faster on many cores, but a chunk's seam is a place where the branch may
+//! switch attractor, so results change with the number of chunks.
+//!
+//! A point whose integration fails does not end the sweep: it is kept with
+//! [`Status::Failed`], and its branch continues from the static equilibrium.
 
-use crate::analysis::{Motion, PointOptions, PointResult, run_point};
+use crate::analysis::Motion;
 use crate::error::{Error, Result};
 use crate::params::Params;
+use crate::study::settle::{PointOptions, PointResult, Status, run_point};
 use rayon::prelude::*;
 
 /// Sweep direction.
@@ -31,7 +38,8 @@ impl Branch {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepOptions {
     pub point: PointOptions,
-    /// Contiguous chunks per branch (0: one per rayon thread).
+    /// Contiguous chunks per branch: 1 is one seamless continuation (the default); more run
+    /// in parallel and restart from the static equilibrium at each seam.
     pub chunks: usize,
 }
 
@@ -47,7 +55,25 @@ impl Default for SweepOptions {
                 },
                 ..PointOptions::default()
             },
-            chunks: 0,
+            chunks: 1,
+        }
+    }
+}
+
+/// Where a swept point started.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Start {
+    /// From the previous point's end state.
+    Continued,
+    /// From the static equilibrium: the first point of a chunk, or after a failed point.
+    Equilibrium,
+}
+
+impl Start {
+    pub fn name(self) -> &'static str {
+        match self {
+            Start::Continued => "continued",
+            Start::Equilibrium => "equilibrium",
         }
     }
 }
@@ -56,6 +82,7 @@ impl Default for SweepOptions {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepPoint {
     pub branch: Branch,
+    pub start: Start,
     pub result: PointResult,
 }
 
@@ -65,6 +92,9 @@ impl SweepPoint {
     }
     pub fn motion(&self) -> Motion {
         self.result.motion()
+    }
+    pub fn is_ok(&self) -> bool {
+        self.result.status == Status::Ok
     }
 }
 
@@ -85,27 +115,75 @@ pub fn omega_grid(min: f64, max: f64, points: usize) -> Result<Vec<f64>> {
         .collect())
 }
 
-/// Sweeps `grid` (ascending) along each of `branches`. `progress` is called once per point.
-/// The result holds every branch's points in ascending ω.
+/// Runs `omegas` in order as one continuation. A failed point is kept (status failed) and
+/// the next one starts from the static equilibrium, with the transient bound doubled as for
+/// any start from equilibrium.
+pub fn continuation(
+    params: &Params,
+    branch: Branch,
+    omegas: &[f64],
+    opts: &PointOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+) -> Vec<SweepPoint> {
+    let mut out = Vec::with_capacity(omegas.len());
+    let mut state = None;
+    for &omega in omegas {
+        let start = if state.is_some() {
+            Start::Continued
+        } else {
+            Start::Equilibrium
+        };
+        let mut o = opts.clone();
+        if start == Start::Equilibrium {
+            o.transient_max = o.transient_max.saturating_mul(2);
+            o.transient_min = o.transient_min.saturating_mul(2);
+        }
+        let result = match run_point(params, omega, state.as_ref(), &o) {
+            Ok(r) => {
+                state = Some(r.end_state);
+                r
+            }
+            Err(e) => {
+                state = None;
+                PointResult::failed(omega, e)
+            }
+        };
+        let p = SweepPoint { branch, start, result };
+        progress(&p);
+        out.push(p);
+    }
+    out
+}
+
+/// Sweeps `grid` (ascending) along each of `branches`; `progress` sees every point as it
+/// finishes. The result holds every branch's points in ascending ω, branches in the order
+/// asked for. Only invalid options or grids are errors; failed points are in the result.
 pub fn sweep(
     params: &Params,
     grid: &[f64],
     branches: &[Branch],
     opts: &SweepOptions,
-    progress: &(dyn Fn() + Sync),
+    progress: &(dyn Fn(&SweepPoint) + Sync),
 ) -> Result<Vec<SweepPoint>> {
     opts.point.validate()?;
+    params.validate()?;
+    if grid.is_empty() || grid.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+        return Err(Error::InvalidArgument(
+            "the omega grid must be non-empty, finite and > 0".into(),
+        ));
+    }
     if grid.windows(2).any(|w| w[0] >= w[1]) {
         return Err(Error::InvalidArgument(
             "the omega grid must be strictly ascending".into(),
         ));
     }
-    let chunks = if opts.chunks == 0 {
-        rayon::current_num_threads()
-    } else {
-        opts.chunks
-    };
-    let per_chunk = grid.len().div_ceil(chunks.max(1)).max(1);
+    if opts.chunks == 0 {
+        return Err(Error::InvalidOption {
+            field: "chunks",
+            reason: "must be >= 1 (1: one seamless continuation per branch)".into(),
+        });
+    }
+    let per_chunk = grid.len().div_ceil(opts.chunks).max(1);
     // Tasks: (branch, the chunk's ω values in sweep order).
     let mut tasks: Vec<(Branch, Vec<f64>)> = Vec::new();
     for &b in branches {
@@ -117,41 +195,15 @@ pub fn sweep(
             tasks.push((b, c));
         }
     }
-    let results: Vec<Result<Vec<SweepPoint>>> = tasks
+    let results: Vec<Vec<SweepPoint>> = tasks
         .par_iter()
-        .map(|(branch, omegas)| {
-            let mut out = Vec::with_capacity(omegas.len());
-            let mut state = None;
-            for (i, &omega) in omegas.iter().enumerate() {
-                let mut o = opts.point.clone();
-                if i == 0 {
-                    o.transient_periods *= 2;
-                }
-                let r = run_point(params, omega, state.as_ref(), &o)
-                    .map_err(|e| Error::InvalidArgument(format!("at omega = {omega} ({}): {e}", branch.name())))?;
-                state = Some(r.end_state);
-                out.push(SweepPoint {
-                    branch: *branch,
-                    result: r,
-                });
-                progress();
-            }
-            Ok(out)
-        })
+        .map(|(branch, omegas)| continuation(params, *branch, omegas, &opts.point, progress))
         .collect();
-    let mut all = Vec::with_capacity(grid.len() * branches.len());
-    for r in results {
-        all.extend(r?);
-    }
-    all.sort_by(|a, b| {
-        (a.branch.name(), a.omega())
-            .partial_cmp(&(b.branch.name(), b.omega()))
-            .expect("finite")
-    });
-    // Branch order as requested, ascending ω within each.
-    let mut ordered = Vec::with_capacity(all.len());
+    let mut ordered = Vec::with_capacity(grid.len() * branches.len());
     for &b in branches {
-        ordered.extend(all.iter().filter(|p| p.branch == b).cloned());
+        let mut pts: Vec<SweepPoint> = results.iter().flatten().filter(|p| p.branch == b).cloned().collect();
+        pts.sort_by(|x, y| x.omega().total_cmp(&y.omega()));
+        ordered.extend(pts);
     }
     Ok(ordered)
 }
@@ -160,10 +212,16 @@ pub fn sweep(
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bifurcation {
     pub kind: Kind,
-    /// Location, to the resolution of the sweep (interpolated for grazing).
+    /// Location: the first point after the change (interpolated for grazing).
     pub omega: f64,
     pub branch: Branch,
     pub detail: String,
+    /// The spacing of the classified points that bracket it: the location is known to ±
+    /// this (wider where unsettled or failed points lie between).
+    pub resolution: f64,
+    /// Fewer than 3 classified points on one side of it along its branch: a detection that
+    /// rests on little evidence.
+    pub coarse: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -205,13 +263,14 @@ fn section_mean(p: &PointResult) -> f64 {
     p.section.iter().map(|s| s[0]).sum::<f64>() / p.section.len().max(1) as f64
 }
 
-/// Detects bifurcations along each branch (points of one branch in ascending ω) and where
-/// the branches disagree. `b` is the dimensionless backlash; `jump_threshold` is the change
-/// in the mean section xn (units of b_c) that counts as a jump between neighbours.
+/// Detects bifurcations along each branch and where the branches disagree, from the
+/// classified points only (status ok; unsettled and failed points are gaps). `b` is the
+/// dimensionless backlash; `jump_threshold` is the change in the mean section xn (units of
+/// b_c) that counts as a jump between neighbours.
 pub fn detect(points: &[SweepPoint], b: f64, jump_threshold: f64) -> Vec<Bifurcation> {
     let mut found = Vec::new();
     for branch in [Branch::Up, Branch::Down] {
-        let pts: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == branch).collect();
+        let pts: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == branch && p.is_ok()).collect();
         let means: Vec<f64> = pts.iter().map(|p| section_mean(&p.result)).collect();
         // A jump is a change that stands out from the changes on both sides (a steep but
         // smooth slope changes by similar amounts at neighbouring steps).
@@ -230,12 +289,17 @@ pub fn detect(points: &[SweepPoint], b: f64, jump_threshold: f64) -> Vec<Bifurca
         for (i, w) in pts.windows(2).enumerate() {
             let (a, c) = (&w[0].result, &w[1].result);
             let (ma, mc) = (w[0].motion(), w[1].motion());
+            // i + 1 points up to a, pts.len() - i - 1 from c on.
+            let coarse = i + 1 < 3 || pts.len() - i - 1 < 3;
+            let resolution = c.omega - a.omega;
             let push = |found: &mut Vec<Bifurcation>, kind, omega, detail: String| {
                 found.push(Bifurcation {
                     kind,
                     omega,
                     branch,
                     detail,
+                    resolution,
+                    coarse,
                 })
             };
             // Grazing: min xn crosses +b (either way), located by linear interpolation.
@@ -277,48 +341,107 @@ pub fn detect(points: &[SweepPoint], b: f64, jump_threshold: f64) -> Vec<Bifurca
             }
         }
     }
-    // Hysteresis: the branches disagree at the same ω (different period or section).
-    let up: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == Branch::Up).collect();
-    let down: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == Branch::Down).collect();
-    if !up.is_empty() && up.len() == down.len() {
-        let differs: Vec<bool> = up
-            .iter()
-            .zip(&down)
-            .map(|(u, d)| {
-                u.motion() != d.motion() || (section_mean(&u.result) - section_mean(&d.result)).abs() > jump_threshold
-            })
-            .collect();
-        let mut i = 0;
-        while i < differs.len() {
-            if differs[i] {
-                let start = i;
-                while i + 1 < differs.len() && differs[i + 1] {
-                    i += 1;
-                }
-                let (lo, hi) = (up[start].omega(), up[i].omega());
-                found.push(Bifurcation {
-                    kind: Kind::Jump,
-                    omega: lo,
-                    branch: Branch::Down,
-                    detail: format!("hysteresis: up and down branches differ on [{lo:.4}, {hi:.4}]"),
-                });
-                if hi > lo {
-                    found.push(Bifurcation {
-                        kind: Kind::Jump,
-                        omega: hi,
-                        branch: Branch::Up,
-                        detail: format!("hysteresis: up and down branches differ on [{lo:.4}, {hi:.4}]"),
-                    });
-                }
-            }
-            i += 1;
-        }
-    }
-    found.sort_by(|a, b| a.omega.partial_cmp(&b.omega).expect("finite"));
+    found.extend(hysteresis(points, jump_threshold));
+    found.sort_by(|a, b| a.omega.total_cmp(&b.omega));
     found
 }
 
-/// Intervals of ω where a branch is chaotic: (start, end) of each run of chaotic points.
+/// Where the up and down branches disagree at the same ω (different motion or section),
+/// on the ω where both are classified: one jump at each end of every such interval.
+fn hysteresis(points: &[SweepPoint], jump_threshold: f64) -> Vec<Bifurcation> {
+    let up: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == Branch::Up).collect();
+    let down: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == Branch::Down).collect();
+    let mut found = Vec::new();
+    if up.is_empty() || up.len() != down.len() {
+        return found;
+    }
+    let pairs: Vec<(&SweepPoint, &SweepPoint)> = up
+        .iter()
+        .zip(&down)
+        .filter(|(u, d)| u.is_ok() && d.is_ok())
+        .map(|(u, d)| (*u, *d))
+        .collect();
+    let differs: Vec<bool> = pairs
+        .iter()
+        .map(|(u, d)| {
+            u.motion() != d.motion() || (section_mean(&u.result) - section_mean(&d.result)).abs() > jump_threshold
+        })
+        .collect();
+    let spacing = |i: usize| {
+        let next = pairs.get(i + 1).map(|p| p.0.omega());
+        let prev = i.checked_sub(1).map(|j| pairs[j].0.omega());
+        let w = pairs[i].0.omega();
+        next.map(|n| n - w).or(prev.map(|p| w - p)).unwrap_or(0.0)
+    };
+    let mut i = 0;
+    while i < differs.len() {
+        if differs[i] {
+            let start = i;
+            while i + 1 < differs.len() && differs[i + 1] {
+                i += 1;
+            }
+            let (lo, hi) = (pairs[start].0.omega(), pairs[i].0.omega());
+            let detail = format!("hysteresis: up and down branches differ on [{lo:.4}, {hi:.4}]");
+            let coarse = start < 3 || differs.len() - i - 1 < 3;
+            found.push(Bifurcation {
+                kind: Kind::Jump,
+                omega: lo,
+                branch: Branch::Down,
+                detail: detail.clone(),
+                resolution: spacing(start),
+                coarse,
+            });
+            if hi > lo {
+                found.push(Bifurcation {
+                    kind: Kind::Jump,
+                    omega: hi,
+                    branch: Branch::Up,
+                    detail,
+                    resolution: spacing(i),
+                    coarse,
+                });
+            }
+        }
+        i += 1;
+    }
+    found
+}
+
+/// A seed value next to what this sweep found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeedMatch {
+    pub kind: Kind,
+    pub seed: f64,
+    /// The seed's value lies within the sweep's ω range.
+    pub in_range: bool,
+    /// The detection of the same kind nearest to the seed's value (none when out of range).
+    pub found: Option<Bifurcation>,
+}
+
+/// Pairs each seed value inside `[min, max]` with the nearest detection of its kind; seed
+/// values outside the range are reported as such, never matched.
+pub fn compare_with_seed(found: &[Bifurcation], min: f64, max: f64) -> Vec<SeedMatch> {
+    SEED_BIFURCATIONS
+        .iter()
+        .map(|&(kind, seed)| {
+            let in_range = (min..=max).contains(&seed);
+            let nearest = found
+                .iter()
+                .filter(|f| in_range && f.kind == kind)
+                .min_by(|a, b| (a.omega - seed).abs().total_cmp(&(b.omega - seed).abs()))
+                .cloned();
+            SeedMatch {
+                kind,
+                seed,
+                in_range,
+                found: nearest,
+            }
+        })
+        .collect()
+}
+
+/// Intervals of ω where a branch is chaotic: (start, end) of each run of chaotic points
+/// (unsettled and failed points end a run).
 pub fn chaotic_intervals(points: &[SweepPoint], branch: Branch) -> Vec<(f64, f64)> {
     let pts: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == branch).collect();
     let mut out = Vec::new();

@@ -6,23 +6,29 @@ mod plot;
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use wormgear::analysis::detect_period;
+use wormgear::analysis::{Motion, detect_period, features};
 use wormgear::bifurcation::{self, Branch, SEED_BIFURCATIONS, SweepOptions, SweepPoint};
 use wormgear::model::{COORDINATES, Contact, DOF};
 use wormgear::params::{PARAMETERS, Params};
 use wormgear::sim::{SimOptions, Simulation};
+use wormgear::study::settle::{FEATURES, LyapunovMode, PointOptions, Status};
 
 #[derive(Args, Debug, Clone)]
 struct Common {
     /// Set a parameter by its SI name (repeatable), e.g. --set mesh_damping_ratio=1.0.
     #[arg(long = "set", value_name = "NAME=VALUE", global = true)]
     set: Vec<String>,
-    /// A TOML file of `name = value` parameter pairs (applied before --set).
+    /// A shipped parameter set, applied first: `seed` (presets/seed.toml, the calibrated set
+    /// that reproduces the seed's bifurcation sequence).
+    #[arg(long, value_name = "NAME", global = true)]
+    preset: Option<String>,
+    /// A TOML file of `name = value` parameter pairs (applied after --preset, before --set).
     #[arg(long, value_name = "FILE", global = true)]
     params: Option<PathBuf>,
     /// Output directory.
@@ -63,36 +69,104 @@ enum Command {
         /// Mesh damping ratio (shorthand for --set mesh_damping_ratio=V).
         #[arg(long)]
         xi_p: Option<f64>,
-        #[arg(long, default_value_t = 300)]
-        transient: u32,
-        #[arg(long, default_value_t = 100)]
-        record: u32,
+        #[command(flatten)]
+        settle: SettleArgs,
         /// Sweep down as well as up (shows jumps and hysteresis).
         #[arg(long)]
         both_directions: bool,
-        /// Contiguous chunks per branch for parallelism (0: one per thread; 1: one seamless continuation).
-        #[arg(long, default_value_t = 0)]
+        /// Contiguous chunks per branch, run in parallel. 1 (the default) is one seamless
+        /// continuation per branch, independent of the machine; more restart from the static
+        /// equilibrium at each seam, so results change at the seams and with this number.
+        #[arg(long, default_value_t = 1)]
         chunks: usize,
+        /// Print the seed's values next to the detected bifurcations (always on with
+        /// --preset seed).
+        #[arg(long)]
+        compare_seed: bool,
     },
     /// The seed's study: xi_p in {0.08, 1.0, 1.2} over omega in [0.1, 2.5].
     DampingStudy {
         /// Omega points per diagram.
         #[arg(long, default_value_t = 600)]
         points: usize,
-        #[arg(long, default_value_t = 300)]
-        transient: u32,
-        #[arg(long, default_value_t = 100)]
-        record: u32,
+        #[command(flatten)]
+        settle: SettleArgs,
     },
 }
 
+/// How each swept point ends its transient and its record.
+#[derive(Args, Debug, Clone)]
+struct SettleArgs {
+    /// Most forcing periods of transient per point (adaptive: it ends when the Poincaré
+    /// section has settled; fixed: exactly this many). Doubled for a start from equilibrium.
+    #[arg(long, default_value_t = 300)]
+    transient: u32,
+    /// Most forcing periods recorded per point (adaptive: until the period is confirmed or
+    /// chaos is established; fixed: exactly this many).
+    #[arg(long, default_value_t = 400)]
+    record: u32,
+    /// adaptive (the default) or fixed (exactly --transient then --record periods).
+    #[arg(long, default_value = "adaptive", value_parser = ["adaptive", "fixed"])]
+    settling: String,
+    /// When the Lyapunov twin runs: auto (only where no period settled, where it decides
+    /// chaos), always, or never.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "always", "never"])]
+    lyapunov: String,
+}
+
+impl SettleArgs {
+    fn point_options(&self, base: PointOptions) -> Result<PointOptions, String> {
+        if self.record < 2 {
+            return Err("--record must be >= 2".into());
+        }
+        let mut o = if self.settling == "fixed" {
+            PointOptions {
+                sim: base.sim.clone(),
+                ..PointOptions::fixed(self.transient, self.record)
+            }
+        } else {
+            PointOptions {
+                transient_max: self.transient,
+                record_max: self.record,
+                record_min: base.record_min.min(self.record),
+                ..base
+            }
+        };
+        o.lyapunov = match self.lyapunov.as_str() {
+            "always" => LyapunovMode::Always,
+            "never" => LyapunovMode::Never,
+            _ => LyapunovMode::Auto,
+        };
+        Ok(o)
+    }
+}
+
+/// Defaults, then the preset, the parameter file and the --set assignments. When the input
+/// torque is given but the load torque is not, the load torque is set to the static balance
+/// Tg z2/z1 (a note says so): an unbalanced pair drifts and changes the mean mesh force.
 fn load_params(c: &Common) -> Result<Params, String> {
     let mut p = Params::default();
-    if let Some(file) = &c.params {
-        params_cli::apply_file(&mut p, file)?;
+    let mut given = Vec::new();
+    if let Some(name) = &c.preset {
+        given.extend(params_cli::apply_toml(
+            &mut p,
+            params_cli::preset(name)?,
+            &format!("preset {name}"),
+        )?);
     }
-    params_cli::apply_sets(&mut p, &c.set)?;
+    if let Some(file) = &c.params {
+        given.extend(params_cli::apply_file(&mut p, file)?);
+    }
+    given.extend(params_cli::apply_sets(&mut p, &c.set)?);
     p.validate().map_err(|e| e.to_string())?;
+    let has = |n: &str| given.iter().any(|g| g == n);
+    if has("input_torque") && !has("load_torque") {
+        p.load_torque = p.balanced_load_torque().map_err(|e| e.to_string())?;
+        eprintln!(
+            "note: load_torque = {:.6} N.m, the static balance of input_torque = {} N.m (Tg z2/z1); set load_torque to override",
+            p.load_torque, p.input_torque
+        );
+    }
     Ok(p)
 }
 
@@ -196,7 +270,9 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
     ts.push_str(",xn,xn_dot,P,contact\n");
     let mut orbit = Vec::with_capacity(times.len());
     let mut section = Vec::with_capacity(n + 1);
-    let mut feats: Vec<[f64; 2]> = Vec::new();
+    let mut feats: Vec<[f64; FEATURES]> = Vec::new();
+    let mut f_lo = [f64::INFINITY; FEATURES];
+    let mut f_hi = [f64::NEG_INFINITY; FEATURES];
     let mut i = 0usize;
     let end = *times.last().expect("non-empty");
     sim.sample_with(&times, end, |tau, y| {
@@ -207,9 +283,14 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
         }
         let _ = writeln!(ts, ",{},{},{},{}", o.xn, o.xn_dot, o.p, o.contact.code());
         orbit.push((o.xn, o.xn_dot));
+        let f = features(&model, tau, y);
+        for j in 0..FEATURES {
+            f_lo[j] = f_lo[j].min(f[j]);
+            f_hi[j] = f_hi[j].max(f[j]);
+        }
         if i.is_multiple_of(m) {
             section.push((o.xn, o.xn_dot));
-            feats.push([o.xn, o.xn_dot]);
+            feats.push(f);
         }
         i += 1;
     })
@@ -233,21 +314,15 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
     let mut w = Written(Vec::new());
     w.file(c.out.join("timeseries.csv"), &ts)?;
     w.file(c.out.join("events.csv"), &ev)?;
-    let ranges = {
-        let (lo0, hi0) = orbit
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p.0), h.max(p.0)));
-        let (lo1, hi1) = orbit
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p.1), h.max(p.1)));
-        [hi0 - lo0, hi1 - lo1]
-    };
-    let per = detect_period(&feats[1..], 16, 1e-3, Some(&ranges));
+    // The recurrence test of the sweeps (the same features and tolerance).
+    let ranges: [f64; FEATURES] = std::array::from_fn(|j| f_hi[j] - f_lo[j]);
+    let po = PointOptions::default();
+    let per = detect_period(&feats[1..], po.max_period, po.period_tolerance, Some(&ranges));
     let imp = sim.impacts();
     let label = if per > 0 {
         format!("period-{per}")
     } else {
-        "no period up to 16".into()
+        format!("no period up to {} over {n} periods", po.max_period)
     };
     let title = format!("omega = {omega}, xi_p = {}: {label}", p.mesh_damping_ratio);
     w.plot(c.out.join("phase.png"), |path| {
@@ -297,86 +372,115 @@ fn progress(total: u64) -> ProgressBar {
     pb
 }
 
-struct SweepSpec {
-    min: f64,
-    max: f64,
-    points: usize,
-    transient: u32,
-    record: u32,
-    both: bool,
-    chunks: usize,
-}
-
-fn run_sweep(p: &Params, c: &Common, s: &SweepSpec, pb: &ProgressBar) -> Result<Vec<SweepPoint>, String> {
-    let grid = bifurcation::omega_grid(s.min, s.max, s.points).map_err(|e| e.to_string())?;
+fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<SweepOptions, String> {
     let (rtol, atol) = tolerances(c, 1e-7)?;
     let mut opts = SweepOptions::default();
-    opts.point.transient_periods = s.transient;
-    opts.point.record_periods = s.record;
     opts.point.sim.rtol = rtol;
     opts.point.sim.atol = atol;
-    opts.chunks = s.chunks;
-    let branches: &[Branch] = if s.both {
-        &[Branch::Up, Branch::Down]
-    } else {
-        &[Branch::Up]
-    };
-    bifurcation::sweep(p, &grid, branches, &opts, &|| pb.inc(1)).map_err(|e| e.to_string())
+    opts.point = settle.point_options(opts.point)?;
+    opts.chunks = chunks;
+    Ok(opts)
+}
+
+/// Every failed point, with where its branch continues (printed to stderr as they happen).
+fn report_failure(p: &SweepPoint, pb: &ProgressBar) {
+    if let Status::Failed(_) = p.result.status {
+        pb.suspend(|| {
+            eprintln!(
+                "warning: omega = {} ({} branch) {}: {}; the branch continues from the static equilibrium",
+                p.omega(),
+                p.branch.name(),
+                p.result.status.label(),
+                p.result.status.detail()
+            )
+        });
+    }
 }
 
 fn sweep_csvs(points: &[SweepPoint]) -> (String, String) {
     let mut pts = String::from("omega,branch,xn,xn_dot\n");
-    let mut sum = String::from("omega,branch,period,impacts_per_period,xn_min,xn_max,lyapunov\n");
+    let mut sum = String::from(
+        "omega,branch,start,status,motion,period,impacts_per_period,xn_min,xn_max,lyapunov,lyapunov_err,transient_periods,record_periods\n",
+    );
+    let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
     for p in points {
         for s in &p.result.section {
             let _ = writeln!(pts, "{},{},{},{}", p.omega(), p.branch.name(), s[0], s[1]);
         }
         let r = &p.result;
-        let lyap = r.lyapunov.map(|l| l.to_string()).unwrap_or_default();
+        let (lyap, lyap_err) = r.lyapunov.map(|l| (num(l.mean), num(l.half_width))).unwrap_or_default();
         let _ = writeln!(
             sum,
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.omega,
             p.branch.name(),
+            p.start.name(),
+            r.status.label(),
+            r.motion.label(),
             r.period,
-            r.impacts_per_period(),
-            r.xn_min,
-            r.xn_max,
-            lyap
+            num(r.impacts_per_period()),
+            num(r.xn_min),
+            num(r.xn_max),
+            lyap,
+            lyap_err,
+            r.transient_periods,
+            r.record_periods
         );
     }
     (pts, sum)
 }
 
-fn bifurcation_table(points: &[SweepPoint], b: f64, resolution: f64, xi_p: f64) -> String {
+/// Counts of ok / unsettled / failed points, as the final message gives them.
+fn tally(points: &[SweepPoint]) -> (usize, usize, usize) {
+    let failed = points
+        .iter()
+        .filter(|p| matches!(p.result.status, Status::Failed(_)))
+        .count();
+    let unsettled = points.iter().filter(|p| p.result.status == Status::Unsettled).count();
+    (points.len() - failed - unsettled, unsettled, failed)
+}
+
+fn bifurcation_table(points: &[SweepPoint], b: f64, range: (f64, f64), compare_seed: bool, xi_p: f64) -> String {
     let found = bifurcation::detect(points, b, 0.05 * b.max(1e-3));
-    let mut t = format!("Detected bifurcations (resolution of the sweep: {resolution:.4}):\n");
-    let _ = writeln!(t, "  {:<24} {:>9} {:>6}  detail", "kind", "omega", "branch");
+    let mark = |f: &bifurcation::Bifurcation| if f.coarse { " (coarse)" } else { "" };
+    let mut t = String::from("Detected bifurcations (location ± the spacing of the classified points around it):\n");
+    let _ = writeln!(t, "  {:<24} {:>9} {:>8} {:>6}  detail", "kind", "omega", "±", "branch");
     for f in &found {
         let _ = writeln!(
             t,
-            "  {:<24} {:>9.4} {:>6}  {}",
+            "  {:<24} {:>9.4} {:>8.4} {:>6}  {}{}",
             f.kind.name(),
             f.omega,
+            f.resolution,
             f.branch.name(),
-            f.detail
+            f.detail,
+            mark(f)
         );
     }
     if found.is_empty() {
         t.push_str("  (none)\n");
     }
-    let _ = writeln!(t, "Seed's values (xi_p = 0.08; this run: xi_p = {xi_p}):");
-    for (kind, omega) in SEED_BIFURCATIONS {
-        let nearest = found.iter().filter(|f| f.kind == *kind).min_by(|a, b| {
-            (a.omega - omega)
-                .abs()
-                .partial_cmp(&(b.omega - omega).abs())
-                .expect("finite")
-        });
-        let here = nearest
-            .map(|f| format!("{:.4}", f.omega))
-            .unwrap_or_else(|| "not found".into());
-        let _ = writeln!(t, "  {:<24} seed {:>7.4}   here {here}", kind.name(), omega);
+    if compare_seed {
+        let _ = writeln!(
+            t,
+            "The seed's values (xi_p = 0.08; this run: xi_p = {xi_p}), matched within this sweep's range [{}, {}]:",
+            range.0, range.1
+        );
+        for m in bifurcation::compare_with_seed(&found, range.0, range.1) {
+            let here = match (&m.found, m.in_range) {
+                (_, false) => "outside the sweep's range".to_string(),
+                (None, true) => "not found".to_string(),
+                (Some(f), true) => format!(
+                    "{:.4} ± {:.4} ({}, {:+.4} from the seed){}",
+                    f.omega,
+                    f.resolution,
+                    f.branch.name(),
+                    f.omega - m.seed,
+                    mark(f)
+                ),
+            };
+            let _ = writeln!(t, "  {:<24} seed {:>7.4}   here {here}", m.kind.name(), m.seed);
+        }
     }
     for branch in [Branch::Up, Branch::Down] {
         let chaos = bifurcation::chaotic_intervals(points, branch);
@@ -394,7 +498,19 @@ fn bifurcation_table(points: &[SweepPoint], b: f64, resolution: f64, xi_p: f64) 
             );
         }
     }
+    let (ok, unsettled, failed) = tally(points);
+    let _ = writeln!(t, "Points: {ok} ok, {unsettled} unsettled, {failed} failed");
     t
+}
+
+/// The exit status of a sweep: 0, or 3 when some points failed (their results are written).
+fn sweep_exit(points: &[SweepPoint]) -> RunEnd {
+    let (_, _, failed) = tally(points);
+    if failed > 0 {
+        RunEnd::PointsFailed(failed)
+    } else {
+        RunEnd::Done
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -402,31 +518,30 @@ fn bifurcation_cmd(
     c: &Common,
     range: &str,
     xi_p: Option<f64>,
-    transient: u32,
-    record: u32,
+    settle: &SettleArgs,
     both: bool,
     chunks: usize,
-) -> Result<(), String> {
+    compare_seed: bool,
+) -> Result<RunEnd, String> {
     let (min, max, points) = params_cli::parse_range(range)?;
     let mut p = load_params(c)?;
     if let Some(x) = xi_p {
         p.set("mesh_damping_ratio", x).map_err(|e| e.to_string())?;
     }
-    if record < 2 {
-        return Err("--record must be >= 2".into());
-    }
-    let spec = SweepSpec {
-        min,
-        max,
-        points,
-        transient,
-        record,
-        both,
-        chunks,
+    let opts = sweep_options(c, settle, chunks)?;
+    let grid = bifurcation::omega_grid(min, max, points).map_err(|e| e.to_string())?;
+    let branches: &[Branch] = if both {
+        &[Branch::Up, Branch::Down]
+    } else {
+        &[Branch::Up]
     };
-    let pb = progress((points * if both { 2 } else { 1 }) as u64);
+    let pb = progress((points * branches.len()) as u64);
     let started = Instant::now();
-    let pts = run_sweep(&p, c, &spec, &pb)?;
+    let pts = bifurcation::sweep(&p, &grid, branches, &opts, &|pt| {
+        report_failure(pt, &pb);
+        pb.inc(1);
+    })
+    .map_err(|e| e.to_string())?;
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     out_dir(&c.out)?;
@@ -435,43 +550,64 @@ fn bifurcation_cmd(
     w.file(c.out.join("points.csv"), &points_csv)?;
     w.file(c.out.join("summary.csv"), &summary_csv)?;
     let b = p.groups().map_err(|e| e.to_string())?.b;
+    let seed = compare_seed || c.preset.as_deref() == Some("seed");
     let title = format!(
         "Bifurcation diagram, xi_p = {}, omega in [{min}, {max}]",
         p.mesh_damping_ratio
     );
+    let markers: &[(bifurcation::Kind, f64)] = if seed { SEED_BIFURCATIONS } else { &[] };
     w.plot(c.out.join("bifurcation.png"), |path| {
-        plot::bifurcation(path, &pts, &title)
+        plot::bifurcation(path, &pts, &title, markers)
     })?;
-    let table = bifurcation_table(&pts, b, (max - min) / (points - 1) as f64, p.mesh_damping_ratio);
+    let table = bifurcation_table(&pts, b, (min, max), seed, p.mesh_damping_ratio);
     w.file(c.out.join("bifurcations.txt"), &table)?;
     w.report();
     print!("{table}");
     println!("{} omega points in {elapsed:.4} s", pts.len());
-    Ok(())
+    Ok(sweep_exit(&pts))
 }
 
-fn damping_study(c: &Common, points: usize, transient: u32, record: u32) -> Result<(), String> {
+fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEnd, String> {
     let base = load_params(c)?;
     let study = [0.08, 1.0, 1.2];
+    let opts = sweep_options(c, settle, 1)?;
+    let grid = bifurcation::omega_grid(0.1, 2.5, points).map_err(|e| e.to_string())?;
     let pb = progress((points * 2 * study.len()) as u64);
-    let mut panels = Vec::new();
-    let mut w = Written(Vec::new());
-    let mut summary = String::from("xi_p,chaotic_points,chaotic_intervals,grazing_omega\n");
-    let mut text = String::new();
-    out_dir(&c.out)?;
+    // Six independent continuations (3 damping values x 2 directions) run in parallel.
+    let mut sequences = Vec::new();
     for xi in study {
         let mut p = base.clone();
         p.set("mesh_damping_ratio", xi).map_err(|e| e.to_string())?;
-        let spec = SweepSpec {
-            min: 0.1,
-            max: 2.5,
-            points,
-            transient,
-            record,
-            both: true,
-            chunks: 0,
-        };
-        let pts = run_sweep(&p, c, &spec, &pb)?;
+        for branch in [Branch::Up, Branch::Down] {
+            let mut omegas = grid.clone();
+            if branch == Branch::Down {
+                omegas.reverse();
+            }
+            sequences.push((xi, p.clone(), branch, omegas));
+        }
+    }
+    opts.point.validate().map_err(|e| e.to_string())?;
+    let runs: Vec<Vec<SweepPoint>> = sequences
+        .par_iter()
+        .map(|(_, p, branch, omegas)| {
+            let mut pts = bifurcation::continuation(p, *branch, omegas, &opts.point, &|pt| {
+                report_failure(pt, &pb);
+                pb.inc(1);
+            });
+            pts.sort_by(|a, b| a.omega().total_cmp(&b.omega()));
+            pts
+        })
+        .collect();
+    pb.finish_and_clear();
+    let mut panels = Vec::new();
+    let mut w = Written(Vec::new());
+    let mut summary = String::from("xi_p,chaotic_points,chaotic_intervals,grazing_omega,unsettled,failed\n");
+    let mut text = String::new();
+    out_dir(&c.out)?;
+    let mut all = Vec::new();
+    for (i, xi) in study.iter().enumerate() {
+        let pts: Vec<SweepPoint> = runs[2 * i].iter().chain(&runs[2 * i + 1]).cloned().collect();
+        let p = &sequences[2 * i].1;
         let dir = c.out.join(format!("xi_{xi}"));
         out_dir(&dir)?;
         let (points_csv, summary_csv) = sweep_csvs(&pts);
@@ -480,20 +616,22 @@ fn damping_study(c: &Common, points: usize, transient: u32, record: u32) -> Resu
         let b = p.groups().map_err(|e| e.to_string())?.b;
         let mut intervals = bifurcation::chaotic_intervals(&pts, Branch::Up);
         intervals.extend(bifurcation::chaotic_intervals(&pts, Branch::Down));
-        let n_chaotic = pts
-            .iter()
-            .filter(|q| q.motion() == wormgear::analysis::Motion::Chaotic)
-            .count();
+        let n_chaotic = pts.iter().filter(|q| q.motion() == Motion::Chaotic).count();
         let grazing = bifurcation::detect(&pts, b, 0.05 * b)
             .into_iter()
             .find(|f| f.kind == bifurcation::Kind::Grazing)
             .map(|f| format!("{:.4}", f.omega))
             .unwrap_or_default();
+        let (_, unsettled, failed) = tally(&pts);
         let list: Vec<String> = intervals.iter().map(|(a, b)| format!("[{a:.4} {b:.4}]")).collect();
-        let _ = writeln!(summary, "{xi},{n_chaotic},{},{grazing}", list.join(" "));
+        let _ = writeln!(
+            summary,
+            "{xi},{n_chaotic},{},{grazing},{unsettled},{failed}",
+            list.join(" ")
+        );
         let _ = writeln!(
             text,
-            "xi_p = {xi}: {}; first grazing at omega = {}",
+            "xi_p = {xi}: {}; first grazing at omega = {}; {unsettled} unsettled and {failed} failed points",
             if list.is_empty() {
                 "no chaos found".to_string()
             } else {
@@ -501,44 +639,47 @@ fn damping_study(c: &Common, points: usize, transient: u32, record: u32) -> Resu
             },
             if grazing.is_empty() { "none".into() } else { grazing }
         );
-        panels.push((format!("xi_p = {xi}"), pts));
+        panels.push((format!("xi_p = {xi}"), pts.clone()));
+        all.extend(pts);
     }
-    pb.finish_and_clear();
     w.file(c.out.join("damping_summary.csv"), &summary)?;
     w.file(c.out.join("damping_summary.txt"), &text)?;
     w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels))?;
     w.report();
     print!("{text}");
-    Ok(())
+    Ok(sweep_exit(&all))
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+/// How a command ended when it did not fail outright.
+enum RunEnd {
+    Done,
+    /// A sweep finished, but this many points failed (exit status 3).
+    PointsFailed(usize),
+}
+
+fn run(cli: Cli) -> Result<RunEnd, String> {
     let c = &cli.common;
     match cli.command {
         Command::Params => {
             // With --set/--params the effective values are shown next to the defaults.
             print_params(&load_params(c)?);
-            Ok(())
+            Ok(RunEnd::Done)
         }
         Command::Simulate {
             omega,
             periods,
             transient,
             samples,
-        } => simulate(c, omega, periods, transient, samples),
+        } => simulate(c, omega, periods, transient, samples).map(|()| RunEnd::Done),
         Command::Bifurcation {
             omega,
             xi_p,
-            transient,
-            record,
+            settle,
             both_directions,
             chunks,
-        } => bifurcation_cmd(c, &omega, xi_p, transient, record, both_directions, chunks),
-        Command::DampingStudy {
-            points,
-            transient,
-            record,
-        } => damping_study(c, points, transient, record),
+            compare_seed,
+        } => bifurcation_cmd(c, &omega, xi_p, &settle, both_directions, chunks, compare_seed),
+        Command::DampingStudy { points, settle } => damping_study(c, points, &settle),
     }
 }
 
@@ -557,7 +698,11 @@ struct Cli {
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(RunEnd::Done) => ExitCode::SUCCESS,
+        Ok(RunEnd::PointsFailed(n)) => {
+            eprintln!("wormgear: {n} points failed (status `failed` in summary.csv); every other point is complete");
+            ExitCode::from(3)
+        }
         Err(e) => {
             eprintln!("wormgear: error: {e}");
             ExitCode::FAILURE

@@ -31,12 +31,17 @@ fn set_one(p: &mut Params, name: &str, value: &str, origin: &str) -> Result<(), 
     p.set(name, v).map_err(|e| format!("{origin}: {e}"))
 }
 
-/// Applies a TOML file of `name = value` pairs.
-pub fn apply_file(p: &mut Params, path: &Path) -> Result<(), String> {
+/// Applies a TOML file of `name = value` pairs; returns the names it set.
+pub fn apply_file(p: &mut Params, path: &Path) -> Result<Vec<String>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e| format!("{}: invalid TOML: {e}", path.display()))?;
+    apply_toml(p, &text, &path.display().to_string())
+}
+
+/// Applies TOML text of `name = value` pairs (`origin` names it in errors); returns the
+/// names it set.
+pub fn apply_toml(p: &mut Params, text: &str, origin: &str) -> Result<Vec<String>, String> {
+    let table: toml::Table = text.parse().map_err(|e| format!("{origin}: invalid TOML: {e}"))?;
+    let mut names = Vec::new();
     for (k, v) in &table {
         let value = match v {
             toml::Value::Float(f) => f.to_string(),
@@ -44,26 +49,43 @@ pub fn apply_file(p: &mut Params, path: &Path) -> Result<(), String> {
             toml::Value::String(s) => s.clone(),
             other => {
                 return Err(format!(
-                    "{}: `{k}` has a {} value; numbers expected",
-                    path.display(),
+                    "{origin}: `{k}` has a {} value; numbers expected",
                     other.type_str()
                 ));
             }
         };
-        set_one(p, k, &value, &path.display().to_string())?;
+        set_one(p, k, &value, origin)?;
+        names.push(k.clone());
     }
-    Ok(())
+    Ok(names)
 }
 
-/// Applies `name=value` assignments.
-pub fn apply_sets(p: &mut Params, sets: &[String]) -> Result<(), String> {
+/// Applies `name=value` assignments; returns the names they set.
+pub fn apply_sets(p: &mut Params, sets: &[String]) -> Result<Vec<String>, String> {
+    let mut names = Vec::new();
     for s in sets {
         let (k, v) = s
             .split_once('=')
             .ok_or_else(|| format!("--set `{s}`: expected name=value"))?;
         set_one(p, k.trim(), v.trim(), "--set")?;
+        names.push(k.trim().to_string());
     }
-    Ok(())
+    Ok(names)
+}
+
+/// The presets shipped with the binary: (name, TOML text).
+pub const PRESETS: &[(&str, &str)] = &[("seed", include_str!("../../../presets/seed.toml"))];
+
+/// The TOML text of a preset.
+pub fn preset(name: &str) -> Result<&'static str, String> {
+    PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| {
+            let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
+            format!("unknown preset `{name}`; presets: {}", names.join(", "))
+        })
 }
 
 /// Parses `MIN:MAX:POINTS`.

@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
 use wormgear::analysis::Motion;
-use wormgear::bifurcation::{Branch, SweepPoint};
+use wormgear::bifurcation::{Branch, Kind, SweepPoint};
 
 const FONT_PATHS: &[&str] = &[
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
@@ -158,6 +158,18 @@ fn region_color(m: Motion) -> Option<RGBColor> {
         Motion::Periodic(_) => Some(RGBColor(250, 240, 200)),
         Motion::QuasiPeriodic => Some(RGBColor(228, 220, 245)),
         Motion::Chaotic => Some(RGBColor(250, 215, 215)),
+        Motion::Undetermined => Some(RGBColor(215, 215, 215)),
+    }
+}
+
+/// The legend label of a region colour.
+fn region_label(m: Motion) -> &'static str {
+    match m {
+        Motion::Periodic(2) => "period-2",
+        Motion::Periodic(_) => "period-n > 2",
+        Motion::QuasiPeriodic => "quasi-periodic",
+        Motion::Chaotic => "chaotic",
+        Motion::Undetermined => "unsettled or failed",
     }
 }
 
@@ -167,6 +179,7 @@ fn bifurcation_panel(
     area: &DrawingArea<BitMapBackend, Shift>,
     points: &[SweepPoint],
     title: &str,
+    markers: &[(Kind, f64)],
 ) -> Result<(), String> {
     let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
     let (y0, y1) = bounds(points.iter().flat_map(|p| p.result.section.iter().map(|s| s[0])));
@@ -233,27 +246,51 @@ fn bifurcation_panel(
             .label(format!("{} sweep", branch.name()))
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
     }
-    for (label, c) in [
-        ("period-2", region_color(Motion::Periodic(2))),
-        ("period-n > 2", region_color(Motion::Periodic(3))),
-        ("quasi-periodic", region_color(Motion::QuasiPeriodic)),
-        ("chaotic", region_color(Motion::Chaotic)),
-    ] {
-        let c = c.expect("coloured");
+    // Reference values (the seed's), as dashed vertical lines labelled at the top.
+    for (kind, w) in markers.iter().filter(|(_, w)| (x0..=x1).contains(w)) {
+        let dash = (0..40).map(|i| {
+            let a = y0 + (y1 - y0) * i as f64 / 40.0;
+            PathElement::new(vec![(*w, a), (*w, a + 0.5 * (y1 - y0) / 40.0)], BLACK.mix(0.7))
+        });
+        chart.draw_series(dash).map_err(err)?;
         chart
-            .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+            .draw_series([Text::new(
+                format!("{} {w}", kind.name()),
+                (*w, y1 - 0.02 * (y1 - y0)),
+                ("sans-serif", 13).into_font().transform(FontTransform::Rotate90),
+            )])
+            .map_err(err)?;
+    }
+    if !markers.is_empty() {
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
             .map_err(err)?
-            .label(label)
-            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], c.filled()));
+            .label("seed's values")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.7)));
+    }
+    // Only the regimes drawn get a legend entry.
+    let mut shown: Vec<&'static str> = Vec::new();
+    for p in &bp {
+        let m = p.motion();
+        if let Some(c) = region_color(m)
+            && !shown.contains(&region_label(m))
+        {
+            shown.push(region_label(m));
+            chart
+                .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+                .map_err(err)?
+                .label(region_label(m))
+                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], c.filled()));
+        }
     }
     legend(&mut chart, 14)
 }
 
-pub fn bifurcation(path: &Path, points: &[SweepPoint], title: &str) -> Result<(), String> {
+pub fn bifurcation(path: &Path, points: &[SweepPoint], title: &str, markers: &[(Kind, f64)]) -> Result<(), String> {
     init_font()?;
     let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    bifurcation_panel(&root, points, title)?;
+    bifurcation_panel(&root, points, title, markers)?;
     root.present().map_err(err)
 }
 
@@ -263,7 +300,7 @@ pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)]) -> Result<(), 
     let root = BitMapBackend::new(path, (1400, 600 * panels.len() as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     for (area, (title, pts)) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
-        bifurcation_panel(area, pts, title)?;
+        bifurcation_panel(area, pts, title, &[])?;
     }
     root.present().map_err(err)
 }

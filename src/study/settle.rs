@@ -1,0 +1,685 @@
+//! One point of a bifurcation diagram, run until its answer is known: an adaptive transient
+//! that ends when the Poincaré section has settled, a record that goes on until the period
+//! is confirmed or chaos is established, and an honest status when neither happens.
+//!
+//! # The criterion
+//!
+//! Section points p_k are compared on 14 features: xn, xn′ and the six support coordinates
+//! and velocities (the rotations have no stiffness and drift under an unbalanced torque).
+//! Differences are measured relative to the attractor's size S, the largest range of any
+//! feature over the window's dense samples (a period-1 section cloud has no size of its own).
+//!
+//! - **Settled with period n** (the smallest n ≤ `max_period` that qualifies): with blocks of
+//!   L = n·⌈4/n⌉ periods, the largest residual |p_k − p_{k−n}| / S in the last block, R, and in
+//!   the block before, R′, satisfy R ≤ τ_s and R·ρ/(1 − ρ) ≤ τ_s with ρ = R/R′, the estimated
+//!   drift still to come if the residuals keep shrinking geometrically; or R is below the
+//!   noise floor max(1e-6, 10·rtol). τ_s is a tenth of the recurrence tolerance, so a settled
+//!   orbit is classified by the recurrence test with room to spare, and a slowly decaying
+//!   transient near a bifurcation (ρ → 1) is not taken for a period.
+//! - **Confirmed**: after settling, the record holds max(`record_min`, 4 n) periods and every
+//!   one of them recurs with the period (the recurrence test of
+//!   [`analysis::detect_period`]). A record that fails is continued as unsettled.
+//! - **Chaotic**: the record of an unsettled point carries a twin trajectory (Benettin). Its
+//!   per-period growth rates are averaged in blocks of `lyapunov_block` periods (the first
+//!   block, where the twin aligns with the most expanding direction, is dropped); λ is their
+//!   mean and its uncertainty twice the standard error of the block means. Chaos is declared
+//!   when λ − 2 SE exceeds [`CHAOS_THRESHOLD`], checked after every block.
+//! - **Quasi-periodic**: at `record_max` with λ + 2 SE below the threshold and residuals that
+//!   no longer shrink (the second half of the record is not 2× closer to recurring than the
+//!   first). Everything else at `record_max` is **unsettled**, with no period.
+//!
+//! The twin runs only where it decides something ([`LyapunovMode::Auto`]): periodic points
+//! report no exponent. [`LyapunovMode::Always`] runs it on every record (then a periodic
+//! record holds at least four blocks, so that λ has an uncertainty).
+
+use super::analysis::{self, CHAOS_THRESHOLD, Motion, features, renormalise, twin_direction};
+use crate::error::{Error, Result};
+use crate::model::State;
+use crate::params::Params;
+use crate::sim::{SimOptions, Simulation};
+
+/// Number of features compared per section point.
+pub const FEATURES: usize = 14;
+
+/// When the Lyapunov twin runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum LyapunovMode {
+    /// Only on records that did not settle to a period (where λ decides chaos).
+    #[default]
+    Auto,
+    /// On every record.
+    Always,
+    /// Never (no chaos can be declared).
+    Never,
+}
+
+/// How the transient and the record end.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Settling {
+    /// By the criterion of this module, within the bounds of [`PointOptions`].
+    #[default]
+    Adaptive,
+    /// Exactly `transient_max` then `record_max` periods (a reference run).
+    Fixed,
+}
+
+/// Settings of one bifurcation point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointOptions {
+    pub settling: Settling,
+    /// Bounds of the transient (forcing periods).
+    pub transient_min: u32,
+    pub transient_max: u32,
+    /// Bounds of the record (forcing periods, one section point each).
+    pub record_min: u32,
+    pub record_max: u32,
+    /// Largest period searched for.
+    pub max_period: u32,
+    /// Recurrence tolerance, relative to the attractor's size.
+    pub period_tolerance: f64,
+    /// Dense samples per period for the extrema of xn and the attractor's size.
+    pub samples_per_period: u32,
+    pub lyapunov: LyapunovMode,
+    /// Initial separation of the twin trajectory (units of b_c).
+    pub lyapunov_d0: f64,
+    /// Periods per block of the Lyapunov statistics.
+    pub lyapunov_block: u32,
+    /// Largest number of solver steps per forcing period: a point that needs more fails
+    /// (`failed: step budget`) instead of holding up the sweep.
+    pub max_steps_per_period: u64,
+    pub sim: SimOptions,
+}
+
+impl Default for PointOptions {
+    fn default() -> Self {
+        Self {
+            settling: Settling::Adaptive,
+            transient_min: 0,
+            transient_max: 300,
+            record_min: 8,
+            record_max: 400,
+            max_period: 16,
+            period_tolerance: 1e-3,
+            samples_per_period: 32,
+            lyapunov: LyapunovMode::Auto,
+            lyapunov_d0: 1e-7,
+            lyapunov_block: 10,
+            max_steps_per_period: 200_000,
+            sim: SimOptions {
+                record_events: false,
+                ..SimOptions::default()
+            },
+        }
+    }
+}
+
+impl PointOptions {
+    /// The fixed transient and record of a reference run.
+    pub fn fixed(transient: u32, record: u32) -> Self {
+        Self {
+            settling: Settling::Fixed,
+            transient_min: transient,
+            transient_max: transient,
+            record_min: record,
+            record_max: record,
+            ..Self::default()
+        }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &'static str, reason: &str| {
+            Err(Error::InvalidOption {
+                field,
+                reason: reason.into(),
+            })
+        };
+        if self.transient_min > self.transient_max {
+            return bad("transient_min", "must be <= transient_max");
+        }
+        if self.record_min < 2 {
+            return bad("record_min", "must be >= 2");
+        }
+        if self.record_min > self.record_max {
+            return bad("record_min", "must be <= record_max");
+        }
+        if self.max_period == 0 {
+            return bad("max_period", "must be >= 1");
+        }
+        if !(self.period_tolerance.is_finite() && self.period_tolerance > 0.0 && self.period_tolerance < 1.0) {
+            return bad("period_tolerance", "must be in (0, 1)");
+        }
+        if self.samples_per_period == 0 {
+            return bad("samples_per_period", "must be >= 1");
+        }
+        if !(self.lyapunov_d0.is_finite() && self.lyapunov_d0 > 0.0) {
+            return bad("lyapunov_d0", "must be finite and > 0");
+        }
+        if self.lyapunov_block < 2 {
+            return bad("lyapunov_block", "must be >= 2");
+        }
+        if self.max_steps_per_period == 0 {
+            return bad("max_steps_per_period", "must be >= 1");
+        }
+        self.sim.validate()
+    }
+}
+
+/// How far a point got.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// The classification is established by the criterion.
+    Ok,
+    /// Neither a period nor chaos was established within the bounds.
+    Unsettled,
+    /// The integration failed (divergence, step budget, ...).
+    Failed(Error),
+}
+
+impl Status {
+    /// `ok`, `unsettled` or `failed: reason` (the `status` column of summary.csv): a short
+    /// reason; [`Status::detail`] has the whole message.
+    pub fn label(&self) -> String {
+        match self {
+            Status::Ok => "ok".into(),
+            Status::Unsettled => "unsettled".into(),
+            Status::Failed(e) => format!(
+                "failed: {}",
+                match e {
+                    Error::Diverged { .. } => "diverged",
+                    Error::StepSizeUnderflow { .. } => "step size underflow",
+                    Error::StepBudgetExhausted { .. } => "step budget",
+                    Error::InvalidParameter { .. } | Error::UnknownParameter { .. } => "invalid parameter",
+                    Error::InvalidOption { .. } => "invalid option",
+                    Error::InvalidArgument(_) => "invalid argument",
+                }
+            ),
+        }
+    }
+
+    /// The full message of a failure ("" otherwise).
+    pub fn detail(&self) -> String {
+        match self {
+            Status::Failed(e) => e.to_string(),
+            _ => String::new(),
+        }
+    }
+}
+
+/// The largest Lyapunov exponent with its uncertainty (per unit τ).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LyapunovEstimate {
+    pub mean: f64,
+    /// Twice the standard error of the block means (infinite with fewer than 3 blocks).
+    pub half_width: f64,
+}
+
+/// The response at one ω.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointResult {
+    pub omega: f64,
+    pub status: Status,
+    pub motion: Motion,
+    /// Section points (xn, xn′) of the record.
+    pub section: Vec<[f64; 2]>,
+    /// The period (0 unless the motion is periodic).
+    pub period: u32,
+    pub lyapunov: Option<LyapunovEstimate>,
+    /// Impacts (entries into flank contact) per forcing period over the record.
+    pub impacts_drive_per_period: f64,
+    pub impacts_back_per_period: f64,
+    /// Extrema of xn over the record (dense samples and section points).
+    pub xn_min: f64,
+    pub xn_max: f64,
+    pub transient_periods: u32,
+    pub record_periods: u32,
+    /// State at the end, for continuation to the next ω.
+    pub end_state: State,
+    pub end_tau: f64,
+}
+
+impl PointResult {
+    pub fn impacts_per_period(&self) -> f64 {
+        self.impacts_drive_per_period + self.impacts_back_per_period
+    }
+    pub fn motion(&self) -> Motion {
+        self.motion
+    }
+    /// A point whose integration failed: no data, the reason in the status.
+    pub fn failed(omega: f64, error: Error) -> Self {
+        Self {
+            omega,
+            status: Status::Failed(error),
+            motion: Motion::Undetermined,
+            section: Vec::new(),
+            period: 0,
+            lyapunov: None,
+            impacts_drive_per_period: f64::NAN,
+            impacts_back_per_period: f64::NAN,
+            xn_min: f64::NAN,
+            xn_max: f64::NAN,
+            transient_periods: 0,
+            record_periods: 0,
+            end_state: State::zeros(),
+            end_tau: 0.0,
+        }
+    }
+}
+
+/// What one forcing period contributed.
+#[derive(Clone, Copy)]
+struct PeriodData {
+    section: [f64; FEATURES],
+    lo: [f64; FEATURES],
+    hi: [f64; FEATURES],
+}
+
+/// Section features and their per-period ranges, oldest first.
+#[derive(Default)]
+struct History(Vec<PeriodData>);
+
+impl History {
+    /// The attractor's size over the last `len` periods: the largest feature range.
+    fn scale(&self, len: usize) -> f64 {
+        let w = &self.0[self.0.len() - len..];
+        let mut size = 0.0f64;
+        let mut magnitude = 0.0f64;
+        for j in 0..FEATURES {
+            let lo = w.iter().map(|d| d.lo[j]).fold(f64::INFINITY, f64::min);
+            let hi = w.iter().map(|d| d.hi[j]).fold(f64::NEG_INFINITY, f64::max);
+            size = size.max(hi - lo);
+            magnitude = magnitude.max(lo.abs()).max(hi.abs());
+        }
+        size.max(1e-6 * magnitude).max(1e-12)
+    }
+
+    /// max_j |p_k − p_{k−n}| / scale.
+    fn residual(&self, k: usize, n: usize, scale: f64) -> f64 {
+        let (a, b) = (&self.0[k].section, &self.0[k - n].section);
+        (0..FEATURES).map(|j| (a[j] - b[j]).abs()).fold(0.0, f64::max) / scale
+    }
+
+    /// The smallest period n at which the last periods have settled (module docs).
+    fn settled(&self, max_period: u32, settle_tol: f64, noise: f64) -> Option<u32> {
+        let len = self.0.len();
+        // The largest window's scale bounds every smaller one's from above, so a last
+        // residual beyond the tolerance on it rules a candidate out cheaply.
+        let window = |n: usize| 2 * n * 4usize.div_ceil(n) + n;
+        let widest = len.min((1..=max_period as usize).map(window).max().unwrap_or(0));
+        if widest < 2 {
+            return None;
+        }
+        let coarse = self.scale(widest);
+        (1..=max_period as usize).find_map(|n| {
+            let block = n * 4usize.div_ceil(n);
+            if len < window(n) || self.residual(len - 1, n, coarse) > settle_tol.max(noise) {
+                return None;
+            }
+            let scale = self.scale(window(n));
+            let max_over = |from: usize| {
+                (from..from + block)
+                    .map(|k| self.residual(k, n, scale))
+                    .fold(0.0, f64::max)
+            };
+            let recent = max_over(len - block);
+            let before = max_over(len - 2 * block);
+            if recent <= noise {
+                return Some(n as u32);
+            }
+            let rho = if before > 0.0 { recent / before } else { 0.0 };
+            let ok = recent <= settle_tol && rho < 1.0 && recent * rho / (1.0 - rho) <= settle_tol;
+            ok.then_some(n as u32)
+        })
+    }
+}
+
+/// Periods per window of the convergence trend: a short window for fast decays, a long one
+/// for slow spirals (a complex multiplier near the unit circle makes the residual oscillate
+/// over tens of periods).
+const TREND_WINDOWS: [usize; 2] = [32, 96];
+
+impl History {
+    /// Whether the transient is visibly converging to a period-n orbit: for a window length
+    /// W of [`TREND_WINDOWS`], the largest residual |p_k − p_{k−n}| in each of the last three
+    /// windows falls by at least 10 % from one window to the next (a decay, not the scatter
+    /// of chaos).
+    fn converging_at(&self, n: usize) -> bool {
+        let len = self.0.len();
+        TREND_WINDOWS.iter().any(|&w| {
+            if len < 3 * w + n {
+                return false;
+            }
+            let scale = self.scale(3 * w + n);
+            let maxima: Vec<f64> = (0..3)
+                .map(|i| {
+                    let from = len - (3 - i) * w;
+                    (from..from + w).map(|k| self.residual(k, n, scale)).fold(0.0, f64::max)
+                })
+                .collect();
+            maxima[1] <= 0.9 * maxima[0] && maxima[2] <= 0.9 * maxima[1]
+        })
+    }
+
+    /// The smallest candidate period towards which the transient is visibly converging.
+    fn converging(&self, max_period: u32) -> Option<u32> {
+        (1..=max_period).find(|&n| self.converging_at(n as usize))
+    }
+
+    /// Whether a period-n recurrence found at the end of a run, not confirmed by the settling
+    /// test, can be trusted: not while the residual at a proper divisor d of n is still
+    /// shrinking. A slow spiral towards a period-d orbit recurs at a multiple of d within the
+    /// tolerance before it recurs at d itself (the "period 8 that became period 2").
+    fn recurrence_trusted(&self, n: u32) -> bool {
+        (1..n)
+            .filter(|d| n.is_multiple_of(*d))
+            .all(|d| !self.converging_at(d as usize))
+    }
+}
+
+/// The record: section points, features, ranges, impacts and the twin's growth rates.
+struct Record {
+    start_period: u32,
+    data: Vec<PeriodData>,
+    growth: Vec<f64>,
+}
+
+impl Record {
+    fn new(start_period: u32) -> Self {
+        Self {
+            start_period,
+            data: Vec::new(),
+            growth: Vec::new(),
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.data.len()
+    }
+
+    fn ranges(&self) -> [f64; FEATURES] {
+        std::array::from_fn(|j| {
+            let lo = self.data.iter().map(|d| d.lo[j]).fold(f64::INFINITY, f64::min);
+            let hi = self.data.iter().map(|d| d.hi[j]).fold(f64::NEG_INFINITY, f64::max);
+            hi - lo
+        })
+    }
+
+    fn period(&self, opts: &PointOptions) -> u32 {
+        let feats: Vec<[f64; FEATURES]> = self.data.iter().map(|d| d.section).collect();
+        analysis::detect_period(&feats, opts.max_period, opts.period_tolerance, Some(&self.ranges()))
+    }
+
+    /// λ per unit τ with twice the standard error of the block means, from the growth rates
+    /// (ln of the separation ratio per period of length `period`).
+    fn lyapunov(&self, block: usize, period: f64) -> Option<LyapunovEstimate> {
+        if self.growth.is_empty() {
+            return None;
+        }
+        let blocks: Vec<f64> = self
+            .growth
+            .chunks_exact(block)
+            .skip(1)
+            .map(|b| b.iter().sum::<f64>() / (block as f64 * period))
+            .collect();
+        if blocks.len() < 3 {
+            let mean = self.growth.iter().sum::<f64>() / (self.growth.len() as f64 * period);
+            return Some(LyapunovEstimate {
+                mean,
+                half_width: f64::INFINITY,
+            });
+        }
+        let nb = blocks.len() as f64;
+        let mean = blocks.iter().sum::<f64>() / nb;
+        let var = blocks.iter().map(|b| (b - mean).powi(2)).sum::<f64>() / (nb - 1.0);
+        Some(LyapunovEstimate {
+            mean,
+            half_width: 2.0 * (var / nb).sqrt(),
+        })
+    }
+}
+
+/// What is being waited for.
+#[derive(Clone, Copy, PartialEq)]
+enum Phase {
+    Transient,
+    /// Settled with this period; the record confirms it.
+    Confirm(u32),
+    /// Not settled: the record looks for a late settling or chaos.
+    Probe,
+}
+
+/// Integrates one forcing period ending at `t_end`, sampling the features densely.
+fn advance_period(sim: &mut Simulation, t_end: f64, period: f64, samples: usize) -> Result<PeriodData> {
+    let model = sim.model().clone();
+    let t0 = t_end - period;
+    let times: Vec<f64> = (1..=samples).map(|j| t0 + j as f64 / samples as f64 * period).collect();
+    let mut lo = [f64::INFINITY; FEATURES];
+    let mut hi = [f64::NEG_INFINITY; FEATURES];
+    let mut times = times;
+    *times.last_mut().expect("samples >= 1") = t_end;
+    sim.sample_with(&times, t_end, |tau, y| {
+        let f = features(&model, tau, y);
+        for j in 0..FEATURES {
+            lo[j] = lo[j].min(f[j]);
+            hi[j] = hi[j].max(f[j]);
+        }
+    })?;
+    Ok(PeriodData {
+        section: features(&model, t_end, sim.state()),
+        lo,
+        hi,
+    })
+}
+
+/// Runs one ω until its classification is settled (see the module docs). `start`
+/// continues from a previous state (continuation); `None` starts from the static
+/// equilibrium.
+pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &PointOptions) -> Result<PointResult> {
+    opts.validate()?;
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(Error::InvalidArgument(format!(
+            "omega = {omega} must be finite and > 0"
+        )));
+    }
+    let mut p = params.clone();
+    p.set_omega(omega)?;
+    let mut sim_opts = opts.sim.clone();
+    sim_opts.max_steps = opts.max_steps_per_period;
+    let mut sim = match start {
+        Some(y) => Simulation::with_state(&p, &sim_opts, 0.0, *y)?,
+        None => Simulation::new(&p, &sim_opts)?,
+    };
+    let model = sim.model().clone();
+    let period = sim.forcing_period();
+    let samples = opts.samples_per_period as usize;
+    let d0 = opts.lyapunov_d0;
+    let project = |d: &mut State| model.remove_neutral_rotation(d);
+    let dir = twin_direction(project)?;
+    let settle_tol = opts.period_tolerance / 10.0;
+    let noise = (10.0 * opts.sim.rtol).max(1e-6);
+    let block = opts.lyapunov_block as usize;
+    let fixed = opts.settling == Settling::Fixed;
+    let extended_max = opts.transient_max.saturating_mul(5);
+    let budget = extended_max + opts.record_max;
+
+    let mut history = History::default();
+    let mut record: Option<Record> = None;
+    let mut twin: Option<Simulation> = None;
+    let mut phase = Phase::Transient;
+    let mut k = 0u32;
+    let start_record = |sim: &mut Simulation, k: u32, with_twin: bool| -> Result<(Record, Option<Simulation>)> {
+        sim.reset_impacts();
+        let twin = if with_twin {
+            Some(Simulation::with_state(
+                &p,
+                &sim_opts,
+                sim.tau(),
+                sim.state() + dir * d0,
+            )?)
+        } else {
+            None
+        };
+        Ok((Record::new(k), twin))
+    };
+    if opts.transient_max == 0 {
+        let with_twin = opts.lyapunov != LyapunovMode::Never;
+        let (r, t) = start_record(&mut sim, 0, with_twin)?;
+        record = Some(r);
+        twin = t;
+        phase = Phase::Probe;
+    }
+    let motion = loop {
+        k += 1;
+        let t_end = f64::from(k) * period;
+        let data = advance_period(&mut sim, t_end, period, samples)?;
+        history.0.push(data);
+        if let Some(rec) = record.as_mut() {
+            rec.data.push(data);
+            if let Some(tw) = twin.as_mut() {
+                tw.advance_to(t_end)?;
+                let (ln, next) = renormalise(sim.state(), tw.state(), d0, &dir, project);
+                rec.growth.push(ln);
+                tw.nudge_state(t_end, next)?;
+            }
+        }
+        let rec_len = record.as_ref().map_or(0, Record::len);
+        match phase {
+            Phase::Transient => {
+                let settled = if fixed || k < opts.transient_min {
+                    None
+                } else {
+                    history.settled(opts.max_period, settle_tol, noise)
+                };
+                // A transient that is visibly converging may run on, up to five times the
+                // bound (checked every 32 periods).
+                let at_check = k.is_multiple_of(TREND_WINDOWS[0] as u32);
+                let converging = settled.is_none()
+                    && !fixed
+                    && k >= opts.transient_max
+                    && k < extended_max
+                    && at_check
+                    && history.converging(opts.max_period).is_some();
+                let give_up = k >= opts.transient_max && !converging && (fixed || at_check || k >= extended_max);
+                if settled.is_some() || give_up {
+                    let with_twin = match opts.lyapunov {
+                        LyapunovMode::Always => true,
+                        LyapunovMode::Never => false,
+                        LyapunovMode::Auto => settled.is_none() || fixed,
+                    };
+                    let (r, t) = start_record(&mut sim, k, with_twin)?;
+                    record = Some(r);
+                    twin = t;
+                    phase = settled.map_or(Phase::Probe, Phase::Confirm);
+                }
+            }
+            Phase::Confirm(n) if !fixed => {
+                // With the twin asked for everywhere, long enough for λ's blocks too.
+                let for_lyapunov = if twin.is_some() { 4 * opts.lyapunov_block } else { 0 };
+                let needed = opts.record_min.max(4 * n).max(for_lyapunov) as usize;
+                if rec_len >= needed {
+                    let rec = record.as_ref().expect("recording");
+                    let found = rec.period(opts);
+                    if found > 0 {
+                        break Motion::Periodic(found);
+                    }
+                    // The record does not recur: keep it and look further, with the twin.
+                    phase = Phase::Probe;
+                    if twin.is_none() && opts.lyapunov != LyapunovMode::Never {
+                        twin = Some(Simulation::with_state(
+                            &p,
+                            &sim_opts,
+                            sim.tau(),
+                            sim.state() + dir * d0,
+                        )?);
+                        record.as_mut().expect("recording").growth.clear();
+                    }
+                }
+            }
+            _ => {}
+        }
+        if fixed {
+            if rec_len >= opts.record_max as usize {
+                let rec = record.as_ref().expect("recording");
+                let n = rec.period(opts);
+                let lyap = rec.lyapunov(block, period);
+                break if n > 0 {
+                    Motion::Periodic(n)
+                } else {
+                    match lyap {
+                        Some(l) if l.mean > CHAOS_THRESHOLD => Motion::Chaotic,
+                        Some(_) => Motion::QuasiPeriodic,
+                        None => Motion::Undetermined,
+                    }
+                };
+            }
+            continue;
+        }
+        if phase == Phase::Probe && rec_len >= opts.record_min as usize && rec_len.is_multiple_of(block) {
+            let rec = record.as_ref().expect("recording");
+            // A late settling restarts the record from here (what came before was transient),
+            // if the budget still allows the confirmation.
+            if let Some(n) = history.settled(opts.max_period, settle_tol, noise)
+                && k + opts.record_min.max(4 * n) <= budget
+            {
+                let with_twin = opts.lyapunov == LyapunovMode::Always;
+                let (r, t) = start_record(&mut sim, k, with_twin)?;
+                record = Some(r);
+                twin = t;
+                phase = Phase::Confirm(n);
+                continue;
+            }
+            let lyap = rec.lyapunov(block, period);
+            if let Some(l) = lyap
+                && l.mean - l.half_width > CHAOS_THRESHOLD
+            {
+                break Motion::Chaotic;
+            }
+            if rec_len >= opts.record_max as usize || k >= budget {
+                let n = rec.period(opts);
+                let converging = history.converging(opts.max_period).is_some();
+                break if n > 0 && history.recurrence_trusted(n) {
+                    // Recurrent over the whole record, though not settled by the strict test.
+                    Motion::Periodic(n)
+                } else if n > 0 {
+                    // A slow transient that happens to recur within the tolerance.
+                    Motion::Undetermined
+                } else {
+                    match lyap {
+                        Some(l) if l.mean + l.half_width < CHAOS_THRESHOLD && !converging => Motion::QuasiPeriodic,
+                        _ => Motion::Undetermined,
+                    }
+                };
+            }
+        }
+        if k >= budget + opts.record_max {
+            break Motion::Undetermined;
+        }
+    };
+    let rec = record.expect("a classification ends a record");
+    let n = rec.len() as f64;
+    let imp = sim.impacts();
+    let xn_min = rec.data.iter().map(|d| d.lo[0]).fold(f64::INFINITY, f64::min);
+    let xn_max = rec.data.iter().map(|d| d.hi[0]).fold(f64::NEG_INFINITY, f64::max);
+    Ok(PointResult {
+        omega,
+        status: if motion == Motion::Undetermined {
+            Status::Unsettled
+        } else {
+            Status::Ok
+        },
+        motion,
+        section: rec.data.iter().map(|d| [d.section[0], d.section[1]]).collect(),
+        period: match motion {
+            Motion::Periodic(n) => n,
+            _ => 0,
+        },
+        lyapunov: rec.lyapunov(block, period),
+        impacts_drive_per_period: imp.drive_side as f64 / n,
+        impacts_back_per_period: imp.back_side as f64 / n,
+        xn_min,
+        xn_max,
+        transient_periods: rec.start_period,
+        record_periods: rec.len() as u32,
+        end_state: *sim.state(),
+        end_tau: sim.tau(),
+    })
+}

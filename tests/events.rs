@@ -1,0 +1,243 @@
+//! Event location when surfaces cross together or the switching functions misbehave:
+//! simultaneous crossings switch in one event, nothing livelocks, chattering is resolved.
+
+mod common;
+use wormgear::model::{EVENT_COUNT, Surface, dead_zone};
+use wormgear::ode::{Direction, OdeSystem, Solver, SolverOptions, Vector, illinois};
+use wormgear::{Params, SimOptions, Simulation};
+
+/// Three identical, uncoupled clearance oscillators x_i'' = -f(x_i; B): from identical starts
+/// every crossing happens on all three surfaces at the same instant.
+struct Triple {
+    b: f64,
+}
+
+impl OdeSystem<6> for Triple {
+    fn rhs(&self, _t: f64, y: &Vector<6>, dy: &mut Vector<6>) {
+        for i in 0..3 {
+            dy[i] = y[3 + i];
+            dy[3 + i] = -dead_zone(y[i], self.b);
+        }
+    }
+    fn event_count(&self) -> usize {
+        6
+    }
+    fn event_functions(&self, _t: f64, y: &Vector<6>, g: &mut [f64]) {
+        for i in 0..3 {
+            g[2 * i] = y[i] - self.b;
+            g[2 * i + 1] = y[i] + self.b;
+        }
+    }
+}
+
+#[test]
+fn surfaces_that_cross_at_the_same_instant_switch_together() {
+    let (b, a) = (0.5, 1.0);
+    let sys = Triple { b };
+    // The analytic crossing times of one oscillator (see tests/solver.rs).
+    let pi = std::f64::consts::PI;
+    let t1 = pi / 2.0;
+    let times = [t1, t1 + 2.0 * b / a, t1 + 2.0 * b / a + pi, t1 + 4.0 * b / a + pi];
+    for offset in [0.0, 1e-15, 1e-14] {
+        // Identical starts, then starts a rounding error apart (within the resolvable time).
+        let y0 = Vector::<6>::from_column_slice(&[b + a, b + a + offset, b + a - offset, 0.0, 0.0, 0.0]);
+        let mut s = Solver::new(&sys, 0.0, y0, SolverOptions::uniform(1e-12, 1e-14)).unwrap();
+        let mut sets = Vec::new();
+        let mut steps = 0;
+        while s.t() < times[3] + 0.5 {
+            let out = s.step(&sys, times[3] + 0.5).unwrap();
+            steps += 1;
+            assert!(steps < 10_000, "offset {offset}: no progress at t = {}", s.t());
+            if let Some(set) = out.events {
+                sets.push(set);
+            }
+        }
+        assert_eq!(
+            sets.len(),
+            4,
+            "offset {offset}: one event per crossing instant: {sets:?}"
+        );
+        for (set, t) in sets.iter().zip(times) {
+            assert_eq!(set.len(), 3, "offset {offset}: all three switch together at {t}");
+            assert!((set.t - t).abs() < 1e-9, "offset {offset}: at {} vs {t}", set.t);
+        }
+        let dirs: Vec<Direction> = sets.iter().map(|s| s.hits().next().unwrap().direction).collect();
+        assert_eq!(
+            dirs,
+            [
+                Direction::Falling,
+                Direction::Falling,
+                Direction::Rising,
+                Direction::Rising
+            ]
+        );
+    }
+}
+
+/// y' = -y with a switching function that flips sign every 1e-15 of t, far below the
+/// location tolerance: no crossing can be resolved.
+struct Noise;
+
+impl OdeSystem<1> for Noise {
+    fn rhs(&self, _t: f64, y: &Vector<1>, dy: &mut Vector<1>) {
+        dy[0] = -y[0];
+    }
+    fn event_count(&self) -> usize {
+        1
+    }
+    fn event_functions(&self, t: f64, _y: &Vector<1>, g: &mut [f64]) {
+        g[0] = if ((t * 1e15).floor() as i64).rem_euclid(2) == 0 {
+            1.0
+        } else {
+            -1.0
+        };
+    }
+}
+
+#[test]
+fn an_unresolvable_switching_function_neither_stalls_nor_spoils_the_solution() {
+    let mut s = Solver::new(&Noise, 0.0, Vector::<1>::new(1.0), SolverOptions::uniform(1e-8, 1e-10)).unwrap();
+    let mut steps = 0u64;
+    while s.t() < 1.0 {
+        s.step(&Noise, 1.0).unwrap();
+        steps += 1;
+        assert!(steps < 5_000, "no progress: t = {}", s.t());
+    }
+    // The surface does not touch the dynamics: the solution is still e^-t to the tolerance.
+    assert!((s.y()[0] - (-1.0f64).exp()).abs() < 1e-7, "{}", s.y()[0]);
+}
+
+#[test]
+fn illinois_finds_roots_on_the_post_crossing_side() {
+    let f = |x: f64| x * x * x - 2.0;
+    let root = 2f64.powf(1.0 / 3.0);
+    let r = illinois(f, 1.0, f(1.0), 2.0, f(2.0), 1e-13);
+    assert!((r - root).abs() < 1e-12, "{r}");
+    assert!(f(r) >= 0.0, "on the b side (f(b) > 0): f({r}) = {}", f(r));
+    // Bracket given the other way round: the result is on the side of the second end.
+    let r = illinois(f, 2.0, f(2.0), 1.0, f(1.0), 1e-13);
+    assert!((r - root).abs() < 1e-12 && f(r) <= 0.0, "{r}");
+    // A linear function is solved at once, exactly up to rounding.
+    let g = |x: f64| 3.0 * x - 1.0;
+    let r = illinois(g, 0.0, g(0.0), 1.0, g(1.0), 1e-15);
+    assert!((r - 1.0 / 3.0).abs() < 1e-15);
+}
+
+#[test]
+fn surface_indices_round_trip_and_labels_are_unique() {
+    let mut labels = Vec::new();
+    for i in 0..EVENT_COUNT {
+        let s = Surface::from_index(i);
+        assert_eq!(s.index(), i);
+        labels.push(s.label());
+    }
+    labels.sort();
+    labels.dedup();
+    assert_eq!(labels.len(), EVENT_COUNT, "{labels:?}");
+    assert_eq!(Surface::from_index(0), Surface::MeshDrive);
+    assert_eq!(Surface::from_index(3), Surface::Support { coord: 0, upper: false });
+}
+
+/// The livelock: all six supports at 3e8 N/m, 50 N.m balanced, inertias with motor
+/// and load. x1, y1 and z1 reach their clearances together; before the fix the events
+/// "z1+bj falling / y1-bj rising" repeated until a budget of 5e7 steps ran out.
+fn coincident_supports() -> Params {
+    let mut p = Params {
+        worm_support_stiffness_x: 3e8,
+        worm_support_stiffness_y: 3e8,
+        worm_support_stiffness_z: 3e8,
+        wheel_support_stiffness_x: 3e8,
+        wheel_support_stiffness_y: 3e8,
+        wheel_support_stiffness_z: 3e8,
+        input_torque: 50.0,
+        load_torque: 616.6667,
+        worm_inertia: 0.0029,
+        wheel_inertia: 0.16,
+        ..Params::default()
+    };
+    p.set_omega(0.7).unwrap();
+    p
+}
+
+#[test]
+fn the_coincident_support_case_finishes_with_a_bounded_event_count() {
+    let p = coincident_supports();
+    let mut sim = Simulation::new(&p, &SimOptions::default()).unwrap();
+    let periods = 1500.0;
+    sim.advance_to(periods * sim.forcing_period()).unwrap();
+    let stats = sim.stats();
+    let events = sim.events().len() as f64;
+    assert!(
+        events / periods < 60.0,
+        "{events} crossings over {periods} periods ({stats:?})"
+    );
+    assert!(
+        (stats.accepted as f64) / periods < 2000.0,
+        "{} steps over {periods} periods",
+        stats.accepted
+    );
+    // Coincident crossings did happen (several surfaces at one instant): the case is exercised.
+    let mut same_instant = 0;
+    for w in sim.events().windows(2) {
+        if w[0].tau == w[1].tau {
+            same_instant += 1;
+        }
+    }
+    assert!(same_instant > 0, "no simultaneous crossings seen");
+}
+
+#[test]
+fn the_undamped_unloaded_variant_conserves_energy_through_the_coincident_configuration() {
+    use wormgear::WormGearModel;
+    use wormgear::ode::Method;
+    // Find a point where several support surfaces switch at one instant in the case.
+    let p = coincident_supports();
+    let model = WormGearModel::new(&p).unwrap();
+    let mut s = Solver::new(
+        &model,
+        0.0,
+        model.equilibrium_state(),
+        SolverOptions::uniform(1e-8, 1e-10),
+    )
+    .unwrap();
+    let (tau0, y0) = loop {
+        let out = s.step(&model, 1e6).unwrap();
+        if let Some(set) = out.events
+            && set.len() >= 2
+            && set.hits().all(|h| h.index >= 2)
+        {
+            break (s.t(), *s.y());
+        }
+        assert!(s.t() < 2e4, "no simultaneous support crossings found");
+    };
+    // The same gear without damping, fluctuation, transmission error or loads, from there.
+    let conservative = Params {
+        mesh_damping_ratio: 0.0,
+        support_damping_ratio: 0.0,
+        worm_torsional_damping_ratio: 0.0,
+        wheel_torsional_damping_ratio: 0.0,
+        mesh_stiffness_fluctuation: 0.0,
+        transmission_error_amplitude: 0.0,
+        input_torque: 0.0,
+        load_torque: 0.0,
+        ..p
+    };
+    for method in [Method::Dopri5, Method::Dop853] {
+        let opts = SimOptions {
+            rtol: 1e-10,
+            atol: 1e-12,
+            method: Some(method),
+            ..SimOptions::default()
+        };
+        let mut sim = Simulation::with_state(&conservative, &opts, tau0, y0).unwrap();
+        let h0 = sim.model().energy(tau0, &y0);
+        let mut worst = 0.0f64;
+        for k in 1..=50 {
+            sim.advance_to(tau0 + 20.0 * k as f64).unwrap();
+            let h = sim.model().energy(sim.tau(), sim.state());
+            worst = worst.max(((h - h0) / h0).abs());
+        }
+        assert!(sim.events().len() > 50, "{method:?}: crossings {}", sim.events().len());
+        assert!(worst < 1e-7, "{method:?}: relative energy drift {worst:e}");
+    }
+}
