@@ -302,7 +302,7 @@ impl WormGearModel {
         gr.km * (1.0 + gr.ka * (c * self.cos_phi1 - s * self.sin_phi1))
     }
 
-    #[inline]
+    #[inline(always)]
     fn cos_sin(&self, tau: f64) -> (f64, f64) {
         let (t, c, s) = self.phase_memo.get();
         if t == tau {

@@ -247,9 +247,11 @@ impl Params {
     }
 
     /// Static torque balance (frictionless): the load torque that balances `input_torque`.
+    /// Tg a3 R2 / (a1 R1), which this geometry makes exactly Tg z2 / z1 (a3/a1 = cot β =
+    /// d1/(z1 m), R2/R1 = m z2/d1); computed in that form, so that 50 N.m gives 1850/3.
     pub fn balanced_load_torque(&self) -> Result<f64> {
-        let g = Groups::new(self)?;
-        Ok(self.input_torque * g.a3 * g.r2 / (g.a1 * g.r1))
+        self.validate()?;
+        Ok(self.input_torque * self.wheel_teeth / self.worm_threads)
     }
 
     /// The dimensionless groups of MODEL.md §3 (validates first).

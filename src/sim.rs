@@ -31,9 +31,12 @@ pub struct SimOptions {
     pub method: Option<Method>,
 }
 
-/// Below this relative tolerance DOP853 needs fewer evaluations per forcing period than
-/// Dormand–Prince 5(4) on the gear (measured by `benches/sweep.py`'s work-precision table).
-pub const DOP853_BELOW_RTOL: f64 = 3e-9;
+/// Below this relative tolerance DOP853 costs less per forcing period than Dormand–Prince
+/// 5(4) on the gear. Measured in instructions per period (callgrind) on the defaults at
+/// ω = 1.2 and the seed preset at ω = 0.95, both with impacts: at 5e-10 the two split
+/// (DOP853 2 % cheaper on one, 8 % dearer on the other), at 2e-10 and 1e-10 DOP853 is 2–8 %
+/// cheaper on both. `benches/sweep.py` prints the work-precision table.
+pub const DOP853_BELOW_RTOL: f64 = 3e-10;
 
 impl Default for SimOptions {
     fn default() -> Self {

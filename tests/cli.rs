@@ -95,6 +95,8 @@ fn bad_ranges_are_rejected() {
     assert!(!o.status.success() && stderr(&o).contains("--omega"));
 }
 
+const SUMMARY_HEADER: &str = "omega,branch,start,status,motion,period,impacts_per_period,xn_min,xn_max,lyapunov,lyapunov_err,transient_periods,record_periods";
+
 #[test]
 fn a_small_sweep_writes_the_documented_files() {
     let dir = tmp("sweep");
@@ -102,10 +104,6 @@ fn a_small_sweep_writes_the_documented_files() {
         "bifurcation",
         "--omega",
         "0.5:1.4:4",
-        "--transient",
-        "30",
-        "--record",
-        "8",
         "--both-directions",
         "--out",
         dir.to_str().unwrap(),
@@ -119,22 +117,174 @@ fn a_small_sweep_writes_the_documented_files() {
         );
         assert!(std::fs::metadata(dir.join(f)).unwrap().len() > 0);
     }
-    assert!(stdout.contains("Seed's values") && stdout.contains("0.5089"));
-    let (h, rows) = csv(&dir.join("points.csv"));
-    assert_eq!(h, "omega,branch,xn,xn_dot");
-    assert_eq!(rows.len(), 4 * 2 * 8);
-    assert!(rows.iter().all(|r| r[1] == "up" || r[1] == "down"));
+    // Without the seed preset or --compare-seed there is no seed table.
+    assert!(!stdout.contains("seed") && !stdout.contains("0.5089"), "{stdout}");
+    assert!(stdout.contains("Points: 8 ok, 0 unsettled, 0 failed"), "{stdout}");
     let (h, rows) = csv(&dir.join("summary.csv"));
-    assert_eq!(h, "omega,branch,period,impacts_per_period,xn_min,xn_max,lyapunov");
+    assert_eq!(h, SUMMARY_HEADER);
     assert_eq!(rows.len(), 8);
+    let (_, pts) = csv(&dir.join("points.csv"));
+    let mut section_points = 0;
     for r in &rows {
-        let period: u32 = r[2].parse().unwrap();
-        assert!(period <= 16);
-        let (lo, hi): (f64, f64) = (r[4].parse().unwrap(), r[5].parse().unwrap());
+        assert!(r[1] == "up" || r[1] == "down");
+        assert_eq!(r[3], "ok");
+        let period: u32 = r[5].parse().unwrap();
+        assert!((1..=16).contains(&period), "{r:?}");
+        assert_eq!(r[4], format!("period-{period}"));
+        let (lo, hi): (f64, f64) = (r[7].parse().unwrap(), r[8].parse().unwrap());
         assert!(lo <= hi);
-        assert!(r[6].parse::<f64>().unwrap().is_finite());
+        // A settled periodic point runs no Lyapunov twin: the column is empty.
+        assert_eq!(r[9], "");
+        let (transient, record): (u32, u32) = (r[11].parse().unwrap(), r[12].parse().unwrap());
+        assert!(transient < 300 && (8..=64).contains(&record), "settled quickly: {r:?}");
+        section_points += record;
     }
+    // One section point per recorded period.
+    assert_eq!(pts.len() as u32, section_points);
+    // The first point of each branch starts from the static equilibrium, the others continue.
+    let starts: Vec<&str> = rows.iter().map(|r| r[2].as_str()).collect();
+    assert_eq!(
+        starts,
+        [
+            "equilibrium",
+            "continued",
+            "continued",
+            "continued",
+            "continued",
+            "continued",
+            "continued",
+            "equilibrium"
+        ]
+    );
     assert_eq!(&std::fs::read(dir.join("bifurcation.png")).unwrap()[1..4], b"PNG");
+}
+
+#[test]
+fn the_seed_table_matches_only_within_the_sweep_and_marks_coarse_detections() {
+    let dir = tmp("seedtable");
+    let o = wormgear(&[
+        "bifurcation",
+        "--omega",
+        "2.2:2.5:4",
+        "--compare-seed",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    for kind in ["grazing", "jump", "period doubling", "chaos onset", "chaos end"] {
+        let line = stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with(kind) && l.contains("seed "))
+            .unwrap_or_else(|| panic!("{kind}:\n{stdout}"));
+        assert!(line.contains("outside the sweep's range"), "{line}");
+    }
+    // The seed preset turns the table on; a 5-point grid makes every detection coarse.
+    let o = wormgear(&[
+        "bifurcation",
+        "--preset",
+        "seed",
+        "--omega",
+        "0.4:0.7:5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let grazing = stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("grazing") && l.contains("seed "))
+        .unwrap();
+    assert!(grazing.contains("here 0.") && grazing.contains("± 0.0750"), "{grazing}");
+    assert!(grazing.contains("(coarse)"), "{grazing}");
+}
+
+#[test]
+fn the_seed_preset_loads_and_the_load_torque_is_balanced_when_only_the_input_is_given() {
+    let o = wormgear(&["params", "--preset", "seed"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let value = |name: &str| -> f64 {
+        let line = out.lines().find(|l| l.starts_with(&format!("{name} "))).unwrap();
+        line.split_whitespace().nth(3).unwrap().parse().unwrap()
+    };
+    assert_eq!(value("input_torque"), 50.0);
+    assert!((value("load_torque") - 50.0 * 37.0 / 3.0).abs() < 1e-9);
+    assert_eq!(value("worm_inertia"), 2.9e-3);
+    assert_eq!(value("wheel_inertia"), 0.16);
+    // Only the input torque given: the load torque follows, and a note says so.
+    let o = wormgear(&["params", "--set", "input_torque=120"]);
+    assert!(o.status.success());
+    assert!(stderr(&o).contains("load_torque = 1480") && stderr(&o).contains("static balance"));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let line = out.lines().find(|l| l.starts_with("load_torque ")).unwrap();
+    assert_eq!(line.split_whitespace().nth(3), Some("1480"), "{line}");
+    // Both given: no balancing.
+    let o = wormgear(&["params", "--set", "input_torque=120", "--set", "load_torque=1000"]);
+    assert!(!stderr(&o).contains("static balance"));
+    let o = wormgear(&["params", "--preset", "nope"]);
+    assert!(!o.status.success() && stderr(&o).contains("unknown preset `nope`") && stderr(&o).contains("seed"));
+}
+
+#[test]
+fn a_sweep_survives_failed_points_reports_them_and_exits_with_3() {
+    let dir = tmp("failed");
+    // The seed-literal rows diverge at every ω: every point fails, the sweep still finishes.
+    let o = wormgear(&[
+        "bifurcation",
+        "--set",
+        "formulation=seed-literal",
+        "--omega",
+        "0.5:1.5:3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("3 points failed"), "{e}");
+    assert!(e.contains("continues from the static equilibrium"), "{e}");
+    let (_, rows) = csv(&dir.join("summary.csv"));
+    assert_eq!(rows.len(), 3);
+    for r in &rows {
+        assert_eq!(r[3], "failed: diverged", "{r:?}");
+        assert_eq!(r[2], "equilibrium");
+    }
+    assert!(String::from_utf8_lossy(&o.stdout).contains("Points: 0 ok, 0 unsettled, 3 failed"));
+}
+
+#[test]
+fn sweeps_are_bit_identical_on_any_number_of_threads() {
+    // The seed preset over a range with period doubling and hysteresis, both directions.
+    let run = |threads: &str| {
+        let dir = tmp(&format!("threads{threads}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_wormgear"))
+            .args([
+                "bifurcation",
+                "--preset",
+                "seed",
+                "--omega",
+                "0.8:1.0:12",
+                "--both-directions",
+                "--out",
+            ])
+            .arg(&dir)
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        (
+            std::fs::read(dir.join("summary.csv")).unwrap(),
+            std::fs::read(dir.join("points.csv")).unwrap(),
+        )
+    };
+    let one = run("1");
+    assert_eq!(one, run("2"), "2 threads differ from 1");
+    assert_eq!(one, run("8"), "8 threads differ from 1");
+    let text = String::from_utf8_lossy(&one.0);
+    assert!(
+        text.contains("period-2") && text.contains("period-1"),
+        "the range is not trivial:\n{text}"
+    );
 }
 
 #[test]
@@ -188,7 +338,10 @@ fn the_damping_study_writes_three_diagrams_and_a_summary() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let (h, rows) = csv(&dir.join("damping_summary.csv"));
-    assert_eq!(h, "xi_p,chaotic_points,chaotic_intervals,grazing_omega");
+    assert_eq!(
+        h,
+        "xi_p,chaotic_points,chaotic_intervals,grazing_omega,unsettled,failed"
+    );
     assert_eq!(
         rows.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(),
         vec!["0.08", "1", "1.2"]

@@ -25,9 +25,12 @@ pub struct DenseStep<const N: usize> {
 }
 
 impl<const N: usize> DenseStep<N> {
-    /// The interpolant built on the cubic Hermite part of (y0, k1 = f0, y1, k_end = f1)
-    /// and the method's higher-order coefficients `extra`.
-    pub(crate) fn hermite_based(
+    /// Makes this the interpolant built on the cubic Hermite part of (y0, k1 = f0, y1,
+    /// k_end = f1) and the method's higher-order coefficients `extra`. In place, and only the
+    /// coefficients in use are written: this runs after every accepted step.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn set_hermite_based(
+        &mut self,
         t0: f64,
         h: f64,
         y0: &Vector<N>,
@@ -35,22 +38,18 @@ impl<const N: usize> DenseStep<N> {
         y1: &Vector<N>,
         k_end: &Vector<N>,
         extra: &[Vector<N>],
-    ) -> Self {
+    ) {
         debug_assert!(extra.len() <= MAX_COEFF - 4);
         let diff = y1 - y0;
         let bspl = k1 * h - diff;
-        let mut coeff = [Vector::<N>::zeros(); MAX_COEFF];
-        coeff[0] = *y0;
-        coeff[1] = diff;
-        coeff[2] = bspl;
-        coeff[3] = diff - k_end * h - bspl;
-        coeff[4..4 + extra.len()].copy_from_slice(extra);
-        Self {
-            t0,
-            h,
-            len: 4 + extra.len(),
-            coeff,
-        }
+        self.coeff[0] = *y0;
+        self.coeff[1] = diff;
+        self.coeff[2] = bspl;
+        self.coeff[3] = diff - k_end * h - bspl;
+        self.coeff[4..4 + extra.len()].copy_from_slice(extra);
+        self.t0 = t0;
+        self.h = h;
+        self.len = 4 + extra.len();
     }
 
     /// A zero-length step at `(t, y)`.
@@ -63,6 +62,14 @@ impl<const N: usize> DenseStep<N> {
             len: 1,
             coeff,
         }
+    }
+
+    /// Shrinks to the zero-length step at `(t, y)`, in place.
+    pub(crate) fn set_point(&mut self, t: f64, y: &Vector<N>) {
+        self.coeff[0] = *y;
+        self.t0 = t;
+        self.h = 0.0;
+        self.len = 1;
     }
 
     pub fn t_end(&self) -> f64 {

@@ -348,8 +348,16 @@ impl<const N: usize> Dop853Step<N> {
         h.abs() * e5 * (1.0 / (N as f64 * deno)).sqrt()
     }
 
-    /// The continuous extension of order 7 on `[t0, t0 + h]` (three more evaluations).
-    pub fn dense<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t0: f64, h: f64, y0: &Vector<N>) -> DenseStep<N> {
+    /// Makes `d` the continuous extension of order 7 on `[t0, t0 + h]` (three more
+    /// evaluations).
+    pub fn fill_dense<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        d: &mut DenseStep<N>,
+        t0: f64,
+        h: f64,
+        y0: &Vector<N>,
+    ) {
         use tableau::*;
         for i in STEP_STAGES..ALL_STAGES {
             let yi = stage_state(y0, h, &self.k[..i], A[i]);
@@ -366,6 +374,6 @@ impl<const N: usize> Dop853Step<N> {
             }
             acc * h
         });
-        DenseStep::hermite_based(t0, h, y0, &self.k[0], &self.y1, self.k_end(), &extra)
+        d.set_hermite_based(t0, h, y0, &self.k[0], &self.y1, self.k_end(), &extra);
     }
 }

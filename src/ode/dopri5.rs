@@ -97,8 +97,8 @@ pub(crate) fn step<S: OdeSystem<N> + ?Sized, const N: usize>(
 }
 
 impl<const N: usize> Dp5Step<N> {
-    /// Shampine's interpolant on `[t0, t0 + h]`.
-    pub fn dense(&self, t0: f64, h: f64, y0: &Vector<N>, k1: &Vector<N>) -> DenseStep<N> {
-        DenseStep::hermite_based(t0, h, y0, k1, &self.y1, &self.k7, &[self.dense5])
+    /// Makes `d` Shampine's interpolant on `[t0, t0 + h]`.
+    pub fn fill_dense(&self, d: &mut DenseStep<N>, t0: f64, h: f64, y0: &Vector<N>, k1: &Vector<N>) {
+        d.set_hermite_based(t0, h, y0, k1, &self.y1, &self.k7, &[self.dense5]);
     }
 }

@@ -239,6 +239,97 @@ impl EventLocator {
         None
     }
 
+    /// Where the first surface crossed inside a rejected trial, as a fraction of the trial:
+    /// the switching functions are sampled at a quarter, a half, three quarters and the end
+    /// of the trial `[t0, t0 + h]` on `guess` (an interpolant of the trial in θ, the cubic
+    /// Hermite one is enough), and the root
+    /// is found on `guess` (Illinois) in the first quarter that shows a change of side;
+    /// `None` when no side changed.
+    pub fn kink_fraction<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &mut self,
+        sys: &S,
+        t0: f64,
+        h: f64,
+        guess: &impl Fn(f64) -> Vector<N>,
+    ) -> Option<f64> {
+        let n = self.sign.len();
+        if n == 0 {
+            return None;
+        }
+        self.g_left.copy_from_slice(&self.g_now);
+        let mut th_left = 0.0;
+        for th in [0.25, 0.5, 0.75, 1.0] {
+            sys.event_functions(t0 + th * h, &guess(th), &mut self.scratch);
+            let mut first: Option<f64> = None;
+            for k in 0..n {
+                let (g0, g1, side) = (self.g_left[k], self.scratch[k], self.sign[k]);
+                if self.masked >> k & 1 == 1 || g1 * side >= 0.0 {
+                    continue;
+                }
+                let gl = if g0 * side > 0.0 { g0 } else { side * f64::MIN_POSITIVE };
+                let buf = &mut self.g_buf;
+                let theta = illinois(
+                    |x| sys.event_function(k, t0 + x * h, &guess(x), buf),
+                    th_left,
+                    gl,
+                    th,
+                    g1,
+                    1e-6,
+                );
+                first = Some(first.map_or(theta, |f: f64| f.min(theta)));
+            }
+            if first.is_some() {
+                return first;
+            }
+            self.g_left.copy_from_slice(&self.scratch);
+            th_left = th;
+        }
+        None
+    }
+
+    /// The first crossing predicted on `[t0, t0 + h]` by extrapolating `last`, the
+    /// interpolant of the step that ended at `t0` (sampled at half and all of h); `None` if
+    /// none is predicted or there is no previous step.
+    pub fn predicted_kink<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &mut self,
+        sys: &S,
+        last: &DenseStep<N>,
+        h: f64,
+    ) -> Option<f64> {
+        let n = self.sign.len();
+        if n == 0 || last.h <= 0.0 {
+            return None;
+        }
+        let t0 = last.t_end();
+        // g at the left end of the current sample interval: the current point first.
+        self.g_left.copy_from_slice(&self.g_now);
+        let mut t_left = t0;
+        for frac in [0.5, 1.0] {
+            let t = t0 + frac * h;
+            sys.event_functions(t, &last.eval(t), &mut self.scratch);
+            let mut first: Option<f64> = None;
+            for k in 0..n {
+                let (g_a, g1, side) = (self.g_left[k], self.scratch[k], self.sign[k]);
+                if self.masked >> k & 1 == 1 || g1 * side >= 0.0 {
+                    continue;
+                }
+                // Linear interpolation inside the sample interval.
+                let tk = if g_a * side > 0.0 {
+                    t_left + (t - t_left) * g_a / (g_a - g1)
+                } else {
+                    t_left
+                };
+                first = Some(first.map_or(tk, |f: f64| f.min(tk)));
+            }
+            if first.is_some() {
+                return first;
+            }
+            std::mem::swap(&mut self.g_left, &mut self.scratch);
+            t_left = t;
+        }
+        None
+    }
+
     /// Ends a step without a located event at `(t1, y1)`: `g_buf` (from [`locate`]) becomes
     /// current. Surfaces that were masked for chattering are re-read; a changed side is
     /// reported as a crossing at `t1`.
@@ -390,7 +481,8 @@ mod tests {
         // A masked surface is not located: a step across it finds nothing...
         let side = loc.signs()[0];
         let y1 = Vector::<1>::new(-side * 2.0);
-        let dense = DenseStep::hermite_based(
+        let mut dense = DenseStep::point(0.0, &y1);
+        dense.set_hermite_based(
             0.0,
             1.0,
             &Vector::<1>::new(side),

@@ -244,7 +244,7 @@ impl<const N: usize> Solver<N> {
     fn evaluate_point<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
         sys.rhs(self.t, &self.y, &mut self.k1);
         self.stats.rhs_evals += 1;
-        self.dense = DenseStep::point(self.t, &self.y);
+        self.dense.set_point(self.t, &self.y);
     }
 
     /// Moves to a nearby point without forgetting the step size and controller state (a
@@ -380,25 +380,31 @@ impl<const N: usize> Solver<N> {
         }
     }
 
-    /// The interpolant of an accepted trial of size `h` from the current point, spanning
-    /// `[t0, t0 + span]` (`span` is `h` up to the rounding of a step that lands on a target).
-    fn interpolant<S: OdeSystem<N> + ?Sized>(
+    /// Makes `self.dense` the interpolant of an accepted trial of size `h` from the current
+    /// point, spanning `[t0, t0 + span]` (`span` is `h` up to the rounding of a step that
+    /// lands on a target).
+    fn fill_interpolant<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &S,
         trial: &mut Trial<N>,
         t0: f64,
         h: f64,
         span: f64,
-    ) -> DenseStep<N> {
-        let mut d = match trial {
-            Trial::Dopri5(s) => s.dense(t0, h, &self.y, &self.k1),
+    ) {
+        match trial {
+            Trial::Dopri5(s) => s.fill_dense(&mut self.dense, t0, h, &self.y, &self.k1),
             Trial::Dop853(s) => {
                 self.stats.rhs_evals += 3;
-                s.dense(sys, t0, h, &self.y)
+                s.fill_dense(sys, &mut self.dense, t0, h, &self.y);
             }
-        };
-        d.h = span;
-        d
+        }
+        self.dense.h = span;
+    }
+
+    /// Keeps the last good point after a refused step end.
+    fn refuse(&mut self, e: Error) -> Result<StepOutcome, Error> {
+        self.dense.set_point(self.t, &self.y);
+        Err(e)
     }
 
     /// Takes one accepted step towards `t_limit` (never past it). The step ends early at the
@@ -415,7 +421,7 @@ impl<const N: usize> Solver<N> {
         if t_limit - t0 <= ulp_floor {
             // Closer than rounding can resolve: snap onto the target.
             self.t = t_limit;
-            self.dense = DenseStep::point(t_limit, &self.y);
+            self.dense.set_point(t_limit, &self.y);
             return Ok(StepOutcome {
                 t_start: t0,
                 t_end: t_limit,
@@ -423,6 +429,18 @@ impl<const N: usize> Solver<N> {
             });
         }
         let h_floor = self.opts.h_min.max(ulp_floor);
+        let mut cut_at_kink = false;
+        if self.opts.method == Method::Dop853 {
+            // DOP853 takes long steps, and a kink inside one costs several rejections of 12
+            // evaluations each: look ahead on the last interpolant and end the trial just
+            // past a predicted crossing (the locator then finds it near the step's end).
+            let h = self.h.min(self.opts.h_max).min(t_limit - t0);
+            if let Some(tk) = self.events.predicted_kink(sys, &self.dense, h)
+                && tk > t0
+            {
+                self.h = self.h.min((tk - t0) * 1.02 + 1e-3 * h);
+            }
+        }
         loop {
             let remaining = t_limit - t0;
             let mut h = self.h.min(self.opts.h_max);
@@ -444,6 +462,22 @@ impl<const N: usize> Solver<N> {
                 // Rejected (err > 1 or NaN from an overflowing trial).
                 self.stats.rejected += 1;
                 self.h = self.controller.rejected(h, err);
+                // A kink inside the trial makes the error grow like h² rather than like the
+                // method's order, so the controller's shrink is far too timid there and the
+                // step is rejected again and again. Once per step, retry up to just past the
+                // kink instead: the smooth part was within the controller's step already, and
+                // the part past the kink is made short enough for its error (∝ length²).
+                if !cut_at_kink
+                    && err.is_finite()
+                    && let Some(theta) = self
+                        .events
+                        .kink_fraction(sys, t0, h, &hermite(&self.y, &self.k1, &trial, h))
+                    && theta > 0.0
+                {
+                    cut_at_kink = true;
+                    let past = (1.0 - theta) * (0.25 / err).sqrt().min(0.5);
+                    self.h = self.h.max(h * (theta + past));
+                }
                 if self.h < h_floor {
                     return Err(Error::StepSizeUnderflow {
                         t: t0,
@@ -456,15 +490,16 @@ impl<const N: usize> Solver<N> {
             let h_new = self.controller.accepted(h, err);
             self.stats.accepted += 1;
             let t1 = if last { t_limit } else { t0 + h };
-            let dense = self.interpolant(sys, &mut trial, t0, h, t1 - t0);
+            self.fill_interpolant(sys, &mut trial, t0, h, t1 - t0);
             let y1 = *trial.y1();
-            let outcome = match self.events.locate(sys, &dense, &y1, self.opts.event_time_tol) {
+            let outcome = match self.events.locate(sys, &self.dense, &y1, self.opts.event_time_tol) {
                 None => {
-                    check_divergence(self.opts.divergence_bound, t1, &y1)?;
+                    if let Err(e) = check_divergence(self.opts.divergence_bound, t1, &y1) {
+                        return self.refuse(e);
+                    }
                     self.t = t1;
                     self.y = y1;
                     self.k1 = *trial.k_end();
-                    self.dense = dense;
                     StepOutcome {
                         t_start: t0,
                         t_end: t1,
@@ -477,8 +512,10 @@ impl<const N: usize> Solver<N> {
                     if he > 0.0 {
                         // Retake the step so that no stage samples the far side of the kink.
                         let mut retake = self.attempt(sys, t0, he);
-                        check_divergence(self.opts.divergence_bound, set.t, retake.y1())?;
-                        self.dense = self.interpolant(sys, &mut retake, t0, he, he);
+                        if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, retake.y1()) {
+                            return self.refuse(e);
+                        }
+                        self.fill_interpolant(sys, &mut retake, t0, he, he);
                         self.t = set.t;
                         self.y = *retake.y1();
                         self.k1 = *retake.k_end();
@@ -497,6 +534,16 @@ impl<const N: usize> Solver<N> {
             return Ok(outcome);
         }
     }
+}
+
+/// The cubic Hermite interpolant of a trial from `(y0, f0)` over `h`: a guess for where a
+/// rejected trial crossed a surface (its higher-order interpolant would cost evaluations).
+fn hermite<const N: usize>(y0: &Vector<N>, f0: &Vector<N>, trial: &Trial<N>, h: f64) -> impl Fn(f64) -> Vector<N> {
+    let diff = trial.y1() - y0;
+    let bspl = f0 * h - diff;
+    let c3 = diff - trial.k_end() * h - bspl;
+    let y0 = *y0;
+    move |th| y0 + (diff + (bspl + c3 * th) * (1.0 - th)) * th
 }
 
 /// Refuses a candidate step end that left every physical bound; the solver then keeps

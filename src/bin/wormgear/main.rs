@@ -15,6 +15,7 @@ use std::time::Instant;
 use wormgear::analysis::{Motion, detect_period, features};
 use wormgear::bifurcation::{self, Branch, SEED_BIFURCATIONS, SweepOptions, SweepPoint};
 use wormgear::model::{COORDINATES, Contact, DOF};
+use wormgear::ode::Method;
 use wormgear::params::{PARAMETERS, Params};
 use wormgear::sim::{SimOptions, Simulation};
 use wormgear::study::settle::{FEATURES, LyapunovMode, PointOptions, Status};
@@ -40,6 +41,20 @@ struct Common {
     /// Absolute tolerance (units of b_c; default: rtol / 100).
     #[arg(long, global = true)]
     atol: Option<f64>,
+    /// The Runge-Kutta pair: auto (DOP853 below rtol 3e-9, where it is cheaper; else
+    /// Dormand-Prince 5(4)), dopri5 or dop853.
+    #[arg(long, global = true, default_value = "auto", value_parser = ["auto", "dopri5", "dop853"])]
+    method: String,
+}
+
+impl Common {
+    fn method(&self) -> Option<Method> {
+        match self.method.as_str() {
+            "dopri5" => Some(Method::Dopri5),
+            "dop853" => Some(Method::Dop853),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -246,6 +261,7 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
     let opts = SimOptions {
         rtol,
         atol,
+        method: c.method(),
         ..SimOptions::default()
     };
     let mut sim = Simulation::new(&p, &opts).map_err(|e| e.to_string())?;
@@ -377,6 +393,7 @@ fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<Sweep
     let mut opts = SweepOptions::default();
     opts.point.sim.rtol = rtol;
     opts.point.sim.atol = atol;
+    opts.point.sim.method = c.method();
     opts.point = settle.point_options(opts.point)?;
     opts.chunks = chunks;
     Ok(opts)
