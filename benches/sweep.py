@@ -1,63 +1,71 @@
 #!/usr/bin/env python3
-"""Sweep benchmark (issue #3): one bifurcation sweep with the defaults, 1000 omega points over
-[0.1, 2.5], 300 transient + 100 recorded periods, both directions, timed as a whole; and in
-the same run a peer on a sample of those omega: scipy solve_ivp (RK45, the same rtol/atol) on
-the same right-hand side written in numpy from MODEL.md section 3.
+"""Sweep benchmark (issue #7): the headline job against the code before the adaptive settling,
+the classification against long fixed runs, and the work-precision of one trajectory.
 
-    .venv/bin/python benches/sweep.py [--points 1000] [--peer-periods 20]
+    .venv/bin/python benches/sweep.py [--baseline REV] [--repeats 3] [--no-reference]
 
-Per sampled omega both sides run on one core: wormgear runs that omega alone (two points
-omega and omega + 1e-6, one branch, one chunk, RAYON_NUM_THREADS=1, including the Lyapunov
-twin and dense sampling that the sweep does), scipy integrates the same 400 periods without
-events (it does less work). scipy is timed over --peer-periods periods and scaled to 400 (its
-cost per period is steady). Each per-omega figure is the minimum of --repeats runs on both
-sides (these machines are shared; the minimum is the least disturbed run). The sweep's
-average cost per point is reported too.
+1. Headline job: `wormgear bifurcation --omega 0.1:2.5:1000 --both-directions`, on the
+   defaults and on the seed preset, timed as a whole (minimum of --repeats runs) by this tree
+   and by --baseline (default 6c41b3f, main before issue #7: 300 + 100 fixed periods per
+   point, one chunk per thread), built from git in target/bench-baseline.
+2. Reference (skip with --no-reference): the same grid with --settling fixed --transient 1500
+   --record 400 (about 80 s per parameter set); the share of points where the adaptive run
+   gives the same period (or chaos).
+3. Work-precision, one trajectory of 20 forcing periods from the static equilibrium, for
+   rtol 1e-7 ... 1e-10 (atol = rtol/100): error against a reference at rtol 1e-13 and the cost
+   per period, for Dormand-Prince 5(4) and DOP853 here (`cargo bench --bench work_precision`),
+   for the baseline (its `simulate`, timed over 10 000 periods), and for scipy's RK45 on the same
+   right-hand side written in numpy from docs/model.md (no event location: it does less work).
 """
 
 import argparse
+import json
 import math
 import os
+import platform
 import re
 import subprocess
 import sys
+import tempfile
 import time
+from datetime import date
 from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parents[1]
-RTOL, ATOL = 1e-7, 1e-9  # the sweep's defaults
+BASELINE_REV = "6c41b3f"
+SEED = {"input_torque": 50.0, "load_torque": 50.0 * 37 / 3, "worm_inertia": 2.9e-3, "wheel_inertia": 0.16}
 
 
-def groups():
-    """Dimensionless groups of the defaults (MODEL.md sections 3 and 4), computed here."""
-    m1, m2, i1, i2, km, ksup = 1.2, 5.9, 2.9e-4, 0.016, 2e9, 1e8
-    bc, tg, te, em = 1e-4, 300.0, 3700.0, 2e-5
+def groups(over):
+    """Dimensionless groups (docs/model.md sections 3 and 4), computed here from the SI values."""
+    p = dict(m1=1.2, m2=5.9, worm_inertia=2.9e-4, wheel_inertia=0.016, km=2e9, ksup=1e8, bc=1e-4,
+             input_torque=300.0, load_torque=3700.0, em=2e-5)
+    p.update(over)
     z1, z2, mod, d1 = 3, 37, 0.004, 0.044
     r1, r2 = d1 / 2, mod * z2 / 2
     beta, alpha = math.atan(z1 * mod / d1), math.radians(20)
     a1, a2, a3 = math.cos(alpha) * math.sin(beta), math.sin(alpha), math.cos(alpha) * math.cos(beta)
-    wn = math.sqrt(km / m1)
-    mass = np.array([m1, m1, m1, m2, m2, m2, i1 / r1**2, i2 / r2**2])
-    k = ksup / (mass[:6] * wn**2)
-    xi = np.concatenate([0.05 * np.sqrt(ksup / mass[:6]) / wn, [0.05, 0.05]])
+    m1, bc = p["m1"], p["bc"]
+    wn = math.sqrt(p["km"] / m1)
+    mass = np.array([m1, m1, m1, p["m2"], p["m2"], p["m2"], p["worm_inertia"] / r1**2, p["wheel_inertia"] / r2**2])
+    k = p["ksup"] / (mass[:6] * wn**2)
+    xi = np.concatenate([0.05 * np.sqrt(p["ksup"] / mass[:6]) / wn, [0.05, 0.05]])
     return dict(
-        g=np.array([a1, a2, -a3, -a1, -a2, a3, a1, a3]), mu=m1 / mass, k=k, xi=xi, km=km / (m1 * wn**2),
-        ka=0.2, xip=0.08, em=em / bc, b=1.0, bj=1.0,
-        q=np.array([0, 0, 0, 0, 0, 0, tg / (m1 * r1 * bc * wn**2), te / (m1 * r2 * bc * wn**2)]),
+        g=np.array([a1, a2, -a3, -a1, -a2, a3, a1, a3]), mu=m1 / mass, k=k, xi=xi, km=p["km"] / (m1 * wn**2),
+        ka=0.2, xip=0.08, em=p["em"] / bc, b=1.0, bj=1.0,
+        q=np.array([0, 0, 0, 0, 0, 0, p["input_torque"] / (m1 * r1 * bc * wn**2),
+                    p["load_torque"] / (m1 * r2 * bc * wn**2)]),
     )
-
-
-G = groups()
 
 
 def dead_zone(x, b):
     return np.where(x > b, x - b, np.where(x < -b, x + b, 0.0))
 
 
-def rhs(omega):
+def rhs(G, omega):
     g, mu, k, xi, q = G["g"], G["mu"], G["k"], G["xi"], G["q"]
 
     def f(t, y):
@@ -65,7 +73,8 @@ def rhs(omega):
         ph = omega * t
         xn = g @ pos - G["em"] * math.cos(ph)
         xnd = g @ vel + G["em"] * omega * math.sin(ph)
-        p = G["km"] * (1 + G["ka"] * math.cos(ph)) * (xn - G["b"] if xn > G["b"] else (xn + G["b"] if xn < -G["b"] else 0.0))
+        b = G["b"]
+        p = G["km"] * (1 + G["ka"] * math.cos(ph)) * (xn - b if xn > b else (xn + b if xn < -b else 0.0))
         p += 2 * G["xip"] * xnd
         acc = -2 * xi * vel + mu * (q - g * p)
         acc[:6] -= k * dead_zone(pos[:6], G["bj"])
@@ -74,7 +83,8 @@ def rhs(omega):
     return f
 
 
-def equilibrium():
+def equilibrium(G):
+    """The static equilibrium under the mean mesh force (balanced torques: P = fg/a1)."""
     g, mu, k = G["g"], G["mu"], G["k"]
     p = G["q"][6] / g[6]
     y = np.zeros(16)
@@ -85,74 +95,125 @@ def equilibrium():
     return y
 
 
-def scipy_seconds_per_period(omega, periods):
-    period = 2 * math.pi / omega
-    t_eval = period * np.arange(1, periods + 1)
-    start = time.perf_counter()
-    sol = solve_ivp(rhs(omega), (0.0, periods * period), equilibrium(), method="RK45", rtol=RTOL, atol=ATOL,
-                    t_eval=t_eval)
-    elapsed = time.perf_counter() - start
-    assert sol.success, sol.message
-    return elapsed / periods, sol.nfev / periods
+def run(cmd, **kw):
+    r = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if r.returncode not in (0, 3):
+        sys.exit(f"{' '.join(map(str, cmd))}\n{r.stderr}")
+    return r
 
 
-def wormgear_seconds_per_point(exe, omega, out):
-    """One core, one branch: the cost of a sweep point at this omega (mean of two points)."""
-    cmd = [str(exe), "bifurcation", "--omega", f"{omega}:{omega + 1e-6}:2", "--transient", "300", "--record", "100",
-           "--chunks", "1", "--rtol", str(RTOL), "--atol", str(ATOL), "--out", str(out)]
-    r = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "RAYON_NUM_THREADS": "1"})
-    if r.returncode != 0:
-        sys.exit(r.stderr)
-    m = re.search(r"(\d+) omega points in ([\d.]+) s", r.stdout)
-    return float(m.group(2)) / int(m.group(1))
+def build_baseline(rev):
+    src = ROOT / "target" / "bench-baseline" / "src"
+    if not (src / "Cargo.toml").exists():
+        src.parent.mkdir(parents=True, exist_ok=True)
+        subprocess.run(["git", "worktree", "add", "--detach", "--force", str(src), rev], cwd=ROOT, check=True,
+                       capture_output=True)
+    subprocess.run(["git", "checkout", "--detach", "--quiet", rev], cwd=src, check=True)
+    subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "wormgear", "--target-dir",
+                    str(src.parent / "target")], cwd=src, check=True)
+    return src.parent / "target" / "release" / "wormgear"
+
+
+def sweep_seconds(exe, args, out):
+    t0 = time.perf_counter()
+    r = run([str(exe), "bifurcation", "--omega", "0.1:2.5:1000", "--both-directions", *args, "--out", str(out)])
+    wall = time.perf_counter() - t0
+    return wall, r.stdout
+
+
+def summary(path):
+    import csv
+    rows = list(csv.DictReader(open(path)))
+    return {(r["omega"], r["branch"]): r for r in rows}
+
+
+def classification(row):
+    """The period or regime of a summary row, in either format (before and after issue #7)."""
+    if "motion" in row:
+        return row["motion"]
+    n = int(row["period"])
+    if n > 0:
+        return f"period-{n}"
+    lam = float(row["lyapunov"]) if row["lyapunov"] else 0.0
+    return "chaotic" if lam > 0.01 else "quasi-periodic"
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--points", type=int, default=1000)
-    ap.add_argument("--peer-periods", type=int, default=20)
-    ap.add_argument("--sample", type=float, nargs="*", default=[0.3, 1.2, 2.0])
+    ap.add_argument("--baseline", default=BASELINE_REV)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--no-reference", action="store_true")
     args = ap.parse_args()
 
+    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+    print(f"machine: {os.cpu_count()} cores ({cpu}), {platform.system()} {platform.release()}; {date.today()}")
     subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "wormgear"], cwd=ROOT, check=True)
     exe = ROOT / "target" / "release" / "wormgear"
+    base = build_baseline(args.baseline)
     out = ROOT / "target" / "bench-sweep"
-    cmd = [str(exe), "bifurcation", "--omega", f"0.1:2.5:{args.points}", "--transient", "300", "--record", "100",
-           "--both-directions", "--rtol", str(RTOL), "--atol", str(ATOL), "--out", str(out)]
-    t0 = time.perf_counter()
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    sweep_wall = time.perf_counter() - t0
-    if r.returncode != 0:
-        sys.exit(r.stderr)
-    m = re.search(r"(\d+) omega points in ([\d.]+) s", r.stdout)
-    points, sweep_inner = int(m.group(1)), float(m.group(2))
-    threads = int(os.environ.get("RAYON_NUM_THREADS", os.cpu_count()))
-    wall_per_point = sweep_wall / points
-    cpu_per_point = wall_per_point * threads
-    periods_per_point = 400
+    seed_file = Path(tempfile.mkdtemp()) / "seed.toml"
+    seed_file.write_text("".join(f"{k} = {v!r}\n" for k, v in SEED.items()))
 
-    print(f"wormgear sweep: {points} omega points (1000 x 2 directions at the defaults), 300 + 100 periods each,")
-    print(f"  rtol {RTOL}, atol {ATOL}, {threads} threads: {sweep_wall:.2f} s wall ({sweep_inner:.2f} s inside the sweep)")
-    print(f"  target: under 30 s -> {'met' if sweep_wall < 30 else 'NOT met'}")
-    print(f"  per omega point: {wall_per_point * 1e3:.2f} ms wall, {cpu_per_point * 1e3:.2f} ms CPU")
-    print()
-    print(f"peer: scipy solve_ivp RK45, rtol {RTOL}, atol {ATOL}, numpy RHS, {args.peer_periods} periods per omega,")
-    print(f"  minimum of {args.repeats} runs on both sides,")
-    print(f"  scaled to {periods_per_point} periods per point")
-    print(f"{'omega':>7} {'scipy s/point':>14} {'rhs/period':>11} {'wormgear ms/point':>18} {'ratio':>8}")
-    ratios = []
-    for omega in args.sample:
-        runs = [scipy_seconds_per_period(omega, args.peer_periods) for _ in range(args.repeats)]
-        spp, nfev = min(r[0] for r in runs), runs[0][1]
-        per_point = spp * periods_per_point
-        ours = min(wormgear_seconds_per_point(exe, omega, out / "single") for _ in range(args.repeats))
-        ratios.append(per_point / ours)
-        print(f"{omega:7.2f} {per_point:14.2f} {nfev:11.0f} {ours * 1e3:18.2f} {ratios[-1]:8.0f}")
-    worst = min(ratios)
-    print()
-    print(f"smallest ratio per omega point (one core each): {worst:.0f} (target >= 100 -> {'met' if worst >= 100 else 'NOT met'})")
-    print(f"sweep average: {cpu_per_point * 1e3:.2f} ms CPU per point over the whole omega range")
+    print("\n1. Headline job: 1000 omega on [0.1, 2.5], both directions (minimum of "
+          f"{args.repeats} runs; baseline {args.baseline}: 300 + 100 fixed periods per point)")
+    print(f"{'parameters':>12} {'baseline s':>11} {'this tree s':>12} {'speed-up':>9} {'target <= 3.5 s':>16}")
+    cases = [("defaults", [], []), ("seed preset", ["--params", str(seed_file)], ["--preset", "seed"])]
+    for name, base_args, new_args in cases:
+        tb = min(sweep_seconds(base, base_args, out / "base")[0] for _ in range(args.repeats))
+        tn = min(sweep_seconds(exe, new_args, out / "new")[0] for _ in range(args.repeats))
+        print(f"{name:>12} {tb:11.2f} {tn:12.2f} {tb / tn:8.1f}x {'met' if tn <= 3.5 else 'NOT met':>16}")
+        s = summary(out / "new" / "summary.csv")
+        periods = [int(r["transient_periods"]) + int(r["record_periods"]) for r in s.values()]
+        statuses = [r["status"] for r in s.values()]
+        print(f"{'':>12} periods per point: mean {np.mean(periods):.1f}, max {max(periods)}; "
+              f"{statuses.count('ok')} ok, {statuses.count('unsettled')} unsettled, "
+              f"{sum(x.startswith('failed') for x in statuses)} failed")
+        if not args.no_reference:
+            sweep_seconds(exe, [*new_args, "--settling", "fixed", "--transient", "1500", "--record", "400"],
+                          out / "reference")
+            ref = summary(out / "reference" / "summary.csv")
+            agree = sum(classification(s[k]) == classification(ref[k]) for k in s)
+            print(f"{'':>12} against 1500 + 400 fixed periods: the period agrees at {agree}/{len(s)} points "
+                  f"({100 * agree / len(s):.1f} %, target >= 98 %)")
+
+    print("\n2. Work-precision: 20 periods from the static equilibrium; error = max |y - y_ref| / max |y_ref|")
+    r = run(["cargo", "bench", "--quiet", "--bench", "work_precision", "--", "--json"], cwd=ROOT)
+    rows = [json.loads(line) for line in r.stdout.splitlines() if line.startswith("{")]
+    refs = {x["problem"]: x for x in rows if "reference" in x}
+    ours = [x for x in rows if "method" in x]
+    print(f"{'problem':>9} {'rtol':>7} {'method':>18} {'us/period':>10} {'evals/period':>13} {'error':>9} "
+          f"{'vs baseline':>12}")
+    for problem, ref in refs.items():
+        over = SEED if problem == "seed" else {}
+        G = groups(over)
+        omega, periods = ref["omega"], ref["periods"]
+        y_ref = np.array(ref["reference"])
+        scale = np.abs(y_ref).max()
+        period = 2 * math.pi / omega
+        for rtol in [1e-7, 1e-8, 1e-9, 1e-10]:
+            # The baseline: its simulate over 10 000 periods for the time, 20 for the error.
+            bargs = ["--params", str(seed_file)] if over else []
+            rl = run([str(base), "simulate", "--omega", str(omega), "--transient", "10000", "--periods", "1",
+                      "--samples", "1", "--rtol", str(rtol), "--atol", str(rtol / 100), *bargs, "--out",
+                      str(out / "wp")])
+            secs = float(re.search(r"([\d.]+) s$", rl.stdout.strip().splitlines()[-1]).group(1))
+            base_us = secs / 10001 * 1e6
+            run([str(base), "simulate", "--omega", str(omega), "--transient", "0", "--periods", str(int(periods)),
+                 "--samples", "1", "--rtol", str(rtol), "--atol", str(rtol / 100), *bargs, "--out", str(out / "wp")])
+            last = open(out / "wp" / "timeseries.csv").read().strip().splitlines()[-1].split(",")
+            base_err = np.abs(np.array([float(v) for v in last[1:17]]) - y_ref).max() / scale
+            print(f"{problem:>9} {rtol:7.0e} {'baseline (dopri5)':>18} {base_us:10.1f} {'':>13} {base_err:9.1e}")
+            for x in ours:
+                if x["problem"] == problem and x["rtol"] == rtol:
+                    print(f"{'':>9} {'':>7} {x['method']:>18} {x['us_per_period']:10.1f} "
+                          f"{x['evals_per_period']:13.0f} {x['error']:9.1e} {base_us / x['us_per_period']:11.2f}x")
+            t0 = time.perf_counter()
+            sol = solve_ivp(rhs(G, omega), (0.0, periods * period), equilibrium(G), method="RK45", rtol=rtol,
+                            atol=rtol / 100)
+            sp = (time.perf_counter() - t0) / periods * 1e6
+            err = np.abs(sol.y[:, -1] - y_ref).max() / scale
+            print(f"{'':>9} {'':>7} {'scipy RK45':>18} {sp:10.1f} {sol.nfev / periods:13.0f} {err:9.1e} "
+                  f"{base_us / sp:11.2f}x")
 
 
 if __name__ == "__main__":

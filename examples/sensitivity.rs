@@ -1,75 +1,85 @@
-//! Which estimated parameters (MODEL.md §4) move which bifurcation: one up-sweep per change,
-//! each estimated parameter halved and doubled (angles and ratios within their ranges).
-//! `cargo run --release --example sensitivity -- [POINTS]`
+//! Which parameters move which bifurcation: one up-sweep per change, around the defaults or
+//! around the seed preset (presets/seed.toml).
+//!
+//! `cargo run --release --example sensitivity -- [POINTS] [seed]`
+//!
+//! Columns: the first grazing, the first jump, the first period doubling 1 -> 2, the chaotic
+//! intervals, and the ω from which the branch stays period 1 (the seed's 1.7195).
 use wormgear::Params;
 use wormgear::analysis::Motion;
 use wormgear::bifurcation::{Branch, Kind, SweepOptions, chaotic_intervals, detect, omega_grid, sweep};
 
+fn seed_preset() -> Params {
+    let text = include_str!("../presets/seed.toml");
+    let table: toml::Table = text.parse().expect("the preset parses");
+    let mut p = Params::default();
+    for (k, v) in &table {
+        p.set(k, v.as_float().expect("numbers")).expect("valid preset");
+    }
+    p
+}
+
 fn summary(p: &Params, points: usize) -> String {
     let grid = omega_grid(0.1, 2.5, points).unwrap();
-    let opts = SweepOptions {
-        chunks: 1,
-        ..SweepOptions::default()
-    };
-    let pts = sweep(p, &grid, &[Branch::Up], &opts, &|_| {}).unwrap();
+    let pts = sweep(p, &grid, &[Branch::Up], &SweepOptions::default(), &|_| {}).unwrap();
     let b = p.groups().unwrap().b;
     let found = detect(&pts, b, 0.05 * b);
-    let first = |k: Kind| {
+    let first = |k: Kind, detail: &str| {
         found
             .iter()
-            .find(|f| f.kind == k)
+            .find(|f| f.kind == k && f.detail.contains(detail))
             .map_or("-".to_string(), |f| format!("{:.3}", f.omega))
     };
     let chaos: Vec<String> = chaotic_intervals(&pts, Branch::Up)
         .iter()
         .map(|(a, c)| format!("{a:.2}-{c:.2}"))
         .collect();
-    let max_period = pts
-        .iter()
-        .filter_map(|q| {
-            if let Motion::Periodic(n) = q.motion() {
-                Some(n)
-            } else {
-                None
-            }
-        })
-        .max()
-        .unwrap_or(0);
+    // The last point that is not period 1 (a failed or unsettled one counts as not).
+    let last_other = pts.iter().rposition(|q| q.motion() != Motion::Periodic(1));
+    let period1_from = match last_other {
+        Some(i) if i + 1 < pts.len() => format!("{:.3}", pts[i + 1].omega()),
+        Some(_) => "-".into(),
+        None => format!("{:.3}", pts[0].omega()),
+    };
     format!(
-        "{:>8} {:>8} {:>8} {:>10} {:>5}  {}",
-        first(Kind::Grazing),
-        first(Kind::Jump),
-        first(Kind::PeriodDoubling),
-        first(Kind::ChaosOnset),
-        max_period,
+        "{:>8} {:>8} {:>8} {:>9}  {}",
+        first(Kind::Grazing, "start"),
+        first(Kind::Jump, ""),
+        first(Kind::PeriodDoubling, "1 -> 2"),
+        period1_from,
         if chaos.is_empty() { "-".into() } else { chaos.join(" ") }
     )
 }
 
 fn main() {
-    let points: usize = std::env::args().nth(1).map_or(240, |s| s.parse().unwrap());
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let points: usize = args.iter().find_map(|a| a.parse().ok()).unwrap_or(240);
+    let around_seed = args.iter().any(|a| a == "seed");
+    let base = if around_seed { seed_preset() } else { Params::default() };
     println!(
-        "{:<44} {:>8} {:>8} {:>8} {:>10} {:>5}  chaos",
-        "change", "grazing", "jump", "PD", "chaos", "maxP"
+        "{:<40} {:>8} {:>8} {:>8} {:>9}  chaos",
+        "change", "grazing", "jump", "PD 1->2", "P1 from"
     );
-    println!("{:<44} {}", "defaults", summary(&Params::default(), points));
+    println!(
+        "{:<40} {}",
+        if around_seed { "seed preset" } else { "defaults" },
+        summary(&base, points)
+    );
     let changes: &[(&str, &[f64])] = &[
-        ("worm_support_stiffness_x", &[0.5, 2.0, 10.0]),
-        ("support_damping_ratio", &[0.5, 2.0]),
-        ("worm_torsional_damping_ratio", &[0.2, 2.0]),
-        ("wheel_torsional_damping_ratio", &[0.2, 2.0]),
+        ("input_torque", &[0.5, 2.0]),
+        ("transmission_error_amplitude", &[0.5, 2.0]),
+        ("mesh_damping_ratio", &[0.5, 2.0]),
         ("mesh_stiffness_fluctuation", &[0.0, 2.0]),
-        ("worm_mass", &[0.5, 2.0]),
-        ("wheel_mass", &[0.5, 2.0]),
         ("worm_inertia", &[0.5, 2.0]),
         ("wheel_inertia", &[0.5, 2.0]),
-        ("normal_pressure_angle", &[0.75, 1.25]),
+        ("worm_mass", &[0.5, 2.0]),
+        ("all_support_stiffnesses", &[0.5, 2.0]),
+        ("support_damping_ratio", &[0.5, 2.0]),
     ];
     for (name, factors) in changes {
         for f in *factors {
-            let mut p = Params::default();
-            if *name == "worm_support_stiffness_x" {
-                // All six supports together.
+            let mut p = base.clone();
+            if *name == "all_support_stiffnesses" {
                 for s in [
                     "worm_support_stiffness_x",
                     "worm_support_stiffness_y",
@@ -78,21 +88,16 @@ fn main() {
                     "wheel_support_stiffness_y",
                     "wheel_support_stiffness_z",
                 ] {
-                    p.set(s, 1e8 * f).unwrap();
+                    let v = p.get(s).unwrap() * f;
+                    p.set(s, v).unwrap();
                 }
             } else {
                 let v = p.get(name).unwrap() * f;
                 p.set(name, v).unwrap();
             }
-            if name.contains("mass") || name.contains("inertia") || name.contains("angle") {
-                p.load_torque = p.balanced_load_torque().unwrap();
-            }
-            let label = if *name == "worm_support_stiffness_x" {
-                format!("all support stiffnesses x{f}")
-            } else {
-                format!("{name} x{f}")
-            };
-            println!("{label:<44} {}", summary(&p, points));
+            // The load follows the input torque (static balance), as the CLI does.
+            p.load_torque = p.balanced_load_torque().unwrap();
+            println!("{:<40} {}", format!("{name} x{f}"), summary(&p, points));
         }
     }
 }

@@ -276,7 +276,8 @@ void wg_model_free(WgModel *model);
 /**
  * Runs one bifurcation point at dimensionless mesh frequency `omega` from the static
  * equilibrium, with the adaptive settling of the CLI's sweeps: the transient ends when the
- * Poincaré section has settled (at most `transient_periods`), the record goes on until the
+ * Poincaré section has settled (at most `transient_periods`, or 1500 while it is visibly
+ * converging), the record goes on until the
  * period is confirmed or chaos is established (at most `record_periods`). The recorded
  * section points (xn, xn') are written to `xn` and `xn_dot` (up to `capacity` each; either
  * may be NULL when `capacity` is 0), and a summary.

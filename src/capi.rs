@@ -375,7 +375,8 @@ pub unsafe extern "C" fn wg_model_free(model: *mut WgModel) {
 
 /// Runs one bifurcation point at dimensionless mesh frequency `omega` from the static
 /// equilibrium, with the adaptive settling of the CLI's sweeps: the transient ends when the
-/// Poincaré section has settled (at most `transient_periods`), the record goes on until the
+/// Poincaré section has settled (at most `transient_periods`, or 1500 while it is visibly
+/// converging), the record goes on until the
 /// period is confirmed or chaos is established (at most `record_periods`). The recorded
 /// section points (xn, xn') are written to `xn` and `xn_dot` (up to `capacity` each; either
 /// may be NULL when `capacity` is 0), and a summary.
@@ -405,6 +406,7 @@ pub unsafe extern "C" fn wg_bifurcation_point(
         let defaults = PointOptions::default();
         let opts = PointOptions {
             transient_max: transient_periods,
+            transient_converging_max: defaults.transient_converging_max.max(transient_periods),
             record_max: record_periods,
             record_min: defaults.record_min.min(record_periods),
             ..defaults

@@ -137,6 +137,8 @@ pub fn continuation(
         if start == Start::Equilibrium {
             o.transient_max = o.transient_max.saturating_mul(2);
             o.transient_min = o.transient_min.saturating_mul(2);
+            o.transient_converging_max = o.transient_converging_max.max(o.transient_max);
+            o.chaotic_transient = o.chaotic_transient.saturating_mul(2);
         }
         let result = match run_point(params, omega, state.as_ref(), &o) {
             Ok(r) => {

@@ -16,6 +16,13 @@
 //!   noise floor max(1e-6, 10·rtol). τ_s is a tenth of the recurrence tolerance, so a settled
 //!   orbit is classified by the recurrence test with room to spare, and a slowly decaying
 //!   transient near a bifurcation (ρ → 1) is not taken for a period.
+//! - **The transient's length.** It ends when the section has settled; otherwise at
+//!   `transient_max`, unless it is *visibly converging* towards some period n: the largest
+//!   residual at n falls by 10 % or more over each of three consecutive windows of 32 (or
+//!   96) periods, a decay rather than the scatter of chaos. Such a slow spiral (a multiplier
+//!   near the unit circle, near a bifurcation) runs on up to `transient_converging_max`.
+//!   A transient that after `chaotic_transient` periods is far from any recurrence (every
+//!   candidate's residual above 10× the tolerance) and not converging is recorded at once.
 //! - **Confirmed**: after settling, the record holds max(`record_min`, 4 n) periods and every
 //!   one of them recurs with the period (the recurrence test of
 //!   [`analysis::detect_period`]). A record that fails is continued as unsettled.
@@ -24,9 +31,13 @@
 //!   block, where the twin aligns with the most expanding direction, is dropped); λ is their
 //!   mean and its uncertainty twice the standard error of the block means. Chaos is declared
 //!   when λ − 2 SE exceeds [`CHAOS_THRESHOLD`], checked after every block.
-//! - **Quasi-periodic**: at `record_max` with λ + 2 SE below the threshold and residuals that
-//!   no longer shrink (the second half of the record is not 2× closer to recurring than the
-//!   first). Everything else at `record_max` is **unsettled**, with no period.
+//! - **Late settling**: the record of an unsettled point is checked after every block; if
+//!   the section settles there, the record restarts (what came before was transient).
+//! - **At `record_max`**, a record that recurs with period n counts as periodic unless a proper
+//!   divisor d of n is still visibly converging (a slow spiral towards a period-d orbit recurs
+//!   at a multiple of d before it recurs at d). With no period: quasi-periodic if λ + 2 SE is
+//!   below the threshold and the section is not converging. Everything else is
+//!   **unsettled**, with no period.
 //!
 //! The twin runs only where it decides something ([`LyapunovMode::Auto`]): periodic points
 //! report no exponent. [`LyapunovMode::Always`] runs it on every record (then a periodic
@@ -67,9 +78,17 @@ pub enum Settling {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointOptions {
     pub settling: Settling,
-    /// Bounds of the transient (forcing periods).
+    /// Bounds of the transient (forcing periods): it ends when the section has settled, and
+    /// at `transient_max` unless it is visibly converging (then it may run on up to
+    /// `transient_converging_max`).
     pub transient_min: u32,
     pub transient_max: u32,
+    pub transient_converging_max: u32,
+    /// After this many periods, a transient far from any recurrence (every candidate period's
+    /// residual above ten times the tolerance over the last 32 periods) that is not
+    /// converging is recorded at once, with the twin (it looks chaotic; the record still
+    /// restarts if the section settles later). At least `transient_min`.
+    pub chaotic_transient: u32,
     /// Bounds of the record (forcing periods, one section point each).
     pub record_min: u32,
     pub record_max: u32,
@@ -96,6 +115,8 @@ impl Default for PointOptions {
             settling: Settling::Adaptive,
             transient_min: 0,
             transient_max: 300,
+            transient_converging_max: 1500,
+            chaotic_transient: 100,
             record_min: 8,
             record_max: 400,
             max_period: 16,
@@ -120,6 +141,8 @@ impl PointOptions {
             settling: Settling::Fixed,
             transient_min: transient,
             transient_max: transient,
+            transient_converging_max: transient,
+            chaotic_transient: transient,
             record_min: record,
             record_max: record,
             ..Self::default()
@@ -135,6 +158,9 @@ impl PointOptions {
         };
         if self.transient_min > self.transient_max {
             return bad("transient_min", "must be <= transient_max");
+        }
+        if self.transient_converging_max < self.transient_max {
+            return bad("transient_converging_max", "must be >= transient_max");
         }
         if self.record_min < 2 {
             return bad("record_min", "must be >= 2");
@@ -359,6 +385,20 @@ impl History {
         })
     }
 
+    /// How close the last 32 periods come to recurring: the smallest, over the candidate
+    /// periods, of the largest residual.
+    fn nearest_recurrence(&self, max_period: u32) -> f64 {
+        let w = TREND_WINDOWS[0];
+        let len = self.0.len();
+        (1..=max_period as usize)
+            .filter(|n| len >= w + n)
+            .map(|n| {
+                let scale = self.scale(w + n);
+                (len - w..len).map(|k| self.residual(k, n, scale)).fold(0.0, f64::max)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The smallest candidate period towards which the transient is visibly converging.
     fn converging(&self, max_period: u32) -> Option<u32> {
         (1..=max_period).find(|&n| self.converging_at(n as usize))
@@ -498,7 +538,7 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     let noise = (10.0 * opts.sim.rtol).max(1e-6);
     let block = opts.lyapunov_block as usize;
     let fixed = opts.settling == Settling::Fixed;
-    let extended_max = opts.transient_max.saturating_mul(5);
+    let extended_max = opts.transient_converging_max;
     let budget = extended_max + opts.record_max;
 
     let mut history = History::default();
@@ -549,8 +589,8 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
                 } else {
                     history.settled(opts.max_period, settle_tol, noise)
                 };
-                // A transient that is visibly converging may run on, up to five times the
-                // bound (checked every 32 periods).
+                // A transient that is visibly converging may run on, up to
+                // `transient_converging_max` (checked every 32 periods).
                 let at_check = k.is_multiple_of(TREND_WINDOWS[0] as u32);
                 let converging = settled.is_none()
                     && !fixed
@@ -558,7 +598,15 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
                     && k < extended_max
                     && at_check
                     && history.converging(opts.max_period).is_some();
-                let give_up = k >= opts.transient_max && !converging && (fixed || at_check || k >= extended_max);
+                let chaotic_looking = !fixed
+                    && settled.is_none()
+                    && k >= opts.chaotic_transient.max(opts.transient_min)
+                    && k < opts.transient_max
+                    && at_check
+                    && history.nearest_recurrence(opts.max_period) > 10.0 * opts.period_tolerance
+                    && history.converging(opts.max_period).is_none();
+                let give_up = chaotic_looking
+                    || k >= opts.transient_max && !converging && (fixed || at_check || k >= extended_max);
                 if settled.is_some() || give_up {
                     let with_twin = match opts.lyapunov {
                         LyapunovMode::Always => true,

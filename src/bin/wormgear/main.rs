@@ -113,9 +113,15 @@ enum Command {
 #[derive(Args, Debug, Clone)]
 struct SettleArgs {
     /// Most forcing periods of transient per point (adaptive: it ends when the Poincaré
-    /// section has settled; fixed: exactly this many). Doubled for a start from equilibrium.
+    /// section has settled, or here unless it is visibly converging; a transient far from
+    /// any recurrence is recorded after a third of this; fixed: exactly this many).
+    /// Doubled for a start from equilibrium.
     #[arg(long, default_value_t = 300)]
     transient: u32,
+    /// Most forcing periods of transient for a point whose section is visibly converging
+    /// (a slow spiral towards an orbit near a bifurcation); adaptive settling only.
+    #[arg(long, default_value_t = 1500)]
+    transient_converging: u32,
     /// Most forcing periods recorded per point (adaptive: until the period is confirmed or
     /// chaos is established; fixed: exactly this many).
     #[arg(long, default_value_t = 400)]
@@ -140,8 +146,13 @@ impl SettleArgs {
                 ..PointOptions::fixed(self.transient, self.record)
             }
         } else {
+            if self.transient_converging < self.transient {
+                return Err("--transient-converging must be >= --transient".into());
+            }
             PointOptions {
                 transient_max: self.transient,
+                transient_converging_max: self.transient_converging,
+                chaotic_transient: self.transient / 3,
                 record_max: self.record,
                 record_min: base.record_min.min(self.record),
                 ..base

@@ -1,0 +1,322 @@
+#!/usr/bin/env python3
+"""Regenerates docs/reproduction.md and every figure and table in it (about 4 minutes on 2
+cores; python3 standard library only). Run from anywhere: `python3 docs/reproduce.py`.
+
+Every number in the page comes from the runs below; the prose around them only says what they
+mean. The runs write into target/reproduction/ and the figures are copied into docs/img/.
+"""
+
+import csv
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "target" / "reproduction"
+IMG = ROOT / "docs" / "img"
+W = ROOT / "target" / "release" / "wormgear"
+SEED = {"grazing": 0.5089, "jump": 0.5673, "period doubling": 0.8736, "chaos onset": 1.3, "chaos end": 1.7195,
+        "period 1 from": 1.7195}
+GRID = "0.1:2.5:1000"
+REGIMES = [(0.6, "period 1 with single impacts"), (0.95, "period 2"), (1.45, "chaos")]
+VARIANT = ["--set", "mesh_damping_ratio=0.065", "--set", "mesh_stiffness_fluctuation=0.23", "--set",
+           "mesh_stiffness_phase=0.4"]
+# The input torque at which this model's static mesh deflection equals the one the seed's
+# printed rotation rows imply: f(xn) = fg/(a1 + a3) at 300 N.m, i.e. 300 a1/(a1 + a3).
+A1, A3 = 0.24725039, 0.90658129
+
+
+def sh(*args, cwd=ROOT):
+    r = subprocess.run([str(a) for a in args], cwd=cwd, capture_output=True, text=True)
+    if r.returncode not in (0, 3):
+        sys.exit(f"{' '.join(map(str, args))}\n{r.stderr}")
+    return r.stdout
+
+
+def sweep(name, *extra):
+    out = OUT / name
+    sh(W, "bifurcation", "--omega", GRID, "--both-directions", *extra, "--out", out)
+    return out
+
+
+def detections(out):
+    """The CLI's detected bifurcations: (kind, omega, resolution, branch, detail)."""
+    rows = []
+    for line in (out / "bifurcations.txt").read_text().splitlines():
+        m = re.match(r"^  (.{24}) +([\d.]+) +([\d.]+) +(up|down)  (.*)$", line)
+        if m:
+            rows.append((m.group(1).strip(), float(m.group(2)), float(m.group(3)), m.group(4), m.group(5)))
+    return rows
+
+
+def summary(out):
+    return list(csv.DictReader(open(out / "summary.csv")))
+
+
+def features(out):
+    """What the seed reports, read off one two-way sweep: {feature: (value, resolution, note)}."""
+    det = detections(out)
+    rows = summary(out)
+    up = [r for r in rows if r["branch"] == "up"]
+    down = [r for r in rows if r["branch"] == "down"]
+    spacing = float(up[1]["omega"]) - float(up[0]["omega"])
+
+    def first(kind, detail="", branch=None):
+        for k, w, res, b, d in det:
+            if k == kind and detail in d and (branch is None or b == branch):
+                return w, res, b
+        return None
+
+    f = {}
+    g = first("grazing", "start", "up")
+    f["grazing"] = (g[0], g[1], "up and down") if g else None
+    g0 = g[0] if g else 0.0
+    # The jump just above the grazing: where each branch leaves the other (hysteresis).
+    jumps = [(w, res, b) for k, w, res, b, d in det if k == "jump" and w > g0]
+    jd = next((j for j in jumps if j[2] == "down"), None)
+    ju = next((j for j in jumps if j[2] == "up"), None)
+    if jd:
+        note = f"down {jd[0]:.4f}, up {ju[0]:.4f} (hysteresis)" if ju else "down"
+        f["jump"] = (jd[0], jd[1], note)
+    else:
+        f["jump"] = None
+    pd = first("period doubling", "1 -> 2", "up")
+    f["period doubling"] = (pd[0], pd[1], "period 1 -> 2, up") if pd else None
+    chaos = [float(r["omega"]) for r in up if r["motion"] == "chaotic"]
+    f["chaos onset"] = (chaos[0], spacing, "up") if chaos else None
+    f["chaos end"] = (chaos[-1], spacing, "up, last chaotic point") if chaos else None
+    last_other = max((i for i, r in enumerate(up) if r["motion"] != "period-1"), default=None)
+    if last_other is not None and last_other + 1 < len(up):
+        f["period 1 from"] = (float(up[last_other + 1]["omega"]), spacing, "up")
+    else:
+        f["period 1 from"] = None
+    statuses = [r["status"] for r in rows]
+    f["_counts"] = (statuses.count("ok"), statuses.count("unsettled"), sum(s.startswith("failed") for s in statuses))
+    f["_chaos_up"] = intervals(up)
+    f["_chaos_down"] = intervals(down)
+    return f
+
+
+def intervals(rows):
+    out, start, prev = [], None, None
+    for r in rows:
+        w = float(r["omega"])
+        if r["motion"] == "chaotic":
+            start = w if start is None else start
+            prev = w
+        elif start is not None:
+            out.append((start, prev))
+            start = None
+    if start is not None:
+        out.append((start, prev))
+    return out
+
+
+def worst_error(f):
+    errs = [(abs(f[k][0] - v) / v, k) for k, v in SEED.items() if f.get(k)]
+    return max(errs) if errs else (float("nan"), "-")
+
+
+def table(cols):
+    """Markdown table of the seed's features next to several runs: cols = [(title, features)]."""
+    head = "| feature | seed | " + " | ".join(t for t, _ in cols) + " |\n"
+    head += "|---|---|" + "---|" * len(cols) + "\n"
+    for k, v in SEED.items():
+        cells = []
+        for _, f in cols:
+            x = f.get(k)
+            cells.append(f"{x[0]:.4f} ± {x[1]:.4f}" if x else "not found")
+        head += f"| {k} | {v} | " + " | ".join(cells) + " |\n"
+    cells = []
+    for _, f in cols:
+        e, k = worst_error(f)
+        cells.append(f"{100 * e:.1f} % ({k})")
+    head += "| worst relative difference | | " + " | ".join(cells) + " |\n"
+    return head
+
+
+def fmt_intervals(iv):
+    return ", ".join(f"[{a:.3f}, {b:.3f}]" for a, b in iv) if iv else "none"
+
+
+def agreement(adaptive, fixed):
+    a = {(r["omega"], r["branch"]): r["motion"] for r in summary(adaptive)}
+    b = {(r["omega"], r["branch"]): r["motion"] for r in summary(fixed)}
+    same = sum(a[k] == b[k] for k in a)
+    return same, len(a)
+
+
+def main():
+    sh("cargo", "build", "--release", "--quiet", "--bin", "wormgear", "--example", "sensitivity")
+    OUT.mkdir(parents=True, exist_ok=True)
+    IMG.mkdir(parents=True, exist_ok=True)
+    print("sweeps ...", flush=True)
+    seed = sweep("seed", "--preset", "seed")
+    defaults = sweep("defaults")
+    variant = sweep("variant", "--preset", "seed", *VARIANT)
+    tg_seed_rows = 300 * A1 / (A1 + A3)
+    hypothesis = sweep("hypothesis", "--preset", "seed", "--set", f"input_torque={tg_seed_rows:.2f}")
+    print("damping study ...", flush=True)
+    sh(W, "damping-study", "--preset", "seed", "--points", "400", "--out", OUT / "damping")
+    print("regimes ...", flush=True)
+    regimes = []
+    for w, label in REGIMES:
+        out = OUT / f"sim_{w}"
+        line = sh(W, "simulate", "--preset", "seed", "--omega", w, "--out", out).strip().splitlines()[-1]
+        for fig in ["phase", "poincare"]:
+            shutil.copy(out / f"{fig}.png", IMG / f"seed_{fig}_{w}.png")
+        regimes.append((w, label, line))
+    print("references (1500 + 400 fixed periods) ...", flush=True)
+    ref_seed = sweep("seed_fixed", "--preset", "seed", "--settling", "fixed", "--transient", "1500", "--record", "400")
+    ref_def = sweep("defaults_fixed", "--settling", "fixed", "--transient", "1500", "--record", "400")
+    print("sensitivity ...", flush=True)
+    sens = sh(ROOT / "target" / "release" / "examples" / "sensitivity", "240", "seed")
+    (IMG / "seed_sensitivity.txt").write_text(sens)
+
+    shutil.copy(seed / "bifurcation.png", IMG / "seed_bifurcation.png")
+    shutil.copy(seed / "bifurcations.txt", IMG / "seed_bifurcations.txt")
+    shutil.copy(defaults / "bifurcation.png", IMG / "defaults_bifurcation.png")
+    shutil.copy(defaults / "bifurcations.txt", IMG / "defaults_bifurcations.txt")
+    shutil.copy(OUT / "damping" / "damping_study.png", IMG / "seed_damping_study.png")
+    shutil.copy(OUT / "damping" / "damping_summary.txt", IMG / "seed_damping_summary.txt")
+
+    fs, fv, fh, fd = features(seed), features(variant), features(hypothesis), features(defaults)
+    damping = {}
+    for xi in ["0.08", "1", "1.2"]:
+        damping[xi] = features(OUT / "damping" / f"xi_{xi}")
+    s_same, s_n = agreement(seed, ref_seed)
+    d_same, d_n = agreement(defaults, ref_def)
+    version = sh(W, "--version").strip()
+    write_page(fs, fv, fh, fd, damping, regimes, sens, (s_same, s_n), (d_same, d_n), tg_seed_rows, version)
+    print("wrote docs/reproduction.md")
+
+
+def write_page(fs, fv, fh, fd, damping, regimes, sens, agree_seed, agree_def, tg_seed_rows, version):
+    ok, unsettled, failed = fs["_counts"]
+    e_seed, k_seed = worst_error(fs)
+    e_var, k_var = worst_error(fv)
+    jump_low = {xi: damping[xi].get("jump") for xi in damping}
+    chaos_by_xi = {xi: fmt_intervals(damping[xi]["_chaos_up"]) for xi in damping}
+    regime_rows = "\n".join(f"| {w} | {label} | {line} |" for w, label, line in regimes)
+    page = f"""# Reproducing the seed's study
+
+<!-- Generated by `python3 docs/reproduce.py` ({version}); edit the script, not this page. -->
+
+The seed reports, for ξp = 0.08 and ω from 0.1 to 2.5: period 1 without impacts up to a
+grazing at 0.5089, period 1 with single impacts, a jump at 0.5673, period doubling at 0.8736,
+a cascade to chaos near 1.3, chaos on [1.3, 1.7195] with inverse period doubling, and period 1
+from 1.7195; and that more mesh damping (ξp = 1.0, 1.2) removes the chaos. Its parameter table
+is incomplete, so this page runs the study with the **seed preset** (`--preset seed`,
+[presets/seed.toml](../presets/seed.toml)): every default of [docs/model.md](model.md) except
+
+| value | default | preset | what it stands for |
+|---|---|---|---|
+| input torque Tg | 300 N·m | 50 N·m | the static mesh deflection over the transmission-error amplitude, (fg/a1)/em = 0.23, which controls the grazing; 300 N·m (the seed's table value) gives 1.38, and the teeth then separate only near the main resonance |
+| load torque Te | 3700 N·m | 616.67 N·m | the static balance Tg z2/z1 of the input torque (the CLI balances it whenever only the input torque is given) |
+| worm inertia I1 | 2.9e-4 kg·m² | 2.9e-3 kg·m² | the worm shaft with the motor's rotor attached (10× the bare worm) |
+| wheel inertia I2 | 0.016 kg·m² | 0.16 kg·m² | the wheel shaft with the load attached (10× the bare wheel) |
+
+Everything here is regenerated by `python3 docs/reproduce.py`: 1000 ω on [0.1, 2.5], swept up
+and down, each point run with the adaptive settling of the sweeps (the README's "Analysis
+methods"), rtol 1e-7. Of the {ok + unsettled + failed} points of the preset's sweep, {ok} are
+classified, {unsettled} are unsettled (no period and no established chaos within 1500 + 400
+periods) and {failed} failed. Against runs of 1500 transient and 400 recorded periods at every
+point, the adaptive classification gives the same period (or chaos) at {agree_seed[0]} of
+{agree_seed[1]} points with the preset and {agree_def[0]} of {agree_def[1]} with the defaults.
+
+## The seed's sequence, side by side
+
+Each location is the first classified point after the change, ± the spacing of the classified
+points around it (the grazing is interpolated).
+
+{table([("seed preset", fs)])}
+The jump comes with hysteresis: {fs["jump"][2] if fs.get("jump") else "none"}. Chaos on the up
+branch: {fmt_intervals(fs["_chaos_up"])}; on the down branch: {fmt_intervals(fs["_chaos_down"])}.
+
+![bifurcation diagram of the seed preset, with the seed's values](img/seed_bifurcation.png)
+
+The dashed lines are the seed's values. Up sweep as rings, down sweep as dots; the background
+is the classification of the up branch. The CLI's full table is
+[img/seed_bifurcations.txt](img/seed_bifurcations.txt).
+
+## One ω in each regime
+
+| ω | regime | what `wormgear simulate --preset seed` reports |
+|---|---|---|
+{regime_rows}
+
+| ω | phase portrait | Poincaré map |
+|---|---|---|
+""" + "\n".join(
+        f"| {w} | ![phase portrait at {w}](img/seed_phase_{w}.png) | ![Poincaré map at {w}](img/seed_poincare_{w}.png) |"
+        for w, _, _ in regimes) + f"""
+
+## The damping study under the preset
+
+![damping study](img/seed_damping_study.png)
+
+| ξp | grazing | first jump above it | chaos (up branch) |
+|---|---|---|---|
+""" + "\n".join(
+        f"| {xi} | {damping[xi]['grazing'][0]:.4f} | "
+        f"{(f'{jump_low[xi][0]:.4f}') if jump_low[xi] else 'none'} | {chaos_by_xi[xi]} |"
+        if damping[xi].get("grazing") else f"| {xi} | none | {'none'} | {chaos_by_xi[xi]} |"
+        for xi in ["0.08", "1", "1.2"]) + f"""
+
+The chaos goes, as the seed says. The seed also says the low-frequency jump is "unaffected" by
+the damping; here it is not: at ξp = 1.0 and 1.2 the mesh mode is overdamped, the softened
+resonance no longer folds over, and the jump just above the grazing disappears (see the table:
+a jump above the grazing at 0.08 only).
+
+## What still disagrees, and why
+
+- **The chaos ends early.** The worst difference is the {k_seed} ({100 * e_seed:.1f} %): the
+  chaos ends at {fs["chaos end"][0]:.3f} where the seed's ends at 1.7195, and a period-2 window
+  follows that lasts to {fs["period 1 from"][0]:.3f}. No single parameter tried moves this end
+  without moving the grazing or the period doubling as much (the sensitivity table below).
+- **A variant** with ξp = 0.065, ka = 0.23 and φ1 = 0.4 rad (`{" ".join(VARIANT)}`) narrows
+  the worst difference to {100 * e_var:.1f} % ({k_var}), at the price of the seed's stated
+  ξ = 0.08:
+
+{table([("seed preset", fs), ("variant", fv)])}
+- **The input torque.** 300 N·m is the seed's own table value. The seed's printed rotation
+  rows balance fg against (a1 + a3) kp f(xn), which implies a static deflection
+  f(xn) = fg/(a1 + a3) = 0.059 at 300 N·m; this model's consistent rows balance fg against
+  a1 kp f(xn), and reach that deflection at Tg = 300 a1/(a1 + a3) = {tg_seed_rows:.1f} N·m. With
+  that input torque (and the preset's inertias) the sequence is the same, shifted:
+
+{table([("seed preset (50 N·m)", fs), (f"{tg_seed_rows:.1f} N·m", fh)])}
+  So the hypothesis holds in kind: the seed's numbers are consistent with its own rows' static
+  balance, which puts about a fifth of this model's static deflection on the mesh at 300 N·m.
+
+## Which parameter moves which feature
+
+One up-sweep of 240 points per change around the preset (`cargo run --release --example
+sensitivity -- 240 seed`); the load torque follows the input torque.
+
+```
+{sens.rstrip()}
+```
+
+- The **grazing** follows the static deflection over the transmission error, (fg/a1)/em: the
+  input torque and the transmission-error amplitude move it most.
+- The **jump** is the fold of the softened main resonance: the inertias (the rotational share
+  of the mesh mode) and the mesh damping move it.
+- The **extent of the period doubling and the chaos** is set by ξp and ka.
+
+## The defaults, for comparison
+
+With every default of docs/model.md (300 N·m), the whole range is period 1 and the teeth first
+separate at {fd["grazing"][0]:.4f} (points: {fd["_counts"][0]} ok, {fd["_counts"][1]} unsettled,
+{fd["_counts"][2]} failed): the static deflection is 1.38 transmission-error amplitudes, so the
+teeth can separate only near the main resonance.
+
+![bifurcation diagram of the defaults](img/defaults_bifurcation.png)
+"""
+    (ROOT / "docs" / "reproduction.md").write_text(page)
+
+
+if __name__ == "__main__":
+    main()
