@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{6207ae0d-7367-ee2c-4ac3-c688e4801c69}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{6cc2bacd-5e25-bd38-cf25-1573f440c39f}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WormGear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -38,8 +38,8 @@
   <TypeDefinitions>
     <SimpleType name="Formulation">
       <Enumeration>
-        <Item name="newton_consistent" value="1" description="Newton-consistent equations (MODEL.md section 3), the default"/>
-        <Item name="seed_literal" value="2" description="The seed's equations as printed (MODEL.md section 2); diverges for the defaults"/>
+        <Item name="newton_consistent" value="1" description="Newton-consistent equations (docs/model.md section 3), the default"/>
+        <Item name="seed_literal" value="2" description="The seed's equations as printed (docs/model.md section 3); diverges for the defaults"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -149,7 +149,7 @@
     <ScalarVariable name="worm_speed" valueReference="32" description="Worm shaft speed; the mesh frequency is Omega = z1 * speed" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="rpm" start="16329.93161855452"/>
     </ScalarVariable>
-    <ScalarVariable name="formulation" valueReference="40" description="Equations of motion: 1 = Newton-consistent (MODEL.md section 3), 2 = seed-literal (section 2, diverges)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="formulation" valueReference="40" description="Equations of motion: 1 = Newton-consistent, 2 = seed-literal (as printed, diverges); docs/model.md section 3" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Formulation" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="solver_relative_tolerance" valueReference="41" description="Relative tolerance of the Dormand-Prince solver (fmi2SetupExperiment's tolerance sets it too)" causality="parameter" variability="tunable" initial="exact">

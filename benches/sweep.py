@@ -143,7 +143,10 @@ def main():
     ap.add_argument("--baseline", default=BASELINE_REV)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--no-reference", action="store_true")
+    ap.add_argument("--only", choices=["headline", "work-precision", "instructions"],
+                    help="run one part only")
     args = ap.parse_args()
+    part = lambda name: args.only in (None, name)
 
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
     print(f"machine: {os.cpu_count()} cores ({cpu}), {platform.system()} {platform.release()}; {date.today()}")
@@ -154,6 +157,15 @@ def main():
     seed_file = Path(tempfile.mkdtemp()) / "seed.toml"
     seed_file.write_text("".join(f"{k} = {v!r}\n" for k, v in SEED.items()))
 
+    if part("headline"):
+        headline(args, exe, base, out, seed_file)
+    if part("work-precision"):
+        work_precision(base, out, seed_file)
+    if part("instructions"):
+        instructions(base, exe, seed_file)
+
+
+def headline(args, exe, base, out, seed_file):
     print("\n1. Headline job: 1000 omega on [0.1, 2.5], both directions (minimum of "
           f"{args.repeats} runs; baseline {args.baseline}: 300 + 100 fixed periods per point)")
     print(f"{'parameters':>12} {'baseline s':>11} {'this tree s':>12} {'speed-up':>9} {'target <= 3.5 s':>16}")
@@ -176,6 +188,9 @@ def main():
             print(f"{'':>12} against 1500 + 400 fixed periods: the period agrees at {agree}/{len(s)} points "
                   f"({100 * agree / len(s):.1f} %, target >= 98 %)")
 
+
+
+def work_precision(base, out, seed_file):
     print("\n2. Work-precision: 20 periods from the static equilibrium; error = max |y - y_ref| / max |y_ref|")
     r = run(["cargo", "bench", "--quiet", "--bench", "work_precision", "--", "--json"], cwd=ROOT)
     rows = [json.loads(line) for line in r.stdout.splitlines() if line.startswith("{")]
@@ -214,6 +229,36 @@ def main():
             err = np.abs(sol.y[:, -1] - y_ref).max() / scale
             print(f"{'':>9} {'':>7} {'scipy RK45':>18} {sp:10.1f} {sol.nfev / periods:13.0f} {err:9.1e} "
                   f"{base_us / sp:11.2f}x")
+
+
+def instructions(base, exe, seed_file):
+    """Instructions per forcing period (callgrind counts instructions, not seconds: the same for
+    the same binary and inputs whatever else the machine does): 1000 periods of `simulate`
+    minus a run of none, so that start-up and plotting cancel."""
+    print("\n3. Instructions per forcing period (valgrind --tool=callgrind), the baseline against the "
+          "automatic choice")
+    print(f"{'problem':>9} {'rtol':>7} {'baseline':>12} {'this tree':>12} {'method':>8} {'ratio':>7}")
+
+    def count(exe_, args, transient):
+        with tempfile.TemporaryDirectory() as d:
+            r = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={d}/cg", exe_, "simulate",
+                                *args, *transient, "--periods", "2", "--samples", "1", "--out", f"{d}/o"],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                sys.exit(r.stderr[-2000:])
+        return int(re.search(r"Collected : (\d+)", r.stderr).group(1))
+
+    for problem, omega, over in [("defaults", 1.2, []), ("seed", 0.95, ["--params", str(seed_file)])]:
+        for rtol in [1e-9, 1e-10]:
+            tol = ["--omega", str(omega), "--rtol", str(rtol), "--atol", str(rtol / 100), *over]
+            per = {}
+            for name, exe_ in [("baseline", base), ("tree", exe)]:
+                long = count(str(exe_), tol, ["--transient", "1000"])
+                short = count(str(exe_), tol, ["--transient", "0"])
+                per[name] = (long - short) / 1000
+            method = "dop853" if rtol < 3e-10 else "dopri5"
+            print(f"{problem:>9} {rtol:7.0e} {per['baseline']:12.0f} {per['tree']:12.0f} {method:>8} "
+                  f"{per['baseline'] / per['tree']:6.2f}x")
 
 
 if __name__ == "__main__":

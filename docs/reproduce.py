@@ -28,6 +28,9 @@ VARIANT = ["--set", "mesh_damping_ratio=0.065", "--set", "mesh_stiffness_fluctua
 A1, A3 = 0.24725039, 0.90658129
 
 
+REUSE = "--reuse" in sys.argv  # keep the runs already in target/reproduction (for editing the page)
+
+
 def sh(*args, cwd=ROOT):
     r = subprocess.run([str(a) for a in args], cwd=cwd, capture_output=True, text=True)
     if r.returncode not in (0, 3):
@@ -37,7 +40,8 @@ def sh(*args, cwd=ROOT):
 
 def sweep(name, *extra):
     out = OUT / name
-    sh(W, "bifurcation", "--omega", GRID, "--both-directions", *extra, "--out", out)
+    if not (REUSE and (out / "summary.csv").exists()):
+        sh(W, "bifurcation", "--omega", GRID, "--both-directions", "--compare-seed", *extra, "--out", out)
     return out
 
 
@@ -56,47 +60,42 @@ def summary(out):
 
 
 def features(out):
-    """What the seed reports, read off one two-way sweep: {feature: (value, resolution, note)}."""
-    det = detections(out)
+    """What the seed reports, read off one two-way sweep: {feature: (value, resolution, note)}.
+    The first five are the CLI's own matches (the detection of the same kind nearest to the
+    seed's value, within the sweep); "period 1 from" is the ω above which the up branch stays
+    period 1."""
     rows = summary(out)
     up = [r for r in rows if r["branch"] == "up"]
     down = [r for r in rows if r["branch"] == "down"]
     spacing = float(up[1]["omega"]) - float(up[0]["omega"])
-
-    def first(kind, detail="", branch=None):
-        for k, w, res, b, d in det:
-            if k == kind and detail in d and (branch is None or b == branch):
-                return w, res, b
-        return None
-
     f = {}
-    g = first("grazing", "start", "up")
-    f["grazing"] = (g[0], g[1], "up and down") if g else None
-    g0 = g[0] if g else 0.0
-    # The jump just above the grazing: where each branch leaves the other (hysteresis).
-    jumps = [(w, res, b) for k, w, res, b, d in det if k == "jump" and w > g0]
-    jd = next((j for j in jumps if j[2] == "down"), None)
-    ju = next((j for j in jumps if j[2] == "up"), None)
-    if jd:
-        note = f"down {jd[0]:.4f}, up {ju[0]:.4f} (hysteresis)" if ju else "down"
-        f["jump"] = (jd[0], jd[1], note)
-    else:
-        f["jump"] = None
-    pd = first("period doubling", "1 -> 2", "up")
-    f["period doubling"] = (pd[0], pd[1], "period 1 -> 2, up") if pd else None
-    chaos = [float(r["omega"]) for r in up if r["motion"] == "chaotic"]
-    f["chaos onset"] = (chaos[0], spacing, "up") if chaos else None
-    f["chaos end"] = (chaos[-1], spacing, "up, last chaotic point") if chaos else None
+    for line in (out / "bifurcations.txt").read_text().splitlines():
+        m = re.match(r"^  (.{24}) seed +[\d.]+   here ([\d.]+) ± ([\d.]+) \((up|down)", line)
+        if m:
+            f[m.group(1).strip()] = (float(m.group(2)), float(m.group(3)), m.group(4))
+    hyst = []
+    for k, w, res, b, d in detections(out):
+        m = re.search(r"differ on \[([\d.]+), ([\d.]+)\]", d)
+        if m and (float(m.group(1)), float(m.group(2))) not in hyst and float(m.group(2)) > float(m.group(1)):
+            hyst.append((float(m.group(1)), float(m.group(2))))
+    f["_hysteresis"] = hyst
     last_other = max((i for i, r in enumerate(up) if r["motion"] != "period-1"), default=None)
     if last_other is not None and last_other + 1 < len(up):
         f["period 1 from"] = (float(up[last_other + 1]["omega"]), spacing, "up")
-    else:
-        f["period 1 from"] = None
     statuses = [r["status"] for r in rows]
     f["_counts"] = (statuses.count("ok"), statuses.count("unsettled"), sum(s.startswith("failed") for s in statuses))
     f["_chaos_up"] = intervals(up)
     f["_chaos_down"] = intervals(down)
     return f
+
+
+def low_jump(out, f):
+    """The first jump within 0.2 above the grazing, on either branch."""
+    if not f.get("grazing"):
+        return None
+    g = f["grazing"][0]
+    jumps = sorted((w, res) for k, w, res, b, d in detections(out) if k == "jump" and g < w < g + 0.2)
+    return jumps[0] if jumps else None
 
 
 def intervals(rows):
@@ -159,7 +158,8 @@ def main():
     tg_seed_rows = 300 * A1 / (A1 + A3)
     hypothesis = sweep("hypothesis", "--preset", "seed", "--set", f"input_torque={tg_seed_rows:.2f}")
     print("damping study ...", flush=True)
-    sh(W, "damping-study", "--preset", "seed", "--points", "400", "--out", OUT / "damping")
+    if not (REUSE and (OUT / "damping" / "xi_1.2" / "bifurcations.txt").exists()):
+        sh(W, "damping-study", "--preset", "seed", "--points", "400", "--out", OUT / "damping")
     print("regimes ...", flush=True)
     regimes = []
     for w, label in REGIMES:
@@ -197,7 +197,7 @@ def write_page(fs, fv, fh, fd, damping, regimes, sens, agree_seed, agree_def, tg
     ok, unsettled, failed = fs["_counts"]
     e_seed, k_seed = worst_error(fs)
     e_var, k_var = worst_error(fv)
-    jump_low = {xi: damping[xi].get("jump") for xi in damping}
+    jump_low = {xi: low_jump(OUT / "damping" / f"xi_{xi}", damping[xi]) for xi in damping}
     chaos_by_xi = {xi: fmt_intervals(damping[xi]["_chaos_up"]) for xi in damping}
     regime_rows = "\n".join(f"| {w} | {label} | {line} |" for w, label, line in regimes)
     page = f"""# Reproducing the seed's study
@@ -228,12 +228,14 @@ point, the adaptive classification gives the same period (or chaos) at {agree_se
 
 ## The seed's sequence, side by side
 
-Each location is the first classified point after the change, ± the spacing of the classified
-points around it (the grazing is interpolated).
+Each value is the detection of its kind nearest to the seed's value, as the CLI's own table
+matches them (`--compare-seed`), ± the spacing of the classified points around it (the
+grazing is interpolated); "period 1 from" is where the up branch stays period 1.
 
 {table([("seed preset", fs)])}
-The jump comes with hysteresis: {fs["jump"][2] if fs.get("jump") else "none"}. Chaos on the up
-branch: {fmt_intervals(fs["_chaos_up"])}; on the down branch: {fmt_intervals(fs["_chaos_down"])}.
+The up and down sweeps differ (hysteresis) on {fmt_intervals(fs["_hysteresis"])}: the down
+sweep jumps at the lower end, the up sweep at the upper. Chaos on the up branch:
+{fmt_intervals(fs["_chaos_up"])}; on the down branch: {fmt_intervals(fs["_chaos_down"])}.
 
 ![bifurcation diagram of the seed preset, with the seed's values](img/seed_bifurcation.png)
 
@@ -257,7 +259,7 @@ is the classification of the up branch. The CLI's full table is
 
 ![damping study](img/seed_damping_study.png)
 
-| ξp | grazing | first jump above it | chaos (up branch) |
+| ξp | grazing | jump within 0.2 above it | chaos (up branch) |
 |---|---|---|---|
 """ + "\n".join(
         f"| {xi} | {damping[xi]['grazing'][0]:.4f} | "
@@ -267,15 +269,16 @@ is the classification of the up branch. The CLI's full table is
 
 The chaos goes, as the seed says. The seed also says the low-frequency jump is "unaffected" by
 the damping; here it is not: at ξp = 1.0 and 1.2 the mesh mode is overdamped, the softened
-resonance no longer folds over, and the jump just above the grazing disappears (see the table:
-a jump above the grazing at 0.08 only).
+resonance no longer folds over, and the jump just above the grazing disappears (the table's
+third column).
 
 ## What still disagrees, and why
 
-- **The chaos ends early.** The worst difference is the {k_seed} ({100 * e_seed:.1f} %): the
-  chaos ends at {fs["chaos end"][0]:.3f} where the seed's ends at 1.7195, and a period-2 window
-  follows that lasts to {fs["period 1 from"][0]:.3f}. No single parameter tried moves this end
-  without moving the grazing or the period doubling as much (the sensitivity table below).
+- **The chaos ends early.** It ends at {fs["chaos end"][0]:.3f} where the seed's ends at
+  1.7195 ({100 * abs(fs["chaos end"][0] - 1.7195) / 1.7195:.1f} %), and a period-2 window
+  follows that lasts to {fs["period 1 from"][0]:.3f}; that gap is the largest ({k_seed},
+  {100 * e_seed:.1f} %). No single parameter tried moves this end without moving the grazing
+  or the period doubling as much (the sensitivity table below).
 - **A variant** with ξp = 0.065, ka = 0.23 and φ1 = 0.4 rad (`{" ".join(VARIANT)}`) narrows
   the worst difference to {100 * e_var:.1f} % ({k_var}), at the price of the seed's stated
   ξ = 0.08:
@@ -294,7 +297,9 @@ a jump above the grazing at 0.08 only).
 ## Which parameter moves which feature
 
 One up-sweep of 240 points per change around the preset (`cargo run --release --example
-sensitivity -- 240 seed`); the load torque follows the input torque.
+sensitivity -- 240 seed`); the load torque follows the input torque. Up sweeps only, so the
+jump is where the up branch falls off the upper branch (0.62–0.63 for the preset; the down
+sweep's jump, 0.57, is the seed's).
 
 ```
 {sens.rstrip()}

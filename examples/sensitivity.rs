@@ -3,11 +3,14 @@
 //!
 //! `cargo run --release --example sensitivity -- [POINTS] [seed]`
 //!
-//! Columns: the first grazing, the first jump, the first period doubling 1 -> 2, the chaotic
-//! intervals, and the ω from which the branch stays period 1 (the seed's 1.7195).
+//! Columns: the grazing, jump and period doubling nearest to the seed's values (as the CLI's
+//! table matches them), the ω from which the branch stays period 1 (the seed's 1.7195), and
+//! the chaotic intervals.
 use wormgear::Params;
 use wormgear::analysis::Motion;
-use wormgear::bifurcation::{Branch, Kind, SweepOptions, chaotic_intervals, detect, omega_grid, sweep};
+use wormgear::bifurcation::{
+    Branch, Kind, SweepOptions, chaotic_intervals, compare_with_seed, detect, omega_grid, sweep,
+};
 
 fn seed_preset() -> Params {
     let text = include_str!("../presets/seed.toml");
@@ -24,10 +27,13 @@ fn summary(p: &Params, points: usize) -> String {
     let pts = sweep(p, &grid, &[Branch::Up], &SweepOptions::default(), &|_| {}).unwrap();
     let b = p.groups().unwrap().b;
     let found = detect(&pts, b, 0.05 * b);
-    let first = |k: Kind, detail: &str| {
-        found
+    // The detection of each kind nearest to the seed's value, as the CLI's table matches them.
+    let matched = compare_with_seed(&found, 0.1, 2.5);
+    let at = |k: Kind| {
+        matched
             .iter()
-            .find(|f| f.kind == k && f.detail.contains(detail))
+            .find(|m| m.kind == k)
+            .and_then(|m| m.found.as_ref())
             .map_or("-".to_string(), |f| format!("{:.3}", f.omega))
     };
     let chaos: Vec<String> = chaotic_intervals(&pts, Branch::Up)
@@ -43,9 +49,9 @@ fn summary(p: &Params, points: usize) -> String {
     };
     format!(
         "{:>8} {:>8} {:>8} {:>9}  {}",
-        first(Kind::Grazing, "start"),
-        first(Kind::Jump, ""),
-        first(Kind::PeriodDoubling, "1 -> 2"),
+        at(Kind::Grazing),
+        at(Kind::Jump),
+        at(Kind::PeriodDoubling),
         period1_from,
         if chaos.is_empty() { "-".into() } else { chaos.join(" ") }
     )
@@ -58,7 +64,7 @@ fn main() {
     let base = if around_seed { seed_preset() } else { Params::default() };
     println!(
         "{:<40} {:>8} {:>8} {:>8} {:>9}  chaos",
-        "change", "grazing", "jump", "PD 1->2", "P1 from"
+        "change", "grazing", "jump", "PD", "P1 from"
     );
     println!(
         "{:<40} {}",

@@ -245,7 +245,7 @@ extern "C" {
 #endif // __cplusplus
 
 /**
- * Fills `out` with the default parameters (MODEL.md section 4).
+ * Fills `out` with the default parameters (docs/model.md, section 5).
  */
 WgStatus wg_params_default(WgParams *out);
 

@@ -276,7 +276,7 @@ fn sim_options(opts: Option<&WgSolverOptions>, omega_n: f64) -> SimOptions {
     s
 }
 
-/// Fills `out` with the default parameters (MODEL.md section 4).
+/// Fills `out` with the default parameters (docs/model.md, section 5).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_params_default(out: *mut WgParams) -> WgStatus {
     boundary(|| {

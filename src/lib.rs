@@ -2,7 +2,7 @@
 //!
 //! Nonlinear dynamics of a worm-gear transmission: an 8-DOF bending–torsional–axial
 //! lumped-parameter model with backlash, support clearances, time-varying mesh stiffness and
-//! transmission error (see `MODEL.md` of the project), integrated by an adaptive
+//! transmission error (see docs/model.md), integrated by an adaptive
 //! Dormand–Prince 5(4) solver with dense output and event location at every kink.
 //!
 //! - [`params`]: SI parameters, their table, validation, dimensionless groups.

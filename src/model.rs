@@ -28,7 +28,7 @@ pub type State = Vector<STATE_DIM>;
 /// Names of the generalised coordinates, in state order.
 pub const COORDINATES: [&str; DOF] = ["x1", "y1", "z1", "x2", "y2", "z2", "u1", "u2"];
 
-/// Dead zone f(X; B) (MODEL.md §1): the spring force of a clearance of half-width B.
+/// Dead zone f(X; B) (docs/model.md §2): the spring force of a clearance of half-width B.
 #[inline]
 pub fn dead_zone(x: f64, b: f64) -> f64 {
     if x > b {
@@ -360,7 +360,7 @@ impl WormGearModel {
         }
     }
 
-    /// Energy H of MODEL.md §3 (conserved by the consistent form without damping, forcing,
+    /// Energy H of docs/model.md §7 (conserved by the consistent form without damping, forcing,
     /// stiffness fluctuation and transmission error).
     pub fn energy(&self, tau: f64, y: &State) -> f64 {
         let gr = &self.groups;

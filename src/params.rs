@@ -1,10 +1,10 @@
-//! SI parameters (MODEL.md §4) and their dimensionless groups (§3).
+//! SI parameters (docs/model.md §5) and their dimensionless groups (§4).
 //!
 //! Every parameter is defined once, in [`PARAMETERS`]: its name, symbol, unit, default,
 //! validity rule and description. The struct, the defaults, validation, the CLI's
 //! `--set name=value` and the FMU's variable table all come from that one table.
 //!
-//! Damping is given as ratios, as MODEL.md §4 gives it: the mesh damping ratio ξp (the
+//! Damping is given as ratios, as docs/model.md §5 gives it: the mesh damping ratio ξp (the
 //! study's parameter), one ratio ζ for each support mode (C = 2 ζ sqrt(K M)) and the two
 //! torsional ratios ξ7 = Cθ1 / (2 I1 ωn), ξ8 = Cθ2 / (2 I2 ωn).
 
@@ -14,10 +14,10 @@ use std::f64::consts::FRAC_PI_2;
 /// Which equations of motion to integrate.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Formulation {
-    /// MODEL.md §3: derived from Newton's second law; conserves energy without damping.
+    /// docs/model.md §3: derived from Newton's second law; conserves energy without damping.
     #[default]
     NewtonConsistent,
-    /// MODEL.md §2: the seed's rows exactly as printed. Kept for comparison: its in-contact
+    /// docs/model.md §3: the seed's rows exactly as printed. Kept for comparison: its in-contact
     /// stiffness matrix has a negative eigenvalue, so it diverges for the defaults.
     SeedLiteral,
 }
@@ -99,7 +99,7 @@ impl Rule {
 pub struct ParamSpec {
     /// Name used by the API, the CLI and the FMU.
     pub name: &'static str,
-    /// Symbol in MODEL.md.
+    /// Symbol in docs/model.md.
     pub symbol: &'static str,
     /// SI unit, spelled as in modelDescription.xml (`1` for dimensionless).
     pub unit: &'static str,
@@ -254,13 +254,13 @@ impl Params {
         Ok(self.input_torque * self.wheel_teeth / self.worm_threads)
     }
 
-    /// The dimensionless groups of MODEL.md §3 (validates first).
+    /// The dimensionless groups of docs/model.md §4 (validates first).
     pub fn groups(&self) -> Result<Groups> {
         Groups::new(self)
     }
 }
 
-/// Dimensionless groups and derived geometry (MODEL.md §3). Index `i` runs over the
+/// Dimensionless groups and derived geometry (docs/model.md §4). Index `i` runs over the
 /// generalised coordinates x1, y1, z1, x2, y2, z2, u1, u2 (u_i = R_i θ_i / b_c).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Groups {
@@ -385,7 +385,7 @@ impl Groups {
         })
     }
 
-    /// Mean dimensionless mesh force in a periodic steady state (MODEL.md §3, "Mean load
+    /// Mean dimensionless mesh force in a periodic steady state (docs/model.md §6, "The mean load
     /// path"): the torsional dampers share any torque imbalance.
     pub fn mean_mesh_force(&self) -> f64 {
         let (a1, a3) = (self.a1, self.a3);

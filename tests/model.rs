@@ -146,7 +146,7 @@ fn consistent_worm_translation_rows_are_the_seed_rows_with_twice_the_mesh_dampin
     }
 }
 
-/// Conservative set-up of MODEL.md §3: no damping, ka = 0, em = 0, no loads.
+/// Conservative set-up of docs/model.md §7: no damping, ka = 0, em = 0, no loads.
 fn conservative(formulation: Formulation) -> Params {
     Params {
         formulation,

@@ -6,7 +6,7 @@ use wormgear::{Error, Formulation, PARAMETERS, Params};
 #[test]
 fn groups_match_hand_computed_values_for_the_defaults() {
     let g = Params::default().groups().unwrap();
-    // ω_n = sqrt(2e9 / 1.2) = 40824.83 rad/s (MODEL.md §4: 40825).
+    // ω_n = sqrt(2e9 / 1.2) = 40824.83 rad/s (docs/model.md §5: 40 825).
     assert_relative_eq!(g.omega_n, 40824.829, max_relative = 1e-6);
     assert!((g.omega_n - 40825.0).abs() < 0.5);
     // β = atan(3 * 4 mm / 44 mm) = 15.2551°.
@@ -16,7 +16,7 @@ fn groups_match_hand_computed_values_for_the_defaults() {
     assert_relative_eq!(g.a1, 0.9396926 * 0.2631174, epsilon = 1e-6);
     assert_relative_eq!(g.a2, 0.3420201, epsilon = 1e-6);
     assert_relative_eq!(g.a3, 0.9396926 * 0.9647638, epsilon = 1e-6);
-    // MODEL.md's rounded figures (its a1 = 0.2473 rounds 0.247250 up).
+    // The rounded figures of the specification (its a1 = 0.2473 rounds 0.247250 up).
     assert_relative_eq!(g.a1, 0.2473, epsilon = 1e-4);
     assert_relative_eq!(g.a2, 0.3420, epsilon = 1e-4);
     assert_relative_eq!(g.a3, 0.9066, epsilon = 1e-4);
@@ -52,7 +52,7 @@ fn groups_match_hand_computed_values_for_the_defaults() {
     assert_relative_eq!(g.mu[3], 1.2 / 5.9, max_relative = 1e-12);
     // The default speed puts the seed's ω = 1.2 on the defaults.
     assert_relative_eq!(g.omega, 1.2, max_relative = 1e-12);
-    // Static deflection beyond the backlash: fg / a1 = 0.2758 (MODEL.md: 0.276).
+    // Static deflection beyond the backlash: fg / a1 = 0.2758 (docs/model.md: 0.276).
     assert_relative_eq!(g.mean_mesh_force(), g.fg / g.a1, max_relative = 1e-12);
     assert!((g.fg / g.a1 - 0.276).abs() < 1e-3);
     // Force scale M1 ωn² b_c = 2e5 N, so the static mesh force is Tg / (a1 R1) = 55.14 kN.
@@ -88,7 +88,7 @@ fn mean_load_path_shares_an_imbalance_between_the_dampers() {
     let (a1, a3, m7, m8) = (g.a1, g.a3, g.mu[6], g.mu[7]);
     let expected = (a1 * m7 * g.fg / 0.05 + a3 * m8 * g.fe / 0.05) / (a1 * a1 * m7 / 0.05 + a3 * a3 * m8 / 0.05);
     assert_relative_eq!(g.mean_mesh_force(), expected, max_relative = 1e-12);
-    // MODEL.md §3 quotes 0.316236 for this case (from its rounded a's).
+    // The specification quotes 0.316236 for this case (from its rounded a's).
     assert!((g.mean_mesh_force() - 0.316236).abs() < 2e-3, "{}", g.mean_mesh_force());
 }
 

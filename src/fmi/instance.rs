@@ -427,12 +427,12 @@ impl Instance {
                     }
                 }
                 if self.category_enabled("logSolver")
-                    && let Some(stats) = self.slave.solver_stats()
+                    && let Some((method, stats)) = self.slave.solver_stats()
                 {
                     self.log(
                         Status::Ok,
                         "logSolver",
-                        &format!("t = {}: {stats:?}", self.slave.time()),
+                        &format!("t = {}: {} {stats:?}", self.slave.time(), method.name()),
                     );
                 }
                 Status::Ok

@@ -336,7 +336,11 @@ impl Slave {
         }
     }
 
-    pub fn solver_stats(&self) -> Option<crate::ode::SolverStats> {
-        self.stepper.as_ref().map(|s| s.simulation().stats())
+    /// The Runge–Kutta pair in use (chosen by the tolerance) and its work counters.
+    pub fn solver_stats(&self) -> Option<(crate::ode::Method, crate::ode::SolverStats)> {
+        self.stepper.as_ref().map(|s| {
+            let sim = s.simulation();
+            (sim.options().resolved_method(), sim.stats())
+        })
     }
 }

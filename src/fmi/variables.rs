@@ -235,7 +235,7 @@ fn build() -> Vec<Variable> {
         Variability::Fixed,
         None,
         1.0,
-        "Equations of motion: 1 = Newton-consistent (MODEL.md section 3), 2 = seed-literal (section 2, diverges)",
+        "Equations of motion: 1 = Newton-consistent, 2 = seed-literal (as printed, diverges); docs/model.md section 3",
         Binding::Formulation,
     ));
     v.push(param(

@@ -56,12 +56,12 @@ pub const FORMULATION_ITEMS: &[(&str, i32, &str)] = &[
     (
         "newton_consistent",
         1,
-        "Newton-consistent equations (MODEL.md section 3), the default",
+        "Newton-consistent equations (docs/model.md section 3), the default",
     ),
     (
         "seed_literal",
         2,
-        "The seed's equations as printed (MODEL.md section 2); diverges for the defaults",
+        "The seed's equations as printed (docs/model.md section 3); diverges for the defaults",
     ),
 ];
 

@@ -251,7 +251,7 @@ impl Kind {
     }
 }
 
-/// The seed's reported bifurcations for ξp = 0.08 (MODEL.md §6).
+/// The seed's reported bifurcations for ξp = 0.08 (the seed's text; docs/reproduction.md).
 pub const SEED_BIFURCATIONS: &[(Kind, f64)] = &[
     (Kind::Grazing, 0.5089),
     (Kind::Jump, 0.5673),

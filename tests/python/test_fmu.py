@@ -11,7 +11,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2LastSuccessfulTime, fmi2Terminated
 from fmpy.validation import validate_fmu
 
-# Defaults (MODEL.md section 4), written out here independently of the Rust code.
+# Defaults (docs/model.md section 5), written out here independently of the Rust code.
 TG = 300.0
 Z1, Z2, MODULE, D1 = 3, 37, 0.004, 0.044
 R1, R2 = D1 / 2, MODULE * Z2 / 2
@@ -346,7 +346,30 @@ def test_model_description_declares_units_and_structure(model_description):
     outputs = [v for v in model_description.modelVariables if v.causality == "output"]
     assert len(model_description.outputs) == len(outputs)
     assert len(model_description.initialUnknowns) == len(outputs)
-    assert {c for c in model_description.logCategories} or True
+    categories = {c if isinstance(c, str) else c.name for c in model_description.logCategories}
+    assert categories == {"logEvents", "logSolver", "logStatusWarning", "logStatusDiscard", "logStatusError",
+                          "logStatusFatal"}, categories
+
+
+def test_a_tight_experiment_tolerance_selects_dop853_and_agrees(fmu):
+    """fmi2SetupExperiment's tolerance sets rtol; below 3e-10 the FMU integrates with DOP853."""
+    runs = {}
+    for tol in (1e-8, 1e-11):
+        msgs = []
+
+        def logger(component, instance, status, category, message):
+            msgs.append((category.decode(), message.decode()))
+
+        r = simulate_fmu(fmu, stop_time=2e-3, output_interval=1e-5, relative_tolerance=tol, debug_logging=True,
+                         logger=logger, output=["mesh_force", "xn"])
+        solver = [m for c, m in msgs if c == "logSolver"]
+        assert solver, msgs[:5]
+        runs[tol] = (r, solver[-1])
+    assert " dopri5 " in runs[1e-8][1], runs[1e-8][1]
+    assert " dop853 " in runs[1e-11][1], runs[1e-11][1]
+    coarse, fine = runs[1e-8][0], runs[1e-11][0]
+    scale = np.abs(fine["mesh_force"]).max()
+    assert np.abs(coarse["mesh_force"] - fine["mesh_force"]).max() < 1e-5 * scale
 
 
 def test_messages_reach_the_importers_logger(fmu, unzipped, model_description, vr):

@@ -241,7 +241,7 @@ fn print_params(p: &Params) {
             spec.name, spec.unit, spec.default, v, spec.description
         );
     }
-    let desc = "Equations: newton-consistent (MODEL.md section 3) or seed-literal (section 2)";
+    let desc = "Equations: newton-consistent or seed-literal (docs/model.md section 3)";
     println!(
         "{:<30} {:>6} {:>20} {:>20}  {desc}",
         "formulation",
@@ -642,6 +642,11 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
         w.file(dir.join("points.csv"), &points_csv)?;
         w.file(dir.join("summary.csv"), &summary_csv)?;
         let b = p.groups().map_err(|e| e.to_string())?.b;
+        let seed = c.preset.as_deref() == Some("seed");
+        w.file(
+            dir.join("bifurcations.txt"),
+            &bifurcation_table(&pts, b, (0.1, 2.5), seed, *xi),
+        )?;
         let mut intervals = bifurcation::chaotic_intervals(&pts, Branch::Up);
         intervals.extend(bifurcation::chaotic_intervals(&pts, Branch::Down));
         let n_chaotic = pts.iter().filter(|q| q.motion() == Motion::Chaotic).count();

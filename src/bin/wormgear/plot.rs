@@ -180,9 +180,9 @@ fn bifurcation_panel(
     points: &[SweepPoint],
     title: &str,
     markers: &[(Kind, f64)],
+    (y0, y1): (f64, f64),
 ) -> Result<(), String> {
     let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
-    let (y0, y1) = bounds(points.iter().flat_map(|p| p.result.section.iter().map(|s| s[0])));
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 22))
         .margin(15)
@@ -256,7 +256,7 @@ fn bifurcation_panel(
         chart
             .draw_series([Text::new(
                 format!("{} {w}", kind.name()),
-                (*w, y1 - 0.02 * (y1 - y0)),
+                (*w + 0.004 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
                 ("sans-serif", 13).into_font().transform(FontTransform::Rotate90),
             )])
             .map_err(err)?;
@@ -286,11 +286,16 @@ fn bifurcation_panel(
     legend(&mut chart, 14)
 }
 
+/// The range of the section's xn over `points`, padded.
+fn section_range(points: &[SweepPoint]) -> (f64, f64) {
+    bounds(points.iter().flat_map(|p| p.result.section.iter().map(|s| s[0])))
+}
+
 pub fn bifurcation(path: &Path, points: &[SweepPoint], title: &str, markers: &[(Kind, f64)]) -> Result<(), String> {
     init_font()?;
     let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    bifurcation_panel(&root, points, title, markers)?;
+    bifurcation_panel(&root, points, title, markers, section_range(points))?;
     root.present().map_err(err)
 }
 
@@ -299,8 +304,11 @@ pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)]) -> Result<(), 
     init_font()?;
     let root = BitMapBackend::new(path, (1400, 600 * panels.len() as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
+    // One y range for every panel, so that the damping levels compare at a glance.
+    let all: Vec<SweepPoint> = panels.iter().flat_map(|(_, p)| p.iter().cloned()).collect();
+    let range = section_range(&all);
     for (area, (title, pts)) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
-        bifurcation_panel(area, pts, title, &[])?;
+        bifurcation_panel(area, pts, title, &[], range)?;
     }
     root.present().map_err(err)
 }
