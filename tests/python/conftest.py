@@ -44,6 +44,9 @@ def _struct_from_header(name: str) -> type:
     assert m, f"{name} not in the header"
     ctypes_of = {"double": ctypes.c_double, "int32_t": ctypes.c_int32, "uint32_t": ctypes.c_uint32,
                  "uint64_t": ctypes.c_uint64, "size_t": ctypes.c_size_t}
+    # The header's C enums (`typedef enum {...} Name;`) are ints.
+    for enum in re.findall(r"typedef enum \{[^{}]*\}\s*(\w+);", header):
+        ctypes_of[enum] = ctypes.c_int
     fields = []
     for ty, field, n in re.findall(r"^\s*(\w+)\s+(\w+)(?:\[(\d+)\])?;", m.group(1), re.M):
         t = ctypes_of[ty]

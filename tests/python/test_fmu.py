@@ -328,11 +328,15 @@ def test_native_bifurcation_point_low_speed_is_period_one_without_impacts(native
     vs = (ctypes.c_double * 50)()
     summary = native.Summary()
     assert native.lib.wg_bifurcation_point(ctypes.byref(p), 0.3, 200, 50, xs, vs, 50, ctypes.byref(summary)) == 0
-    assert summary.period == 1
-    assert summary.points_written == 50
+    assert summary.status == 0, "settled"
+    assert summary.period == 1 and summary.chaotic == 0
+    # The adaptive record: the period confirmed over at least 8 periods, within the bounds.
+    assert 8 <= summary.record_periods <= 50 and summary.transient_periods <= 200
+    assert summary.points_written == summary.record_periods
+    assert math.isnan(summary.lyapunov), "no twin on a settled periodic point"
     assert summary.impacts_drive_per_period == 0 and summary.impacts_back_per_period == 0
     assert summary.xn_min > 1.0, "full meshing: xn stays beyond the backlash"
-    assert max(xs) - min(xs) < 1e-6
+    assert max(xs[:summary.points_written]) - min(xs[:summary.points_written]) < 1e-6
 
 
 def test_model_description_declares_units_and_structure(model_description):
