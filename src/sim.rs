@@ -382,13 +382,12 @@ impl Simulation {
             if let Some(set) = &out.events {
                 self.record(set);
             }
-            let dense = self.solver.dense();
             while next < times.len() && times[next] <= out.t_end {
                 let t = times[next];
                 if t == out.t_end {
                     f(t, self.solver.y());
                 } else {
-                    f(t, &dense.eval(t));
+                    f(t, &self.solver.dense(&self.model).eval(t));
                 }
                 next += 1;
             }

@@ -211,17 +211,7 @@ fn the_undamped_unloaded_variant_conserves_energy_through_the_coincident_configu
         assert!(s.t() < 2e4, "no simultaneous support crossings found");
     };
     // The same gear without damping, fluctuation, transmission error or loads, from there.
-    let conservative = Params {
-        mesh_damping_ratio: 0.0,
-        support_damping_ratio: 0.0,
-        worm_torsional_damping_ratio: 0.0,
-        wheel_torsional_damping_ratio: 0.0,
-        mesh_stiffness_fluctuation: 0.0,
-        transmission_error_amplitude: 0.0,
-        input_torque: 0.0,
-        load_torque: 0.0,
-        ..p
-    };
+    let conservative = common::conservative(p);
     for method in [Method::Dopri5, Method::Dop853] {
         let opts = SimOptions {
             rtol: 1e-10,
@@ -239,5 +229,33 @@ fn the_undamped_unloaded_variant_conserves_energy_through_the_coincident_configu
         }
         assert!(sim.events().len() > 50, "{method:?}: crossings {}", sim.events().len());
         assert!(worst < 1e-7, "{method:?}: relative energy drift {worst:e}");
+    }
+}
+
+#[test]
+fn dop853s_look_ahead_does_not_stall_at_a_near_tangency() {
+    // The seed preset at ω = 0.95 and rtol 1e-9: near τ = 124 the mesh approaches its surface
+    // tangentially; a look-ahead that cut every step short of the predicted crossing shrank
+    // the steps geometrically until the step size underflowed.
+    use wormgear::ode::Method;
+    let mut p = Params {
+        input_torque: 50.0,
+        load_torque: 50.0 * 37.0 / 3.0,
+        worm_inertia: 2.9e-3,
+        wheel_inertia: 0.16,
+        ..Params::default()
+    };
+    p.set_omega(0.95).unwrap();
+    for method in [Method::Dop853, Method::Dopri5] {
+        let opts = SimOptions {
+            rtol: 1e-9,
+            atol: 1e-11,
+            method: Some(method),
+            ..SimOptions::default()
+        };
+        let mut sim = Simulation::new(&p, &opts).unwrap();
+        sim.advance_to(300.0).unwrap_or_else(|e| panic!("{method:?}: {e}"));
+        let steps = sim.stats().accepted as f64 / (300.0 / sim.forcing_period());
+        assert!(steps < 200.0, "{method:?}: {steps} steps per period");
     }
 }

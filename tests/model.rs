@@ -148,18 +148,10 @@ fn consistent_worm_translation_rows_are_the_seed_rows_with_twice_the_mesh_dampin
 
 /// Conservative set-up of docs/model.md §7: no damping, ka = 0, em = 0, no loads.
 fn conservative(formulation: Formulation) -> Params {
-    Params {
+    common::conservative(Params {
         formulation,
-        mesh_damping_ratio: 0.0,
-        support_damping_ratio: 0.0,
-        worm_torsional_damping_ratio: 0.0,
-        wheel_torsional_damping_ratio: 0.0,
-        mesh_stiffness_fluctuation: 0.0,
-        transmission_error_amplitude: 0.0,
-        input_torque: 0.0,
-        load_torque: 0.0,
         ..Params::default()
-    }
+    })
 }
 
 /// A start that crosses the backlash and every clearance many times.

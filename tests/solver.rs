@@ -144,7 +144,7 @@ fn dense_outputs_have_local_errors_of_order_5_and_8() {
             assert!((out.t_end - t0 - h).abs() < 1e-15);
             let worst = [0.3, 0.5, 0.7]
                 .iter()
-                .map(|f| (s.dense().eval(t0 + f * h) - Nonlinear::exact(t0 + f * h)).norm())
+                .map(|f| (s.dense(&Nonlinear).eval(t0 + f * h) - Nonlinear::exact(t0 + f * h)).norm())
                 .fold(0.0, f64::max);
             errs.push(worst);
         }
@@ -285,7 +285,7 @@ fn a_step_never_straddles_a_kink() {
     while s.t() < 30.0 {
         let out = s.step(&sys, 30.0).unwrap();
         // Inside the step the switching function keeps one sign (checked on the interpolant).
-        let d = s.dense().clone();
+        let d = s.dense(&sys).clone();
         let signs: Vec<f64> = (1..20)
             .map(|i| (d.eval(out.t_start + (out.t_end - out.t_start) * i as f64 / 20.0)[0] - 0.5).signum())
             .collect();
@@ -393,7 +393,7 @@ fn steps_and_interpolants_are_exact_on_polynomials_up_to_their_orders() {
             let end = (s.y()[0] - exact(1.0)).abs();
             let inside = [0.3, 0.5, 0.7]
                 .iter()
-                .map(|t| (s.dense().eval(*t)[0] - exact(*t)).abs())
+                .map(|t| (s.dense(&sys).eval(*t)[0] - exact(*t)).abs())
                 .fold(0.0, f64::max);
             let (step_exact, dense_exact) = (end < 1e-14, inside < 1e-14);
             assert_eq!(

@@ -270,6 +270,7 @@ pub mod tableau {
 }
 
 /// One DOP853 step: the stages, the solution and the two error estimates.
+#[derive(Clone, Debug)]
 pub(crate) struct Dop853Step<const N: usize> {
     /// k0..k12 (k12 = f(t + h, y1)); k13..k15 are filled by [`Dop853Step::dense`].
     k: [Vector<N>; ALL_STAGES],

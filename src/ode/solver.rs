@@ -177,6 +177,18 @@ impl<const N: usize> Trial<N> {
     }
 }
 
+/// The stages of the last accepted DOP853 step, kept so that its order-7 interpolant (three
+/// more evaluations) is built only when something needs it: a sample inside the step, or the
+/// location of a crossing that the cheap cubic Hermite interpolant suggests.
+#[derive(Clone, Debug)]
+struct PendingDense<const N: usize> {
+    step: Box<dop853::Dop853Step<N>>,
+    t0: f64,
+    h: f64,
+    span: f64,
+    y0: Vector<N>,
+}
+
 /// Adaptive explicit Runge–Kutta integrator with dense output and event location.
 #[derive(Clone, Debug)]
 pub struct Solver<const N: usize> {
@@ -189,6 +201,10 @@ pub struct Solver<const N: usize> {
     h: f64,
     controller: StepController,
     dense: DenseStep<N>,
+    /// Set while `dense` holds only the cubic Hermite stand-in of a DOP853 step.
+    pending: Option<PendingDense<N>>,
+    /// The last step was shortened by DOP853's look-ahead to a predicted crossing.
+    cut_by_lookahead: bool,
     events: EventLocator,
     stats: SolverStats,
 }
@@ -221,6 +237,8 @@ impl<const N: usize> Solver<N> {
             k1: Vector::<N>::zeros(),
             h: 0.0,
             dense: DenseStep::point(t0, &y0),
+            pending: None,
+            cut_by_lookahead: false,
             events: EventLocator::new(n_ev),
             stats: SolverStats::default(),
         };
@@ -245,6 +263,7 @@ impl<const N: usize> Solver<N> {
         sys.rhs(self.t, &self.y, &mut self.k1);
         self.stats.rhs_evals += 1;
         self.dense.set_point(self.t, &self.y);
+        self.pending = None;
     }
 
     /// Moves to a nearby point without forgetting the step size and controller state (a
@@ -302,8 +321,19 @@ impl<const N: usize> Solver<N> {
     pub fn dy(&self) -> &Vector<N> {
         &self.k1
     }
-    pub fn dense(&self) -> &DenseStep<N> {
+    /// The interpolant of the last accepted step (built now if it was put off).
+    pub fn dense<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) -> &DenseStep<N> {
+        self.finish_dense(sys);
         &self.dense
+    }
+
+    /// Builds a DOP853 step's order-7 interpolant that was put off.
+    fn finish_dense<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
+        if let Some(mut p) = self.pending.take() {
+            self.stats.rhs_evals += 3;
+            p.step.fill_dense(sys, &mut self.dense, p.t0, p.h, &p.y0);
+            self.dense.h = p.span;
+        }
     }
     pub fn stats(&self) -> SolverStats {
         SolverStats {
@@ -382,20 +412,22 @@ impl<const N: usize> Solver<N> {
 
     /// Makes `self.dense` the interpolant of an accepted trial of size `h` from the current
     /// point, spanning `[t0, t0 + span]` (`span` is `h` up to the rounding of a step that
-    /// lands on a target).
-    fn fill_interpolant<S: OdeSystem<N> + ?Sized>(
-        &mut self,
-        sys: &S,
-        trial: &mut Trial<N>,
-        t0: f64,
-        h: f64,
-        span: f64,
-    ) {
+    /// lands on a target). A DOP853 step gets the cubic Hermite interpolant of its ends for
+    /// now, and its own is built when needed ([`Solver::dense`]).
+    fn fill_interpolant(&mut self, trial: Trial<N>, t0: f64, h: f64, span: f64) {
+        self.pending = None;
         match trial {
             Trial::Dopri5(s) => s.fill_dense(&mut self.dense, t0, h, &self.y, &self.k1),
             Trial::Dop853(s) => {
-                self.stats.rhs_evals += 3;
-                s.fill_dense(sys, &mut self.dense, t0, h, &self.y);
+                self.dense
+                    .set_hermite_based(t0, h, &self.y, &self.k1, &s.y1, s.k_end(), &[]);
+                self.pending = Some(PendingDense {
+                    step: s,
+                    t0,
+                    h,
+                    span,
+                    y0: self.y,
+                });
             }
         }
         self.dense.h = span;
@@ -404,6 +436,7 @@ impl<const N: usize> Solver<N> {
     /// Keeps the last good point after a refused step end.
     fn refuse(&mut self, e: Error) -> Result<StepOutcome, Error> {
         self.dense.set_point(self.t, &self.y);
+        self.pending = None;
         Err(e)
     }
 
@@ -422,6 +455,7 @@ impl<const N: usize> Solver<N> {
             // Closer than rounding can resolve: snap onto the target.
             self.t = t_limit;
             self.dense.set_point(t_limit, &self.y);
+            self.pending = None;
             return Ok(StepOutcome {
                 t_start: t0,
                 t_end: t_limit,
@@ -430,15 +464,22 @@ impl<const N: usize> Solver<N> {
         }
         let h_floor = self.opts.h_min.max(ulp_floor);
         let mut cut_at_kink = false;
-        if self.opts.method == Method::Dop853 {
+        // Not twice in a row: a prediction that did not come true (a near-tangency) would
+        // otherwise shorten every following step too.
+        let lookahead = self.opts.method == Method::Dop853 && !self.cut_by_lookahead;
+        self.cut_by_lookahead = false;
+        if lookahead {
             // DOP853 takes long steps, and a kink inside one costs several rejections of 12
             // evaluations each: look ahead on the last interpolant and end the trial just
             // past a predicted crossing (the locator then finds it near the step's end).
             let h = self.h.min(self.opts.h_max).min(t_limit - t0);
+            // A crossing predicted within the first 5 % is left to the locator: it is most
+            // likely a tangency at the start.
             if let Some(tk) = self.events.predicted_kink(sys, &self.dense, h)
-                && tk > t0
+                && tk > t0 + 0.05 * h
             {
                 self.h = self.h.min((tk - t0) * 1.02 + 1e-3 * h);
+                self.cut_by_lookahead = true;
             }
         }
         loop {
@@ -456,7 +497,7 @@ impl<const N: usize> Solver<N> {
                     h_min: h_floor,
                 });
             }
-            let mut trial = self.attempt(sys, t0, h);
+            let trial = self.attempt(sys, t0, h);
             let err = self.error_norm(&trial, h);
             if err.is_nan() || err > 1.0 {
                 // Rejected (err > 1 or NaN from an overflowing trial).
@@ -490,16 +531,23 @@ impl<const N: usize> Solver<N> {
             let h_new = self.controller.accepted(h, err);
             self.stats.accepted += 1;
             let t1 = if last { t_limit } else { t0 + h };
-            self.fill_interpolant(sys, &mut trial, t0, h, t1 - t0);
-            let y1 = *trial.y1();
-            let outcome = match self.events.locate(sys, &self.dense, &y1, self.opts.event_time_tol) {
+            let (y1, k_end) = (*trial.y1(), *trial.k_end());
+            self.fill_interpolant(trial, t0, h, t1 - t0);
+            let tol = self.opts.event_time_tol;
+            let mut found = self.events.locate(sys, &self.dense, &y1, tol);
+            if found.is_some() && self.pending.is_some() {
+                // The stand-in suggested a crossing: locate it on the real interpolant.
+                self.finish_dense(sys);
+                found = self.events.locate(sys, &self.dense, &y1, tol);
+            }
+            let outcome = match found {
                 None => {
                     if let Err(e) = check_divergence(self.opts.divergence_bound, t1, &y1) {
                         return self.refuse(e);
                     }
                     self.t = t1;
                     self.y = y1;
-                    self.k1 = *trial.k_end();
+                    self.k1 = k_end;
                     StepOutcome {
                         t_start: t0,
                         t_end: t1,
@@ -511,14 +559,15 @@ impl<const N: usize> Solver<N> {
                     let he = set.t - t0;
                     if he > 0.0 {
                         // Retake the step so that no stage samples the far side of the kink.
-                        let mut retake = self.attempt(sys, t0, he);
+                        let retake = self.attempt(sys, t0, he);
                         if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, retake.y1()) {
                             return self.refuse(e);
                         }
-                        self.fill_interpolant(sys, &mut retake, t0, he, he);
+                        let (y, k) = (*retake.y1(), *retake.k_end());
+                        self.fill_interpolant(retake, t0, he, he);
                         self.t = set.t;
-                        self.y = *retake.y1();
-                        self.k1 = *retake.k_end();
+                        self.y = y;
+                        self.k1 = k;
                     }
                     let set = self
                         .events

@@ -104,7 +104,7 @@ pub fn poincare_section<S: OdeSystem<N> + ?Sized, const N: usize>(
         s.step(sys, end)?;
         while next < times.len() && times[next] <= s.t() {
             let t = times[next];
-            out.push(if t == s.t() { *s.y() } else { s.dense().eval(t) });
+            out.push(if t == s.t() { *s.y() } else { s.dense(sys).eval(t) });
             next += 1;
         }
     }

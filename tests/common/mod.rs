@@ -33,3 +33,19 @@ pub fn loglog_slope(h: &[f64], err: &[f64]) -> f64 {
     let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
     sxy / sxx
 }
+
+/// The conservative set-up of docs/model.md §7: `p` with every damping, the stiffness
+/// fluctuation, the transmission error and the loads at zero.
+pub fn conservative(p: wormgear::Params) -> wormgear::Params {
+    wormgear::Params {
+        mesh_damping_ratio: 0.0,
+        support_damping_ratio: 0.0,
+        worm_torsional_damping_ratio: 0.0,
+        wheel_torsional_damping_ratio: 0.0,
+        mesh_stiffness_fluctuation: 0.0,
+        transmission_error_amplitude: 0.0,
+        input_torque: 0.0,
+        load_torque: 0.0,
+        ..p
+    }
+}
