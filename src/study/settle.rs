@@ -45,7 +45,7 @@
 
 use super::analysis::{self, CHAOS_THRESHOLD, Motion, features, renormalise, twin_direction};
 use crate::error::{Error, Result};
-use crate::model::State;
+use crate::model::{State, WormGearModel};
 use crate::params::Params;
 use crate::sim::{SimOptions, Simulation};
 
@@ -488,23 +488,35 @@ enum Phase {
 }
 
 /// Integrates one forcing period ending at `t_end`, sampling the features densely.
-fn advance_period(sim: &mut Simulation, t_end: f64, period: f64, samples: usize) -> Result<PeriodData> {
-    let model = sim.model().clone();
+fn advance_period(
+    sim: &mut Simulation,
+    model: &WormGearModel,
+    t_end: f64,
+    period: f64,
+    samples: usize,
+) -> Result<PeriodData> {
     let t0 = t_end - period;
-    let times: Vec<f64> = (1..=samples).map(|j| t0 + j as f64 / samples as f64 * period).collect();
+    // The last sample is the period's end exactly (the section point).
+    let times: Vec<f64> = (1..=samples)
+        .map(|j| {
+            if j == samples {
+                t_end
+            } else {
+                t0 + j as f64 / samples as f64 * period
+            }
+        })
+        .collect();
     let mut lo = [f64::INFINITY; FEATURES];
     let mut hi = [f64::NEG_INFINITY; FEATURES];
-    let mut times = times;
-    *times.last_mut().expect("samples >= 1") = t_end;
     sim.sample_with(&times, t_end, |tau, y| {
-        let f = features(&model, tau, y);
+        let f = features(model, tau, y);
         for j in 0..FEATURES {
             lo[j] = lo[j].min(f[j]);
             hi[j] = hi[j].max(f[j]);
         }
     })?;
     Ok(PeriodData {
-        section: features(&model, t_end, sim.state()),
+        section: features(model, t_end, sim.state()),
         lo,
         hi,
     })
@@ -546,18 +558,11 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     let mut twin: Option<Simulation> = None;
     let mut phase = Phase::Transient;
     let mut k = 0u32;
+    // The twin starts d0 away from the trajectory, along the projected diagonal.
+    let new_twin = |sim: &Simulation| Simulation::with_state(&p, &sim_opts, sim.tau(), sim.state() + dir * d0);
     let start_record = |sim: &mut Simulation, k: u32, with_twin: bool| -> Result<(Record, Option<Simulation>)> {
         sim.reset_impacts();
-        let twin = if with_twin {
-            Some(Simulation::with_state(
-                &p,
-                &sim_opts,
-                sim.tau(),
-                sim.state() + dir * d0,
-            )?)
-        } else {
-            None
-        };
+        let twin = if with_twin { Some(new_twin(sim)?) } else { None };
         Ok((Record::new(k), twin))
     };
     if opts.transient_max == 0 {
@@ -570,7 +575,7 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     let motion = loop {
         k += 1;
         let t_end = f64::from(k) * period;
-        let data = advance_period(&mut sim, t_end, period, samples)?;
+        let data = advance_period(&mut sim, &model, t_end, period, samples)?;
         history.0.push(data);
         if let Some(rec) = record.as_mut() {
             rec.data.push(data);
@@ -632,12 +637,7 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
                     // The record does not recur: keep it and look further, with the twin.
                     phase = Phase::Probe;
                     if twin.is_none() && opts.lyapunov != LyapunovMode::Never {
-                        twin = Some(Simulation::with_state(
-                            &p,
-                            &sim_opts,
-                            sim.tau(),
-                            sim.state() + dir * d0,
-                        )?);
+                        twin = Some(new_twin(&sim)?);
                         record.as_mut().expect("recording").growth.clear();
                     }
                 }
