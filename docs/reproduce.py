@@ -165,6 +165,7 @@ def main():
     for w, label in REGIMES:
         out = OUT / f"sim_{w}"
         line = sh(W, "simulate", "--preset", "seed", "--omega", w, "--out", out).strip().splitlines()[-1]
+        line = re.sub(r"; [\d.]+ s$", "", line)  # the run time: not part of the result
         for fig in ["phase", "poincare"]:
             shutil.copy(out / f"{fig}.png", IMG / f"seed_{fig}_{w}.png")
         regimes.append((w, label, line))
