@@ -93,6 +93,12 @@ typedef enum {
 } WgPointStatus;
 
 /**
+ * The functions of the Co-Simulation API that act on an instance, each with the states it
+ * may be called in (FMI 2.0.4, section 4.2.4, the table of the Co-Simulation state machine).
+ */
+typedef struct Func Func;
+
+/**
  * An opaque model handle.
  */
 typedef struct WgModel WgModel;
@@ -246,11 +252,18 @@ extern "C" {
 
 /**
  * Fills `out` with the default parameters (docs/model.md, section 5).
+ *
+ * # Safety
+ * `out` must be NULL or point to a writable `WgParams`.
  */
 WgStatus wg_params_default(WgParams *out);
 
 /**
  * Creates a model at time 0 in static equilibrium. `options` may be NULL.
+ *
+ * # Safety
+ * `params` must be NULL or point to a `WgParams`, `options` NULL or to a
+ * `WgSolverOptions`, `out` NULL or to a writable `WgModel *`.
  */
 WgStatus wg_model_new(const WgParams *params,
                       const WgSolverOptions *options,
@@ -258,18 +271,29 @@ WgStatus wg_model_new(const WgParams *params,
 
 /**
  * Advances by `dt` seconds (> 0), landing exactly on the new time.
+ *
+ * # Safety
+ * `model` must be NULL or a model from `wg_model_new` not yet freed, used by one thread at
+ * a time.
  */
 WgStatus wg_model_step(WgModel *model,
                        double dt);
 
 /**
  * Reads the outputs at the model's current time.
+ *
+ * # Safety
+ * `model` as in `wg_model_step`; `out` NULL or pointing to a writable `WgOutputs`.
  */
 WgStatus wg_model_outputs(const WgModel *model,
                           WgOutputs *out);
 
 /**
  * Frees a model (NULL is ignored).
+ *
+ * # Safety
+ * `model` must be NULL or a model from `wg_model_new` not yet freed; it must not be used
+ * afterwards.
  */
 void wg_model_free(WgModel *model);
 
@@ -281,6 +305,10 @@ void wg_model_free(WgModel *model);
  * period is confirmed or chaos is established (at most `record_periods`). The recorded
  * section points (xn, xn') are written to `xn` and `xn_dot` (up to `capacity` each; either
  * may be NULL when `capacity` is 0), and a summary.
+ *
+ * # Safety
+ * `params` and `summary` must be NULL or valid (`summary` writable); `xn` and `xn_dot` must
+ * each point to `capacity` writable doubles (either may be NULL when `capacity` is 0).
  */
 WgStatus wg_bifurcation_point(const WgParams *params,
                               double omega,
@@ -302,10 +330,25 @@ const char *wg_last_error(void);
  */
 const char *wg_status_name(int status);
 
+/**
+ * "default": the FMI 2.0 standard types.
+ */
 const char *fmi2GetTypesPlatform(void);
 
+/**
+ * "2.0".
+ */
 const char *fmi2GetVersion(void);
 
+/**
+ * Creates a Co-Simulation instance, or returns NULL (with a logged reason where a logger
+ * was given).
+ *
+ * # Safety
+ * `instanceName` and `fmuGUID` must be NULL or NUL-terminated strings; `functions` must be
+ * NULL or point to a callback struct that stays valid for the instance's lifetime, whose
+ * logger (if any) is a function of the FMI logger type.
+ */
 fmi2Component fmi2Instantiate(fmi2String instanceName,
                               fmi2Type fmuType,
                               fmi2String fmuGUID,
@@ -314,13 +357,28 @@ fmi2Component fmi2Instantiate(fmi2String instanceName,
                               fmi2Boolean visible,
                               fmi2Boolean loggingOn);
 
+/**
+ * Frees an instance and every FMU state it still holds (NULL and unknown pointers are
+ * ignored).
+ *
+ * # Safety
+ * `c` must be NULL or a component from fmi2Instantiate; no other call may run on it.
+ */
 void fmi2FreeInstance(fmi2Component c);
 
+/**
+ * # Safety
+ * `categories` must be NULL (with `nCategories` = 0) or point to `nCategories` pointers,
+ * each NULL or a NUL-terminated string.
+ */
 fmi2Status fmi2SetDebugLogging(fmi2Component c,
                                fmi2Boolean loggingOn,
                                size_t nCategories,
                                const fmi2String *categories);
 
+/**
+ * Sets the start time and the tolerance (the solver's relative tolerance).
+ */
 fmi2Status fmi2SetupExperiment(fmi2Component c,
                                fmi2Boolean toleranceDefined,
                                fmi2Real tolerance,
@@ -336,69 +394,149 @@ fmi2Status fmi2Terminate(fmi2Component c);
 
 fmi2Status fmi2Reset(fmi2Component c);
 
+/**
+ * # Safety
+ * `vr` must point to `nvr` value references and `value` to `nvr` writable doubles (either
+ * may be NULL when `nvr` is 0).
+ */
 fmi2Status fmi2GetReal(fmi2Component c,
                        const fmi2ValueReference *vr,
                        size_t nvr,
                        fmi2Real *value);
 
+/**
+ * # Safety
+ * As [`fmi2GetReal`], with `value` pointing to `nvr` writable ints.
+ */
 fmi2Status fmi2GetInteger(fmi2Component c,
                           const fmi2ValueReference *vr,
                           size_t nvr,
                           fmi2Integer *value);
 
+/**
+ * # Safety
+ * As [`fmi2GetReal`], with `value` pointing to `nvr` writable fmi2Booleans.
+ */
 fmi2Status fmi2GetBoolean(fmi2Component c,
                           const fmi2ValueReference *vr,
                           size_t nvr,
                           fmi2Boolean *value);
 
+/**
+ * This FMU has no String variables: an empty list succeeds, any value reference is unknown.
+ *
+ * # Safety
+ * As [`fmi2GetReal`], with `value` pointing to `nvr` writable string pointers.
+ */
 fmi2Status fmi2GetString(fmi2Component c,
                          const fmi2ValueReference *vr,
                          size_t nvr,
                          fmi2String *value);
 
+/**
+ * All or nothing: the values are checked (each, and the model they make together) before
+ * any is taken.
+ *
+ * # Safety
+ * `vr` must point to `nvr` value references and `value` to `nvr` doubles (either may be
+ * NULL when `nvr` is 0).
+ */
 fmi2Status fmi2SetReal(fmi2Component c,
                        const fmi2ValueReference *vr,
                        size_t nvr,
                        const fmi2Real *value);
 
+/**
+ * # Safety
+ * As [`fmi2SetReal`], with `value` pointing to `nvr` ints.
+ */
 fmi2Status fmi2SetInteger(fmi2Component c,
                           const fmi2ValueReference *vr,
                           size_t nvr,
                           const fmi2Integer *value);
 
+/**
+ * This FMU has no settable Boolean: an empty list succeeds, anything else is refused.
+ *
+ * # Safety
+ * As [`fmi2SetReal`], with `value` pointing to `nvr` fmi2Booleans.
+ */
 fmi2Status fmi2SetBoolean(fmi2Component c,
                           const fmi2ValueReference *vr,
                           size_t nvr,
                           const fmi2Boolean *value);
 
+/**
+ * This FMU has no String variables: an empty list succeeds, any value reference is unknown.
+ *
+ * # Safety
+ * As [`fmi2SetReal`], with `value` pointing to `nvr` string pointers.
+ */
 fmi2Status fmi2SetString(fmi2Component c,
                          const fmi2ValueReference *vr,
                          size_t nvr,
                          const fmi2String *value);
 
+/**
+ * Saves the instance's state into `*FMUstate`: a new state if it is NULL, else the state
+ * it points to (which must be one of this FMU's).
+ *
+ * # Safety
+ * `FMUstate` must point to a writable fmi2FMUstate.
+ */
 fmi2Status fmi2GetFMUstate(fmi2Component c,
                            fmi2FMUstate *FMUstate);
 
+/**
+ * # Safety
+ * `FMUstate` must be NULL or a value this FMU returned (anything else is refused).
+ */
 fmi2Status fmi2SetFMUstate(fmi2Component c,
                            fmi2FMUstate FMUstate);
 
+/**
+ * Frees `*FMUstate` and sets it to NULL (a NULL state is fine).
+ *
+ * # Safety
+ * `FMUstate` must point to a writable fmi2FMUstate.
+ */
 fmi2Status fmi2FreeFMUstate(fmi2Component c,
                             fmi2FMUstate *FMUstate);
 
+/**
+ * # Safety
+ * `size` must point to a writable size_t; `FMUstate` as in [`fmi2SetFMUstate`].
+ */
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c,
                                       fmi2FMUstate FMUstate,
                                       size_t *size);
 
+/**
+ * # Safety
+ * `serializedState` must point to `size` writable bytes; `FMUstate` as in
+ * [`fmi2SetFMUstate`].
+ */
 fmi2Status fmi2SerializeFMUstate(fmi2Component c,
                                  fmi2FMUstate FMUstate,
                                  fmi2Byte *serializedState,
                                  size_t size);
 
+/**
+ * Checks a serialized state as strictly as the setters would check its values, and stores
+ * it into `*FMUstate` (a new state if NULL).
+ *
+ * # Safety
+ * `serializedState` must point to `size` readable bytes; `FMUstate` to a writable
+ * fmi2FMUstate.
+ */
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c,
                                    const fmi2Byte *serializedState,
                                    size_t size,
                                    fmi2FMUstate *FMUstate);
 
+/**
+ * Not provided (fmi2Error after the state check).
+ */
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                         const fmi2ValueReference *vUnknown_ref,
                                         size_t nUnknown,
@@ -407,41 +545,85 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                         const fmi2Real *dvKnown,
                                         fmi2Real *dvUnknown);
 
+/**
+ * Not provided (fmi2Error after the state check).
+ */
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c,
                                        const fmi2ValueReference *vr,
                                        size_t nvr,
                                        const fmi2Integer *order,
                                        const fmi2Real *value);
 
+/**
+ * Not provided (fmi2Error after the state check).
+ */
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c,
                                         const fmi2ValueReference *vr,
                                         size_t nvr,
                                         const fmi2Integer *order,
                                         fmi2Real *value);
 
+/**
+ * Integrates from `currentCommunicationPoint` (which must be the instance's time) over
+ * `communicationStepSize` seconds, landing exactly on the end.
+ */
 fmi2Status fmi2DoStep(fmi2Component c,
                       fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize,
                       fmi2Boolean noSetFMUStatePriorToCurrentPoint);
 
+/**
+ * Never allowed: fmi2DoStep is synchronous, so no step is ever in progress.
+ */
 fmi2Status fmi2CancelStep(fmi2Component c);
 
+/**
+ * fmi2DoStepStatus: the status of the last fmi2DoStep.
+ *
+ * # Safety
+ * `value` must point to a writable fmi2Status.
+ */
 fmi2Status fmi2GetStatus(fmi2Component c,
                          fmi2StatusKind s,
                          fmi2Status *value);
 
+/**
+ * fmi2LastSuccessfulTime: the last time the integration reached (after a Discard, where the
+ * state stays).
+ *
+ * # Safety
+ * `value` must point to a writable fmi2Real.
+ */
 fmi2Status fmi2GetRealStatus(fmi2Component c,
                              fmi2StatusKind s,
                              fmi2Real *value);
 
+/**
+ * There are no Integer statuses in FMI 2.0: fmi2Discard for every kind.
+ *
+ * # Safety
+ * `value` is not written.
+ */
 fmi2Status fmi2GetIntegerStatus(fmi2Component c,
                                 fmi2StatusKind s,
                                 fmi2Integer *value);
 
+/**
+ * fmi2Terminated: true once a step was discarded (the integration cannot go on).
+ *
+ * # Safety
+ * `value` must point to a writable fmi2Boolean.
+ */
 fmi2Status fmi2GetBooleanStatus(fmi2Component c,
                                 fmi2StatusKind s,
                                 fmi2Boolean *value);
 
+/**
+ * fmi2PendingStatus only, and no step is ever pending: fmi2Discard.
+ *
+ * # Safety
+ * `value` is not written.
+ */
 fmi2Status fmi2GetStringStatus(fmi2Component c,
                                fmi2StatusKind s,
                                fmi2String *value);

@@ -2,19 +2,20 @@
 //! read its outputs, run one bifurcation point, free it. Errors are status codes; the
 //! message of the last failure on the calling thread comes from `wg_last_error()`.
 //!
-//! Like `fmi/ffi.rs`, this is FFI layer: every function runs in a panic boundary.
+//! Like `fmi/ffi.rs`, this is FFI layer: every function runs in the panic boundary of
+//! `ffi_toolkit` (a panic is `WG_STATUS_INTERNAL_ERROR`, its message in `wg_last_error`).
 
-#![allow(clippy::missing_safety_doc)]
+#![allow(unsafe_code)]
 
 use crate::analysis::Motion;
 use crate::error::Error;
+use crate::ffi_toolkit::{catch, inject_fault};
 use crate::params::{Formulation, Params};
 use crate::sim::SimOptions;
 use crate::stepper::Stepper;
 use crate::study::settle::{PointOptions, Status, run_point};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};
-use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// Result codes of the native API.
 #[repr(C)]
@@ -226,7 +227,9 @@ fn remember(msg: &str) {
 
 fn status_of(e: &Error) -> WgStatus {
     match e {
-        Error::InvalidParameter { .. } | Error::UnknownParameter { .. } => WgStatus::InvalidParameter,
+        Error::InvalidParameter { .. } | Error::UnknownParameter { .. } | Error::InvalidCombination { .. } => {
+            WgStatus::InvalidParameter
+        }
         Error::Diverged { .. } | Error::StepSizeUnderflow { .. } => WgStatus::Diverged,
         Error::StepBudgetExhausted { .. } => WgStatus::StepBudgetExhausted,
         Error::InvalidOption { .. } | Error::InvalidArgument(_) => WgStatus::InvalidArgument,
@@ -243,28 +246,43 @@ fn null(what: &str) -> WgStatus {
     WgStatus::InvalidArgument
 }
 
-/// Runs `f` in a panic boundary; a panic is `InternalError` with its message remembered.
-fn boundary(f: impl FnOnce() -> WgStatus) -> WgStatus {
-    match catch_unwind(AssertUnwindSafe(f)) {
+/// Runs `f` (the body of `func`) in the panic boundary; a panic is `InternalError` with its
+/// message remembered.
+fn boundary(func: &str, f: impl FnOnce() -> WgStatus) -> WgStatus {
+    match catch(|| {
+        inject_fault(func);
+        f()
+    }) {
         Ok(s) => {
             if s == WgStatus::Ok {
                 remember("");
             }
             s
         }
-        Err(_) => {
-            remember("internal error: a panic was caught at the C boundary (please report it)");
+        Err(panic) => {
+            remember(&format!(
+                "{func}: internal error: {panic} (a panic caught at the C boundary; please report it)"
+            ));
             WgStatus::InternalError
         }
     }
 }
 
-fn sim_options(opts: Option<&WgSolverOptions>, omega_n: f64) -> SimOptions {
+fn sim_options(opts: Option<&WgSolverOptions>, omega_n: f64) -> Result<SimOptions, Error> {
     let mut s = SimOptions {
         record_events: false,
         ..SimOptions::default()
     };
     if let Some(o) = opts {
+        if !(o.max_step.is_finite() && o.max_step >= 0.0) {
+            return Err(Error::InvalidOption {
+                field: "max_step",
+                reason: format!(
+                    "{} must be finite and >= 0 (0: a tenth of the forcing period)",
+                    o.max_step
+                ),
+            });
+        }
         s.rtol = o.relative_tolerance;
         s.atol = o.absolute_tolerance;
         s.max_step = if o.max_step > 0.0 {
@@ -273,13 +291,17 @@ fn sim_options(opts: Option<&WgSolverOptions>, omega_n: f64) -> SimOptions {
             f64::INFINITY
         };
     }
-    s
+    s.validate()?;
+    Ok(s)
 }
 
 /// Fills `out` with the default parameters (docs/model.md, section 5).
+///
+/// # Safety
+/// `out` must be NULL or point to a writable `WgParams`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_params_default(out: *mut WgParams) -> WgStatus {
-    boundary(|| {
+    boundary("wg_params_default", || {
         // SAFETY: a non-null `out` points to a writable WgParams (the API contract).
         let Some(out) = (unsafe { out.as_mut() }) else {
             return null("out");
@@ -290,13 +312,17 @@ pub unsafe extern "C" fn wg_params_default(out: *mut WgParams) -> WgStatus {
 }
 
 /// Creates a model at time 0 in static equilibrium. `options` may be NULL.
+///
+/// # Safety
+/// `params` must be NULL or point to a `WgParams`, `options` NULL or to a
+/// `WgSolverOptions`, `out` NULL or to a writable `WgModel *`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_model_new(
     params: *const WgParams,
     options: *const WgSolverOptions,
     out: *mut *mut WgModel,
 ) -> WgStatus {
-    boundary(|| {
+    boundary("wg_model_new", || {
         // SAFETY: non-null pointers point to valid values (the API contract).
         let (Some(p), Some(out)) = (unsafe { params.as_ref() }, unsafe { out.as_mut() }) else {
             return null(if params.is_null() { "params" } else { "out" });
@@ -307,7 +333,11 @@ pub unsafe extern "C" fn wg_model_new(
             Ok(p) => p,
             Err(e) => return fail(e),
         };
-        match Stepper::new(&params, &sim_options(opts, params.omega_n()), 0.0) {
+        let opts = match sim_options(opts, params.omega_n()) {
+            Ok(o) => o,
+            Err(e) => return fail(e),
+        };
+        match Stepper::new(&params, &opts, 0.0) {
             Ok(stepper) => {
                 *out = Box::into_raw(Box::new(WgModel { stepper }));
                 WgStatus::Ok
@@ -318,9 +348,13 @@ pub unsafe extern "C" fn wg_model_new(
 }
 
 /// Advances by `dt` seconds (> 0), landing exactly on the new time.
+///
+/// # Safety
+/// `model` must be NULL or a model from `wg_model_new` not yet freed, used by one thread at
+/// a time.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_model_step(model: *mut WgModel, dt: f64) -> WgStatus {
-    boundary(|| {
+    boundary("wg_model_step", || {
         // SAFETY: a non-null model came from wg_model_new and is not freed or shared.
         let Some(m) = (unsafe { model.as_mut() }) else {
             return null("model");
@@ -333,9 +367,12 @@ pub unsafe extern "C" fn wg_model_step(model: *mut WgModel, dt: f64) -> WgStatus
 }
 
 /// Reads the outputs at the model's current time.
+///
+/// # Safety
+/// `model` as in `wg_model_step`; `out` NULL or pointing to a writable `WgOutputs`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_model_outputs(model: *const WgModel, out: *mut WgOutputs) -> WgStatus {
-    boundary(|| {
+    boundary("wg_model_outputs", || {
         // SAFETY: non-null pointers from wg_model_new / the caller (the API contract).
         let (Some(m), Some(out)) = (unsafe { model.as_ref() }, unsafe { out.as_mut() }) else {
             return null(if model.is_null() { "model" } else { "out" });
@@ -363,14 +400,18 @@ pub unsafe extern "C" fn wg_model_outputs(model: *const WgModel, out: *mut WgOut
 }
 
 /// Frees a model (NULL is ignored).
+///
+/// # Safety
+/// `model` must be NULL or a model from `wg_model_new` not yet freed; it must not be used
+/// afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_model_free(model: *mut WgModel) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    let _ = catch(|| {
         if !model.is_null() {
             // SAFETY: `model` came from Box::into_raw in wg_model_new and is freed only here.
             drop(unsafe { Box::from_raw(model) });
         }
-    }));
+    });
 }
 
 /// Runs one bifurcation point at dimensionless mesh frequency `omega` from the static
@@ -380,6 +421,10 @@ pub unsafe extern "C" fn wg_model_free(model: *mut WgModel) {
 /// period is confirmed or chaos is established (at most `record_periods`). The recorded
 /// section points (xn, xn') are written to `xn` and `xn_dot` (up to `capacity` each; either
 /// may be NULL when `capacity` is 0), and a summary.
+///
+/// # Safety
+/// `params` and `summary` must be NULL or valid (`summary` writable); `xn` and `xn_dot` must
+/// each point to `capacity` writable doubles (either may be NULL when `capacity` is 0).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn wg_bifurcation_point(
     params: *const WgParams,
@@ -391,7 +436,7 @@ pub unsafe extern "C" fn wg_bifurcation_point(
     capacity: usize,
     summary: *mut WgPointSummary,
 ) -> WgStatus {
-    boundary(|| {
+    boundary("wg_bifurcation_point", || {
         // SAFETY: non-null pointers point to valid values (the API contract).
         let (Some(p), Some(summary)) = (unsafe { params.as_ref() }, unsafe { summary.as_mut() }) else {
             return null(if params.is_null() { "params" } else { "summary" });

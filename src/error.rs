@@ -11,6 +11,14 @@ pub enum Error {
         value: f64,
         reason: &'static str,
     },
+    /// Each parameter is valid but together they make a model that cannot be integrated
+    /// (non-finite groups, frequencies or loads far outside any physical range).
+    #[error("the parameters give {quantity} = {value:e}: {reason}")]
+    InvalidCombination {
+        quantity: &'static str,
+        value: f64,
+        reason: String,
+    },
     /// A parameter name that does not exist.
     #[error("unknown parameter `{name}`; valid names are: {valid}")]
     UnknownParameter { name: String, valid: String },
@@ -26,8 +34,11 @@ pub enum Error {
         "step size underflow at tau = {t}: h = {h:e} is below the minimum {h_min:e} (the solution is diverging or too stiff for the tolerance)"
     )]
     StepSizeUnderflow { t: f64, h: f64, h_min: f64 },
-    /// More steps than the budget of one `advance_to` call.
-    #[error("step budget of {budget} steps exhausted at tau = {t} before reaching tau = {target}")]
+    /// More steps than the budget of one `advance_to` call (`SimOptions::max_steps` per
+    /// forcing period of the interval, or a study point's total).
+    #[error(
+        "the step budget of {budget} steps ran out at tau = {t}, before tau = {target}: the motion is not resolvable at this tolerance (the parameters make it too stiff, or it diverges)"
+    )]
     StepBudgetExhausted { t: f64, target: f64, budget: u64 },
     /// A bad argument to an API call (time going backwards, non-finite state, ...).
     #[error("invalid argument: {0}")]

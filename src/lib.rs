@@ -2,16 +2,29 @@
 //!
 //! Nonlinear dynamics of a worm-gear transmission: an 8-DOF bending–torsional–axial
 //! lumped-parameter model with backlash, support clearances, time-varying mesh stiffness and
-//! transmission error (see docs/model.md), integrated by an adaptive
-//! Dormand–Prince 5(4) solver with dense output and event location at every kink.
+//! transmission error (docs/model.md), integrated by adaptive Runge–Kutta pairs with dense
+//! output and event location at every kink, and shipped as an FMI 2.0 Co-Simulation FMU.
 //!
-//! - [`params`]: SI parameters, their table, validation, dimensionless groups.
-//! - [`model`]: the right-hand side of both formulations, outputs, energy.
-//! - [`ode`]: the integrators, generic over the right-hand side.
-//! - [`sim`]: the simulation API used by the analysis tools and the FMU.
+//! Every arrow points down this list:
+//! - [`ode`]: the integrators (Dormand–Prince 5(4), DOP853, step control, dense output,
+//!   event location), generic over the right-hand side; nothing of the gear.
+//! - [`params`]: the SI parameter table, validation, the dimensionless groups and their
+//!   ranges; [`model`]: the right-hand side of both formulations, outputs, energy;
+//!   [`trig`]: the mesh phase's sine and cosine.
+//! - [`sim`]: the simulation API in dimensionless time (advance, sample, events, snapshots).
+//! - [`study`]: sections, period and chaos classification, adaptive settling, bifurcation
+//!   sweeps (re-exported as [`analysis`] and [`bifurcation`]).
+//! - [`stepper`]: the simulation in SI time, what the C interfaces drive.
+//! - [`fmi`]: the FMI 2.0 Co-Simulation layer (variable table, XML, state machine, states,
+//!   the `fmi2*` exports); [`capi`]: the native `wg_*` API. Both sit on `ffi_toolkit`, the
+//!   one panic boundary and set of pointer guards; `unsafe` is allowed only in these three.
+
+#![deny(unsafe_code)]
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod capi;
 pub mod error;
+mod ffi_toolkit;
 pub mod fmi;
 pub mod model;
 pub mod ode;

@@ -211,8 +211,14 @@ impl Params {
         Ok(())
     }
 
-    /// Checks every field; the error names the first offending one.
+    /// Checks every field, then the model they make together ([`Groups::new`]'s ranges):
+    /// the error names the first offending field or quantity.
     pub fn validate(&self) -> Result<()> {
+        Groups::new(self).map(|_| ())
+    }
+
+    /// Checks every field against its rule alone.
+    fn validate_fields(&self) -> Result<()> {
         for spec in PARAMETERS {
             let v = (spec.get)(self);
             spec.rule.check(v).map_err(|reason| Error::InvalidParameter {
@@ -315,7 +321,7 @@ pub struct Groups {
 
 impl Groups {
     pub fn new(p: &Params) -> Result<Self> {
-        p.validate()?;
+        p.validate_fields()?;
         let wn = p.omega_n();
         let bc = p.characteristic_length;
         let beta = (p.worm_threads * p.normal_module / p.worm_pitch_diameter).atan();
@@ -353,7 +359,7 @@ impl Groups {
         xi[6] = p.worm_torsional_damping_ratio;
         xi[7] = p.wheel_torsional_damping_ratio;
         let w2 = wn * wn;
-        Ok(Self {
+        Self {
             omega_n: wn,
             lead_angle: beta,
             r1,
@@ -382,7 +388,112 @@ impl Groups {
             r2_bc: r2 / bc,
             bc,
             force_scale: m1 * w2 * bc,
-        })
+        }
+        .checked()
+    }
+
+    /// Refuses combinations that no explicit integrator can follow: every group must be
+    /// finite, and the model's rates and scales within the ranges of [`limits`]. Each field of
+    /// the table can be valid while their combination is not (a huge `characteristic_length`
+    /// makes the backlash numerically zero, a denormal mass an infinite mass ratio).
+    fn checked(self) -> Result<Self> {
+        use limits::*;
+        let bad = |quantity: &'static str, value: f64, reason: String| {
+            Err(Error::InvalidCombination {
+                quantity,
+                value,
+                reason,
+            })
+        };
+        let all = [
+            ("omega_n", self.omega_n),
+            ("the force scale M1 omega_n^2 b_c", self.force_scale),
+            ("km", self.km),
+            ("em", self.em),
+            ("b", self.b),
+            ("bj", self.bj),
+            ("fg", self.fg),
+            ("fe", self.fe),
+            ("omega", self.omega),
+            ("R1 / b_c", self.r1_bc),
+            ("R2 / b_c", self.r2_bc),
+        ];
+        let mu = self.mu.map(|m| ("a mass ratio mu", m));
+        for (name, v) in all.iter().chain(mu.iter()) {
+            if !v.is_finite() {
+                return bad(
+                    name,
+                    *v,
+                    "not a finite number (a parameter is too large or too small)".into(),
+                );
+            }
+        }
+        if !(self.force_scale > 0.0 && self.omega_n > 0.0) {
+            return bad("omega_n", self.omega_n, "must be > 0".into());
+        }
+        // The fastest linear rate of any coordinate, relative to omega_n: its support spring,
+        // its share of the mesh spring and the two dampers.
+        let g = [self.a1, self.a2, self.a3, self.a1, self.a2, self.a3, self.a1, self.a3];
+        for (i, g) in g.iter().enumerate() {
+            let k_support = if i < 6 { self.k[i] } else { 0.0 };
+            let stiffness = k_support.max(self.mu[i] * self.km * (1.0 + self.ka) * g * g);
+            let rate = 2.0 * self.xi[i] + 2.0 * self.xi_p * self.mu[i] * g * g;
+            let name = crate::model::COORDINATES[i];
+            // The groups are finite here; an overflow to infinity fails these comparisons too.
+            if stiffness.sqrt() > MAX_FREQUENCY_RATIO {
+                return bad(
+                    "the highest natural frequency / omega_n",
+                    stiffness.sqrt(),
+                    format!(
+                        "coordinate {name} oscillates more than {MAX_FREQUENCY_RATIO:e} times faster than omega_n (check its mass or inertia, its stiffness and the mesh stiffness): too stiff to integrate"
+                    ),
+                );
+            }
+            if rate > MAX_DAMPING_RATE || !self.xi[i].is_finite() {
+                return bad(
+                    "a damping rate / omega_n",
+                    rate,
+                    format!(
+                        "coordinate {name} is damped at more than {MAX_DAMPING_RATE:e} omega_n (check the damping ratios and masses): too stiff to integrate"
+                    ),
+                );
+            }
+        }
+        if self.omega.abs() > MAX_OMEGA {
+            return bad(
+                "the mesh frequency omega = z1 speed / omega_n",
+                self.omega,
+                format!("beyond {MAX_OMEGA:e}: the mesh excitation would be unresolvable (check worm_speed)"),
+            );
+        }
+        for (name, v) in [
+            ("b = B / b_c", self.b),
+            ("bj = Bj / b_c", self.bj),
+            ("em = Em / b_c", self.em),
+        ] {
+            if v > MAX_SCALE || (v > 0.0 && v < MIN_SCALE) {
+                return bad(
+                    name,
+                    v,
+                    format!(
+                        "outside [{MIN_SCALE:e}, {MAX_SCALE:e}] (or 0): choose characteristic_length on the scale of the clearances"
+                    ),
+                );
+            }
+        }
+        for (name, v) in [
+            ("the static mesh deflection fg / a1 (units of b_c)", self.fg / self.a1),
+            ("the load's mesh deflection fe / a3 (units of b_c)", self.fe / self.a3),
+        ] {
+            if v.abs() > MAX_SCALE || v.is_nan() {
+                return bad(
+                    name,
+                    v,
+                    format!("beyond {MAX_SCALE:e} clearances: the torque is out of any range for this gear"),
+                );
+            }
+        }
+        Ok(self)
     }
 
     /// Mean dimensionless mesh force in a periodic steady state (docs/model.md §6, "The mean load
@@ -397,6 +508,19 @@ impl Groups {
         }
         (a1 * mu7 * self.fg / x7 + a3 * mu8 * self.fe / x8) / (a1 * a1 * mu7 / x7 + a3 * a3 * mu8 / x8)
     }
+}
+
+/// The ranges [`Groups::new`] enforces on the model the parameters make.
+pub mod limits {
+    /// The fastest natural frequency, relative to omega_n.
+    pub const MAX_FREQUENCY_RATIO: f64 = 1e3;
+    /// The fastest damping rate (per unit τ).
+    pub const MAX_DAMPING_RATE: f64 = 1e4;
+    /// The largest dimensionless mesh frequency.
+    pub const MAX_OMEGA: f64 = 1e3;
+    /// Clearances, transmission error and static deflections, in units of b_c.
+    pub const MAX_SCALE: f64 = 1e6;
+    pub const MIN_SCALE: f64 = 1e-9;
 }
 
 /// The parameter table as Markdown, as the README shows it.

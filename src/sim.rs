@@ -20,8 +20,14 @@ pub struct SimOptions {
     pub max_step_fraction: f64,
     /// Largest step in τ, on top of `max_step_fraction` (infinite: no extra limit).
     pub max_step: f64,
-    /// Largest number of accepted steps in one `advance_to`/`sample` call.
+    /// The step budget, per forcing period of the interval asked for: one
+    /// `advance_to`/`sample` call over Δτ may take `max_steps · (Δτ / T + 1)` steps, with T
+    /// the forcing period (at most 2π, the natural period's scale). A healthy run needs tens
+    /// to a few thousand; a long interval is legal and simply gets a larger budget.
     pub max_steps: u64,
+    /// Most contact events kept in the log between two `take_events` (the impact counters
+    /// count every one); further events are counted in `dropped_events` only.
+    pub max_logged_events: usize,
     /// Any |state| beyond this (in units of b_c) is divergence.
     pub divergence_bound: f64,
     /// Keep a log of contact events (impact counters are kept either way).
@@ -45,7 +51,8 @@ impl Default for SimOptions {
             atol: 1e-10,
             max_step_fraction: 0.1,
             max_step: f64::INFINITY,
-            max_steps: 50_000_000,
+            max_steps: 100_000,
+            max_logged_events: usize::MAX,
             divergence_bound: 1e10,
             record_events: true,
             method: None,
@@ -131,7 +138,7 @@ pub struct ImpactCount {
 
 impl ImpactCount {
     pub fn total(&self) -> u64 {
-        self.drive_side + self.back_side
+        self.drive_side.saturating_add(self.back_side)
     }
 }
 
@@ -164,7 +171,11 @@ pub struct Simulation {
     solver: Solver<STATE_DIM>,
     opts: SimOptions,
     events: Vec<ContactEvent>,
+    /// Events not logged because the log was full.
+    dropped_events: u64,
     impacts: ImpactCount,
+    /// Steps still allowed in total (`None`: no limit beyond the per-call budget).
+    total_budget: Option<u64>,
 }
 
 impl Simulation {
@@ -189,7 +200,9 @@ impl Simulation {
             solver,
             opts: opts.clone(),
             events: Vec::new(),
+            dropped_events: 0,
             impacts: ImpactCount::default(),
+            total_budget: None,
         })
     }
 
@@ -212,9 +225,19 @@ impl Simulation {
     pub fn events(&self) -> &[ContactEvent] {
         &self.events
     }
-    /// Removes and returns the recorded events.
-    pub fn take_events(&mut self) -> Vec<ContactEvent> {
-        std::mem::take(&mut self.events)
+    /// Removes and returns the recorded events, and how many were not logged since the last
+    /// call (the log was full).
+    pub fn take_events(&mut self) -> (Vec<ContactEvent>, u64) {
+        (
+            std::mem::take(&mut self.events),
+            std::mem::take(&mut self.dropped_events),
+        )
+    }
+
+    /// Limits the steps of every later call together (for a study point that must not run
+    /// away); `None` lifts the limit.
+    pub fn limit_total_steps(&mut self, steps: Option<u64>) {
+        self.total_budget = steps;
     }
     pub fn impacts(&self) -> ImpactCount {
         self.impacts
@@ -317,6 +340,7 @@ impl Simulation {
         self.solver = solver;
         self.impacts = snap.impacts;
         self.events.clear();
+        self.dropped_events = 0;
         Ok(())
     }
 
@@ -328,12 +352,16 @@ impl Simulation {
                 direction: ev.direction,
             };
             match e.impact() {
-                Some(Contact::DriveSide) => self.impacts.drive_side += 1,
-                Some(Contact::BackSide) => self.impacts.back_side += 1,
+                Some(Contact::DriveSide) => self.impacts.drive_side = self.impacts.drive_side.saturating_add(1),
+                Some(Contact::BackSide) => self.impacts.back_side = self.impacts.back_side.saturating_add(1),
                 _ => {}
             }
             if self.opts.record_events {
-                self.events.push(e);
+                if self.events.len() < self.opts.max_logged_events {
+                    self.events.push(e);
+                } else {
+                    self.dropped_events += 1;
+                }
             }
         }
     }
@@ -368,13 +396,23 @@ impl Simulation {
             f(times[next], self.solver.y());
             next += 1;
         }
+        // The budget grows with the interval (see `SimOptions::max_steps`).
+        let reference = self.forcing_period().min(TAU);
+        let periods = ((tau_end - t_now) / reference).min(1e15) as u64;
+        let mut budget = self.opts.max_steps.saturating_mul(periods.saturating_add(1));
+        if let Some(total) = self.total_budget {
+            budget = budget.min(total);
+        }
         let mut steps = 0u64;
         while self.solver.t() < tau_end {
-            if steps >= self.opts.max_steps {
+            if steps >= budget {
+                if let Some(total) = self.total_budget.as_mut() {
+                    *total -= steps.min(*total);
+                }
                 return Err(Error::StepBudgetExhausted {
                     t: self.solver.t(),
                     target: tau_end,
-                    budget: self.opts.max_steps,
+                    budget,
                 });
             }
             let out = self.solver.step(&self.model, tau_end)?;
@@ -391,6 +429,9 @@ impl Simulation {
                 }
                 next += 1;
             }
+        }
+        if let Some(total) = self.total_budget.as_mut() {
+            *total -= steps.min(*total);
         }
         Ok(())
     }

@@ -8,6 +8,10 @@ use crate::model::{Contact, State};
 use crate::params::Params;
 use crate::sim::{ContactEvent, SimOptions, SimSnapshot, Simulation};
 
+/// The latest dimensionless time a stepper goes to: beyond it the mesh phase ω τ, a double,
+/// resolves less than about 1e-4 rad (280 days at the defaults' ω_n).
+pub const MAX_TAU: f64 = 1e12;
+
 /// Outputs in SI units at the stepper's current time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SiOutputs {
@@ -96,13 +100,33 @@ impl Stepper {
     /// Advances by `dt` seconds, landing exactly on `time() + dt`. On failure the stepper
     /// keeps the last good point ([`Stepper::reached_time`]) and `time()` is unchanged.
     pub fn step(&mut self, dt: f64) -> Result<()> {
+        let tau1 = self.check_step(dt)?;
+        let t1 = self.t + dt;
+        self.sim.advance_to(tau1)?;
+        self.t = t1;
+        Ok(())
+    }
+
+    /// Whether a step of `dt` seconds can be taken (without taking it): the dimensionless end
+    /// time if so.
+    pub fn check_step(&self, dt: f64) -> Result<f64> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::InvalidArgument(format!("step size {dt} must be finite and > 0")));
         }
         let t1 = self.t + dt;
-        self.sim.advance_to((t1 - self.t_start) * self.omega_n())?;
-        self.t = t1;
-        Ok(())
+        if t1 == self.t {
+            return Err(Error::InvalidArgument(format!(
+                "step size {dt} s is below the resolution of the time {} s (t + h == t)",
+                self.t
+            )));
+        }
+        let tau1 = (t1 - self.t_start) * self.omega_n();
+        if tau1.is_nan() || tau1.abs() > MAX_TAU {
+            return Err(Error::InvalidArgument(format!(
+                "the step would end at {t1} s, {tau1:e} in units of 1/omega_n: beyond {MAX_TAU:e}, where the mesh phase keeps no precision"
+            )));
+        }
+        Ok(tau1)
     }
 
     /// New parameters from the current time on (see [`Simulation::set_params`] for what
@@ -117,8 +141,9 @@ impl Stepper {
         self.sim.set_options(opts)
     }
 
-    /// Removes and returns the contact events located since the last call.
-    pub fn take_events(&mut self) -> Vec<ContactEvent> {
+    /// Removes and returns the contact events located since the last call, and how many
+    /// more were not logged (the log is bounded; see `SimOptions::max_logged_events`).
+    pub fn take_events(&mut self) -> (Vec<ContactEvent>, u64) {
         self.sim.take_events()
     }
 

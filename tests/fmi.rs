@@ -2,7 +2,11 @@
 
 use std::sync::{Arc, Mutex};
 use wormgear::capi::WgParams;
-use wormgear::fmi::instance::{Instance, Status, StatusKind, StatusValue, st};
+use wormgear::fmi::instance::{Func, Instance, Status, StatusValue, st};
+
+/// fmi2StatusKind codes.
+const LAST_SUCCESSFUL_TIME: i32 = 2;
+const TERMINATED: i32 = 3;
 use wormgear::fmi::variables::{Causality, Kind, find, variables};
 use wormgear::fmi::xml::{check_model_description, model_description};
 use wormgear::{PARAMETERS, Params};
@@ -189,7 +193,7 @@ fn divergence_is_discard_with_last_good_time_and_terminated() {
     };
     assert_eq!(status, Status::Discard);
     assert_eq!(i.state(), st::STEP_FAILED);
-    let Ok(StatusValue::Real(last)) = i.get_status("fmi2GetRealStatus", StatusKind::LastSuccessfulTime) else {
+    let Ok(StatusValue::Real(last)) = i.get_status(Func::GetRealStatus, LAST_SUCCESSFUL_TIME) else {
         panic!()
     };
     assert!(
@@ -198,7 +202,7 @@ fn divergence_is_discard_with_last_good_time_and_terminated() {
         t + 1e-5
     );
     assert_eq!(
-        i.get_status("fmi2GetBooleanStatus", StatusKind::Terminated),
+        i.get_status(Func::GetBooleanStatus, TERMINATED),
         Ok(StatusValue::Boolean(true))
     );
     assert_eq!(i.terminate(), Status::Ok);
@@ -273,18 +277,36 @@ fn instances_on_threads_are_independent() {
     assert_ne!(alone[0], alone[1]);
 }
 
+fn names<'a>(c: &'a [&'a str]) -> impl Iterator<Item = Option<&'a str>> + Clone {
+    c.iter().map(|s| Some(*s))
+}
+
 #[test]
-fn debug_logging_categories_are_checked() {
+fn debug_logging_is_restricted_to_the_categories_asked_for() {
     let (mut i, log) = initialized();
-    assert_eq!(i.set_debug_logging(true, &["logEvents"]), Status::Ok);
+    // Only logEvents: events are logged, solver statistics are not (defect 4 of issue #8).
+    assert_eq!(i.set_debug_logging(true, names(&["logEvents"])), Status::Ok);
     run(&mut i, 0.0, 200, 1e-5);
-    assert!(
-        log.lock()
-            .unwrap()
-            .iter()
-            .any(|(_, c, m)| c == "logEvents" && m.contains("mesh+b"))
-    );
-    assert_eq!(i.set_debug_logging(true, &["logNothing"]), Status::Error);
+    let seen = |c: &str| log.lock().unwrap().iter().filter(|(_, k, _)| k == c).count();
+    assert!(seen("logEvents") > 0);
+    assert_eq!(seen("logSolver"), 0);
+    // Adding logSolver by itself switches logEvents off; switching it off again leaves nothing.
+    assert_eq!(i.set_debug_logging(true, names(&["logSolver"])), Status::Ok);
+    log.lock().unwrap().clear();
+    run(&mut i, 2e-3, 50, 1e-5);
+    assert!(seen("logSolver") > 0 && seen("logEvents") == 0);
+    assert_eq!(i.set_debug_logging(false, names(&["logSolver"])), Status::Ok);
+    log.lock().unwrap().clear();
+    run(&mut i, 2.5e-3, 50, 1e-5);
+    assert!(log.lock().unwrap().is_empty());
+    // All of them, by naming none.
+    assert_eq!(i.set_debug_logging(true, names(&[])), Status::Ok);
+    run(&mut i, 3e-3, 50, 1e-5);
+    assert!(seen("logSolver") > 0 && seen("logEvents") > 0);
+    // An unknown category is an error and changes nothing.
+    let before = log.lock().unwrap().len();
+    assert_eq!(i.set_debug_logging(false, names(&["logNothing"])), Status::Error);
+    assert_eq!(log.lock().unwrap().len(), before + 1, "only the error is logged");
 }
 
 #[test]
@@ -296,10 +318,15 @@ fn native_parameter_struct_maps_every_field() {
             wormgear::params::Rule::UnitFraction => 0.01 * (k + 1) as f64,
             wormgear::params::Rule::AcuteAngle => 0.3 + 0.001 * k as f64,
             wormgear::params::Rule::Count => 3.0 + k as f64,
+            // A speed that keeps the mesh frequency within range at omega_n = 30 rad/s.
+            _ if spec.name == "worm_speed" => 1000.0 + k as f64,
             _ => spec.default * 1.1 + k as f64,
         };
         p.set(spec.name, v).unwrap();
     }
+    // The time scale near sqrt(Km / M1) (distinct from the automatic 0), so that the
+    // frequencies stay within the model's range.
+    p.natural_frequency = 1.01 * (p.mesh_stiffness / p.worm_mass).sqrt();
     p.formulation = wormgear::Formulation::SeedLiteral;
     let c = WgParams::from(&p);
     assert_eq!(c.to_params().unwrap(), p);

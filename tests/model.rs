@@ -258,8 +258,16 @@ fn step_budget_exhaustion_is_an_error() {
         ..SimOptions::default()
     };
     let mut sim = Simulation::new(&Params::default(), &opts).unwrap();
+    // The budget is per forcing period of the interval: 10 × (1000 / T + 1) steps.
+    let per = (1000.0 / sim.forcing_period()) as u64 + 1;
     let err = sim.advance_to(1000.0).unwrap_err();
-    assert!(matches!(err, Error::StepBudgetExhausted { budget: 10, .. }), "{err}");
+    assert!(
+        matches!(err, Error::StepBudgetExhausted { budget, .. } if budget == 10 * per),
+        "{err}"
+    );
+    // The default budget lets a long interval through in one call.
+    let mut sim = Simulation::new(&Params::default(), &SimOptions::default()).unwrap();
+    sim.advance_to(20_000.0).unwrap();
 }
 
 #[test]

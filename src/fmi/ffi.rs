@@ -1,18 +1,26 @@
-//! The 34 `fmi2*` exports of the Co-Simulation API. This file and `capi.rs` are the only
-//! places with `unsafe`: they turn C pointers into Rust references and slices, and every
-//! export runs inside a panic boundary so that no panic crosses `extern "C"`.
+//! The 34 `fmi2*` exports of the Co-Simulation API: the C side of [`Instance`]. With
+//! `capi.rs` and `ffi_toolkit.rs` this is the only place with `unsafe`.
+//!
+//! Every call on an instance goes through [`guarded`]: the component must be a live instance
+//! of this FMU (a registry, so that a freed or foreign pointer is refused, not followed); the
+//! call sequence is checked **before** any array argument is looked at; the call runs inside
+//! the panic boundary of `ffi_toolkit` (a panic becomes fmi2Fatal with its message logged).
+//! FMU states live in a registry too: a state pointer is followed only if this FMU made it,
+//! and `fmi2FreeInstance` frees the states an instance still holds.
 //!
 //! The C type names below mirror the FMI 2.0 typedefs; the generated header declares them
 //! itself unless the official headers were included first (see `cbindgen.toml`).
 
-#![allow(non_camel_case_types, non_snake_case, clippy::missing_safety_doc)]
+#![allow(unsafe_code)]
+#![allow(non_camel_case_types, non_snake_case)]
 
-use super::instance::{Instance, LogSink, Status, StatusKind, StatusValue};
+use super::instance::{Func, Instance, LogSink, Status, StatusValue};
 use super::state::Snapshot;
 use super::xml::guid;
-use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
-use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::ptr::NonNull;
+use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
+use std::collections::{HashMap, HashSet};
+use std::ffi::{CString, c_char, c_int, c_uint, c_void};
+use std::sync::{Mutex, MutexGuard};
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
@@ -90,101 +98,123 @@ impl CLogger {
     }
 }
 
-fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "panic".to_string())
+// ---------------------------------------------------------------- registries
+
+/// The live instances (their addresses).
+static INSTANCES: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
+/// The live FMU states, each with the instance that made it.
+static STATES: Mutex<Option<HashMap<usize, usize>>> = Mutex::new(None);
+
+/// A registry, even if a panic poisoned its lock (the sets stay consistent: every change is
+/// one insert or remove).
+fn lock<T: Default>(m: &Mutex<Option<T>>) -> MutexGuard<'_, Option<T>> {
+    let mut g = m.lock().unwrap_or_else(|e| e.into_inner());
+    g.get_or_insert_with(T::default);
+    g
 }
 
-/// Runs `f` on the instance behind `c` inside a panic boundary. A null component is
-/// refused with fmi2Error (there is no instance to log to); a panic becomes fmi2Fatal.
-fn guarded(c: fmi2Component, func: &str, f: impl FnOnce(&mut Instance) -> Status) -> fmi2Status {
-    let Some(ptr) = NonNull::new(c.cast::<Instance>()) else {
-        return ERROR;
-    };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: a non-null component is a pointer returned by fmi2Instantiate
-        // (Box::into_raw) and not yet freed; FMI forbids concurrent calls on one instance,
-        // so this is the only live reference.
-        let inst = unsafe { &mut *ptr.as_ptr() };
-        f(inst)
-    }));
-    match result {
-        Ok(s) => s as fmi2Status,
-        Err(p) => {
-            let msg = panic_text(p.as_ref());
-            catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: as above; the borrow taken inside the unwound closure has ended.
-                let inst = unsafe { &mut *ptr.as_ptr() };
-                inst.fatal(func, &msg)
-            }))
-            .unwrap_or(Status::Fatal) as fmi2Status
-        }
-    }
+fn is_instance(c: fmi2Component) -> bool {
+    lock(&INSTANCES).as_ref().is_some_and(|s| s.contains(&(c as usize)))
 }
 
-/// Borrows `n` elements at `p`; a null pointer is only allowed for `n == 0`.
+fn new_state(owner: fmi2Component, snap: Snapshot) -> fmi2FMUstate {
+    let p = Box::into_raw(Box::new(snap)).cast::<c_void>();
+    lock(&STATES)
+        .as_mut()
+        .expect("initialised")
+        .insert(p as usize, owner as usize);
+    p
+}
+
+/// The snapshot behind a state pointer this FMU made and has not freed; `None` otherwise.
 ///
 /// # Safety
-/// A non-null `p` must point to `n` readable elements that stay valid during the call.
-unsafe fn slice_in<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: guaranteed by the caller (the FMI contract for array arguments).
-        Some(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// Mutable counterpart of [`slice_in`].
-///
-/// # Safety
-/// A non-null `p` must point to `n` writable elements that stay valid during the call.
-unsafe fn slice_out<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: guaranteed by the caller (the FMI contract for array arguments).
-        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-/// # Safety
-/// A non-null `s` must be a NUL-terminated string valid during the call.
-unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
-    if s.is_null() {
+/// The caller must not hold another reference to the same state (FMI serializes the calls
+/// on one instance; a state belongs to one instance).
+unsafe fn state<'a>(s: fmi2FMUstate) -> Option<&'a mut Snapshot> {
+    if !lock(&STATES).as_ref().is_some_and(|m| m.contains_key(&(s as usize))) {
         return None;
     }
-    // SAFETY: guaranteed by the caller.
-    unsafe { CStr::from_ptr(s) }.to_str().ok()
+    // SAFETY: registered pointers come from Box::into_raw in `new_state` and are removed
+    // from the registry before they are freed.
+    Some(unsafe { &mut *s.cast::<Snapshot>() })
+}
+
+/// Frees a registered state.
+fn free_state(s: fmi2FMUstate) {
+    if lock(&STATES)
+        .as_mut()
+        .expect("initialised")
+        .remove(&(s as usize))
+        .is_some()
+    {
+        // SAFETY: it was registered, so it came from Box::into_raw in `new_state`, and it was
+        // just removed from the registry, so this is the only free.
+        drop(unsafe { Box::from_raw(s.cast::<Snapshot>()) });
+    }
+}
+
+/// Runs `f` on the instance behind `c`: the component must be a live instance, `func` must be
+/// allowed in its state (checked first, before `f` looks at any argument), and a panic inside
+/// becomes fmi2Fatal with the message logged. A null or unknown component is refused with
+/// fmi2Error (there is no instance to log to).
+fn guarded(c: fmi2Component, func: Func, f: impl FnOnce(&mut Instance) -> Status) -> fmi2Status {
+    if !is_instance(c) {
+        return ERROR;
+    }
+    let ptr = c.cast::<Instance>();
+    let result = catch(|| {
+        // SAFETY: a registered component is a pointer from Box::into_raw in fmi2Instantiate
+        // that fmi2FreeInstance has not freed; FMI forbids concurrent calls on one instance,
+        // so this is the only live reference.
+        let inst = unsafe { &mut *ptr };
+        if let Err(s) = inst.enter(func) {
+            return s;
+        }
+        inject_fault(func.name());
+        f(inst)
+    });
+    match result {
+        Ok(s) => s as fmi2Status,
+        Err(msg) => catch(|| {
+            // SAFETY: as above; the borrow taken inside the unwound closure has ended.
+            let inst = unsafe { &mut *ptr };
+            inst.fatal(func.name(), &msg)
+        })
+        .unwrap_or(Status::Fatal) as fmi2Status,
+    }
 }
 
 macro_rules! need {
     ($inst:ident, $func:expr, $opt:expr, $what:literal) => {
         match $opt {
             Some(v) => v,
-            None => return $inst.bad_argument($func, concat!($what, " is a null pointer")),
+            None => return $inst.bad_argument($func.name(), concat!($what, " is a null pointer")),
         }
     };
 }
 
 // ---------------------------------------------------------------- common functions
 
+/// "default": the FMI 2.0 standard types.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
+/// "2.0".
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
+/// Creates a Co-Simulation instance, or returns NULL (with a logged reason where a logger
+/// was given).
+///
+/// # Safety
+/// `instanceName` and `fmuGUID` must be NULL or NUL-terminated strings; `functions` must be
+/// NULL or point to a callback struct that stays valid for the instance's lifetime, whose
+/// logger (if any) is a function of the FMI logger type.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Instantiate(
     instanceName: fmi2String,
@@ -196,7 +226,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
     let _ = (fmuResourceLocation, visible);
-    let made = catch_unwind(AssertUnwindSafe(|| {
+    let made = catch(|| {
+        inject_fault("fmi2Instantiate");
         // SAFETY: a non-null callback struct is provided by the importer and valid for the
         // instance's lifetime (FMI 2.0, fmi2Instantiate).
         let callbacks = unsafe { functions.as_ref() }?;
@@ -236,22 +267,40 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
         }
         let inst = Instance::new(name, sink, loggingOn != FMI2_FALSE);
-        Some(Box::into_raw(Box::new(inst)).cast::<c_void>())
-    }));
+        let p = Box::into_raw(Box::new(inst)).cast::<c_void>();
+        lock(&INSTANCES).as_mut().expect("initialised").insert(p as usize);
+        Some(p)
+    });
     made.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
 
+/// Frees an instance and every FMU state it still holds (NULL and unknown pointers are
+/// ignored).
+///
+/// # Safety
+/// `c` must be NULL or a component from fmi2Instantiate; no other call may run on it.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `c` came from Box::into_raw in fmi2Instantiate and is freed only here.
+    let _ = catch(|| {
+        if !lock(&INSTANCES).as_mut().expect("initialised").remove(&(c as usize)) {
+            return;
+        }
+        let held: Vec<usize> = lock(&STATES)
+            .as_ref()
+            .map(|m| m.iter().filter(|(_, o)| **o == c as usize).map(|(s, _)| *s).collect())
+            .unwrap_or_default();
+        for s in held {
+            free_state(s as fmi2FMUstate);
+        }
+        // SAFETY: `c` was registered, so it came from Box::into_raw in fmi2Instantiate; it was
+        // just removed from the registry, so this is the only free.
         drop(unsafe { Box::from_raw(c.cast::<Instance>()) });
-    }));
+    });
 }
 
+/// # Safety
+/// `categories` must be NULL (with `nCategories` = 0) or point to `nCategories` pointers,
+/// each NULL or a NUL-terminated string.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: fmi2Component,
@@ -259,19 +308,18 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
+    const F: Func = Func::SetDebugLogging;
     guarded(c, F, |inst| {
         // SAFETY: FMI array argument of nCategories strings.
         let cats = need!(inst, F, unsafe { slice_in(categories, nCategories) }, "categories");
-        let mut names = Vec::with_capacity(cats.len());
-        for &p in cats {
-            // SAFETY: each element is a NUL-terminated string valid during the call.
-            names.push(need!(inst, F, unsafe { text(p) }, "a category name (or not UTF-8)"));
-        }
-        inst.set_debug_logging(loggingOn != FMI2_FALSE, &names)
+        // Read one name at a time from the caller's array (no copy in proportion to n).
+        // SAFETY: each element is NULL or a NUL-terminated string valid during the call.
+        let names = cats.iter().map(|&p| unsafe { text(p) });
+        inst.set_debug_logging(loggingOn != FMI2_FALSE, names)
     })
 }
 
+/// Sets the start time and the tolerance (the solver's relative tolerance).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetupExperiment(
     c: fmi2Component,
@@ -281,7 +329,7 @@ pub extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    guarded(c, "fmi2SetupExperiment", |inst| {
+    guarded(c, Func::SetupExperiment, |inst| {
         let tol = (toleranceDefined != FMI2_FALSE).then_some(tolerance);
         let stop = (stopTimeDefined != FMI2_FALSE).then_some(stopTime);
         inst.setup_experiment(tol, startTime, stop)
@@ -290,28 +338,31 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    guarded(c, "fmi2EnterInitializationMode", |inst| {
+    guarded(c, Func::EnterInitializationMode, |inst| {
         inst.enter_initialization_mode()
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    guarded(c, "fmi2ExitInitializationMode", |inst| inst.exit_initialization_mode())
+    guarded(c, Func::ExitInitializationMode, |inst| inst.exit_initialization_mode())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    guarded(c, "fmi2Terminate", |inst| inst.terminate())
+    guarded(c, Func::Terminate, |inst| inst.terminate())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    guarded(c, "fmi2Reset", |inst| inst.reset())
+    guarded(c, Func::Reset, |inst| inst.reset())
 }
 
 // ---------------------------------------------------------------- getters and setters
 
+/// # Safety
+/// `vr` must point to `nvr` value references and `value` to `nvr` writable doubles (either
+/// may be NULL when `nvr` is 0).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetReal(
     c: fmi2Component,
@@ -319,7 +370,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
+    const F: Func = Func::GetReal;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
@@ -329,6 +380,8 @@ pub unsafe extern "C" fn fmi2GetReal(
     })
 }
 
+/// # Safety
+/// As [`fmi2GetReal`], with `value` pointing to `nvr` writable ints.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetInteger(
     c: fmi2Component,
@@ -336,7 +389,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
+    const F: Func = Func::GetInteger;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
@@ -346,6 +399,8 @@ pub unsafe extern "C" fn fmi2GetInteger(
     })
 }
 
+/// # Safety
+/// As [`fmi2GetReal`], with `value` pointing to `nvr` writable fmi2Booleans.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBoolean(
     c: fmi2Component,
@@ -353,23 +408,20 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBoolean";
+    const F: Func = Func::GetBoolean;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
         // SAFETY: as above.
         let out = need!(inst, F, unsafe { slice_out(value, nvr) }, "value");
-        let mut tmp = vec![false; nvr];
-        let s = inst.get_boolean(vrs, &mut tmp);
-        if s == Status::Ok {
-            for (o, b) in out.iter_mut().zip(tmp) {
-                *o = if b { FMI2_TRUE } else { FMI2_FALSE };
-            }
-        }
-        s
+        inst.get_boolean(vrs, |k, b| out[k] = if b { FMI2_TRUE } else { FMI2_FALSE })
     })
 }
 
+/// This FMU has no String variables: an empty list succeeds, any value reference is unknown.
+///
+/// # Safety
+/// As [`fmi2GetReal`], with `value` pointing to `nvr` writable string pointers.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetString(
     c: fmi2Component,
@@ -377,7 +429,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetString";
+    const F: Func = Func::GetString;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
@@ -387,6 +439,12 @@ pub unsafe extern "C" fn fmi2GetString(
     })
 }
 
+/// All or nothing: the values are checked (each, and the model they make together) before
+/// any is taken.
+///
+/// # Safety
+/// `vr` must point to `nvr` value references and `value` to `nvr` doubles (either may be
+/// NULL when `nvr` is 0).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetReal(
     c: fmi2Component,
@@ -394,7 +452,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
+    const F: Func = Func::SetReal;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
@@ -404,6 +462,8 @@ pub unsafe extern "C" fn fmi2SetReal(
     })
 }
 
+/// # Safety
+/// As [`fmi2SetReal`], with `value` pointing to `nvr` ints.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetInteger(
     c: fmi2Component,
@@ -411,7 +471,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
+    const F: Func = Func::SetInteger;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
@@ -421,6 +481,10 @@ pub unsafe extern "C" fn fmi2SetInteger(
     })
 }
 
+/// This FMU has no settable Boolean: an empty list succeeds, anything else is refused.
+///
+/// # Safety
+/// As [`fmi2SetReal`], with `value` pointing to `nvr` fmi2Booleans.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetBoolean(
     c: fmi2Component,
@@ -428,17 +492,20 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
+    const F: Func = Func::SetBoolean;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
         // SAFETY: as above.
-        let vals = need!(inst, F, unsafe { slice_in(value, nvr) }, "value");
-        let bools: Vec<bool> = vals.iter().map(|v| *v != FMI2_FALSE).collect();
-        inst.set_boolean(vrs, &bools)
+        let _vals = need!(inst, F, unsafe { slice_in(value, nvr) }, "value");
+        inst.set_boolean(vrs)
     })
 }
 
+/// This FMU has no String variables: an empty list succeeds, any value reference is unknown.
+///
+/// # Safety
+/// As [`fmi2SetReal`], with `value` pointing to `nvr` string pointers.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(
     c: fmi2Component,
@@ -446,7 +513,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetString";
+    const F: Func = Func::SetString;
     guarded(c, F, |inst| {
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
@@ -458,106 +525,98 @@ pub unsafe extern "C" fn fmi2SetString(
 
 // ---------------------------------------------------------------- FMU states
 
-/// Tags a boxed snapshot so that a pointer of another kind is recognised and refused.
-struct FmuStateBox {
-    tag: u64,
-    snap: Snapshot,
-}
-
-const STATE_TAG: u64 = 0x5752_4d47_4541_5253;
-
+/// Saves the instance's state into `*FMUstate`: a new state if it is NULL, else the state
+/// it points to (which must be one of this FMU's).
+///
 /// # Safety
-/// A non-null `s` must be a state from fmi2GetFMUstate/fmi2DeSerializeFMUstate not yet freed.
-unsafe fn state_ref<'a>(s: fmi2FMUstate) -> Option<&'a mut FmuStateBox> {
-    // SAFETY: guaranteed by the caller.
-    let b = unsafe { s.cast::<FmuStateBox>().as_mut() }?;
-    (b.tag == STATE_TAG).then_some(b)
-}
-
-fn boxed_state(snap: Snapshot) -> fmi2FMUstate {
-    Box::into_raw(Box::new(FmuStateBox { tag: STATE_TAG, snap })).cast()
-}
-
+/// `FMUstate` must point to a writable fmi2FMUstate.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
+    const F: Func = Func::GetFmuState;
     guarded(c, F, |inst| {
         // SAFETY: the importer passes a valid fmi2FMUstate* (FMI 2.0).
         let slot = need!(inst, F, unsafe { FMUstate.as_mut() }, "FMUstate");
         let snap = match inst.get_fmu_state() {
-            Ok(s) => *s,
+            Ok(s) => s,
             Err(e) => return e,
         };
         if slot.is_null() {
-            *slot = boxed_state(snap);
+            *slot = new_state(c, snap);
         } else {
-            // SAFETY: a non-null *FMUstate must be a state this FMU returned earlier.
-            match unsafe { state_ref(*slot) } {
-                Some(b) => b.snap = snap,
-                None => return inst.bad_argument(F, "*FMUstate is not an FMU state of this FMU"),
+            // SAFETY: followed only if registered (this FMU made it and has not freed it).
+            match unsafe { state(*slot) } {
+                Some(b) => *b = snap,
+                None => return inst.bad_argument(F.name(), "*FMUstate is not an FMU state of this FMU"),
             }
         }
         Status::Ok
     })
 }
 
+/// # Safety
+/// `FMUstate` must be NULL or a value this FMU returned (anything else is refused).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2SetFMUstate";
+    const F: Func = Func::SetFmuState;
     guarded(c, F, |inst| {
-        // SAFETY: the importer passes a state obtained from this FMU and not yet freed.
-        match unsafe { state_ref(FMUstate) } {
-            Some(b) => inst.set_fmu_state(&b.snap),
-            None => inst.bad_argument(F, "FMUstate is null or not an FMU state of this FMU"),
+        // SAFETY: followed only if registered.
+        match unsafe { state(FMUstate) } {
+            Some(b) => {
+                let snap = b.clone();
+                inst.set_fmu_state(&snap)
+            }
+            None => inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU"),
         }
     })
 }
 
+/// Frees `*FMUstate` and sets it to NULL (a NULL state is fine).
+///
+/// # Safety
+/// `FMUstate` must point to a writable fmi2FMUstate.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
+    const F: Func = Func::FreeFmuState;
     guarded(c, F, |inst| {
-        if let Err(e) = inst.check_fmu_state_call(F) {
-            return e;
-        }
         // SAFETY: the importer passes a valid fmi2FMUstate*.
         let slot = need!(inst, F, unsafe { FMUstate.as_mut() }, "FMUstate");
         if slot.is_null() {
             return Status::Ok;
         }
-        // SAFETY: a non-null state came from this FMU and is freed only here.
-        if unsafe { state_ref(*slot) }.is_none() {
-            return inst.bad_argument(F, "*FMUstate is not an FMU state of this FMU");
+        // SAFETY: only checks the registry.
+        if unsafe { state(*slot) }.is_none() {
+            return inst.bad_argument(F.name(), "*FMUstate is not an FMU state of this FMU");
         }
-        // SAFETY: checked above; Box::into_raw in `boxed_state` made it.
-        drop(unsafe { Box::from_raw(slot.cast::<FmuStateBox>()) });
+        free_state(*slot);
         *slot = std::ptr::null_mut();
         Status::Ok
     })
 }
 
+/// # Safety
+/// `size` must point to a writable size_t; `FMUstate` as in [`fmi2SetFMUstate`].
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
+    const F: Func = Func::SerializedFmuStateSize;
     guarded(c, F, |inst| {
-        if let Err(e) = inst.check_fmu_state_call(F) {
-            return e;
-        }
         // SAFETY: the importer passes a valid size_t*.
         let size = need!(inst, F, unsafe { size.as_mut() }, "size");
-        // SAFETY: a state from this FMU, not yet freed.
-        let Some(b) = (unsafe { state_ref(FMUstate) }) else {
-            return inst.bad_argument(F, "FMUstate is null or not an FMU state of this FMU");
+        // SAFETY: followed only if registered.
+        let Some(b) = (unsafe { state(FMUstate) }) else {
+            return inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU");
         };
-        *size = Instance::serialize(&b.snap).len();
+        *size = Instance::serialize(b).len();
         Status::Ok
     })
 }
 
+/// # Safety
+/// `serializedState` must point to `size` writable bytes; `FMUstate` as in
+/// [`fmi2SetFMUstate`].
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: fmi2Component,
@@ -565,19 +624,16 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
+    const F: Func = Func::SerializeFmuState;
     guarded(c, F, |inst| {
-        if let Err(e) = inst.check_fmu_state_call(F) {
-            return e;
-        }
-        // SAFETY: a state from this FMU, not yet freed.
-        let Some(b) = (unsafe { state_ref(FMUstate) }) else {
-            return inst.bad_argument(F, "FMUstate is null or not an FMU state of this FMU");
+        // SAFETY: followed only if registered.
+        let Some(b) = (unsafe { state(FMUstate) }) else {
+            return inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU");
         };
-        let bytes = Instance::serialize(&b.snap);
+        let bytes = Instance::serialize(b);
         if size != bytes.len() {
             let msg = format!("size {size} differs from fmi2SerializedFMUstateSize's {}", bytes.len());
-            return inst.bad_argument(F, &msg);
+            return inst.bad_argument(F.name(), &msg);
         }
         // SAFETY: the importer provides `size` writable bytes.
         let out = need!(
@@ -591,6 +647,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     })
 }
 
+/// Checks a serialized state as strictly as the setters would check its values, and stores
+/// it into `*FMUstate` (a new state if NULL).
+///
+/// # Safety
+/// `serializedState` must point to `size` readable bytes; `FMUstate` to a writable
+/// fmi2FMUstate.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: fmi2Component,
@@ -598,7 +660,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
+    const F: Func = Func::DeSerializeFmuState;
     guarded(c, F, |inst| {
         // SAFETY: the importer provides `size` readable bytes.
         let bytes = need!(
@@ -612,13 +674,13 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         match inst.deserialize(bytes) {
             Ok(snap) => {
                 if !slot.is_null() {
-                    // SAFETY: a non-null *FMUstate must be a state from this FMU; reuse it.
-                    if let Some(b) = unsafe { state_ref(*slot) } {
-                        b.snap = *snap;
+                    // SAFETY: followed only if registered; reuse it.
+                    if let Some(b) = unsafe { state(*slot) } {
+                        *b = snap;
                         return Status::Ok;
                     }
                 }
-                *slot = boxed_state(*snap);
+                *slot = new_state(c, snap);
                 Status::Ok
             }
             Err(e) => e,
@@ -631,6 +693,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 const NO_DERIVATIVES: &str =
     "not provided: this FMU declares providesDirectionalDerivative=\"false\" and maxOutputDerivativeOrder=\"0\"";
 
+/// Not provided (fmi2Error after the state check).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
@@ -642,11 +705,11 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown);
-    guarded(c, "fmi2GetDirectionalDerivative", |inst| {
-        inst.unsupported("fmi2GetDirectionalDerivative", NO_DERIVATIVES)
-    })
+    const F: Func = Func::GetDirectionalDerivative;
+    guarded(c, F, |inst| inst.unsupported(F, NO_DERIVATIVES))
 }
 
+/// Not provided (fmi2Error after the state check).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
@@ -656,14 +719,16 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     value: *const fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    guarded(c, "fmi2SetRealInputDerivatives", |inst| {
+    const F: Func = Func::SetRealInputDerivatives;
+    guarded(c, F, |inst| {
         inst.unsupported(
-            "fmi2SetRealInputDerivatives",
+            F,
             "not provided: canInterpolateInputs=\"false\", inputs are held constant over a step",
         )
     })
 }
 
+/// Not provided (fmi2Error after the state check).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
@@ -673,13 +738,14 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    guarded(c, "fmi2GetRealOutputDerivatives", |inst| {
-        inst.unsupported("fmi2GetRealOutputDerivatives", NO_DERIVATIVES)
-    })
+    const F: Func = Func::GetRealOutputDerivatives;
+    guarded(c, F, |inst| inst.unsupported(F, NO_DERIVATIVES))
 }
 
 // ---------------------------------------------------------------- stepping and status
 
+/// Integrates from `currentCommunicationPoint` (which must be the instance's time) over
+/// `communicationStepSize` seconds, landing exactly on the end.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2DoStep(
     c: fmi2Component,
@@ -688,115 +754,117 @@ pub extern "C" fn fmi2DoStep(
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
-    guarded(c, "fmi2DoStep", |inst| {
+    guarded(c, Func::DoStep, |inst| {
         inst.do_step(currentCommunicationPoint, communicationStepSize)
     })
 }
 
+/// Never allowed: fmi2DoStep is synchronous, so no step is ever in progress.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    guarded(c, "fmi2CancelStep", |inst| {
+    const F: Func = Func::CancelStep;
+    guarded(c, F, |inst| {
         inst.unsupported(
-            "fmi2CancelStep",
+            F,
             "not provided: fmi2DoStep is synchronous (canRunAsynchronuously=\"false\"), so no step is ever in progress",
         )
     })
 }
 
+/// One status getter: a kind this getter does not provide is fmi2Discard (the instance is
+/// unchanged); `write` stores a provided value.
 fn status_query(
     c: fmi2Component,
-    func: &'static str,
+    func: Func,
     kind: fmi2StatusKind,
     write: impl FnOnce(&mut Instance, StatusValue) -> Status,
 ) -> fmi2Status {
-    guarded(c, func, |inst| {
-        let Some(k) = StatusKind::from_code(kind) else {
-            return inst.bad_argument(func, &format!("unknown fmi2StatusKind {kind}"));
-        };
-        match inst.get_status(func, k) {
-            Ok(v) => write(inst, v),
-            Err(e) => e,
-        }
+    guarded(c, func, |inst| match inst.get_status(func, kind) {
+        Ok(v) => write(inst, v),
+        Err(e) => e,
     })
 }
 
+/// fmi2DoStepStatus: the status of the last fmi2DoStep.
+///
+/// # Safety
+/// `value` must point to a writable fmi2Status.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    const F: &str = "fmi2GetStatus";
+    const F: Func = Func::GetStatus;
     status_query(c, F, s, |inst, v| {
         // SAFETY: the importer passes a valid fmi2Status*.
         let out = need!(inst, F, unsafe { value.as_mut() }, "value");
-        match v {
-            StatusValue::Status(st) => {
-                *out = st as fmi2Status;
-                Status::Ok
-            }
-            _ => inst.bad_argument(F, "this status kind is not an fmi2Status (use the matching getter)"),
+        if let StatusValue::Status(st) = v {
+            *out = st as fmi2Status;
         }
+        Status::Ok
     })
 }
 
+/// fmi2LastSuccessfulTime: the last time the integration reached (after a Discard, where the
+/// state stays).
+///
+/// # Safety
+/// `value` must point to a writable fmi2Real.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    const F: &str = "fmi2GetRealStatus";
+    const F: Func = Func::GetRealStatus;
     status_query(c, F, s, |inst, v| {
         // SAFETY: the importer passes a valid fmi2Real*.
         let out = need!(inst, F, unsafe { value.as_mut() }, "value");
-        match v {
-            StatusValue::Real(t) => {
-                *out = t;
-                Status::Ok
-            }
-            _ => inst.bad_argument(F, "only fmi2LastSuccessfulTime is a Real status"),
+        if let StatusValue::Real(t) = v {
+            *out = t;
         }
+        Status::Ok
     })
 }
 
+/// There are no Integer statuses in FMI 2.0: fmi2Discard for every kind.
+///
+/// # Safety
+/// `value` is not written.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetIntegerStatus";
     let _ = value;
-    status_query(c, F, s, |inst, _| {
-        inst.bad_argument(F, "there are no Integer statuses in FMI 2.0")
-    })
+    status_query(c, Func::GetIntegerStatus, s, |_, _| Status::Ok)
 }
 
+/// fmi2Terminated: true once a step was discarded (the integration cannot go on).
+///
+/// # Safety
+/// `value` must point to a writable fmi2Boolean.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBooleanStatus";
+    const F: Func = Func::GetBooleanStatus;
     status_query(c, F, s, |inst, v| {
         // SAFETY: the importer passes a valid fmi2Boolean*.
         let out = need!(inst, F, unsafe { value.as_mut() }, "value");
-        match v {
-            StatusValue::Boolean(b) => {
-                *out = if b { FMI2_TRUE } else { FMI2_FALSE };
-                Status::Ok
-            }
-            _ => inst.bad_argument(F, "only fmi2Terminated is a Boolean status"),
+        if let StatusValue::Boolean(b) = v {
+            *out = if b { FMI2_TRUE } else { FMI2_FALSE };
         }
+        Status::Ok
     })
 }
 
+/// fmi2PendingStatus only, and no step is ever pending: fmi2Discard.
+///
+/// # Safety
+/// `value` is not written.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetStringStatus";
     let _ = value;
-    status_query(c, F, s, |inst, _| {
-        inst.bad_argument(
-            F,
-            "only fmi2PendingStatus is a String status, and no step is ever pending",
-        )
-    })
+    status_query(c, Func::GetStringStatus, s, |_, _| Status::Ok)
 }

@@ -64,34 +64,153 @@ pub mod st {
     }
 }
 
-/// Allowed states per function (FMI 2.0 standard, section 4.2.4, Co-Simulation).
-pub mod mask {
-    use super::st::*;
-    const LIVE: u16 = INSTANTIATED
-        | INITIALIZATION_MODE
-        | STEP_COMPLETE
-        | STEP_IN_PROGRESS
-        | STEP_FAILED
-        | STEP_CANCELED
-        | TERMINATED
-        | ERROR;
-    const AFTER_INSTANTIATION: u16 =
-        INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-    pub const SET_DEBUG_LOGGING: u16 = LIVE;
-    pub const SETUP_EXPERIMENT: u16 = INSTANTIATED;
-    pub const ENTER_INITIALIZATION_MODE: u16 = INSTANTIATED;
-    pub const EXIT_INITIALIZATION_MODE: u16 = INITIALIZATION_MODE;
-    pub const TERMINATE: u16 = STEP_COMPLETE | STEP_FAILED | STEP_CANCELED;
-    pub const RESET: u16 = LIVE & !STEP_IN_PROGRESS;
-    pub const GET: u16 = AFTER_INSTANTIATION;
-    pub const SET: u16 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
-    pub const FMU_STATE: u16 = LIVE & !STEP_IN_PROGRESS;
-    pub const DIRECTIONAL_DERIVATIVE: u16 = AFTER_INSTANTIATION;
-    pub const SET_INPUT_DERIVATIVES: u16 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
-    pub const GET_OUTPUT_DERIVATIVES: u16 = STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-    pub const DO_STEP: u16 = STEP_COMPLETE;
-    pub const CANCEL_STEP: u16 = STEP_IN_PROGRESS;
-    pub const GET_STATUS: u16 = STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
+/// The functions of the Co-Simulation API that act on an instance, each with the states it
+/// may be called in (FMI 2.0.4, section 4.2.4, the table of the Co-Simulation state machine).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Func {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeSerializeFmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Func {
+    pub const ALL: [Func; 30] = [
+        Func::SetDebugLogging,
+        Func::SetupExperiment,
+        Func::EnterInitializationMode,
+        Func::ExitInitializationMode,
+        Func::Terminate,
+        Func::Reset,
+        Func::GetReal,
+        Func::GetInteger,
+        Func::GetBoolean,
+        Func::GetString,
+        Func::SetReal,
+        Func::SetInteger,
+        Func::SetBoolean,
+        Func::SetString,
+        Func::GetFmuState,
+        Func::SetFmuState,
+        Func::FreeFmuState,
+        Func::SerializedFmuStateSize,
+        Func::SerializeFmuState,
+        Func::DeSerializeFmuState,
+        Func::GetDirectionalDerivative,
+        Func::SetRealInputDerivatives,
+        Func::GetRealOutputDerivatives,
+        Func::DoStep,
+        Func::CancelStep,
+        Func::GetStatus,
+        Func::GetRealStatus,
+        Func::GetIntegerStatus,
+        Func::GetBooleanStatus,
+        Func::GetStringStatus,
+    ];
+
+    /// The C name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::SetDebugLogging => "fmi2SetDebugLogging",
+            Func::SetupExperiment => "fmi2SetupExperiment",
+            Func::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Func::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Func::Terminate => "fmi2Terminate",
+            Func::Reset => "fmi2Reset",
+            Func::GetReal => "fmi2GetReal",
+            Func::GetInteger => "fmi2GetInteger",
+            Func::GetBoolean => "fmi2GetBoolean",
+            Func::GetString => "fmi2GetString",
+            Func::SetReal => "fmi2SetReal",
+            Func::SetInteger => "fmi2SetInteger",
+            Func::SetBoolean => "fmi2SetBoolean",
+            Func::SetString => "fmi2SetString",
+            Func::GetFmuState => "fmi2GetFMUstate",
+            Func::SetFmuState => "fmi2SetFMUstate",
+            Func::FreeFmuState => "fmi2FreeFMUstate",
+            Func::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
+            Func::SerializeFmuState => "fmi2SerializeFMUstate",
+            Func::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            Func::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Func::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Func::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Func::DoStep => "fmi2DoStep",
+            Func::CancelStep => "fmi2CancelStep",
+            Func::GetStatus => "fmi2GetStatus",
+            Func::GetRealStatus => "fmi2GetRealStatus",
+            Func::GetIntegerStatus => "fmi2GetIntegerStatus",
+            Func::GetBooleanStatus => "fmi2GetBooleanStatus",
+            Func::GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+
+    /// The states the function may be called in.
+    pub fn allowed(self) -> u16 {
+        use st::*;
+        // Every state of a live instance (not Fatal).
+        const LIVE: u16 = INSTANTIATED
+            | INITIALIZATION_MODE
+            | STEP_COMPLETE
+            | STEP_IN_PROGRESS
+            | STEP_FAILED
+            | STEP_CANCELED
+            | TERMINATED
+            | ERROR;
+        const AFTER_INSTANTIATION: u16 =
+            INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+        const SETTABLE: u16 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
+        match self {
+            Func::SetDebugLogging => LIVE,
+            Func::SetupExperiment | Func::EnterInitializationMode => INSTANTIATED,
+            Func::ExitInitializationMode => INITIALIZATION_MODE,
+            Func::Terminate => STEP_COMPLETE | STEP_FAILED,
+            Func::Reset
+            | Func::GetFmuState
+            | Func::SetFmuState
+            | Func::FreeFmuState
+            | Func::SerializedFmuStateSize
+            | Func::SerializeFmuState
+            | Func::DeSerializeFmuState => LIVE & !STEP_IN_PROGRESS,
+            Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => AFTER_INSTANTIATION,
+            Func::GetDirectionalDerivative => AFTER_INSTANTIATION,
+            Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETTABLE,
+            Func::SetRealInputDerivatives => SETTABLE,
+            Func::GetRealOutputDerivatives => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR,
+            Func::DoStep => STEP_COMPLETE,
+            Func::CancelStep => STEP_IN_PROGRESS,
+            Func::GetStatus
+            | Func::GetRealStatus
+            | Func::GetIntegerStatus
+            | Func::GetBooleanStatus
+            | Func::GetStringStatus => STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
+        }
+    }
 }
 
 /// fmi2StatusKind.
@@ -183,10 +302,14 @@ impl Instance {
         Status::Error
     }
 
-    /// Refuses an optional function this FMU does not provide; changes nothing.
-    pub fn unsupported(&self, func: &str, why: &str) -> Status {
-        self.log(Status::Error, "logStatusError", &format!("{func}: {why}"));
-        Status::Error
+    /// An optional function this FMU does not provide: checked against its state mask like
+    /// any call, then refused with fmi2Error (which, like every fmi2Error, ends in the Error
+    /// state: the standard allows no further call but the recovery ones after an error).
+    pub fn unsupported(&mut self, func: Func, why: &str) -> Status {
+        if let Err(s) = self.enter(func) {
+            return s;
+        }
+        self.fail(func.name(), why)
     }
 
     /// The panic boundary reports here.
@@ -200,13 +323,18 @@ impl Instance {
         Status::Fatal
     }
 
-    /// Checks the call sequence; on a violation logs "illegal call sequence" and fails.
-    pub fn allowed(&mut self, func: &str, allowed: u16) -> Result<(), Status> {
-        if self.state & allowed != 0 {
+    /// Checks the call sequence before anything else of a call happens (the C layer calls it
+    /// before it even looks at the call's arrays); on a violation logs "illegal call
+    /// sequence" and fails.
+    pub fn enter(&mut self, func: Func) -> Result<(), Status> {
+        if self.state & func.allowed() != 0 {
             Ok(())
         } else {
-            let msg = format!("illegal call sequence: not allowed in state {}", st::name(self.state));
-            Err(self.fail(func, &msg))
+            let mut msg = format!("illegal call sequence: not allowed in state {}", st::name(self.state));
+            if func == Func::CancelStep {
+                msg.push_str(" (fmi2DoStep is synchronous, so no step is ever in progress)");
+            }
+            Err(self.fail(func.name(), &msg))
         }
     }
 
@@ -216,11 +344,7 @@ impl Instance {
     }
 
     fn phase(&self) -> Phase {
-        if self.state & (st::INSTANTIATED | st::INITIALIZATION_MODE) != 0 {
-            Phase::Configuring
-        } else {
-            Phase::Running
-        }
+        self.slave.phase()
     }
 
     fn finish(&mut self, func: &str, r: Result<(), String>) -> Status {
@@ -230,56 +354,75 @@ impl Instance {
         }
     }
 
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
-        const F: &str = "fmi2SetDebugLogging";
-        if let Err(s) = self.allowed(F, mask::SET_DEBUG_LOGGING) {
+    /// fmi2SetDebugLogging. With `on` and no categories every category is enabled; with `on`
+    /// and categories exactly those are; without `on` the categories given (all, if none is
+    /// given) are switched off. `categories` yields the names one by one (the C layer reads
+    /// them from the caller's array without copying it); a null or unknown name is an error
+    /// and changes nothing.
+    pub fn set_debug_logging<'a>(
+        &mut self,
+        on: bool,
+        categories: impl Iterator<Item = Option<&'a str>> + Clone,
+    ) -> Status {
+        const F: Func = Func::SetDebugLogging;
+        if let Err(s) = self.enter(F) {
             return s;
         }
-        let mut idx = Vec::with_capacity(categories.len());
-        for c in categories {
-            match LOG_CATEGORIES.iter().position(|k| k.0 == *c) {
-                Some(i) => idx.push(i),
-                None => {
+        let mut any = false;
+        for c in categories.clone() {
+            any = true;
+            match c {
+                None => return self.fail(F.name(), "a category name is a null pointer or not UTF-8"),
+                Some(c) if !LOG_CATEGORIES.iter().any(|k| k.0 == c) => {
                     let valid: Vec<&str> = LOG_CATEGORIES.iter().map(|k| k.0).collect();
-                    return self.fail(F, &format!("unknown log category `{c}`; valid: {}", valid.join(", ")));
+                    return self.fail(
+                        F.name(),
+                        &format!("unknown log category `{c}`; valid: {}", valid.join(", ")),
+                    );
                 }
+                Some(_) => {}
             }
         }
-        self.logging_on = on;
-        if idx.is_empty() {
+        if !any {
             self.categories.iter_mut().for_each(|c| *c = on);
-        } else {
-            for i in idx {
-                self.categories[i] = on;
-            }
+            self.logging_on = on;
+            return Status::Ok;
         }
+        if on {
+            self.categories.iter_mut().for_each(|c| *c = false);
+        }
+        for c in categories.flatten() {
+            let i = LOG_CATEGORIES.iter().position(|k| k.0 == c).expect("checked above");
+            self.categories[i] = on;
+        }
+        self.logging_on = self.categories.iter().any(|c| *c);
         Status::Ok
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
-        const F: &str = "fmi2SetupExperiment";
-        if let Err(s) = self.allowed(F, mask::SETUP_EXPERIMENT) {
+        const F: Func = Func::SetupExperiment;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
         {
             return self.fail(
-                F,
+                F.name(),
                 &format!("stop time {stop} must be finite and >= the start time {start}"),
             );
         }
         let r = self.slave.setup_experiment(tolerance, start);
-        self.finish(F, r)
+        self.finish(F.name(), r)
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2EnterInitializationMode";
-        if let Err(s) = self.allowed(F, mask::ENTER_INITIALIZATION_MODE) {
+        const F: Func = Func::EnterInitializationMode;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let r = self.slave.enter_initialization();
-        let s = self.finish(F, r);
+        let s = self.finish(F.name(), r);
         if s == Status::Ok {
             self.state = st::INITIALIZATION_MODE;
         }
@@ -287,12 +430,12 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        const F: &str = "fmi2ExitInitializationMode";
-        if let Err(s) = self.allowed(F, mask::EXIT_INITIALIZATION_MODE) {
+        const F: Func = Func::ExitInitializationMode;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let r = self.slave.exit_initialization();
-        let s = self.finish(F, r);
+        let s = self.finish(F.name(), r);
         if s == Status::Ok {
             self.state = st::STEP_COMPLETE;
         }
@@ -300,7 +443,7 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.allowed("fmi2Terminate", mask::TERMINATE) {
+        if let Err(s) = self.enter(Func::Terminate) {
             return s;
         }
         self.state = st::TERMINATED;
@@ -308,7 +451,7 @@ impl Instance {
     }
 
     pub fn reset(&mut self) -> Status {
-        if let Err(s) = self.allowed("fmi2Reset", mask::RESET) {
+        if let Err(s) = self.enter(Func::Reset) {
             return s;
         }
         self.slave = Slave::new();
@@ -319,110 +462,120 @@ impl Instance {
         Status::Ok
     }
 
+    /// fmi2GetReal. Never passes on a non-finite value with fmi2OK: one would mean the model
+    /// left its range, which the parameter checks are there to prevent.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        const F: &str = "fmi2GetReal";
-        if let Err(s) = self.allowed(F, mask::GET) {
+        const F: Func = Func::GetReal;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let phase = self.phase();
-        let r = self.slave.get_real(phase, vrs, out);
-        self.finish(F, r)
+        let r = self.slave.get_real(phase, vrs, out).and_then(|()| {
+            match vrs.iter().zip(out.iter()).find(|(_, v)| !v.is_finite()) {
+                Some((vr, v)) => Err(format!("value reference {vr} is {v}: the model left its valid range")),
+                None => Ok(()),
+            }
+        });
+        self.finish(F.name(), r)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        const F: &str = "fmi2GetInteger";
-        if let Err(s) = self.allowed(F, mask::GET) {
+        const F: Func = Func::GetInteger;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let phase = self.phase();
         let r = self.slave.get_integer(phase, vrs, out);
-        self.finish(F, r)
+        self.finish(F.name(), r)
     }
 
-    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
-        const F: &str = "fmi2GetBoolean";
-        if let Err(s) = self.allowed(F, mask::GET) {
+    /// fmi2GetBoolean: `write(k, value)` stores the k-th value (the C layer converts it).
+    pub fn get_boolean(&mut self, vrs: &[u32], write: impl FnMut(usize, bool)) -> Status {
+        const F: Func = Func::GetBoolean;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let phase = self.phase();
-        let r = self.slave.get_boolean(phase, vrs, out);
-        self.finish(F, r)
+        let r = self.slave.get_boolean(phase, vrs, write);
+        self.finish(F.name(), r)
     }
 
     /// This FMU has no String variables: every value reference is unknown.
     pub fn get_string(&mut self, vrs: &[u32]) -> Status {
-        const F: &str = "fmi2GetString";
-        if let Err(s) = self.allowed(F, mask::GET) {
+        const F: Func = Func::GetString;
+        if let Err(s) = self.enter(F) {
             return s;
         }
+        self.no_strings(F, vrs)
+    }
+
+    fn no_strings(&mut self, f: Func, vrs: &[u32]) -> Status {
         match vrs.first() {
             None => Status::Ok,
             Some(vr) => self.fail(
-                F,
+                f.name(),
                 &format!("unknown String value reference {vr} (this FMU has no String variables)"),
             ),
         }
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        const F: &str = "fmi2SetReal";
-        if let Err(s) = self.allowed(F, mask::SET) {
+        const F: Func = Func::SetReal;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let phase = self.phase();
         let r = self.slave.set_real(phase, vrs, values);
-        self.finish(F, r)
+        self.finish(F.name(), r)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
-        const F: &str = "fmi2SetInteger";
-        if let Err(s) = self.allowed(F, mask::SET) {
+        const F: Func = Func::SetInteger;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let phase = self.phase();
         let r = self.slave.set_integer(phase, vrs, values);
-        self.finish(F, r)
+        self.finish(F.name(), r)
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
-        const F: &str = "fmi2SetBoolean";
-        if let Err(s) = self.allowed(F, mask::SET) {
+    pub fn set_boolean(&mut self, vrs: &[u32]) -> Status {
+        const F: Func = Func::SetBoolean;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let phase = self.phase();
-        let r = self.slave.set_boolean(phase, vrs, values);
-        self.finish(F, r)
+        let r = self.slave.set_boolean(phase, vrs);
+        self.finish(F.name(), r)
     }
 
     pub fn set_string(&mut self, vrs: &[u32]) -> Status {
-        const F: &str = "fmi2SetString";
-        if let Err(s) = self.allowed(F, mask::SET) {
+        const F: Func = Func::SetString;
+        if let Err(s) = self.enter(F) {
             return s;
         }
-        match vrs.first() {
-            None => Status::Ok,
-            Some(vr) => self.fail(
-                F,
-                &format!("unknown String value reference {vr} (this FMU has no String variables)"),
-            ),
-        }
+        self.no_strings(F, vrs)
     }
 
     pub fn do_step(&mut self, t_c: f64, h: f64) -> Status {
-        const F: &str = "fmi2DoStep";
-        if let Err(s) = self.allowed(F, mask::DO_STEP) {
+        const F: Func = Func::DoStep;
+        if let Err(s) = self.enter(F) {
             return s;
         }
         let status = match self.slave.do_step(t_c, h) {
             StepResult::Ok(events) => {
                 if self.category_enabled("logEvents") {
-                    for e in &events {
+                    for e in &events.events {
                         let what = match (e.impact(), e.direction) {
                             (Some(side), _) => format!("impact ({side:?})"),
                             (None, Direction::Rising) => "rising crossing".to_string(),
                             (None, Direction::Falling) => "falling crossing".to_string(),
                         };
                         let msg = format!("tau = {:.9}: {} of {}", e.tau, what, e.surface.label());
+                        self.log(Status::Ok, "logEvents", &msg);
+                    }
+                    if events.dropped > 0 {
+                        let msg = format!("{} more crossings in this step are not listed", events.dropped);
                         self.log(Status::Ok, "logEvents", &msg);
                     }
                 }
@@ -438,61 +591,92 @@ impl Instance {
                 Status::Ok
             }
             StepResult::Discard(m) => {
-                self.log(Status::Discard, "logStatusDiscard", &format!("{F}: {m}"));
+                self.log(Status::Discard, "logStatusDiscard", &format!("{}: {m}", F.name()));
                 self.state = st::STEP_FAILED;
                 Status::Discard
             }
-            StepResult::Error(m) => self.fail(F, &m),
+            StepResult::Error(m) => self.fail(F.name(), &m),
         };
         self.last_step_status = status;
         status
     }
 
-    pub fn get_status(&mut self, func: &str, kind: StatusKind) -> Result<StatusValue, Status> {
-        self.allowed(func, mask::GET_STATUS)?;
-        Ok(match kind {
+    /// An fmi2Get*Status query. A kind the getter cannot provide (no step is ever pending,
+    /// there are no Integer statuses, a kind of another type) is fmi2Discard, with the
+    /// instance unchanged, as the standard asks; an unknown kind code is an error.
+    pub fn get_status(&mut self, func: Func, kind: i32) -> Result<StatusValue, Status> {
+        self.enter(func)?;
+        let Some(kind) = StatusKind::from_code(kind) else {
+            return Err(self.fail(func.name(), &format!("unknown fmi2StatusKind {kind}")));
+        };
+        let value = match kind {
             StatusKind::DoStepStatus => StatusValue::Status(self.last_step_status),
-            StatusKind::PendingStatus => {
-                return Err(self.fail(func, "fmi2PendingStatus: there is no asynchronous step pending"));
-            }
+            StatusKind::PendingStatus => StatusValue::Text("no asynchronous step is pending"),
             StatusKind::LastSuccessfulTime => StatusValue::Real(self.slave.last_successful_time()),
             StatusKind::Terminated => StatusValue::Boolean(self.slave.terminated()),
+        };
+        let providable = matches!(
+            (func, value),
+            (Func::GetStatus, StatusValue::Status(_))
+                | (Func::GetRealStatus, StatusValue::Real(_))
+                | (Func::GetBooleanStatus, StatusValue::Boolean(_))
+        );
+        if providable {
+            Ok(value)
+        } else {
+            let msg = format!("{}: {kind:?} is not provided by this getter", func.name());
+            self.log(Status::Discard, "logStatusDiscard", &msg);
+            Err(Status::Discard)
+        }
+    }
+
+    pub fn get_fmu_state(&mut self) -> Result<Snapshot, Status> {
+        self.enter(Func::GetFmuState)?;
+        Ok(Snapshot {
+            fmi_state: self.state,
+            slave: self.slave.clone(),
         })
     }
 
-    pub fn get_fmu_state(&mut self) -> Result<Box<Snapshot>, Status> {
-        self.allowed("fmi2GetFMUstate", mask::FMU_STATE)?;
-        Ok(Box::new(Snapshot {
-            fmi_state: self.state,
-            slave: self.slave.clone(),
-        }))
-    }
-
+    /// fmi2SetFMUstate. The state carries every parameter; if its fixed parameters differ
+    /// from the instance's, they are restored with it and the call returns fmi2Warning with
+    /// the list.
     pub fn set_fmu_state(&mut self, s: &Snapshot) -> Status {
-        if let Err(e) = self.allowed("fmi2SetFMUstate", mask::FMU_STATE) {
-            // Restoring is the standard's way out of Error; `allowed` admits it there.
+        if let Err(e) = self.enter(Func::SetFmuState) {
             return e;
         }
+        let changed = self.slave.fixed_parameter_changes(&s.slave);
         self.slave = s.slave.clone();
         self.state = s.fmi_state;
-        Status::Ok
-    }
-
-    pub fn check_fmu_state_call(&mut self, func: &str) -> Result<(), Status> {
-        self.allowed(func, mask::FMU_STATE)
+        if changed.is_empty() {
+            Status::Ok
+        } else {
+            let msg = format!(
+                "fmi2SetFMUstate: the state's fixed parameters differ from the instance's and are restored with it: {}",
+                changed.join(", ")
+            );
+            self.log(Status::Warning, "logStatusWarning", &msg);
+            Status::Warning
+        }
     }
 
     pub fn serialize(s: &Snapshot) -> Vec<u8> {
         serialize(s)
     }
 
-    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<Snapshot>, Status> {
-        const F: &str = "fmi2DeSerializeFMUstate";
-        self.allowed(F, mask::FMU_STATE)?;
-        // A state is only meaningful if it is a live state (not Error or Fatal).
-        let valid = |s: u16| st::is_state(s) && s & (st::ERROR | st::FATAL | st::STEP_IN_PROGRESS) == 0;
-        deserialize(bytes, valid).map(Box::new).map_err(|m| self.fail(F, &m))
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot, Status> {
+        const F: Func = Func::DeSerializeFmuState;
+        self.enter(F)?;
+        deserialize(bytes, valid_saved_state).map_err(|m| self.fail(F.name(), &m))
     }
+}
+
+/// The FMI states a saved state may restore: the states an instance can be in when it is
+/// saved, except Error, Fatal and the unreachable asynchronous ones (no step is ever in
+/// progress or canceled here).
+pub fn valid_saved_state(s: u16) -> bool {
+    use st::*;
+    st::is_state(s) && s & (INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED) != 0
 }
 
 /// The value of an fmi2Get*Status query.
@@ -501,4 +685,5 @@ pub enum StatusValue {
     Status(Status),
     Real(f64),
     Boolean(bool),
+    Text(&'static str),
 }

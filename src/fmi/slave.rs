@@ -38,6 +38,7 @@ impl SolverSettings {
             } else {
                 f64::INFINITY
             },
+            max_logged_events: MAX_EVENTS_PER_STEP,
             ..SimOptions::default()
         }
     }
@@ -46,7 +47,7 @@ impl SolverSettings {
 /// What a communication step did.
 #[derive(Debug)]
 pub enum StepResult {
-    Ok(Vec<ContactEvent>),
+    Ok(StepEvents),
     /// The trajectory diverged (or the step budget ran out) part-way.
     Discard(String),
     Error(String),
@@ -72,6 +73,20 @@ pub struct Slave {
     pub(super) start_time: f64,
     pub(super) terminated: bool,
     pub(super) last_successful_time: f64,
+    /// fmi2ExitInitializationMode has succeeded (fixed parameters are frozen from then on).
+    pub(super) initialized: bool,
+}
+
+/// Most contact events logged per communication step; more are counted, not listed (a long
+/// step at high speed can hold millions).
+pub const MAX_EVENTS_PER_STEP: usize = 10_000;
+
+/// The events of one communication step.
+#[derive(Debug, Default)]
+pub struct StepEvents {
+    pub events: Vec<ContactEvent>,
+    /// Crossings beyond [`MAX_EVENTS_PER_STEP`].
+    pub dropped: u64,
 }
 
 impl Default for Slave {
@@ -79,6 +94,9 @@ impl Default for Slave {
         Self::new()
     }
 }
+
+/// The smallest relative tolerance accepted (about 50 ulp: the solver's own floor).
+pub const MIN_TOLERANCE: f64 = 1e-14;
 
 fn finite(name: &str, v: f64) -> Result<(), String> {
     if v.is_finite() {
@@ -98,7 +116,41 @@ impl Slave {
             start_time: 0.0,
             terminated: false,
             last_successful_time: 0.0,
+            initialized: false,
         }
+    }
+
+    /// Configuring until fmi2ExitInitializationMode succeeded, running after it.
+    pub fn phase(&self) -> Phase {
+        if self.initialized {
+            Phase::Running
+        } else {
+            Phase::Configuring
+        }
+    }
+
+    /// The fixed parameters (and the formulation) whose values differ in `other`, as
+    /// `name: this -> other`.
+    pub fn fixed_parameter_changes(&self, other: &Slave) -> Vec<String> {
+        let mut out = Vec::new();
+        for v in super::variables::variables() {
+            if let (Causality::Parameter, Variability::Fixed, Binding::Param(i)) =
+                (v.causality, v.variability, v.binding)
+            {
+                let (a, b) = ((PARAMETERS[i].get)(&self.params), (PARAMETERS[i].get)(&other.params));
+                if a.to_bits() != b.to_bits() {
+                    out.push(format!("{}: {a} -> {b}", v.name));
+                }
+            }
+        }
+        if self.params.formulation != other.params.formulation {
+            out.push(format!(
+                "formulation: {} -> {}",
+                self.params.formulation.name(),
+                other.params.formulation.name()
+            ));
+        }
+        out
     }
 
     pub fn time(&self) -> f64 {
@@ -116,8 +168,10 @@ impl Slave {
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), String> {
         finite("startTime", start_time)?;
         if let Some(tol) = tolerance {
-            if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
-                return Err(format!("tolerance {tol} must be in (0, 1)"));
+            if !(tol.is_finite() && (MIN_TOLERANCE..1.0).contains(&tol)) {
+                return Err(format!(
+                    "tolerance {tol} must be in [{MIN_TOLERANCE:e}, 1): below that no step can meet it"
+                ));
             }
             // The absolute tolerance follows at 1 % of it, in units of b_c.
             self.solver.rtol = tol;
@@ -145,6 +199,7 @@ impl Slave {
             self.build()?;
         }
         self.last_successful_time = self.time();
+        self.initialized = true;
         Ok(())
     }
 
@@ -168,28 +223,29 @@ impl Slave {
         find(api, vr).ok_or_else(|| format!("unknown {} value reference {vr}", api.xml_element()))
     }
 
-    /// The variables behind `vrs`, and the outputs if any of them is an output.
-    fn resolve(
-        &mut self,
-        phase: Phase,
-        api: Kind,
-        vrs: &[u32],
-    ) -> Result<(Vec<&'static Variable>, Option<SiOutputs>), String> {
-        let vars: Vec<&Variable> = vrs.iter().map(|&vr| Self::lookup(api, vr)).collect::<Result<_, _>>()?;
-        let needs_outputs = vars.iter().any(|v| v.causality == Causality::Output);
-        let outputs = if needs_outputs {
-            Some(self.outputs(phase)?)
+    /// Checks every value reference of `vrs` (in the family `api`) before anything is read,
+    /// without copying the list, and computes the outputs once if any of them is an output.
+    fn resolve(&mut self, phase: Phase, api: Kind, vrs: &[u32]) -> Result<Option<SiOutputs>, String> {
+        let mut needs_outputs = false;
+        for &vr in vrs {
+            needs_outputs |= Self::lookup(api, vr)?.causality == Causality::Output;
+        }
+        if needs_outputs {
+            Ok(Some(self.outputs(phase)?))
         } else {
-            None
-        };
-        Ok((vars, outputs))
+            Ok(None)
+        }
+    }
+
+    fn variable(api: Kind, vr: u32) -> &'static Variable {
+        find(api, vr).expect("checked by resolve")
     }
 
     /// Reads `vrs` into `out` (same length).
     pub fn get_real(&mut self, phase: Phase, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
-        let (vars, o) = self.resolve(phase, Kind::Real, vrs)?;
-        for (slot, v) in out.iter_mut().zip(vars) {
-            *slot = match v.binding {
+        let o = self.resolve(phase, Kind::Real, vrs)?;
+        for (slot, &vr) in out.iter_mut().zip(vrs) {
+            *slot = match Self::variable(Kind::Real, vr).binding {
                 Binding::Param(i) => (PARAMETERS[i].get)(&self.params),
                 Binding::RelativeTolerance => self.solver.rtol,
                 Binding::AbsoluteTolerance => self.solver.atol,
@@ -202,9 +258,9 @@ impl Slave {
     }
 
     pub fn get_integer(&mut self, phase: Phase, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
-        let (vars, o) = self.resolve(phase, Kind::Integer, vrs)?;
-        for (slot, v) in out.iter_mut().zip(vars) {
-            *slot = match v.binding {
+        let o = self.resolve(phase, Kind::Integer, vrs)?;
+        for (slot, &vr) in out.iter_mut().zip(vrs) {
+            *slot = match Self::variable(Kind::Integer, vr).binding {
                 Binding::Formulation => self.params.formulation.code(),
                 Binding::Output(k) => k
                     .integer(o.as_ref().expect("outputs computed"))
@@ -215,15 +271,17 @@ impl Slave {
         Ok(())
     }
 
-    pub fn get_boolean(&mut self, phase: Phase, vrs: &[u32], out: &mut [bool]) -> Result<(), String> {
-        let (vars, o) = self.resolve(phase, Kind::Boolean, vrs)?;
-        for (slot, v) in out.iter_mut().zip(vars) {
-            *slot = match v.binding {
-                Binding::Output(k) => k
+    /// Reads `vrs`, handing each value to `write(k, value)`.
+    pub fn get_boolean(&mut self, phase: Phase, vrs: &[u32], mut write: impl FnMut(usize, bool)) -> Result<(), String> {
+        let o = self.resolve(phase, Kind::Boolean, vrs)?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let value = match Self::variable(Kind::Boolean, vr).binding {
+                Binding::Output(out) => out
                     .boolean(o.as_ref().expect("outputs computed"))
                     .expect("boolean output"),
                 _ => unreachable!("only outputs are Boolean"),
             };
+            write(k, value);
         }
         Ok(())
     }
@@ -249,16 +307,24 @@ impl Slave {
             finite(&v.name, value)?;
             match v.binding {
                 Binding::Param(i) => params.set(PARAMETERS[i].name, value).map_err(|e| e.to_string())?,
-                Binding::RelativeTolerance if value > 0.0 && value < 1.0 => solver.rtol = value,
-                Binding::AbsoluteTolerance if value > 0.0 => solver.atol = value,
+                Binding::RelativeTolerance if (MIN_TOLERANCE..1.0).contains(&value) => solver.rtol = value,
+                Binding::AbsoluteTolerance if value >= 1e-300 => solver.atol = value,
                 Binding::MaxStep if value >= 0.0 => solver.max_step = value,
-                Binding::RelativeTolerance => return Err(format!("`{}` = {value} must be in (0, 1)", v.name)),
-                Binding::AbsoluteTolerance => return Err(format!("`{}` = {value} must be > 0", v.name)),
+                Binding::RelativeTolerance => {
+                    return Err(format!("`{}` = {value} must be in [{MIN_TOLERANCE:e}, 1)", v.name));
+                }
+                Binding::AbsoluteTolerance => return Err(format!("`{}` = {value} must be >= 1e-300", v.name)),
                 Binding::MaxStep => return Err(format!("`{}` = {value} must be >= 0", v.name)),
                 Binding::Formulation | Binding::Output(_) => unreachable!("not Real parameters"),
             }
         }
+        // The whole model the values make, not only each field (a value can be valid alone and
+        // make the model unusable with the others).
         params.validate().map_err(|e| e.to_string())?;
+        solver
+            .sim_options(params.omega_n())
+            .validate()
+            .map_err(|e| e.to_string())?;
         self.params = params;
         self.solver = solver;
         self.pending = true;
@@ -278,19 +344,23 @@ impl Slave {
                 _ => unreachable!("only the formulation is a settable Integer"),
             }
         }
+        params.validate().map_err(|e| e.to_string())?;
         self.params = params;
         self.pending = true;
         Ok(())
     }
 
-    pub fn set_boolean(&mut self, phase: Phase, vrs: &[u32], _values: &[bool]) -> Result<(), String> {
+    /// There is no settable Boolean: every value reference is checked and refused.
+    pub fn set_boolean(&mut self, phase: Phase, vrs: &[u32]) -> Result<(), String> {
         for &vr in vrs {
             Self::check_settable(Self::lookup(Kind::Boolean, vr)?, phase)?;
         }
         Ok(())
     }
 
-    /// One communication step from `t_c` to `t_c + h`.
+    /// One communication step from `t_c` to `t_c + h`. A refused step (fmi2Error) changes
+    /// nothing: values set since the last step are taken up on a copy of the model, which
+    /// replaces it only when the step has run.
     pub fn do_step(&mut self, t_c: f64, h: f64) -> StepResult {
         if !t_c.is_finite() || !h.is_finite() {
             return StepResult::Error(format!("communication point {t_c} and step size {h} must be finite"));
@@ -298,31 +368,40 @@ impl Slave {
         if h <= 0.0 {
             return StepResult::Error(format!("communication step size {h} must be > 0"));
         }
-        let Some(stepper) = self.stepper.as_mut() else {
+        let Some(current) = self.stepper.as_ref() else {
             return StepResult::Error("the model is not initialized".into());
         };
-        let t = stepper.time();
-        // Rounding in the importer's time grid is tolerated; a different point is not.
-        let tolerance = 1e-12 * t.abs().max(1.0) + 1e-6 * h;
+        let t = current.time();
+        // Rounding of the importer's time grid is tolerated, a different point is not.
+        let tolerance = 1e-12 * t.abs().max(1.0) + 1e-9 * h;
         if (t_c - t).abs() > tolerance {
             return StepResult::Error(format!(
                 "communication point {t_c} does not match the instance time {t} (use fmi2SetFMUstate to go back)"
             ));
         }
+        // Everything that can refuse the step is checked before anything changes.
+        if let Err(e) = current.check_step(h) {
+            return StepResult::Error(e.to_string());
+        }
         if self.pending {
+            // Values set since the last step: taken up on a copy, which replaces the model
+            // only if they are accepted.
+            let mut next = current.clone();
             let opts = self.solver.sim_options(self.params.omega_n());
-            if let Err(e) = stepper
-                .set_params(&self.params)
-                .and_then(|_| stepper.set_options(&opts))
-            {
+            if let Err(e) = next.set_params(&self.params).and_then(|_| next.set_options(&opts)) {
                 return StepResult::Error(e.to_string());
             }
+            self.stepper = Some(next);
             self.pending = false;
         }
-        match stepper.step(h) {
+        let stepper = self.stepper.as_mut().expect("initialized");
+        let result = stepper.step(h);
+        // The log of the step, bounded; drained whatever happened, so that nothing piles up.
+        let (events, dropped) = stepper.take_events();
+        match result {
             Ok(()) => {
                 self.last_successful_time = stepper.time();
-                StepResult::Ok(stepper.take_events())
+                StepResult::Ok(StepEvents { events, dropped })
             }
             Err(e) if e.is_divergence() || matches!(e, crate::Error::StepBudgetExhausted { .. }) => {
                 self.terminated = true;

@@ -17,9 +17,10 @@
 use super::slave::{Slave, SolverSettings};
 use crate::model::STATE_DIM;
 use crate::ode::SolverSnapshot;
-use crate::ode::controller::ControllerState;
+use crate::ode::controller::{ControllerState, ERR_PREV_FLOOR};
 use crate::params::{Formulation, PARAMETERS, Params};
 use crate::sim::{ImpactCount, SimSnapshot};
+use crate::stepper::MAX_TAU;
 use crate::stepper::{Stepper, StepperSnapshot};
 
 const MAGIC: &[u8; 8] = b"WRMGEAR\0";
@@ -143,7 +144,7 @@ impl Reader<'_> {
             atol: self.finite()?,
             max_step: self.finite()?,
         };
-        if !(s.rtol > 0.0 && s.rtol < 1.0 && s.atol > 0.0 && s.max_step >= 0.0) {
+        if !((super::slave::MIN_TOLERANCE..1.0).contains(&s.rtol) && s.atol >= 1e-300 && s.max_step >= 0.0) {
             return Err("invalid solver settings in the state".into());
         }
         Ok(s)
@@ -204,6 +205,7 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
         };
         opts.validate().map_err(|e| e.to_string())?;
         opts.record_events = true;
+        opts.max_logged_events = super::slave::MAX_EVENTS_PER_STEP;
         let t_start = r.finite()?;
         let t = r.finite()?;
         let tau = r.finite()?;
@@ -229,6 +231,40 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
             back_side: r.u64()?,
         };
         let phase_anchor = (r.finite()?, r.finite()?);
+        // Every value as strictly as the setters and the stepper itself would have it.
+        let counts_ok = impacts.drive_side <= MAX_COUNT && impacts.back_side <= MAX_COUNT;
+        let times_ok = t_start <= t && tau.abs() <= MAX_TAU && phase_anchor.1.abs() <= MAX_TAU;
+        let omega_n = sp.omega_n();
+        let tau_expected = (t - t_start) * omega_n;
+        // After a discarded step the model stays where it got to, past the instance time.
+        let slack = 1e-9 * tau_expected.abs().max(1.0);
+        let tau_ok = if terminated {
+            tau >= tau_expected - slack
+        } else {
+            (tau - tau_expected).abs() <= slack
+        };
+        let state_ok = y.iter().all(|v| v.abs() <= opts.divergence_bound);
+        let h_max = opts.h_max(sp.groups().map_err(|e| e.to_string())?.omega);
+        let controller_ok =
+            h > 0.0 && h <= h_max * (1.0 + 1e-12) && (ERR_PREV_FLOOR..=1.0).contains(&controller.err_prev);
+        let signs_ok = g_sign.iter().all(|s| *s == 1.0 || *s == -1.0);
+        let phase_ok = phase_anchor.0.abs() <= 1e15;
+        let checks = [
+            (counts_ok, "an impact counter beyond 2^53"),
+            (times_ok, "times out of order or out of range"),
+            (tau_ok, "a dimensionless time that does not match the SI time"),
+            (state_ok, "a state beyond the divergence bound"),
+            (controller_ok, "an invalid step-size controller state"),
+            (signs_ok, "an invalid side of a switching surface"),
+            (phase_ok, "a mesh phase out of range"),
+        ];
+        if let Some((_, what)) = checks.iter().find(|(ok, _)| !ok) {
+            return Err(format!("the serialized state holds {what}"));
+        }
+        // Values set but not yet taken up can only be tunable ones.
+        if !pending && sp != params {
+            return Err("the serialized state's running model differs from its parameters".into());
+        }
         let mut stepper = Stepper::new(&sp, &opts, t_start).map_err(|e| e.to_string())?;
         let snap = StepperSnapshot {
             t_start,
@@ -250,6 +286,11 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
     } else {
         None
     };
+    if let Some(st) = &stepper
+        && !(last_successful_time >= start_time && last_successful_time <= st.time())
+    {
+        return Err("the serialized state's last successful time is out of range".into());
+    }
     Ok(Slave {
         params,
         solver,
@@ -258,7 +299,30 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
         start_time,
         terminated,
         last_successful_time,
+        // Set from the FMI state by `deserialize`.
+        initialized: false,
     })
+}
+
+/// Largest impact count a state may hold (counts are exact in a double up to here).
+const MAX_COUNT: u64 = 1 << 53;
+
+/// Checks that the slave fits the FMI state it was saved in, and sets what follows from it.
+fn fit_to_state(slave: &mut Slave, fmi_state: u16) -> R<()> {
+    use super::instance::st;
+    slave.initialized = fmi_state & (st::INSTANTIATED | st::INITIALIZATION_MODE) == 0;
+    let needs_model = fmi_state != st::INSTANTIATED;
+    if needs_model != slave.stepper.is_some() {
+        return Err(format!(
+            "the serialized state {} a running model in state {}",
+            if needs_model { "lacks" } else { "has" },
+            st::name(fmi_state)
+        ));
+    }
+    if slave.terminated && fmi_state & (st::STEP_FAILED | st::TERMINATED) == 0 {
+        return Err(format!("a terminated run cannot be in state {}", st::name(fmi_state)));
+    }
+    Ok(())
 }
 
 pub fn serialize(s: &Snapshot) -> Vec<u8> {
@@ -304,9 +368,10 @@ pub fn deserialize(bytes: &[u8], valid_state: impl Fn(u16) -> bool) -> R<Snapsho
     if !valid_state(fmi_state) {
         return Err(format!("invalid FMI state {fmi_state} in the serialized state"));
     }
-    let slave = read_payload(&mut r)?;
+    let mut slave = read_payload(&mut r)?;
     if r.pos != body.len() {
         return Err("trailing bytes in the serialized state".into());
     }
+    fit_to_state(&mut slave, fmi_state)?;
     Ok(Snapshot { fmi_state, slave })
 }

@@ -106,6 +106,9 @@ pub struct PointOptions {
     /// Largest number of solver steps per forcing period: a point that needs more fails
     /// (`failed: step budget`) instead of holding up the sweep.
     pub max_steps_per_period: u64,
+    /// Largest number of solver steps for the whole point (the trajectory, and the twin
+    /// separately): a bound on its run time whatever the period (a tiny ω has a huge one).
+    pub max_steps_per_point: u64,
     pub sim: SimOptions,
 }
 
@@ -126,6 +129,7 @@ impl Default for PointOptions {
             lyapunov_d0: 1e-7,
             lyapunov_block: 10,
             max_steps_per_period: 200_000,
+            max_steps_per_point: 20_000_000,
             sim: SimOptions {
                 record_events: false,
                 ..SimOptions::default()
@@ -183,8 +187,8 @@ impl PointOptions {
         if self.lyapunov_block < 2 {
             return bad("lyapunov_block", "must be >= 2");
         }
-        if self.max_steps_per_period == 0 {
-            return bad("max_steps_per_period", "must be >= 1");
+        if self.max_steps_per_period == 0 || self.max_steps_per_point == 0 {
+            return bad("max_steps_per_period", "the step budgets must be >= 1");
         }
         self.sim.validate()
     }
@@ -214,7 +218,9 @@ impl Status {
                     Error::Diverged { .. } => "diverged",
                     Error::StepSizeUnderflow { .. } => "step size underflow",
                     Error::StepBudgetExhausted { .. } => "step budget",
-                    Error::InvalidParameter { .. } | Error::UnknownParameter { .. } => "invalid parameter",
+                    Error::InvalidParameter { .. }
+                    | Error::UnknownParameter { .. }
+                    | Error::InvalidCombination { .. } => "invalid parameter",
                     Error::InvalidOption { .. } => "invalid option",
                     Error::InvalidArgument(_) => "invalid argument",
                 }
@@ -540,6 +546,7 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
         Some(y) => Simulation::with_state(&p, &sim_opts, 0.0, *y)?,
         None => Simulation::new(&p, &sim_opts)?,
     };
+    sim.limit_total_steps(Some(opts.max_steps_per_point));
     let model = sim.model().clone();
     let period = sim.forcing_period();
     let samples = opts.samples_per_period as usize;
@@ -559,7 +566,11 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     let mut phase = Phase::Transient;
     let mut k = 0u32;
     // The twin starts d0 away from the trajectory, along the projected diagonal.
-    let new_twin = |sim: &Simulation| Simulation::with_state(&p, &sim_opts, sim.tau(), sim.state() + dir * d0);
+    let new_twin = |sim: &Simulation| {
+        let mut twin = Simulation::with_state(&p, &sim_opts, sim.tau(), sim.state() + dir * d0)?;
+        twin.limit_total_steps(Some(opts.max_steps_per_point));
+        Ok::<_, Error>(twin)
+    };
     let start_record = |sim: &mut Simulation, k: u32, with_twin: bool| -> Result<(Record, Option<Simulation>)> {
         sim.reset_impacts();
         let twin = if with_twin { Some(new_twin(sim)?) } else { None };

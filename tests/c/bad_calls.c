@@ -87,7 +87,9 @@ int main(int argc, char **argv) {
     expect(fmi2GetFMUstate(c, NULL) == fmi2Error, "null FMUstate pointer");
     fmi2FMUstate st = NULL;
     expect(fmi2DeSerializeFMUstate(c, "garbage", 7, &st) == fmi2Error && st == NULL, "garbage state bytes");
-    expect(fmi2CancelStep(c) == fmi2Error && strstr(last, "synchronous") != NULL, "cancelStep is not provided");
+    expect(fmi2CancelStep(c) == fmi2Error && strstr(last, "illegal call sequence") != NULL &&
+               strstr(last, "synchronous") != NULL,
+           "cancelStep is never allowed (no step is ever in progress)");
     fmi2Reset(c);
     expect(fmi2EnterInitializationMode(c) == fmi2OK && fmi2ExitInitializationMode(c) == fmi2OK &&
            fmi2DoStep(c, 0.0, 1e-5, fmi2True) == fmi2OK, "usable again after all of it");
