@@ -20,5 +20,8 @@ fi
 echo "== fmu-pack"
 cargo run --release -p fmu-pack
 
+echo "== fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
+cargo build --release --lib --features fault-injection --target-dir "${CARGO_TARGET_DIR:-target}/fault"
+
 echo "== fmpy, C and C++ tests"
 .venv/bin/python -m pytest -q tests/python

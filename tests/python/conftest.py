@@ -95,3 +95,30 @@ def native() -> Native:
     if not path.is_file():
         raise FileNotFoundError(f"{path} is missing: run `cargo build --release --lib` first")
     return Native(path)
+
+
+@pytest.fixture(scope="session")
+def binary(fmu, tmp_path_factory):
+    """The packed FMU's binary, loaded for raw FMI calls (tests/python/fmi_raw.py)."""
+    import zipfile
+
+    from fmi_raw import Binary
+
+    d = tmp_path_factory.mktemp("fmu")
+    zipfile.ZipFile(fmu).extractall(d)
+    return Binary(d / "binaries" / "linux64" / "WormGear.so", d / "modelDescription.xml")
+
+
+@pytest.fixture(scope="session")
+def fault_binary():
+    """The library built with the `fault-injection` feature (.ci/test.sh builds it): with
+    WORMGEAR_FAULT=<fmi2 function> that function panics inside its boundary."""
+    from fmi_raw import Binary
+
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    path = target / "fault" / "release" / "libwormgear.so"
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"{path} is missing: run `cargo build --release --lib --features fault-injection "
+            f"--target-dir target/fault` first")
+    return Binary(path, ROOT / "modelDescription.xml")

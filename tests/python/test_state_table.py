@@ -1,0 +1,212 @@
+"""Every function of FMI 2.0 Co-Simulation in every state this FMU can reach, against the
+standard's table.
+
+The expectations are one table, written from the standard (FMI 2.0.4): section 4.2.4, the
+table of the Co-Simulation state machine (which function may be called in which state), and
+section 2.1.3 for the statuses (a call in a state where it is not allowed, like any call that
+returns fmi2Error, leaves the instance in the state Error; in Fatal nothing may be called).
+What this FMU adds: the optional functions it does not provide (directional and input/output
+derivatives) return fmi2Error where they may be called; fmi2CancelStep may only be called in
+StepInProgress, which this synchronous FMU never reaches; a status a getter cannot provide is
+fmi2Discard with the state unchanged. StepInProgress and StepCanceled are unreachable here
+(fmi2DoStep never returns fmi2Pending), so their columns are not tested.
+"""
+
+import ctypes
+import os
+
+import pytest
+
+from fmi_raw import (DISCARD, DO_STEP_STATUS, ERROR, LAST_SUCCESSFUL_TIME, OK, PENDING_STATUS, TERMINATED, D, I,
+                     P, SZ)
+
+ALL = {"Instantiated", "InitializationMode", "StepComplete", "StepFailed", "Terminated", "Error", "Fatal"}
+LIVE = ALL - {"Fatal"}
+AFTER_INSTANTIATION = LIVE - {"Instantiated"}
+SETTABLE = {"Instantiated", "InitializationMode", "StepComplete"}
+STATUS_STATES = {"StepComplete", "StepFailed", "Terminated"}
+
+# function: (the states it may be called in, its status there, the state after it; None: unchanged)
+TABLE = {
+    "SetDebugLogging": (LIVE, OK, None),
+    "SetupExperiment": ({"Instantiated"}, OK, None),
+    "EnterInitializationMode": ({"Instantiated"}, OK, "InitializationMode"),
+    "ExitInitializationMode": ({"InitializationMode"}, OK, "StepComplete"),
+    "Terminate": ({"StepComplete", "StepFailed"}, OK, "Terminated"),
+    "Reset": (LIVE, OK, "Instantiated"),
+    "GetReal": (AFTER_INSTANTIATION, OK, None),
+    "GetInteger": (AFTER_INSTANTIATION, OK, None),
+    "GetBoolean": (AFTER_INSTANTIATION, OK, None),
+    "GetString": (AFTER_INSTANTIATION, OK, None),
+    "SetReal": (SETTABLE, OK, None),
+    "SetInteger": (SETTABLE, OK, None),
+    "SetBoolean": (SETTABLE, OK, None),
+    "SetString": (SETTABLE, OK, None),
+    "GetFMUstate": (LIVE, OK, None),
+    "SetFMUstate": (LIVE, OK, "StepComplete"),
+    "FreeFMUstate": (LIVE, OK, None),
+    "SerializedFMUstateSize": (LIVE, OK, None),
+    "SerializeFMUstate": (LIVE, OK, None),
+    "DeSerializeFMUstate": (LIVE, OK, None),
+    "GetDirectionalDerivative": (AFTER_INSTANTIATION, ERROR, "Error"),
+    "SetRealInputDerivatives": (SETTABLE, ERROR, "Error"),
+    "GetRealOutputDerivatives": ({"StepComplete", "StepFailed", "Terminated", "Error"}, ERROR, "Error"),
+    "DoStep": ({"StepComplete"}, OK, None),
+    "CancelStep": (set(), None, None),
+    "GetStatus": (STATUS_STATES, OK, None),
+    "GetRealStatus": (STATUS_STATES, OK, None),
+    "GetIntegerStatus": (STATUS_STATES, DISCARD, None),
+    "GetBooleanStatus": (STATUS_STATES, OK, None),
+    "GetStringStatus": (STATUS_STATES, DISCARD, None),
+}
+
+
+@pytest.fixture(scope="module")
+def saved(fault_binary):
+    """A state saved in StepComplete, and its serialized bytes."""
+    i = fault_binary.instance()
+    i.initialize()
+    assert i.DoStep(0.0, 1e-5, 1) == OK
+    raw = i.serialized()
+    s = i.save()
+    yield s, raw
+    i.FreeFMUstate(ctypes.byref(s))
+    i.free()
+
+
+def call(i, name, saved):
+    """`name` with valid arguments for every state in which it may be called."""
+    state, raw = saved
+    vr = i.vrs(i.b.vr["mesh_damping_ratio"])
+    none = i.vrs(0)
+    if name == "SetDebugLogging":
+        return i.SetDebugLogging(1, 0, None)
+    if name == "SetupExperiment":
+        return i.SetupExperiment(0, 0.0, 0.0, 0, 0.0)
+    if name in ("EnterInitializationMode", "ExitInitializationMode", "Terminate", "Reset", "CancelStep"):
+        return getattr(i, name)()
+    if name == "GetReal":
+        return i.GetReal(vr, 1, (D * 1)())
+    if name == "GetInteger":
+        return i.GetInteger(i.vrs(i.b.vr["formulation"]), 1, (I * 1)())
+    if name in ("GetBoolean", "SetBoolean", "SetInteger"):
+        return getattr(i, name)(none, 0, (I * 1)())
+    if name in ("GetString", "SetString"):
+        return getattr(i, name)(none, 0, (ctypes.c_char_p * 1)())
+    if name == "SetReal":
+        return i.SetReal(vr, 1, (D * 1)(0.1))
+    if name == "GetFMUstate":
+        s = P()
+        status = i.GetFMUstate(ctypes.byref(s))
+        if s:
+            i.FreeFMUstate(ctypes.byref(s))
+        return status
+    if name == "SetFMUstate":
+        return i.SetFMUstate(state)
+    if name == "FreeFMUstate":
+        return i.FreeFMUstate(ctypes.byref(P()))
+    if name == "SerializedFMUstateSize":
+        return i.SerializedFMUstateSize(state, ctypes.byref(SZ()))
+    if name == "SerializeFMUstate":
+        return i.SerializeFMUstate(state, ctypes.create_string_buffer(len(raw)), len(raw))
+    if name == "DeSerializeFMUstate":
+        s = P()
+        status = i.DeSerializeFMUstate(raw, len(raw), ctypes.byref(s))
+        if s:
+            i.FreeFMUstate(ctypes.byref(s))
+        return status
+    if name == "GetDirectionalDerivative":
+        return i.GetDirectionalDerivative(none, 0, none, 0, (D * 1)(), (D * 1)())
+    if name in ("SetRealInputDerivatives", "GetRealOutputDerivatives"):
+        return getattr(i, name)(none, 0, (I * 1)(), (D * 1)())
+    if name == "DoStep":
+        return i.DoStep(0.0, 1e-5, 1)
+    kinds = {"GetStatus": DO_STEP_STATUS, "GetRealStatus": LAST_SUCCESSFUL_TIME, "GetIntegerStatus": DO_STEP_STATUS,
+             "GetBooleanStatus": TERMINATED, "GetStringStatus": PENDING_STATUS}
+    out = {"GetRealStatus": D, "GetStringStatus": ctypes.c_char_p}.get(name, I)()
+    return getattr(i, name)(kinds[name], ctypes.byref(out))
+
+
+def reach(b, state):
+    """A new instance in `state`."""
+    i = b.instance()
+    if state == "Instantiated":
+        pass
+    elif state == "InitializationMode":
+        assert i.SetupExperiment(0, 0.0, 0.0, 0, 0.0) == OK and i.EnterInitializationMode() == OK
+    elif state in ("StepComplete", "Terminated"):
+        i.initialize()
+        if state == "Terminated":
+            assert i.Terminate() == OK
+    elif state == "StepFailed":
+        # A largest internal step of 1e-15 s needs more steps than the budget per forcing
+        # period allows: fmi2Discard (the default parameters, so that `saved` restores as is).
+        i.initialize()
+        assert i.set_real("solver_max_step", 1e-15) == OK
+        assert i.DoStep(0.0, 1e-5, 1) == DISCARD
+    elif state == "Error":
+        assert i.DoStep(0.0, 1e-5, 1) == ERROR  # illegal in Instantiated
+    elif state == "Fatal":
+        i.initialize()
+        os.environ["WORMGEAR_FAULT"] = "fmi2Terminate"
+        try:
+            assert i.Terminate() == 4
+        finally:
+            del os.environ["WORMGEAR_FAULT"]
+    observed = i.fmi_state()
+    assert observed == (None if state == "Fatal" else state), (state, observed, i.messages[-2:])
+    return i
+
+
+@pytest.mark.parametrize("state", sorted(ALL))
+def test_every_function_in_every_reachable_state(fault_binary, saved, state):
+    failures = []
+    for name, (allowed, status, after) in TABLE.items():
+        i = reach(fault_binary, state)
+        got = call(i, name, saved)
+        if state in allowed:
+            want, want_state = status, after or state
+        else:
+            want, want_state = ERROR, ("Fatal" if state == "Fatal" else "Error")
+        got_state = i.fmi_state() or "Fatal"
+        if (got, got_state) != (want, want_state):
+            last = i.messages[-1][2] if i.messages else ""
+            failures.append(f"{name} in {state}: status {got}, now {got_state}; expected {want}, {want_state} ({last})")
+        if state not in allowed and got == ERROR and state != "Fatal":
+            assert "illegal call sequence" in i.messages[-1][2], (name, state, i.messages[-1])
+        i.free()
+    assert not failures, "\n".join(failures)
+
+
+def test_a_panic_behind_a_boundary_is_fatal_logged_and_quiet(fault_binary, tmp_path):
+    """Every export's boundary: a panic injected behind it is fmi2Fatal with its message logged,
+    and nothing reaches the host's stderr, even with RUST_BACKTRACE=1 (run in a child process
+    to watch its stderr)."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "panic.py"
+    script.write_text(f"""
+import os, sys
+sys.path.insert(0, {str(os.path.dirname(__file__))!r})
+from fmi_raw import Binary, OK
+from pathlib import Path
+b = Binary(Path({str(fault_binary.lib._name)!r}), Path({str(fault_binary_md())!r}))
+i = b.instance()
+i.initialize()
+os.environ["WORMGEAR_FAULT"] = "fmi2DoStep"
+s = i.DoStep(0.0, 1e-5, 1)
+print(s, [m for m in i.messages if m[1] == "logStatusFatal"])
+""")
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                       env={**os.environ, "RUST_BACKTRACE": "1"})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("4 "), r.stdout
+    assert "fault injected into fmi2DoStep" in r.stdout and "src/ffi_toolkit.rs" in r.stdout, r.stdout
+    assert r.stderr == "", r.stderr
+
+
+def fault_binary_md():
+    from conftest import ROOT
+
+    return ROOT / "modelDescription.xml"
