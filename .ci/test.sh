@@ -23,5 +23,11 @@ cargo run --release -p fmu-pack
 echo "== fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
 cargo build --release --lib --features fault-injection --target-dir "${CARGO_TARGET_DIR:-target}/fault"
 
-echo "== fmpy, C and C++ tests"
+echo "== fmpy, C and C++ tests (with the function x state table)"
 .venv/bin/python -m pytest -q tests/python
+
+echo "== fuzz: random FMI call sequences, fixed seed (fuzz/)"
+cargo run --release -q -p wormgear-fuzz -- --seed 1 --sequences 3000
+
+echo "== valgrind memcheck: C/C++ examples, bad calls, a fuzz seed"
+bash tests/valgrind.sh

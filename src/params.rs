@@ -431,6 +431,15 @@ impl Groups {
         if !(self.force_scale > 0.0 && self.omega_n > 0.0) {
             return bad("omega_n", self.omega_n, "must be > 0".into());
         }
+        if !(MIN_OMEGA_N..=MAX_OMEGA_N).contains(&self.omega_n) {
+            return bad(
+                "omega_n [rad/s]",
+                self.omega_n,
+                format!(
+                    "outside [{MIN_OMEGA_N:e}, {MAX_OMEGA_N:e}] rad/s: no worm-gear pair has such a time scale (check the mesh stiffness, the worm mass and natural_frequency)"
+                ),
+            );
+        }
         // The fastest linear rate of any coordinate, relative to omega_n: its support spring,
         // its share of the mesh spring and the two dampers.
         let g = [self.a1, self.a2, self.a3, self.a1, self.a2, self.a3, self.a1, self.a3];
@@ -481,6 +490,22 @@ impl Groups {
                 );
             }
         }
+        // The starting equilibrium: each support carries its share of the mean mesh force.
+        let p = self.mean_mesh_force();
+        for (i, g) in g.iter().take(6).enumerate() {
+            let load = self.mu[i] * g * p;
+            let deflection = (load / self.k[i]).abs();
+            if load != 0.0 && (deflection.is_nan() || deflection > MAX_SCALE) {
+                return bad(
+                    "the static deflection of a support (units of b_c)",
+                    load / self.k[i],
+                    format!(
+                        "support {} is too soft for its share of the mean mesh force (check its stiffness)",
+                        crate::model::COORDINATES[i]
+                    ),
+                );
+            }
+        }
         for (name, v) in [
             ("the static mesh deflection fg / a1 (units of b_c)", self.fg / self.a1),
             ("the load's mesh deflection fe / a3 (units of b_c)", self.fe / self.a3),
@@ -516,6 +541,12 @@ pub mod limits {
     pub const MAX_FREQUENCY_RATIO: f64 = 1e3;
     /// The fastest damping rate (per unit τ).
     pub const MAX_DAMPING_RATE: f64 = 1e4;
+    /// The range of the reference frequency omega_n [rad/s]: a time scale between 10 ns and
+    /// 100 s (mesh natural frequencies of real pairs lie near 1e3-1e5 rad/s). Above it even
+    /// a microsecond step would take the dimensionless time beyond what the mesh phase
+    /// resolves (`stepper::MAX_TAU`).
+    pub const MIN_OMEGA_N: f64 = 1e-2;
+    pub const MAX_OMEGA_N: f64 = 1e8;
     /// The largest dimensionless mesh frequency.
     pub const MAX_OMEGA: f64 = 1e3;
     /// Clearances, transmission error and static deflections, in units of b_c.

@@ -176,6 +176,8 @@ pub struct Simulation {
     impacts: ImpactCount,
     /// Steps still allowed in total (`None`: no limit beyond the per-call budget).
     total_budget: Option<u64>,
+    /// The total limit as it was set (what an error reports).
+    total_limit: Option<u64>,
 }
 
 impl Simulation {
@@ -203,6 +205,7 @@ impl Simulation {
             dropped_events: 0,
             impacts: ImpactCount::default(),
             total_budget: None,
+            total_limit: None,
         })
     }
 
@@ -238,6 +241,7 @@ impl Simulation {
     /// away); `None` lifts the limit.
     pub fn limit_total_steps(&mut self, steps: Option<u64>) {
         self.total_budget = steps;
+        self.total_limit = steps;
     }
     pub fn impacts(&self) -> ImpactCount {
         self.impacts
@@ -400,8 +404,14 @@ impl Simulation {
         let reference = self.forcing_period().min(TAU);
         let periods = ((tau_end - t_now) / reference).min(1e15) as u64;
         let mut budget = self.opts.max_steps.saturating_mul(periods.saturating_add(1));
-        if let Some(total) = self.total_budget {
-            budget = budget.min(total);
+        // The budget that runs out is reported: this call's, or the whole limit when the
+        // steps left of that are fewer.
+        let mut reported = budget;
+        if let (Some(left), Some(limit)) = (self.total_budget, self.total_limit)
+            && left < budget
+        {
+            budget = left;
+            reported = limit;
         }
         let mut steps = 0u64;
         while self.solver.t() < tau_end {
@@ -412,7 +422,7 @@ impl Simulation {
                 return Err(Error::StepBudgetExhausted {
                     t: self.solver.t(),
                     target: tau_end,
-                    budget,
+                    budget: reported,
                 });
             }
             let out = self.solver.step(&self.model, tau_end)?;

@@ -208,6 +208,36 @@ fn divergence_is_discard_with_last_good_time_and_terminated() {
     assert_eq!(i.terminate(), Status::Ok);
 }
 
+#[test]
+fn the_event_log_is_drained_after_a_discarded_step_too() {
+    // The seed-literal form, in one long step: crossings are located (and logged) before it
+    // diverges; the step's log must not stay behind in the model after the Discard.
+    let log: Log = Arc::default();
+    let sink = log.clone();
+    let mut i = Instance::new(
+        "drain",
+        Some(Box::new(move |s, c, m| {
+            sink.lock().unwrap().push((s, c.to_string(), m.to_string()))
+        })),
+        true,
+    );
+    assert_eq!(i.set_integer(&[vr("formulation")], &[2]), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(i.do_step(0.0, 0.05), Status::Discard);
+    let logged = log.lock().unwrap().iter().filter(|m| m.1 == "logEvents").count();
+    assert!(
+        logged > 0,
+        "the discarded step located no crossing: the test would test nothing"
+    );
+    let stepper = i.slave().stepper().expect("running");
+    assert!(
+        stepper.simulation().events().is_empty(),
+        "{} events left",
+        stepper.simulation().events().len()
+    );
+}
+
 fn run(i: &mut Instance, t0: f64, steps: usize, h: f64) -> Vec<f64> {
     let mut out = Vec::new();
     for k in 0..steps {

@@ -119,3 +119,24 @@ fn the_seed_preset_shows_the_seeds_sequence() {
     assert_eq!(up[0].result.impacts_per_period(), 0.0);
     assert!(up[1].result.impacts_per_period() > 0.5);
 }
+
+#[test]
+fn a_point_has_an_overall_step_budget_and_an_absurd_omega_is_refused_at_once() {
+    use wormgear::Error;
+    use wormgear::study::settle::run_point;
+    let p = Params::default();
+    // ω = 1e-9: a forcing period of 1e9 natural periods cannot be resolved in 2e5 steps.
+    match run_point(&p, 1e-9, None, &PointOptions::default()) {
+        Err(Error::InvalidArgument(m)) => assert!(m.contains("max_steps_per_period"), "{m}"),
+        other => panic!("{:?}", other.map(|r| r.status)),
+    }
+    // A healthy point with a point budget far below what it needs stops at that budget.
+    let tight = PointOptions {
+        max_steps_per_point: 2_000,
+        ..PointOptions::default()
+    };
+    match run_point(&p, 1.2, None, &tight) {
+        Err(Error::StepBudgetExhausted { budget, .. }) => assert_eq!(budget, 2_000),
+        other => panic!("{:?}", other.map(|r| r.status)),
+    }
+}

@@ -117,6 +117,14 @@ fn is_instance(c: fmi2Component) -> bool {
     lock(&INSTANCES).as_ref().is_some_and(|s| s.contains(&(c as usize)))
 }
 
+/// How many FMU states made by `c` are alive (none once `c` is freed): for diagnostics and
+/// the test that fmi2FreeInstance frees the states an instance still holds.
+pub fn fmu_states_of(c: fmi2Component) -> usize {
+    lock(&STATES)
+        .as_ref()
+        .map_or(0, |m| m.values().filter(|o| **o == c as usize).count())
+}
+
 fn new_state(owner: fmi2Component, snap: Snapshot) -> fmi2FMUstate {
     let p = Box::into_raw(Box::new(snap)).cast::<c_void>();
     lock(&STATES)

@@ -14,7 +14,7 @@
 //! - optional functions this FMU declares it does not provide (directional and input/output
 //!   derivatives, asynchronous stepping) return fmi2Error with a reason and change nothing.
 
-use super::slave::{Phase, Slave, StepResult};
+use super::slave::{Phase, Slave, StepEvents, StepResult};
 use super::state::{Snapshot, deserialize, serialize};
 use super::xml::LOG_CATEGORIES;
 use crate::ode::Direction;
@@ -242,8 +242,8 @@ pub struct Instance {
     name: String,
     sink: Option<LogSink>,
     logging_on_at_instantiation: bool,
-    logging_on: bool,
-    /// Enabled flag per entry of `LOG_CATEGORIES`.
+    /// Enabled flag per entry of `LOG_CATEGORIES`: the one record of what is logged (debug
+    /// logging is on while any category is).
     categories: Vec<bool>,
     state: u16,
     last_step_status: Status,
@@ -256,8 +256,7 @@ impl Instance {
             name: name.to_string(),
             sink,
             logging_on_at_instantiation: logging_on,
-            logging_on,
-            categories: vec![true; LOG_CATEGORIES.len()],
+            categories: vec![logging_on; LOG_CATEGORIES.len()],
             state: st::INSTANTIATED,
             last_step_status: Status::Ok,
             slave: Slave::new(),
@@ -275,11 +274,10 @@ impl Instance {
     }
 
     fn category_enabled(&self, category: &str) -> bool {
-        self.logging_on
-            && LOG_CATEGORIES
-                .iter()
-                .position(|c| c.0 == category)
-                .is_some_and(|i| self.categories[i])
+        LOG_CATEGORIES
+            .iter()
+            .position(|c| c.0 == category)
+            .is_some_and(|i| self.categories[i])
     }
 
     /// Logs `message` under `category`. Errors and fatal messages are always passed on;
@@ -385,7 +383,6 @@ impl Instance {
         }
         if !any {
             self.categories.iter_mut().for_each(|c| *c = on);
-            self.logging_on = on;
             return Status::Ok;
         }
         if on {
@@ -395,7 +392,6 @@ impl Instance {
             let i = LOG_CATEGORIES.iter().position(|k| k.0 == c).expect("checked above");
             self.categories[i] = on;
         }
-        self.logging_on = self.categories.iter().any(|c| *c);
         Status::Ok
     }
 
@@ -456,8 +452,8 @@ impl Instance {
         }
         self.slave = Slave::new();
         self.state = st::INSTANTIATED;
-        self.logging_on = self.logging_on_at_instantiation;
-        self.categories.iter_mut().for_each(|c| *c = true);
+        let on = self.logging_on_at_instantiation;
+        self.categories.iter_mut().for_each(|c| *c = on);
         self.last_step_status = Status::Ok;
         Status::Ok
     }
@@ -564,21 +560,7 @@ impl Instance {
         }
         let status = match self.slave.do_step(t_c, h) {
             StepResult::Ok(events) => {
-                if self.category_enabled("logEvents") {
-                    for e in &events.events {
-                        let what = match (e.impact(), e.direction) {
-                            (Some(side), _) => format!("impact ({side:?})"),
-                            (None, Direction::Rising) => "rising crossing".to_string(),
-                            (None, Direction::Falling) => "falling crossing".to_string(),
-                        };
-                        let msg = format!("tau = {:.9}: {} of {}", e.tau, what, e.surface.label());
-                        self.log(Status::Ok, "logEvents", &msg);
-                    }
-                    if events.dropped > 0 {
-                        let msg = format!("{} more crossings in this step are not listed", events.dropped);
-                        self.log(Status::Ok, "logEvents", &msg);
-                    }
-                }
+                self.log_events(&events);
                 if self.category_enabled("logSolver")
                     && let Some((method, stats)) = self.slave.solver_stats()
                 {
@@ -590,7 +572,8 @@ impl Instance {
                 }
                 Status::Ok
             }
-            StepResult::Discard(m) => {
+            StepResult::Discard(m, events) => {
+                self.log_events(&events);
                 self.log(Status::Discard, "logStatusDiscard", &format!("{}: {m}", F.name()));
                 self.state = st::STEP_FAILED;
                 Status::Discard
@@ -599,6 +582,26 @@ impl Instance {
         };
         self.last_step_status = status;
         status
+    }
+
+    /// The crossings of a step, under logEvents (the log is bounded: the rest are counted).
+    fn log_events(&self, events: &StepEvents) {
+        if !self.category_enabled("logEvents") {
+            return;
+        }
+        for e in &events.events {
+            let what = match (e.impact(), e.direction) {
+                (Some(side), _) => format!("impact ({side:?})"),
+                (None, Direction::Rising) => "rising crossing".to_string(),
+                (None, Direction::Falling) => "falling crossing".to_string(),
+            };
+            let msg = format!("tau = {:.9}: {} of {}", e.tau, what, e.surface.label());
+            self.log(Status::Ok, "logEvents", &msg);
+        }
+        if events.dropped > 0 {
+            let msg = format!("{} more crossings in this step are not listed", events.dropped);
+            self.log(Status::Ok, "logEvents", &msg);
+        }
     }
 
     /// An fmi2Get*Status query. A kind the getter cannot provide (no step is ever pending,
@@ -644,6 +647,12 @@ impl Instance {
     pub fn set_fmu_state(&mut self, s: &Snapshot) -> Status {
         if let Err(e) = self.enter(Func::SetFmuState) {
             return e;
+        }
+        if !valid_saved_state(s.fmi_state) {
+            // Saved in Error: restoring it would only return to Error (and deserialization
+            // refuses such a state too). A state saved before the error is the way back.
+            let msg = "the FMU state was saved in the Error state and cannot be restored; restore one saved before the error, or call fmi2Reset";
+            return self.fail(Func::SetFmuState.name(), msg);
         }
         let changed = self.slave.fixed_parameter_changes(&s.slave);
         self.slave = s.slave.clone();

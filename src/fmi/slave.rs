@@ -48,8 +48,9 @@ impl SolverSettings {
 #[derive(Debug)]
 pub enum StepResult {
     Ok(StepEvents),
-    /// The trajectory diverged (or the step budget ran out) part-way.
-    Discard(String),
+    /// The trajectory diverged (or the step budget ran out) part-way; the crossings located
+    /// before that.
+    Discard(String, StepEvents),
     Error(String),
 }
 
@@ -182,10 +183,14 @@ impl Slave {
         Ok(())
     }
 
-    fn build(&mut self) -> Result<(), String> {
+    /// A stepper on the current values.
+    fn fresh_stepper(&self) -> Result<Stepper, String> {
         let opts = self.solver.sim_options(self.params.omega_n());
-        let stepper = Stepper::new(&self.params, &opts, self.start_time).map_err(|e| e.to_string())?;
-        self.stepper = Some(stepper);
+        Stepper::new(&self.params, &opts, self.start_time).map_err(|e| e.to_string())
+    }
+
+    fn build(&mut self) -> Result<(), String> {
+        self.stepper = Some(self.fresh_stepper()?);
         self.pending = false;
         Ok(())
     }
@@ -203,20 +208,14 @@ impl Slave {
         Ok(())
     }
 
-    /// During initialization values set since the last build are taken up before reading.
-    fn refresh(&mut self, phase: Phase) -> Result<(), String> {
-        if phase == Phase::Configuring && (self.pending || self.stepper.is_none()) {
-            self.build()?;
+    /// The outputs. Before initialization ends they reflect the values set since the last
+    /// build, computed on a stepper that is not kept: a getter changes nothing.
+    fn outputs(&self, phase: Phase) -> Result<SiOutputs, String> {
+        match &self.stepper {
+            Some(s) if !(phase == Phase::Configuring && self.pending) => Ok(s.outputs()),
+            _ if phase == Phase::Configuring => Ok(self.fresh_stepper()?.outputs()),
+            _ => Err("outputs are available from initialization mode on".to_string()),
         }
-        Ok(())
-    }
-
-    fn outputs(&mut self, phase: Phase) -> Result<SiOutputs, String> {
-        self.refresh(phase)?;
-        self.stepper
-            .as_ref()
-            .map(|s| s.outputs())
-            .ok_or_else(|| "outputs are available from initialization mode on".to_string())
     }
 
     fn lookup(api: Kind, vr: u32) -> Result<&'static Variable, String> {
@@ -318,13 +317,7 @@ impl Slave {
                 Binding::Formulation | Binding::Output(_) => unreachable!("not Real parameters"),
             }
         }
-        // The whole model the values make, not only each field (a value can be valid alone and
-        // make the model unusable with the others).
-        params.validate().map_err(|e| e.to_string())?;
-        solver
-            .sim_options(params.omega_n())
-            .validate()
-            .map_err(|e| e.to_string())?;
+        self.check_usable(phase, &params, &solver)?;
         self.params = params;
         self.solver = solver;
         self.pending = true;
@@ -344,10 +337,28 @@ impl Slave {
                 _ => unreachable!("only the formulation is a settable Integer"),
             }
         }
-        params.validate().map_err(|e| e.to_string())?;
+        self.check_usable(phase, &params, &self.solver)?;
         self.params = params;
         self.pending = true;
         Ok(())
+    }
+
+    /// Refuses values the model cannot run with, judged on the whole model they make (a
+    /// value can be valid alone and unusable with the others): before initialization ends, a
+    /// model must build from them (its groups, options and starting equilibrium); after, the
+    /// running model must take them up, as the next fmi2DoStep will.
+    fn check_usable(&self, phase: Phase, params: &Params, solver: &SolverSettings) -> Result<(), String> {
+        params.validate().map_err(|e| e.to_string())?;
+        let opts = solver.sim_options(params.omega_n());
+        opts.validate().map_err(|e| e.to_string())?;
+        match (&self.stepper, phase) {
+            (Some(current), Phase::Running) => {
+                let mut next = current.clone();
+                next.set_params(params).and_then(|_| next.set_options(&opts))
+            }
+            _ => Stepper::new(params, &opts, self.start_time).map(|_| ()),
+        }
+        .map_err(|e| e.to_string())
     }
 
     /// There is no settable Boolean: every value reference is checked and refused.
@@ -406,13 +417,21 @@ impl Slave {
             Err(e) if e.is_divergence() || matches!(e, crate::Error::StepBudgetExhausted { .. }) => {
                 self.terminated = true;
                 self.last_successful_time = stepper.reached_time();
-                StepResult::Discard(format!(
-                    "{e}; the last good time is t = {} s. The state stays there.",
-                    self.last_successful_time
-                ))
+                StepResult::Discard(
+                    format!(
+                        "{e}; the last good time is t = {} s. The state stays there.",
+                        self.last_successful_time
+                    ),
+                    StepEvents { events, dropped },
+                )
             }
             Err(e) => StepResult::Error(e.to_string()),
         }
+    }
+
+    /// The running model (from initialization mode on).
+    pub fn stepper(&self) -> Option<&Stepper> {
+        self.stepper.as_ref()
     }
 
     /// The Runge–Kutta pair in use (chosen by the tolerance) and its work counters.

@@ -286,9 +286,15 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
     } else {
         None
     };
-    if let Some(st) = &stepper
-        && !(last_successful_time >= start_time && last_successful_time <= st.time())
-    {
+    // The last successful time is the instance time, except after a discarded step, where
+    // it lies between the start and where the model got to.
+    let time = stepper.as_ref().map_or(start_time, |st| st.time());
+    let lst_ok = if terminated {
+        last_successful_time >= start_time && last_successful_time <= time
+    } else {
+        last_successful_time == time
+    };
+    if !lst_ok {
         return Err("the serialized state's last successful time is out of range".into());
     }
     Ok(Slave {

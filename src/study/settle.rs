@@ -549,6 +549,17 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
     sim.limit_total_steps(Some(opts.max_steps_per_point));
     let model = sim.model().clone();
     let period = sim.forcing_period();
+    // An explicit solver needs some ten steps per natural period (2π in τ) at the least: a
+    // forcing period that spans more natural periods than the budget allows is refused at
+    // once, not after the whole point budget has been spent.
+    let fewest_steps = 10.0 * period / std::f64::consts::TAU;
+    if fewest_steps > opts.max_steps_per_period as f64 {
+        return Err(Error::InvalidArgument(format!(
+            "omega = {omega}: a forcing period spans {:.3e} natural periods and needs at least {fewest_steps:.3e} steps, beyond max_steps_per_period = {}",
+            period / std::f64::consts::TAU,
+            opts.max_steps_per_period
+        )));
+    }
     let samples = opts.samples_per_period as usize;
     let d0 = opts.lyapunov_d0;
     let project = |d: &mut State| model.remove_neutral_rotation(d);

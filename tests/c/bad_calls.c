@@ -93,8 +93,16 @@ int main(int argc, char **argv) {
     fmi2Reset(c);
     expect(fmi2EnterInitializationMode(c) == fmi2OK && fmi2ExitInitializationMode(c) == fmi2OK &&
            fmi2DoStep(c, 0.0, 1e-5, fmi2True) == fmi2OK, "usable again after all of it");
+    /* FMU states still held when the instance is freed are freed with it (valgrind runs this
+     * file with --errors-for-leak-kinds=definite: a leak fails the run). */
+    fmi2FMUstate held[3] = {NULL, NULL, NULL};
+    int saved = 0;
+    for (int i = 0; i < 3; i++) saved += fmi2GetFMUstate(c, &held[i]) == fmi2OK && held[i] != NULL;
+    expect(saved == 3 && held[0] != held[1] && held[1] != held[2], "three FMU states held");
     fmi2FreeInstance(c);
+    fmi2FreeInstance(c); /* a second free of the same pointer is ignored, not followed */
     fmi2FreeInstance(NULL);
+    expect(fmi2DoStep(c, 0.0, 1e-5, fmi2True) == fmi2Error, "a freed instance is refused, not followed");
     printf("%d messages logged, %d failures\n", logged, failures);
     return failures == 0 ? 0 : 1;
 }

@@ -1,15 +1,11 @@
 """Every function of FMI 2.0 Co-Simulation in every state this FMU can reach, against the
 standard's table.
 
-The expectations are one table, written from the standard (FMI 2.0.4): section 4.2.4, the
-table of the Co-Simulation state machine (which function may be called in which state), and
-section 2.1.3 for the statuses (a call in a state where it is not allowed, like any call that
-returns fmi2Error, leaves the instance in the state Error; in Fatal nothing may be called).
-What this FMU adds: the optional functions it does not provide (directional and input/output
-derivatives) return fmi2Error where they may be called; fmi2CancelStep may only be called in
-StepInProgress, which this synchronous FMU never reaches; a status a getter cannot provide is
-fmi2Discard with the state unchanged. StepInProgress and StepCanceled are unreachable here
-(fmi2DoStep never returns fmi2Pending), so their columns are not tested.
+The expectations are one table, tests/data/fmi2_cs_state_table.toml, written from the standard
+(FMI 2.0.4 sections 4.2.4 and 2.1.3, cited there with what this FMU adds where the standard
+leaves a choice). The fuzzer (fuzz/) checks its random calls against the same table.
+StepInProgress and StepCanceled are unreachable here (fmi2DoStep never returns fmi2Pending), so
+their columns are not tested.
 """
 
 import ctypes
@@ -21,44 +17,38 @@ from fmi_raw import (DISCARD, DO_STEP_STATUS, ERROR, LAST_SUCCESSFUL_TIME, OK, P
                      P, SZ)
 
 ALL = {"Instantiated", "InitializationMode", "StepComplete", "StepFailed", "Terminated", "Error", "Fatal"}
-LIVE = ALL - {"Fatal"}
-AFTER_INSTANTIATION = LIVE - {"Instantiated"}
-SETTABLE = {"Instantiated", "InitializationMode", "StepComplete"}
-STATUS_STATES = {"StepComplete", "StepFailed", "Terminated"}
 
-# function: (the states it may be called in, its status there, the state after it; None: unchanged)
-TABLE = {
-    "SetDebugLogging": (LIVE, OK, None),
-    "SetupExperiment": ({"Instantiated"}, OK, None),
-    "EnterInitializationMode": ({"Instantiated"}, OK, "InitializationMode"),
-    "ExitInitializationMode": ({"InitializationMode"}, OK, "StepComplete"),
-    "Terminate": ({"StepComplete", "StepFailed"}, OK, "Terminated"),
-    "Reset": (LIVE, OK, "Instantiated"),
-    "GetReal": (AFTER_INSTANTIATION, OK, None),
-    "GetInteger": (AFTER_INSTANTIATION, OK, None),
-    "GetBoolean": (AFTER_INSTANTIATION, OK, None),
-    "GetString": (AFTER_INSTANTIATION, OK, None),
-    "SetReal": (SETTABLE, OK, None),
-    "SetInteger": (SETTABLE, OK, None),
-    "SetBoolean": (SETTABLE, OK, None),
-    "SetString": (SETTABLE, OK, None),
-    "GetFMUstate": (LIVE, OK, None),
-    "SetFMUstate": (LIVE, OK, "StepComplete"),
-    "FreeFMUstate": (LIVE, OK, None),
-    "SerializedFMUstateSize": (LIVE, OK, None),
-    "SerializeFMUstate": (LIVE, OK, None),
-    "DeSerializeFMUstate": (LIVE, OK, None),
-    "GetDirectionalDerivative": (AFTER_INSTANTIATION, ERROR, "Error"),
-    "SetRealInputDerivatives": (SETTABLE, ERROR, "Error"),
-    "GetRealOutputDerivatives": ({"StepComplete", "StepFailed", "Terminated", "Error"}, ERROR, "Error"),
-    "DoStep": ({"StepComplete"}, OK, None),
-    "CancelStep": (set(), None, None),
-    "GetStatus": (STATUS_STATES, OK, None),
-    "GetRealStatus": (STATUS_STATES, OK, None),
-    "GetIntegerStatus": (STATUS_STATES, DISCARD, None),
-    "GetBooleanStatus": (STATUS_STATES, OK, None),
-    "GetStringStatus": (STATUS_STATES, DISCARD, None),
-}
+
+def load_table():
+    """tests/data/fmi2_cs_state_table.toml: function -> (the states it may be called in, its status
+    there with valid arguments, the state after it; None: unchanged)."""
+    import tomllib
+
+    from conftest import ROOT
+
+    raw = tomllib.loads((ROOT / "tests" / "data" / "fmi2_cs_state_table.toml").read_text())
+    codes = {"OK": OK, "Discard": DISCARD, "Error": ERROR}
+    table = {}
+    for name, row in raw["functions"].items():
+        states = row["states"]
+        states = set(raw["sets"][states] if isinstance(states, str) else states)
+        after = {"unchanged": None, "saved": "StepComplete"}.get(row["after"], row["after"])  # `saved` is StepComplete
+        table[name] = (states, codes[row["status"]], after)
+    return table
+
+
+TABLE = load_table()
+KINDS = {"GetStatus": DO_STEP_STATUS, "GetRealStatus": LAST_SUCCESSFUL_TIME, "GetIntegerStatus": DO_STEP_STATUS,
+         "GetBooleanStatus": TERMINATED, "GetStringStatus": PENDING_STATUS}
+
+
+def test_the_table_covers_every_function_of_the_api():
+    """All 34 functions minus the four that take no instance in a state (GetTypesPlatform,
+    GetVersion, Instantiate, FreeInstance)."""
+    from fmi_raw import SIGNATURES
+
+    assert set(TABLE) == {n[len("fmi2"):] for n in SIGNATURES} - {"Instantiate", "FreeInstance"}
+    assert len(SIGNATURES) + 2 == 34
 
 
 @pytest.fixture(scope="module")
@@ -121,10 +111,8 @@ def call(i, name, saved):
         return getattr(i, name)(none, 0, (I * 1)(), (D * 1)())
     if name == "DoStep":
         return i.DoStep(0.0, 1e-5, 1)
-    kinds = {"GetStatus": DO_STEP_STATUS, "GetRealStatus": LAST_SUCCESSFUL_TIME, "GetIntegerStatus": DO_STEP_STATUS,
-             "GetBooleanStatus": TERMINATED, "GetStringStatus": PENDING_STATUS}
     out = {"GetRealStatus": D, "GetStringStatus": ctypes.c_char_p}.get(name, I)()
-    return getattr(i, name)(kinds[name], ctypes.byref(out))
+    return getattr(i, name)(KINDS[name], ctypes.byref(out))
 
 
 def reach(b, state):

@@ -1,0 +1,109 @@
+//! The stable-toolchain fuzz runner: random FMI call sequences, each checked (see the
+//! driver's documentation), from a fixed seed. CI runs a fixed number of sequences; give
+//! `--seconds` for a long run. A failure prints the sequence's calls and the command that
+//! replays it.
+
+use clap::Parser;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+use wormgear_fuzz::{Config, FUNCTIONS, Table, run, sequence_bytes};
+
+#[derive(Parser)]
+#[command(version, about = "Random FMI 2.0 call sequences through wormgear's C entry points")]
+struct Args {
+    /// Seed of the sequences (the same seed gives the same calls on every machine).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Number of sequences (0: until --seconds have passed).
+    #[arg(long, default_value_t = 2000)]
+    sequences: u64,
+    /// Stop after this many seconds of wall time (0: no limit).
+    #[arg(long, default_value_t = 0.0)]
+    seconds: f64,
+    /// Calls per sequence, at most.
+    #[arg(long, default_value_t = 60)]
+    calls: usize,
+    /// CPU time one call may take, in milliseconds.
+    #[arg(long, default_value_t = 2000)]
+    budget_ms: u64,
+    /// Run only this sequence, printing every call.
+    #[arg(long)]
+    replay: Option<u64>,
+    /// Bytes of input per sequence.
+    #[arg(long, default_value_t = 8192)]
+    bytes: usize,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let table = Table::load();
+    let config = Config {
+        max_calls: args.calls,
+        call_budget: Duration::from_millis(args.budget_ms),
+        trace: args.replay.is_some(),
+    };
+    println!(
+        "fmi-fuzz {} on wormgear {}: seed {}, at most {} calls per sequence, {} ms CPU per call",
+        env!("CARGO_PKG_VERSION"),
+        wormgear::fmi::xml::guid(),
+        args.seed,
+        args.calls,
+        args.budget_ms
+    );
+    let started = Instant::now();
+    let range: Box<dyn Iterator<Item = u64>> = match args.replay {
+        Some(k) => Box::new(k..=k),
+        None if args.sequences == 0 => Box::new(0..),
+        None => Box::new(0..args.sequences),
+    };
+    let (mut sequences, mut calls, mut probes) = (0u64, 0u64, 0u64);
+    let mut statuses = vec![[0u64; 5]; FUNCTIONS.len()];
+    let mut slowest = (Duration::ZERO, String::new());
+    let mut last_progress = Instant::now();
+    for k in range {
+        if args.seconds > 0.0 && started.elapsed().as_secs_f64() >= args.seconds {
+            break;
+        }
+        let report = run(&sequence_bytes(args.seed, k, args.bytes), &config, &table);
+        sequences += 1;
+        calls += report.calls;
+        probes += report.probe_calls;
+        for (total, s) in statuses.iter_mut().zip(&report.statuses) {
+            total.iter_mut().zip(s).for_each(|(t, n)| *t += n);
+        }
+        if report.slowest > slowest.0 {
+            slowest = (report.slowest, report.slowest_call.clone());
+        }
+        if let Some(failure) = report.failure {
+            eprintln!("FAILED in sequence {k}: {failure}\ncalls of the sequence:");
+            for line in &report.trace {
+                eprintln!("  {line}");
+            }
+            eprintln!(
+                "replay: cargo run --release -p wormgear-fuzz -- --seed {} --replay {k}",
+                args.seed
+            );
+            return ExitCode::FAILURE;
+        }
+        if last_progress.elapsed() >= Duration::from_secs(30) {
+            eprintln!(
+                "  {sequences} sequences, {calls} calls, {:.0} s",
+                started.elapsed().as_secs_f64()
+            );
+            last_progress = Instant::now();
+        }
+    }
+    println!(
+        "{:<28} {:>9} {:>9} {:>9} {:>9}",
+        "function", "OK", "Warning", "Discard", "Error"
+    );
+    for (name, s) in FUNCTIONS.iter().zip(&statuses) {
+        println!("{name:<28} {:>9} {:>9} {:>9} {:>9}", s[0], s[1], s[2], s[3]);
+    }
+    println!("slowest call: {:.3} s CPU, {}", slowest.0.as_secs_f64(), slowest.1);
+    println!(
+        "{sequences} sequences, {calls} calls (and {probes} calls observing the instance) in {:.1} s: no failure",
+        started.elapsed().as_secs_f64()
+    );
+    ExitCode::SUCCESS
+}

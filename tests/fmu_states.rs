@@ -1,0 +1,292 @@
+//! FMU states that must be refused, and states that must be freed (issue 8, defects 7 and 9).
+//!
+//! The deserializer is tested as an attacker would use it: a field of a real serialized state
+//! is changed and the checksum recomputed, so that only the checks of the values themselves
+//! stand in the way. The byte format is documented at the top of src/fmi/state.rs; the fields
+//! changed here are found from the end of the payload, where the running model's state lies.
+
+use std::sync::{Arc, Mutex};
+use wormgear::fmi::ffi::{
+    fmi2CallbackFunctions, fmi2Component, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FMUstate,
+    fmi2FreeInstance, fmi2GetFMUstate, fmi2Instantiate, fmu_states_of,
+};
+use wormgear::fmi::instance::{Instance, LogSink, Status, st};
+use wormgear::fmi::variables::{Causality, Kind, variables};
+use wormgear::model::{EVENT_COUNT, STATE_DIM};
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+/// Recomputes the trailing checksum after a change.
+fn reseal(bytes: &mut [u8]) {
+    let body = bytes.len() - 8;
+    let sum = fnv1a(&bytes[..body]).to_le_bytes();
+    bytes[body..].copy_from_slice(&sum);
+}
+
+fn instance() -> Instance {
+    Instance::new("states", None, false)
+}
+
+/// An instance that keeps its last logged message.
+fn logged_instance() -> (Instance, Arc<Mutex<String>>) {
+    let log = Arc::new(Mutex::new(String::new()));
+    let sink = log.clone();
+    let sink: LogSink = Box::new(move |_, _, m| *sink.lock().unwrap() = m.to_string());
+    (Instance::new("logged", Some(sink), false), log)
+}
+
+/// A serialized state of a model that has run 300 steps of 10 µs (it has impacted).
+fn running_state() -> Vec<u8> {
+    let mut i = instance();
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    for k in 0..300 {
+        assert_eq!(i.do_step(k as f64 * 1e-5, 1e-5), Status::Ok);
+    }
+    Instance::serialize(&i.get_fmu_state().unwrap())
+}
+
+/// Offsets of the running model's fields, counted from the end of the payload (src/fmi/state.rs
+/// `write_payload`): ..., t_start, t, tau, y[16], h, err_prev, last_rejected (1 byte), the
+/// number of switching functions (u32), their sides (f64 each), the two impact counters (u64),
+/// the phase anchor (2 f64); then the 8-byte checksum.
+struct Tail {
+    impacts: usize,
+    signs: usize,
+    err_prev: usize,
+    h: usize,
+    y: usize,
+    tau: usize,
+    t: usize,
+    t_start: usize,
+}
+
+fn tail(len: usize) -> Tail {
+    let end = len - 8;
+    let impacts = end - 16 - 16;
+    let signs = impacts - 8 * EVENT_COUNT;
+    let err_prev = signs - 4 - 1 - 8;
+    let h = err_prev - 8;
+    let y = h - 8 * STATE_DIM;
+    let tau = y - 8;
+    let t = tau - 8;
+    Tail {
+        impacts,
+        signs,
+        err_prev,
+        h,
+        y,
+        tau,
+        t,
+        t_start: t - 8,
+    }
+}
+
+fn put_f64(bytes: &mut [u8], at: usize, v: f64) {
+    bytes[at..at + 8].copy_from_slice(&v.to_le_bytes());
+}
+
+fn get_f64(bytes: &[u8], at: usize) -> f64 {
+    f64::from_le_bytes(bytes[at..at + 8].try_into().unwrap())
+}
+
+#[test]
+fn the_field_offsets_are_right_so_the_refusals_below_mean_something() {
+    let bytes = running_state();
+    let at = tail(bytes.len());
+    // Read back what the format says is there: the step size and time are positive, the
+    // signs are ±1, the impact count is a plausible integer, tau = omega_n * t.
+    assert!(get_f64(&bytes, at.h) > 0.0);
+    assert!((0..EVENT_COUNT).all(|k| get_f64(&bytes, at.signs + 8 * k).abs() == 1.0));
+    let impacts = u64::from_le_bytes(bytes[at.impacts..at.impacts + 8].try_into().unwrap());
+    assert!((1..1000).contains(&impacts), "{impacts}");
+    let (t, tau) = (get_f64(&bytes, at.t), get_f64(&bytes, at.tau));
+    assert!((t - 3e-3).abs() < 1e-12 && tau > t, "t {t}, tau {tau}");
+    assert_eq!(get_f64(&bytes, at.t_start), 0.0);
+    // Resealed but unchanged, it is accepted.
+    let mut same = bytes.clone();
+    reseal(&mut same);
+    assert!(instance().deserialize(&same).is_ok());
+}
+
+#[test]
+fn a_recomputed_checksum_does_not_let_an_invalid_value_in() {
+    let bytes = running_state();
+    let at = tail(bytes.len());
+    type Change = Box<dyn Fn(&mut Vec<u8>)>;
+    let cases: Vec<(&str, Change, &str)> = vec![
+        (
+            "impact counter u64::MAX",
+            Box::new(move |b| b[at.impacts..at.impacts + 8].copy_from_slice(&u64::MAX.to_le_bytes())),
+            "impact counter",
+        ),
+        (
+            "FMI state StepCanceled",
+            Box::new(|b| b[10..12].copy_from_slice(&(1u16 << 5).to_le_bytes())),
+            "invalid FMI state",
+        ),
+        (
+            "FMI state Error",
+            Box::new(|b| b[10..12].copy_from_slice(&(1u16 << 7).to_le_bytes())),
+            "invalid FMI state",
+        ),
+        (
+            "FMI state of two bits",
+            Box::new(|b| b[10..12].copy_from_slice(&6u16.to_le_bytes())),
+            "invalid FMI state",
+        ),
+        ("step size 0", Box::new(move |b| put_f64(b, at.h, 0.0)), "controller"),
+        (
+            "step size beyond h_max",
+            Box::new(move |b| put_f64(b, at.h, 1e6)),
+            "controller",
+        ),
+        (
+            "error estimate 5",
+            Box::new(move |b| put_f64(b, at.err_prev, 5.0)),
+            "controller",
+        ),
+        ("a side of 0.5", Box::new(move |b| put_f64(b, at.signs, 0.5)), "side"),
+        (
+            "a coordinate of 1e300",
+            Box::new(move |b| put_f64(b, at.y, 1e300)),
+            "divergence bound",
+        ),
+        (
+            "a NaN velocity",
+            Box::new(move |b| put_f64(b, at.y + 8 * 9, f64::NAN)),
+            "NaN",
+        ),
+        (
+            "tau off the SI time",
+            Box::new(move |b| {
+                let v = get_f64(b, at.tau);
+                put_f64(b, at.tau, v + 1.0)
+            }),
+            "dimensionless time",
+        ),
+        (
+            "start after the time",
+            Box::new(move |b| put_f64(b, at.t_start, 1.0)),
+            "times",
+        ),
+    ];
+    for (what, change, reason) in cases {
+        let mut bad = bytes.clone();
+        change(&mut bad);
+        reseal(&mut bad);
+        match instance().deserialize(&bad) {
+            Ok(_) => panic!("{what}: accepted"),
+            Err(s) => assert_eq!(s, Status::Error, "{what}"),
+        }
+        // The reason is logged: check it through an instance with a logger.
+        let (mut i, log) = logged_instance();
+        assert!(i.deserialize(&bad).is_err());
+        let message = log.lock().unwrap().clone();
+        assert!(message.contains(reason), "{what}: {message}");
+    }
+}
+
+/// SplitMix64, for reproducible mutations.
+fn splitmix(x: &mut u64) -> u64 {
+    *x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *x;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+#[test]
+fn a_mutated_state_that_is_accepted_runs_like_any_valid_state() {
+    let bytes = running_state();
+    let reals: Vec<u32> = variables()
+        .iter()
+        .filter(|v| v.kind == Kind::Real)
+        .map(|v| v.value_reference)
+        .collect();
+    let outputs: Vec<u32> = variables()
+        .iter()
+        .filter(|v| v.kind == Kind::Real && v.causality == Causality::Output)
+        .map(|v| v.value_reference)
+        .collect();
+    let mut seed = 8u64;
+    let mut accepted = 0;
+    for _ in 0..2000 {
+        let mut bad = bytes.clone();
+        for _ in 0..1 + splitmix(&mut seed) % 4 {
+            let at = 20 + (splitmix(&mut seed) as usize) % (bad.len() - 28);
+            bad[at] ^= 1 << (splitmix(&mut seed) % 8);
+        }
+        reseal(&mut bad);
+        let (mut i, log) = logged_instance();
+        let Ok(snap) = i.deserialize(&bad) else { continue };
+        accepted += 1;
+        let restored = i.set_fmu_state(&snap);
+        assert!(matches!(restored, Status::Ok | Status::Warning), "{restored:?}");
+        let mut values = vec![0.0; reals.len()];
+        assert_eq!(i.get_real(&reals, &mut values), Status::Ok);
+        assert!(
+            values.iter().all(|v| v.is_finite()),
+            "a non-finite value from an accepted state"
+        );
+        if i.state() == st::STEP_COMPLETE {
+            let time = match i.get_status(wormgear::fmi::instance::Func::GetRealStatus, 2) {
+                Ok(wormgear::fmi::instance::StatusValue::Real(t)) => t,
+                other => panic!("{other:?}"),
+            };
+            let s = i.do_step(time, 1e-4);
+            assert!(
+                matches!(s, Status::Ok | Status::Discard),
+                "{s:?}: {}",
+                log.lock().unwrap()
+            );
+            let mut out = vec![0.0; outputs.len()];
+            assert_eq!(i.get_real(&outputs, &mut out), Status::Ok);
+            assert!(out.iter().all(|v| v.is_finite()));
+            // The work stays within the step budget of a valid state (1e5 steps per forcing
+            // period of the interval, at most 12 derivative evaluations a step).
+            let (_, stats) = i.slave().solver_stats().expect("running");
+            assert!(stats.rhs_evals < 2_500_000, "{} evaluations", stats.rhs_evals);
+        }
+    }
+    eprintln!("{accepted} of 2000 mutated states accepted, each restored and stepped");
+    // Most one-bit changes of a double stay valid numbers: some must be accepted, or this
+    // test would test nothing.
+    assert!(accepted > 100, "only {accepted} of 2000 mutations accepted");
+}
+
+#[test]
+fn free_instance_frees_the_fmu_states_it_still_holds() {
+    let guid = std::ffi::CString::new(wormgear::fmi::xml::guid()).unwrap();
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    // SAFETY: valid strings and a callback struct that outlives the instance.
+    let c: fmi2Component =
+        unsafe { fmi2Instantiate(c"held".as_ptr(), 1, guid.as_ptr(), c"".as_ptr(), &callbacks, 0, 0) };
+    assert!(!c.is_null());
+    assert_eq!(fmi2EnterInitializationMode(c), 0);
+    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    let mut held: [fmi2FMUstate; 3] = [std::ptr::null_mut(); 3];
+    for s in &mut held {
+        // SAFETY: a live instance and a writable slot holding NULL.
+        assert_eq!(unsafe { fmi2GetFMUstate(c, s) }, 0);
+    }
+    assert_eq!(fmu_states_of(c), 3);
+    // SAFETY: the live instance, freed once.
+    unsafe { fmi2FreeInstance(c) };
+    assert_eq!(
+        fmu_states_of(c),
+        0,
+        "the states held by a freed instance are freed with it"
+    );
+}

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# valgrind memcheck on the C and C++ examples, the bad-calls test (which frees an instance
+# still holding FMU states) and a fixed fuzz seed: any memory error or definite leak fails.
+# Needs the release library and fmi-fuzz (.ci/test.sh builds both before calling this).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+TARGET="${CARGO_TARGET_DIR:-target}/release"
+OUT="$(mktemp -d)"
+trap 'rm -rf "$OUT"' EXIT
+LINK=(-L"$TARGET" -lwormgear -Wl,-rpath,"$(cd "$TARGET" && pwd)" -lm)
+VALGRIND=(valgrind --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite
+          --show-leak-kinds=definite)
+GUID="$(grep -o 'guid="[^"]*"' modelDescription.xml | head -1 | cut -d'"' -f2)"
+
+cc -std=c11 -g -Iinclude examples/c/cosim.c "${LINK[@]}" -o "$OUT/cosim"
+c++ -std=c++17 -g -Iinclude examples/cpp/native.cpp "${LINK[@]}" -o "$OUT/native"
+cc -std=c11 -g -Iinclude tests/c/bad_calls.c "${LINK[@]}" -o "$OUT/bad_calls"
+
+run() {
+    local name="$1"
+    shift
+    if ! "${VALGRIND[@]}" "$@" >"$OUT/$name.log" 2>&1; then
+        cat "$OUT/$name.log" >&2
+        echo "valgrind: $name failed (memory error, definite leak or a failed check)" >&2
+        exit 1
+    fi
+    echo "valgrind: $name: 0 errors, 0 definite leaks"
+}
+run cosim "$OUT/cosim" modelDescription.xml
+run native "$OUT/native"
+run bad_calls "$OUT/bad_calls" "$GUID"
+# Under valgrind a call runs ~50 times slower: the per-call CPU budget is widened to match.
+run fuzz "$TARGET/fmi-fuzz" --seed 1 --sequences 60 --budget-ms 120000
