@@ -11,19 +11,14 @@ use wormgear::fmi::ffi::{
     fmi2FreeInstance, fmi2GetFMUstate, fmi2Instantiate, fmu_states_of,
 };
 use wormgear::fmi::instance::{Instance, LogSink, Status, st};
+use wormgear::fmi::state::checksum;
 use wormgear::fmi::variables::{Causality, Kind, variables};
 use wormgear::model::{EVENT_COUNT, STATE_DIM};
-
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3)
-    })
-}
 
 /// Recomputes the trailing checksum after a change.
 fn reseal(bytes: &mut [u8]) {
     let body = bytes.len() - 8;
-    let sum = fnv1a(&bytes[..body]).to_le_bytes();
+    let sum = checksum(&bytes[..body]).to_le_bytes();
     bytes[body..].copy_from_slice(&sum);
 }
 

@@ -21,6 +21,7 @@ use crate::table::{After, State, Table};
 use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
 use std::time::Duration;
 use wormgear::fmi::ffi::*;
+use wormgear::fmi::state::checksum;
 use wormgear::fmi::variables::{self, Causality, Kind, Variability, Variable};
 
 const OK: i32 = 0;
@@ -199,13 +200,6 @@ fn thread_cpu_time() -> Duration {
     let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
     assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
     Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
-}
-
-/// FNV-1a 64, as the serialized state's checksum (src/fmi/state.rs documents the format).
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3)
-    })
 }
 
 /// A serialized state without its FMI-state field (bytes 10-11) and checksum (last 8).
@@ -1290,7 +1284,7 @@ impl<'a> Sequence<'a> {
         if s == OK && valid {
             buf.truncate(size);
             let body = buf.len() - 8;
-            if buf[..8] != *b"WRMGEAR\0" || fnv1a(&buf[..body]).to_le_bytes() != buf[body..] {
+            if buf[..8] != *b"WRMGEAR\0" || checksum(&buf[..body]).to_le_bytes() != buf[body..] {
                 o.problem = Some("the serialized state has a bad magic or checksum".into());
             } else if header_state(&buf) != held.map(|h| h.saved_in) {
                 o.problem = Some(format!(
@@ -1324,7 +1318,7 @@ impl<'a> Sequence<'a> {
                 }
                 if self.input.percent(80) {
                     let body = bytes.len() - 8;
-                    let sum = fnv1a(&bytes[..body]).to_le_bytes();
+                    let sum = checksum(&bytes[..body]).to_le_bytes();
                     bytes[body..].copy_from_slice(&sum);
                 } else {
                     mutation = "bytes flipped";
@@ -1343,7 +1337,7 @@ impl<'a> Sequence<'a> {
                 let bit: u16 = 1 << self.input.below(10);
                 bytes[10..12].copy_from_slice(&bit.to_le_bytes());
                 let body = bytes.len() - 8;
-                let sum = fnv1a(&bytes[..body]).to_le_bytes();
+                let sum = checksum(&bytes[..body]).to_le_bytes();
                 bytes[body..].copy_from_slice(&sum);
             }
             _ => {

@@ -34,10 +34,9 @@ pub struct Snapshot {
     pub slave: Slave,
 }
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01B3)
-    })
+/// The checksum of a serialized state: FNV-1a 64 of every byte before it.
+pub fn checksum(body: &[u8]) -> u64 {
+    super::xml::fnv1a(super::xml::FNV_OFFSET, body)
 }
 
 struct Writer(Vec<u8>);
@@ -340,7 +339,7 @@ pub fn serialize(s: &Snapshot) -> Vec<u8> {
     w.0.extend_from_slice(&s.fmi_state.to_le_bytes());
     w.u64(payload.0.len() as u64);
     w.0.extend_from_slice(&payload.0);
-    let sum = fnv1a(&w.0);
+    let sum = checksum(&w.0);
     w.u64(sum);
     w.0
 }
@@ -368,7 +367,7 @@ pub fn deserialize(bytes: &[u8], valid_state: impl Fn(u16) -> bool) -> R<Snapsho
             "the serialized state is truncated or padded ({len} payload bytes declared)"
         ));
     }
-    if fnv1a(body).to_le_bytes() != sum {
+    if checksum(body).to_le_bytes() != sum {
         return Err("the serialized state is corrupted (checksum mismatch)".into());
     }
     if !valid_state(fmi_state) {

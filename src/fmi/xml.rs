@@ -183,12 +183,16 @@ fn scalar_variable(v: &Variable) -> String {
     )
 }
 
-/// FNV-1a, 64 bit.
-fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
+/// FNV-1a, 64 bit, from `seed` (the standard offset basis is [`FNV_OFFSET`]): the one hash
+/// of the crate, for the GUID and the FMU-state checksum.
+pub fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
     bytes
         .iter()
         .fold(seed, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01B3))
 }
+
+/// The FNV-1a 64 offset basis.
+pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// The GUID: a hash of the model description itself, so that any change to the variable
 /// table gives a new GUID and stale binaries refuse a newer description.
@@ -196,7 +200,7 @@ pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
     GUID.get_or_init(|| {
         let b = body("{GUID}");
-        let h1 = fnv1a(0xcbf2_9ce4_8422_2325, b.as_bytes());
+        let h1 = fnv1a(FNV_OFFSET, b.as_bytes());
         let h2 = fnv1a(0x8422_2325_cbf2_9ce4, b.as_bytes());
         format!(
             "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
