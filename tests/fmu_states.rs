@@ -187,6 +187,40 @@ fn a_recomputed_checksum_does_not_let_an_invalid_value_in() {
     }
 }
 
+#[test]
+fn every_state_the_fmu_saves_deserializes_even_with_a_proposed_step_above_h_max() {
+    // Found by the fuzzer: at a loose tolerance the step size proposed for the next step
+    // (clamped to h_max only when taken) exceeded h_max, and the deserializer refused the
+    // FMU's own state.
+    let vr = |name: &str| variables().iter().find(|v| v.name == name).unwrap().value_reference;
+    let mut i = instance();
+    assert_eq!(i.setup_experiment(Some(7.755250312128116e-4), 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    let set = [
+        vr("load_torque_fluctuation"),
+        vr("transmission_error_amplitude"),
+        vr("wheel_torsional_damping_ratio"),
+    ];
+    assert_eq!(i.set_real(&set, &[1.1905445225154235e-3, 2e-5, 1e-300]), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    let set = [vr("mesh_damping_ratio"), vr("transmission_error_phase")];
+    assert_eq!(
+        i.set_real(&set, &[5.881737172603607e-2, 1.3006172140594572]),
+        Status::Ok
+    );
+    assert_eq!(i.do_step(0.0, 1.0940943336619898e-6), Status::Ok);
+    assert_eq!(i.do_step(1.0940943336619898e-6, 4.163943081280085e-5), Status::Ok);
+    let bytes = Instance::serialize(&i.get_fmu_state().unwrap());
+    let at = tail(bytes.len());
+    let h_max = 0.1 * std::f64::consts::TAU / 1.2; // a tenth of the forcing period at ω = 1.2
+    assert!(
+        get_f64(&bytes, at.h) > h_max,
+        "the case this test is about: h {}",
+        get_f64(&bytes, at.h)
+    );
+    assert!(instance().deserialize(&bytes).is_ok());
+}
+
 /// SplitMix64, for reproducible mutations.
 fn splitmix(x: &mut u64) -> u64 {
     *x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);

@@ -17,7 +17,7 @@
 use super::slave::{Slave, SolverSettings};
 use crate::model::STATE_DIM;
 use crate::ode::SolverSnapshot;
-use crate::ode::controller::{ControllerState, ERR_PREV_FLOOR};
+use crate::ode::controller::{ControllerState, ERR_PREV_FLOOR, MAX_GROWTH};
 use crate::params::{Formulation, PARAMETERS, Params};
 use crate::sim::{ImpactCount, SimSnapshot};
 use crate::stepper::MAX_TAU;
@@ -244,8 +244,10 @@ fn read_payload(r: &mut Reader) -> R<Slave> {
         };
         let state_ok = y.iter().all(|v| v.abs() <= opts.divergence_bound);
         let h_max = opts.h_max(sp.groups().map_err(|e| e.to_string())?.omega);
+        // h is the size proposed for the next step: clamped to h_max only when taken, it may
+        // exceed it by the controller's growth limit.
         let controller_ok =
-            h > 0.0 && h <= h_max * (1.0 + 1e-12) && (ERR_PREV_FLOOR..=1.0).contains(&controller.err_prev);
+            h > 0.0 && h <= h_max * MAX_GROWTH * (1.0 + 1e-12) && (ERR_PREV_FLOOR..=1.0).contains(&controller.err_prev);
         let signs_ok = g_sign.iter().all(|s| *s == 1.0 || *s == -1.0);
         let phase_ok = phase_anchor.0.abs() <= 1e15;
         let checks = [

@@ -41,9 +41,10 @@ struct Common {
     /// Absolute tolerance (units of b_c; default: rtol / 100).
     #[arg(long, global = true)]
     atol: Option<f64>,
-    /// The Runge-Kutta pair: auto (DOP853 below rtol 3e-9, where it is cheaper; else
-    /// Dormand-Prince 5(4)), dopri5 or dop853.
-    #[arg(long, global = true, default_value = "auto", value_parser = ["auto", "dopri5", "dop853"])]
+    /// The Runge-Kutta pair: auto, dopri5 or dop853 (the help text states the switch point
+    /// from the constant itself).
+    #[arg(long, global = true, default_value = "auto", value_parser = ["auto", "dopri5", "dop853"],
+          help = format!("The Runge-Kutta pair: auto (DOP853 below rtol {:e}, where it is cheaper; else Dormand-Prince 5(4)), dopri5 or dop853", wormgear::sim::DOP853_BELOW_RTOL))]
     method: String,
 }
 
