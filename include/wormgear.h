@@ -161,7 +161,7 @@ typedef struct {
 } WgSolverOptions;
 
 /**
- * Outputs in SI units (the FMU's outputs).
+ * Outputs in SI units at the model's current time.
  */
 typedef struct {
   /**
@@ -169,41 +169,50 @@ typedef struct {
    */
   double time;
   /**
-   * Dynamic mesh deflection (m) and its dimensionless value xn.
+   * Dynamic mesh deflection Xn (m) and its dimensionless value xn = Xn / b_c.
    */
   double mesh_deflection;
   double xn;
+  /**
+   * dxn/dτ (dimensionless).
+   */
   double xn_dot;
   /**
-   * Dynamic mesh force (N), dynamic factor, static mesh force (N).
+   * Dynamic mesh force Fm (N).
    */
   double mesh_force;
+  /**
+   * Fm over the static (mean load path) mesh force; 0 when that is 0.
+   */
   double dynamic_factor;
+  /**
+   * Static mesh force of the mean load path (N).
+   */
   double static_mesh_force;
   /**
    * Support forces (N): worm x, y, z, wheel x, y, z.
    */
   double support_forces[6];
   /**
-   * Displacements (m) and velocities (m/s), same order.
+   * Translational displacements (m) and velocities (m/s), same order.
    */
   double displacements[6];
   double velocities[6];
   /**
-   * Vibratory rotations (rad) and rates (rad/s): worm, wheel.
+   * Vibratory rotations (rad) and their rates (rad/s): worm, wheel.
    */
   double rotations[2];
   double rotation_rates[2];
   /**
-   * Dimensionless mesh frequency.
+   * Dimensionless mesh frequency ω.
    */
   double omega;
   /**
-   * 1 drive side, 0 separated, -1 back side.
+   * Flank contact: 1 drive side, 0 separated, -1 back side.
    */
   int32_t contact_state;
   /**
-   * Impacts since the start.
+   * Impacts (entries into flank contact, both sides) since the start.
    */
   uint64_t impact_count;
 } WgOutputs;

@@ -145,35 +145,9 @@ pub struct WgSolverOptions {
     pub max_step: f64,
 }
 
-/// Outputs in SI units (the FMU's outputs).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WgOutputs {
-    /// Time (s).
-    pub time: f64,
-    /// Dynamic mesh deflection (m) and its dimensionless value xn.
-    pub mesh_deflection: f64,
-    pub xn: f64,
-    pub xn_dot: f64,
-    /// Dynamic mesh force (N), dynamic factor, static mesh force (N).
-    pub mesh_force: f64,
-    pub dynamic_factor: f64,
-    pub static_mesh_force: f64,
-    /// Support forces (N): worm x, y, z, wheel x, y, z.
-    pub support_forces: [f64; 6],
-    /// Displacements (m) and velocities (m/s), same order.
-    pub displacements: [f64; 6],
-    pub velocities: [f64; 6],
-    /// Vibratory rotations (rad) and rates (rad/s): worm, wheel.
-    pub rotations: [f64; 2],
-    pub rotation_rates: [f64; 2],
-    /// Dimensionless mesh frequency.
-    pub omega: f64,
-    /// 1 drive side, 0 separated, -1 back side.
-    pub contact_state: i32,
-    /// Impacts since the start.
-    pub impact_count: u64,
-}
+/// The outputs in SI units (the C struct `WgOutputs`: cbindgen.toml renames [`SiOutputs`],
+/// declared once in src/outputs.rs).
+pub use crate::outputs::{SiOutputs, SiOutputs as WgOutputs};
 
 /// Summary of one bifurcation point.
 #[repr(C)]
@@ -371,30 +345,13 @@ pub unsafe extern "C" fn wg_model_step(model: *mut WgModel, dt: f64) -> WgStatus
 /// # Safety
 /// `model` as in `wg_model_step`; `out` NULL or pointing to a writable `WgOutputs`.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn wg_model_outputs(model: *const WgModel, out: *mut WgOutputs) -> WgStatus {
+pub unsafe extern "C" fn wg_model_outputs(model: *const WgModel, out: *mut SiOutputs) -> WgStatus {
     boundary("wg_model_outputs", || {
         // SAFETY: non-null pointers from wg_model_new / the caller (the API contract).
         let (Some(m), Some(out)) = (unsafe { model.as_ref() }, unsafe { out.as_mut() }) else {
             return null(if model.is_null() { "model" } else { "out" });
         };
-        let o = m.stepper.outputs();
-        *out = WgOutputs {
-            time: o.time,
-            mesh_deflection: o.mesh_deflection,
-            xn: o.xn,
-            xn_dot: o.xn_dot,
-            mesh_force: o.mesh_force,
-            dynamic_factor: o.dynamic_factor,
-            static_mesh_force: o.static_mesh_force,
-            support_forces: o.support_forces,
-            displacements: o.displacements,
-            velocities: o.velocities,
-            rotations: o.rotations,
-            rotation_rates: o.rotation_rates,
-            omega: o.omega,
-            contact_state: o.contact.code(),
-            impact_count: o.impacts,
-        };
+        *out = m.stepper.outputs();
         WgStatus::Ok
     })
 }

@@ -28,6 +28,7 @@ mod ffi_toolkit;
 pub mod fmi;
 pub mod model;
 pub mod ode;
+pub mod outputs;
 pub mod params;
 pub mod sim;
 pub mod stepper;

@@ -97,6 +97,8 @@ impl Rule {
 /// One row of the parameter table.
 #[derive(Clone, Copy, Debug)]
 pub struct ParamSpec {
+    /// Stable identifier: never reused or renumbered (the FMU's value reference).
+    pub id: u32,
     /// Name used by the API, the CLI and the FMU.
     pub name: &'static str,
     /// Symbol in docs/model.md.
@@ -111,7 +113,7 @@ pub struct ParamSpec {
 }
 
 macro_rules! parameter_table {
-    ($( $field:ident, $sym:literal, $unit:literal, $default:expr, $rule:ident, $desc:literal; )*) => {
+    ($( $id:literal $field:ident, $sym:literal, $unit:literal, $default:expr, $rule:ident, $desc:literal; )*) => {
         /// SI parameters of the worm-gear pair. Build with `Params::default()` and change
         /// fields, or use [`Params::set`] by name; [`Params::validate`] checks every field.
         #[derive(Clone, Debug, PartialEq)]
@@ -130,6 +132,7 @@ macro_rules! parameter_table {
         /// The parameter table: one row per SI parameter, in a stable order.
         pub static PARAMETERS: &[ParamSpec] = &[
             $( ParamSpec {
+                id: $id,
                 name: stringify!($field),
                 symbol: $sym,
                 unit: $unit,
@@ -143,43 +146,47 @@ macro_rules! parameter_table {
     };
 }
 
+// Each row: the stable id (the FMU's value reference: append new rows with new ids, never
+// renumber), the field, its symbol in docs/model.md, the SI unit, the default, the rule and
+// the description.
+
 /// Default worm speed: the one that puts the seed's ω = 1.2 on the defaults,
 /// Ω = z1 · speed = 1.2 · sqrt(Km / M1).
 pub const DEFAULT_WORM_SPEED: f64 = 16329.93161855452;
 
 parameter_table! {
-    characteristic_length, "b_c", "m", 1e-4, Positive, "Characteristic length b_c that makes displacements dimensionless";
-    backlash, "B", "m", 1e-4, NonNegative, "Half-width B of the mesh backlash (dead zone of the mesh spring)";
-    support_clearance, "Bj", "m", 1e-4, NonNegative, "Half-width Bj of the radial/axial clearance of every support";
-    input_torque, "Tg", "N.m", 300.0, Finite, "Input torque Tg on the worm";
-    load_torque, "Te", "N.m", 3700.0, Finite, "Load torque Te on the wheel, positive when it resists; static balance is Tg z2/z1 = 3700 N.m";
-    load_torque_fluctuation, "eps_e", "1", 0.0, Finite, "Relative fluctuation eps_e of the load torque, Te (1 + eps_e cos(omega tau))";
-    transmission_error_amplitude, "Em", "m", 2e-5, NonNegative, "Amplitude Em of the comprehensive transmission error";
-    transmission_error_phase, "psi1", "rad", 0.0, Finite, "Phase psi1 of the transmission error";
-    mesh_stiffness, "Km", "N/m", 2e9, Positive, "Mean mesh stiffness Km";
-    mesh_stiffness_fluctuation, "ka", "1", 0.2, UnitFraction, "Relative fluctuation ka of the mesh stiffness, Km (1 + ka cos(Omega t + phi1))";
-    mesh_stiffness_phase, "phi1", "rad", 0.0, Finite, "Phase phi1 of the mesh stiffness fluctuation";
-    mesh_damping_ratio, "xi_p", "1", 0.08, NonNegative, "Mesh damping ratio xi_p = Cn / (2 M1 omega_n)";
-    normal_module, "m_n", "m", 0.004, Positive, "Normal module of the gear pair";
-    worm_threads, "z1", "1", 3.0, Count, "Number of worm threads (starts) z1";
-    wheel_teeth, "z2", "1", 37.0, Count, "Number of wheel teeth z2";
-    worm_pitch_diameter, "d1", "m", 0.044, Positive, "Worm pitch diameter d1 (R1 = d1/2, lead angle beta = atan(z1 m / d1))";
-    normal_pressure_angle, "alpha_n", "rad", 0.3490658503988659, AcuteAngle, "Normal pressure angle alpha_n (20 deg)";
-    worm_mass, "M1", "kg", 1.2, Positive, "Worm mass M1";
-    worm_inertia, "I1", "kg.m2", 2.9e-4, Positive, "Worm polar moment of inertia I1";
-    wheel_mass, "M2", "kg", 5.9, Positive, "Wheel mass M2";
-    wheel_inertia, "I2", "kg.m2", 0.016, Positive, "Wheel polar moment of inertia I2";
-    worm_support_stiffness_x, "Kx1", "N/m", 1e8, Positive, "Worm support stiffness along x";
-    worm_support_stiffness_y, "Ky1", "N/m", 1e8, Positive, "Worm support stiffness along y";
-    worm_support_stiffness_z, "Kz1", "N/m", 1e8, Positive, "Worm support stiffness along z (axial)";
-    wheel_support_stiffness_x, "Kx2", "N/m", 1e8, Positive, "Wheel support stiffness along x (axial)";
-    wheel_support_stiffness_y, "Ky2", "N/m", 1e8, Positive, "Wheel support stiffness along y";
-    wheel_support_stiffness_z, "Kz2", "N/m", 1e8, Positive, "Wheel support stiffness along z";
-    support_damping_ratio, "zeta", "1", 0.05, NonNegative, "Damping ratio zeta of every support mode, C = 2 zeta sqrt(K M)";
-    worm_torsional_damping_ratio, "xi_7", "1", 0.05, NonNegative, "Worm torsional damping ratio xi_7 = C_theta1 / (2 I1 omega_n)";
-    wheel_torsional_damping_ratio, "xi_8", "1", 0.05, NonNegative, "Wheel torsional damping ratio xi_8 = C_theta2 / (2 I2 omega_n)";
-    natural_frequency, "omega_n", "rad/s", 0.0, NonNegative, "Reference frequency omega_n of the time scale; 0 means sqrt(Km / M1)";
-    worm_speed, "n1", "rad/s", DEFAULT_WORM_SPEED, Finite, "Worm shaft speed; the mesh frequency is Omega = z1 * speed";
+    1 characteristic_length, "b_c", "m", 1e-4, Positive, "Characteristic length b_c that makes displacements dimensionless";
+    2 backlash, "B", "m", 1e-4, NonNegative, "Half-width B of the mesh backlash (dead zone of the mesh spring)";
+    3 support_clearance, "Bj", "m", 1e-4, NonNegative, "Half-width Bj of the radial/axial clearance of every support";
+    4 input_torque, "Tg", "N.m", 300.0, Finite, "Input torque Tg on the worm";
+    5 load_torque, "Te", "N.m", 3700.0, Finite, "Load torque Te on the wheel, positive when it resists; static balance is Tg z2/z1 = 3700 N.m";
+    6 load_torque_fluctuation, "eps_e", "1", 0.0, Finite, "Relative fluctuation eps_e of the load torque, Te (1 + eps_e cos(omega tau))";
+    7 transmission_error_amplitude, "Em", "m", 2e-5, NonNegative, "Amplitude Em of the comprehensive transmission error";
+    8 transmission_error_phase, "psi1", "rad", 0.0, Finite, "Phase psi1 of the transmission error";
+    9 mesh_stiffness, "Km", "N/m", 2e9, Positive, "Mean mesh stiffness Km";
+    10 mesh_stiffness_fluctuation, "ka", "1", 0.2, UnitFraction, "Relative fluctuation ka of the mesh stiffness, Km (1 + ka cos(Omega t + phi1))";
+    11 mesh_stiffness_phase, "phi1", "rad", 0.0, Finite, "Phase phi1 of the mesh stiffness fluctuation";
+    12 mesh_damping_ratio, "xi_p", "1", 0.08, NonNegative, "Mesh damping ratio xi_p = Cn / (2 M1 omega_n)";
+    13 normal_module, "m_n", "m", 0.004, Positive, "Normal module of the gear pair";
+    14 worm_threads, "z1", "1", 3.0, Count, "Number of worm threads (starts) z1";
+    15 wheel_teeth, "z2", "1", 37.0, Count, "Number of wheel teeth z2";
+    16 worm_pitch_diameter, "d1", "m", 0.044, Positive, "Worm pitch diameter d1 (R1 = d1/2, lead angle beta = atan(z1 m / d1))";
+    17 normal_pressure_angle, "alpha_n", "rad", 0.3490658503988659, AcuteAngle, "Normal pressure angle alpha_n (20 deg)";
+    18 worm_mass, "M1", "kg", 1.2, Positive, "Worm mass M1";
+    19 worm_inertia, "I1", "kg.m2", 2.9e-4, Positive, "Worm polar moment of inertia I1";
+    20 wheel_mass, "M2", "kg", 5.9, Positive, "Wheel mass M2";
+    21 wheel_inertia, "I2", "kg.m2", 0.016, Positive, "Wheel polar moment of inertia I2";
+    22 worm_support_stiffness_x, "Kx1", "N/m", 1e8, Positive, "Worm support stiffness along x";
+    23 worm_support_stiffness_y, "Ky1", "N/m", 1e8, Positive, "Worm support stiffness along y";
+    24 worm_support_stiffness_z, "Kz1", "N/m", 1e8, Positive, "Worm support stiffness along z (axial)";
+    25 wheel_support_stiffness_x, "Kx2", "N/m", 1e8, Positive, "Wheel support stiffness along x (axial)";
+    26 wheel_support_stiffness_y, "Ky2", "N/m", 1e8, Positive, "Wheel support stiffness along y";
+    27 wheel_support_stiffness_z, "Kz2", "N/m", 1e8, Positive, "Wheel support stiffness along z";
+    28 support_damping_ratio, "zeta", "1", 0.05, NonNegative, "Damping ratio zeta of every support mode, C = 2 zeta sqrt(K M)";
+    29 worm_torsional_damping_ratio, "xi_7", "1", 0.05, NonNegative, "Worm torsional damping ratio xi_7 = C_theta1 / (2 I1 omega_n)";
+    30 wheel_torsional_damping_ratio, "xi_8", "1", 0.05, NonNegative, "Wheel torsional damping ratio xi_8 = C_theta2 / (2 I2 omega_n)";
+    31 natural_frequency, "omega_n", "rad/s", 0.0, NonNegative, "Reference frequency omega_n of the time scale; 0 means sqrt(Km / M1)";
+    32 worm_speed, "n1", "rad/s", DEFAULT_WORM_SPEED, Finite, "Worm shaft speed; the mesh frequency is Omega = z1 * speed";
 }
 
 impl Params {

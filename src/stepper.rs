@@ -4,43 +4,14 @@
 //! start time. Inputs (torques, speed) are held constant over each step (zero-order hold).
 
 use crate::error::{Error, Result};
-use crate::model::{Contact, State};
+use crate::model::State;
+pub use crate::outputs::SiOutputs;
 use crate::params::Params;
 use crate::sim::{ContactEvent, SimOptions, SimSnapshot, Simulation};
 
 /// The latest dimensionless time a stepper goes to: beyond it the mesh phase ω τ, a double,
 /// resolves less than about 1e-4 rad (280 days at the defaults' ω_n).
 pub const MAX_TAU: f64 = 1e12;
-
-/// Outputs in SI units at the stepper's current time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SiOutputs {
-    pub time: f64,
-    /// Dynamic mesh deflection Xn (m) and its dimensionless value xn = Xn / b_c.
-    pub mesh_deflection: f64,
-    pub xn: f64,
-    /// dxn/dτ (dimensionless).
-    pub xn_dot: f64,
-    /// Dynamic mesh force Fm (N).
-    pub mesh_force: f64,
-    /// Fm over the static (mean load path) mesh force; 0 when that is 0.
-    pub dynamic_factor: f64,
-    /// Static mesh force of the mean load path (N).
-    pub static_mesh_force: f64,
-    /// Support forces (N): worm x, y, z, wheel x, y, z.
-    pub support_forces: [f64; 6],
-    /// Translational displacements (m) and velocities (m/s), same order.
-    pub displacements: [f64; 6],
-    pub velocities: [f64; 6],
-    /// Vibratory rotations (rad) and their rates (rad/s): worm, wheel.
-    pub rotations: [f64; 2],
-    pub rotation_rates: [f64; 2],
-    pub contact: Contact,
-    /// Impacts (entries into flank contact, both sides) since the start.
-    pub impacts: u64,
-    /// Dimensionless mesh frequency ω.
-    pub omega: f64,
-}
 
 /// Continuation state of a [`Stepper`].
 #[derive(Clone, Debug, PartialEq)]
@@ -172,9 +143,9 @@ impl Stepper {
             velocities: si.velocities,
             rotations: si.rotations,
             rotation_rates: si.rotation_rates,
-            contact: o.contact,
-            impacts: self.sim.impacts().total(),
             omega: g.omega,
+            contact_state: o.contact.code(),
+            impact_count: self.sim.impacts().total(),
         }
     }
 

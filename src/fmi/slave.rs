@@ -5,9 +5,10 @@
 use super::variables::{
     Binding, Causality, DEFAULT_ABSOLUTE_TOLERANCE, DEFAULT_RELATIVE_TOLERANCE, Kind, Variability, Variable, find,
 };
+use crate::outputs::{OUTPUTS, OutputValue, SiOutputs};
 use crate::params::{Formulation, PARAMETERS, Params};
 use crate::sim::{ContactEvent, SimOptions};
-use crate::stepper::{SiOutputs, Stepper};
+use crate::stepper::Stepper;
 
 /// Solver settings as the FMU exposes them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -249,7 +250,10 @@ impl Slave {
                 Binding::RelativeTolerance => self.solver.rtol,
                 Binding::AbsoluteTolerance => self.solver.atol,
                 Binding::MaxStep => self.solver.max_step,
-                Binding::Output(k) => k.real(o.as_ref().expect("outputs computed")).expect("real output"),
+                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
+                    OutputValue::Real(v) => v,
+                    other => unreachable!("a Real variable reads {other:?}"),
+                },
                 Binding::Formulation => unreachable!("formulation is an Integer"),
             };
         }
@@ -261,9 +265,10 @@ impl Slave {
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = match Self::variable(Kind::Integer, vr).binding {
                 Binding::Formulation => self.params.formulation.code(),
-                Binding::Output(k) => k
-                    .integer(o.as_ref().expect("outputs computed"))
-                    .expect("integer output"),
+                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
+                    OutputValue::Integer(v) => v,
+                    other => unreachable!("an Integer variable reads {other:?}"),
+                },
                 _ => unreachable!("only integer bindings have Integer kinds"),
             };
         }
@@ -275,9 +280,10 @@ impl Slave {
         let o = self.resolve(phase, Kind::Boolean, vrs)?;
         for (k, &vr) in vrs.iter().enumerate() {
             let value = match Self::variable(Kind::Boolean, vr).binding {
-                Binding::Output(out) => out
-                    .boolean(o.as_ref().expect("outputs computed"))
-                    .expect("boolean output"),
+                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
+                    OutputValue::Boolean(v) => v,
+                    other => unreachable!("a Boolean variable reads {other:?}"),
+                },
                 _ => unreachable!("only outputs are Boolean"),
             };
             write(k, value);

@@ -1,11 +1,12 @@
 //! The one definition of every FMU variable. Value-reference dispatch, the generated
 //! `modelDescription.xml`, its checks and the FMU documentation all read this table.
 
+use crate::outputs::{OUTPUTS, OutputType};
 use crate::params::{PARAMETERS, ParamSpec};
-use crate::stepper::SiOutputs;
+use std::collections::HashMap;
 use std::sync::OnceLock;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Kind {
     Real,
     Integer,
@@ -78,63 +79,8 @@ pub enum Binding {
     AbsoluteTolerance,
     /// Maximum internal step (s); 0 = a tenth of the forcing period.
     MaxStep,
-    Output(Output),
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Output {
-    MeshDeflection,
-    Xn,
-    XnDot,
-    MeshForce,
-    DynamicFactor,
-    StaticMeshForce,
-    SupportForce(usize),
-    Displacement(usize),
-    Velocity(usize),
-    Rotation(usize),
-    RotationRate(usize),
-    Omega,
-    ContactState,
-    ImpactCount,
-    InContact,
-}
-
-impl Output {
-    /// Real-valued outputs.
-    pub fn real(self, o: &SiOutputs) -> Option<f64> {
-        Some(match self {
-            Output::MeshDeflection => o.mesh_deflection,
-            Output::Xn => o.xn,
-            Output::XnDot => o.xn_dot,
-            Output::MeshForce => o.mesh_force,
-            Output::DynamicFactor => o.dynamic_factor,
-            Output::StaticMeshForce => o.static_mesh_force,
-            Output::SupportForce(i) => o.support_forces[i],
-            Output::Displacement(i) => o.displacements[i],
-            Output::Velocity(i) => o.velocities[i],
-            Output::Rotation(i) => o.rotations[i],
-            Output::RotationRate(i) => o.rotation_rates[i],
-            Output::Omega => o.omega,
-            _ => return None,
-        })
-    }
-
-    pub fn integer(self, o: &SiOutputs) -> Option<i32> {
-        match self {
-            Output::ContactState => Some(o.contact.code()),
-            // Saturates rather than wraps: an FMI Integer is 32-bit.
-            Output::ImpactCount => Some(o.impacts.min(i32::MAX as u64) as i32),
-            _ => None,
-        }
-    }
-
-    pub fn boolean(self, o: &SiOutputs) -> Option<bool> {
-        match self {
-            Output::InContact => Some(o.contact != crate::model::Contact::Separated),
-            _ => None,
-        }
-    }
+    /// Row of [`OUTPUTS`].
+    Output(usize),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -198,8 +144,7 @@ fn build() -> Vec<Variable> {
         let unit = unit_of(spec);
         v.push(Variable {
             name: spec.name.to_string(),
-            // Stable: parameter rows are only ever appended.
-            value_reference: 1 + i as u32,
+            value_reference: spec.id,
             kind: Kind::Real,
             causality: if input { Causality::Input } else { Causality::Parameter },
             variability: if input {
@@ -268,156 +213,25 @@ fn build() -> Vec<Variable> {
         "Largest internal step; 0 means a tenth of the forcing period",
         Binding::MaxStep,
     ));
-    let mut out = |name: String, vr, kind, unit: Option<&'static str>, desc: String, o| {
-        let variability = if kind == Kind::Real {
-            Variability::Continuous
-        } else {
-            Variability::Discrete
+    for (i, o) in OUTPUTS.iter().enumerate() {
+        let (kind, variability) = match o.output_type {
+            OutputType::Real => (Kind::Real, Variability::Continuous),
+            OutputType::Integer => (Kind::Integer, Variability::Discrete),
+            OutputType::Boolean => (Kind::Boolean, Variability::Discrete),
         };
         v.push(Variable {
-            name,
-            value_reference: vr,
+            name: o.name.to_string(),
+            value_reference: o.value_reference,
             kind,
             causality: Causality::Output,
             variability,
-            unit,
-            display_unit: display_unit_of(unit),
+            unit: o.unit,
+            display_unit: display_unit_of(o.unit),
             start: None,
-            description: desc,
-            binding: Binding::Output(o),
+            description: o.description.to_string(),
+            binding: Binding::Output(i),
         });
-    };
-    let r = Kind::Real;
-    out(
-        "mesh_deflection".into(),
-        100,
-        r,
-        Some("m"),
-        "Dynamic mesh deflection Xn along the line of action".into(),
-        Output::MeshDeflection,
-    );
-    out(
-        "xn".into(),
-        101,
-        r,
-        None,
-        "Dimensionless mesh deflection xn = Xn / b_c".into(),
-        Output::Xn,
-    );
-    out(
-        "xn_dot".into(),
-        102,
-        r,
-        None,
-        "Dimensionless mesh deflection rate dxn/dtau".into(),
-        Output::XnDot,
-    );
-    out(
-        "mesh_force".into(),
-        103,
-        r,
-        Some("N"),
-        "Dynamic mesh force Fm = Kn f(Xn) + Cn Xn'".into(),
-        Output::MeshForce,
-    );
-    out(
-        "dynamic_factor".into(),
-        104,
-        r,
-        None,
-        "Dynamic factor: mesh force over the static mesh force (0 when that is 0)".into(),
-        Output::DynamicFactor,
-    );
-    out(
-        "static_mesh_force".into(),
-        105,
-        r,
-        Some("N"),
-        "Static mesh force of the mean load path for the current torques".into(),
-        Output::StaticMeshForce,
-    );
-    let axes = ["worm_x", "worm_y", "worm_z", "wheel_x", "wheel_y", "wheel_z"];
-    for (i, a) in axes.iter().enumerate() {
-        let i32_ = i as u32;
-        out(
-            format!("support_force_{a}"),
-            110 + i32_,
-            r,
-            Some("N"),
-            format!(
-                "Support force on the {} (spring with clearance plus damper)",
-                a.replace('_', " ")
-            ),
-            Output::SupportForce(i),
-        );
-        out(
-            format!("displacement_{a}"),
-            120 + i32_,
-            r,
-            Some("m"),
-            format!("Translational displacement of the {}", a.replace('_', " ")),
-            Output::Displacement(i),
-        );
-        out(
-            format!("velocity_{a}"),
-            130 + i32_,
-            r,
-            Some("m/s"),
-            format!("Translational velocity of the {}", a.replace('_', " ")),
-            Output::Velocity(i),
-        );
     }
-    for (i, body) in ["worm", "wheel"].iter().enumerate() {
-        let i32_ = i as u32;
-        out(
-            format!("rotation_{body}"),
-            140 + i32_,
-            r,
-            Some("rad"),
-            format!("Vibratory rotation of the {body} about its nominal rotation"),
-            Output::Rotation(i),
-        );
-        out(
-            format!("rotation_rate_{body}"),
-            142 + i32_,
-            r,
-            Some("rad/s"),
-            format!("Vibratory rotation rate of the {body}"),
-            Output::RotationRate(i),
-        );
-    }
-    out(
-        "omega".into(),
-        150,
-        r,
-        None,
-        "Dimensionless mesh frequency omega = z1 speed / omega_n".into(),
-        Output::Omega,
-    );
-    out(
-        "contact_state".into(),
-        160,
-        Kind::Integer,
-        None,
-        "Flank contact: 1 drive side, 0 separated, -1 back side".into(),
-        Output::ContactState,
-    );
-    out(
-        "impact_count".into(),
-        161,
-        Kind::Integer,
-        None,
-        "Impacts (entries into flank contact, both sides) since the start".into(),
-        Output::ImpactCount,
-    );
-    out(
-        "in_contact".into(),
-        162,
-        Kind::Boolean,
-        None,
-        "True while the flanks are in contact (either side)".into(),
-        Output::InContact,
-    );
     v
 }
 
@@ -429,9 +243,18 @@ pub fn variables() -> &'static [Variable] {
 
 /// Looks a variable up by the API family (Real, Integer, Boolean) and value reference.
 pub fn find(api: Kind, vr: u32) -> Option<&'static Variable> {
-    variables()
-        .iter()
-        .find(|v| v.value_reference == vr && v.kind.api() == api)
+    static INDEX: OnceLock<HashMap<(Kind, u32), usize>> = OnceLock::new();
+    let index = INDEX.get_or_init(|| {
+        let all = variables();
+        let index: HashMap<_, _> = all
+            .iter()
+            .enumerate()
+            .map(|(i, v)| ((v.kind.api(), v.value_reference), i))
+            .collect();
+        assert_eq!(index.len(), all.len(), "a (type, value reference) pair is used twice");
+        index
+    });
+    index.get(&(api, vr)).map(|&i| &variables()[i])
 }
 
 /// The 1-based index of a variable in ModelVariables.

@@ -228,6 +228,8 @@ struct Md {
     model_name: String,
     #[serde(rename = "@guid")]
     guid: String,
+    #[serde(rename = "@version")]
+    version: Option<String>,
     #[serde(rename = "CoSimulation")]
     co_simulation: Cs,
     #[serde(rename = "LogCategories")]
@@ -330,6 +332,29 @@ struct Unknowns {
 struct Unknown {
     #[serde(rename = "@index")]
     index: usize,
+}
+
+/// A variable as a model description declares it: name, type element, value reference.
+pub type Declared = (String, &'static str, u32);
+
+/// The model version of a model description and every variable it declares.
+pub fn declared_variables(xml: &str) -> Result<(String, Vec<Declared>), String> {
+    let md: Md = serde_xml_rs::from_str(xml).map_err(|e| format!("cannot parse the model description: {e}"))?;
+    let vars = md
+        .model_variables
+        .vars
+        .iter()
+        .map(|sv| {
+            let ty = match (&sv.real, &sv.integer, &sv.boolean, &sv.enumeration) {
+                (Some(_), ..) => "Real",
+                (_, Some(_), ..) => "Integer",
+                (_, _, Some(_), _) => "Boolean",
+                _ => "Enumeration",
+            };
+            (sv.name.clone(), ty, sv.value_reference)
+        })
+        .collect();
+    Ok((md.version.unwrap_or_default(), vars))
 }
 
 /// Parses `xml` and lists every way it differs from the variable table (empty: identical).
