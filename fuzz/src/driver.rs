@@ -100,8 +100,12 @@ const PURE: [&str; 18] = [
 pub struct Config {
     /// Calls per sequence, at most (a sequence also ends when its bytes run out).
     pub max_calls: usize,
-    /// CPU time one call may take.
+    /// CPU time one call may take; fmi2DoStep gets [`Config::per_period_budget`] more per
+    /// period of the motion it is asked to simulate (a long interval is legal, and its work
+    /// grows with it).
     pub call_budget: Duration,
+    /// CPU time per forcing (or natural) period of a step's interval.
+    pub per_period_budget: Duration,
     /// Print every call as it is made.
     pub trace: bool,
 }
@@ -111,6 +115,7 @@ impl Default for Config {
         Config {
             max_calls: 60,
             call_budget: Duration::from_secs(2),
+            per_period_budget: Duration::from_micros(50),
             trace: false,
         }
     }
@@ -239,6 +244,8 @@ struct Outcome {
     problem: Option<String>,
     /// For the status getters: the fmi2StatusKind asked for.
     kind: i32,
+    /// For fmi2DoStep: the periods of motion in the interval (forcing or natural, the faster).
+    periods: f64,
 }
 
 impl Outcome {
@@ -251,6 +258,7 @@ impl Outcome {
             restored: None,
             problem: None,
             kind: -1,
+            periods: 0.0,
         }
     }
 }
@@ -541,10 +549,11 @@ impl<'a> Sequence<'a> {
             self.report.slowest = dt;
             self.report.slowest_call = line.clone();
         }
-        if dt > self.config.call_budget {
+        let budget = self.config.call_budget + self.config.per_period_budget.mul_f64(out.periods);
+        if dt > budget {
             self.fail(format!(
-                "{line}: took {dt:?} of CPU, over the budget of {:?}",
-                self.config.call_budget
+                "{line}: took {dt:?} of CPU, over the budget of {budget:?} ({:.3e} periods)",
+                out.periods
             ));
         }
         if let Some(p) = out.problem.clone() {
@@ -1436,13 +1445,48 @@ impl<'a> Sequence<'a> {
             ]),
         };
         let no_set_prior = self.input.percent(50);
+        let periods = if h.is_finite() {
+            h * self.fastest_frequency() / std::f64::consts::TAU
+        } else {
+            0.0
+        };
         let s = fmi2DoStep(c, t, h, c_int::from(no_set_prior));
         // Valid: from the instance time, a step the time grid can represent.
         let valid = exact && (1e-7..=0.5).contains(&h) && (t + h) - t >= 0.5 * h;
         if c == self.c && s == OK {
             self.time = Some(t + h);
         }
-        Outcome::new(s, valid, format!("DoStep({t:e}, {h:e})"))
+        let mut o = Outcome::new(s, valid, format!("DoStep({t:e}, {h:e})"));
+        o.periods = periods.min(1e12);
+        o
+    }
+
+    /// The faster of the mesh frequency z1·speed and the natural frequency ω_n (rad/s), from
+    /// the parameters as they will be for the next step (ω_n as docs/model.md defines it:
+    /// natural_frequency, or sqrt(Km / M1) when that is 0); 0 if they cannot be read.
+    fn fastest_frequency(&mut self) -> f64 {
+        let names = [
+            "worm_threads",
+            "worm_speed",
+            "natural_frequency",
+            "mesh_stiffness",
+            "worm_mass",
+        ];
+        let vrs: Vec<c_uint> = names
+            .iter()
+            .filter_map(|n| self.reals.iter().find(|v| v.name == *n).map(|v| v.value_reference))
+            .collect();
+        let mut v = [0.0; 5];
+        if vrs.len() != 5 || self.state != State::StepComplete {
+            return 0.0;
+        }
+        self.report.probe_calls += 1;
+        // SAFETY: arrays of five elements.
+        if unsafe { fmi2GetReal(self.c, vrs.as_ptr(), 5, v.as_mut_ptr()) } != OK {
+            return 0.0;
+        }
+        let omega_n = if v[2] > 0.0 { v[2] } else { (v[3] / v[4]).sqrt() };
+        (v[0] * v[1]).abs().max(omega_n)
     }
 
     fn status_getter(&mut self, c: fmi2Component, name: &str) -> Outcome {

@@ -23,7 +23,8 @@ struct Args {
     /// Calls per sequence, at most.
     #[arg(long, default_value_t = 60)]
     calls: usize,
-    /// CPU time one call may take, in milliseconds.
+    /// CPU time one call may take, in milliseconds (fmi2DoStep: plus 50 µs per period of
+    /// motion in its interval, scaled alike).
     #[arg(long, default_value_t = 2000)]
     budget_ms: u64,
     /// Run only this sequence, printing every call.
@@ -40,6 +41,9 @@ fn main() -> ExitCode {
     let config = Config {
         max_calls: args.calls,
         call_budget: Duration::from_millis(args.budget_ms),
+        per_period_budget: Config::default()
+            .per_period_budget
+            .mul_f64(args.budget_ms as f64 / 2000.0),
         trace: args.replay.is_some(),
     };
     println!(
