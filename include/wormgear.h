@@ -465,7 +465,8 @@ fmi2Status fmi2SetInteger(fmi2Component c,
                           const fmi2Integer *value);
 
 /**
- * This FMU has no settable Boolean: an empty list succeeds, anything else is refused.
+ * Sets Boolean values (this FMU has none that can be set: an empty list succeeds,
+ * anything else is refused).
  *
  * # Safety
  * As [`fmi2SetReal`], with `value` pointing to `nvr` fmi2Booleans.

@@ -206,7 +206,9 @@ fn status_of(e: &Error) -> WgStatus {
         }
         Error::Diverged { .. } | Error::StepSizeUnderflow { .. } => WgStatus::Diverged,
         Error::StepBudgetExhausted { .. } => WgStatus::StepBudgetExhausted,
-        Error::InvalidOption { .. } | Error::InvalidArgument(_) => WgStatus::InvalidArgument,
+        Error::InvalidOption { .. } | Error::InvalidArgument(_) | Error::InvalidSnapshot(_) => {
+            WgStatus::InvalidArgument
+        }
     }
 }
 

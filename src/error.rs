@@ -43,6 +43,10 @@ pub enum Error {
     /// A bad argument to an API call (time going backwards, non-finite state, ...).
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
+    /// A saved state that cannot be restored: truncated, corrupted, or holding a value that
+    /// no setter would accept.
+    #[error("{0}")]
+    InvalidSnapshot(String),
 }
 
 impl Error {

@@ -23,6 +23,7 @@
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod capi;
+pub mod codec;
 pub mod error;
 mod ffi_toolkit;
 pub mod fmi;

@@ -190,6 +190,37 @@ parameter_table! {
 }
 
 impl Params {
+    /// Every field of the table in order (with their count, so that a state from a table
+    /// of another length is refused), then the formulation's code.
+    pub fn write(&self, w: &mut crate::codec::Writer) {
+        w.u32(PARAMETERS.len() as u32);
+        for spec in PARAMETERS {
+            w.f64((spec.get)(self));
+        }
+        w.i32(self.formulation.code());
+    }
+
+    /// Reads what [`write`](Self::write) wrote and validates it as [`Params::validate`] does.
+    pub fn read(r: &mut crate::codec::Reader) -> Result<Self> {
+        use crate::codec::invalid;
+        let n = r.u32()? as usize;
+        if n != PARAMETERS.len() {
+            return Err(invalid(format!(
+                "{n} parameters in the state, {} expected",
+                PARAMETERS.len()
+            )));
+        }
+        let mut p = Params::default();
+        for spec in PARAMETERS {
+            (spec.set)(&mut p, r.f64()?);
+        }
+        let code = r.i32()?;
+        p.formulation =
+            Formulation::from_code(code).ok_or_else(|| invalid(format!("invalid formulation code {code}")))?;
+        p.validate()?;
+        Ok(p)
+    }
+
     /// Looks a parameter up by name.
     pub fn spec(name: &str) -> Result<&'static ParamSpec> {
         PARAMETERS

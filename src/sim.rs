@@ -3,8 +3,10 @@
 //!
 //! Time here is dimensionless, τ = ω_n t; [`Simulation::tau_of_seconds`] converts.
 
+use crate::codec::{Reader, Writer, invalid};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Outputs, STATE_DIM, SiState, State, Surface, WormGearModel};
+use crate::ode::controller::MAX_GROWTH;
 use crate::ode::{Direction, EventSet, Method, Solver, SolverOptions, SolverSnapshot, SolverStats};
 use crate::params::Params;
 use std::f64::consts::TAU;
@@ -157,10 +159,42 @@ pub struct SimSnapshot {
     pub phase_anchor: (f64, f64),
 }
 
+/// Largest impact count a snapshot may hold (counts are exact in a double up to here).
+const MAX_IMPACTS: u64 = 1 << 53;
+
 impl SimSnapshot {
     fn clamp_h(mut s: SolverSnapshot<STATE_DIM>, h_max: f64) -> SolverSnapshot<STATE_DIM> {
         s.h = s.h.min(h_max);
         s
+    }
+
+    /// The solver's snapshot, the impact counters, the phase anchor (phase, τ).
+    pub fn write(&self, w: &mut Writer) {
+        self.solver.write(w);
+        w.u64(self.impacts.drive_side);
+        w.u64(self.impacts.back_side);
+        w.f64(self.phase_anchor.0);
+        w.f64(self.phase_anchor.1);
+    }
+
+    pub fn read(r: &mut Reader) -> Result<Self> {
+        let solver = SolverSnapshot::read(r, crate::model::EVENT_COUNT)?;
+        let impacts = ImpactCount {
+            drive_side: r.u64()?,
+            back_side: r.u64()?,
+        };
+        let phase_anchor = (r.finite()?, r.finite()?);
+        if impacts.drive_side > MAX_IMPACTS || impacts.back_side > MAX_IMPACTS {
+            return Err(invalid("the serialized state holds an impact counter beyond 2^53"));
+        }
+        if phase_anchor.0.abs() > 1e15 {
+            return Err(invalid("the serialized state holds a mesh phase out of range"));
+        }
+        Ok(SimSnapshot {
+            solver,
+            impacts,
+            phase_anchor,
+        })
     }
 }
 
@@ -331,7 +365,21 @@ impl Simulation {
     }
 
     /// Continues from a snapshot taken on a simulation with the same parameters and options.
+    /// A snapshot this simulation could not have taken is refused: a state beyond the
+    /// divergence bound, or a step size beyond what the controller can propose (h_max times
+    /// its growth limit: the proposed step is clamped to h_max only when it is taken).
     pub fn restore(&mut self, snap: &SimSnapshot) -> Result<()> {
+        if !snap.solver.y.iter().all(|v| v.abs() <= self.opts.divergence_bound) {
+            return Err(invalid(
+                "the serialized state holds a state beyond the divergence bound",
+            ));
+        }
+        let h_max = self.opts.h_max(self.model.omega());
+        if !(snap.solver.h > 0.0 && snap.solver.h <= h_max * MAX_GROWTH * (1.0 + 1e-12)) {
+            return Err(invalid(
+                "the serialized state holds an invalid step-size controller state",
+            ));
+        }
         let (p0, t0) = snap.phase_anchor;
         if !(p0.is_finite() && t0.is_finite()) {
             return Err(Error::InvalidArgument("non-finite phase anchor in snapshot".into()));

@@ -3,6 +3,7 @@
 //! Time is t (s); internally τ = ω_n (t - t_start), so the excitation phase is zero at the
 //! start time. Inputs (torques, speed) are held constant over each step (zero-order hold).
 
+use crate::codec::{Reader, Writer, invalid};
 use crate::error::{Error, Result};
 use crate::model::State;
 pub use crate::outputs::SiOutputs;
@@ -147,6 +148,55 @@ impl Stepper {
             contact_state: o.contact.code(),
             impact_count: self.sim.impacts().total(),
         }
+    }
+
+    /// Everything to continue this stepper: its parameters (they may lag the FMU's while a
+    /// change is pending), its solver settings, its times and the simulation's snapshot.
+    pub fn write(&self, w: &mut Writer) {
+        self.params.write(w);
+        let opts = self.sim.options();
+        w.f64(opts.rtol);
+        w.f64(opts.atol);
+        w.f64(opts.max_step);
+        let snap = self.snapshot();
+        w.f64(snap.t_start);
+        w.f64(snap.t);
+        snap.sim.write(w);
+    }
+
+    /// Reads what [`write`](Self::write) wrote into a stepper with the options `base` (whose
+    /// tolerances and largest step are replaced by the saved ones). The dimensionless time
+    /// must match the SI time, except that after a discarded step (`ahead_allowed`) the
+    /// model may have got past the instance time.
+    pub fn read(r: &mut Reader, base: &SimOptions, ahead_allowed: bool) -> Result<Self> {
+        let params = Params::read(r)?;
+        let mut opts = base.clone();
+        opts.rtol = r.finite()?;
+        opts.atol = r.finite()?;
+        opts.max_step = r.f64()?;
+        opts.validate()?;
+        let t_start = r.finite()?;
+        let t = r.finite()?;
+        let sim = SimSnapshot::read(r)?;
+        let tau = sim.solver.t;
+        if !(t_start <= t && tau.abs() <= MAX_TAU && sim.phase_anchor.1.abs() <= MAX_TAU) {
+            return Err(invalid("the serialized state holds times out of order or out of range"));
+        }
+        let tau_expected = (t - t_start) * params.omega_n();
+        let slack = 1e-9 * tau_expected.abs().max(1.0);
+        let tau_ok = if ahead_allowed {
+            tau >= tau_expected - slack
+        } else {
+            (tau - tau_expected).abs() <= slack
+        };
+        if !tau_ok {
+            return Err(invalid(
+                "the serialized state holds a dimensionless time that does not match the SI time",
+            ));
+        }
+        let mut stepper = Stepper::new(&params, &opts, t_start)?;
+        stepper.restore(&StepperSnapshot { t_start, t, sim })?;
+        Ok(stepper)
     }
 
     pub fn snapshot(&self) -> StepperSnapshot {

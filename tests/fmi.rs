@@ -2,7 +2,9 @@
 
 use std::sync::{Arc, Mutex};
 use wormgear::capi::WgParams;
-use wormgear::fmi::instance::{Func, Instance, Status, StatusValue, st};
+use wormgear::fmi::instance::{Func, Status, StatusValue, st};
+
+type Instance = wormgear::fmi::instance::Instance<wormgear::fmi::slave::Slave>;
 
 /// fmi2StatusKind codes.
 const LAST_SUCCESSFUL_TIME: i32 = 2;
@@ -230,7 +232,7 @@ fn the_event_log_is_drained_after_a_discarded_step_too() {
         logged > 0,
         "the discarded step located no crossing: the test would test nothing"
     );
-    let stepper = i.slave().stepper().expect("running");
+    let stepper = i.model().stepper().expect("running");
     assert!(
         stepper.simulation().events().is_empty(),
         "{} events left",

@@ -10,7 +10,9 @@ use wormgear::fmi::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FMUstate,
     fmi2FreeInstance, fmi2GetFMUstate, fmi2Instantiate, fmu_states_of,
 };
-use wormgear::fmi::instance::{Instance, LogSink, Status, st};
+use wormgear::fmi::instance::{LogSink, Status, st};
+
+type Instance = wormgear::fmi::instance::Instance<wormgear::fmi::slave::Slave>;
 use wormgear::fmi::state::checksum;
 use wormgear::fmi::variables::{Causality, Kind, variables};
 use wormgear::model::{EVENT_COUNT, STATE_DIM};
@@ -279,7 +281,7 @@ fn a_mutated_state_that_is_accepted_runs_like_any_valid_state() {
             assert!(out.iter().all(|v| v.is_finite()));
             // The work stays within the step budget of a valid state (1e5 steps per forcing
             // period of the interval, at most 12 derivative evaluations a step).
-            let (_, stats) = i.slave().solver_stats().expect("running");
+            let (_, stats) = i.model().solver_stats().expect("running");
             assert!(stats.rhs_evals < 2_500_000, "{} evaluations", stats.rhs_evals);
         }
     }

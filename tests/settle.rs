@@ -144,8 +144,11 @@ fn a_point_has_an_overall_step_budget_and_an_absurd_omega_is_refused_at_once() {
 #[test]
 fn a_diverged_sweep_reports_divergence_not_an_invalid_argument() {
     use wormgear::Formulation;
-    let mut p = Params::default();
-    p.formulation = Formulation::SeedLiteral; // the printed equations: they diverge
+    // The printed equations: they diverge.
+    let p = Params {
+        formulation: Formulation::SeedLiteral,
+        ..Params::default()
+    };
     let points = run(&p, &[1.0, 1.2], PointOptions::default());
     assert_eq!(points.len(), 4);
     for pt in &points {

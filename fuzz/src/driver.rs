@@ -1445,7 +1445,7 @@ impl<'a> Sequence<'a> {
             ]),
         };
         let no_set_prior = self.input.percent(50);
-        let periods = if h.is_finite() {
+        let periods = if h.is_finite() && h > 0.0 {
             h * self.fastest_frequency() / std::f64::consts::TAU
         } else {
             0.0

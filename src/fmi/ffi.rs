@@ -14,8 +14,12 @@
 #![allow(unsafe_code)]
 #![allow(non_camel_case_types, non_snake_case)]
 
-use super::instance::{Func, Instance, LogSink, Status, StatusValue};
-use super::state::Snapshot;
+use super::instance::{Func, LogSink, Status, StatusValue};
+use super::slave::Slave;
+
+/// This FMU's instances and saved states: the generic layer over the worm-gear slave.
+type Instance = super::instance::Instance<Slave>;
+type Snapshot = super::state::Snapshot<Slave>;
 use super::xml::guid;
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
 use std::collections::{HashMap, HashSet};
@@ -489,7 +493,8 @@ pub unsafe extern "C" fn fmi2SetInteger(
     })
 }
 
-/// This FMU has no settable Boolean: an empty list succeeds, anything else is refused.
+/// Sets Boolean values (this FMU has none that can be set: an empty list succeeds,
+/// anything else is refused).
 ///
 /// # Safety
 /// As [`fmi2SetReal`], with `value` pointing to `nvr` fmi2Booleans.
@@ -505,8 +510,8 @@ pub unsafe extern "C" fn fmi2SetBoolean(
         // SAFETY: FMI array arguments of nvr elements.
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
         // SAFETY: as above.
-        let _vals = need!(inst, F, unsafe { slice_in(value, nvr) }, "value");
-        inst.set_boolean(vrs)
+        let values = need!(inst, F, unsafe { slice_in(value, nvr) }, "value");
+        inst.set_boolean(vrs, |k| values[k] != FMI2_FALSE)
     })
 }
 

@@ -1,6 +1,6 @@
 //! The generic FMI 2.0 Co-Simulation wrapper: the state machine, with an allowed-state mask
-//! per function, logging, and the status transitions the standard prescribes. It drives a
-//! [`Slave`] and holds no C types; `ffi.rs` turns pointers into slices before calling it.
+//! per function, logging, and the status transitions the standard prescribes. It drives any
+//! [`FmuModel`] and holds no C types; `ffi.rs` turns pointers into slices before calling it.
 //!
 //! Status rules:
 //! - every fmi2Error from a bad call (wrong state, unknown value reference, bad value, bad
@@ -14,10 +14,8 @@
 //! - optional functions this FMU declares it does not provide (directional and input/output
 //!   derivatives, asynchronous stepping) return fmi2Error with a reason and change nothing.
 
-use super::slave::{Phase, Slave, StepEvents, StepResult};
+use super::model::{FmuModel, SavedIn, StepLog, StepOutcome};
 use super::state::{Snapshot, deserialize, serialize};
-use super::xml::LOG_CATEGORIES;
-use crate::ode::Direction;
 
 /// fmi2Status.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -238,28 +236,73 @@ impl StatusKind {
 /// importer's logger callback.
 pub type LogSink = Box<dyn Fn(Status, &str, &str) + Send>;
 
-pub struct Instance {
-    name: String,
-    sink: Option<LogSink>,
-    logging_on_at_instantiation: bool,
-    /// Enabled flag per entry of `LOG_CATEGORIES`: the one record of what is logged (debug
-    /// logging is on while any category is).
-    categories: Vec<bool>,
-    state: u16,
-    last_step_status: Status,
-    slave: Slave,
+/// The log categories of the layer itself, after the model's own.
+pub const STATUS_LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusWarning", "Messages returned with fmi2Warning"),
+    ("logStatusDiscard", "Messages returned with fmi2Discard (divergence)"),
+    (
+        "logStatusError",
+        "Messages returned with fmi2Error (bad calls, bad values)",
+    ),
+    ("logStatusFatal", "Messages returned with fmi2Fatal"),
+];
+
+/// Every log category of an FMU of model `M`, in modelDescription.xml's order.
+pub fn log_categories<M: FmuModel>() -> impl Iterator<Item = &'static (&'static str, &'static str)> {
+    M::LOG_CATEGORIES.iter().chain(STATUS_LOG_CATEGORIES)
 }
 
-impl Instance {
+/// Where messages go, and which categories are on.
+struct Logger {
+    sink: Option<LogSink>,
+    names: Vec<&'static str>,
+    /// Enabled flag per entry of `names`: the one record of what is logged (debug logging
+    /// is on while any category is).
+    enabled: Vec<bool>,
+}
+
+impl Logger {
+    fn enabled(&self, category: &str) -> bool {
+        self.names
+            .iter()
+            .position(|c| *c == category)
+            .is_some_and(|i| self.enabled[i])
+    }
+
+    /// Errors and fatal messages are always passed on; everything else only with its
+    /// category enabled.
+    fn log(&self, status: Status, category: &str, message: &str) {
+        if let Some(sink) = &self.sink
+            && (status >= Status::Error || self.enabled(category))
+        {
+            sink(status, category, message);
+        }
+    }
+}
+
+pub struct Instance<M: FmuModel> {
+    name: String,
+    logger: Logger,
+    logging_on_at_instantiation: bool,
+    state: u16,
+    last_step_status: Status,
+    model: M,
+}
+
+impl<M: FmuModel> Instance<M> {
     pub fn new(name: &str, sink: Option<LogSink>, logging_on: bool) -> Self {
+        let names: Vec<&'static str> = log_categories::<M>().map(|c| c.0).collect();
         Self {
             name: name.to_string(),
-            sink,
+            logger: Logger {
+                sink,
+                enabled: vec![logging_on; names.len()],
+                names,
+            },
             logging_on_at_instantiation: logging_on,
-            categories: vec![logging_on; LOG_CATEGORIES.len()],
             state: st::INSTANTIATED,
             last_step_status: Status::Ok,
-            slave: Slave::new(),
+            model: M::new(),
         }
     }
 
@@ -269,26 +312,14 @@ impl Instance {
     pub fn state(&self) -> u16 {
         self.state
     }
-    pub fn slave(&self) -> &Slave {
-        &self.slave
-    }
-
-    fn category_enabled(&self, category: &str) -> bool {
-        LOG_CATEGORIES
-            .iter()
-            .position(|c| c.0 == category)
-            .is_some_and(|i| self.categories[i])
+    pub fn model(&self) -> &M {
+        &self.model
     }
 
     /// Logs `message` under `category`. Errors and fatal messages are always passed on;
     /// everything else only with debug logging on and the category enabled.
     pub fn log(&self, status: Status, category: &str, message: &str) {
-        let always = status >= Status::Error;
-        if let Some(sink) = &self.sink
-            && (always || self.category_enabled(category))
-        {
-            sink(status, category, message);
-        }
+        self.logger.log(status, category, message);
     }
 
     /// Logs an error, moves to the Error state (Fatal stays Fatal) and returns fmi2Error.
@@ -341,14 +372,10 @@ impl Instance {
         self.fail(func, message)
     }
 
-    fn phase(&self) -> Phase {
-        self.slave.phase()
-    }
-
-    fn finish(&mut self, func: &str, r: Result<(), String>) -> Status {
+    fn finish(&mut self, func: &str, r: Result<(), M::Error>) -> Status {
         match r {
             Ok(()) => Status::Ok,
-            Err(m) => self.fail(func, &m),
+            Err(e) => self.fail(func, &e.to_string()),
         }
     }
 
@@ -371,26 +398,24 @@ impl Instance {
             any = true;
             match c {
                 None => return self.fail(F.name(), "a category name is a null pointer or not UTF-8"),
-                Some(c) if !LOG_CATEGORIES.iter().any(|k| k.0 == c) => {
-                    let valid: Vec<&str> = LOG_CATEGORIES.iter().map(|k| k.0).collect();
-                    return self.fail(
-                        F.name(),
-                        &format!("unknown log category `{c}`; valid: {}", valid.join(", ")),
-                    );
+                Some(c) if !self.logger.names.contains(&c) => {
+                    let valid = self.logger.names.join(", ");
+                    return self.fail(F.name(), &format!("unknown log category `{c}`; valid: {valid}"));
                 }
                 Some(_) => {}
             }
         }
+        let logger = &mut self.logger;
         if !any {
-            self.categories.iter_mut().for_each(|c| *c = on);
+            logger.enabled.iter_mut().for_each(|c| *c = on);
             return Status::Ok;
         }
         if on {
-            self.categories.iter_mut().for_each(|c| *c = false);
+            logger.enabled.iter_mut().for_each(|c| *c = false);
         }
         for c in categories.flatten() {
-            let i = LOG_CATEGORIES.iter().position(|k| k.0 == c).expect("checked above");
-            self.categories[i] = on;
+            let i = logger.names.iter().position(|k| *k == c).expect("checked above");
+            logger.enabled[i] = on;
         }
         Status::Ok
     }
@@ -408,7 +433,7 @@ impl Instance {
                 &format!("stop time {stop} must be finite and >= the start time {start}"),
             );
         }
-        let r = self.slave.setup_experiment(tolerance, start);
+        let r = self.model.setup_experiment(tolerance, start);
         self.finish(F.name(), r)
     }
 
@@ -417,7 +442,7 @@ impl Instance {
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let r = self.slave.enter_initialization();
+        let r = self.model.enter_initialization();
         let s = self.finish(F.name(), r);
         if s == Status::Ok {
             self.state = st::INITIALIZATION_MODE;
@@ -430,7 +455,7 @@ impl Instance {
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let r = self.slave.exit_initialization();
+        let r = self.model.exit_initialization();
         let s = self.finish(F.name(), r);
         if s == Status::Ok {
             self.state = st::STEP_COMPLETE;
@@ -450,10 +475,10 @@ impl Instance {
         if let Err(s) = self.enter(Func::Reset) {
             return s;
         }
-        self.slave = Slave::new();
+        self.model = M::new();
         self.state = st::INSTANTIATED;
         let on = self.logging_on_at_instantiation;
-        self.categories.iter_mut().for_each(|c| *c = on);
+        self.logger.enabled.iter_mut().for_each(|c| *c = on);
         self.last_step_status = Status::Ok;
         Status::Ok
     }
@@ -465,14 +490,16 @@ impl Instance {
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let phase = self.phase();
-        let r = self.slave.get_real(phase, vrs, out).and_then(|()| {
-            match vrs.iter().zip(out.iter()).find(|(_, v)| !v.is_finite()) {
-                Some((vr, v)) => Err(format!("value reference {vr} is {v}: the model left its valid range")),
-                None => Ok(()),
+        if let Err(e) = self.model.get_real(vrs, out) {
+            return self.fail(F.name(), &e.to_string());
+        }
+        match vrs.iter().zip(out.iter()).find(|(_, v)| !v.is_finite()) {
+            Some((vr, v)) => {
+                let msg = format!("value reference {vr} is {v}: the model left its valid range");
+                self.fail(F.name(), &msg)
             }
-        });
-        self.finish(F.name(), r)
+            None => Status::Ok,
+        }
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
@@ -480,19 +507,17 @@ impl Instance {
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let phase = self.phase();
-        let r = self.slave.get_integer(phase, vrs, out);
+        let r = self.model.get_integer(vrs, out);
         self.finish(F.name(), r)
     }
 
     /// fmi2GetBoolean: `write(k, value)` stores the k-th value (the C layer converts it).
-    pub fn get_boolean(&mut self, vrs: &[u32], write: impl FnMut(usize, bool)) -> Status {
+    pub fn get_boolean(&mut self, vrs: &[u32], mut write: impl FnMut(usize, bool)) -> Status {
         const F: Func = Func::GetBoolean;
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let phase = self.phase();
-        let r = self.slave.get_boolean(phase, vrs, write);
+        let r = self.model.get_boolean(vrs, &mut write);
         self.finish(F.name(), r)
     }
 
@@ -520,8 +545,7 @@ impl Instance {
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let phase = self.phase();
-        let r = self.slave.set_real(phase, vrs, values);
+        let r = self.model.set_real(vrs, values);
         self.finish(F.name(), r)
     }
 
@@ -530,18 +554,17 @@ impl Instance {
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let phase = self.phase();
-        let r = self.slave.set_integer(phase, vrs, values);
+        let r = self.model.set_integer(vrs, values);
         self.finish(F.name(), r)
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32]) -> Status {
+    /// fmi2SetBoolean: `value(k)` is the k-th value (the C layer converts it).
+    pub fn set_boolean(&mut self, vrs: &[u32], value: impl Fn(usize) -> bool) -> Status {
         const F: Func = Func::SetBoolean;
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let phase = self.phase();
-        let r = self.slave.set_boolean(phase, vrs);
+        let r = self.model.set_boolean(vrs, &value);
         self.finish(F.name(), r)
     }
 
@@ -558,50 +581,27 @@ impl Instance {
         if let Err(s) = self.enter(F) {
             return s;
         }
-        let status = match self.slave.do_step(t_c, h) {
-            StepResult::Ok(events) => {
-                self.log_events(&events);
-                if self.category_enabled("logSolver")
-                    && let Some((method, stats)) = self.slave.solver_stats()
-                {
-                    self.log(
-                        Status::Ok,
-                        "logSolver",
-                        &format!("t = {}: {} {stats:?}", self.slave.time(), method.name()),
-                    );
-                }
-                Status::Ok
-            }
-            StepResult::Discard(m, events) => {
-                self.log_events(&events);
+        let logger = &self.logger;
+        let enabled = |c: &str| logger.enabled(c);
+        let log = |c: &str, m: &str| logger.log(Status::Ok, c, m);
+        let status = match self.model.do_step(
+            t_c,
+            h,
+            &StepLog {
+                enabled: &enabled,
+                log: &log,
+            },
+        ) {
+            StepOutcome::Ok => Status::Ok,
+            StepOutcome::Discard(m) => {
                 self.log(Status::Discard, "logStatusDiscard", &format!("{}: {m}", F.name()));
                 self.state = st::STEP_FAILED;
                 Status::Discard
             }
-            StepResult::Error(m) => self.fail(F.name(), &m),
+            StepOutcome::Error(e) => self.fail(F.name(), &e.to_string()),
         };
         self.last_step_status = status;
         status
-    }
-
-    /// The crossings of a step, under logEvents (the log is bounded: the rest are counted).
-    fn log_events(&self, events: &StepEvents) {
-        if !self.category_enabled("logEvents") {
-            return;
-        }
-        for e in &events.events {
-            let what = match (e.impact(), e.direction) {
-                (Some(side), _) => format!("impact ({side:?})"),
-                (None, Direction::Rising) => "rising crossing".to_string(),
-                (None, Direction::Falling) => "falling crossing".to_string(),
-            };
-            let msg = format!("tau = {:.9}: {} of {}", e.tau, what, e.surface.label());
-            self.log(Status::Ok, "logEvents", &msg);
-        }
-        if events.dropped > 0 {
-            let msg = format!("{} more crossings in this step are not listed", events.dropped);
-            self.log(Status::Ok, "logEvents", &msg);
-        }
     }
 
     /// An fmi2Get*Status query. A kind the getter cannot provide (no step is ever pending,
@@ -615,8 +615,8 @@ impl Instance {
         let value = match kind {
             StatusKind::DoStepStatus => StatusValue::Status(self.last_step_status),
             StatusKind::PendingStatus => StatusValue::Text("no asynchronous step is pending"),
-            StatusKind::LastSuccessfulTime => StatusValue::Real(self.slave.last_successful_time()),
-            StatusKind::Terminated => StatusValue::Boolean(self.slave.terminated()),
+            StatusKind::LastSuccessfulTime => StatusValue::Real(self.model.last_successful_time()),
+            StatusKind::Terminated => StatusValue::Boolean(self.model.terminated()),
         };
         let providable = matches!(
             (func, value),
@@ -633,18 +633,18 @@ impl Instance {
         }
     }
 
-    pub fn get_fmu_state(&mut self) -> Result<Snapshot, Status> {
+    pub fn get_fmu_state(&mut self) -> Result<Snapshot<M>, Status> {
         self.enter(Func::GetFmuState)?;
         Ok(Snapshot {
             fmi_state: self.state,
-            slave: self.slave.clone(),
+            model: self.model.clone(),
         })
     }
 
     /// fmi2SetFMUstate. The state carries every parameter; if its fixed parameters differ
     /// from the instance's, they are restored with it and the call returns fmi2Warning with
     /// the list.
-    pub fn set_fmu_state(&mut self, s: &Snapshot) -> Status {
+    pub fn set_fmu_state(&mut self, s: &Snapshot<M>) -> Status {
         if let Err(e) = self.enter(Func::SetFmuState) {
             return e;
         }
@@ -654,8 +654,8 @@ impl Instance {
             let msg = "the FMU state was saved in the Error state and cannot be restored; restore one saved before the error, or call fmi2Reset";
             return self.fail(Func::SetFmuState.name(), msg);
         }
-        let changed = self.slave.fixed_parameter_changes(&s.slave);
-        self.slave = s.slave.clone();
+        let changed = self.model.fixed_parameter_changes(&s.model);
+        self.model = s.model.clone();
         self.state = s.fmi_state;
         if changed.is_empty() {
             Status::Ok
@@ -669,23 +669,33 @@ impl Instance {
         }
     }
 
-    pub fn serialize(s: &Snapshot) -> Vec<u8> {
+    pub fn serialize(s: &Snapshot<M>) -> Vec<u8> {
         serialize(s)
     }
 
-    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot, Status> {
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
         const F: Func = Func::DeSerializeFmuState;
         self.enter(F)?;
-        deserialize(bytes, valid_saved_state).map_err(|m| self.fail(F.name(), &m))
+        deserialize(bytes).map_err(|m| self.fail(F.name(), &m))
     }
 }
 
 /// The FMI states a saved state may restore: the states an instance can be in when it is
 /// saved, except Error, Fatal and the unreachable asynchronous ones (no step is ever in
-/// progress or canceled here).
+/// progress or canceled here); `None` for any other bit pattern.
+pub fn saved_in(s: u16) -> Option<SavedIn> {
+    Some(match s {
+        st::INSTANTIATED => SavedIn::Instantiated,
+        st::INITIALIZATION_MODE => SavedIn::InitializationMode,
+        st::STEP_COMPLETE => SavedIn::StepComplete,
+        st::STEP_FAILED => SavedIn::StepFailed,
+        st::TERMINATED => SavedIn::Terminated,
+        _ => return None,
+    })
+}
+
 pub fn valid_saved_state(s: u16) -> bool {
-    use st::*;
-    st::is_state(s) && s & (INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED) != 0
+    saved_in(s).is_some()
 }
 
 /// The value of an fmi2Get*Status query.

@@ -9,6 +9,7 @@
 
 pub mod ffi;
 pub mod instance;
+pub mod model;
 pub mod slave;
 pub mod state;
 pub mod variables;

@@ -2,9 +2,12 @@
 //! the snapshot. It knows the variable table but not the FMI state machine or C types; the
 //! generic wrapper in `instance.rs` enforces the call sequence.
 
+use super::model::{FmuModel, SavedIn, StepLog, StepOutcome};
 use super::variables::{
     Binding, Causality, DEFAULT_ABSOLUTE_TOLERANCE, DEFAULT_RELATIVE_TOLERANCE, Kind, Variability, Variable, find,
 };
+use crate::codec::{Reader, Writer, invalid};
+use crate::ode::Direction;
 use crate::outputs::{OUTPUTS, OutputValue, SiOutputs};
 use crate::params::{Formulation, PARAMETERS, Params};
 use crate::sim::{ContactEvent, SimOptions};
@@ -30,6 +33,25 @@ impl Default for SolverSettings {
 }
 
 impl SolverSettings {
+    pub fn write(&self, w: &mut Writer) {
+        w.f64(self.rtol);
+        w.f64(self.atol);
+        w.f64(self.max_step);
+    }
+
+    /// Reads settings as `fmi2SetReal` would accept them.
+    pub fn read(r: &mut Reader) -> crate::Result<Self> {
+        let s = SolverSettings {
+            rtol: r.finite()?,
+            atol: r.finite()?,
+            max_step: r.finite()?,
+        };
+        if !((MIN_TOLERANCE..1.0).contains(&s.rtol) && s.atol >= 1e-300 && s.max_step >= 0.0) {
+            return Err(invalid("invalid solver settings in the state"));
+        }
+        Ok(s)
+    }
+
     pub fn sim_options(&self, omega_n: f64) -> SimOptions {
         SimOptions {
             rtol: self.rtol,
@@ -131,57 +153,8 @@ impl Slave {
         }
     }
 
-    /// The fixed parameters (and the formulation) whose values differ in `other`, as
-    /// `name: this -> other`.
-    pub fn fixed_parameter_changes(&self, other: &Slave) -> Vec<String> {
-        let mut out = Vec::new();
-        for v in super::variables::variables() {
-            if let (Causality::Parameter, Variability::Fixed, Binding::Param(i)) =
-                (v.causality, v.variability, v.binding)
-            {
-                let (a, b) = ((PARAMETERS[i].get)(&self.params), (PARAMETERS[i].get)(&other.params));
-                if a.to_bits() != b.to_bits() {
-                    out.push(format!("{}: {a} -> {b}", v.name));
-                }
-            }
-        }
-        if self.params.formulation != other.params.formulation {
-            out.push(format!(
-                "formulation: {} -> {}",
-                self.params.formulation.name(),
-                other.params.formulation.name()
-            ));
-        }
-        out
-    }
-
     pub fn time(&self) -> f64 {
         self.stepper.as_ref().map_or(self.start_time, |s| s.time())
-    }
-
-    pub fn terminated(&self) -> bool {
-        self.terminated
-    }
-
-    pub fn last_successful_time(&self) -> f64 {
-        self.last_successful_time
-    }
-
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), String> {
-        finite("startTime", start_time)?;
-        if let Some(tol) = tolerance {
-            if !(tol.is_finite() && (MIN_TOLERANCE..1.0).contains(&tol)) {
-                return Err(format!(
-                    "tolerance {tol} must be in [{MIN_TOLERANCE:e}, 1): below that no step can meet it"
-                ));
-            }
-            // The absolute tolerance follows at 1 % of it, in units of b_c.
-            self.solver.rtol = tol;
-            self.solver.atol = tol * 1e-2;
-        }
-        self.start_time = start_time;
-        self.last_successful_time = start_time;
-        Ok(())
     }
 
     /// A stepper on the current values.
@@ -193,19 +166,6 @@ impl Slave {
     fn build(&mut self) -> Result<(), String> {
         self.stepper = Some(self.fresh_stepper()?);
         self.pending = false;
-        Ok(())
-    }
-
-    pub fn enter_initialization(&mut self) -> Result<(), String> {
-        self.build()
-    }
-
-    pub fn exit_initialization(&mut self) -> Result<(), String> {
-        if self.pending || self.stepper.is_none() {
-            self.build()?;
-        }
-        self.last_successful_time = self.time();
-        self.initialized = true;
         Ok(())
     }
 
@@ -241,56 +201,6 @@ impl Slave {
         find(api, vr).expect("checked by resolve")
     }
 
-    /// Reads `vrs` into `out` (same length).
-    pub fn get_real(&mut self, phase: Phase, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
-        let o = self.resolve(phase, Kind::Real, vrs)?;
-        for (slot, &vr) in out.iter_mut().zip(vrs) {
-            *slot = match Self::variable(Kind::Real, vr).binding {
-                Binding::Param(i) => (PARAMETERS[i].get)(&self.params),
-                Binding::RelativeTolerance => self.solver.rtol,
-                Binding::AbsoluteTolerance => self.solver.atol,
-                Binding::MaxStep => self.solver.max_step,
-                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
-                    OutputValue::Real(v) => v,
-                    other => unreachable!("a Real variable reads {other:?}"),
-                },
-                Binding::Formulation => unreachable!("formulation is an Integer"),
-            };
-        }
-        Ok(())
-    }
-
-    pub fn get_integer(&mut self, phase: Phase, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
-        let o = self.resolve(phase, Kind::Integer, vrs)?;
-        for (slot, &vr) in out.iter_mut().zip(vrs) {
-            *slot = match Self::variable(Kind::Integer, vr).binding {
-                Binding::Formulation => self.params.formulation.code(),
-                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
-                    OutputValue::Integer(v) => v,
-                    other => unreachable!("an Integer variable reads {other:?}"),
-                },
-                _ => unreachable!("only integer bindings have Integer kinds"),
-            };
-        }
-        Ok(())
-    }
-
-    /// Reads `vrs`, handing each value to `write(k, value)`.
-    pub fn get_boolean(&mut self, phase: Phase, vrs: &[u32], mut write: impl FnMut(usize, bool)) -> Result<(), String> {
-        let o = self.resolve(phase, Kind::Boolean, vrs)?;
-        for (k, &vr) in vrs.iter().enumerate() {
-            let value = match Self::variable(Kind::Boolean, vr).binding {
-                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
-                    OutputValue::Boolean(v) => v,
-                    other => unreachable!("a Boolean variable reads {other:?}"),
-                },
-                _ => unreachable!("only outputs are Boolean"),
-            };
-            write(k, value);
-        }
-        Ok(())
-    }
-
     fn check_settable(v: &Variable, phase: Phase) -> Result<(), String> {
         match (v.causality, v.variability, phase) {
             (Causality::Output, _, _) => Err(format!("`{}` is an output and cannot be set", v.name)),
@@ -300,53 +210,6 @@ impl Slave {
             )),
             _ => Ok(()),
         }
-    }
-
-    /// Sets Real values; all or nothing.
-    pub fn set_real(&mut self, phase: Phase, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        let mut params = self.params.clone();
-        let mut solver = self.solver;
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let v = Self::lookup(Kind::Real, vr)?;
-            Self::check_settable(v, phase)?;
-            finite(&v.name, value)?;
-            match v.binding {
-                Binding::Param(i) => params.set(PARAMETERS[i].name, value).map_err(|e| e.to_string())?,
-                Binding::RelativeTolerance if (MIN_TOLERANCE..1.0).contains(&value) => solver.rtol = value,
-                Binding::AbsoluteTolerance if value >= 1e-300 => solver.atol = value,
-                Binding::MaxStep if value >= 0.0 => solver.max_step = value,
-                Binding::RelativeTolerance => {
-                    return Err(format!("`{}` = {value} must be in [{MIN_TOLERANCE:e}, 1)", v.name));
-                }
-                Binding::AbsoluteTolerance => return Err(format!("`{}` = {value} must be >= 1e-300", v.name)),
-                Binding::MaxStep => return Err(format!("`{}` = {value} must be >= 0", v.name)),
-                Binding::Formulation | Binding::Output(_) => unreachable!("not Real parameters"),
-            }
-        }
-        self.check_usable(phase, &params, &solver)?;
-        self.params = params;
-        self.solver = solver;
-        self.pending = true;
-        Ok(())
-    }
-
-    pub fn set_integer(&mut self, phase: Phase, vrs: &[u32], values: &[i32]) -> Result<(), String> {
-        let mut params = self.params.clone();
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let v = Self::lookup(Kind::Integer, vr)?;
-            Self::check_settable(v, phase)?;
-            match v.binding {
-                Binding::Formulation => {
-                    params.formulation = Formulation::from_code(value)
-                        .ok_or_else(|| format!("`formulation` = {value}: valid values are 1 and 2"))?;
-                }
-                _ => unreachable!("only the formulation is a settable Integer"),
-            }
-        }
-        self.check_usable(phase, &params, &self.solver)?;
-        self.params = params;
-        self.pending = true;
-        Ok(())
     }
 
     /// Refuses values the model cannot run with, judged on the whole model they make (a
@@ -367,18 +230,10 @@ impl Slave {
         .map_err(|e| e.to_string())
     }
 
-    /// There is no settable Boolean: every value reference is checked and refused.
-    pub fn set_boolean(&mut self, phase: Phase, vrs: &[u32]) -> Result<(), String> {
-        for &vr in vrs {
-            Self::check_settable(Self::lookup(Kind::Boolean, vr)?, phase)?;
-        }
-        Ok(())
-    }
-
     /// One communication step from `t_c` to `t_c + h`. A refused step (fmi2Error) changes
     /// nothing: values set since the last step are taken up on a copy of the model, which
     /// replaces it only when the step has run.
-    pub fn do_step(&mut self, t_c: f64, h: f64) -> StepResult {
+    fn communication_step(&mut self, t_c: f64, h: f64) -> StepResult {
         if !t_c.is_finite() || !h.is_finite() {
             return StepResult::Error(format!("communication point {t_c} and step size {h} must be finite"));
         }
@@ -446,5 +301,314 @@ impl Slave {
             let sim = s.simulation();
             (sim.options().resolved_method(), sim.stats())
         })
+    }
+}
+
+/// Log categories of this model, before the FMI layer's status categories.
+pub const MODEL_LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Contact events located during a step: impacts, separations, support contacts",
+    ),
+    ("logSolver", "Solver statistics per communication step"),
+];
+
+impl FmuModel for Slave {
+    type Error = String;
+    const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = MODEL_LOG_CATEGORIES;
+    const STATE_MAGIC: [u8; 8] = *b"WRMGEAR\0";
+    const STATE_VERSION: u16 = 1;
+
+    fn new() -> Self {
+        Slave::new()
+    }
+
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), String> {
+        finite("startTime", start_time)?;
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && (MIN_TOLERANCE..1.0).contains(&tol)) {
+                return Err(format!(
+                    "tolerance {tol} must be in [{MIN_TOLERANCE:e}, 1): below that no step can meet it"
+                ));
+            }
+            // The absolute tolerance follows at 1 % of it, in units of b_c.
+            self.solver.rtol = tol;
+            self.solver.atol = tol * 1e-2;
+        }
+        self.start_time = start_time;
+        self.last_successful_time = start_time;
+        Ok(())
+    }
+
+    fn enter_initialization(&mut self) -> Result<(), String> {
+        self.build()
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        if self.pending || self.stepper.is_none() {
+            self.build()?;
+        }
+        self.last_successful_time = self.time();
+        self.initialized = true;
+        Ok(())
+    }
+
+    /// Reads `vrs` into `out` (same length).
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        let phase = self.phase();
+        let o = self.resolve(phase, Kind::Real, vrs)?;
+        for (slot, &vr) in out.iter_mut().zip(vrs) {
+            *slot = match Self::variable(Kind::Real, vr).binding {
+                Binding::Param(i) => (PARAMETERS[i].get)(&self.params),
+                Binding::RelativeTolerance => self.solver.rtol,
+                Binding::AbsoluteTolerance => self.solver.atol,
+                Binding::MaxStep => self.solver.max_step,
+                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
+                    OutputValue::Real(v) => v,
+                    other => unreachable!("a Real variable reads {other:?}"),
+                },
+                Binding::Formulation => unreachable!("formulation is an Integer"),
+            };
+        }
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
+        let phase = self.phase();
+        let o = self.resolve(phase, Kind::Integer, vrs)?;
+        for (slot, &vr) in out.iter_mut().zip(vrs) {
+            *slot = match Self::variable(Kind::Integer, vr).binding {
+                Binding::Formulation => self.params.formulation.code(),
+                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
+                    OutputValue::Integer(v) => v,
+                    other => unreachable!("an Integer variable reads {other:?}"),
+                },
+                _ => unreachable!("only integer bindings have Integer kinds"),
+            };
+        }
+        Ok(())
+    }
+
+    /// Reads `vrs`, handing each value to `write(k, value)`.
+    fn get_boolean(&mut self, vrs: &[u32], write: &mut dyn FnMut(usize, bool)) -> Result<(), String> {
+        let phase = self.phase();
+        let o = self.resolve(phase, Kind::Boolean, vrs)?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let value = match Self::variable(Kind::Boolean, vr).binding {
+                Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
+                    OutputValue::Boolean(v) => v,
+                    other => unreachable!("a Boolean variable reads {other:?}"),
+                },
+                _ => unreachable!("only outputs are Boolean"),
+            };
+            write(k, value);
+        }
+        Ok(())
+    }
+
+    /// Sets Real values; all or nothing.
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        let phase = self.phase();
+        let mut params = self.params.clone();
+        let mut solver = self.solver;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = Self::lookup(Kind::Real, vr)?;
+            Self::check_settable(v, phase)?;
+            finite(&v.name, value)?;
+            match v.binding {
+                Binding::Param(i) => params.set(PARAMETERS[i].name, value).map_err(|e| e.to_string())?,
+                Binding::RelativeTolerance if (MIN_TOLERANCE..1.0).contains(&value) => solver.rtol = value,
+                Binding::AbsoluteTolerance if value >= 1e-300 => solver.atol = value,
+                Binding::MaxStep if value >= 0.0 => solver.max_step = value,
+                Binding::RelativeTolerance => {
+                    return Err(format!("`{}` = {value} must be in [{MIN_TOLERANCE:e}, 1)", v.name));
+                }
+                Binding::AbsoluteTolerance => return Err(format!("`{}` = {value} must be >= 1e-300", v.name)),
+                Binding::MaxStep => return Err(format!("`{}` = {value} must be >= 0", v.name)),
+                Binding::Formulation | Binding::Output(_) => unreachable!("not Real parameters"),
+            }
+        }
+        self.check_usable(phase, &params, &solver)?;
+        self.params = params;
+        self.solver = solver;
+        self.pending = true;
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+        let phase = self.phase();
+        let mut params = self.params.clone();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = Self::lookup(Kind::Integer, vr)?;
+            Self::check_settable(v, phase)?;
+            match v.binding {
+                Binding::Formulation => {
+                    params.formulation = Formulation::from_code(value)
+                        .ok_or_else(|| format!("`formulation` = {value}: valid values are 1 and 2"))?;
+                }
+                _ => unreachable!("only the formulation is a settable Integer"),
+            }
+        }
+        self.check_usable(phase, &params, &self.solver)?;
+        self.params = params;
+        self.pending = true;
+        Ok(())
+    }
+
+    /// There is no settable Boolean: every value reference is checked and refused.
+    fn set_boolean(&mut self, vrs: &[u32], _value: &dyn Fn(usize) -> bool) -> Result<(), String> {
+        let phase = self.phase();
+        for &vr in vrs {
+            Self::check_settable(Self::lookup(Kind::Boolean, vr)?, phase)?;
+        }
+        Ok(())
+    }
+
+    fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    /// The fixed parameters (and the formulation) whose values differ in `other`, as
+    /// `name: this -> other`.
+    fn fixed_parameter_changes(&self, other: &Slave) -> Vec<String> {
+        let mut out = Vec::new();
+        for v in super::variables::variables() {
+            if let (Causality::Parameter, Variability::Fixed, Binding::Param(i)) =
+                (v.causality, v.variability, v.binding)
+            {
+                let (a, b) = ((PARAMETERS[i].get)(&self.params), (PARAMETERS[i].get)(&other.params));
+                if a.to_bits() != b.to_bits() {
+                    out.push(format!("{}: {a} -> {b}", v.name));
+                }
+            }
+        }
+        if self.params.formulation != other.params.formulation {
+            out.push(format!(
+                "formulation: {} -> {}",
+                self.params.formulation.name(),
+                other.params.formulation.name()
+            ));
+        }
+        out
+    }
+
+    /// The slave's state as bytes (the payload of a serialized FMU state, src/fmi/state.rs):
+    /// parameters, solver settings, start time, terminated, last successful time, pending,
+    /// and the running model if there is one.
+    fn write_state(&self, w: &mut Writer) {
+        self.params.write(w);
+        self.solver.write(w);
+        w.f64(self.start_time);
+        w.bool(self.terminated);
+        w.f64(self.last_successful_time);
+        w.bool(self.pending);
+        w.bool(self.stepper.is_some());
+        if let Some(st) = &self.stepper {
+            st.write(w);
+        }
+    }
+
+    /// Reads what `write_state` wrote, with every value checked as strictly as the setters
+    /// and the stepper would check it: a running model must be there from initialization
+    /// mode on and not before, a terminated run only in StepFailed or Terminated.
+    fn read_state(r: &mut Reader, saved_in: SavedIn) -> crate::Result<Slave> {
+        let initialized = saved_in.initialized();
+        let has_model = saved_in != SavedIn::Instantiated;
+        let params = Params::read(r)?;
+        let solver = SolverSettings::read(r)?;
+        let start_time = r.finite()?;
+        let terminated = r.bool()?;
+        let last_successful_time = r.finite()?;
+        let pending = r.bool()?;
+        let stepper = if r.bool()? {
+            let base = solver.sim_options(params.omega_n());
+            let st = Stepper::read(r, &base, terminated)?;
+            // Values set but not yet taken up can only be tunable ones.
+            if !pending && *st.params() != params {
+                return Err(invalid(
+                    "the serialized state's running model differs from its parameters",
+                ));
+            }
+            Some(st)
+        } else {
+            None
+        };
+        if has_model != stepper.is_some() {
+            return Err(invalid(format!(
+                "the serialized state {} a running model in its FMI state",
+                if has_model { "lacks" } else { "has" }
+            )));
+        }
+        // The last successful time is the instance time, except after a discarded step,
+        // where it lies between the start and where the model got to.
+        let time = stepper.as_ref().map_or(start_time, |st| st.time());
+        let lst_ok = if terminated {
+            last_successful_time >= start_time && last_successful_time <= time
+        } else {
+            last_successful_time == time
+        };
+        if !lst_ok {
+            return Err(invalid("the serialized state's last successful time is out of range"));
+        }
+        Ok(Slave {
+            params,
+            solver,
+            stepper,
+            pending,
+            start_time,
+            terminated,
+            last_successful_time,
+            initialized,
+        })
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<String> {
+        match self.communication_step(t, h) {
+            StepResult::Ok(events) => {
+                log_events(&events, log);
+                if (log.enabled)("logSolver")
+                    && let Some((method, stats)) = self.solver_stats()
+                {
+                    (log.log)(
+                        "logSolver",
+                        &format!("t = {}: {} {stats:?}", self.time(), method.name()),
+                    );
+                }
+                StepOutcome::Ok
+            }
+            StepResult::Discard(m, events) => {
+                log_events(&events, log);
+                StepOutcome::Discard(m)
+            }
+            StepResult::Error(m) => StepOutcome::Error(m),
+        }
+    }
+}
+
+/// The crossings of a step, under logEvents (the log is bounded: the rest are counted).
+fn log_events(events: &StepEvents, log: &StepLog) {
+    if !(log.enabled)("logEvents") {
+        return;
+    }
+    for e in &events.events {
+        let what = match (e.impact(), e.direction) {
+            (Some(side), _) => format!("impact ({side:?})"),
+            (None, Direction::Rising) => "rising crossing".to_string(),
+            (None, Direction::Falling) => "falling crossing".to_string(),
+        };
+        (log.log)(
+            "logEvents",
+            &format!("tau = {:.9}: {} of {}", e.tau, what, e.surface.label()),
+        );
+    }
+    if events.dropped > 0 {
+        (log.log)(
+            "logEvents",
+            &format!("{} more crossings in this step are not listed", events.dropped),
+        );
     }
 }

@@ -12,21 +12,10 @@ use std::sync::OnceLock;
 pub const MODEL_NAME: &str = "WormGear";
 pub const MODEL_IDENTIFIER: &str = "WormGear";
 
-/// Log categories: (name, description).
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Contact events located during a step: impacts, separations, support contacts",
-    ),
-    ("logSolver", "Solver statistics per communication step"),
-    ("logStatusWarning", "Messages returned with fmi2Warning"),
-    ("logStatusDiscard", "Messages returned with fmi2Discard (divergence)"),
-    (
-        "logStatusError",
-        "Messages returned with fmi2Error (bad calls, bad values)",
-    ),
-    ("logStatusFatal", "Messages returned with fmi2Fatal"),
-];
+/// The log categories: the model's, then the FMI layer's status categories.
+pub fn log_categories() -> impl Iterator<Item = &'static (&'static str, &'static str)> {
+    super::instance::log_categories::<super::slave::Slave>()
+}
 
 /// DefaultExperiment: about 390 forcing periods at the default ω = 1.2.
 pub const DEFAULT_START_TIME: f64 = 0.0;
@@ -114,7 +103,7 @@ fn body(guid: &str) -> String {
         );
     }
     x.push_str("      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n  <LogCategories>\n");
-    for (name, desc) in LOG_CATEGORIES {
+    for (name, desc) in log_categories() {
         let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", esc(desc));
     }
     let _ = writeln!(
@@ -397,7 +386,7 @@ pub fn check_model_description(xml: &str) -> Vec<String> {
         md.co_simulation.variable_step == Some(true)
     );
     let cats: Vec<&str> = md.log_categories.categories.iter().map(|c| c.name.as_str()).collect();
-    let want: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+    let want: Vec<&str> = log_categories().map(|c| c.0).collect();
     expect!(&format!("log categories {cats:?} differ from {want:?}"), cats == want);
     let de = &md.default_experiment;
     expect!(

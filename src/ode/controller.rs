@@ -9,6 +9,9 @@
 //! clamped so that h grows by at most [`MAX_GROWTH`] and shrinks by at most [`MAX_SHRINK`]
 //! per step; q is the order of the error estimate. After a rejection h may not grow.
 
+use crate::codec::{Reader, Writer, invalid};
+use crate::error::Result;
+
 /// Fraction of the optimal step actually proposed.
 pub const SAFETY: f64 = 0.9;
 /// Largest growth of h from one step to the next.
@@ -34,6 +37,28 @@ impl Default for ControllerState {
             err_prev: ERR_PREV_FLOOR,
             last_rejected: false,
         }
+    }
+}
+
+impl ControllerState {
+    pub fn write(&self, w: &mut Writer) {
+        w.f64(self.err_prev);
+        w.bool(self.last_rejected);
+    }
+
+    /// Reads a state [`write`](Self::write) wrote; the error must lie where an accepted
+    /// step leaves it, in [`ERR_PREV_FLOOR`, 1].
+    pub fn read(r: &mut Reader) -> Result<Self> {
+        let s = ControllerState {
+            err_prev: r.finite()?,
+            last_rejected: r.bool()?,
+        };
+        if !(ERR_PREV_FLOOR..=1.0).contains(&s.err_prev) {
+            return Err(invalid(
+                "the serialized state holds an invalid step-size controller state",
+            ));
+        }
+        Ok(s)
     }
 }
 

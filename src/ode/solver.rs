@@ -6,6 +6,7 @@ use super::controller::{ControllerState, StepController};
 use super::dense::DenseStep;
 use super::events::{EventLocator, EventSet, MAX_SURFACES};
 use super::{OdeSystem, Vector, dop853, dopri5};
+use crate::codec::{Reader, Writer, invalid};
 use crate::error::Error;
 
 /// The Runge–Kutta pair.
@@ -153,6 +154,58 @@ pub struct SolverSnapshot<const N: usize> {
     pub controller: ControllerState,
     /// ±1 per switching surface.
     pub signs: Vec<f64>,
+}
+
+impl<const N: usize> SolverSnapshot<N> {
+    /// t, y, h, the controller's memory, then the number of surfaces and their sides.
+    pub fn write(&self, w: &mut Writer) {
+        w.f64(self.t);
+        for v in self.y.iter() {
+            w.f64(*v);
+        }
+        w.f64(self.h);
+        self.controller.write(w);
+        w.u32(self.signs.len() as u32);
+        for s in &self.signs {
+            w.f64(*s);
+        }
+    }
+
+    /// Reads a snapshot of a system with `surfaces` switching surfaces: finite numbers, a
+    /// positive step, sides of ±1.
+    pub fn read(r: &mut Reader, surfaces: usize) -> crate::error::Result<Self> {
+        let t = r.finite()?;
+        let mut y = Vector::<N>::zeros();
+        for v in y.iter_mut() {
+            *v = r.finite()?;
+        }
+        let h = r.finite()?;
+        let controller = ControllerState::read(r)?;
+        let n = r.u32()? as usize;
+        if n != surfaces {
+            return Err(invalid(format!(
+                "{n} switching functions in the state, {surfaces} expected"
+            )));
+        }
+        let signs = (0..n).map(|_| r.finite()).collect::<crate::error::Result<Vec<_>>>()?;
+        if h <= 0.0 {
+            return Err(invalid(
+                "the serialized state holds an invalid step-size controller state",
+            ));
+        }
+        if !signs.iter().all(|s| *s == 1.0 || *s == -1.0) {
+            return Err(invalid(
+                "the serialized state holds an invalid side of a switching surface",
+            ));
+        }
+        Ok(SolverSnapshot {
+            t,
+            y,
+            h,
+            controller,
+            signs,
+        })
+    }
 }
 
 /// A trial step of either method.

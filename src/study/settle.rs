@@ -223,6 +223,7 @@ impl Status {
                     | Error::InvalidCombination { .. } => "invalid parameter",
                     Error::InvalidOption { .. } => "invalid option",
                     Error::InvalidArgument(_) => "invalid argument",
+                    Error::InvalidSnapshot(_) => "invalid snapshot",
                 }
             ),
         }

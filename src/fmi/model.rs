@@ -1,0 +1,89 @@
+//! What the generic FMI layer (`instance.rs`, `state.rs`, `ffi.rs`) needs of a model: values
+//! by value reference, the experiment set-up, the step, and its state as bytes. A model
+//! knows nothing of the state machine, the statuses, the logging rules or the C types; it
+//! is to this layer what `model.h` is to Reference-FMUs' `fmi2Functions.c`.
+
+use crate::codec::{Reader, Writer};
+
+/// Where in the FMI state machine a saved state was taken, as far as a model cares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SavedIn {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+}
+
+impl SavedIn {
+    /// After fmi2ExitInitializationMode.
+    pub fn initialized(self) -> bool {
+        matches!(self, SavedIn::StepComplete | SavedIn::StepFailed | SavedIn::Terminated)
+    }
+}
+
+/// How a communication step ended.
+#[derive(Debug)]
+pub enum StepOutcome<E> {
+    Ok,
+    /// The model cannot go on (it diverged, or its step budget ran out) and stays at its
+    /// last good time: fmi2Discard.
+    Discard(String),
+    /// A step that must not be taken (fmi2Error): nothing changed.
+    Error(E),
+}
+
+/// The model's own log categories during a step: `enabled` says whether a category is
+/// switched on (format nothing for one that is not), `log` passes a message on.
+pub struct StepLog<'a> {
+    pub enabled: &'a dyn Fn(&str) -> bool,
+    pub log: &'a dyn Fn(&str, &str),
+}
+
+/// A model the FMI layer can wrap.
+pub trait FmuModel: Clone + Send + Sized + 'static {
+    /// Why a call was refused (the layer logs its message with fmi2Error).
+    type Error: std::fmt::Display;
+
+    /// The model's own log categories (name, description); the layer adds its status
+    /// categories after them.
+    const LOG_CATEGORIES: &'static [(&'static str, &'static str)];
+    /// The first bytes of a serialized state, and the version of the payload's format.
+    const STATE_MAGIC: [u8; 8];
+    const STATE_VERSION: u16;
+
+    /// The model as fmi2Instantiate (and fmi2Reset) leave it.
+    fn new() -> Self;
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), Self::Error>;
+    fn enter_initialization(&mut self) -> Result<(), Self::Error>;
+    fn exit_initialization(&mut self) -> Result<(), Self::Error>;
+
+    /// Reads `vrs` into `out` (same length): all or nothing.
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), Self::Error>;
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Self::Error>;
+    /// `write(k, value)` stores the k-th value.
+    fn get_boolean(&mut self, vrs: &[u32], write: &mut dyn FnMut(usize, bool)) -> Result<(), Self::Error>;
+    /// Sets `vrs` to `values` (same length): all or nothing; a value the model cannot run
+    /// with is refused here, not at the next step.
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Self::Error>;
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Self::Error>;
+    /// `value(k)` is the k-th value.
+    fn set_boolean(&mut self, vrs: &[u32], value: &dyn Fn(usize) -> bool) -> Result<(), Self::Error>;
+
+    /// One communication step from `t` to `t + h`. A step refused with
+    /// [`StepOutcome::Error`] changes nothing.
+    fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<Self::Error>;
+    /// fmi2LastSuccessfulTime.
+    fn last_successful_time(&self) -> f64;
+    /// fmi2Terminated: the model cannot continue.
+    fn terminated(&self) -> bool;
+
+    /// The parameters that cannot change during a run whose values differ in `other`, as
+    /// "name: this -> other" (fmi2SetFMUstate warns with the list).
+    fn fixed_parameter_changes(&self, other: &Self) -> Vec<String>;
+    /// The model's state as bytes: the payload of a serialized FMU state.
+    fn write_state(&self, w: &mut Writer);
+    /// Reads a payload [`write_state`](Self::write_state) wrote, checking every value as
+    /// strictly as the setters would.
+    fn read_state(r: &mut Reader, saved_in: SavedIn) -> crate::Result<Self>;
+}
