@@ -74,7 +74,7 @@ pub enum StepResult {
     /// The trajectory diverged (or the step budget ran out) part-way; the crossings located
     /// before that.
     Discard(String, StepEvents),
-    Error(String),
+    Error(SlaveError),
 }
 
 /// Where in its life the slave is, for the rules on which variables may be set.
@@ -122,11 +122,45 @@ impl Default for Slave {
 /// The smallest relative tolerance accepted (about 50 ulp: the solver's own floor).
 pub const MIN_TOLERANCE: f64 = 1e-14;
 
-fn finite(name: &str, v: f64) -> Result<(), String> {
+/// Why the slave refused a call (the FMI layer logs the message with fmi2Error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SlaveError {
+    #[error("unknown {kind} value reference {vr}")]
+    UnknownValueReference { kind: &'static str, vr: u32 },
+    #[error("`{name}` is an output and cannot be set")]
+    Output { name: String },
+    #[error("`{name}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode")]
+    Fixed { name: String },
+    #[error("`{name}` = {value}: {reason}")]
+    BadValue { name: String, value: f64, reason: String },
+    #[error("the model is not initialized: outputs and steps are available from initialization mode on")]
+    NotInitialized,
+    #[error("communication point {t_c} and step size {h} must be finite")]
+    NonFiniteStep { t_c: f64, h: f64 },
+    #[error("communication step size {h} must be > 0")]
+    NonPositiveStep { h: f64 },
+    #[error("communication point {t_c} does not match the instance time {t} (use fmi2SetFMUstate to go back)")]
+    CommunicationPoint { t_c: f64, t: f64 },
+    /// The model refused the values or the step (its own typed error).
+    #[error(transparent)]
+    Model(#[from] crate::Error),
+}
+
+type R<T> = Result<T, SlaveError>;
+
+fn bad_value(name: &str, value: f64, reason: impl Into<String>) -> SlaveError {
+    SlaveError::BadValue {
+        name: name.to_string(),
+        value,
+        reason: reason.into(),
+    }
+}
+
+fn finite(name: &str, v: f64) -> R<()> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(format!("`{name}` = {v}: the value must be finite"))
+        Err(bad_value(name, v, "the value must be finite"))
     }
 }
 
@@ -158,12 +192,12 @@ impl Slave {
     }
 
     /// A stepper on the current values.
-    fn fresh_stepper(&self) -> Result<Stepper, String> {
+    fn fresh_stepper(&self) -> R<Stepper> {
         let opts = self.solver.sim_options(self.params.omega_n());
-        Stepper::new(&self.params, &opts, self.start_time).map_err(|e| e.to_string())
+        Ok(Stepper::new(&self.params, &opts, self.start_time)?)
     }
 
-    fn build(&mut self) -> Result<(), String> {
+    fn build(&mut self) -> R<()> {
         self.stepper = Some(self.fresh_stepper()?);
         self.pending = false;
         Ok(())
@@ -171,21 +205,24 @@ impl Slave {
 
     /// The outputs. Before initialization ends they reflect the values set since the last
     /// build, computed on a stepper that is not kept: a getter changes nothing.
-    fn outputs(&self, phase: Phase) -> Result<SiOutputs, String> {
+    fn outputs(&self, phase: Phase) -> R<SiOutputs> {
         match &self.stepper {
             Some(s) if !(phase == Phase::Configuring && self.pending) => Ok(s.outputs()),
             _ if phase == Phase::Configuring => Ok(self.fresh_stepper()?.outputs()),
-            _ => Err("outputs are available from initialization mode on".to_string()),
+            _ => Err(SlaveError::NotInitialized),
         }
     }
 
-    fn lookup(api: Kind, vr: u32) -> Result<&'static Variable, String> {
-        find(api, vr).ok_or_else(|| format!("unknown {} value reference {vr}", api.xml_element()))
+    fn lookup(api: Kind, vr: u32) -> R<&'static Variable> {
+        find(api, vr).ok_or(SlaveError::UnknownValueReference {
+            kind: api.xml_element(),
+            vr,
+        })
     }
 
     /// Checks every value reference of `vrs` (in the family `api`) before anything is read,
     /// without copying the list, and computes the outputs once if any of them is an output.
-    fn resolve(&mut self, phase: Phase, api: Kind, vrs: &[u32]) -> Result<Option<SiOutputs>, String> {
+    fn resolve(&mut self, phase: Phase, api: Kind, vrs: &[u32]) -> R<Option<SiOutputs>> {
         let mut needs_outputs = false;
         for &vr in vrs {
             needs_outputs |= Self::lookup(api, vr)?.causality == Causality::Output;
@@ -201,13 +238,12 @@ impl Slave {
         find(api, vr).expect("checked by resolve")
     }
 
-    fn check_settable(v: &Variable, phase: Phase) -> Result<(), String> {
+    fn check_settable(v: &Variable, phase: Phase) -> R<()> {
         match (v.causality, v.variability, phase) {
-            (Causality::Output, _, _) => Err(format!("`{}` is an output and cannot be set", v.name)),
-            (Causality::Parameter, Variability::Fixed, Phase::Running) => Err(format!(
-                "`{}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode",
-                v.name
-            )),
+            (Causality::Output, _, _) => Err(SlaveError::Output { name: v.name.clone() }),
+            (Causality::Parameter, Variability::Fixed, Phase::Running) => {
+                Err(SlaveError::Fixed { name: v.name.clone() })
+            }
             _ => Ok(()),
         }
     }
@@ -216,10 +252,10 @@ impl Slave {
     /// value can be valid alone and unusable with the others): before initialization ends, a
     /// model must build from them (its groups, options and starting equilibrium); after, the
     /// running model must take them up, as the next fmi2DoStep will.
-    fn check_usable(&self, phase: Phase, params: &Params, solver: &SolverSettings) -> Result<(), String> {
-        params.validate().map_err(|e| e.to_string())?;
+    fn check_usable(&self, phase: Phase, params: &Params, solver: &SolverSettings) -> R<()> {
+        params.validate()?;
         let opts = solver.sim_options(params.omega_n());
-        opts.validate().map_err(|e| e.to_string())?;
+        opts.validate()?;
         match (&self.stepper, phase) {
             (Some(current), Phase::Running) => {
                 let mut next = current.clone();
@@ -227,7 +263,7 @@ impl Slave {
             }
             _ => Stepper::new(params, &opts, self.start_time).map(|_| ()),
         }
-        .map_err(|e| e.to_string())
+        .map_err(SlaveError::from)
     }
 
     /// One communication step from `t_c` to `t_c + h`. A refused step (fmi2Error) changes
@@ -235,25 +271,23 @@ impl Slave {
     /// replaces it only when the step has run.
     fn communication_step(&mut self, t_c: f64, h: f64) -> StepResult {
         if !t_c.is_finite() || !h.is_finite() {
-            return StepResult::Error(format!("communication point {t_c} and step size {h} must be finite"));
+            return StepResult::Error(SlaveError::NonFiniteStep { t_c, h });
         }
         if h <= 0.0 {
-            return StepResult::Error(format!("communication step size {h} must be > 0"));
+            return StepResult::Error(SlaveError::NonPositiveStep { h });
         }
         let Some(current) = self.stepper.as_ref() else {
-            return StepResult::Error("the model is not initialized".into());
+            return StepResult::Error(SlaveError::NotInitialized);
         };
         let t = current.time();
         // Rounding of the importer's time grid is tolerated, a different point is not.
         let tolerance = 1e-12 * t.abs().max(1.0) + 1e-9 * h;
         if (t_c - t).abs() > tolerance {
-            return StepResult::Error(format!(
-                "communication point {t_c} does not match the instance time {t} (use fmi2SetFMUstate to go back)"
-            ));
+            return StepResult::Error(SlaveError::CommunicationPoint { t_c, t });
         }
         // Everything that can refuse the step is checked before anything changes.
         if let Err(e) = current.check_step(h) {
-            return StepResult::Error(e.to_string());
+            return StepResult::Error(e.into());
         }
         if self.pending {
             // Values set since the last step: taken up on a copy, which replaces the model
@@ -261,7 +295,7 @@ impl Slave {
             let mut next = current.clone();
             let opts = self.solver.sim_options(self.params.omega_n());
             if let Err(e) = next.set_params(&self.params).and_then(|_| next.set_options(&opts)) {
-                return StepResult::Error(e.to_string());
+                return StepResult::Error(e.into());
             }
             self.stepper = Some(next);
             self.pending = false;
@@ -286,7 +320,7 @@ impl Slave {
                     StepEvents { events, dropped },
                 )
             }
-            Err(e) => StepResult::Error(e.to_string()),
+            Err(e) => StepResult::Error(e.into()),
         }
     }
 
@@ -314,7 +348,7 @@ pub const MODEL_LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 impl FmuModel for Slave {
-    type Error = String;
+    type Error = SlaveError;
     const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = MODEL_LOG_CATEGORIES;
     const STATE_MAGIC: [u8; 8] = *b"WRMGEAR\0";
     const STATE_VERSION: u16 = 1;
@@ -323,13 +357,12 @@ impl FmuModel for Slave {
         Slave::new()
     }
 
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), String> {
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> R<()> {
         finite("startTime", start_time)?;
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && (MIN_TOLERANCE..1.0).contains(&tol)) {
-                return Err(format!(
-                    "tolerance {tol} must be in [{MIN_TOLERANCE:e}, 1): below that no step can meet it"
-                ));
+                let why = format!("must be in [{MIN_TOLERANCE:e}, 1): below that no step can meet it");
+                return Err(bad_value("tolerance", tol, why));
             }
             // The absolute tolerance follows at 1 % of it, in units of b_c.
             self.solver.rtol = tol;
@@ -340,11 +373,11 @@ impl FmuModel for Slave {
         Ok(())
     }
 
-    fn enter_initialization(&mut self) -> Result<(), String> {
+    fn enter_initialization(&mut self) -> R<()> {
         self.build()
     }
 
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn exit_initialization(&mut self) -> R<()> {
         if self.pending || self.stepper.is_none() {
             self.build()?;
         }
@@ -354,7 +387,7 @@ impl FmuModel for Slave {
     }
 
     /// Reads `vrs` into `out` (same length).
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> R<()> {
         let phase = self.phase();
         let o = self.resolve(phase, Kind::Real, vrs)?;
         for (slot, &vr) in out.iter_mut().zip(vrs) {
@@ -373,7 +406,7 @@ impl FmuModel for Slave {
         Ok(())
     }
 
-    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> R<()> {
         let phase = self.phase();
         let o = self.resolve(phase, Kind::Integer, vrs)?;
         for (slot, &vr) in out.iter_mut().zip(vrs) {
@@ -390,7 +423,7 @@ impl FmuModel for Slave {
     }
 
     /// Reads `vrs`, handing each value to `write(k, value)`.
-    fn get_boolean(&mut self, vrs: &[u32], write: &mut dyn FnMut(usize, bool)) -> Result<(), String> {
+    fn get_boolean(&mut self, vrs: &[u32], write: &mut dyn FnMut(usize, bool)) -> R<()> {
         let phase = self.phase();
         let o = self.resolve(phase, Kind::Boolean, vrs)?;
         for (k, &vr) in vrs.iter().enumerate() {
@@ -407,7 +440,7 @@ impl FmuModel for Slave {
     }
 
     /// Sets Real values; all or nothing.
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> R<()> {
         let phase = self.phase();
         let mut params = self.params.clone();
         let mut solver = self.solver;
@@ -416,15 +449,15 @@ impl FmuModel for Slave {
             Self::check_settable(v, phase)?;
             finite(&v.name, value)?;
             match v.binding {
-                Binding::Param(i) => params.set(PARAMETERS[i].name, value).map_err(|e| e.to_string())?,
+                Binding::Param(i) => params.set(PARAMETERS[i].name, value)?,
                 Binding::RelativeTolerance if (MIN_TOLERANCE..1.0).contains(&value) => solver.rtol = value,
                 Binding::AbsoluteTolerance if value >= 1e-300 => solver.atol = value,
                 Binding::MaxStep if value >= 0.0 => solver.max_step = value,
                 Binding::RelativeTolerance => {
-                    return Err(format!("`{}` = {value} must be in [{MIN_TOLERANCE:e}, 1)", v.name));
+                    return Err(bad_value(&v.name, value, format!("must be in [{MIN_TOLERANCE:e}, 1)")));
                 }
-                Binding::AbsoluteTolerance => return Err(format!("`{}` = {value} must be >= 1e-300", v.name)),
-                Binding::MaxStep => return Err(format!("`{}` = {value} must be >= 0", v.name)),
+                Binding::AbsoluteTolerance => return Err(bad_value(&v.name, value, "must be >= 1e-300")),
+                Binding::MaxStep => return Err(bad_value(&v.name, value, "must be >= 0")),
                 Binding::Formulation | Binding::Output(_) => unreachable!("not Real parameters"),
             }
         }
@@ -435,7 +468,7 @@ impl FmuModel for Slave {
         Ok(())
     }
 
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> R<()> {
         let phase = self.phase();
         let mut params = self.params.clone();
         for (&vr, &value) in vrs.iter().zip(values) {
@@ -444,7 +477,7 @@ impl FmuModel for Slave {
             match v.binding {
                 Binding::Formulation => {
                     params.formulation = Formulation::from_code(value)
-                        .ok_or_else(|| format!("`formulation` = {value}: valid values are 1 and 2"))?;
+                        .ok_or_else(|| bad_value("formulation", f64::from(value), "valid values are 1 and 2"))?;
                 }
                 _ => unreachable!("only the formulation is a settable Integer"),
             }
@@ -456,7 +489,7 @@ impl FmuModel for Slave {
     }
 
     /// There is no settable Boolean: every value reference is checked and refused.
-    fn set_boolean(&mut self, vrs: &[u32], _value: &dyn Fn(usize) -> bool) -> Result<(), String> {
+    fn set_boolean(&mut self, vrs: &[u32], _value: &dyn Fn(usize) -> bool) -> R<()> {
         let phase = self.phase();
         for &vr in vrs {
             Self::check_settable(Self::lookup(Kind::Boolean, vr)?, phase)?;
@@ -566,7 +599,7 @@ impl FmuModel for Slave {
         })
     }
 
-    fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<String> {
+    fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<SlaveError> {
         match self.communication_step(t, h) {
             StepResult::Ok(events) => {
                 log_events(&events, log);
