@@ -5,7 +5,8 @@ use std::path::Path;
 
 fn main() {
     println!("cargo:rerun-if-changed=cbindgen.toml");
-    println!("cargo:rerun-if-changed=src/fmi/ffi.rs");
+    println!("cargo:rerun-if-changed=fmi2/src/ffi.rs");
+    println!("cargo:rerun-if-changed=src/outputs.rs");
     println!("cargo:rerun-if-changed=src/capi.rs");
     let crate_dir = std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
     let config =

@@ -9,11 +9,11 @@
 
 use crate::analysis::Motion;
 use crate::error::Error;
-use crate::ffi_toolkit::{catch, inject_fault};
 use crate::params::{Formulation, Params};
 use crate::sim::SimOptions;
 use crate::stepper::Stepper;
 use crate::study::settle::{PointOptions, Status, run_point};
+use fmi2::ffi_toolkit::{catch, inject_fault};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};
 

@@ -25,7 +25,6 @@
 pub mod capi;
 pub mod codec;
 pub mod error;
-mod ffi_toolkit;
 pub mod fmi;
 pub mod model;
 pub mod ode;

@@ -223,6 +223,26 @@ fn every_state_the_fmu_saves_deserializes_even_with_a_proposed_step_above_h_max(
     assert!(instance().deserialize(&bytes).is_ok());
 }
 
+#[test]
+fn a_state_saved_after_a_discarded_step_round_trips() {
+    // Found by the fuzzer: after fmi2Discard the last successful time lies past the instance
+    // time (where the model got to), and the deserializer refused the FMU's own state.
+    let vr = |name: &str| variables().iter().find(|v| v.name == name).unwrap().value_reference;
+    let mut i = instance();
+    assert_eq!(i.set_integer(&[vr("formulation")], &[2]), Status::Ok); // seed-literal: diverges
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(i.do_step(0.0, 0.05), Status::Discard);
+    let snap = i.get_fmu_state().unwrap();
+    let bytes = Instance::serialize(&snap);
+    let mut j = instance();
+    assert_eq!(j.set_integer(&[vr("formulation")], &[2]), Status::Ok); // same parameters: no warning
+    let back = j.deserialize(&bytes).expect("the FMU's own state after a Discard");
+    assert_eq!(j.set_fmu_state(&back), Status::Ok);
+    assert_eq!(j.state(), st::STEP_FAILED);
+    assert_eq!(Instance::serialize(&j.get_fmu_state().unwrap()), bytes);
+}
+
 /// SplitMix64, for reproducible mutations.
 fn splitmix(x: &mut u64) -> u64 {
     *x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);

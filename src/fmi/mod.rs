@@ -1,16 +1,18 @@
-//! The FMI 2.0 Co-Simulation layer.
+//! The worm-gear FMU on the generic FMI 2.0 layer (the `fmi2` crate).
 //!
 //! - [`variables`]: the one table of FMU variables.
 //! - [`xml`]: modelDescription.xml generated from it, and checked against it.
-//! - [`slave`]: the worm-gear slave (values, step, snapshot); no FMI state machine, no C.
-//! - [`instance`]: the generic state machine with an allowed-state mask per function.
-//! - [`state`]: the versioned byte format of serialized FMU states.
-//! - `ffi`: the 34 `extern "C"` exports (the only `unsafe` besides `capi`).
+//! - [`slave`]: the worm-gear model as an [`fmi2::FmuModel`] (values, step, state bytes); no
+//!   FMI state machine, no C.
+//! - [`instance`], [`model`], [`state`], [`ffi`]: the generic layer, re-exported: the state
+//!   machine with an allowed-state mask per function, the model trait, the framing of
+//!   serialized FMU states, and the 34 `fmi2*` exports (this crate registers the slave
+//!   below, so they drive it).
 
-pub mod ffi;
-pub mod instance;
-pub mod model;
+pub use fmi2::{ffi, instance, model, state};
+
 pub mod slave;
-pub mod state;
 pub mod variables;
 pub mod xml;
+
+fmi2::register_fmu!(slave::Slave);

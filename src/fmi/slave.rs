@@ -2,7 +2,6 @@
 //! the snapshot. It knows the variable table but not the FMI state machine or C types; the
 //! generic wrapper in `instance.rs` enforces the call sequence.
 
-use super::model::{FmuModel, SavedIn, StepLog, StepOutcome};
 use super::variables::{
     Binding, Causality, DEFAULT_ABSOLUTE_TOLERANCE, DEFAULT_RELATIVE_TOLERANCE, Kind, Variability, Variable, find,
 };
@@ -12,6 +11,7 @@ use crate::outputs::{OUTPUTS, OutputValue, SiOutputs};
 use crate::params::{Formulation, PARAMETERS, Params};
 use crate::sim::{ContactEvent, SimOptions};
 use crate::stepper::Stepper;
+use fmi2::model::{FmuModel, SavedIn, StepLog, StepOutcome};
 
 /// Solver settings as the FMU exposes them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -353,6 +353,10 @@ impl FmuModel for Slave {
     const STATE_MAGIC: [u8; 8] = *b"WRMGEAR\0";
     const STATE_VERSION: u16 = 1;
 
+    fn guid() -> &'static str {
+        super::xml::guid()
+    }
+
     fn new() -> Self {
         Slave::new()
     }
@@ -532,7 +536,46 @@ impl FmuModel for Slave {
     /// The slave's state as bytes (the payload of a serialized FMU state, src/fmi/state.rs):
     /// parameters, solver settings, start time, terminated, last successful time, pending,
     /// and the running model if there is one.
-    fn write_state(&self, w: &mut Writer) {
+    fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<SlaveError> {
+        match self.communication_step(t, h) {
+            StepResult::Ok(events) => {
+                log_events(&events, log);
+                if (log.enabled)("logSolver")
+                    && let Some((method, stats)) = self.solver_stats()
+                {
+                    (log.log)(
+                        "logSolver",
+                        &format!("t = {}: {} {stats:?}", self.time(), method.name()),
+                    );
+                }
+                StepOutcome::Ok
+            }
+            StepResult::Discard(m, events) => {
+                log_events(&events, log);
+                StepOutcome::Discard(m)
+            }
+            StepResult::Error(m) => StepOutcome::Error(m),
+        }
+    }
+
+    fn write_state(&self, out: &mut Vec<u8>) {
+        let mut w = Writer(std::mem::take(out));
+        self.write(&mut w);
+        *out = w.0;
+    }
+
+    fn read_state(payload: &[u8], saved_in: SavedIn) -> Result<Slave, String> {
+        let mut r = Reader::new(payload);
+        let slave = Slave::read(&mut r, saved_in).map_err(|e| e.to_string())?;
+        if !r.at_end() {
+            return Err("trailing bytes in the serialized state".into());
+        }
+        Ok(slave)
+    }
+}
+
+impl Slave {
+    fn write(&self, w: &mut Writer) {
         self.params.write(w);
         self.solver.write(w);
         w.f64(self.start_time);
@@ -548,7 +591,7 @@ impl FmuModel for Slave {
     /// Reads what `write_state` wrote, with every value checked as strictly as the setters
     /// and the stepper would check it: a running model must be there from initialization
     /// mode on and not before, a terminated run only in StepFailed or Terminated.
-    fn read_state(r: &mut Reader, saved_in: SavedIn) -> crate::Result<Slave> {
+    fn read(r: &mut Reader, saved_in: SavedIn) -> crate::Result<Slave> {
         let initialized = saved_in.initialized();
         let has_model = saved_in != SavedIn::Instantiated;
         let params = Params::read(r)?;
@@ -580,7 +623,9 @@ impl FmuModel for Slave {
         // where it lies between the start and where the model got to.
         let time = stepper.as_ref().map_or(start_time, |st| st.time());
         let lst_ok = if terminated {
-            last_successful_time >= start_time && last_successful_time <= time
+            // Where the discarded step got to (the model stays there).
+            let reached = stepper.as_ref().map_or(start_time, |st| st.reached_time());
+            last_successful_time >= start_time && last_successful_time <= reached
         } else {
             last_successful_time == time
         };
@@ -597,28 +642,6 @@ impl FmuModel for Slave {
             last_successful_time,
             initialized,
         })
-    }
-
-    fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<SlaveError> {
-        match self.communication_step(t, h) {
-            StepResult::Ok(events) => {
-                log_events(&events, log);
-                if (log.enabled)("logSolver")
-                    && let Some((method, stats)) = self.solver_stats()
-                {
-                    (log.log)(
-                        "logSolver",
-                        &format!("t = {}: {} {stats:?}", self.time(), method.name()),
-                    );
-                }
-                StepOutcome::Ok
-            }
-            StepResult::Discard(m, events) => {
-                log_events(&events, log);
-                StepOutcome::Discard(m)
-            }
-            StepResult::Error(m) => StepOutcome::Error(m),
-        }
     }
 }
 

@@ -14,7 +14,7 @@ pub const MODEL_IDENTIFIER: &str = "WormGear";
 
 /// The log categories: the model's, then the FMI layer's status categories.
 pub fn log_categories() -> impl Iterator<Item = &'static (&'static str, &'static str)> {
-    super::instance::log_categories::<super::slave::Slave>()
+    fmi2::instance::log_categories::<super::slave::Slave>()
 }
 
 /// DefaultExperiment: about 390 forcing periods at the default ω = 1.2.
@@ -172,25 +172,14 @@ fn scalar_variable(v: &Variable) -> String {
     )
 }
 
-/// FNV-1a, 64 bit, from `seed` (the standard offset basis is [`FNV_OFFSET`]): the one hash
-/// of the crate, for the GUID and the FMU-state checksum.
-pub fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
-    bytes
-        .iter()
-        .fold(seed, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01B3))
-}
-
-/// The FNV-1a 64 offset basis.
-pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-
 /// The GUID: a hash of the model description itself, so that any change to the variable
 /// table gives a new GUID and stale binaries refuse a newer description.
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
     GUID.get_or_init(|| {
         let b = body("{GUID}");
-        let h1 = fnv1a(FNV_OFFSET, b.as_bytes());
-        let h2 = fnv1a(0x8422_2325_cbf2_9ce4, b.as_bytes());
+        let h1 = fmi2::fnv1a(fmi2::FNV_OFFSET, b.as_bytes());
+        let h2 = fmi2::fnv1a(0x8422_2325_cbf2_9ce4, b.as_bytes());
         format!(
             "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
             h1 >> 32,

@@ -14,8 +14,8 @@
 //! - optional functions this FMU declares it does not provide (directional and input/output
 //!   derivatives, asynchronous stepping) return fmi2Error with a reason and change nothing.
 
-use super::model::{FmuModel, SavedIn, StepLog, StepOutcome};
-use super::state::{Snapshot, deserialize, serialize};
+use crate::model::{FmuModel, SavedIn, StepLog, StepOutcome};
+use crate::state::{Snapshot, deserialize, serialize};
 
 /// fmi2Status.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -705,4 +705,127 @@ pub enum StatusValue {
     Real(f64),
     Boolean(bool),
     Text(&'static str),
+}
+
+/// A saved state of any model, as the C layer holds it.
+pub trait SavedState: std::any::Any + Send {
+    fn as_any(&self) -> &dyn std::any::Any;
+    /// The bytes of fmi2SerializeFMUstate.
+    fn serialize(&self) -> Vec<u8>;
+}
+
+impl<M: FmuModel> SavedState for Snapshot<M> {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn serialize(&self) -> Vec<u8> {
+        serialize(self)
+    }
+}
+
+/// An instance of any model, as the C layer drives it: [`Instance`]'s calls, object-safe, so
+/// that the exports exist once for every FMU built on this layer.
+pub trait Component: Send {
+    fn enter(&mut self, func: Func) -> Result<(), Status>;
+    fn fatal(&mut self, func: &str, message: &str) -> Status;
+    fn bad_argument(&mut self, func: &str, message: &str) -> Status;
+    fn unsupported(&mut self, func: Func, why: &str) -> Status;
+    /// `name(k)` is the k-th of `n` category names (None: a null pointer or not UTF-8).
+    fn set_debug_logging<'a>(&mut self, on: bool, n: usize, name: &'a dyn Fn(usize) -> Option<&'a str>) -> Status;
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status;
+    fn enter_initialization_mode(&mut self) -> Status;
+    fn exit_initialization_mode(&mut self) -> Status;
+    fn terminate(&mut self) -> Status;
+    fn reset(&mut self) -> Status;
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status;
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status;
+    fn get_boolean(&mut self, vrs: &[u32], write: &mut dyn FnMut(usize, bool)) -> Status;
+    fn get_string(&mut self, vrs: &[u32]) -> Status;
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status;
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status;
+    fn set_boolean(&mut self, vrs: &[u32], value: &dyn Fn(usize) -> bool) -> Status;
+    fn set_string(&mut self, vrs: &[u32]) -> Status;
+    fn do_step(&mut self, t: f64, h: f64) -> Status;
+    fn get_status(&mut self, func: Func, kind: i32) -> Result<StatusValue, Status>;
+    fn get_fmu_state(&mut self) -> Result<Box<dyn SavedState>, Status>;
+    fn set_fmu_state(&mut self, state: &dyn SavedState) -> Status;
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn SavedState>, Status>;
+}
+
+impl<M: FmuModel> Component for Instance<M> {
+    fn enter(&mut self, func: Func) -> Result<(), Status> {
+        Instance::enter(self, func)
+    }
+    fn fatal(&mut self, func: &str, message: &str) -> Status {
+        Instance::fatal(self, func, message)
+    }
+    fn bad_argument(&mut self, func: &str, message: &str) -> Status {
+        Instance::bad_argument(self, func, message)
+    }
+    fn unsupported(&mut self, func: Func, why: &str) -> Status {
+        Instance::unsupported(self, func, why)
+    }
+    fn set_debug_logging<'a>(&mut self, on: bool, n: usize, name: &'a dyn Fn(usize) -> Option<&'a str>) -> Status {
+        Instance::set_debug_logging(self, on, (0..n).map(name))
+    }
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        Instance::setup_experiment(self, tolerance, start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> Status {
+        Instance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Status {
+        Instance::exit_initialization_mode(self)
+    }
+    fn terminate(&mut self) -> Status {
+        Instance::terminate(self)
+    }
+    fn reset(&mut self) -> Status {
+        Instance::reset(self)
+    }
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        Instance::get_real(self, vrs, out)
+    }
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        Instance::get_integer(self, vrs, out)
+    }
+    fn get_boolean(&mut self, vrs: &[u32], write: &mut dyn FnMut(usize, bool)) -> Status {
+        Instance::get_boolean(self, vrs, write)
+    }
+    fn get_string(&mut self, vrs: &[u32]) -> Status {
+        Instance::get_string(self, vrs)
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        Instance::set_real(self, vrs, values)
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        Instance::set_integer(self, vrs, values)
+    }
+    fn set_boolean(&mut self, vrs: &[u32], value: &dyn Fn(usize) -> bool) -> Status {
+        Instance::set_boolean(self, vrs, value)
+    }
+    fn set_string(&mut self, vrs: &[u32]) -> Status {
+        Instance::set_string(self, vrs)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        Instance::do_step(self, t, h)
+    }
+    fn get_status(&mut self, func: Func, kind: i32) -> Result<StatusValue, Status> {
+        Instance::get_status(self, func, kind)
+    }
+    fn get_fmu_state(&mut self) -> Result<Box<dyn SavedState>, Status> {
+        Instance::get_fmu_state(self).map(|s| Box::new(s) as Box<dyn SavedState>)
+    }
+    fn set_fmu_state(&mut self, state: &dyn SavedState) -> Status {
+        match state.as_any().downcast_ref::<Snapshot<M>>() {
+            Some(s) => Instance::set_fmu_state(self, s),
+            None => {
+                let why = "the FMU state belongs to another model";
+                Instance::bad_argument(self, Func::SetFmuState.name(), why)
+            }
+        }
+    }
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn SavedState>, Status> {
+        Instance::deserialize(self, bytes).map(|s| Box::new(s) as Box<dyn SavedState>)
+    }
 }

@@ -1,6 +1,6 @@
 //! FMU states: in memory (`fmi2GetFMUstate`) and as bytes (`fmi2SerializeFMUstate`).
 //!
-//! Byte format, version 1, all numbers little-endian:
+//! Byte format, all numbers little-endian:
 //!
 //! ```text
 //! magic      8 bytes  the model's (`FmuModel::STATE_MAGIC`; WormGear: "WRMGEAR\0")
@@ -14,9 +14,8 @@
 //! Deserialization checks the magic, version, length and checksum and the FMI state; the
 //! model reads and checks its payload itself, each layer its own part (src/codec.rs).
 
-use super::instance::saved_in;
-use super::model::FmuModel;
-use crate::codec::{Reader, Writer};
+use crate::instance::saved_in;
+use crate::model::FmuModel;
 
 const HEADER: usize = 8 + 2 + 2 + 8;
 
@@ -29,21 +28,21 @@ pub struct Snapshot<M> {
 
 /// The checksum of a serialized state: FNV-1a 64 of every byte before it.
 pub fn checksum(body: &[u8]) -> u64 {
-    super::xml::fnv1a(super::xml::FNV_OFFSET, body)
+    crate::fnv1a(crate::FNV_OFFSET, body)
 }
 
 pub fn serialize<M: FmuModel>(s: &Snapshot<M>) -> Vec<u8> {
-    let mut payload = Writer::default();
+    let mut payload = Vec::new();
     s.model.write_state(&mut payload);
-    let mut w = Writer(Vec::with_capacity(HEADER + payload.0.len() + 8));
-    w.bytes(&M::STATE_MAGIC);
-    w.u16(M::STATE_VERSION);
-    w.u16(s.fmi_state);
-    w.u64(payload.0.len() as u64);
-    w.bytes(&payload.0);
-    let sum = checksum(&w.0);
-    w.u64(sum);
-    w.0
+    let mut w = Vec::with_capacity(HEADER + payload.len() + 8);
+    w.extend_from_slice(&M::STATE_MAGIC);
+    w.extend_from_slice(&M::STATE_VERSION.to_le_bytes());
+    w.extend_from_slice(&s.fmi_state.to_le_bytes());
+    w.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    w.extend_from_slice(&payload);
+    let sum = checksum(&w);
+    w.extend_from_slice(&sum.to_le_bytes());
+    w
 }
 
 /// Parses bytes from [`serialize`].
@@ -52,21 +51,20 @@ pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         return Err(format!("the serialized state is truncated ({} bytes)", bytes.len()));
     }
     let (body, sum) = bytes.split_at(bytes.len() - 8);
-    let mut r = Reader::new(body);
-    let fail = |e: crate::Error| e.to_string();
-    if r.take(8).map_err(fail)? != M::STATE_MAGIC {
+    let (header, payload) = body.split_at(HEADER);
+    if header[..8] != M::STATE_MAGIC {
         return Err("not a state of this FMU (bad magic)".into());
     }
-    let version = r.u16().map_err(fail)?;
+    let version = u16::from_le_bytes([header[8], header[9]]);
     if version != M::STATE_VERSION {
         return Err(format!(
             "unsupported state format version {version} (this FMU reads version {})",
             M::STATE_VERSION
         ));
     }
-    let fmi_state = r.u16().map_err(fail)?;
-    let len = r.u64().map_err(fail)?;
-    if len != (body.len() - HEADER) as u64 {
+    let fmi_state = u16::from_le_bytes([header[10], header[11]]);
+    let len = u64::from_le_bytes(header[12..20].try_into().expect("8 bytes"));
+    if len != payload.len() as u64 {
         return Err(format!(
             "the serialized state is truncated or padded ({len} payload bytes declared)"
         ));
@@ -77,9 +75,6 @@ pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     let Some(saved) = saved_in(fmi_state) else {
         return Err(format!("invalid FMI state {fmi_state} in the serialized state"));
     };
-    let model = M::read_state(&mut r, saved).map_err(fail)?;
-    if !r.at_end() {
-        return Err("trailing bytes in the serialized state".into());
-    }
+    let model = M::read_state(payload, saved)?;
     Ok(Snapshot { fmi_state, model })
 }

@@ -1,5 +1,6 @@
-//! The 34 `fmi2*` exports of the Co-Simulation API: the C side of [`Instance`]. With
-//! `capi.rs` and `ffi_toolkit.rs` this is the only place with `unsafe`.
+//! The 34 `fmi2*` exports of the Co-Simulation API: the C side of [`Component`], for the
+//! model the FMU's crate registers with [`register_fmu!`](crate::register_fmu). With
+//! `ffi_toolkit.rs` this is the only place with `unsafe` in this crate.
 //!
 //! Every call on an instance goes through [`guarded`]: the component must be a live instance
 //! of this FMU (a registry, so that a freed or foreign pointer is refused, not followed); the
@@ -14,14 +15,8 @@
 #![allow(unsafe_code)]
 #![allow(non_camel_case_types, non_snake_case)]
 
-use super::instance::{Func, LogSink, Status, StatusValue};
-use super::slave::Slave;
-
-/// This FMU's instances and saved states: the generic layer over the worm-gear slave.
-type Instance = super::instance::Instance<Slave>;
-type Snapshot = super::state::Snapshot<Slave>;
-use super::xml::guid;
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
+use crate::instance::{Component, Func, LogSink, SavedState, Status, StatusValue};
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::sync::{Mutex, MutexGuard};
@@ -102,6 +97,49 @@ impl CLogger {
     }
 }
 
+// ---------------------------------------------------------------- the registered model
+
+/// The FMU a binary implements: what [`register_fmu!`](crate::register_fmu) defines.
+pub struct Fmu {
+    /// The GUID of its model description.
+    pub guid: fn() -> &'static str,
+    /// A new instance: (instance name, logger, loggingOn).
+    pub instantiate: fn(&str, Option<LogSink>, bool) -> Box<dyn Component>,
+}
+
+unsafe extern "Rust" {
+    /// Defined once per binary by `register_fmu!` in the FMU's crate.
+    safe fn fmi2_registered_fmu() -> &'static Fmu;
+}
+
+/// Registers `$model` (an [`FmuModel`](crate::FmuModel)) as the model behind this binary's
+/// fmi2* exports. Write it once, in the crate that builds the FMU.
+#[macro_export]
+macro_rules! register_fmu {
+    ($model:ty) => {
+        /// The model behind the fmi2* exports of this binary (see the `fmi2` crate).
+        #[unsafe(no_mangle)]
+        pub fn fmi2_registered_fmu() -> &'static $crate::ffi::Fmu {
+            static FMU: $crate::ffi::Fmu = $crate::ffi::Fmu {
+                guid: <$model as $crate::FmuModel>::guid,
+                instantiate: |name, sink, logging_on| {
+                    ::std::boxed::Box::new($crate::Instance::<$model>::new(name, sink, logging_on))
+                },
+            };
+            &FMU
+        }
+    };
+}
+
+fn guid() -> &'static str {
+    (fmi2_registered_fmu().guid)()
+}
+
+/// An instance behind a component pointer.
+type Boxed = Box<dyn Component>;
+/// A saved state behind an FMU-state pointer.
+type State = Box<dyn SavedState>;
+
 // ---------------------------------------------------------------- registries
 
 /// The live instances (their addresses).
@@ -129,7 +167,7 @@ pub fn fmu_states_of(c: fmi2Component) -> usize {
         .map_or(0, |m| m.values().filter(|o| **o == c as usize).count())
 }
 
-fn new_state(owner: fmi2Component, snap: Snapshot) -> fmi2FMUstate {
+fn new_state(owner: fmi2Component, snap: State) -> fmi2FMUstate {
     let p = Box::into_raw(Box::new(snap)).cast::<c_void>();
     lock(&STATES)
         .as_mut()
@@ -143,13 +181,13 @@ fn new_state(owner: fmi2Component, snap: Snapshot) -> fmi2FMUstate {
 /// # Safety
 /// The caller must not hold another reference to the same state (FMI serializes the calls
 /// on one instance; a state belongs to one instance).
-unsafe fn state<'a>(s: fmi2FMUstate) -> Option<&'a mut Snapshot> {
+unsafe fn state<'a>(s: fmi2FMUstate) -> Option<&'a mut State> {
     if !lock(&STATES).as_ref().is_some_and(|m| m.contains_key(&(s as usize))) {
         return None;
     }
     // SAFETY: registered pointers come from Box::into_raw in `new_state` and are removed
     // from the registry before they are freed.
-    Some(unsafe { &mut *s.cast::<Snapshot>() })
+    Some(unsafe { &mut *s.cast::<State>() })
 }
 
 /// Frees a registered state.
@@ -162,7 +200,7 @@ fn free_state(s: fmi2FMUstate) {
     {
         // SAFETY: it was registered, so it came from Box::into_raw in `new_state`, and it was
         // just removed from the registry, so this is the only free.
-        drop(unsafe { Box::from_raw(s.cast::<Snapshot>()) });
+        drop(unsafe { Box::from_raw(s.cast::<State>()) });
     }
 }
 
@@ -170,16 +208,16 @@ fn free_state(s: fmi2FMUstate) {
 /// allowed in its state (checked first, before `f` looks at any argument), and a panic inside
 /// becomes fmi2Fatal with the message logged. A null or unknown component is refused with
 /// fmi2Error (there is no instance to log to).
-fn guarded(c: fmi2Component, func: Func, f: impl FnOnce(&mut Instance) -> Status) -> fmi2Status {
+fn guarded(c: fmi2Component, func: Func, f: impl FnOnce(&mut dyn Component) -> Status) -> fmi2Status {
     if !is_instance(c) {
         return ERROR;
     }
-    let ptr = c.cast::<Instance>();
+    let ptr = c.cast::<Boxed>();
     let result = catch(|| {
         // SAFETY: a registered component is a pointer from Box::into_raw in fmi2Instantiate
         // that fmi2FreeInstance has not freed; FMI forbids concurrent calls on one instance,
         // so this is the only live reference.
-        let inst = unsafe { &mut *ptr };
+        let inst: &mut dyn Component = unsafe { &mut **ptr };
         if let Err(s) = inst.enter(func) {
             return s;
         }
@@ -190,7 +228,7 @@ fn guarded(c: fmi2Component, func: Func, f: impl FnOnce(&mut Instance) -> Status
         Ok(s) => s as fmi2Status,
         Err(msg) => catch(|| {
             // SAFETY: as above; the borrow taken inside the unwound closure has ended.
-            let inst = unsafe { &mut *ptr };
+            let inst: &mut dyn Component = unsafe { &mut **ptr };
             inst.fatal(func.name(), &msg)
         })
         .unwrap_or(Status::Fatal) as fmi2Status,
@@ -278,7 +316,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 return None;
             }
         }
-        let inst = Instance::new(name, sink, loggingOn != FMI2_FALSE);
+        let inst: Boxed = (fmi2_registered_fmu().instantiate)(name, sink, loggingOn != FMI2_FALSE);
         let p = Box::into_raw(Box::new(inst)).cast::<c_void>();
         lock(&INSTANCES).as_mut().expect("initialised").insert(p as usize);
         Some(p)
@@ -306,7 +344,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         }
         // SAFETY: `c` was registered, so it came from Box::into_raw in fmi2Instantiate; it was
         // just removed from the registry, so this is the only free.
-        drop(unsafe { Box::from_raw(c.cast::<Instance>()) });
+        drop(unsafe { Box::from_raw(c.cast::<Boxed>()) });
     });
 }
 
@@ -326,8 +364,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
         let cats = need!(inst, F, unsafe { slice_in(categories, nCategories) }, "categories");
         // Read one name at a time from the caller's array (no copy in proportion to n).
         // SAFETY: each element is NULL or a NUL-terminated string valid during the call.
-        let names = cats.iter().map(|&p| unsafe { text(p) });
-        inst.set_debug_logging(loggingOn != FMI2_FALSE, names)
+        let name = |k: usize| unsafe { text(cats[k]) };
+        inst.set_debug_logging(loggingOn != FMI2_FALSE, cats.len(), &name)
     })
 }
 
@@ -426,7 +464,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
         // SAFETY: as above.
         let out = need!(inst, F, unsafe { slice_out(value, nvr) }, "value");
-        inst.get_boolean(vrs, |k, b| out[k] = if b { FMI2_TRUE } else { FMI2_FALSE })
+        inst.get_boolean(vrs, &mut |k, b| out[k] = if b { FMI2_TRUE } else { FMI2_FALSE })
     })
 }
 
@@ -511,7 +549,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
         let vrs = need!(inst, F, unsafe { slice_in(vr, nvr) }, "vr");
         // SAFETY: as above.
         let values = need!(inst, F, unsafe { slice_in(value, nvr) }, "value");
-        inst.set_boolean(vrs, |k| values[k] != FMI2_FALSE)
+        inst.set_boolean(vrs, &|k| values[k] != FMI2_FALSE)
     })
 }
 
@@ -574,10 +612,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     guarded(c, F, |inst| {
         // SAFETY: followed only if registered.
         match unsafe { state(FMUstate) } {
-            Some(b) => {
-                let snap = b.clone();
-                inst.set_fmu_state(&snap)
-            }
+            Some(b) => inst.set_fmu_state(&**b),
             None => inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU"),
         }
     })
@@ -622,7 +657,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         let Some(b) = (unsafe { state(FMUstate) }) else {
             return inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU");
         };
-        *size = Instance::serialize(b).len();
+        *size = b.serialize().len();
         Status::Ok
     })
 }
@@ -643,7 +678,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         let Some(b) = (unsafe { state(FMUstate) }) else {
             return inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU");
         };
-        let bytes = Instance::serialize(b);
+        let bytes = b.serialize();
         if size != bytes.len() {
             let msg = format!("size {size} differs from fmi2SerializedFMUstateSize's {}", bytes.len());
             return inst.bad_argument(F.name(), &msg);
@@ -790,7 +825,7 @@ fn status_query(
     c: fmi2Component,
     func: Func,
     kind: fmi2StatusKind,
-    write: impl FnOnce(&mut Instance, StatusValue) -> Status,
+    write: impl FnOnce(&mut dyn Component, StatusValue) -> Status,
 ) -> fmi2Status {
     guarded(c, func, |inst| match inst.get_status(func, kind) {
         Ok(v) => write(inst, v),

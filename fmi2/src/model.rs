@@ -3,8 +3,6 @@
 //! knows nothing of the state machine, the statuses, the logging rules or the C types; it
 //! is to this layer what `model.h` is to Reference-FMUs' `fmi2Functions.c`.
 
-use crate::codec::{Reader, Writer};
-
 /// Where in the FMI state machine a saved state was taken, as far as a model cares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SavedIn {
@@ -52,6 +50,9 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     const STATE_MAGIC: [u8; 8];
     const STATE_VERSION: u16;
 
+    /// The GUID of the model description this model implements (fmi2Instantiate refuses
+    /// any other).
+    fn guid() -> &'static str;
     /// The model as fmi2Instantiate (and fmi2Reset) leave it.
     fn new() -> Self;
     fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), Self::Error>;
@@ -82,8 +83,8 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     /// "name: this -> other" (fmi2SetFMUstate warns with the list).
     fn fixed_parameter_changes(&self, other: &Self) -> Vec<String>;
     /// The model's state as bytes: the payload of a serialized FMU state.
-    fn write_state(&self, w: &mut Writer);
-    /// Reads a payload [`write_state`](Self::write_state) wrote, checking every value as
-    /// strictly as the setters would.
-    fn read_state(r: &mut Reader, saved_in: SavedIn) -> crate::Result<Self>;
+    fn write_state(&self, out: &mut Vec<u8>);
+    /// Reads a payload [`write_state`](Self::write_state) wrote (all of `payload`), checking
+    /// every value as strictly as the setters would; the error says what is wrong.
+    fn read_state(payload: &[u8], saved_in: SavedIn) -> Result<Self, String>;
 }

@@ -1,0 +1,36 @@
+//! A generic FMI 2.0 Co-Simulation layer, the Rust counterpart of Reference-FMUs'
+//! `fmi2Functions.c` over `model.h`:
+//! - [`model`]: the [`FmuModel`] trait, what a model provides (values by value reference,
+//!   set-up, the step, its state as bytes); a model knows nothing of FMI;
+//! - [`instance`]: the state machine with an allowed-state mask per function, logging and
+//!   the status rules, generic over the model;
+//! - [`state`]: the framing of serialized FMU states (magic, version, length, checksum);
+//! - [`ffi`]: the 34 `fmi2*` exports, behind instance and FMU-state registries and the panic
+//!   boundary of [`ffi_toolkit`], dispatching to the model an FMU crate registers with
+//!   [`register_fmu!`]. `unsafe` lives only in `ffi` and `ffi_toolkit`.
+//!
+//! An FMU crate (a `cdylib`) implements [`FmuModel`] for its model and writes
+//! `fmi2::register_fmu!(MyModel);` once: the exports come with this crate.
+
+#![deny(unsafe_code)]
+#![deny(clippy::undocumented_unsafe_blocks)]
+
+pub mod ffi;
+pub mod ffi_toolkit;
+pub mod instance;
+pub mod model;
+pub mod state;
+
+pub use instance::{Instance, LogSink, Status};
+pub use model::{FmuModel, SavedIn, StepLog, StepOutcome};
+
+/// FNV-1a, 64 bit, from `seed` ([`FNV_OFFSET`] is the standard basis): the checksum of
+/// serialized states, and what FMUs may hash their model description with for a GUID.
+pub fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(seed, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01B3))
+}
+
+/// The FNV-1a 64 offset basis.
+pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
