@@ -6,6 +6,8 @@
 //! output and event location at every kink, and shipped as an FMI 2.0 Co-Simulation FMU.
 //!
 //! Every arrow points down this list:
+//! - [`error`], [`codec`]: the typed error; the bytes of saved states (each layer below writes
+//!   and checks its own part).
 //! - [`ode`]: the integrators (Dormand–Prince 5(4), DOP853, step control, dense output,
 //!   event location), generic over the right-hand side; nothing of the gear.
 //! - [`params`]: the SI parameter table, validation, the dimensionless groups and their
@@ -14,10 +16,12 @@
 //! - [`sim`]: the simulation API in dimensionless time (advance, sample, events, snapshots).
 //! - [`study`]: sections, period and chaos classification, adaptive settling, bifurcation
 //!   sweeps (re-exported as [`analysis`] and [`bifurcation`]).
-//! - [`stepper`]: the simulation in SI time, what the C interfaces drive.
-//! - [`fmi`]: the FMI 2.0 Co-Simulation layer (variable table, XML, state machine, states,
-//!   the `fmi2*` exports); [`capi`]: the native `wg_*` API. Both sit on `ffi_toolkit`, the
-//!   one panic boundary and set of pointer guards; `unsafe` is allowed only in these three.
+//! - [`stepper`]: the simulation in SI time, what the C interfaces drive; [`outputs`]: every
+//!   output declared once (the record, and the FMU's rows).
+//! - [`fmi`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
+//!   `fmi2` crate (state machine, states, the `fmi2*` exports, the FFI toolkit);
+//!   [`capi`]: the native `wg_*` API on the same toolkit. `unsafe` is allowed only in `capi`
+//!   here (and in `fmi2`'s `ffi` and `ffi_toolkit`).
 
 #![deny(unsafe_code)]
 #![deny(clippy::undocumented_unsafe_blocks)]

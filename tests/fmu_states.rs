@@ -2,7 +2,7 @@
 //!
 //! The deserializer is tested as an attacker would use it: a field of a real serialized state
 //! is changed and the checksum recomputed, so that only the checks of the values themselves
-//! stand in the way. The byte format is documented at the top of src/fmi/state.rs; the fields
+//! stand in the way. The byte format is documented at the top of fmi2/src/state.rs; the fields
 //! changed here are found from the end of the payload, where the running model's state lies.
 
 use std::sync::{Arc, Mutex};
@@ -48,8 +48,8 @@ fn running_state() -> Vec<u8> {
     Instance::serialize(&i.get_fmu_state().unwrap())
 }
 
-/// Offsets of the running model's fields, counted from the end of the payload (src/fmi/state.rs
-/// `write_payload`): ..., t_start, t, tau, y[16], h, err_prev, last_rejected (1 byte), the
+/// Offsets of the running model's fields, counted from the end of the payload (`Slave::write`
+/// and the layers' own `write`: stepper, simulation, solver, controller): ..., t_start, t, tau, y[16], h, err_prev, last_rejected (1 byte), the
 /// number of switching functions (u32), their sides (f64 each), the two impact counters (u64),
 /// the phase anchor (2 f64); then the 8-byte checksum.
 struct Tail {

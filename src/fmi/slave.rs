@@ -533,7 +533,7 @@ impl FmuModel for Slave {
         out
     }
 
-    /// The slave's state as bytes (the payload of a serialized FMU state, src/fmi/state.rs):
+    /// The slave's state as bytes (the payload of a serialized FMU state, fmi2/src/state.rs):
     /// parameters, solver settings, start time, terminated, last successful time, pending,
     /// and the running model if there is one.
     fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<SlaveError> {
