@@ -89,7 +89,7 @@ impl FmuModel for Lag {
             .map_or(Ok(()), |vr| Err(format!("unknown value reference {vr}")))
     }
     fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<String> {
-        if t != self.t || !(h > 0.0) {
+        if t != self.t || h.is_nan() || h <= 0.0 {
             return StepOutcome::Error(format!("step {t} + {h} from {}", self.t));
         }
         self.x = self.u + (self.x - self.u) * (-h / self.tau_lag).exp();
@@ -130,7 +130,7 @@ impl FmuModel for Lag {
             t: f(3),
             initialized: payload[32] == 1,
         };
-        if lag.initialized != saved_in.initialized() || !(lag.tau_lag > 0.0) {
+        if lag.initialized != saved_in.initialized() || lag.tau_lag.is_nan() || lag.tau_lag <= 0.0 {
             return Err("inconsistent state".into());
         }
         Ok(lag)
