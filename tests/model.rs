@@ -334,3 +334,56 @@ fn si_outputs_scale_consistently() {
     assert_relative_eq!(si.rotations[1], y[7] * 1e-4 / 0.074, max_relative = 1e-12);
     assert_eq!(STATE_DIM, 16);
 }
+
+#[test]
+fn energy_changes_by_the_work_of_the_torques_less_the_damping() {
+    // docs/model.md §7 with damping and constant torques (ka = 0, em = 0, no load
+    // fluctuation): from the equations of §4,
+    //     dH/dτ = u1' fg + u2' fe − Σ 2 ξ_i q_i'² / μ_i − 2 ξp xn'².
+    // Integrated along a trajectory that crosses the backlash and the clearances, the
+    // balance must close to the quadrature's accuracy.
+    let p = Params {
+        mesh_stiffness_fluctuation: 0.0,
+        transmission_error_amplitude: 0.0,
+        load_torque_fluctuation: 0.0,
+        ..Params::default()
+    };
+    let opts = SimOptions {
+        rtol: 1e-11,
+        atol: 1e-13,
+        ..SimOptions::default()
+    };
+    let mut sim = Simulation::with_state(&p, &opts, 0.0, lively_state()).unwrap();
+    let model = sim.model().clone();
+    let g = model.groups().clone();
+    let n = 40_000; // Simpson panels (an even number), dτ = 1e-3
+    let end = 40.0;
+    let times: Vec<f64> = (0..=n).map(|k| end * k as f64 / n as f64).collect();
+    let states = sim.sample(&times).unwrap();
+    let rate = |tau: f64, y: &State| {
+        let xn_dot = model.outputs(tau, y).xn_dot;
+        let damping: f64 = (0..8).map(|i| 2.0 * g.xi[i] * y[8 + i] * y[8 + i] / g.mu[i]).sum();
+        y[14] * g.fg + y[15] * g.fe - damping - 2.0 * g.xi_p * xn_dot * xn_dot
+    };
+    let h = end / n as f64;
+    let mut work = 0.0;
+    let mut scale = 0.0;
+    for (k, (tau, y)) in times.iter().zip(&states).enumerate() {
+        let w = if k == 0 || k == n {
+            1.0
+        } else if k % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        let r = rate(*tau, y);
+        work += w * r * h / 3.0;
+        scale += w * r.abs() * h / 3.0;
+    }
+    let dh = model.energy(end, &states[n]) - model.energy(0.0, &states[0]);
+    let crossings = sim.events().len();
+    eprintln!("ΔH = {dh:.9e}, work − dissipation = {work:.9e}, |integrand| = {scale:.3e}, {crossings} crossings");
+    assert!(crossings > 10, "the trajectory must cross the kinks: {crossings}");
+    assert!(scale > 0.1, "the test needs real work and dissipation: {scale}");
+    assert!((dh - work).abs() < 1e-6 * scale, "ΔH {dh:e} vs {work:e}");
+}
