@@ -313,7 +313,22 @@ fn events_and_contact_state_agree() {
     let counted = sim.events().iter().filter(|e| e.impact().is_some()).count() as u64;
     assert_eq!(impacts.total(), counted);
     let out = sim.outputs();
-    assert_eq!(out.contact, Contact::of(out.xn, b));
+    // The contact state from its definition (docs/model.md): beyond ±b the flanks touch.
+    let expected = if out.xn > b {
+        Contact::DriveSide
+    } else if out.xn < -b {
+        Contact::BackSide
+    } else {
+        Contact::Separated
+    };
+    assert_eq!(out.contact, expected);
+    // ... and the event log's last mesh crossing agrees with it.
+    let last = sim.events().iter().rev().find(|e| e.surface.index() < 2);
+    if let Some(e) = last {
+        let inside = matches!(expected, Contact::Separated);
+        let entering = e.impact().is_some();
+        assert_eq!(inside, !entering, "last mesh crossing {e:?}, contact {expected:?}");
+    }
 }
 
 #[test]
