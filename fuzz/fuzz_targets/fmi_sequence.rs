@@ -9,7 +9,15 @@ static TABLE: OnceLock<Table> = OnceLock::new();
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let table = TABLE.get_or_init(Table::load);
-    let report = run(data, &Config::default(), table);
+    // Sanitizers and coverage counters slow every call down several times: a budget ten
+    // times the stable runner's.
+    let base = Config::default();
+    let config = Config {
+        call_budget: base.call_budget * 10,
+        per_period_budget: base.per_period_budget * 10,
+        ..base
+    };
+    let report = run(data, &config, table);
     if let Some(failure) = report.failure {
         panic!("{failure}\ncalls:\n{}", report.trace.join("\n"));
     }

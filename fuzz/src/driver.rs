@@ -115,7 +115,7 @@ impl Default for Config {
         Config {
             max_calls: 60,
             call_budget: Duration::from_secs(2),
-            per_period_budget: Duration::from_micros(50),
+            per_period_budget: Duration::from_micros(500),
             trace: false,
         }
     }

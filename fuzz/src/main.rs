@@ -23,7 +23,7 @@ struct Args {
     /// Calls per sequence, at most.
     #[arg(long, default_value_t = 60)]
     calls: usize,
-    /// CPU time one call may take, in milliseconds (fmi2DoStep: plus 50 µs per period of
+    /// CPU time one call may take, in milliseconds (fmi2DoStep: plus 500 µs per period of
     /// motion in its interval, scaled alike).
     #[arg(long, default_value_t = 2000)]
     budget_ms: u64,
