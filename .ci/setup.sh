@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the tests need on a fresh machine:
 #  - .venv with the pinned Python test dependencies (fmpy, pytest, numpy, scipy);
-#  - a TrueType font for the plots (Debian: fonts-dejavu-core), unless one is present;
 #  - valgrind, for tests/valgrind.sh.
+# (The plots' font is embedded in the binary: no system font is needed.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, pytest, numpy, scipy" 2>/dev/null; then
@@ -15,12 +15,5 @@ if ! command -v valgrind >/dev/null; then
     else
         echo "error: valgrind is needed by tests/valgrind.sh (Debian: apt-get install valgrind)" >&2
         exit 1
-    fi
-fi
-if [ -z "${WORMGEAR_FONT:-}" ] && [ ! -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ]; then
-    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-        apt-get update -qq && apt-get install -y -qq fonts-dejavu-core >/dev/null
-    else
-        echo "warning: no DejaVu Sans font; install fonts-dejavu-core or set WORMGEAR_FONT" >&2
     fi
 fi

@@ -11,9 +11,11 @@
 //! the packed binary's FMI functions and writes the results as CSV.
 
 mod doc;
+mod error;
 mod runner;
 
 use clap::Parser;
+use error::{PackError, Result, io};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -50,22 +52,26 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-fn read(path: &Path, what: &str) -> Result<Vec<u8>, String> {
-    std::fs::read(path).map_err(|e| format!("cannot read the {what} at {}: {e}", path.display()))
+fn read(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(io("read", path))
 }
 
-fn build_library(root: &Path) -> Result<(), String> {
+fn read_text(path: &Path) -> Result<String> {
+    String::from_utf8(read(path)?).map_err(|_| PackError::NotUtf8(path.to_path_buf()))
+}
+
+fn build_library(root: &Path) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     eprintln!("fmu-pack: building the release library (cargo build --release --lib -p wormgear)");
     let status = Command::new(cargo)
         .args(["build", "--release", "--lib", "-p", "wormgear"])
         .current_dir(root)
         .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
+        .map_err(io("run", "cargo"))?;
     if status.success() {
         Ok(())
     } else {
-        Err(format!("cargo build failed ({status})"))
+        Err(PackError::Build(format!("cargo build failed ({status})")))
     }
 }
 
@@ -76,8 +82,8 @@ fn default_lib(root: &Path) -> PathBuf {
     target.join("release").join("libwormgear.so")
 }
 
-fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<(), String> {
-    let file = std::fs::File::create(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<()> {
+    let file = std::fs::File::create(out).map_err(io("create", out))?;
     let mut zip = zip::ZipWriter::new(file);
     for (name, bytes, mode) in entries {
         // Fixed time stamp and permissions: the same input gives the same bytes.
@@ -85,78 +91,78 @@ fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<(), String> {
             .compression_method(zip::CompressionMethod::Deflated)
             .last_modified_time(zip::DateTime::default())
             .unix_permissions(*mode);
-        zip.start_file(*name, options).map_err(|e| format!("zip: {e}"))?;
-        zip.write_all(bytes).map_err(|e| format!("zip: {e}"))?;
+        zip.start_file(*name, options)?;
+        zip.write_all(bytes).map_err(io("write", out))?;
     }
-    zip.finish().map_err(|e| format!("zip: {e}"))?;
+    zip.finish()?;
     Ok(())
 }
 
 /// Reopens the FMU and checks its layout and model description.
-fn verify(out: &Path, library: &[u8]) -> Result<(), String> {
-    let file = std::fs::File::open(out).map_err(|e| format!("cannot reopen {}: {e}", out.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{} is not a valid zip: {e}", out.display()))?;
+fn verify(out: &Path, library: &[u8]) -> Result<()> {
+    let file = std::fs::File::open(out).map_err(io("reopen", out))?;
+    let mut zip = zip::ZipArchive::new(file)?;
     let names: Vec<String> = zip
         .file_names()
         .map(|n| n.map(|s| s.to_string()))
-        .collect::<Result<_, _>>()
-        .map_err(|e| e.to_string())?;
+        .collect::<std::result::Result<_, _>>()?;
     let expected = [SO_ENTRY, MD_ENTRY, DOC_ENTRY];
     if names != expected {
-        return Err(format!("unexpected FMU layout {names:?}, expected {expected:?}"));
+        return Err(PackError::Layout {
+            found: names,
+            expected: expected.map(String::from).to_vec(),
+        });
     }
     let mut md = String::new();
-    zip.by_name(MD_ENTRY)
-        .map_err(|e| e.to_string())?
+    zip.by_name(MD_ENTRY)?
         .read_to_string(&mut md)
-        .map_err(|e| e.to_string())?;
+        .map_err(io("read the model description in", out))?;
     let diffs = check_model_description(&md);
     if !diffs.is_empty() {
-        return Err(format!(
-            "the packed modelDescription.xml differs from the variable table:\n  {}",
-            diffs.join("\n  ")
-        ));
+        return Err(PackError::ModelDescription {
+            path: out.join(MD_ENTRY),
+            diffs,
+            hint: "",
+        });
     }
     let mut so = Vec::new();
-    zip.by_name(SO_ENTRY)
-        .map_err(|e| e.to_string())?
+    zip.by_name(SO_ENTRY)?
         .read_to_end(&mut so)
-        .map_err(|e| e.to_string())?;
+        .map_err(io("read the binary in", out))?;
     if so != library {
-        return Err("the packed binary differs from the library".into());
+        return Err(PackError::BinaryMismatch);
     }
     Ok(())
 }
 
-fn run(args: &Args) -> Result<(), String> {
+fn run(args: &Args) -> Result<()> {
     let root = workspace_root();
     if !args.no_build {
         build_library(&root)?;
     }
     let lib_path = args.lib.clone().unwrap_or_else(|| default_lib(&root));
     if !lib_path.is_file() {
-        return Err(format!(
+        return Err(PackError::Build(format!(
             "the shared library {} is missing: build it with `cargo build --release --lib` or pass --lib",
             lib_path.display()
-        ));
+        )));
     }
-    let library = read(&lib_path, "shared library")?;
+    let library = read(&lib_path)?;
     let md_path = root.join(MD_ENTRY);
-    let md = String::from_utf8(read(&md_path, "model description")?)
-        .map_err(|_| "modelDescription.xml is not UTF-8".to_string())?;
+    let md = read_text(&md_path)?;
     let diffs = check_model_description(&md);
     if !diffs.is_empty() {
-        return Err(format!(
-            "{} differs from the variable table (regenerate it with `cargo run --example model_description > modelDescription.xml`):\n  {}",
-            md_path.display(),
-            diffs.join("\n  ")
-        ));
+        let hint = " (regenerate it with `cargo run --example model_description > modelDescription.xml`)";
+        return Err(PackError::ModelDescription {
+            path: md_path,
+            diffs,
+            hint,
+        });
     }
-    let readme = String::from_utf8(read(&root.join("README.md"), "README")?)
-        .map_err(|_| "README.md is not UTF-8".to_string())?;
+    let readme = read_text(&root.join("README.md"))?;
     let html = doc::index_html(&readme)?;
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(io("create", dir))?;
     }
     write_fmu(
         &args.out,

@@ -226,6 +226,24 @@ impl Written {
     }
 }
 
+/// A CSV table in memory (the `csv` crate: quoting where a field needs it).
+struct Table(csv::Writer<Vec<u8>>);
+
+impl Table {
+    fn new<S: AsRef<str>>(header: impl IntoIterator<Item = S>) -> Table {
+        let mut t = Table(csv::Writer::from_writer(Vec::new()));
+        t.row(header.into_iter().map(|h| h.as_ref().to_string()));
+        t
+    }
+    fn row(&mut self, fields: impl IntoIterator<Item = String>) {
+        self.0.write_record(fields).expect("writing to memory");
+    }
+    fn text(self) -> String {
+        let bytes = self.0.into_inner().expect("writing to memory");
+        String::from_utf8(bytes).expect("fields are UTF-8")
+    }
+}
+
 fn out_dir(dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
 }
@@ -288,14 +306,11 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
     let m = samples as usize;
     let n = periods as usize;
     let times: Vec<f64> = (0..=n * m).map(|i| t0 + i as f64 * period / m as f64).collect();
-    let mut ts = String::from("tau");
-    for name in COORDINATES {
-        let _ = write!(ts, ",{name}");
-    }
-    for name in COORDINATES {
-        let _ = write!(ts, ",{name}_dot");
-    }
-    ts.push_str(",xn,xn_dot,P,contact\n");
+    let header = std::iter::once("tau".to_string())
+        .chain(COORDINATES.iter().map(|n| n.to_string()))
+        .chain(COORDINATES.iter().map(|n| format!("{n}_dot")))
+        .chain(["xn", "xn_dot", "P", "contact"].map(String::from));
+    let mut ts = Table::new(header);
     let mut orbit = Vec::with_capacity(times.len());
     let mut section = Vec::with_capacity(n + 1);
     let mut feats: Vec<[f64; FEATURES]> = Vec::new();
@@ -305,11 +320,17 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
     let end = *times.last().expect("non-empty");
     sim.sample_with(&times, end, |tau, y| {
         let o = model.outputs(tau, y);
-        let _ = write!(ts, "{tau}");
-        for k in 0..2 * DOF {
-            let _ = write!(ts, ",{}", y[k]);
-        }
-        let _ = writeln!(ts, ",{},{},{},{}", o.xn, o.xn_dot, o.p, o.contact.code());
+        let outputs = [
+            o.xn.to_string(),
+            o.xn_dot.to_string(),
+            o.p.to_string(),
+            o.contact.code().to_string(),
+        ];
+        ts.row(
+            std::iter::once(tau.to_string())
+                .chain((0..2 * DOF).map(|k| y[k].to_string()))
+                .chain(outputs),
+        );
         orbit.push((o.xn, o.xn_dot));
         let f = features(&model, tau, y);
         for j in 0..FEATURES {
@@ -324,7 +345,7 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
     })
     .map_err(|e| e.to_string())?;
     let elapsed = started.elapsed().as_secs_f64();
-    let mut ev = String::from("tau,surface,direction,kind\n");
+    let mut ev = Table::new(["tau", "surface", "direction", "kind"]);
     for e in sim.events() {
         let kind = match e.impact() {
             Some(Contact::DriveSide) => "impact-drive",
@@ -336,12 +357,12 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
             wormgear::ode::Direction::Rising => "rising",
             wormgear::ode::Direction::Falling => "falling",
         };
-        let _ = writeln!(ev, "{},{},{},{}", e.tau, e.surface.label(), dir, kind);
+        ev.row([e.tau.to_string(), e.surface.label(), dir.to_string(), kind.to_string()]);
     }
     out_dir(&c.out)?;
     let mut w = Written(Vec::new());
-    w.file(c.out.join("timeseries.csv"), &ts)?;
-    w.file(c.out.join("events.csv"), &ev)?;
+    w.file(c.out.join("timeseries.csv"), &ts.text())?;
+    w.file(c.out.join("events.csv"), &ev.text())?;
     // The recurrence test of the sweeps (the same features and tolerance).
     let ranges: [f64; FEATURES] = std::array::from_fn(|j| f_hi[j] - f_lo[j]);
     let po = PointOptions::default();
@@ -427,36 +448,51 @@ fn report_failure(p: &SweepPoint, pb: &ProgressBar) {
 }
 
 fn sweep_csvs(points: &[SweepPoint]) -> (String, String) {
-    let mut pts = String::from("omega,branch,xn,xn_dot\n");
-    let mut sum = String::from(
-        "omega,branch,start,status,motion,period,impacts_per_period,xn_min,xn_max,lyapunov,lyapunov_err,transient_periods,record_periods\n",
-    );
+    let mut pts = Table::new(["omega", "branch", "xn", "xn_dot"]);
+    let mut sum = Table::new([
+        "omega",
+        "branch",
+        "start",
+        "status",
+        "motion",
+        "period",
+        "impacts_per_period",
+        "xn_min",
+        "xn_max",
+        "lyapunov",
+        "lyapunov_err",
+        "transient_periods",
+        "record_periods",
+    ]);
     let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
     for p in points {
         for s in &p.result.section {
-            let _ = writeln!(pts, "{},{},{},{}", p.omega(), p.branch.name(), s[0], s[1]);
+            pts.row([
+                p.omega().to_string(),
+                p.branch.name().to_string(),
+                s[0].to_string(),
+                s[1].to_string(),
+            ]);
         }
         let r = &p.result;
         let (lyap, lyap_err) = r.lyapunov.map(|l| (num(l.mean), num(l.half_width))).unwrap_or_default();
-        let _ = writeln!(
-            sum,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            r.omega,
-            p.branch.name(),
-            p.start.name(),
+        sum.row([
+            r.omega.to_string(),
+            p.branch.name().to_string(),
+            p.start.name().to_string(),
             r.status.label(),
             r.motion.label(),
-            r.period,
+            r.period.to_string(),
             num(r.impacts_per_period()),
             num(r.xn_min),
             num(r.xn_max),
             lyap,
             lyap_err,
-            r.transient_periods,
-            r.record_periods
-        );
+            r.transient_periods.to_string(),
+            r.record_periods.to_string(),
+        ]);
     }
-    (pts, sum)
+    (pts.text(), sum.text())
 }
 
 /// Counts of ok / unsettled / failed points, as the final message gives them.
@@ -630,7 +666,14 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
     pb.finish_and_clear();
     let mut panels = Vec::new();
     let mut w = Written(Vec::new());
-    let mut summary = String::from("xi_p,chaotic_points,chaotic_intervals,grazing_omega,unsettled,failed\n");
+    let mut summary = Table::new([
+        "xi_p",
+        "chaotic_points",
+        "chaotic_intervals",
+        "grazing_omega",
+        "unsettled",
+        "failed",
+    ]);
     let mut text = String::new();
     out_dir(&c.out)?;
     let mut all = Vec::new();
@@ -658,11 +701,14 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
             .unwrap_or_default();
         let (_, unsettled, failed) = tally(&pts);
         let list: Vec<String> = intervals.iter().map(|(a, b)| format!("[{a:.4} {b:.4}]")).collect();
-        let _ = writeln!(
-            summary,
-            "{xi},{n_chaotic},{},{grazing},{unsettled},{failed}",
-            list.join(" ")
-        );
+        summary.row([
+            xi.to_string(),
+            n_chaotic.to_string(),
+            list.join(" "),
+            grazing.clone(),
+            unsettled.to_string(),
+            failed.to_string(),
+        ]);
         let _ = writeln!(
             text,
             "xi_p = {xi}: {}; first grazing at omega = {}; {unsettled} unsettled and {failed} failed points",
@@ -676,7 +722,7 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
         panels.push((format!("xi_p = {xi}"), pts.clone()));
         all.extend(pts);
     }
-    w.file(c.out.join("damping_summary.csv"), &summary)?;
+    w.file(c.out.join("damping_summary.csv"), &summary.text())?;
     w.file(c.out.join("damping_summary.txt"), &text)?;
     w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels))?;
     w.report();

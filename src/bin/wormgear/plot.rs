@@ -1,6 +1,6 @@
-//! PNG figures with plotters (bitmap backend, pure-Rust text rendering). Text needs a
-//! TrueType font: `WORMGEAR_FONT`, else DejaVu Sans or Liberation Sans from the usual
-//! system locations (Debian: package fonts-dejavu-core).
+//! PNG figures with plotters (bitmap backend, pure-Rust text rendering). Text is set in
+//! DejaVu Sans, embedded in the binary (the `dejavu` crate), so the plots need no system
+//! font; `WORMGEAR_FONT` (a .ttf file) replaces it.
 
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -10,38 +10,20 @@ use std::sync::OnceLock;
 use wormgear::analysis::Motion;
 use wormgear::bifurcation::{Branch, Kind, SweepPoint};
 
-const FONT_PATHS: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/liberation/LiberationSans-Regular.ttf",
-    "/Library/Fonts/Arial.ttf",
-    "C:\\Windows\\Fonts\\arial.ttf",
-];
-
-/// Registers the font once; the error says how to provide one.
+/// Registers the font once; the error says what was wrong with `WORMGEAR_FONT`.
 pub fn init_font() -> Result<(), String> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
-        let candidates: Vec<String> = std::env::var("WORMGEAR_FONT")
-            .ok()
-            .into_iter()
-            .chain(FONT_PATHS.iter().map(|s| s.to_string()))
-            .collect();
-        for path in &candidates {
-            if let Ok(bytes) = std::fs::read(path) {
+        let bytes: &'static [u8] = match std::env::var("WORMGEAR_FONT") {
+            Ok(path) => {
+                let bytes = std::fs::read(&path).map_err(|e| format!("WORMGEAR_FONT={path}: {e}"))?;
                 // The font lives for the whole process (plotters keeps a &'static).
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
-                    return Ok(());
-                }
+                Box::leak(bytes.into_boxed_slice())
             }
-        }
-        Err(format!(
-            "no TrueType font found for the plots (tried {}); install fonts-dejavu-core or set WORMGEAR_FONT to a .ttf file",
-            candidates.join(", ")
-        ))
+            Err(_) => dejavu::sans::regular(),
+        };
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+            .map_err(|_| "the plot font is not a TrueType font WORMGEAR_FONT can use".to_string())
     })
     .clone()
 }
