@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{6cc2bacd-5e25-bd38-cf25-1573f440c39f}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{e94ac245-8103-69b3-2a3e-f0b3d290191c}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WormGear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -173,7 +173,7 @@
     <ScalarVariable name="mesh_force" valueReference="103" description="Dynamic mesh force Fm = Kn f(Xn) + Cn Xn'" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="dynamic_factor" valueReference="104" description="Dynamic factor: mesh force over the static mesh force (0 when that is 0)" causality="output" variability="continuous">
+    <ScalarVariable name="dynamic_factor" valueReference="104" description="Dynamic factor: mesh force over the static mesh force (0 when that is 0 or too small to divide by)" causality="output" variability="continuous">
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="static_mesh_force" valueReference="105" description="Static mesh force of the mean load path for the current torques" causality="output" variability="continuous">

@@ -182,7 +182,8 @@ typedef struct {
    */
   double mesh_force;
   /**
-   * Fm over the static (mean load path) mesh force; 0 when that is 0.
+   * Fm over the static (mean load path) mesh force; 0 when that is 0 or too small to
+   * divide by.
    */
   double dynamic_factor;
   /**

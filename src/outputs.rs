@@ -27,7 +27,8 @@ pub struct SiOutputs {
     pub xn_dot: f64,
     /// Dynamic mesh force Fm (N).
     pub mesh_force: f64,
-    /// Fm over the static (mean load path) mesh force; 0 when that is 0.
+    /// Fm over the static (mean load path) mesh force; 0 when that is 0 or too small to
+    /// divide by.
     pub dynamic_factor: f64,
     /// Static mesh force of the mean load path (N).
     pub static_mesh_force: f64,
@@ -129,7 +130,7 @@ output_rows! {
     101 "xn" Real ONE, "Dimensionless mesh deflection xn = Xn / b_c" => xn;
     102 "xn_dot" Real ONE, "Dimensionless mesh deflection rate dxn/dtau" => xn_dot;
     103 "mesh_force" Real N, "Dynamic mesh force Fm = Kn f(Xn) + Cn Xn'" => mesh_force;
-    104 "dynamic_factor" Real ONE, "Dynamic factor: mesh force over the static mesh force (0 when that is 0)" => dynamic_factor;
+    104 "dynamic_factor" Real ONE, "Dynamic factor: mesh force over the static mesh force (0 when that is 0 or too small to divide by)" => dynamic_factor;
     105 "static_mesh_force" Real N, "Static mesh force of the mean load path for the current torques" => static_mesh_force;
     110 "support_force_worm_x" Real N, "Support force on the worm x (spring with clearance plus damper)" => support_forces.0;
     120 "displacement_worm_x" Real M, "Translational displacement of the worm x" => displacements.0;

@@ -133,11 +133,11 @@ impl Stepper {
             xn: o.xn,
             xn_dot: o.xn_dot,
             mesh_force: o.mesh_force,
-            dynamic_factor: if static_force.abs() > 0.0 {
-                o.mesh_force / static_force
-            } else {
-                0.0
-            },
+            // 0 where the static force is 0 or too small to divide by (the ratio would not be
+            // a finite number: found by the fuzzer with a denormal input torque).
+            dynamic_factor: Some(o.mesh_force / static_force)
+                .filter(|f| f.is_finite())
+                .unwrap_or(0.0),
             static_mesh_force: static_force,
             support_forces: o.support_forces,
             displacements: si.displacements,

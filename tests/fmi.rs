@@ -367,3 +367,29 @@ fn native_parameter_struct_maps_every_field() {
     bad.worm_mass = 0.0;
     assert!(bad.to_params().unwrap_err().to_string().contains("worm_mass"));
 }
+
+#[test]
+fn every_output_stays_finite_when_the_static_mesh_force_is_denormal() {
+    // Found by the fuzzer: a denormal input torque with a huge wheel inertia left a static
+    // mesh force too small to divide by, and the dynamic factor came out infinite.
+    let (mut i, log) = instance();
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    let set = [vr("input_torque"), vr("wheel_inertia"), vr("load_torque")];
+    assert_eq!(i.set_real(&set, &[2.2e-308, 1e308, 2992.98]), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(i.do_step(0.0, 9.0e-5), Status::Ok);
+    let reals: Vec<u32> = variables()
+        .iter()
+        .filter(|v| v.kind == Kind::Real)
+        .map(|v| v.value_reference)
+        .collect();
+    let mut out = vec![0.0; reals.len()];
+    assert_eq!(
+        i.get_real(&reals, &mut out),
+        Status::Ok,
+        "{:?}",
+        log.lock().unwrap().last()
+    );
+    assert!(out.iter().all(|v| v.is_finite()));
+    assert_eq!(real(&mut i, "dynamic_factor"), 0.0);
+}
