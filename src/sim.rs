@@ -478,15 +478,8 @@ impl Simulation {
             if let Some(set) = &out.events {
                 self.record(set);
             }
-            while next < times.len() && times[next] <= out.t_end {
-                let t = times[next];
-                if t == out.t_end {
-                    f(t, self.solver.y());
-                } else {
-                    f(t, &self.solver.dense(&self.model).eval(t));
-                }
-                next += 1;
-            }
+            debug_assert_eq!(out.t_end, self.solver.t());
+            self.solver.emit_samples(&self.model, times, &mut next, &mut f);
         }
         if let Some(total) = self.total_budget.as_mut() {
             *total -= steps.min(*total);

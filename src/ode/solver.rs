@@ -380,6 +380,27 @@ impl<const N: usize> Solver<N> {
         &self.dense
     }
 
+    /// After a step: hands `f` every time of `times[*next..]` (ascending) the step reached,
+    /// with the state there (the step's end point exactly, earlier times from the dense
+    /// output), and moves `*next` past them. The one sampling loop of the crate.
+    pub fn emit_samples<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        times: &[f64],
+        next: &mut usize,
+        mut f: impl FnMut(f64, &Vector<N>),
+    ) {
+        while *next < times.len() && times[*next] <= self.t {
+            let t = times[*next];
+            if t == self.t {
+                f(t, &self.y);
+            } else {
+                f(t, &self.dense(sys).eval(t));
+            }
+            *next += 1;
+        }
+    }
+
     /// Builds a DOP853 step's order-7 interpolant that was put off.
     fn finish_dense<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
         if let Some(mut p) = self.pending.take() {

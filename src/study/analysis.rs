@@ -102,11 +102,7 @@ pub fn poincare_section<S: OdeSystem<N> + ?Sized, const N: usize>(
     let mut next = 0;
     while next < times.len() {
         s.step(sys, end)?;
-        while next < times.len() && times[next] <= s.t() {
-            let t = times[next];
-            out.push(if t == s.t() { *s.y() } else { s.dense(sys).eval(t) });
-            next += 1;
-        }
+        s.emit_samples(sys, &times, &mut next, |_, y| out.push(*y));
     }
     Ok((out, s))
 }
