@@ -676,7 +676,7 @@ impl<M: FmuModel> Instance<M> {
     pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
         const F: Func = Func::DeSerializeFmuState;
         self.enter(F)?;
-        deserialize(bytes).map_err(|m| self.fail(F.name(), &m))
+        deserialize(bytes).map_err(|e| self.fail(F.name(), &e.to_string()))
     }
 }
 

@@ -45,36 +45,80 @@ pub fn serialize<M: FmuModel>(s: &Snapshot<M>) -> Vec<u8> {
     w
 }
 
+/// Why serialized bytes are not a state of this FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateError {
+    Truncated {
+        len: usize,
+    },
+    BadMagic,
+    Version {
+        found: u16,
+        expected: u16,
+    },
+    Length {
+        declared: u64,
+    },
+    Checksum,
+    FmiState(u16),
+    /// The model refused its payload (the reason is the model's).
+    Payload(String),
+}
+
+impl std::fmt::Display for StateError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StateError::Truncated { len } => write!(f, "the serialized state is truncated ({len} bytes)"),
+            StateError::BadMagic => write!(f, "not a state of this FMU (bad magic)"),
+            StateError::Version { found, expected } => {
+                write!(
+                    f,
+                    "unsupported state format version {found} (this FMU reads version {expected})"
+                )
+            }
+            StateError::Length { declared } => {
+                write!(
+                    f,
+                    "the serialized state is truncated or padded ({declared} payload bytes declared)"
+                )
+            }
+            StateError::Checksum => write!(f, "the serialized state is corrupted (checksum mismatch)"),
+            StateError::FmiState(s) => write!(f, "invalid FMI state {s} in the serialized state"),
+            StateError::Payload(why) => write!(f, "{why}"),
+        }
+    }
+}
+
+impl std::error::Error for StateError {}
+
 /// Parses bytes from [`serialize`].
-pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
     if bytes.len() < HEADER + 8 {
-        return Err(format!("the serialized state is truncated ({} bytes)", bytes.len()));
+        return Err(StateError::Truncated { len: bytes.len() });
     }
     let (body, sum) = bytes.split_at(bytes.len() - 8);
     let (header, payload) = body.split_at(HEADER);
     if header[..8] != M::STATE_MAGIC {
-        return Err("not a state of this FMU (bad magic)".into());
+        return Err(StateError::BadMagic);
     }
     let version = u16::from_le_bytes([header[8], header[9]]);
     if version != M::STATE_VERSION {
-        return Err(format!(
-            "unsupported state format version {version} (this FMU reads version {})",
-            M::STATE_VERSION
-        ));
+        return Err(StateError::Version {
+            found: version,
+            expected: M::STATE_VERSION,
+        });
     }
     let fmi_state = u16::from_le_bytes([header[10], header[11]]);
     let len = u64::from_le_bytes(header[12..20].try_into().expect("8 bytes"));
     if len != payload.len() as u64 {
-        return Err(format!(
-            "the serialized state is truncated or padded ({len} payload bytes declared)"
-        ));
+        return Err(StateError::Length { declared: len });
     }
     if checksum(body).to_le_bytes() != sum {
-        return Err("the serialized state is corrupted (checksum mismatch)".into());
+        return Err(StateError::Checksum);
     }
     let Some(saved) = saved_in(fmi_state) else {
-        return Err(format!("invalid FMI state {fmi_state} in the serialized state"));
+        return Err(StateError::FmiState(fmi_state));
     };
-    let model = M::read_state(payload, saved)?;
+    let model = M::read_state(payload, saved).map_err(StateError::Payload)?;
     Ok(Snapshot { fmi_state, model })
 }
