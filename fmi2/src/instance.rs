@@ -280,6 +280,17 @@ impl Logger {
     }
 }
 
+/// The first line of every call on an instance: checks the call sequence for `func` and
+/// returns the refusal (fmi2Error, the Error state, a logged "illegal call sequence") from
+/// the calling method if the function is not allowed in the current state.
+macro_rules! enter {
+    ($self:ident, $func:expr) => {
+        if let Err(status) = $self.enter($func) {
+            return status;
+        }
+    };
+}
+
 pub struct Instance<M: FmuModel> {
     name: String,
     logger: Logger,
@@ -335,9 +346,7 @@ impl<M: FmuModel> Instance<M> {
     /// any call, then refused with fmi2Error (which, like every fmi2Error, ends in the Error
     /// state: the standard allows no further call but the recovery ones after an error).
     pub fn unsupported(&mut self, func: Func, why: &str) -> Status {
-        if let Err(s) = self.enter(func) {
-            return s;
-        }
+        enter!(self, func);
         self.fail(func.name(), why)
     }
 
@@ -390,9 +399,7 @@ impl<M: FmuModel> Instance<M> {
         categories: impl Iterator<Item = Option<&'a str>> + Clone,
     ) -> Status {
         const F: Func = Func::SetDebugLogging;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let mut any = false;
         for c in categories.clone() {
             any = true;
@@ -422,9 +429,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
         const F: Func = Func::SetupExperiment;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
         {
@@ -439,9 +444,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn enter_initialization_mode(&mut self) -> Status {
         const F: Func = Func::EnterInitializationMode;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let r = self.model.enter_initialization();
         let s = self.finish(F.name(), r);
         if s == Status::Ok {
@@ -452,9 +455,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn exit_initialization_mode(&mut self) -> Status {
         const F: Func = Func::ExitInitializationMode;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let r = self.model.exit_initialization();
         let s = self.finish(F.name(), r);
         if s == Status::Ok {
@@ -464,17 +465,13 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.enter(Func::Terminate) {
-            return s;
-        }
+        enter!(self, Func::Terminate);
         self.state = st::TERMINATED;
         Status::Ok
     }
 
     pub fn reset(&mut self) -> Status {
-        if let Err(s) = self.enter(Func::Reset) {
-            return s;
-        }
+        enter!(self, Func::Reset);
         self.model = M::new();
         self.state = st::INSTANTIATED;
         let on = self.logging_on_at_instantiation;
@@ -487,9 +484,7 @@ impl<M: FmuModel> Instance<M> {
     /// left its range, which the parameter checks are there to prevent.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         const F: Func = Func::GetReal;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         if let Err(e) = self.model.get_real(vrs, out) {
             return self.fail(F.name(), &e.to_string());
         }
@@ -504,9 +499,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
         const F: Func = Func::GetInteger;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let r = self.model.get_integer(vrs, out);
         self.finish(F.name(), r)
     }
@@ -514,9 +507,7 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2GetBoolean: `write(k, value)` stores the k-th value (the C layer converts it).
     pub fn get_boolean(&mut self, vrs: &[u32], mut write: impl FnMut(usize, bool)) -> Status {
         const F: Func = Func::GetBoolean;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let r = self.model.get_boolean(vrs, &mut write);
         self.finish(F.name(), r)
     }
@@ -524,9 +515,7 @@ impl<M: FmuModel> Instance<M> {
     /// This FMU has no String variables: every value reference is unknown.
     pub fn get_string(&mut self, vrs: &[u32]) -> Status {
         const F: Func = Func::GetString;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         self.no_strings(F, vrs)
     }
 
@@ -542,18 +531,14 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: Func = Func::SetReal;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let r = self.model.set_real(vrs, values);
         self.finish(F.name(), r)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         const F: Func = Func::SetInteger;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let r = self.model.set_integer(vrs, values);
         self.finish(F.name(), r)
     }
@@ -561,26 +546,20 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2SetBoolean: `value(k)` is the k-th value (the C layer converts it).
     pub fn set_boolean(&mut self, vrs: &[u32], value: impl Fn(usize) -> bool) -> Status {
         const F: Func = Func::SetBoolean;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let r = self.model.set_boolean(vrs, &value);
         self.finish(F.name(), r)
     }
 
     pub fn set_string(&mut self, vrs: &[u32]) -> Status {
         const F: Func = Func::SetString;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         self.no_strings(F, vrs)
     }
 
     pub fn do_step(&mut self, t_c: f64, h: f64) -> Status {
         const F: Func = Func::DoStep;
-        if let Err(s) = self.enter(F) {
-            return s;
-        }
+        enter!(self, F);
         let logger = &self.logger;
         let enabled = |c: &str| logger.enabled(c);
         let log = |c: &str, m: &str| logger.log(Status::Ok, c, m);
@@ -645,9 +624,7 @@ impl<M: FmuModel> Instance<M> {
     /// from the instance's, they are restored with it and the call returns fmi2Warning with
     /// the list.
     pub fn set_fmu_state(&mut self, s: &Snapshot<M>) -> Status {
-        if let Err(e) = self.enter(Func::SetFmuState) {
-            return e;
-        }
+        enter!(self, Func::SetFmuState);
         if !valid_saved_state(s.fmi_state) {
             // Saved in Error: restoring it would only return to Error (and deserialization
             // refuses such a state too). A state saved before the error is the way back.
