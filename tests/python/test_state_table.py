@@ -10,6 +10,7 @@ their columns are not tested.
 
 import ctypes
 import os
+from pathlib import Path
 
 import pytest
 
@@ -198,3 +199,24 @@ def fault_binary_md():
     from conftest import ROOT
 
     return ROOT / "modelDescription.xml"
+
+
+def test_a_panic_behind_the_native_api_is_internal_error_with_its_message(fault_binary):
+    """The native wg_* API's boundary: a panic injected behind it is WG_STATUS_INTERNAL_ERROR
+    (5), the model pointer stays NULL, and wg_last_error says what and where."""
+    from conftest import Native
+
+    n = Native(Path(fault_binary.lib._name))
+    p = n.params()
+    model = ctypes.c_void_p()
+    os.environ["WORMGEAR_FAULT"] = "wg_model_new"
+    try:
+        status = n.lib.wg_model_new(ctypes.byref(p), None, ctypes.byref(model))
+    finally:
+        del os.environ["WORMGEAR_FAULT"]
+    assert status == 5, (status, n.error())
+    assert not model.value
+    assert "fault injected into wg_model_new" in n.error() and "ffi_toolkit.rs" in n.error(), n.error()
+    # Without the fault the same call succeeds: the boundary, not the arguments, refused it.
+    assert n.lib.wg_model_new(ctypes.byref(p), None, ctypes.byref(model)) == 0
+    n.lib.wg_model_free(model)
