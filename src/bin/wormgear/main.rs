@@ -1,8 +1,11 @@
 //! `wormgear`: simulate the worm-gear pair, sweep bifurcation diagrams, run the seed's
 //! damping study. Every command writes into `--out DIR` and prints what it wrote.
 
+mod error;
 mod params_cli;
 mod plot;
+
+use error::{CliError, io, usage};
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -137,9 +140,9 @@ struct SettleArgs {
 }
 
 impl SettleArgs {
-    fn point_options(&self, base: PointOptions) -> Result<PointOptions, String> {
+    fn point_options(&self, base: PointOptions) -> Result<PointOptions, CliError> {
         if self.record < 2 {
-            return Err("--record must be >= 2".into());
+            return Err(usage("--record must be >= 2"));
         }
         let mut o = if self.settling == "fixed" {
             PointOptions {
@@ -148,7 +151,7 @@ impl SettleArgs {
             }
         } else {
             if self.transient_converging < self.transient {
-                return Err("--transient-converging must be >= --transient".into());
+                return Err(usage("--transient-converging must be >= --transient"));
             }
             PointOptions {
                 transient_max: self.transient,
@@ -171,7 +174,7 @@ impl SettleArgs {
 /// Defaults, then the preset, the parameter file and the --set assignments. When the input
 /// torque is given but the load torque is not, the load torque is set to the static balance
 /// Tg z2/z1 (a note says so): an unbalanced pair drifts and changes the mean mesh force.
-fn load_params(c: &Common) -> Result<Params, String> {
+fn load_params(c: &Common) -> Result<Params, CliError> {
     let mut p = Params::default();
     let mut given = Vec::new();
     if let Some(name) = &c.preset {
@@ -185,10 +188,10 @@ fn load_params(c: &Common) -> Result<Params, String> {
         given.extend(params_cli::apply_file(&mut p, file)?);
     }
     given.extend(params_cli::apply_sets(&mut p, &c.set)?);
-    p.validate().map_err(|e| e.to_string())?;
+    p.validate()?;
     let has = |n: &str| given.iter().any(|g| g == n);
     if has("input_torque") && !has("load_torque") {
-        p.load_torque = p.balanced_load_torque().map_err(|e| e.to_string())?;
+        p.load_torque = p.balanced_load_torque()?;
         eprintln!(
             "note: load_torque = {:.6} N.m, the static balance of input_torque = {} N.m (Tg z2/z1); set load_torque to override",
             p.load_torque, p.input_torque
@@ -197,11 +200,11 @@ fn load_params(c: &Common) -> Result<Params, String> {
     Ok(p)
 }
 
-fn tolerances(c: &Common, default_rtol: f64) -> Result<(f64, f64), String> {
+fn tolerances(c: &Common, default_rtol: f64) -> Result<(f64, f64), CliError> {
     let rtol = c.rtol.unwrap_or(default_rtol);
     let atol = c.atol.unwrap_or(rtol * 1e-2);
     if !(rtol > 0.0 && rtol < 1.0 && atol > 0.0 && atol.is_finite()) {
-        return Err(format!("--rtol {rtol} must be in (0, 1) and --atol {atol} > 0"));
+        return Err(usage(format!("--rtol {rtol} must be in (0, 1) and --atol {atol} > 0")));
     }
     Ok((rtol, atol))
 }
@@ -209,13 +212,16 @@ fn tolerances(c: &Common, default_rtol: f64) -> Result<(f64, f64), String> {
 struct Written(Vec<PathBuf>);
 
 impl Written {
-    fn file(&mut self, path: PathBuf, contents: &str) -> Result<(), String> {
-        std::fs::write(&path, contents).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    fn file(&mut self, path: PathBuf, contents: &str) -> Result<(), CliError> {
+        std::fs::write(&path, contents).map_err(io("write", &path))?;
         self.0.push(path);
         Ok(())
     }
-    fn plot(&mut self, path: PathBuf, draw: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
-        draw(&path)?;
+    fn plot(&mut self, path: PathBuf, draw: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), CliError> {
+        draw(&path).map_err(|reason| CliError::Plot {
+            path: path.clone(),
+            reason,
+        })?;
         self.0.push(path);
         Ok(())
     }
@@ -244,8 +250,8 @@ impl Table {
     }
 }
 
-fn out_dir(dir: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
+fn out_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(io("create", dir))
 }
 
 fn print_params(p: &Params) {
@@ -278,15 +284,15 @@ fn contact_label(c: Contact) -> &'static str {
     }
 }
 
-fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) -> Result<(), String> {
+fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) -> Result<(), CliError> {
     if !(omega.is_finite() && omega > 0.0) {
-        return Err(format!("--omega {omega} must be > 0"));
+        return Err(usage(format!("--omega {omega} must be > 0")));
     }
     if periods == 0 || samples == 0 {
-        return Err("--periods and --samples must be >= 1".into());
+        return Err(usage("--periods and --samples must be >= 1"));
     }
     let mut p = load_params(c)?;
-    p.set_omega(omega).map_err(|e| e.to_string())?;
+    p.set_omega(omega)?;
     let (rtol, atol) = tolerances(c, 1e-8)?;
     let opts = SimOptions {
         rtol,
@@ -294,13 +300,13 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
         method: c.method(),
         ..SimOptions::default()
     };
-    let mut sim = Simulation::new(&p, &opts).map_err(|e| e.to_string())?;
+    let mut sim = Simulation::new(&p, &opts)?;
     let model = sim.model().clone();
     let g = model.groups().clone();
     let period = sim.forcing_period();
     let t0 = transient as f64 * period;
     let started = Instant::now();
-    sim.advance_to(t0).map_err(|e| e.to_string())?;
+    sim.advance_to(t0)?;
     let transient_impacts = sim.impacts();
     sim.reset_impacts();
     let m = samples as usize;
@@ -342,8 +348,7 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
             feats.push(f);
         }
         i += 1;
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     let elapsed = started.elapsed().as_secs_f64();
     let mut ev = Table::new(["tau", "surface", "direction", "kind"]);
     for e in sim.events() {
@@ -421,7 +426,7 @@ fn progress(total: u64) -> ProgressBar {
     pb
 }
 
-fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<SweepOptions, String> {
+fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<SweepOptions, CliError> {
     let (rtol, atol) = tolerances(c, 1e-7)?;
     let mut opts = SweepOptions::default();
     opts.point.sim.rtol = rtol;
@@ -587,14 +592,14 @@ fn bifurcation_cmd(
     both: bool,
     chunks: usize,
     compare_seed: bool,
-) -> Result<RunEnd, String> {
+) -> Result<RunEnd, CliError> {
     let (min, max, points) = params_cli::parse_range(range)?;
     let mut p = load_params(c)?;
     if let Some(x) = xi_p {
-        p.set("mesh_damping_ratio", x).map_err(|e| e.to_string())?;
+        p.set("mesh_damping_ratio", x)?;
     }
     let opts = sweep_options(c, settle, chunks)?;
-    let grid = bifurcation::omega_grid(min, max, points).map_err(|e| e.to_string())?;
+    let grid = bifurcation::omega_grid(min, max, points)?;
     let branches: &[Branch] = if both {
         &[Branch::Up, Branch::Down]
     } else {
@@ -605,8 +610,7 @@ fn bifurcation_cmd(
     let pts = bifurcation::sweep(&p, &grid, branches, &opts, &|pt| {
         report_failure(pt, &pb);
         pb.inc(1);
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     out_dir(&c.out)?;
@@ -614,7 +618,7 @@ fn bifurcation_cmd(
     let (points_csv, summary_csv) = sweep_csvs(&pts);
     w.file(c.out.join("points.csv"), &points_csv)?;
     w.file(c.out.join("summary.csv"), &summary_csv)?;
-    let b = p.groups().map_err(|e| e.to_string())?.b;
+    let b = p.groups()?.b;
     let seed = compare_seed || c.preset.as_deref() == Some("seed");
     let title = format!(
         "Bifurcation diagram, xi_p = {}, omega in [{min}, {max}]",
@@ -632,17 +636,17 @@ fn bifurcation_cmd(
     Ok(sweep_exit(&pts))
 }
 
-fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEnd, String> {
+fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEnd, CliError> {
     let base = load_params(c)?;
     let study = [0.08, 1.0, 1.2];
     let opts = sweep_options(c, settle, 1)?;
-    let grid = bifurcation::omega_grid(0.1, 2.5, points).map_err(|e| e.to_string())?;
+    let grid = bifurcation::omega_grid(0.1, 2.5, points)?;
     let pb = progress((points * 2 * study.len()) as u64);
     // Six independent continuations (3 damping values x 2 directions) run in parallel.
     let mut sequences = Vec::new();
     for xi in study {
         let mut p = base.clone();
-        p.set("mesh_damping_ratio", xi).map_err(|e| e.to_string())?;
+        p.set("mesh_damping_ratio", xi)?;
         for branch in [Branch::Up, Branch::Down] {
             let mut omegas = grid.clone();
             if branch == Branch::Down {
@@ -651,7 +655,7 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
             sequences.push((xi, p.clone(), branch, omegas));
         }
     }
-    opts.point.validate().map_err(|e| e.to_string())?;
+    opts.point.validate()?;
     let runs: Vec<Vec<SweepPoint>> = sequences
         .par_iter()
         .map(|(_, p, branch, omegas)| {
@@ -685,7 +689,7 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
         let (points_csv, summary_csv) = sweep_csvs(&pts);
         w.file(dir.join("points.csv"), &points_csv)?;
         w.file(dir.join("summary.csv"), &summary_csv)?;
-        let b = p.groups().map_err(|e| e.to_string())?.b;
+        let b = p.groups()?.b;
         let seed = c.preset.as_deref() == Some("seed");
         w.file(
             dir.join("bifurcations.txt"),
@@ -737,7 +741,7 @@ enum RunEnd {
     PointsFailed(usize),
 }
 
-fn run(cli: Cli) -> Result<RunEnd, String> {
+fn run(cli: Cli) -> Result<RunEnd, CliError> {
     let c = &cli.common;
     match cli.command {
         Command::Params => {
