@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{e94ac245-8103-69b3-2a3e-f0b3d290191c}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{4e1f1670-0f15-03d4-28b6-1c9ac74c5a57}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WormGear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -26,6 +26,12 @@
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
@@ -40,6 +46,12 @@
       <Enumeration>
         <Item name="newton_consistent" value="1" description="Newton-consistent equations (docs/model.md section 3), the default"/>
         <Item name="seed_literal" value="2" description="The seed's equations as printed (docs/model.md section 3); diverges for the defaults"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ExcitationMode">
+      <Enumeration>
+        <Item name="prescribed_frequency" value="1" description="The mesh frequency is z1 times the prescribed worm_speed (docs/model.md section 8), the default"/>
+        <Item name="shaft_angle" value="2" description="The mesh phase follows the worm's own angle; the rotations are states (docs/model.md section 8)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -137,16 +149,19 @@
     <ScalarVariable name="support_damping_ratio" valueReference="28" description="Damping ratio zeta of every support mode, C = 2 zeta sqrt(K M)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="worm_torsional_damping_ratio" valueReference="29" description="Worm torsional damping ratio xi_7 = C_theta1 / (2 I1 omega_n)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="worm_torsional_damping_ratio" valueReference="29" description="Worm torsional damping ratio xi_7 = C_theta1 / (2 I1 omega_n), on the vibration about the prescribed motion (prescribed-frequency mode only: in shaft-angle mode the rotations are free)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="wheel_torsional_damping_ratio" valueReference="30" description="Wheel torsional damping ratio xi_8 = C_theta2 / (2 I2 omega_n)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="wheel_torsional_damping_ratio" valueReference="30" description="Wheel torsional damping ratio xi_8 = C_theta2 / (2 I2 omega_n), on the vibration about the prescribed motion (prescribed-frequency mode only)" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="natural_frequency" valueReference="31" description="Reference frequency omega_n of the time scale; 0 means sqrt(Km / M1)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="rpm" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="worm_speed" valueReference="32" description="Worm shaft speed; the mesh frequency is Omega = z1 * speed" causality="input" variability="continuous">
+    <ScalarVariable name="worm_speed" valueReference="32" description="Prescribed worm shaft speed; the mesh frequency is Omega = z1 * speed (prescribed-frequency mode; unused in shaft-angle mode)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="rpm" start="16329.93161855452"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_worm_speed" valueReference="33" description="Worm shaft speed at the start in shaft-angle mode, the wheel at the kinematic ratio z1/z2 (unused in prescribed-frequency mode)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" displayUnit="rpm" start="16329.93161855452"/>
     </ScalarVariable>
     <ScalarVariable name="formulation" valueReference="40" description="Equations of motion: 1 = Newton-consistent, 2 = seed-literal (as printed, diverges); docs/model.md section 3" causality="parameter" variability="fixed" initial="exact">
@@ -160,6 +175,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver_max_step" valueReference="43" description="Largest internal step; 0 means a tenth of the forcing period" causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="excitation_mode" valueReference="44" description="What sets the mesh phase: 1 = prescribed frequency (worm_speed, the bifurcation study's mode), 2 = shaft angle (the worm's own angle: for a drivetrain); docs/model.md section 8" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ExcitationMode" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="mesh_deflection" valueReference="100" description="Dynamic mesh deflection Xn along the line of action" causality="output" variability="continuous">
       <Real unit="m"/>
@@ -257,45 +275,91 @@
     <ScalarVariable name="in_contact" valueReference="162" description="True while the flanks are in contact (either side)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
+    <ScalarVariable name="worm_shaft_speed" valueReference="170" description="Absolute worm shaft speed (the worm port's speed output)" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="worm_shaft_angle" valueReference="171" description="Absolute worm shaft angle since the start" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel_shaft_speed" valueReference="172" description="Absolute wheel shaft speed in its driven sense (the wheel port's speed output)" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel_shaft_angle" valueReference="173" description="Absolute wheel shaft angle since the start, in its driven sense" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="worm_mesh_torque" valueReference="174" description="Torque the mesh puts on the worm shaft, positive in its driving sense (resists: about -a1 R1 Fm)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel_mesh_torque" valueReference="175" description="Torque the mesh puts on the wheel shaft, positive in its driven sense (a3 R2 Fm)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="input_power" valueReference="176" description="Power of the input torque on the worm shaft" causality="output" variability="continuous">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="output_power" valueReference="177" description="Power delivered to the load torque on the wheel shaft" causality="output" variability="continuous">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="dissipated_power" valueReference="178" description="Power dissipated by the mesh, support and (prescribed-frequency mode) torsional dampers" causality="output" variability="continuous">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="stored_energy" valueReference="179" description="Energy stored in the pair: kinetic (absolute speeds) and elastic (supports, mesh)" causality="output" variability="continuous">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh_frequency" valueReference="180" description="Mesh frequency Omega: z1 times the prescribed speed, or in shaft-angle mode the worm shaft's" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh_phase" valueReference="181" description="Mesh phase of the excitation, reduced to [0, 2 pi)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies="32"/>
+      <Unknown index="42" dependencies="32"/>
+      <Unknown index="43" dependencies="4 5 32"/>
+      <Unknown index="44" dependencies="4 5"/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies="32"/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies="32"/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies="32"/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies="32"/>
+      <Unknown index="76" dependencies="32"/>
+      <Unknown index="77" dependencies="4 32"/>
+      <Unknown index="78" dependencies="5 32"/>
+      <Unknown index="79" dependencies="32"/>
+      <Unknown index="80" dependencies="32"/>
+      <Unknown index="81" dependencies="32"/>
+      <Unknown index="82" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>
@@ -326,6 +390,20 @@
       <Unknown index="66"/>
       <Unknown index="67"/>
       <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -139,10 +139,16 @@ typedef struct {
   double wheel_torsional_damping_ratio;
   double natural_frequency;
   double worm_speed;
+  double initial_worm_speed;
   /**
    * 1 = Newton-consistent (default), 2 = seed-literal.
    */
   int32_t formulation;
+  /**
+   * 1 = prescribed frequency (default: `worm_speed` sets the mesh frequency), 2 = shaft
+   * angle (the mesh phase follows the worm's own angle; docs/model.md §8).
+   */
+  int32_t excitation_mode;
 } WgParams;
 
 /**
@@ -216,6 +222,39 @@ typedef struct {
    * Impacts (entries into flank contact, both sides) since the start.
    */
   uint64_t impact_count;
+  /**
+   * Absolute shaft speeds (rad/s) and angles (rad) in each shaft's driving sense: the
+   * nominal motion plus the vibration. The wheel turns at the kinematic ratio z1/z2.
+   */
+  double worm_shaft_speed;
+  double worm_shaft_angle;
+  double wheel_shaft_speed;
+  double wheel_shaft_angle;
+  /**
+   * Torque the mesh puts on each shaft (N·m), positive in the shaft's driving sense: on
+   * the worm it resists (about -a1 R1 Fm), on the wheel it drives (a3 R2 Fm).
+   */
+  double worm_mesh_torque;
+  double wheel_mesh_torque;
+  /**
+   * Power (W) of the input torque on the worm shaft, delivered to the load torque on the
+   * wheel shaft, and dissipated by the dampers.
+   */
+  double input_power;
+  double output_power;
+  double dissipated_power;
+  /**
+   * Energy stored in the pair (J): kinetic (absolute speeds) and elastic.
+   */
+  double stored_energy;
+  /**
+   * Mesh frequency Omega (rad/s): z1 times the prescribed speed, or the shaft's.
+   */
+  double mesh_frequency;
+  /**
+   * Mesh phase (rad) reduced to [0, 2pi).
+   */
+  double mesh_phase;
 } WgOutputs;
 
 /**

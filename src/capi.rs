@@ -9,7 +9,7 @@
 
 use crate::analysis::Motion;
 use crate::error::Error;
-use crate::params::{Formulation, Params};
+use crate::params::{Excitation, Formulation, Params};
 use crate::sim::SimOptions;
 use crate::stepper::Stepper;
 use crate::study::settle::{PointOptions, Status, run_point};
@@ -70,8 +70,12 @@ pub struct WgParams {
     pub wheel_torsional_damping_ratio: f64,
     pub natural_frequency: f64,
     pub worm_speed: f64,
+    pub initial_worm_speed: f64,
     /// 1 = Newton-consistent (default), 2 = seed-literal.
     pub formulation: i32,
+    /// 1 = prescribed frequency (default: `worm_speed` sets the mesh frequency), 2 = shaft
+    /// angle (the mesh phase follows the worm's own angle; docs/model.md §8).
+    pub excitation_mode: i32,
 }
 
 /// Converts between the C struct and `Params` field by field; a field missing on either
@@ -80,7 +84,7 @@ macro_rules! convert_params {
     ($($f:ident),* $(,)?) => {
         impl From<&Params> for WgParams {
             fn from(p: &Params) -> Self {
-                Self { $($f: p.$f,)* formulation: p.formulation.code() }
+                Self { $($f: p.$f,)* formulation: p.formulation.code(), excitation_mode: p.excitation.code() }
             }
         }
         impl WgParams {
@@ -91,7 +95,12 @@ macro_rules! convert_params {
                     value: f64::from(self.formulation),
                     reason: "must be 1 (Newton-consistent) or 2 (seed-literal)",
                 })?;
-                let p = Params { $($f: self.$f,)* formulation };
+                let excitation = Excitation::from_code(self.excitation_mode).ok_or(Error::InvalidParameter {
+                    field: "excitation_mode",
+                    value: f64::from(self.excitation_mode),
+                    reason: "must be 1 (prescribed frequency) or 2 (shaft angle)",
+                })?;
+                let p = Params { $($f: self.$f,)* formulation, excitation };
                 p.validate()?;
                 Ok(p)
             }
@@ -132,6 +141,7 @@ convert_params!(
     wheel_torsional_damping_ratio,
     natural_frequency,
     worm_speed,
+    initial_worm_speed,
 );
 
 /// Solver settings; pass NULL for the defaults (rtol 1e-8, atol 1e-10, automatic max step).

@@ -18,7 +18,7 @@
 
 use crate::error::Result;
 use crate::ode::{OdeSystem, Vector};
-use crate::params::{Formulation, Groups, Params};
+use crate::params::{Excitation, Formulation, Groups, Params};
 use std::cell::Cell;
 
 pub const DOF: usize = 8;
@@ -167,12 +167,19 @@ pub struct WormGearModel {
     sin_phi1: f64,
     cos_psi1: f64,
     sin_psi1: f64,
-    /// Mesh phase φ(τ) = phase0 + ω (τ - tau0); re-anchored when ω changes so that the
-    /// excitation stays continuous.
+    /// Nominal mesh phase φ0(τ) = phase0 + ω0 (τ - tau0), with ω0 = `nominal_omega`;
+    /// re-anchored when ω0 changes so that the excitation stays continuous.
     phase0: f64,
     tau0: f64,
-    /// (τ, cos, sin) of the phase at the last τ asked for. Dormand–Prince's last two stages
-    /// and the step-end event sample share one τ, so this saves two of every nine phase
+    /// The nominal mesh frequency ω0: the prescribed ω, or in shaft-angle mode the speed the
+    /// rigid-body rotation had at the last re-anchoring (`Simulation::rebase_rotation`).
+    nominal_omega: f64,
+    /// Shaft-angle mode: the mesh phase is φ = φ0(τ) + κ u1, κ = z1 b_c / R1 (the worm's
+    /// own vibratory angle counts), and the rotations have no dampers to ground.
+    shaft: bool,
+    kappa: f64,
+    /// (φ, cos φ, sin φ) of the last phase asked for. Dormand–Prince's last two stages and
+    /// the step-end event sample share one point, so this saves two of every nine phase
     /// evaluations. It holds exactly what recomputation gives, so no result depends on it.
     phase_memo: Cell<(f64, f64, f64)>,
 }
@@ -218,6 +225,9 @@ impl WormGearModel {
         let damping = gr.xi.map(|x| 2.0 * x);
         let (sin_phi1, cos_phi1) = gr.phi1.sin_cos();
         let (sin_psi1, cos_psi1) = gr.psi1.sin_cos();
+        let shaft = gr.excitation == Excitation::ShaftAngle;
+        let kappa = params.worm_threads * gr.bc / gr.r1;
+        let nominal_omega = gr.omega;
         Ok(Self {
             groups: gr,
             formulation: params.formulation,
@@ -234,6 +244,9 @@ impl WormGearModel {
             sin_psi1,
             phase0: 0.0,
             tau0: 0.0,
+            nominal_omega,
+            shaft,
+            kappa,
             phase_memo: Cell::new((f64::NAN, 1.0, 0.0)),
         })
     }
@@ -248,34 +261,73 @@ impl WormGearModel {
     pub fn mesh_direction(&self) -> &[f64; DOF] {
         &self.g
     }
+    /// The nominal mesh frequency ω0 (the prescribed ω, or the shaft's at the last
+    /// re-anchoring).
     pub fn omega(&self) -> f64 {
-        self.groups.omega
+        self.nominal_omega
     }
 
-    /// Mesh phase ω τ (plus any re-anchoring offset).
+    pub fn excitation(&self) -> Excitation {
+        self.groups.excitation
+    }
+
+    /// dφ/du1: z1 b_c / R1 (the mesh phase per unit of the worm's arc coordinate).
+    pub fn phase_per_arc(&self) -> f64 {
+        self.kappa
+    }
+
+    /// Nominal mesh phase φ0(τ) = phase0 + ω0 (τ - tau0).
     #[inline]
     pub fn phase(&self, tau: f64) -> f64 {
-        self.phase0 + self.groups.omega * (tau - self.tau0)
+        self.phase0 + self.nominal_omega * (tau - self.tau0)
     }
 
-    /// The mesh phase anchor (phase0, tau0): φ(τ) = phase0 + ω (τ - tau0).
-    pub fn phase_anchor(&self) -> (f64, f64) {
-        (self.phase0, self.tau0)
+    /// The mesh phase at (τ, y): the nominal one, plus in shaft-angle mode z1 times the
+    /// worm's vibratory angle.
+    #[inline]
+    pub fn mesh_phase(&self, tau: f64, y: &State) -> f64 {
+        if self.shaft {
+            self.phase(tau) + self.kappa * y[6]
+        } else {
+            self.phase(tau)
+        }
     }
 
-    pub fn set_phase_anchor(&mut self, phase0: f64, tau0: f64) {
+    /// dφ/dτ at y.
+    #[inline]
+    fn phase_rate(&self, y: &State) -> f64 {
+        if self.shaft {
+            self.nominal_omega + self.kappa * y[DOF + 6]
+        } else {
+            self.nominal_omega
+        }
+    }
+
+    /// The mesh phase anchor (phase0, tau0, ω0): φ0(τ) = phase0 + ω0 (τ - tau0).
+    pub fn phase_anchor(&self) -> (f64, f64, f64) {
+        (self.phase0, self.tau0, self.nominal_omega)
+    }
+
+    /// Sets the anchor. In prescribed-frequency mode ω0 is the prescribed ω and must be
+    /// passed unchanged.
+    pub fn set_phase_anchor(&mut self, phase0: f64, tau0: f64, nominal_omega: f64) {
         self.phase0 = phase0;
         self.tau0 = tau0;
+        self.nominal_omega = nominal_omega;
         self.phase_memo.set((f64::NAN, 1.0, 0.0));
     }
 
     /// Replaces the operating point (torques, speed) at time `tau`, keeping the mesh phase
-    /// continuous. Every other parameter must be unchanged; `params` is validated.
+    /// continuous (and in shaft-angle mode the nominal speed, which is the shaft's).
+    /// Every other parameter must be unchanged; `params` is validated.
     pub fn set_operating_point(&mut self, params: &Params, tau: f64) -> Result<()> {
         let phase_now = self.phase(tau);
         let mut next = WormGearModel::new(params)?;
         next.phase0 = phase_now;
         next.tau0 = tau;
+        if next.shaft {
+            next.nominal_omega = self.nominal_omega;
+        }
         *self = next;
         Ok(())
     }
@@ -288,7 +340,7 @@ impl WormGearModel {
         let cp = c * self.cos_psi1 - s * self.sin_psi1;
         let sp = s * self.cos_psi1 + c * self.sin_psi1;
         let mut xn = -gr.em * cp;
-        let mut xn_dot = gr.em * gr.omega * sp;
+        let mut xn_dot = gr.em * self.phase_rate(y) * sp;
         for i in 0..DOF {
             xn += self.g[i] * y[i];
             xn_dot += self.g[i] * y[DOF + i];
@@ -302,20 +354,51 @@ impl WormGearModel {
         gr.km * (1.0 + gr.ka * (c * self.cos_phi1 - s * self.sin_phi1))
     }
 
+    /// dkp/dφ.
+    #[inline]
+    fn stiffness_slope(&self, (c, s): (f64, f64)) -> f64 {
+        let gr = &self.groups;
+        -gr.km * gr.ka * (s * self.cos_phi1 + c * self.sin_phi1)
+    }
+
     #[inline(always)]
-    fn cos_sin(&self, tau: f64) -> (f64, f64) {
-        let (t, c, s) = self.phase_memo.get();
-        if t == tau {
+    fn cos_sin(&self, tau: f64, y: &State) -> (f64, f64) {
+        let phase = self.mesh_phase(tau, y);
+        let (p, c, s) = self.phase_memo.get();
+        if p == phase {
             return (c, s);
         }
-        let (s, c) = crate::trig::sin_cos(self.phase(tau));
-        self.phase_memo.set((tau, c, s));
+        let (s, c) = crate::trig::sin_cos(phase);
+        self.phase_memo.set((phase, c, s));
         (c, s)
+    }
+
+    /// Shaft-angle mode: the extra generalized force on u1 (per μ7) that the mesh exerts
+    /// because its phase follows u1: -(em sin(φ+ψ1) P + dkp/dφ V(xn)) κ, where P is the mesh
+    /// force and V the mesh spring's potential. With it the force on u1 is -∂W/∂u1 - ∂D/∂u1'
+    /// for the mesh potential W = kp(φ) V(xn) and dissipation D = ξp xn'², so the motor
+    /// pays for the parametric excitation and energy balances (docs/model.md §8).
+    #[inline]
+    fn phase_reaction(&self, cs: (f64, f64), p: f64, xn: f64) -> f64 {
+        let sp = cs.1 * self.cos_psi1 + cs.0 * self.sin_psi1;
+        -self.kappa * (self.groups.em * sp * p + self.stiffness_slope(cs) * dead_zone_potential(xn, self.groups.b))
+    }
+
+    /// The mesh's generalized forces on u1 and u2 (dimensionless, before the μ factor):
+    /// -g P, plus in shaft-angle mode the phase reaction on u1.
+    pub fn mesh_rotation_forces(&self, tau: f64, y: &State) -> (f64, f64) {
+        let cs = self.cos_sin(tau, y);
+        let (p, xn, _) = self.mesh_force(tau, y);
+        let mut f1 = -self.g[6] * p;
+        if self.shaft {
+            f1 += self.phase_reaction(cs, p, xn);
+        }
+        (f1, -self.g[7] * p)
     }
 
     /// Dimensionless mesh force P = kp f(xn; b) + d_p xn' and (xn, xn').
     pub fn mesh_force(&self, tau: f64, y: &State) -> (f64, f64, f64) {
-        let cs = self.cos_sin(tau);
+        let cs = self.cos_sin(tau, y);
         let (xn, xn_dot) = self.mesh(y, cs);
         let p = self.stiffness_factor(cs) * dead_zone(xn, self.groups.b) + self.mesh_damping * xn_dot;
         (p, xn, xn_dot)
@@ -361,8 +444,13 @@ impl WormGearModel {
     }
 
     /// Energy H of docs/model.md §7 (conserved by the consistent form without damping, forcing,
-    /// stiffness fluctuation and transmission error).
+    /// stiffness fluctuation and transmission error). In shaft-angle mode it is the stored
+    /// energy ([`stored_energy`](Self::stored_energy)), conserved without damping and loads
+    /// even with the excitation (the system is autonomous).
     pub fn energy(&self, tau: f64, y: &State) -> f64 {
+        if self.shaft {
+            return self.stored_energy(tau, y);
+        }
         let gr = &self.groups;
         let (_, xn, _) = self.mesh_force(tau, y);
         let mut h = gr.km * dead_zone_potential(xn, gr.b);
@@ -373,6 +461,63 @@ impl WormGearModel {
             h += gr.k[i] / gr.mu[i] * dead_zone_potential(y[i], gr.bj);
         }
         h
+    }
+
+    /// The nominal (rigid-body) velocities of u1 and u2: the worm at the nominal speed, the
+    /// wheel at the kinematic ratio (a1 u1' + a3 u2' = 0).
+    pub fn nominal_rotation_rates(&self) -> (f64, f64) {
+        let v1 = self.nominal_omega / self.kappa;
+        (v1, -self.g[6] / self.g[7] * v1)
+    }
+
+    /// Everything the pair stores (dimensionless, units of M1 b_c² ω_n²): the kinetic energy
+    /// with the absolute rotation rates, the support springs and the mesh spring kp(φ) V(xn).
+    pub fn stored_energy(&self, tau: f64, y: &State) -> f64 {
+        let gr = &self.groups;
+        let cs = self.cos_sin(tau, y);
+        let (_, xn, _) = self.mesh_force(tau, y);
+        let (v1, v2) = self.nominal_rotation_rates();
+        let mut v = [0.0; DOF];
+        v[6] = v1;
+        v[7] = v2;
+        let mut h = self.stiffness_factor(cs) * dead_zone_potential(xn, gr.b);
+        for i in 0..DOF {
+            let q = y[DOF + i] + v[i];
+            h += q * q / (2.0 * gr.mu[i]);
+        }
+        for i in 0..6 {
+            h += gr.k[i] / gr.mu[i] * dead_zone_potential(y[i], gr.bj);
+        }
+        h
+    }
+
+    /// Power the dampers dissipate (dimensionless, units of M1 b_c² ω_n³): mesh, supports
+    /// and (prescribed-frequency mode) the torsional dampers.
+    pub fn dissipated_power(&self, tau: f64, y: &State) -> f64 {
+        let (_, _, xn_dot) = self.mesh_force(tau, y);
+        let mut d = self.mesh_damping * xn_dot * xn_dot;
+        for i in 0..DOF {
+            d += self.damping[i] * y[DOF + i] * y[DOF + i] / self.groups.mu[i];
+        }
+        d
+    }
+
+    /// Shaft-angle mode: moves the rigid-body part of the rotations out of `y` (u1 → 0,
+    /// u1' → 0, u2 and u2' along the neutral direction a1 δu1 + a3 δu2 = 0) into the nominal
+    /// motion, anchored at `tau` with the nominal phase `phase0` and frequency `omega0`.
+    /// Nothing physical changes: xn, the phase and every force are the same functions of time
+    /// (the rotations have no stiffness and, in this mode, no dampers to ground).
+    /// Returns the arc (u1) and arc rate (u1') removed.
+    pub fn rebase_rotation(&mut self, tau: f64, y: &mut State, phase0: f64, omega0: f64) -> (f64, f64) {
+        debug_assert!(self.shaft);
+        let ratio = self.g[6] / self.g[7];
+        let (c0, c1) = (y[6], y[DOF + 6]);
+        y[6] = 0.0;
+        y[7] += ratio * c0;
+        y[DOF + 6] = 0.0;
+        y[DOF + 7] += ratio * c1;
+        self.set_phase_anchor(phase0, tau, omega0);
+        (c0, c1)
     }
 
     /// Removes from a state difference its component along the neutral direction of the
@@ -409,8 +554,10 @@ impl WormGearModel {
                 0.0
             };
         }
-        let target = gr.b + p / gr.km;
-        let (xn0, _) = self.mesh(&y, self.cos_sin(0.0));
+        // An unloaded pair in shaft-angle mode starts with the teeth centred in the backlash
+        // (free rotation); otherwise in contact under the mean force.
+        let target = if self.shaft && p == 0.0 { 0.0 } else { gr.b + p / gr.km };
+        let (xn0, _) = self.mesh(&y, self.cos_sin(0.0, &y));
         y[7] = (target - xn0) / self.g[7];
         y
     }
@@ -420,12 +567,16 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
     #[inline]
     fn rhs(&self, tau: f64, y: &State, dy: &mut State) {
         let gr = &self.groups;
-        let cs = self.cos_sin(tau);
+        let cs = self.cos_sin(tau, y);
         let (xn, xn_dot) = self.mesh(y, cs);
         let spring = self.stiffness_factor(cs) * dead_zone(xn, gr.b);
         for i in 0..DOF {
             dy[i] = y[DOF + i];
             dy[DOF + i] = -self.damping[i] * y[DOF + i] - self.coupling_k[i] * spring - self.coupling_c[i] * xn_dot;
+        }
+        if self.shaft {
+            let p = spring + self.mesh_damping * xn_dot;
+            dy[DOF + 6] += gr.mu[6] * self.phase_reaction(cs, p, xn);
         }
         for i in 0..6 {
             dy[DOF + i] -= gr.k[i] * dead_zone(y[i], gr.bj);
@@ -444,7 +595,7 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
         // Only the mesh surfaces need the excitation phase.
         match k {
             0 | 1 => {
-                let (xn, _) = self.mesh(y, self.cos_sin(tau));
+                let (xn, _) = self.mesh(y, self.cos_sin(tau, y));
                 if k == 0 { xn - self.groups.b } else { xn + self.groups.b }
             }
             _ => {
@@ -460,7 +611,7 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
 
     #[inline]
     fn event_functions(&self, tau: f64, y: &State, g: &mut [f64]) {
-        let (xn, _) = self.mesh(y, self.cos_sin(tau));
+        let (xn, _) = self.mesh(y, self.cos_sin(tau, y));
         let b = self.groups.b;
         let bj = self.groups.bj;
         g[0] = xn - b;

@@ -49,6 +49,47 @@ impl Formulation {
     }
 }
 
+/// What sets the mesh phase (docs/model.md §8).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Excitation {
+    /// The seed's assumption: the mesh frequency is z1 times the prescribed `worm_speed`, and
+    /// the torsional dampers act on the vibration about that nominal motion. The default, and
+    /// the bifurcation study's mode.
+    #[default]
+    PrescribedFrequency,
+    /// The mesh phase is z1 times the worm's own angle: the rigid-body rotations are states,
+    /// started at `initial_worm_speed` with the wheel at the kinematic ratio, and a speed the
+    /// drivetrain imposes changes the excitation. For the FMU inside a drivetrain.
+    ShaftAngle,
+}
+
+impl Excitation {
+    pub const ALL: [Excitation; 2] = [Excitation::PrescribedFrequency, Excitation::ShaftAngle];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Excitation::PrescribedFrequency => "prescribed-frequency",
+            Excitation::ShaftAngle => "shaft-angle",
+        }
+    }
+
+    /// The integer code of the FMU's enumeration (1-based).
+    pub fn code(self) -> i32 {
+        match self {
+            Excitation::PrescribedFrequency => 1,
+            Excitation::ShaftAngle => 2,
+        }
+    }
+
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|e| e.code() == code)
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|e| e.name() == name)
+    }
+}
+
 /// How a parameter value is checked.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rule {
@@ -121,11 +162,13 @@ macro_rules! parameter_table {
             $( #[doc = $desc] pub $field: f64, )*
             /// Which equations to integrate.
             pub formulation: Formulation,
+            /// What sets the mesh phase.
+            pub excitation: Excitation,
         }
 
         impl Default for Params {
             fn default() -> Self {
-                Self { $( $field: $default, )* formulation: Formulation::default() }
+                Self { $( $field: $default, )* formulation: Formulation::default(), excitation: Excitation::default() }
             }
         }
 
@@ -183,21 +226,23 @@ parameter_table! {
     26 wheel_support_stiffness_y, "Ky2", "N/m", 1e8, Positive, "Wheel support stiffness along y";
     27 wheel_support_stiffness_z, "Kz2", "N/m", 1e8, Positive, "Wheel support stiffness along z";
     28 support_damping_ratio, "zeta", "1", 0.05, NonNegative, "Damping ratio zeta of every support mode, C = 2 zeta sqrt(K M)";
-    29 worm_torsional_damping_ratio, "xi_7", "1", 0.05, NonNegative, "Worm torsional damping ratio xi_7 = C_theta1 / (2 I1 omega_n)";
-    30 wheel_torsional_damping_ratio, "xi_8", "1", 0.05, NonNegative, "Wheel torsional damping ratio xi_8 = C_theta2 / (2 I2 omega_n)";
+    29 worm_torsional_damping_ratio, "xi_7", "1", 0.05, NonNegative, "Worm torsional damping ratio xi_7 = C_theta1 / (2 I1 omega_n), on the vibration about the prescribed motion (prescribed-frequency mode only: in shaft-angle mode the rotations are free)";
+    30 wheel_torsional_damping_ratio, "xi_8", "1", 0.05, NonNegative, "Wheel torsional damping ratio xi_8 = C_theta2 / (2 I2 omega_n), on the vibration about the prescribed motion (prescribed-frequency mode only)";
     31 natural_frequency, "omega_n", "rad/s", 0.0, NonNegative, "Reference frequency omega_n of the time scale; 0 means sqrt(Km / M1)";
-    32 worm_speed, "n1", "rad/s", DEFAULT_WORM_SPEED, Finite, "Worm shaft speed; the mesh frequency is Omega = z1 * speed";
+    32 worm_speed, "n1", "rad/s", DEFAULT_WORM_SPEED, Finite, "Prescribed worm shaft speed; the mesh frequency is Omega = z1 * speed (prescribed-frequency mode; unused in shaft-angle mode)";
+    33 initial_worm_speed, "n1(0)", "rad/s", DEFAULT_WORM_SPEED, Finite, "Worm shaft speed at the start in shaft-angle mode, the wheel at the kinematic ratio z1/z2 (unused in prescribed-frequency mode)";
 }
 
 impl Params {
     /// Every field of the table in order (with their count, so that a state from a table
-    /// of another length is refused), then the formulation's code.
+    /// of another length is refused), then the codes of the formulation and the excitation.
     pub fn write(&self, w: &mut crate::codec::Writer) {
         w.u32(PARAMETERS.len() as u32);
         for spec in PARAMETERS {
             w.f64((spec.get)(self));
         }
         w.i32(self.formulation.code());
+        w.i32(self.excitation.code());
     }
 
     /// Reads what [`write`](Self::write) wrote and validates it as [`Params::validate`] does.
@@ -217,6 +262,9 @@ impl Params {
         let code = r.i32()?;
         p.formulation =
             Formulation::from_code(code).ok_or_else(|| invalid(format!("invalid formulation code {code}")))?;
+        let code = r.i32()?;
+        p.excitation =
+            Excitation::from_code(code).ok_or_else(|| invalid(format!("invalid excitation mode code {code}")))?;
         p.validate()?;
         Ok(p)
     }
@@ -346,8 +394,11 @@ pub struct Groups {
     /// The seed's fe = Te / (M2 R2 b_c ω_n²), used only by the seed-literal rows.
     pub fe_seed: f64,
     pub eps_e: f64,
-    /// Dimensionless mesh frequency ω = z1 · speed / ω_n.
+    /// Dimensionless mesh frequency ω = z1 · speed / ω_n: the prescribed speed, or in
+    /// shaft-angle mode the initial one.
     pub omega: f64,
+    /// What sets the mesh phase. In shaft-angle mode ξ7 = ξ8 = 0: the rotations are free.
+    pub excitation: Excitation,
     /// R1 / b_c and R2 / b_c: the seed-literal rows use R_i θ_i with R in units of b_c.
     pub r1_bc: f64,
     pub r2_bc: f64,
@@ -360,6 +411,13 @@ pub struct Groups {
 impl Groups {
     pub fn new(p: &Params) -> Result<Self> {
         p.validate_fields()?;
+        if p.excitation == Excitation::ShaftAngle && p.formulation == Formulation::SeedLiteral {
+            return Err(Error::InvalidCombination {
+                quantity: "excitation",
+                value: f64::from(Excitation::ShaftAngle.code()),
+                reason: "the shaft-angle mode needs the Newton-consistent formulation: the seed's printed rows have no rigid-body rotation to follow".into(),
+            });
+        }
         let wn = p.omega_n();
         let bc = p.characteristic_length;
         let beta = (p.worm_threads * p.normal_module / p.worm_pitch_diameter).atan();
@@ -394,8 +452,14 @@ impl Groups {
         for i in 0..6 {
             xi[i] = p.support_damping_ratio * (kk[i] / mass[i]).sqrt() / wn;
         }
-        xi[6] = p.worm_torsional_damping_ratio;
-        xi[7] = p.wheel_torsional_damping_ratio;
+        // The torsional dampers act on the vibration about the prescribed motion; with the
+        // shaft angle there is no prescribed motion, and the drivetrain holds the speed.
+        let shaft = p.excitation == Excitation::ShaftAngle;
+        if !shaft {
+            xi[6] = p.worm_torsional_damping_ratio;
+            xi[7] = p.wheel_torsional_damping_ratio;
+        }
+        let speed = if shaft { p.initial_worm_speed } else { p.worm_speed };
         let w2 = wn * wn;
         Self {
             omega_n: wn,
@@ -421,7 +485,8 @@ impl Groups {
             fe: p.load_torque / (m1 * r2 * bc * w2),
             fe_seed: p.load_torque / (m2 * r2 * bc * w2),
             eps_e: p.load_torque_fluctuation,
-            omega: p.worm_threads * p.worm_speed / wn,
+            omega: p.worm_threads * speed / wn,
+            excitation: p.excitation,
             r1_bc: r1 / bc,
             r2_bc: r2 / bc,
             bc,
@@ -463,6 +528,18 @@ impl Groups {
                     name,
                     *v,
                     "not a finite number (a parameter is too large or too small)".into(),
+                );
+            }
+        }
+        for (i, mu) in self.mu.iter().enumerate() {
+            if !(MIN_MASS_RATIO..=MAX_MASS_RATIO).contains(mu) {
+                return bad(
+                    "a mass ratio mu = M1 / m",
+                    *mu,
+                    format!(
+                        "coordinate {} has a mass ratio to the worm outside [{MIN_MASS_RATIO:e}, {MAX_MASS_RATIO:e}] (check its mass or inertia): no pair is that unbalanced, and its energy would not be representable",
+                        crate::model::COORDINATES[i]
+                    ),
                 );
             }
         }
@@ -560,10 +637,15 @@ impl Groups {
     }
 
     /// Mean dimensionless mesh force in a periodic steady state (docs/model.md §6, "The mean load
-    /// path"): the torsional dampers share any torque imbalance.
+    /// path"): the torsional dampers share any torque imbalance. In shaft-angle mode there are
+    /// none: an imbalance accelerates the pair, and the mesh carries the force that gives both
+    /// bodies the same kinematic acceleration (the inertias share the imbalance).
     pub fn mean_mesh_force(&self) -> f64 {
         let (a1, a3) = (self.a1, self.a3);
         let (mu7, mu8) = (self.mu[6], self.mu[7]);
+        if self.excitation == Excitation::ShaftAngle {
+            return (a1 * mu7 * self.fg + a3 * mu8 * self.fe) / (a1 * a1 * mu7 + a3 * a3 * mu8);
+        }
         let (x7, x8) = (self.xi[6], self.xi[7]);
         if x7 == 0.0 || x8 == 0.0 {
             // Without torsional damping only a balanced pair has a steady state: P = fg / a1.
@@ -585,6 +667,9 @@ pub mod limits {
     /// resolves (`stepper::MAX_TAU`).
     pub const MIN_OMEGA_N: f64 = 1e-2;
     pub const MAX_OMEGA_N: f64 = 1e8;
+    /// The range of the mass ratios mu_i = M1 / m_i (real pairs: about 0.1 to 10).
+    pub const MIN_MASS_RATIO: f64 = 1e-9;
+    pub const MAX_MASS_RATIO: f64 = 1e9;
     /// The largest dimensionless mesh frequency.
     pub const MAX_OMEGA: f64 = 1e3;
     /// Clearances, transmission error and static deflections, in units of b_c.

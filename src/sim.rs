@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::model::{Contact, Outputs, STATE_DIM, SiState, State, Surface, WormGearModel};
 use crate::ode::controller::MAX_GROWTH;
 use crate::ode::{Direction, EventSet, Method, Solver, SolverOptions, SolverSnapshot, SolverStats};
-use crate::params::Params;
+use crate::params::{Excitation, Params};
 use std::f64::consts::TAU;
 
 /// Solver settings of a simulation.
@@ -156,7 +156,8 @@ fn check_point(tau: f64, y: &State) -> Result<()> {
 pub struct SimSnapshot {
     pub solver: SolverSnapshot<STATE_DIM>,
     pub impacts: ImpactCount,
-    pub phase_anchor: (f64, f64),
+    /// (phase0, tau0, ω0) of the model's nominal phase.
+    pub phase_anchor: (f64, f64, f64),
 }
 
 /// Largest impact count a snapshot may hold (counts are exact in a double up to here).
@@ -168,13 +169,14 @@ impl SimSnapshot {
         s
     }
 
-    /// The solver's snapshot, the impact counters, the phase anchor (phase, τ).
+    /// The solver's snapshot, the impact counters, the phase anchor (phase, τ, ω0).
     pub fn write(&self, w: &mut Writer) {
         self.solver.write(w);
         w.u64(self.impacts.drive_side);
         w.u64(self.impacts.back_side);
         w.f64(self.phase_anchor.0);
         w.f64(self.phase_anchor.1);
+        w.f64(self.phase_anchor.2);
     }
 
     pub fn read(r: &mut Reader) -> Result<Self> {
@@ -183,12 +185,15 @@ impl SimSnapshot {
             drive_side: r.u64()?,
             back_side: r.u64()?,
         };
-        let phase_anchor = (r.finite()?, r.finite()?);
+        let phase_anchor = (r.finite()?, r.finite()?, r.finite()?);
         if impacts.drive_side > MAX_IMPACTS || impacts.back_side > MAX_IMPACTS {
             return Err(invalid("the serialized state holds an impact counter beyond 2^53"));
         }
         if phase_anchor.0.abs() > 1e15 {
             return Err(invalid("the serialized state holds a mesh phase out of range"));
+        }
+        if phase_anchor.2.abs() > crate::params::limits::MAX_OMEGA {
+            return Err(invalid("the serialized state holds a mesh frequency out of range"));
         }
         Ok(SimSnapshot {
             solver,
@@ -280,9 +285,9 @@ impl Simulation {
     pub fn impacts(&self) -> ImpactCount {
         self.impacts
     }
-    /// Forcing period 2π/ω in τ.
+    /// Forcing period 2π/|ω0| in τ (infinite at standstill).
     pub fn forcing_period(&self) -> f64 {
-        TAU / self.model.omega()
+        TAU / self.model.omega().abs()
     }
     pub fn tau_of_seconds(&self, t: f64) -> f64 {
         t * self.model.groups().omega_n
@@ -329,10 +334,11 @@ impl Simulation {
             && same(before.r2, after.r2)
             && same(before.a1, after.a1)
             && same(before.a2, after.a2)
-            && params.formulation == self.model.formulation();
+            && params.formulation == self.model.formulation()
+            && params.excitation == self.model.excitation();
         if !kept {
             return Err(Error::InvalidArgument(
-                "omega_n, the characteristic length, the geometry and the formulation cannot change during a run"
+                "omega_n, the characteristic length, the geometry, the formulation and the excitation mode cannot change during a run"
                     .into(),
             ));
         }
@@ -353,6 +359,25 @@ impl Simulation {
         self.solver = solver;
         self.opts = opts.clone();
         Ok(())
+    }
+
+    /// Shaft-angle mode: re-anchors the nominal rotation at the current point with the
+    /// nominal phase `phase0` and frequency `omega0` ([`WormGearModel::rebase_rotation`]),
+    /// keeping the solver's step size. Returns the arc and arc rate of u1 moved out.
+    pub fn rebase_rotation(&mut self, phase0: f64, omega0: f64) -> Result<(f64, f64)> {
+        if self.model.excitation() != Excitation::ShaftAngle {
+            return Err(Error::InvalidArgument(
+                "only the shaft-angle mode has a rigid-body rotation to re-anchor".into(),
+            ));
+        }
+        let tau = self.tau();
+        let mut y = *self.state();
+        let mut model = self.model.clone();
+        let moved = model.rebase_rotation(tau, &mut y, phase0, omega0);
+        self.solver.set_h_max(self.opts.h_max(omega0))?;
+        self.model = model;
+        self.solver.jump_to(&self.model, tau, y);
+        Ok(moved)
     }
 
     /// The complete continuation state (without the event log).
@@ -380,12 +405,18 @@ impl Simulation {
                 "the serialized state holds an invalid step-size controller state",
             ));
         }
-        let (p0, t0) = snap.phase_anchor;
-        if !(p0.is_finite() && t0.is_finite()) {
+        let (p0, t0, w0) = snap.phase_anchor;
+        if !(p0.is_finite() && t0.is_finite() && w0.is_finite()) {
             return Err(Error::InvalidArgument("non-finite phase anchor in snapshot".into()));
         }
+        // A prescribed frequency is the parameters' (a shaft's is the state's).
+        if self.model.excitation() == Excitation::PrescribedFrequency && w0.to_bits() != self.model.omega().to_bits() {
+            return Err(invalid(
+                "the serialized state's mesh frequency differs from the prescribed one",
+            ));
+        }
         let mut model = self.model.clone();
-        model.set_phase_anchor(p0, t0);
+        model.set_phase_anchor(p0, t0, w0);
         let mut solver = self.solver.clone();
         solver.restore(&model, &snap.solver)?;
         self.model = model;

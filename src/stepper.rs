@@ -5,10 +5,121 @@
 
 use crate::codec::{Reader, Writer, invalid};
 use crate::error::{Error, Result};
-use crate::model::State;
+use crate::model::{DOF, State};
 pub use crate::outputs::SiOutputs;
-use crate::params::Params;
+use crate::params::{Excitation, Params};
 use crate::sim::{ContactEvent, SimOptions, SimSnapshot, Simulation};
+use std::f64::consts::TAU;
+
+/// 2π as an unevaluated sum TAU + TAU_LO (to about 107 bits).
+const TAU_LO: f64 = 2.449_293_598_294_706_4e-16;
+
+/// a·b = p + e exactly.
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    (p, a.mul_add(b, -p))
+}
+
+/// a + b = s + e exactly.
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// The worm's rigid-body rotation in shaft-angle mode, carried in SI apart from the small
+/// vibratory coordinate u1 of the state (docs/model.md §8). At every communication point the
+/// rotation the state accumulated is moved in here (`Simulation::rebase_rotation`), so u1
+/// stays small, and the mesh phase is summed from SI time steps in double-double
+/// arithmetic, reduced to whole mesh periods and a rest in [0, 2π): it does not drift
+/// however long the run (the rounding of τ = ω_n t and of ω = z1 n / ω_n never accumulates).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShaftRotation {
+    /// Nominal worm speed (rad/s): the shaft's speed at the last communication point.
+    pub speed: f64,
+    /// Whole mesh periods turned since the start.
+    pub periods: i64,
+    /// The rest of the mesh phase, hi + lo in [0, 2π).
+    pub phase_hi: f64,
+    pub phase_lo: f64,
+}
+
+/// Most mesh periods a run may turn (the count stays exact in a double).
+const MAX_PERIODS: i64 = 1 << 52;
+
+impl ShaftRotation {
+    fn new(speed: f64) -> Self {
+        Self {
+            speed,
+            periods: 0,
+            phase_hi: 0.0,
+            phase_lo: 0.0,
+        }
+    }
+
+    /// The rest of the mesh phase as one double.
+    pub fn phase(&self) -> f64 {
+        self.phase_hi + self.phase_lo
+    }
+
+    /// The mesh phase turned since the start (rad; a double, so it resolves less as it grows).
+    pub fn total_phase(&self) -> f64 {
+        self.periods as f64 * TAU + self.phase()
+    }
+
+    /// Adds hi + lo to the phase and reduces it to [0, 2π).
+    fn add(&mut self, hi: f64, lo: f64) {
+        let (s, e) = two_sum(self.phase_hi, hi);
+        let (mut h, mut l) = two_sum(s, self.phase_lo + lo + e);
+        let k = (h / TAU).floor();
+        if k != 0.0 {
+            // h - k·TAU is exact in one fused operation (the result is below 2π).
+            h = (-k).mul_add(TAU, h);
+            l = (-k).mul_add(TAU_LO, l);
+            self.periods = self.periods.saturating_add(k as i64);
+        }
+        (h, l) = two_sum(h, l);
+        if h + l < 0.0 {
+            (h, l) = two_sum(h + TAU, l + TAU_LO);
+            self.periods -= 1;
+        } else if h + l >= TAU {
+            (h, l) = two_sum(h - TAU, l - TAU_LO);
+            self.periods += 1;
+        }
+        self.phase_hi = h;
+        self.phase_lo = l;
+    }
+
+    /// Advances by `z1 · speed · (t1 - t0)` and the mesh phase `extra` the state carried.
+    fn advance(&mut self, z1: f64, t0: f64, t1: f64, extra: f64) {
+        let (dt, dt_lo) = two_sum(t1, -t0);
+        let (w, w_lo) = two_prod(z1, self.speed);
+        let (a, a_lo) = two_prod(w, dt);
+        self.add(a, a_lo + w_lo * dt + w * dt_lo);
+        self.add(extra, 0.0);
+    }
+
+    fn write(&self, w: &mut Writer) {
+        w.f64(self.speed);
+        w.u64(self.periods as u64);
+        w.f64(self.phase_hi);
+        w.f64(self.phase_lo);
+    }
+
+    fn read(r: &mut Reader) -> Result<Self> {
+        let rot = Self {
+            speed: r.finite()?,
+            periods: r.u64()? as i64,
+            phase_hi: r.finite()?,
+            phase_lo: r.finite()?,
+        };
+        let rest = rot.phase_hi + rot.phase_lo;
+        if !(rot.periods.abs() <= MAX_PERIODS && (0.0..TAU).contains(&rest) && rot.phase_lo.abs() <= 1e-12) {
+            return Err(invalid("the serialized state holds a shaft angle out of range"));
+        }
+        Ok(rot)
+    }
+}
 
 /// The latest dimensionless time a stepper goes to: beyond it the mesh phase ω τ, a double,
 /// resolves less than about 1e-4 rad (280 days at the defaults' ω_n).
@@ -20,6 +131,8 @@ pub struct StepperSnapshot {
     pub t_start: f64,
     pub t: f64,
     pub sim: SimSnapshot,
+    /// Shaft-angle mode's rigid-body rotation.
+    pub rotation: Option<ShaftRotation>,
 }
 
 #[derive(Clone, Debug)]
@@ -28,6 +141,7 @@ pub struct Stepper {
     sim: Simulation,
     t_start: f64,
     t: f64,
+    rotation: Option<ShaftRotation>,
 }
 
 impl Stepper {
@@ -36,12 +150,21 @@ impl Stepper {
         if !t_start.is_finite() {
             return Err(Error::InvalidArgument(format!("start time {t_start} is not finite")));
         }
+        let sim = Simulation::new(params, opts)?;
+        let rotation =
+            (params.excitation == Excitation::ShaftAngle).then(|| ShaftRotation::new(params.initial_worm_speed));
         Ok(Self {
             params: params.clone(),
-            sim: Simulation::new(params, opts)?,
+            sim,
             t_start,
             t: t_start,
+            rotation,
         })
+    }
+
+    /// Shaft-angle mode's rigid-body rotation (`None` with a prescribed frequency).
+    pub fn rotation(&self) -> Option<&ShaftRotation> {
+        self.rotation.as_ref()
     }
 
     pub fn time(&self) -> f64 {
@@ -75,6 +198,18 @@ impl Stepper {
         let tau1 = self.check_step(dt)?;
         let t1 = self.t + dt;
         self.sim.advance_to(tau1)?;
+        if let Some(rot) = self.rotation.as_mut() {
+            // Move the rotation the state accumulated into the SI rigid-body rotation.
+            let g = self.sim.model().groups();
+            let (u1, u1_dot) = (self.sim.state()[6], self.sim.state()[DOF + 6]);
+            let kappa = self.sim.model().phase_per_arc();
+            let mut next = rot.clone();
+            next.advance(self.params.worm_threads, self.t, t1, kappa * u1);
+            next.speed += u1_dot * g.bc / g.r1 * g.omega_n;
+            let omega0 = self.params.worm_threads * next.speed / g.omega_n;
+            self.sim.rebase_rotation(next.phase(), omega0)?;
+            *rot = next;
+        }
         self.t = t1;
         Ok(())
     }
@@ -127,6 +262,23 @@ impl Stepper {
         let o = model.outputs(tau, y);
         let si = model.si_state(y);
         let static_force = g.mean_mesh_force() * g.force_scale;
+        let z1 = self.params.worm_threads;
+        // The nominal motion: the prescribed speed, or the shaft's rigid-body rotation.
+        let (speed, nominal_phase) = match &self.rotation {
+            Some(rot) => (rot.speed, rot.total_phase()),
+            None => (self.params.worm_speed, model.phase(tau)),
+        };
+        let ratio = g.a1 * g.r1 / (g.a3 * g.r2);
+        let worm_shaft_speed = speed + si.rotation_rates[0];
+        let wheel_shaft_speed = ratio * speed - si.rotation_rates[1];
+        let (f1, f2) = model.mesh_rotation_forces(tau, y);
+        let mesh_phase = model.mesh_phase(tau, y);
+        let energy_scale = g.force_scale * g.bc;
+        let load = self.params.load_torque * (1.0 + g.eps_e * mesh_phase.cos());
+        let mesh_frequency = match &self.rotation {
+            Some(_) => z1 * worm_shaft_speed,
+            None => z1 * speed,
+        };
         SiOutputs {
             time: self.reached_time(),
             mesh_deflection: o.xn * g.bc,
@@ -144,9 +296,21 @@ impl Stepper {
             velocities: si.velocities,
             rotations: si.rotations,
             rotation_rates: si.rotation_rates,
-            omega: g.omega,
+            omega: mesh_frequency / g.omega_n,
             contact_state: o.contact.code(),
             impact_count: self.sim.impacts().total(),
+            worm_shaft_speed,
+            worm_shaft_angle: nominal_phase / z1 + si.rotations[0],
+            wheel_shaft_speed,
+            wheel_shaft_angle: ratio * nominal_phase / z1 - si.rotations[1],
+            worm_mesh_torque: f1 * g.force_scale * g.r1,
+            wheel_mesh_torque: -f2 * g.force_scale * g.r2,
+            input_power: self.params.input_torque * worm_shaft_speed,
+            output_power: load * wheel_shaft_speed,
+            dissipated_power: model.dissipated_power(tau, y) * energy_scale * g.omega_n,
+            stored_energy: model.stored_energy(tau, y) * energy_scale,
+            mesh_frequency,
+            mesh_phase: mesh_phase.rem_euclid(TAU),
         }
     }
 
@@ -162,6 +326,10 @@ impl Stepper {
         w.f64(snap.t_start);
         w.f64(snap.t);
         snap.sim.write(w);
+        w.bool(snap.rotation.is_some());
+        if let Some(rot) = &snap.rotation {
+            rot.write(w);
+        }
     }
 
     /// Reads what [`write`](Self::write) wrote into a stepper with the options `base` (whose
@@ -178,6 +346,12 @@ impl Stepper {
         let t_start = r.finite()?;
         let t = r.finite()?;
         let sim = SimSnapshot::read(r)?;
+        let rotation = if r.bool()? { Some(ShaftRotation::read(r)?) } else { None };
+        if rotation.is_some() != (params.excitation == Excitation::ShaftAngle) {
+            return Err(invalid(
+                "the serialized state's shaft rotation does not match its excitation mode",
+            ));
+        }
         let tau = sim.solver.t;
         if !(t_start <= t && tau.abs() <= MAX_TAU && sim.phase_anchor.1.abs() <= MAX_TAU) {
             return Err(invalid("the serialized state holds times out of order or out of range"));
@@ -195,7 +369,12 @@ impl Stepper {
             ));
         }
         let mut stepper = Stepper::new(&params, &opts, t_start)?;
-        stepper.restore(&StepperSnapshot { t_start, t, sim })?;
+        stepper.restore(&StepperSnapshot {
+            t_start,
+            t,
+            sim,
+            rotation,
+        })?;
         Ok(stepper)
     }
 
@@ -204,6 +383,7 @@ impl Stepper {
             t_start: self.t_start,
             t: self.t,
             sim: self.sim.snapshot(),
+            rotation: self.rotation.clone(),
         }
     }
 
@@ -211,9 +391,26 @@ impl Stepper {
         if !(snap.t_start.is_finite() && snap.t.is_finite()) {
             return Err(Error::InvalidArgument("non-finite time in snapshot".into()));
         }
+        if snap.rotation.is_some() != self.rotation.is_some() {
+            return Err(Error::InvalidArgument(
+                "the snapshot's shaft rotation does not match the excitation mode".into(),
+            ));
+        }
+        if let Some(rot) = &snap.rotation {
+            // The model's nominal motion is the rotation's, anchored where the state was
+            // rebased (every communication point).
+            let w0 = self.params.worm_threads * rot.speed / self.omega_n();
+            let (p0, _, sim_w0) = snap.sim.phase_anchor;
+            if p0.to_bits() != rot.phase().to_bits() || sim_w0.to_bits() != w0.to_bits() {
+                return Err(Error::InvalidSnapshot(
+                    "the serialized state's mesh phase does not match its shaft rotation".into(),
+                ));
+            }
+        }
         self.sim.restore(&snap.sim)?;
         self.t_start = snap.t_start;
         self.t = snap.t;
+        self.rotation = snap.rotation.clone();
         Ok(())
     }
 }

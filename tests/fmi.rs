@@ -371,11 +371,25 @@ fn native_parameter_struct_maps_every_field() {
 #[test]
 fn every_output_stays_finite_when_the_static_mesh_force_is_denormal() {
     // Found by the fuzzer: a denormal input torque with a huge wheel inertia left a static
-    // mesh force too small to divide by, and the dynamic factor came out infinite.
+    // mesh force too small to divide by, and the dynamic factor came out infinite. (Such an
+    // inertia is now refused, as its energy is not representable (tests/params.rs); denormal
+    // torques give the denormal static force alone.)
     let (mut i, log) = instance();
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
-    let set = [vr("input_torque"), vr("wheel_inertia"), vr("load_torque")];
-    assert_eq!(i.set_real(&set, &[2.2e-308, 1e308, 2992.98]), Status::Ok);
+    let set = [vr("input_torque"), vr("load_torque")];
+    assert_eq!(
+        i.set_real(&set, &[1e-311, 1e-311]),
+        Status::Ok,
+        "{:?}",
+        log.lock().unwrap().last()
+    );
+    let mut static_force = [0.0];
+    assert_eq!(i.get_real(&[vr("static_mesh_force")], &mut static_force), Status::Ok);
+    assert!(
+        static_force[0] > 0.0 && static_force[0] < f64::MIN_POSITIVE,
+        "the static mesh force {} is not denormal",
+        static_force[0]
+    );
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     assert_eq!(i.do_step(0.0, 9.0e-5), Status::Ok);
     let reals: Vec<u32> = variables()

@@ -28,6 +28,18 @@ fn distinct() -> SiOutputs {
         omega: 60.0,
         contact_state: -1,
         impact_count: 7_000_000_000,
+        worm_shaft_speed: 70.0,
+        worm_shaft_angle: 71.0,
+        wheel_shaft_speed: 72.0,
+        wheel_shaft_angle: 73.0,
+        worm_mesh_torque: 74.0,
+        wheel_mesh_torque: 75.0,
+        input_power: 76.0,
+        output_power: 77.0,
+        dissipated_power: 78.0,
+        stored_energy: 79.0,
+        mesh_frequency: 80.0,
+        mesh_phase: 81.0,
     }
 }
 

@@ -1,6 +1,7 @@
 //! Parameters: defaults, dimensionless groups against hand-computed values, validation.
 
 use approx::assert_relative_eq;
+use wormgear::params::Excitation;
 use wormgear::{Error, Formulation, PARAMETERS, Params};
 
 #[test]
@@ -163,6 +164,71 @@ fn unknown_names_list_the_valid_ones() {
         msg.contains("worm_mas") && msg.contains("worm_mass") && msg.contains("mesh_damping_ratio"),
         "{msg}"
     );
+}
+
+#[test]
+fn shaft_angle_mode_shares_an_imbalance_between_the_inertias() {
+    // No torsional dampers: the pair accelerates as one body, I1 a1' = Tg - a1 R1 F and
+    // I2 a2' = -Te + a3 R2 F with a2' = r a1', r = a1 R1 / (a3 R2), so
+    // F = (r I2 Tg + I1 Te) / (r I2 a1 R1 + I1 a3 R2).
+    let mut p = Params {
+        excitation: Excitation::ShaftAngle,
+        ..Params::default()
+    };
+    p.load_torque *= 1.2;
+    let g = p.groups().unwrap();
+    assert_eq!(g.xi[6], 0.0, "no torsional damper to ground");
+    assert_eq!(g.xi[7], 0.0);
+    let (r1, r2) = (p.worm_pitch_diameter / 2.0, p.normal_module * p.wheel_teeth / 2.0);
+    let beta = (p.worm_threads * p.normal_module / p.worm_pitch_diameter).atan();
+    let (a1, a3) = (
+        p.normal_pressure_angle.cos() * beta.sin(),
+        p.normal_pressure_angle.cos() * beta.cos(),
+    );
+    let r = a1 * r1 / (a3 * r2);
+    assert_relative_eq!(r, p.worm_threads / p.wheel_teeth, max_relative = 1e-14);
+    let (i1, i2, tg, te) = (p.worm_inertia, p.wheel_inertia, p.input_torque, p.load_torque);
+    let expected = (r * i2 * tg + i1 * te) / (r * i2 * a1 * r1 + i1 * a3 * r2);
+    assert_relative_eq!(g.mean_mesh_force() * g.force_scale, expected, max_relative = 1e-12);
+    // Balanced torques: the mesh carries Tg / (a1 R1), whatever the inertias.
+    p.load_torque = p.balanced_load_torque().unwrap();
+    let g = p.groups().unwrap();
+    assert_relative_eq!(
+        g.mean_mesh_force() * g.force_scale,
+        tg / (a1 * r1),
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn excitation_codes_round_trip_and_the_shaft_angle_needs_newton() {
+    for e in Excitation::ALL {
+        assert_eq!(Excitation::from_code(e.code()), Some(e));
+        assert_eq!(Excitation::from_name(e.name()), Some(e));
+    }
+    assert_eq!(Excitation::default(), Excitation::PrescribedFrequency);
+    assert_eq!(Excitation::from_code(3), None);
+    let p = Params {
+        excitation: Excitation::ShaftAngle,
+        formulation: Formulation::SeedLiteral,
+        ..Params::default()
+    };
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("Newton-consistent"), "{e}");
+}
+
+#[test]
+fn an_absurd_mass_ratio_is_refused() {
+    // Found with the fuzzer's inputs: a 1e308 kg.m2 wheel makes its energy overflow.
+    let mut p = Params {
+        wheel_inertia: 1e308,
+        ..Params::default()
+    };
+    let e = p.validate().unwrap_err();
+    assert!(matches!(e, Error::InvalidCombination { .. }), "{e}");
+    assert!(e.to_string().contains("u2"), "{e}");
+    p.wheel_inertia = 1e3;
+    assert!(p.validate().is_ok(), "a heavy but real wheel is fine");
 }
 
 #[test]

@@ -8,7 +8,7 @@ use super::variables::{
 use crate::codec::{Reader, Writer, invalid};
 use crate::ode::Direction;
 use crate::outputs::{OUTPUTS, OutputValue, SiOutputs};
-use crate::params::{Formulation, PARAMETERS, Params};
+use crate::params::{Excitation, Formulation, PARAMETERS, Params};
 use crate::sim::{ContactEvent, SimOptions};
 use crate::stepper::Stepper;
 use fmi2::model::{FmuModel, SavedIn, StepLog, StepOutcome};
@@ -203,13 +203,20 @@ impl Slave {
         Ok(())
     }
 
-    /// The outputs. Before initialization ends they reflect the values set since the last
-    /// build, computed on a stepper that is not kept: a getter changes nothing.
+    /// The outputs, reflecting every value set so far (an input feeds through at once where
+    /// ModelStructure says it does). Before initialization ends they are computed on a
+    /// fresh stepper, after it on a copy that has taken up the pending values, neither of
+    /// them kept: a getter changes nothing.
     fn outputs(&self, phase: Phase) -> R<SiOutputs> {
-        match &self.stepper {
-            Some(s) if !(phase == Phase::Configuring && self.pending) => Ok(s.outputs()),
-            _ if phase == Phase::Configuring => Ok(self.fresh_stepper()?.outputs()),
-            _ => Err(SlaveError::NotInitialized),
+        match (&self.stepper, phase) {
+            (Some(s), _) if !self.pending => Ok(s.outputs()),
+            (Some(s), Phase::Running) => {
+                let mut next = s.clone();
+                next.set_params(&self.params)?;
+                Ok(next.outputs())
+            }
+            (_, Phase::Configuring) => Ok(self.fresh_stepper()?.outputs()),
+            (None, Phase::Running) => Err(SlaveError::NotInitialized),
         }
     }
 
@@ -351,7 +358,8 @@ impl FmuModel for Slave {
     type Error = SlaveError;
     const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = MODEL_LOG_CATEGORIES;
     const STATE_MAGIC: [u8; 8] = *b"WRMGEAR\0";
-    const STATE_VERSION: u16 = 1;
+    // 2: the excitation mode, the nominal mesh frequency and the shaft rotation.
+    const STATE_VERSION: u16 = 2;
 
     fn guid() -> &'static str {
         super::xml::guid()
@@ -404,7 +412,7 @@ impl FmuModel for Slave {
                     OutputValue::Real(v) => v,
                     other => unreachable!("a Real variable reads {other:?}"),
                 },
-                Binding::Formulation => unreachable!("formulation is an Integer"),
+                Binding::Formulation | Binding::Excitation => unreachable!("enumerations are Integers"),
             };
         }
         Ok(())
@@ -416,6 +424,7 @@ impl FmuModel for Slave {
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = match Self::variable(Kind::Integer, vr).binding {
                 Binding::Formulation => self.params.formulation.code(),
+                Binding::Excitation => self.params.excitation.code(),
                 Binding::Output(k) => match (OUTPUTS[k].get)(o.as_ref().expect("outputs computed")) {
                     OutputValue::Integer(v) => v,
                     other => unreachable!("an Integer variable reads {other:?}"),
@@ -453,6 +462,18 @@ impl FmuModel for Slave {
             Self::check_settable(v, phase)?;
             finite(&v.name, value)?;
             match v.binding {
+                Binding::Param(i)
+                    if phase == Phase::Running
+                        && params.excitation == Excitation::ShaftAngle
+                        && PARAMETERS[i].name == "worm_speed"
+                        && value.to_bits() != params.worm_speed.to_bits() =>
+                {
+                    return Err(bad_value(
+                        &v.name,
+                        value,
+                        "in shaft-angle mode the worm's speed is a state, set by the torques on the shafts: worm_speed is the prescribed-frequency mode's input (initial_worm_speed sets the start)",
+                    ));
+                }
                 Binding::Param(i) => params.set(PARAMETERS[i].name, value)?,
                 Binding::RelativeTolerance if (MIN_TOLERANCE..1.0).contains(&value) => solver.rtol = value,
                 Binding::AbsoluteTolerance if value >= 1e-300 => solver.atol = value,
@@ -462,7 +483,7 @@ impl FmuModel for Slave {
                 }
                 Binding::AbsoluteTolerance => return Err(bad_value(&v.name, value, "must be >= 1e-300")),
                 Binding::MaxStep => return Err(bad_value(&v.name, value, "must be >= 0")),
-                Binding::Formulation | Binding::Output(_) => unreachable!("not Real parameters"),
+                Binding::Formulation | Binding::Excitation | Binding::Output(_) => unreachable!("not Real parameters"),
             }
         }
         self.check_usable(phase, &params, &solver)?;
@@ -483,7 +504,16 @@ impl FmuModel for Slave {
                     params.formulation = Formulation::from_code(value)
                         .ok_or_else(|| bad_value("formulation", f64::from(value), "valid values are 1 and 2"))?;
                 }
-                _ => unreachable!("only the formulation is a settable Integer"),
+                Binding::Excitation => {
+                    params.excitation = Excitation::from_code(value).ok_or_else(|| {
+                        bad_value(
+                            "excitation_mode",
+                            f64::from(value),
+                            "valid values are 1 (prescribed frequency) and 2 (shaft angle)",
+                        )
+                    })?;
+                }
+                _ => unreachable!("only the enumerations are settable Integers"),
             }
         }
         self.check_usable(phase, &params, &self.solver)?;
@@ -522,6 +552,13 @@ impl FmuModel for Slave {
                     out.push(format!("{}: {a} -> {b}", v.name));
                 }
             }
+        }
+        if self.params.excitation != other.params.excitation {
+            out.push(format!(
+                "excitation_mode: {} -> {}",
+                self.params.excitation.name(),
+                other.params.excitation.name()
+            ));
         }
         if self.params.formulation != other.params.formulation {
             out.push(format!(

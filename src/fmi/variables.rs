@@ -11,7 +11,7 @@ pub enum Kind {
     Real,
     Integer,
     Boolean,
-    /// An Integer with the declared type `Formulation`.
+    /// An Integer with a declared enumeration type (`Variable::declared_type`).
     Enumeration,
 }
 
@@ -75,6 +75,7 @@ pub enum Binding {
     /// Row of [`PARAMETERS`].
     Param(usize),
     Formulation,
+    Excitation,
     RelativeTolerance,
     AbsoluteTolerance,
     /// Maximum internal step (s); 0 = a tenth of the forcing period.
@@ -97,6 +98,10 @@ pub struct Variable {
     pub start: Option<f64>,
     pub description: String,
     pub binding: Binding,
+    /// The enumeration type of an Enumeration (a name of `xml::ENUMERATIONS`).
+    pub declared_type: Option<&'static str>,
+    /// Outputs: the inputs it depends on directly (ModelStructure's `dependencies`).
+    pub depends_on: &'static [&'static str],
 }
 
 /// Parameters that may change between communication steps: they leave the time and length
@@ -117,6 +122,7 @@ const TUNABLE: &[&str] = &[
 pub const INPUTS: &[&str] = &["input_torque", "load_torque", "worm_speed"];
 
 pub const VR_FORMULATION: u32 = 40;
+pub const VR_EXCITATION: u32 = 44;
 pub const VR_RELATIVE_TOLERANCE: u32 = 41;
 pub const VR_ABSOLUTE_TOLERANCE: u32 = 42;
 pub const VR_MAX_STEP: u32 = 43;
@@ -159,6 +165,8 @@ fn build() -> Vec<Variable> {
             start: Some(spec.default),
             description: spec.description.to_string(),
             binding: Binding::Param(i),
+            declared_type: None,
+            depends_on: &[],
         });
     }
     let param = |name: &str, vr, kind, variability, unit, start, desc: &str, binding| Variable {
@@ -172,17 +180,22 @@ fn build() -> Vec<Variable> {
         start: Some(start),
         description: desc.to_string(),
         binding,
+        declared_type: None,
+        depends_on: &[],
     };
-    v.push(param(
-        "formulation",
-        VR_FORMULATION,
-        Kind::Enumeration,
-        Variability::Fixed,
-        None,
-        1.0,
-        "Equations of motion: 1 = Newton-consistent, 2 = seed-literal (as printed, diverges); docs/model.md section 3",
-        Binding::Formulation,
-    ));
+    v.push(Variable {
+        declared_type: Some("Formulation"),
+        ..param(
+            "formulation",
+            VR_FORMULATION,
+            Kind::Enumeration,
+            Variability::Fixed,
+            None,
+            1.0,
+            "Equations of motion: 1 = Newton-consistent, 2 = seed-literal (as printed, diverges); docs/model.md section 3",
+            Binding::Formulation,
+        )
+    });
     v.push(param(
         "solver_relative_tolerance",
         VR_RELATIVE_TOLERANCE,
@@ -213,6 +226,19 @@ fn build() -> Vec<Variable> {
         "Largest internal step; 0 means a tenth of the forcing period",
         Binding::MaxStep,
     ));
+    v.push(Variable {
+        declared_type: Some("ExcitationMode"),
+        ..param(
+            "excitation_mode",
+            VR_EXCITATION,
+            Kind::Enumeration,
+            Variability::Fixed,
+            None,
+            1.0,
+            "What sets the mesh phase: 1 = prescribed frequency (worm_speed, the bifurcation study's mode), 2 = shaft angle (the worm's own angle: for a drivetrain); docs/model.md section 8",
+            Binding::Excitation,
+        )
+    });
     for (i, o) in OUTPUTS.iter().enumerate() {
         let (kind, variability) = match o.output_type {
             OutputType::Real => (Kind::Real, Variability::Continuous),
@@ -230,6 +256,8 @@ fn build() -> Vec<Variable> {
             start: None,
             description: o.description.to_string(),
             binding: Binding::Output(i),
+            declared_type: None,
+            depends_on: o.depends_on,
         });
     }
     v

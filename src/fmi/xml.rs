@@ -36,12 +36,17 @@ const UNITS: &[(&str, [i32; 4], DisplayUnit)] = &[
     ("N", [1, 1, -2, 0], None),
     ("N/m", [1, 0, -2, 0], None),
     ("N.m", [1, 2, -2, 0], None),
+    ("W", [1, 2, -3, 0], None),
+    ("J", [1, 2, -2, 0], None),
     ("rad", [0, 0, 0, 1], Some(("deg", 57.29577951308232))),
     ("rad/s", [0, 0, -1, 1], Some(("rpm", 9.549296585513721))),
 ];
 
+/// An enumeration item: name, value, description.
+pub type Item = (&'static str, i32, &'static str);
+
 /// Enumeration items of the `Formulation` type.
-pub const FORMULATION_ITEMS: &[(&str, i32, &str)] = &[
+pub const FORMULATION_ITEMS: &[Item] = &[
     (
         "newton_consistent",
         1,
@@ -53,6 +58,24 @@ pub const FORMULATION_ITEMS: &[(&str, i32, &str)] = &[
         "The seed's equations as printed (docs/model.md section 3); diverges for the defaults",
     ),
 ];
+
+/// Enumeration items of the `ExcitationMode` type.
+pub const EXCITATION_ITEMS: &[Item] = &[
+    (
+        "prescribed_frequency",
+        1,
+        "The mesh frequency is z1 times the prescribed worm_speed (docs/model.md section 8), the default",
+    ),
+    (
+        "shaft_angle",
+        2,
+        "The mesh phase follows the worm's own angle; the rotations are states (docs/model.md section 8)",
+    ),
+];
+
+/// The enumeration types: name and items.
+pub const ENUMERATIONS: &[(&str, &[Item])] =
+    &[("Formulation", FORMULATION_ITEMS), ("ExcitationMode", EXCITATION_ITEMS)];
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -92,17 +115,19 @@ fn body(guid: &str) -> String {
         }
         x.push_str("    </Unit>\n");
     }
-    x.push_str(
-        "  </UnitDefinitions>\n  <TypeDefinitions>\n    <SimpleType name=\"Formulation\">\n      <Enumeration>\n",
-    );
-    for (name, value, desc) in FORMULATION_ITEMS {
-        let _ = writeln!(
-            x,
-            "        <Item name=\"{name}\" value=\"{value}\" description=\"{}\"/>",
-            esc(desc)
-        );
+    x.push_str("  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    for (type_name, items) in ENUMERATIONS {
+        let _ = writeln!(x, "    <SimpleType name=\"{type_name}\">\n      <Enumeration>");
+        for (name, value, desc) in *items {
+            let _ = writeln!(
+                x,
+                "        <Item name=\"{name}\" value=\"{value}\" description=\"{}\"/>",
+                esc(desc)
+            );
+        }
+        x.push_str("      </Enumeration>\n    </SimpleType>\n");
     }
-    x.push_str("      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n  <LogCategories>\n");
+    x.push_str("  </TypeDefinitions>\n  <LogCategories>\n");
     for (name, desc) in log_categories() {
         let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", esc(desc));
     }
@@ -124,16 +149,40 @@ fn body(guid: &str) -> String {
         .filter(|v| v.causality == Causality::Output)
         .map(index_of)
         .collect();
-    for i in &outputs {
-        let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+    // The inputs each output feeds through from (none: states only, so that a feedback
+    // connection is no algebraic loop).
+    for v in variables().iter().filter(|v| v.causality == Causality::Output) {
+        let _ = writeln!(
+            x,
+            "      <Unknown index=\"{}\" dependencies=\"{}\"/>",
+            index_of(v),
+            dependency_indices(v)
+        );
     }
-    // Every output is initial="calculated", so every output is an initial unknown.
+    // Every output is initial="calculated", so every output is an initial unknown; in
+    // Initialization Mode they depend on the parameters too, so no dependencies are listed
+    // (the standard's default: all knowns).
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
     for i in &outputs {
         let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
     }
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
     x
+}
+
+/// The ModelVariables indices of the inputs `v` depends on, space-separated.
+pub fn dependency_indices(v: &Variable) -> String {
+    v.depends_on
+        .iter()
+        .map(|name| {
+            let input = variables()
+                .iter()
+                .find(|i| i.name == *name && i.causality == Causality::Input)
+                .unwrap_or_else(|| panic!("output {} depends on {name}, which is not an input", v.name));
+            index_of(input).to_string()
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn scalar_variable(v: &Variable) -> String {
@@ -149,8 +198,8 @@ fn scalar_variable(v: &Variable) -> String {
         attrs.push_str(" initial=\"exact\"");
     }
     let mut ty = String::new();
-    if v.kind == Kind::Enumeration {
-        ty.push_str(" declaredType=\"Formulation\"");
+    if let Some(t) = v.declared_type {
+        let _ = write!(ty, " declaredType=\"{t}\"");
     }
     if let Some(u) = v.unit {
         let _ = write!(ty, " unit=\"{}\"", esc(u));
@@ -310,6 +359,8 @@ struct Unknowns {
 struct Unknown {
     #[serde(rename = "@index")]
     index: usize,
+    #[serde(rename = "@dependencies")]
+    dependencies: Option<String>,
 }
 
 /// A variable as a model description declares it: name, type element, value reference.
@@ -436,6 +487,21 @@ pub fn check_model_description(xml: &str) -> Vec<String> {
         "ModelStructure/Outputs differ",
         listed(&md.model_structure.outputs) == Some(outputs.clone())
     );
+    if let Some(u) = &md.model_structure.outputs {
+        for (k, v) in u
+            .unknowns
+            .iter()
+            .zip(table.iter().filter(|v| v.causality == Causality::Output))
+        {
+            expect!(
+                &format!(
+                    "ModelStructure/Outputs: the dependencies of `{}` differ from the table",
+                    v.name
+                ),
+                k.dependencies.as_deref() == Some(dependency_indices(v).as_str())
+            );
+        }
+    }
     expect!(
         "ModelStructure/InitialUnknowns differ",
         listed(&md.model_structure.initial_unknowns) == Some(outputs)

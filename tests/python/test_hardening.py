@@ -52,7 +52,7 @@ def test_2_3_values_that_break_the_model_are_refused_where_they_are_set(binary, 
     i = binary.instance()
     before = i.serialized()
     assert i.set_real(name, value) == ERROR
-    assert any(w in i.messages[-1][2] for w in ("finite", "stiff", "mesh frequency", "clearances", "range")), \
+    assert any(w in i.messages[-1][2] for w in ("finite", "stiff", "mesh frequency", "clearances", "range", "mass ratio")), \
         i.messages[-1]
     assert i.Reset() == OK
     assert i.payload(i.serialized()) == i.payload(before)
