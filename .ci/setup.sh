@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs what the tests need on a fresh machine:
-#  - .venv with the pinned Python test dependencies (fmpy, pytest, numpy, scipy);
+#  - .venv with the pinned Python test dependencies (fmpy, pytest, numpy, scipy, matplotlib);
 #  - valgrind, for tests/valgrind.sh.
 # (The plots' font is embedded in the binary: no system font is needed.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, pytest, numpy, scipy" 2>/dev/null; then
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, pytest, numpy, scipy, matplotlib" 2>/dev/null; then
     python3 -m venv .venv
     .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
 fi

@@ -17,14 +17,17 @@ if ! git ls-files --error-unmatch include/wormgear.h >/dev/null 2>&1 || ! git di
     exit 1
 fi
 
-echo "== fmu-pack"
-cargo run --release -p fmu-pack
+echo "== fmu-pack (WormGear.fmu, and the drivetrain's Motor.fmu, Load.fmu, Drivetrain.ssp)"
+cargo run --release -p fmu-pack -- --drivetrain
 
 echo "== fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
 cargo build --release --lib --features fault-injection --target-dir "${CARGO_TARGET_DIR:-target}/fault"
 
-echo "== fmpy, C and C++ tests (with the function x state table)"
+echo "== fmpy, C and C++ tests (with the function x state table, the ports, the drivetrain SSP)"
 .venv/bin/python -m pytest -q tests/python
+
+echo "== the drivetrain example's documented run"
+.venv/bin/python examples/drivetrain/drivetrain.py --out out/drivetrain
 
 echo "== fuzz: random FMI call sequences, fixed seed (fuzz/)"
 cargo run --release -q -p wormgear-fuzz -- --seed 1 --sequences 3000

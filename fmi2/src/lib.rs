@@ -19,6 +19,7 @@ pub mod ffi;
 pub mod ffi_toolkit;
 pub mod instance;
 pub mod model;
+pub mod simple;
 pub mod state;
 
 pub use instance::{Instance, LogSink, Status};

@@ -11,6 +11,7 @@
 //! the packed binary's FMI functions and writes the results as CSV.
 
 mod doc;
+mod drivetrain;
 mod error;
 mod runner;
 
@@ -39,6 +40,10 @@ struct Args {
     /// Directory for the results of `--run`.
     #[arg(long, default_value = "out")]
     results: PathBuf,
+    /// Also build and pack the drivetrain example: Motor.fmu, Load.fmu and
+    /// examples/drivetrain/Drivetrain.ssp (SystemStructure.ssd and the three FMUs).
+    #[arg(long)]
+    drivetrain: bool,
 }
 
 const SO_ENTRY: &str = "binaries/linux64/WormGear.so";
@@ -52,11 +57,11 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-fn read(path: &Path) -> Result<Vec<u8>> {
+pub(crate) fn read(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(io("read", path))
 }
 
-fn read_text(path: &Path) -> Result<String> {
+pub(crate) fn read_text(path: &Path) -> Result<String> {
     String::from_utf8(read(path)?).map_err(|_| PackError::NotUtf8(path.to_path_buf()))
 }
 
@@ -82,7 +87,7 @@ fn default_lib(root: &Path) -> PathBuf {
     target.join("release").join("libwormgear.so")
 }
 
-fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<()> {
+pub(crate) fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<()> {
     let file = std::fs::File::create(out).map_err(io("create", out))?;
     let mut zip = zip::ZipWriter::new(file);
     for (name, bytes, mode) in entries {
@@ -183,6 +188,10 @@ fn run(args: &Args) -> Result<()> {
     if args.run {
         let csv = runner::run_default_experiment(&fmu, &args.results)?;
         println!("{}", csv.display());
+    }
+    if args.drivetrain {
+        let ssp = drivetrain::pack(&root, &fmu, !args.no_build)?;
+        println!("{}", ssp.display());
     }
     Ok(())
 }

@@ -1,0 +1,476 @@
+//! Small FMUs of real variables on the generic layer: a model declares its variables in one
+//! table and gives its derivatives and outputs as pure functions; [`Simple`] implements
+//! [`FmuModel`] for it (values by value reference with the causality and variability
+//! rules, all-or-nothing setters, fixed-step RK4 over each communication step, the state
+//! as bytes) and [`model_description`] writes its modelDescription.xml from the same table.
+//! The drivetrain's Motor and Load FMUs are built this way.
+
+use crate::model::{FmuModel, SavedIn, StepLog, StepOutcome};
+use std::fmt::Write;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    /// Set before fmi2ExitInitializationMode only.
+    Fixed,
+    /// May change between communication steps.
+    Tunable,
+    Continuous,
+}
+
+/// One Real variable. Its value reference is its index in the table.
+#[derive(Clone, Copy, Debug)]
+pub struct RealVar {
+    pub name: &'static str,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// SI unit as spelled in the unit definitions (`None`: dimensionless).
+    pub unit: Option<&'static str>,
+    /// Start value (parameters and inputs; ignored for outputs).
+    pub start: f64,
+    pub description: &'static str,
+    /// Outputs: the inputs they depend on directly (ModelStructure's `dependencies`).
+    pub depends_on: &'static [&'static str],
+}
+
+/// The unit definitions a small FMU may use: name and SI base exponents (kg, m, s, A, rad).
+pub const UNITS: &[(&str, [i32; 5])] = &[
+    ("s", [0, 0, 1, 0, 0]),
+    ("rad/s", [0, 0, -1, 0, 1]),
+    ("rad", [0, 0, 0, 0, 1]),
+    ("N.m", [1, 2, -2, 0, 0]),
+    ("N.m.s/rad", [1, 2, -1, 0, -1]),
+    ("N.m.s2/rad2", [1, 2, 0, 0, -2]),
+    ("N.m/rad", [1, 2, -2, 0, -1]),
+    ("kg.m2", [1, 2, 0, 0, 0]),
+    ("V", [1, 2, -3, -1, 0]),
+    ("A", [0, 0, 0, 1, 0]),
+    ("Ohm", [1, 2, -3, -2, 0]),
+    ("H", [1, 2, -2, -2, 0]),
+    ("V.s/rad", [1, 2, -2, -1, -1]),
+    ("V.s/rad2", [1, 2, -2, -1, -2]),
+    ("V/(rad/s)", [1, 2, -2, -1, -1]),
+    ("W", [1, 2, -3, 0, 0]),
+    ("J", [1, 2, -2, 0, 0]),
+];
+
+/// What a small FMU's model provides. Values are addressed by table index (`v[K]`).
+pub trait RealModel: Clone + Send + 'static {
+    /// modelName and modelIdentifier.
+    const NAME: &'static str;
+    const DESCRIPTION: &'static str;
+    const VARIABLES: &'static [RealVar];
+    /// Number of continuous states.
+    const STATES: usize;
+    const STATE_MAGIC: [u8; 8];
+    /// DefaultExperiment: start, stop, step.
+    const DEFAULT_EXPERIMENT: (f64, f64, f64);
+
+    /// Checks parameters and inputs together (every value is already finite).
+    fn check(v: &[f64]) -> Result<(), String>;
+    /// The states at the start (from the parameters and inputs).
+    fn initial_states(v: &[f64]) -> Vec<f64>;
+    /// dx/dt at time `t` with the inputs of `v` held.
+    fn derivatives(v: &[f64], t: f64, x: &[f64], dx: &mut [f64]);
+    /// Writes the outputs into `v` from the states.
+    fn outputs(v: &mut [f64], t: f64, x: &[f64]);
+    /// The largest RK4 substep (s) that resolves the model's fastest time constant.
+    fn max_substep(v: &[f64]) -> f64;
+}
+
+/// The FMU of a [`RealModel`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simple<M> {
+    values: Vec<f64>,
+    states: Vec<f64>,
+    t: f64,
+    initialized: bool,
+    terminated: bool,
+    _model: std::marker::PhantomData<M>,
+}
+
+fn index_of<M: RealModel>(vr: u32) -> Result<usize, String> {
+    let k = vr as usize;
+    if k < M::VARIABLES.len() {
+        Ok(k)
+    } else {
+        Err(format!("unknown Real value reference {vr}"))
+    }
+}
+
+impl<M: RealModel> Simple<M> {
+    /// The current values, by table index.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    fn refresh_outputs(&mut self) {
+        M::outputs(&mut self.values, self.t, &self.states);
+    }
+
+    fn rk4(v: &[f64], t: f64, x: &mut [f64], h: f64) {
+        let n = x.len();
+        let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut tmp = vec![0.0; n];
+        M::derivatives(v, t, x, &mut k1);
+        for i in 0..n {
+            tmp[i] = x[i] + 0.5 * h * k1[i];
+        }
+        M::derivatives(v, t + 0.5 * h, &tmp, &mut k2);
+        for i in 0..n {
+            tmp[i] = x[i] + 0.5 * h * k2[i];
+        }
+        M::derivatives(v, t + 0.5 * h, &tmp, &mut k3);
+        for i in 0..n {
+            tmp[i] = x[i] + h * k3[i];
+        }
+        M::derivatives(v, t + h, &tmp, &mut k4);
+        for i in 0..n {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+}
+
+/// Most RK4 substeps of one communication step (a longer step is refused, not run for
+/// minutes).
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
+impl<M: RealModel> FmuModel for Simple<M> {
+    type Error = String;
+    const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = &[];
+    const STATE_MAGIC: [u8; 8] = M::STATE_MAGIC;
+    const STATE_VERSION: u16 = 1;
+
+    fn guid() -> &'static str {
+        guid::<M>()
+    }
+
+    fn new() -> Self {
+        let values: Vec<f64> = M::VARIABLES.iter().map(|v| v.start).collect();
+        let mut s = Simple {
+            states: M::initial_states(&values),
+            values,
+            t: 0.0,
+            initialized: false,
+            terminated: false,
+            _model: std::marker::PhantomData,
+        };
+        s.refresh_outputs();
+        s
+    }
+
+    fn setup_experiment(&mut self, _tolerance: Option<f64>, start_time: f64) -> Result<(), String> {
+        if !start_time.is_finite() {
+            return Err(format!("start time {start_time} must be finite"));
+        }
+        self.t = start_time;
+        Ok(())
+    }
+
+    fn enter_initialization(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        M::check(&self.values)?;
+        self.states = M::initial_states(&self.values);
+        self.refresh_outputs();
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        for &vr in vrs {
+            index_of::<M>(vr)?;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values[vr as usize];
+        }
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vrs: &[u32], _out: &mut [i32]) -> Result<(), String> {
+        match vrs.first() {
+            Some(vr) => Err(format!("unknown Integer value reference {vr}")),
+            None => Ok(()),
+        }
+    }
+
+    fn get_boolean(&mut self, vrs: &[u32], _write: &mut dyn FnMut(usize, bool)) -> Result<(), String> {
+        match vrs.first() {
+            Some(vr) => Err(format!("unknown Boolean value reference {vr}")),
+            None => Ok(()),
+        }
+    }
+
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        let mut next = self.values.clone();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let k = index_of::<M>(vr)?;
+            let var = &M::VARIABLES[k];
+            match (var.causality, var.variability) {
+                (Causality::Output, _) => return Err(format!("`{}` is an output and cannot be set", var.name)),
+                (Causality::Parameter, Variability::Fixed) if self.initialized => {
+                    return Err(format!(
+                        "`{}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode",
+                        var.name
+                    ));
+                }
+                _ => {}
+            }
+            if !value.is_finite() {
+                return Err(format!("`{}` = {value}: the value must be finite", var.name));
+            }
+            next[k] = value;
+        }
+        M::check(&next)?;
+        self.values = next;
+        if self.initialized {
+            // Inputs feed through at once where ModelStructure says so.
+            self.refresh_outputs();
+        } else {
+            self.states = M::initial_states(&self.values);
+            self.refresh_outputs();
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], _values: &[i32]) -> Result<(), String> {
+        self.get_integer(vrs, &mut [])
+    }
+
+    fn set_boolean(&mut self, vrs: &[u32], _value: &dyn Fn(usize) -> bool) -> Result<(), String> {
+        self.get_boolean(vrs, &mut |_, _| {})
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &StepLog) -> StepOutcome<String> {
+        if !(t.is_finite() && h.is_finite() && h > 0.0) {
+            return StepOutcome::Error(format!(
+                "communication point {t} and step size {h} must be finite, the step > 0"
+            ));
+        }
+        if (t - self.t).abs() > 1e-12 * self.t.abs().max(1.0) + 1e-9 * h {
+            return StepOutcome::Error(format!(
+                "communication point {t} does not match the instance time {}",
+                self.t
+            ));
+        }
+        let substep = M::max_substep(&self.values);
+        let n = (h / substep).ceil().max(1.0);
+        if n > MAX_SUBSTEPS {
+            return StepOutcome::Error(format!(
+                "a step of {h} s needs {n:e} substeps of {substep:e} s: take shorter communication steps"
+            ));
+        }
+        let dt = h / n;
+        let mut x = self.states.clone();
+        for k in 0..n as u64 {
+            Self::rk4(&self.values, self.t + k as f64 * dt, &mut x, dt);
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            self.terminated = true;
+            return StepOutcome::Discard(format!("the states left the finite range in the step from t = {t} s"));
+        }
+        self.states = x;
+        self.t += h;
+        self.refresh_outputs();
+        StepOutcome::Ok
+    }
+
+    fn last_successful_time(&self) -> f64 {
+        self.t
+    }
+
+    fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    fn fixed_parameter_changes(&self, other: &Self) -> Vec<String> {
+        M::VARIABLES
+            .iter()
+            .zip(self.values.iter().zip(&other.values))
+            .filter(|(v, (a, b))| {
+                v.causality == Causality::Parameter && v.variability == Variability::Fixed && a.to_bits() != b.to_bits()
+            })
+            .map(|(v, (a, b))| format!("{}: {a} -> {b}", v.name))
+            .collect()
+    }
+
+    fn write_state(&self, out: &mut Vec<u8>) {
+        for v in self.values.iter().chain(&self.states).chain([&self.t]) {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
+        out.push(u8::from(self.initialized));
+        out.push(u8::from(self.terminated));
+    }
+
+    fn read_state(payload: &[u8], saved_in: SavedIn) -> Result<Self, String> {
+        let n = M::VARIABLES.len() + M::STATES + 1;
+        if payload.len() != 8 * n + 2 {
+            return Err(format!("{} bytes of state, {} expected", payload.len(), 8 * n + 2));
+        }
+        let reals: Vec<f64> = payload[..8 * n]
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+            .collect();
+        if reals.iter().any(|v| !v.is_finite()) {
+            return Err("the state holds a non-finite value".into());
+        }
+        let (initialized, terminated) = (payload[8 * n], payload[8 * n + 1]);
+        if initialized > 1 || terminated > 1 || (initialized == 1) != saved_in.initialized() {
+            return Err("the state's flags do not match its FMI state".into());
+        }
+        let values = reals[..M::VARIABLES.len()].to_vec();
+        M::check(&values)?;
+        let mut s = Simple {
+            values,
+            states: reals[M::VARIABLES.len()..n - 1].to_vec(),
+            t: reals[n - 1],
+            initialized: initialized == 1,
+            terminated: terminated == 1,
+            _model: std::marker::PhantomData,
+        };
+        s.refresh_outputs();
+        Ok(s)
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn body<M: RealModel>(guid: &str, version: &str) -> String {
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{0}" guid="{guid}" description="{1}" version="{version}" generationTool="fmi2 simple {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        M::NAME,
+        esc(M::DESCRIPTION)
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        M::NAME
+    );
+    x.push_str("  <UnitDefinitions>\n");
+    for (name, [kg, m, s, a, rad]) in UNITS {
+        if !M::VARIABLES.iter().any(|v| v.unit == Some(name)) {
+            continue;
+        }
+        let mut base = String::new();
+        for (sym, e) in [("kg", kg), ("m", m), ("s", s), ("A", a), ("rad", rad)] {
+            if *e != 0 {
+                let _ = write!(base, r#" {sym}="{e}""#);
+            }
+        }
+        let _ = writeln!(
+            x,
+            "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>",
+            esc(name)
+        );
+    }
+    x.push_str("  </UnitDefinitions>\n");
+    let (start, stop, step) = M::DEFAULT_EXPERIMENT;
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="{start:?}" stopTime="{stop:?}" stepSize="{step:?}"/>"#
+    );
+    x.push_str("  <ModelVariables>\n");
+    for (vr, v) in M::VARIABLES.iter().enumerate() {
+        let (causality, variability) = match (v.causality, v.variability) {
+            (Causality::Parameter, Variability::Fixed) => ("parameter", "fixed"),
+            (Causality::Parameter, _) => ("parameter", "tunable"),
+            (Causality::Input, _) => ("input", "continuous"),
+            (Causality::Output, _) => ("output", "continuous"),
+        };
+        let initial = if v.causality == Causality::Parameter {
+            r#" initial="exact""#
+        } else {
+            ""
+        };
+        let unit = v.unit.map(|u| format!(r#" unit="{}""#, esc(u))).unwrap_or_default();
+        let start = if v.causality == Causality::Output {
+            String::new()
+        } else {
+            format!(r#" start="{:?}""#, v.start)
+        };
+        let _ = writeln!(
+            x,
+            "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{causality}\" variability=\"{variability}\"{initial}>\n      <Real{unit}{start}/>\n    </ScalarVariable>",
+            v.name,
+            esc(v.description)
+        );
+    }
+    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    for v in M::VARIABLES.iter().filter(|v| v.causality == Causality::Output) {
+        let deps: Vec<String> = v
+            .depends_on
+            .iter()
+            .map(|d| {
+                let k = M::VARIABLES
+                    .iter()
+                    .position(|i| i.name == *d && i.causality == Causality::Input)
+                    .unwrap_or_else(|| panic!("{} depends on {d}, which is not an input", v.name));
+                (k + 1).to_string()
+            })
+            .collect();
+        let index = M::VARIABLES
+            .iter()
+            .position(|w| w.name == v.name)
+            .expect("in the table")
+            + 1;
+        let _ = writeln!(
+            x,
+            "      <Unknown index=\"{index}\" dependencies=\"{}\"/>",
+            deps.join(" ")
+        );
+    }
+    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+    for (k, v) in M::VARIABLES.iter().enumerate() {
+        if v.causality == Causality::Output {
+            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", k + 1);
+        }
+    }
+    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    x
+}
+
+/// The GUID: a hash of the model description, so any change of the table changes it.
+pub fn guid<M: RealModel>() -> &'static str {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    static GUIDS: OnceLock<Mutex<HashMap<&'static str, &'static str>>> = OnceLock::new();
+    let mut map = GUIDS
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    map.entry(M::NAME).or_insert_with(|| {
+        let b = body::<M>("{GUID}", env!("CARGO_PKG_VERSION"));
+        let h1 = crate::fnv1a(crate::FNV_OFFSET, b.as_bytes());
+        let h2 = crate::fnv1a(0x8422_2325_cbf2_9ce4, b.as_bytes());
+        let g = format!(
+            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+            h1 >> 32,
+            (h1 >> 16) & 0xffff,
+            h1 & 0xffff,
+            h2 >> 48,
+            h2 & 0xffff_ffff_ffff
+        );
+        Box::leak(g.into_boxed_str())
+    })
+}
+
+/// The complete modelDescription.xml of `M`'s FMU.
+pub fn model_description<M: RealModel>() -> String {
+    body::<M>(guid::<M>(), env!("CARGO_PKG_VERSION"))
+}
