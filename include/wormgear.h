@@ -167,6 +167,25 @@ typedef struct {
 } WgSolverOptions;
 
 /**
+ * The inputs of the shaft ports, held constant over each step until set again.
+ */
+typedef struct {
+  /**
+   * Torque the driver puts on the worm shaft (N·m).
+   */
+  double input_torque;
+  /**
+   * Torque the load puts on the wheel shaft, positive when it resists (N·m).
+   */
+  double load_torque;
+  /**
+   * Prescribed worm speed (rad/s); prescribed-frequency mode only: in shaft-angle mode the
+   * speed is a state, and a value different from the current one is refused.
+   */
+  double worm_speed;
+} WgInputs;
+
+/**
  * Outputs in SI units at the model's current time.
  */
 typedef struct {
@@ -327,6 +346,17 @@ WgStatus wg_model_new(const WgParams *params,
  */
 WgStatus wg_model_step(WgModel *model,
                        double dt);
+
+/**
+ * Sets the inputs from the model's current time on (a drivetrain host calls it between
+ * steps with the torques of the motor and load it couples). All or nothing: refused
+ * values (non-finite, out of range, a prescribed speed in shaft-angle mode) change nothing.
+ *
+ * # Safety
+ * `model` as in `wg_model_step`; `inputs` NULL or pointing to a readable `WgInputs`.
+ */
+WgStatus wg_model_set_inputs(WgModel *model,
+                             const WgInputs *inputs);
 
 /**
  * Reads the outputs at the model's current time.

@@ -352,6 +352,58 @@ pub unsafe extern "C" fn wg_model_step(model: *mut WgModel, dt: f64) -> WgStatus
     })
 }
 
+/// The inputs of the shaft ports, held constant over each step until set again.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WgInputs {
+    /// Torque the driver puts on the worm shaft (N·m).
+    pub input_torque: f64,
+    /// Torque the load puts on the wheel shaft, positive when it resists (N·m).
+    pub load_torque: f64,
+    /// Prescribed worm speed (rad/s); prescribed-frequency mode only: in shaft-angle mode the
+    /// speed is a state, and a value different from the current one is refused.
+    pub worm_speed: f64,
+}
+
+/// Sets the inputs from the model's current time on (a drivetrain host calls it between
+/// steps with the torques of the motor and load it couples). All or nothing: refused
+/// values (non-finite, out of range, a prescribed speed in shaft-angle mode) change nothing.
+///
+/// # Safety
+/// `model` as in `wg_model_step`; `inputs` NULL or pointing to a readable `WgInputs`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn wg_model_set_inputs(model: *mut WgModel, inputs: *const WgInputs) -> WgStatus {
+    boundary("wg_model_set_inputs", || {
+        // SAFETY: non-null pointers from wg_model_new / the caller (the API contract).
+        let (Some(m), Some(inputs)) = (unsafe { model.as_mut() }, unsafe { inputs.as_ref() }) else {
+            return null(if model.is_null() { "model" } else { "inputs" });
+        };
+        let mut p = m.stepper.params().clone();
+        if p.excitation == Excitation::ShaftAngle && inputs.worm_speed.to_bits() != p.worm_speed.to_bits() {
+            return fail(Error::InvalidArgument(
+                "in shaft-angle mode the worm's speed is a state: pass the current worm_speed (or the default) unchanged".into(),
+            ));
+        }
+        for (name, value) in [
+            ("input_torque", inputs.input_torque),
+            ("load_torque", inputs.load_torque),
+            ("worm_speed", inputs.worm_speed),
+        ] {
+            if let Err(e) = p.set(name, value) {
+                return fail(e);
+            }
+        }
+        let mut next = m.stepper.clone();
+        match next.set_params(&p) {
+            Ok(()) => {
+                m.stepper = next;
+                WgStatus::Ok
+            }
+            Err(e) => fail(e),
+        }
+    })
+}
+
 /// Reads the outputs at the model's current time.
 ///
 /// # Safety

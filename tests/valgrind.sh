@@ -14,6 +14,7 @@ GUID="$(grep -o 'guid="[^"]*"' modelDescription.xml | head -1 | cut -d'"' -f2)"
 
 cc -std=c11 -g -Iinclude examples/c/cosim.c "${LINK[@]}" -o "$OUT/cosim"
 c++ -std=c++17 -g -Iinclude examples/cpp/native.cpp "${LINK[@]}" -o "$OUT/native"
+c++ -std=c++17 -g -Iinclude examples/cpp/drivetrain.cpp "${LINK[@]}" -o "$OUT/drivetrain"
 cc -std=c11 -g -Iinclude tests/c/bad_calls.c "${LINK[@]}" -o "$OUT/bad_calls"
 
 run() {
@@ -28,6 +29,7 @@ run() {
 }
 run cosim "$OUT/cosim" modelDescription.xml
 run native "$OUT/native"
+run drivetrain "$OUT/drivetrain"
 run bad_calls "$OUT/bad_calls" "$GUID"
 # Under valgrind a call runs ~50 times slower: the per-call CPU budget is widened to match.
 run fuzz "$TARGET/fmi-fuzz" --seed 1 --sequences 60 --budget-ms 120000

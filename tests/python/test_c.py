@@ -70,6 +70,22 @@ def test_cpp_native_api_example(tmp_path):
     assert "rejected as expected: invalid parameter" in r.stdout and "worm_mass" in r.stdout
 
 
+def test_cpp_drivetrain_host_shows_the_ssp_steady_state(tmp_path):
+    # The native API as a drivetrain host uses it: inputs set between steps, shaft outputs
+    # read back, a C++ motor and load coupled to the gear in shaft-angle mode.
+    exe = tmp_path / "drivetrain"
+    build(["c++", "-std=c++17", *WARN, "-Iinclude", "examples/cpp/drivetrain.cpp", *link_flags(), "-o", exe])
+    r = subprocess.run([exe], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    ratio_error = float(re.search(r"speed ratio error: (\S+)", r.stdout).group(1))
+    assert abs(ratio_error) < 1e-6, r.stdout  # as the SSP run: wheel = worm z1/z2
+    torque_error = float(re.search(r"torque balance error: (\S+)", r.stdout).group(1))
+    assert abs(torque_error) < 1e-3, r.stdout
+    worm = float(re.search(r"worm ([\d.]+) rad/s", r.stdout).group(1))
+    assert abs(worm / (1500 * 3.141592653589793 / 30) - 1) < 1e-3, "the motor holds 1500 rpm"
+    assert "refused as expected" in r.stdout and "shaft-angle" in r.stdout
+
+
 def test_bad_calls_at_the_c_boundary(tmp_path, model_description):
     exe = tmp_path / "bad_calls"
     build(["cc", "-std=c11", *WARN, "-Iinclude", "tests/c/bad_calls.c", *link_flags(), "-o", exe])

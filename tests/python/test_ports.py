@@ -4,8 +4,9 @@ output against the behaviour, found by perturbing each input and watching each o
 import math
 
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmpy import calloc, extract, free, read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
 INPUTS = ["input_torque", "load_torque", "worm_speed"]
 
@@ -21,9 +22,22 @@ def unzipped(fmu):
 
 
 def slave(md, unzipped, **start):
+    # Callbacks of our own, kept with the slave: fmpy's default logger goes through a
+    # process-wide proxy that an earlier simulate_fmu(logger=...) may have left pointing at
+    # a freed Python function.
     s = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
                   instanceName="ports")
-    s.instantiate()
+    s.messages = []
+
+    def logger(component, instance, status, category, message):
+        s.messages.append((status, category.decode(), message.decode()))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    s.keep_alive = (callbacks, logger)
+    s.instantiate(callbacks=callbacks)
     s.setupExperiment(startTime=0.0)
     vr = {v.name: v for v in md.modelVariables}
     for name, value in start.items():
@@ -118,6 +132,7 @@ def test_in_shaft_angle_mode_the_torques_feed_through_as_declared(md, unzipped):
     # The speed is the shaft's state: the prescribed speed cannot be changed mid-run.
     with pytest.raises(Exception):
         s.setReal([vr["worm_speed"].valueReference], [2000.0])
+    assert "shaft-angle mode" in s.messages[-1][2], s.messages
     s.freeInstance()
 
 
