@@ -399,12 +399,6 @@ impl Simulation {
                 "the serialized state holds a state beyond the divergence bound",
             ));
         }
-        let h_max = self.opts.h_max(self.model.omega());
-        if !(snap.solver.h > 0.0 && snap.solver.h <= h_max * MAX_GROWTH * (1.0 + 1e-12)) {
-            return Err(invalid(
-                "the serialized state holds an invalid step-size controller state",
-            ));
-        }
         let (p0, t0, w0) = snap.phase_anchor;
         if !(p0.is_finite() && t0.is_finite() && w0.is_finite()) {
             return Err(Error::InvalidArgument("non-finite phase anchor in snapshot".into()));
@@ -415,9 +409,17 @@ impl Simulation {
                 "the serialized state's mesh frequency differs from the prescribed one",
             ));
         }
+        // The largest step follows the mesh frequency the snapshot was taken at.
+        let h_max = self.opts.h_max(w0);
+        if !(snap.solver.h > 0.0 && snap.solver.h <= h_max * MAX_GROWTH * (1.0 + 1e-12)) {
+            return Err(invalid(
+                "the serialized state holds an invalid step-size controller state",
+            ));
+        }
         let mut model = self.model.clone();
         model.set_phase_anchor(p0, t0, w0);
         let mut solver = self.solver.clone();
+        solver.set_h_max(h_max)?;
         solver.restore(&model, &snap.solver)?;
         self.model = model;
         self.solver = solver;

@@ -302,3 +302,27 @@ fn the_shaft_rotation_survives_a_snapshot() {
     assert_eq!(s.outputs(), back.outputs(), "the restored run repeats the same bits");
     assert!(s.rotation().is_some());
 }
+
+#[test]
+fn a_snapshot_taken_at_another_shaft_speed_restores() {
+    // The largest step follows the mesh frequency: after the shaft slowed twentyfold the
+    // solver may take steps far above what the starting speed allowed, and its snapshot must
+    // still restore (the check uses the snapshot's own frequency).
+    let mut p = undamped_unloaded(shaft_params());
+    p.mesh_stiffness_fluctuation = 0.0;
+    p.transmission_error_amplitude = 0.0;
+    let opts = SimOptions::default();
+    let mut sim = wormgear::Simulation::new(&p, &opts).unwrap();
+    let slow = sim.model().omega() / 20.0;
+    sim.rebase_rotation(0.0, slow).unwrap();
+    let h_start = opts.h_max(p.worm_threads * p.initial_worm_speed / p.omega_n());
+    sim.advance_to(200.0 * h_start).unwrap();
+    let snap = sim.snapshot();
+    assert!(
+        snap.solver.h > 10.0 * h_start,
+        "the free pair steps at the slow speed's limit"
+    );
+    let mut fresh = wormgear::Simulation::new(&p, &opts).unwrap();
+    fresh.restore(&snap).unwrap();
+    assert_eq!(fresh.snapshot(), snap);
+}

@@ -12,8 +12,9 @@
 //! torque = k i
 //! ```
 //!
-//! Defaults: a 10 hp (7.46 kW), 1750 rpm, 500 V industrial DC motor of the Rockwell 1325L
-//! series, frame C1812ATZ, with the armature constants derived by that manual's
+//! Defaults: an industrial DC motor in the C1812ATZ frame of the Rockwell 1325L series, rated
+//! 10 hp (7.46 kW), 1750 rpm, 500 V, 17 A (a nameplate typical of the frame, our choice), with
+//! the armature constants derived by that manual's
 //! "Deriving Motor Constants" rule from the frame factors Ra' = 40.5, La' = 500 and
 //! WK² = 0.033 kg·m² (about ±25 % as the manual says): Ra = Ra' (Va/rpm)² = 3.31 Ω,
 //! La = La' (Va/rpm)² = 40.8 mH (τe = 12.3 ms), k = (Va - Ia Ra) / ω = 2.42 V·s/rad at the
