@@ -352,3 +352,164 @@ fn the_damping_study_writes_three_diagrams_and_a_summary() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("xi_p = 1.2:"));
     assert_eq!(&std::fs::read(dir.join("damping_study.png")).unwrap()[1..4], b"PNG");
 }
+
+fn run_toml(dir: &std::path::Path) -> toml::Table {
+    std::fs::read_to_string(dir.join("run.toml")).unwrap().parse().unwrap()
+}
+
+#[test]
+fn every_run_records_what_produced_it_and_the_record_loads_back() {
+    let dir = tmp("provenance");
+    let o = wormgear(&[
+        "simulate",
+        "--omega",
+        "0.9",
+        "--xi-p",
+        "1.0",
+        "--set",
+        "mesh_stiffness_fluctuation=0.3",
+        "--transient",
+        "20",
+        "--periods",
+        "5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("run.toml"));
+    let t = run_toml(&dir);
+    assert_eq!(t["mesh_damping_ratio"].as_float(), Some(1.0), "--xi-p on simulate");
+    assert_eq!(t["mesh_stiffness_fluctuation"].as_float(), Some(0.3));
+    let run = t["run"].as_table().unwrap();
+    assert_eq!(run["status"].as_str(), Some("complete"));
+    assert_eq!(run["version"].as_str(), Some(env!("CARGO_PKG_VERSION")));
+    assert!(run["commit"].as_str().unwrap().len() >= 7);
+    assert!(run["command"].as_str().unwrap().contains("simulate --omega 0.9"));
+    assert!(run["seconds"].as_float().unwrap() >= 0.0);
+    assert_eq!(run["rtol"].as_float(), Some(1e-8));
+    assert_eq!(run["omega"].as_float(), Some(0.9));
+    // The record loads with --params and gives the same parameters.
+    let again = wormgear(&["params", "--toml", "--params", dir.join("run.toml").to_str().unwrap()]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    let reloaded: toml::Table = String::from_utf8_lossy(&again.stdout).parse().unwrap();
+    for (k, v) in &reloaded {
+        assert_eq!(Some(v), t.get(k), "{k}");
+    }
+}
+
+#[test]
+fn params_toml_round_trips_through_params() {
+    let dir = tmp("params-toml");
+    let o = wormgear(&[
+        "params",
+        "--toml",
+        "--set",
+        "backlash=2e-4",
+        "--set",
+        "formulation=seed-literal",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = dir.join("p.toml");
+    std::fs::write(&file, &o.stdout).unwrap();
+    let back = wormgear(&["params", "--toml", "--params", file.to_str().unwrap()]);
+    assert_eq!(
+        back.stdout, o.stdout,
+        "a written parameter file loads to the same parameters"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("backlash = 0.0002"));
+}
+
+#[test]
+fn a_bad_output_directory_fails_before_any_work_and_a_refused_run_leaves_nothing() {
+    let dir = tmp("bad-out");
+    let file = dir.join("afile");
+    std::fs::write(&file, "x").unwrap();
+    let o = wormgear(&[
+        "bifurcation",
+        "--omega",
+        "0.5:1.8:400",
+        "--out",
+        file.join("sub").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("cannot create the output directory"),
+        "{}",
+        stderr(&o)
+    );
+    // Refused arguments create no directory.
+    let empty = dir.join("never");
+    let o = wormgear(&["damping-study", "--points", "0", "--out", empty.to_str().unwrap()]);
+    assert!(!o.status.success() && stderr(&o).contains("--points"), "{}", stderr(&o));
+    assert!(!empty.exists(), "a refused run left a directory behind");
+}
+
+#[test]
+fn the_cli_takes_negative_values_suggests_names_and_explains_matlab_ranges() {
+    let o = wormgear(&["simulate", "--omega", "-1"]);
+    assert!(stderr(&o).contains("--omega -1 must be > 0"), "{}", stderr(&o));
+    let o = wormgear(&["simulate", "--omega", "1", "--set", "mesh_dampng_ratio=1"]);
+    assert!(
+        stderr(&o).contains("did you mean `mesh_damping_ratio`"),
+        "{}",
+        stderr(&o)
+    );
+    let o = wormgear(&["bifurcation", "--omega", "0.5:1:2"]);
+    assert!(
+        stderr(&o).contains("MIN:STEP:MAX") && stderr(&o).contains("0.5:1.5:2"),
+        "{}",
+        stderr(&o)
+    );
+    let o = wormgear(&["bifurcation", "--omega", "0.1:0.01:2.5"]);
+    assert!(
+        stderr(&o).contains("0.1:2.5") && stderr(&o).contains(":241"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn every_flag_has_help_and_none_is_offered_where_it_does_nothing() {
+    for cmd in [
+        "params",
+        "simulate",
+        "bifurcation",
+        "damping-study",
+        "completions",
+        "man",
+    ] {
+        let o = wormgear(&[cmd, "--help"]);
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, line) in lines.iter().enumerate() {
+            let t = line.trim_start();
+            if t.starts_with("--") || (t.starts_with('-') && t.chars().nth(2) == Some(',')) {
+                // The help text is on the same line or the next (clap wraps long ones).
+                let same = t.split_whitespace().count() > 2 || t.contains("  ");
+                let next = lines
+                    .get(i + 1)
+                    .is_some_and(|n| n.starts_with("          ") && !n.trim().is_empty());
+                assert!(same || next, "{cmd}: `{t}` has no help text");
+            }
+        }
+        if cmd == "params" {
+            for flag in ["--out", "--rtol", "--atol", "--method"] {
+                assert!(!text.contains(flag), "params offers {flag}, which does nothing there");
+            }
+        }
+    }
+}
+
+#[test]
+fn completions_and_the_man_page_are_generated() {
+    for shell in ["bash", "zsh", "fish"] {
+        let o = wormgear(&["completions", shell]);
+        assert!(
+            o.status.success() && String::from_utf8_lossy(&o.stdout).contains("bifurcation"),
+            "{shell}"
+        );
+    }
+    let o = wormgear(&["man"]);
+    let man = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && man.contains(".TH") && man.contains("wormgear"));
+}

@@ -4,8 +4,10 @@
 mod error;
 mod params_cli;
 mod plot;
+mod record;
 
 use error::{CliError, io, usage};
+use record::{RunRecord, changed_parameters, opt, opt_str};
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -23,35 +25,66 @@ use wormgear::params::{PARAMETERS, Params};
 use wormgear::sim::{SimOptions, Simulation};
 use wormgear::study::settle::{FEATURES, LyapunovMode, PointOptions, Status};
 
-#[derive(Args, Debug, Clone)]
-struct Common {
+/// Where the parameters come from (every command).
+#[derive(Args, Debug, Clone, Default)]
+struct ParamArgs {
     /// Set a parameter by its SI name (repeatable), e.g. --set mesh_damping_ratio=1.0.
-    #[arg(long = "set", value_name = "NAME=VALUE", global = true)]
+    #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
     /// A shipped parameter set, applied first: `seed` (presets/seed.toml, the calibrated set
     /// that reproduces the seed's bifurcation sequence).
-    #[arg(long, value_name = "NAME", global = true)]
+    #[arg(long, value_name = "NAME")]
     preset: Option<String>,
-    /// A TOML file of `name = value` parameter pairs (applied after --preset, before --set).
-    #[arg(long, value_name = "FILE", global = true)]
+    /// A TOML file of `name = value` parameter pairs (applied after --preset, before --set);
+    /// a run's run.toml or `wormgear params --toml` output loads as it is.
+    #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Output directory.
-    #[arg(long, value_name = "DIR", default_value = "out", global = true)]
+}
+
+/// Where results go and how the solver runs (the commands that integrate).
+#[derive(Args, Debug, Clone)]
+struct RunArgs {
+    /// Output directory (created, and checked writable, before any work starts).
+    #[arg(long, value_name = "DIR", default_value = "out")]
     out: PathBuf,
     /// Relative tolerance of the solver (default: 1e-8 for simulate, 1e-7 for sweeps).
-    #[arg(long, global = true)]
+    #[arg(long)]
     rtol: Option<f64>,
     /// Absolute tolerance (units of b_c; default: rtol / 100).
-    #[arg(long, global = true)]
+    #[arg(long)]
     atol: Option<f64>,
     /// The Runge-Kutta pair: auto, dopri5 or dop853 (the help text states the switch point
     /// from the constant itself).
-    #[arg(long, global = true, default_value = "auto", value_parser = ["auto", "dopri5", "dop853"],
+    #[arg(long, default_value = "auto", value_parser = ["auto", "dopri5", "dop853"],
           help = format!("The Runge-Kutta pair: auto (DOP853 below rtol {:e}, where it is cheaper; else Dormand-Prince 5(4)), dopri5 or dop853", wormgear::sim::DOP853_BELOW_RTOL))]
     method: String,
 }
 
+/// The parameters and run settings of one command.
+#[derive(Debug, Clone)]
+struct Common {
+    set: Vec<String>,
+    preset: Option<String>,
+    params: Option<PathBuf>,
+    out: PathBuf,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    method: String,
+}
+
 impl Common {
+    fn new(p: &ParamArgs, r: Option<&RunArgs>) -> Common {
+        Common {
+            set: p.set.clone(),
+            preset: p.preset.clone(),
+            params: p.params.clone(),
+            out: r.map_or_else(|| PathBuf::from("out"), |r| r.out.clone()),
+            rtol: r.and_then(|r| r.rtol),
+            atol: r.and_then(|r| r.atol),
+            method: r.map_or_else(|| "auto".into(), |r| r.method.clone()),
+        }
+    }
+
     fn method(&self) -> Option<Method> {
         match self.method.as_str() {
             "dopri5" => Some(Method::Dopri5),
@@ -63,13 +96,28 @@ impl Common {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Print every parameter with its unit, default and description.
-    Params,
+    /// Print every parameter with its unit, default and value (with --toml: a parameter file
+    /// that --params loads).
+    Params {
+        #[command(flatten)]
+        params: ParamArgs,
+        /// Print `name = value` TOML instead of the table.
+        #[arg(long)]
+        toml: bool,
+    },
     /// Simulate one operating point: time series, events, phase portrait, Poincaré map.
+    #[command(allow_negative_numbers = true)]
     Simulate {
+        #[command(flatten)]
+        params: ParamArgs,
+        #[command(flatten)]
+        run: RunArgs,
         /// Dimensionless mesh frequency omega = z1 * speed / omega_n.
         #[arg(long)]
         omega: f64,
+        /// Mesh damping ratio (shorthand for --set mesh_damping_ratio=V).
+        #[arg(long)]
+        xi_p: Option<f64>,
         /// Forcing periods recorded after the transient.
         #[arg(long, default_value_t = 100)]
         periods: u32,
@@ -81,9 +129,14 @@ enum Command {
         samples: u32,
     },
     /// Bifurcation diagram over omega (Poincaré section at the meshing period).
+    #[command(allow_negative_numbers = true)]
     Bifurcation {
+        #[command(flatten)]
+        params: ParamArgs,
+        #[command(flatten)]
+        run: RunArgs,
         /// MIN:MAX:POINTS, e.g. 0.1:2.5:1000.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         omega: String,
         /// Mesh damping ratio (shorthand for --set mesh_damping_ratio=V).
         #[arg(long)]
@@ -105,12 +158,23 @@ enum Command {
     },
     /// The seed's study: xi_p in {0.08, 1.0, 1.2} over omega in [0.1, 2.5].
     DampingStudy {
+        #[command(flatten)]
+        params: ParamArgs,
+        #[command(flatten)]
+        run: RunArgs,
         /// Omega points per diagram.
         #[arg(long, default_value_t = 600)]
         points: usize,
         #[command(flatten)]
         settle: SettleArgs,
     },
+    /// Print a shell completion script: wormgear completions bash > /etc/bash_completion.d/wormgear.
+    Completions {
+        /// bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff): wormgear man > wormgear.1.
+    Man,
 }
 
 /// How each swept point ends its transient and its record.
@@ -284,7 +348,14 @@ fn contact_label(c: Contact) -> &'static str {
     }
 }
 
-fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) -> Result<(), CliError> {
+fn simulate(
+    c: &Common,
+    omega: f64,
+    xi_p: Option<f64>,
+    periods: u32,
+    transient: u32,
+    samples: u32,
+) -> Result<(), CliError> {
     if !(omega.is_finite() && omega > 0.0) {
         return Err(usage(format!("--omega {omega} must be > 0")));
     }
@@ -292,8 +363,25 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
         return Err(usage("--periods and --samples must be >= 1"));
     }
     let mut p = load_params(c)?;
+    if let Some(x) = xi_p {
+        p.set("mesh_damping_ratio", x)?;
+    }
     p.set_omega(omega)?;
     let (rtol, atol) = tolerances(c, 1e-8)?;
+    let record = RunRecord::start(
+        &c.out,
+        &p,
+        vec![
+            opt_str("run_command", "simulate"),
+            opt("omega", omega),
+            opt("periods", periods),
+            opt("transient", transient),
+            opt("samples", samples),
+            opt("rtol", rtol),
+            opt("atol", atol),
+            opt_str("method", &c.method),
+        ],
+    )?;
     let opts = SimOptions {
         rtol,
         atol,
@@ -378,7 +466,7 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
     } else {
         format!("no period up to {} over {n} periods", po.max_period)
     };
-    let title = format!("omega = {omega}, xi_p = {}: {label}", p.mesh_damping_ratio);
+    let title = format!("omega = {omega}, {}: {label}", changed_parameters(&p));
     w.plot(c.out.join("phase.png"), |path| {
         plot::phase(path, &orbit, None, &format!("Phase portrait, {title}"))
     })?;
@@ -399,6 +487,8 @@ fn simulate(c: &Common, omega: f64, periods: u32, transient: u32, samples: u32) 
             &format!("xn over the last {} periods, {title}", n.min(10)),
         )
     })?;
+    record.write("complete")?;
+    w.0.push(record.path().to_path_buf());
     w.report();
     let last_contact = sim.outputs().contact;
     println!(
@@ -500,6 +590,36 @@ fn sweep_csvs(points: &[SweepPoint]) -> (String, String) {
     (pts.text(), sum.text())
 }
 
+/// The sweep's solver and settling options, for run.toml.
+fn run_options(opts: &SweepOptions, method: &str, settle: &SettleArgs) -> Vec<(String, String)> {
+    vec![
+        opt("rtol", opts.point.sim.rtol),
+        opt("atol", opts.point.sim.atol),
+        opt_str("method", method),
+        opt_str("settling", &settle.settling),
+        opt("transient", settle.transient),
+        opt("transient_converging", settle.transient_converging),
+        opt("record", settle.record),
+        opt_str("lyapunov", &settle.lyapunov),
+    ]
+}
+
+/// One line per failed point, for run.toml.
+fn failures(points: &[SweepPoint]) -> Vec<String> {
+    points
+        .iter()
+        .filter(|p| matches!(p.result.status, Status::Failed(_)))
+        .map(|p| {
+            format!(
+                "omega {} ({}): {}",
+                p.omega(),
+                p.branch.name(),
+                p.result.status.detail()
+            )
+        })
+        .collect()
+}
+
 /// Counts of ok / unsettled / failed points, as the final message gives them.
 fn tally(points: &[SweepPoint]) -> (usize, usize, usize) {
     let failed = points
@@ -593,12 +713,22 @@ fn bifurcation_cmd(
     chunks: usize,
     compare_seed: bool,
 ) -> Result<RunEnd, CliError> {
-    let (min, max, points) = params_cli::parse_range(range)?;
+    let (min, max, points) = params_cli::parse_range("--omega", range, true)?;
     let mut p = load_params(c)?;
     if let Some(x) = xi_p {
         p.set("mesh_damping_ratio", x)?;
     }
     let opts = sweep_options(c, settle, chunks)?;
+    let mut record = RunRecord::start(&c.out, &p, {
+        let mut o = vec![
+            opt_str("run_command", "bifurcation"),
+            opt_str("omega", range),
+            opt("both_directions", both),
+            opt("chunks", chunks),
+        ];
+        o.extend(run_options(&opts, &c.method, settle));
+        o
+    })?;
     let grid = bifurcation::omega_grid(min, max, points)?;
     let branches: &[Branch] = if both {
         &[Branch::Up, Branch::Down]
@@ -621,8 +751,8 @@ fn bifurcation_cmd(
     let b = p.groups()?.b;
     let seed = compare_seed || c.preset.as_deref() == Some("seed");
     let title = format!(
-        "Bifurcation diagram, xi_p = {}, omega in [{min}, {max}]",
-        p.mesh_damping_ratio
+        "Bifurcation diagram, {}, omega in [{min}, {max}]",
+        changed_parameters(&p)
     );
     let markers: &[(bifurcation::Kind, f64)] = if seed { SEED_BIFURCATIONS } else { &[] };
     w.plot(c.out.join("bifurcation.png"), |path| {
@@ -630,6 +760,9 @@ fn bifurcation_cmd(
     })?;
     let table = bifurcation_table(&pts, b, (min, max), seed, p.mesh_damping_ratio);
     w.file(c.out.join("bifurcations.txt"), &table)?;
+    record.failures = failures(&pts);
+    record.write("complete")?;
+    w.0.push(record.path().to_path_buf());
     w.report();
     print!("{table}");
     println!("{} omega points in {elapsed:.4} s", pts.len());
@@ -640,6 +773,19 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
     let base = load_params(c)?;
     let study = [0.08, 1.0, 1.2];
     let opts = sweep_options(c, settle, 1)?;
+    if points < 2 {
+        return Err(usage("--points must be >= 2"));
+    }
+    let mut record = RunRecord::start(&c.out, &base, {
+        let mut o = vec![
+            opt_str("run_command", "damping-study"),
+            opt("points", points),
+            opt_str("xi_p_values", "0.08 1.0 1.2"),
+            opt_str("omega", "0.1:2.5"),
+        ];
+        o.extend(run_options(&opts, &c.method, settle));
+        o
+    })?;
     let grid = bifurcation::omega_grid(0.1, 2.5, points)?;
     let pb = progress((points * 2 * study.len()) as u64);
     // Six independent continuations (3 damping values x 2 directions) run in parallel.
@@ -723,12 +869,15 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
             },
             if grazing.is_empty() { "none".into() } else { grazing }
         );
-        panels.push((format!("xi_p = {xi}"), pts.clone()));
+        panels.push((format!("xi_p = {xi}; {}", changed_parameters(p)), pts.clone()));
         all.extend(pts);
     }
     w.file(c.out.join("damping_summary.csv"), &summary.text())?;
     w.file(c.out.join("damping_summary.txt"), &text)?;
     w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels))?;
+    record.failures = failures(&all);
+    record.write("complete")?;
+    w.0.push(record.path().to_path_buf());
     w.report();
     print!("{text}");
     Ok(sweep_exit(&all))
@@ -742,28 +891,70 @@ enum RunEnd {
 }
 
 fn run(cli: Cli) -> Result<RunEnd, CliError> {
-    let c = &cli.common;
     match cli.command {
-        Command::Params => {
+        Command::Params { params, toml } => {
             // With --set/--params the effective values are shown next to the defaults.
-            print_params(&load_params(c)?);
+            let p = load_params(&Common::new(&params, None))?;
+            if toml {
+                print!("{}", params_cli::params_toml(&p));
+            } else {
+                print_params(&p);
+            }
             Ok(RunEnd::Done)
         }
         Command::Simulate {
+            params,
+            run,
             omega,
+            xi_p,
             periods,
             transient,
             samples,
-        } => simulate(c, omega, periods, transient, samples).map(|()| RunEnd::Done),
+        } => simulate(
+            &Common::new(&params, Some(&run)),
+            omega,
+            xi_p,
+            periods,
+            transient,
+            samples,
+        )
+        .map(|()| RunEnd::Done),
         Command::Bifurcation {
+            params,
+            run,
             omega,
             xi_p,
             settle,
             both_directions,
             chunks,
             compare_seed,
-        } => bifurcation_cmd(c, &omega, xi_p, &settle, both_directions, chunks, compare_seed),
-        Command::DampingStudy { points, settle } => damping_study(c, points, &settle),
+        } => bifurcation_cmd(
+            &Common::new(&params, Some(&run)),
+            &omega,
+            xi_p,
+            &settle,
+            both_directions,
+            chunks,
+            compare_seed,
+        ),
+        Command::DampingStudy {
+            params,
+            run,
+            points,
+            settle,
+        } => damping_study(&Common::new(&params, Some(&run)), points, &settle),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            clap_complete::generate(shell, &mut Cli::command(), "wormgear", &mut std::io::stdout());
+            Ok(RunEnd::Done)
+        }
+        Command::Man => {
+            use clap::CommandFactory;
+            clap_mangen::Man::new(Cli::command())
+                .render(&mut std::io::stdout())
+                .map_err(io("write the man page to", Path::new("stdout")))?;
+            Ok(RunEnd::Done)
+        }
     }
 }
 
@@ -774,8 +965,6 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
     about = "Nonlinear dynamics of a worm-gear pair: simulation, bifurcation diagrams, damping study"
 )]
 struct Cli {
-    #[command(flatten)]
-    common: Common,
     #[command(subcommand)]
     command: Command,
 }

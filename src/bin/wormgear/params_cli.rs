@@ -4,6 +4,41 @@ use crate::error::{CliError, io, usage};
 use std::path::Path;
 use wormgear::params::{Formulation, PARAMETERS, Params};
 
+/// The parameter name closest to a misspelled one, if any is close (Jaro-Winkler >= 0.8, or
+/// the misspelling is a part of exactly one name).
+pub fn did_you_mean(name: &str) -> Option<&'static str> {
+    let names = PARAMETERS.iter().map(|p| p.name).chain(["formulation"]);
+    let containing: Vec<&str> = names.clone().filter(|n| n.contains(name)).collect();
+    if containing.len() == 1 && name.len() >= 3 {
+        return Some(containing[0]);
+    }
+    names
+        .map(|n| (strsim::jaro_winkler(name, n), n))
+        .filter(|(score, _)| *score >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, n)| n)
+}
+
+/// Every parameter as `name = value` TOML, loadable with `--params` (with a comment line
+/// per parameter: unit and description).
+pub fn params_toml(p: &Params) -> String {
+    let mut s = String::new();
+    for spec in PARAMETERS {
+        let unit = if spec.unit == "1" { "dimensionless" } else { spec.unit };
+        s.push_str(&format!(
+            "# [{unit}] {}\n{} = {:?}\n",
+            spec.description,
+            spec.name,
+            (spec.get)(p)
+        ));
+    }
+    s.push_str(&format!(
+        "# equations: newton-consistent or seed-literal (docs/model.md section 3)\nformulation = \"{}\"\n",
+        p.formulation.name()
+    ));
+    s
+}
+
 fn valid_names() -> String {
     let mut v: Vec<&str> = PARAMETERS.iter().map(|p| p.name).collect();
     v.push("formulation");
@@ -22,8 +57,11 @@ fn set_one(p: &mut Params, name: &str, value: &str, origin: &str) -> Result<(), 
         return Ok(());
     }
     if !PARAMETERS.iter().any(|s| s.name == name) {
+        let hint = did_you_mean(name)
+            .map(|n| format!(" (did you mean `{n}`?)"))
+            .unwrap_or_default();
         return Err(usage(format!(
-            "{origin}: unknown parameter `{name}`; valid names are: {}",
+            "{origin}: unknown parameter `{name}`{hint}; valid names are: {}",
             valid_names()
         )));
     }
@@ -48,6 +86,10 @@ pub fn apply_toml(p: &mut Params, text: &str, origin: &str) -> Result<Vec<String
         .map_err(|e| usage(format!("{origin}: invalid TOML: {e}")))?;
     let mut names = Vec::new();
     for (k, v) in &table {
+        // A run record's provenance (run.toml's [run] table) is not a parameter.
+        if k == "run" && v.is_table() {
+            continue;
+        }
         let value = match v {
             toml::Value::Float(f) => f.to_string(),
             toml::Value::Integer(i) => i.to_string(),
@@ -93,22 +135,44 @@ pub fn preset(name: &str) -> Result<&'static str, CliError> {
         })
 }
 
-/// Parses `MIN:MAX:POINTS`.
-pub fn parse_range(s: &str) -> Result<(f64, f64, usize), CliError> {
+/// Parses `MIN:MAX:POINTS` (the option's name `flag` for messages; `positive`: MIN > 0 is
+/// required). A MATLAB-style `MIN:STEP:MAX` is refused with the equivalent `MIN:MAX:POINTS`.
+pub fn parse_range(flag: &str, s: &str, positive: bool) -> Result<(f64, f64, usize), CliError> {
     let parts: Vec<&str> = s.split(':').collect();
-    let bad = || {
+    let bad = |why: &str| {
         usage(format!(
-            "--omega `{s}`: expected MIN:MAX:POINTS, e.g. 0.1:2.5:1000, with 0 < MIN < MAX and POINTS >= 2"
+            "{flag} `{s}`: {why}; expected MIN:MAX:POINTS, e.g. 0.1:2.5:1000, with MIN < MAX and an integer POINTS >= 3"
         ))
     };
     if parts.len() != 3 {
-        return Err(bad());
+        return Err(bad("three numbers separated by `:` are needed"));
     }
-    let min: f64 = parts[0].parse().map_err(|_| bad())?;
-    let max: f64 = parts[1].parse().map_err(|_| bad())?;
-    let n: usize = parts[2].parse().map_err(|_| bad())?;
-    if !(min.is_finite() && max.is_finite() && min > 0.0 && max > min && n >= 2) {
-        return Err(bad());
+    let num = |t: &str| t.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let (Some(a), Some(b), Some(c)) = (num(parts[0]), num(parts[1]), num(parts[2])) else {
+        return Err(bad("not three finite numbers"));
+    };
+    // MIN:STEP:MAX: the "points" is not a count of at least 3, or the "max" is below the min
+    // while the last field is above it.
+    let looks_like_step = c.fract() != 0.0 || c < 3.0 || (b < a && c > a);
+    if looks_like_step {
+        let hint = if b > 0.0 && c > a {
+            let n = ((c - a) / b + 1e-9).floor() as usize + 1;
+            format!(
+                " (if you meant MIN:STEP:MAX, that is {a}:{}:{n})",
+                a + (n - 1) as f64 * b
+            )
+        } else {
+            String::new()
+        };
+        return Err(usage(format!(
+            "{flag} `{s}` is not MIN:MAX:POINTS: POINTS must be an integer >= 3 and MAX > MIN{hint}"
+        )));
     }
-    Ok((min, max, n))
+    if b <= a {
+        return Err(bad("MAX must be larger than MIN"));
+    }
+    if positive && a <= 0.0 {
+        return Err(bad("MIN must be > 0"));
+    }
+    Ok((a, b, c as usize))
 }
