@@ -95,7 +95,7 @@ fn bad_ranges_are_rejected() {
     assert!(!o.status.success() && stderr(&o).contains("--omega"));
 }
 
-const SUMMARY_HEADER: &str = "omega,branch,start,status,motion,period,impacts_per_period,xn_min,xn_max,lyapunov,lyapunov_err,transient_periods,record_periods";
+const SUMMARY_HEADER: &str = "omega,branch,start,status,motion,period,impacts_per_period,xn_min,xn_max,lyapunov,lyapunov_err,transient_periods,record_periods,worm_rpm,mesh_hz";
 
 #[test]
 fn a_small_sweep_writes_the_documented_files() {
@@ -306,11 +306,26 @@ fn simulate_writes_time_series_events_and_plots() {
     assert!(o.status.success(), "{}", stderr(&o));
     let (h, rows) = csv(&dir.join("timeseries.csv"));
     let cols: Vec<&str> = h.split(',').collect();
-    assert_eq!(cols.len(), 1 + 16 + 4);
+    assert_eq!(cols.len(), 1 + 16 + 4 + 3 + 6);
     assert_eq!(cols[0], "tau");
-    assert_eq!(&cols[17..], &["xn", "xn_dot", "P", "contact"]);
+    assert_eq!(
+        &cols[17..24],
+        &["xn", "xn_dot", "P", "contact", "t_s", "mesh_force_N", "dynamic_factor"]
+    );
+    assert_eq!(cols[24], "support_force_x1_N");
     assert_eq!(rows.len(), 5 * 16 + 1);
     assert!(rows.iter().all(|r| ["-1", "0", "1"].contains(&r[20].as_str())));
+    // The SI columns against the dimensionless ones: t = tau / omega_n, Fm = P M1 omega_n^2 b_c,
+    // the dynamic factor Fm over the static force Tg / (a1 R1) of the balanced defaults.
+    let p = wormgear::Params::default();
+    let g = p.groups().unwrap();
+    for r in &rows {
+        let f = |k: usize| r[k].parse::<f64>().unwrap();
+        assert!((f(21) - f(0) / g.omega_n).abs() <= 1e-12 * f(21).abs().max(1e-12));
+        assert!((f(22) - f(19) * g.force_scale).abs() <= 1e-9 * f(22).abs().max(1.0));
+        let static_force = p.input_torque / (g.a1 * g.r1);
+        assert!((f(23) - f(22) / static_force).abs() <= 1e-9 * f(23).abs().max(1e-3));
+    }
     let (h, rows) = csv(&dir.join("events.csv"));
     assert_eq!(h, "tau,surface,direction,kind");
     assert!(
@@ -512,4 +527,80 @@ fn completions_and_the_man_page_are_generated() {
     let o = wormgear(&["man"]);
     let man = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && man.contains(".TH") && man.contains("wormgear"));
+}
+
+#[test]
+fn operating_points_and_sweeps_can_be_given_in_rpm_or_hz() {
+    // omega = z1 n / omega_n: the defaults' omega_n = sqrt(Km / M1), z1 = 3.
+    let p = wormgear::Params::default();
+    let wn = p.omega_n();
+    let rpm_of = |omega: f64| omega * wn / 3.0 * 60.0 / std::f64::consts::TAU;
+    let dir = tmp("rpm");
+    let rpm = rpm_of(1.2);
+    let o = wormgear(&[
+        "simulate",
+        "--worm-rpm",
+        &rpm.to_string(),
+        "--transient",
+        "20",
+        "--periods",
+        "3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let run = run_toml(&dir);
+    let omega = run["run"]["omega"].as_float().unwrap();
+    assert!((omega - 1.2).abs() < 1e-12, "{omega}");
+    assert!(stderr(&o).contains("omega = 1.200000"), "{}", stderr(&o));
+    // Without any operating point, the parameters' worm_speed is used (not overridden).
+    let dir = tmp("speed");
+    let o = wormgear(&[
+        "simulate",
+        "--set",
+        "worm_speed=10000",
+        "--transient",
+        "20",
+        "--periods",
+        "3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let omega = run_toml(&dir)["run"]["omega"].as_float().unwrap();
+    assert!((omega - 3.0 * 10000.0 / wn).abs() < 1e-12, "{omega}");
+    // A sweep in Hz: the summary carries omega, rpm and Hz for every point.
+    let dir = tmp("hz");
+    let hz = |omega: f64| omega * wn / std::f64::consts::TAU;
+    let range = format!("{}:{}:3", hz(0.5), hz(0.7));
+    let o = wormgear(&[
+        "bifurcation",
+        "--mesh-hz",
+        &range,
+        "--transient",
+        "20",
+        "--record",
+        "6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = csv(&dir.join("summary.csv"));
+    let cols: Vec<&str> = h.split(',').collect();
+    let at = |name: &str| cols.iter().position(|c| *c == name).unwrap();
+    for (r, want) in rows.iter().zip([0.5, 0.6, 0.7]) {
+        let omega: f64 = r[at("omega")].parse().unwrap();
+        assert!((omega - want).abs() < 1e-12, "{omega}");
+        let mesh: f64 = r[at("mesh_hz")].parse().unwrap();
+        assert!((mesh - hz(want)).abs() < 1e-9 * hz(want));
+        let worm: f64 = r[at("worm_rpm")].parse().unwrap();
+        assert!((worm - rpm_of(want)).abs() < 1e-9 * rpm_of(want));
+    }
+    // Two units at once are refused.
+    let o = wormgear(&["simulate", "--omega", "1", "--worm-rpm", "1000"]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("cannot be used with"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -106,15 +106,22 @@ enum Command {
         toml: bool,
     },
     /// Simulate one operating point: time series, events, phase portrait, Poincaré map.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, group(clap::ArgGroup::new("speed").multiple(false)))]
     Simulate {
         #[command(flatten)]
         params: ParamArgs,
         #[command(flatten)]
         run: RunArgs,
-        /// Dimensionless mesh frequency omega = z1 * speed / omega_n.
-        #[arg(long)]
-        omega: f64,
+        /// Dimensionless mesh frequency omega = z1 * speed / omega_n (or give --worm-rpm or
+        /// --mesh-hz; none: the parameters' worm_speed).
+        #[arg(long, group = "speed")]
+        omega: Option<f64>,
+        /// The operating point as the worm's speed [rpm].
+        #[arg(long, group = "speed")]
+        worm_rpm: Option<f64>,
+        /// The operating point as the mesh frequency z1 * speed [Hz].
+        #[arg(long, group = "speed")]
+        mesh_hz: Option<f64>,
         /// Mesh damping ratio (shorthand for --set mesh_damping_ratio=V).
         #[arg(long)]
         xi_p: Option<f64>,
@@ -129,15 +136,21 @@ enum Command {
         samples: u32,
     },
     /// Bifurcation diagram over omega (Poincaré section at the meshing period).
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, group(clap::ArgGroup::new("speed").required(true).multiple(false)))]
     Bifurcation {
         #[command(flatten)]
         params: ParamArgs,
         #[command(flatten)]
         run: RunArgs,
-        /// MIN:MAX:POINTS, e.g. 0.1:2.5:1000.
-        #[arg(long, allow_hyphen_values = true)]
-        omega: String,
+        /// The sweep in the dimensionless mesh frequency: MIN:MAX:POINTS, e.g. 0.1:2.5:1000.
+        #[arg(long, allow_hyphen_values = true, group = "speed")]
+        omega: Option<String>,
+        /// The sweep in worm speed [rpm]: MIN:MAX:POINTS, e.g. 500:20000:1000.
+        #[arg(long, allow_hyphen_values = true, group = "speed")]
+        worm_rpm: Option<String>,
+        /// The sweep in mesh frequency z1 * speed [Hz]: MIN:MAX:POINTS.
+        #[arg(long, allow_hyphen_values = true, group = "speed")]
+        mesh_hz: Option<String>,
         /// Mesh damping ratio (shorthand for --set mesh_damping_ratio=V).
         #[arg(long)]
         xi_p: Option<f64>,
@@ -348,16 +361,54 @@ fn contact_label(c: Contact) -> &'static str {
     }
 }
 
+/// The units an operating point or a sweep can be given in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SpeedUnit {
+    /// The dimensionless mesh frequency ω = z1 n / ω_n.
+    Omega,
+    /// The worm's speed n [rpm].
+    WormRpm,
+    /// The mesh frequency z1 n [Hz].
+    MeshHz,
+}
+
+impl SpeedUnit {
+    fn flag(self) -> &'static str {
+        match self {
+            SpeedUnit::Omega => "--omega",
+            SpeedUnit::WormRpm => "--worm-rpm",
+            SpeedUnit::MeshHz => "--mesh-hz",
+        }
+    }
+    fn to_omega(self, p: &Params, v: f64) -> f64 {
+        use std::f64::consts::TAU;
+        match self {
+            SpeedUnit::Omega => v,
+            SpeedUnit::WormRpm => p.worm_threads * v * TAU / 60.0 / p.omega_n(),
+            SpeedUnit::MeshHz => TAU * v / p.omega_n(),
+        }
+    }
+}
+
+/// The worm speed [rpm] and mesh frequency [Hz] of ω under `p`.
+fn engineering_units(p: &Params, omega: f64) -> (f64, f64) {
+    use std::f64::consts::TAU;
+    let mesh = omega * p.omega_n();
+    (mesh / p.worm_threads * 60.0 / TAU, mesh / TAU)
+}
+
 fn simulate(
     c: &Common,
-    omega: f64,
+    speed: Option<(SpeedUnit, f64)>,
     xi_p: Option<f64>,
     periods: u32,
     transient: u32,
     samples: u32,
 ) -> Result<(), CliError> {
-    if !(omega.is_finite() && omega > 0.0) {
-        return Err(usage(format!("--omega {omega} must be > 0")));
+    if let Some((unit, v)) = speed
+        && !(v.is_finite() && v > 0.0)
+    {
+        return Err(usage(format!("{} {v} must be > 0", unit.flag())));
     }
     if periods == 0 || samples == 0 {
         return Err(usage("--periods and --samples must be >= 1"));
@@ -366,7 +417,17 @@ fn simulate(
     if let Some(x) = xi_p {
         p.set("mesh_damping_ratio", x)?;
     }
+    // No operating point given: the parameters' own worm_speed (--set or --params).
+    let omega = match speed {
+        Some((unit, v)) => unit.to_omega(&p, v),
+        None => p.groups()?.omega,
+    };
+    if !(omega > 0.0) {
+        return Err(usage(format!("the worm speed {} rad/s must be > 0", p.worm_speed)));
+    }
     p.set_omega(omega)?;
+    let (worm_rpm, mesh_hz) = engineering_units(&p, omega);
+    eprintln!("operating point: omega = {omega:.6}, worm speed {worm_rpm:.1} rpm, mesh frequency {mesh_hz:.1} Hz");
     let (rtol, atol) = tolerances(c, 1e-8)?;
     let record = RunRecord::start(
         &c.out,
@@ -374,6 +435,8 @@ fn simulate(
         vec![
             opt_str("run_command", "simulate"),
             opt("omega", omega),
+            opt("worm_rpm", worm_rpm),
+            opt("mesh_hz", mesh_hz),
             opt("periods", periods),
             opt("transient", transient),
             opt("samples", samples),
@@ -403,7 +466,9 @@ fn simulate(
     let header = std::iter::once("tau".to_string())
         .chain(COORDINATES.iter().map(|n| n.to_string()))
         .chain(COORDINATES.iter().map(|n| format!("{n}_dot")))
-        .chain(["xn", "xn_dot", "P", "contact"].map(String::from));
+        .chain(["xn", "xn_dot", "P", "contact"].map(String::from))
+        .chain(["t_s", "mesh_force_N", "dynamic_factor"].map(String::from))
+        .chain(COORDINATES[..6].iter().map(|n| format!("support_force_{n}_N")));
     let mut ts = Table::new(header);
     let mut orbit = Vec::with_capacity(times.len());
     let mut section = Vec::with_capacity(n + 1);
@@ -412,6 +477,7 @@ fn simulate(
     let mut f_hi = [f64::NEG_INFINITY; FEATURES];
     let mut i = 0usize;
     let end = *times.last().expect("non-empty");
+    let static_force = g.mean_mesh_force() * g.force_scale;
     sim.sample_with(&times, end, |tau, y| {
         let o = model.outputs(tau, y);
         let outputs = [
@@ -419,11 +485,15 @@ fn simulate(
             o.xn_dot.to_string(),
             o.p.to_string(),
             o.contact.code().to_string(),
+            (tau / g.omega_n).to_string(),
+            o.mesh_force.to_string(),
+            (o.mesh_force / static_force).to_string(),
         ];
         ts.row(
             std::iter::once(tau.to_string())
                 .chain((0..2 * DOF).map(|k| y[k].to_string()))
-                .chain(outputs),
+                .chain(outputs)
+                .chain(o.support_forces.iter().map(|f| f.to_string())),
         );
         orbit.push((o.xn, o.xn_dot));
         let f = features(&model, tau, y);
@@ -542,8 +612,10 @@ fn report_failure(p: &SweepPoint, pb: &ProgressBar) {
     }
 }
 
-fn sweep_csvs(points: &[SweepPoint]) -> (String, String) {
-    let mut pts = Table::new(["omega", "branch", "xn", "xn_dot"]);
+/// points.csv and summary.csv. Columns without a unit suffix are dimensionless (ω, and xn in
+/// units of b_c); `worm_rpm` and `mesh_hz` give ω in engineers' units.
+fn sweep_csvs(p: &Params, points: &[SweepPoint]) -> (String, String) {
+    let mut pts = Table::new(["omega", "branch", "xn", "xn_dot", "worm_rpm", "mesh_hz"]);
     let mut sum = Table::new([
         "omega",
         "branch",
@@ -558,17 +630,23 @@ fn sweep_csvs(points: &[SweepPoint]) -> (String, String) {
         "lyapunov_err",
         "transient_periods",
         "record_periods",
+        "worm_rpm",
+        "mesh_hz",
     ]);
     let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
-    for p in points {
-        for s in &p.result.section {
+    for q in points {
+        let (rpm, hz) = engineering_units(p, q.omega());
+        for s in &q.result.section {
             pts.row([
-                p.omega().to_string(),
-                p.branch.name().to_string(),
+                q.omega().to_string(),
+                q.branch.name().to_string(),
                 s[0].to_string(),
                 s[1].to_string(),
+                rpm.to_string(),
+                hz.to_string(),
             ]);
         }
+        let p = q;
         let r = &p.result;
         let (lyap, lyap_err) = r.lyapunov.map(|l| (num(l.mean), num(l.half_width))).unwrap_or_default();
         sum.row([
@@ -585,6 +663,8 @@ fn sweep_csvs(points: &[SweepPoint]) -> (String, String) {
             lyap_err,
             r.transient_periods.to_string(),
             r.record_periods.to_string(),
+            rpm.to_string(),
+            hz.to_string(),
         ]);
     }
     (pts.text(), sum.text())
@@ -706,23 +786,32 @@ fn sweep_exit(points: &[SweepPoint]) -> RunEnd {
 #[allow(clippy::too_many_arguments)]
 fn bifurcation_cmd(
     c: &Common,
-    range: &str,
+    (unit, range): (SpeedUnit, String),
     xi_p: Option<f64>,
     settle: &SettleArgs,
     both: bool,
     chunks: usize,
     compare_seed: bool,
 ) -> Result<RunEnd, CliError> {
-    let (min, max, points) = params_cli::parse_range("--omega", range, true)?;
+    let (lo, hi, points) = params_cli::parse_range(unit.flag(), &range, true)?;
     let mut p = load_params(c)?;
     if let Some(x) = xi_p {
         p.set("mesh_damping_ratio", x)?;
+    }
+    let (min, max) = (unit.to_omega(&p, lo), unit.to_omega(&p, hi));
+    if unit != SpeedUnit::Omega {
+        let (a, b) = (engineering_units(&p, min), engineering_units(&p, max));
+        eprintln!(
+            "sweep: omega {min:.6}..{max:.6} (worm speed {:.1}..{:.1} rpm, mesh frequency {:.1}..{:.1} Hz)",
+            a.0, b.0, a.1, b.1
+        );
     }
     let opts = sweep_options(c, settle, chunks)?;
     let mut record = RunRecord::start(&c.out, &p, {
         let mut o = vec![
             opt_str("run_command", "bifurcation"),
-            opt_str("omega", range),
+            opt_str(&unit.flag()[2..].replace('-', "_"), &range),
+            opt_str("omega_range", &format!("{min}:{max}:{points}")),
             opt("both_directions", both),
             opt("chunks", chunks),
         ];
@@ -745,7 +834,7 @@ fn bifurcation_cmd(
     let elapsed = started.elapsed().as_secs_f64();
     out_dir(&c.out)?;
     let mut w = Written(Vec::new());
-    let (points_csv, summary_csv) = sweep_csvs(&pts);
+    let (points_csv, summary_csv) = sweep_csvs(&p, &pts);
     w.file(c.out.join("points.csv"), &points_csv)?;
     w.file(c.out.join("summary.csv"), &summary_csv)?;
     let b = p.groups()?.b;
@@ -832,7 +921,7 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
         let p = &sequences[2 * i].1;
         let dir = c.out.join(format!("xi_{xi}"));
         out_dir(&dir)?;
-        let (points_csv, summary_csv) = sweep_csvs(&pts);
+        let (points_csv, summary_csv) = sweep_csvs(p, &pts);
         w.file(dir.join("points.csv"), &points_csv)?;
         w.file(dir.join("summary.csv"), &summary_csv)?;
         let b = p.groups()?.b;
@@ -906,23 +995,36 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             params,
             run,
             omega,
+            worm_rpm,
+            mesh_hz,
             xi_p,
             periods,
             transient,
             samples,
-        } => simulate(
-            &Common::new(&params, Some(&run)),
-            omega,
-            xi_p,
-            periods,
-            transient,
-            samples,
-        )
-        .map(|()| RunEnd::Done),
+        } => {
+            let speed = [
+                (SpeedUnit::Omega, omega),
+                (SpeedUnit::WormRpm, worm_rpm),
+                (SpeedUnit::MeshHz, mesh_hz),
+            ]
+            .into_iter()
+            .find_map(|(u, v)| v.map(|v| (u, v)));
+            simulate(
+                &Common::new(&params, Some(&run)),
+                speed,
+                xi_p,
+                periods,
+                transient,
+                samples,
+            )
+            .map(|()| RunEnd::Done)
+        }
         Command::Bifurcation {
             params,
             run,
             omega,
+            worm_rpm,
+            mesh_hz,
             xi_p,
             settle,
             both_directions,
@@ -930,7 +1032,14 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             compare_seed,
         } => bifurcation_cmd(
             &Common::new(&params, Some(&run)),
-            &omega,
+            [
+                (SpeedUnit::Omega, omega),
+                (SpeedUnit::WormRpm, worm_rpm),
+                (SpeedUnit::MeshHz, mesh_hz),
+            ]
+            .into_iter()
+            .find_map(|(u, v)| v.map(|v| (u, v)))
+            .expect("clap requires one"),
             xi_p,
             &settle,
             both_directions,
