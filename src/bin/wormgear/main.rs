@@ -422,7 +422,7 @@ fn simulate(
         Some((unit, v)) => unit.to_omega(&p, v),
         None => p.groups()?.omega,
     };
-    if !(omega > 0.0) {
+    if omega.is_nan() || omega <= 0.0 {
         return Err(usage(format!("the worm speed {} rad/s must be > 0", p.worm_speed)));
     }
     p.set_omega(omega)?;
