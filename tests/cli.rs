@@ -604,3 +604,101 @@ fn operating_points_and_sweeps_can_be_given_in_rpm_or_hz() {
         stderr(&o)
     );
 }
+
+/// Starts `wormgear args`, waits until `ready` holds (or 60 s), then sends it SIGINT with
+/// kill(1) (a real signal to a real child) and waits for it.
+fn interrupt(args: &[&str], ready: impl Fn() -> bool) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_wormgear"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let t0 = std::time::Instant::now();
+    while !ready() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success(), "kill -INT failed");
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn sigint_mid_sweep_keeps_the_complete_points_and_marks_the_run_interrupted() {
+    let dir = tmp("sigint");
+    let out = dir.to_str().unwrap();
+    // Long enough that it is still running when interrupted (2 x 400 points of 2000
+    // periods each); interrupted a second after it started, when some points are done.
+    let started = std::cell::Cell::new(None);
+    let o = interrupt(
+        &[
+            "bifurcation",
+            "--omega",
+            "0.3:2.4:400",
+            "--both-directions",
+            "--settling",
+            "fixed",
+            "--transient",
+            "1600",
+            "--record",
+            "400",
+            "--out",
+            out,
+        ],
+        || match started.get() {
+            None => {
+                if dir.join("run.toml").exists() {
+                    started.set(Some(std::time::Instant::now()));
+                }
+                false
+            }
+            Some(t) => t.elapsed().as_millis() > 1000,
+        },
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted: the complete part"), "{}", stderr(&o));
+    let run = run_toml(&dir);
+    assert_eq!(run["run"]["status"].as_str(), Some("interrupted"));
+    let (h, rows) = csv(&dir.join("summary.csv"));
+    assert_eq!(h, SUMMARY_HEADER);
+    assert!(
+        !rows.is_empty() && rows.len() < 800,
+        "the sweep was stopped part-way ({} rows)",
+        rows.len()
+    );
+    // What is written is complete: every row is a finished point with its status.
+    assert!(
+        rows.iter()
+            .all(|r| ["ok", "unsettled"].contains(&r[3].as_str()) || r[3].starts_with("failed"))
+    );
+}
+
+#[test]
+fn sigint_mid_simulate_writes_the_recorded_part() {
+    let dir = tmp("sigint-sim");
+    let out = dir.to_str().unwrap();
+    let o = interrupt(
+        &[
+            "simulate",
+            "--omega",
+            "1.2",
+            "--transient",
+            "100",
+            "--periods",
+            "200000",
+            "--samples",
+            "8",
+            "--out",
+            out,
+        ],
+        || std::fs::metadata(dir.join("timeseries.csv")).is_ok_and(|m| m.len() > 0),
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert_eq!(run_toml(&dir)["run"]["status"].as_str(), Some("interrupted"));
+    let (_, rows) = csv(&dir.join("timeseries.csv"));
+    assert!(!rows.is_empty() && rows.len() < 200_000 * 8, "{} rows", rows.len());
+    assert!(rows.iter().all(|r| r.len() == 30), "no torn row");
+}

@@ -18,6 +18,7 @@ use crate::error::{Error, Result};
 use crate::params::Params;
 use crate::study::settle::{PointOptions, PointResult, Status, run_point};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Sweep direction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -125,9 +126,25 @@ pub fn continuation(
     opts: &PointOptions,
     progress: &(dyn Fn(&SweepPoint) + Sync),
 ) -> Vec<SweepPoint> {
+    continuation_until(params, branch, omegas, opts, progress, &AtomicBool::new(false))
+}
+
+/// [`continuation`] that stops before the next point once `stop` is set (the points in
+/// flight finish; the result holds the points that ran, in sweep order).
+pub fn continuation_until(
+    params: &Params,
+    branch: Branch,
+    omegas: &[f64],
+    opts: &PointOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+    stop: &AtomicBool,
+) -> Vec<SweepPoint> {
     let mut out = Vec::with_capacity(omegas.len());
     let mut state = None;
     for &omega in omegas {
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
         let start = if state.is_some() {
             Start::Continued
         } else {
@@ -167,6 +184,19 @@ pub fn sweep(
     opts: &SweepOptions,
     progress: &(dyn Fn(&SweepPoint) + Sync),
 ) -> Result<Vec<SweepPoint>> {
+    sweep_until(params, grid, branches, opts, progress, &AtomicBool::new(false))
+}
+
+/// [`sweep`] that stops every continuation before its next point once `stop` is set: the
+/// result holds the points that ran (each branch a prefix of its sweep order).
+pub fn sweep_until(
+    params: &Params,
+    grid: &[f64],
+    branches: &[Branch],
+    opts: &SweepOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+    stop: &AtomicBool,
+) -> Result<Vec<SweepPoint>> {
     opts.point.validate()?;
     params.validate()?;
     if grid.is_empty() || grid.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
@@ -199,7 +229,7 @@ pub fn sweep(
     }
     let results: Vec<Vec<SweepPoint>> = tasks
         .par_iter()
-        .map(|(branch, omegas)| continuation(params, *branch, omegas, &opts.point, progress))
+        .map(|(branch, omegas)| continuation_until(params, *branch, omegas, &opts.point, progress, stop))
         .collect();
     let mut ordered = Vec::with_capacity(grid.len() * branches.len());
     for &b in branches {

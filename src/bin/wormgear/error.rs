@@ -20,6 +20,9 @@ pub enum CliError {
     },
     #[error("plot {}: {reason}", path.display())]
     Plot { path: PathBuf, reason: String },
+    /// SIGINT: what was complete is written, and run.toml says `interrupted`.
+    #[error("interrupted: the complete part ({done}) is in {}, marked `status = \"interrupted\"` in its run.toml", dir.display())]
+    Interrupted { dir: PathBuf, done: String },
 }
 
 pub fn usage(message: impl Into<String>) -> CliError {

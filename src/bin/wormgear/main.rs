@@ -361,6 +361,32 @@ fn contact_label(c: Contact) -> &'static str {
     }
 }
 
+/// Most samples of one `simulate` (16 bytes each for the plots: 320 MB).
+const MAX_SAMPLES: u64 = 20_000_000;
+/// Most points of one sweep grid.
+const MAX_GRID_POINTS: usize = 1_000_000;
+
+/// Set by SIGINT: the commands stop between points (or blocks of periods), write what is
+/// complete, mark run.toml `interrupted` and exit with status 130.
+static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+fn interrupted() -> bool {
+    STOP.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The first SIGINT asks to stop; a second one quits at once.
+fn install_interrupt_handler() {
+    let _ = ctrlc::set_handler(|| {
+        if STOP.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            eprintln!("\nwormgear: interrupted again: quitting without writing");
+            std::process::exit(130);
+        }
+        eprintln!(
+            "\nwormgear: interrupt: finishing the points in flight, then writing what is complete (Ctrl-C again to quit at once)"
+        );
+    });
+}
+
 /// The units an operating point or a sweep can be given in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum SpeedUnit {
@@ -413,6 +439,12 @@ fn simulate(
     if periods == 0 || samples == 0 {
         return Err(usage("--periods and --samples must be >= 1"));
     }
+    let total = u64::from(periods) * u64::from(samples) + 1;
+    if total > MAX_SAMPLES {
+        return Err(usage(format!(
+            "--periods {periods} x --samples {samples} = {total} samples: beyond {MAX_SAMPLES}, what the plots can hold in memory (timeseries.csv streams, the phase portrait does not); lower --samples or --periods"
+        )));
+    }
     let mut p = load_params(c)?;
     if let Some(x) = xi_p {
         p.set("mesh_damping_ratio", x)?;
@@ -457,11 +489,20 @@ fn simulate(
     let period = sim.forcing_period();
     let t0 = transient as f64 * period;
     let started = Instant::now();
-    sim.advance_to(t0)?;
+    let n = periods as usize;
+    let m = samples as usize;
+    // Progress in forcing periods, transient and record; SIGINT stops between blocks.
+    let pb = progress(u64::from(transient) + n as u64, "forcing periods");
+    let block = (u64::from(transient) + n as u64).div_ceil(100).max(1);
+    let mut done = 0u64;
+    while done < u64::from(transient) && !interrupted() {
+        let next = (done + block).min(u64::from(transient));
+        sim.advance_to(next as f64 * period)?;
+        pb.inc(next - done);
+        done = next;
+    }
     let transient_impacts = sim.impacts();
     sim.reset_impacts();
-    let m = samples as usize;
-    let n = periods as usize;
     let times: Vec<f64> = (0..=n * m).map(|i| t0 + i as f64 * period / m as f64).collect();
     let header = std::iter::once("tau".to_string())
         .chain(COORDINATES.iter().map(|n| n.to_string()))
@@ -469,16 +510,20 @@ fn simulate(
         .chain(["xn", "xn_dot", "P", "contact"].map(String::from))
         .chain(["t_s", "mesh_force_N", "dynamic_factor"].map(String::from))
         .chain(COORDINATES[..6].iter().map(|n| format!("support_force_{n}_N")));
-    let mut ts = Table::new(header);
+    // The series streams to its file: memory holds only what the plots need.
+    let ts_path = c.out.join("timeseries.csv");
+    let mut ts = csv::Writer::from_path(&ts_path).map_err(|e| usage(format!("{}: {e}", ts_path.display())))?;
+    ts.write_record(header)
+        .map_err(|e| usage(format!("{}: {e}", ts_path.display())))?;
+    let mut write_error: Option<csv::Error> = None;
     let mut orbit = Vec::with_capacity(times.len());
     let mut section = Vec::with_capacity(n + 1);
     let mut feats: Vec<[f64; FEATURES]> = Vec::new();
     let mut f_lo = [f64::INFINITY; FEATURES];
     let mut f_hi = [f64::NEG_INFINITY; FEATURES];
     let mut i = 0usize;
-    let end = *times.last().expect("non-empty");
     let static_force = g.mean_mesh_force() * g.force_scale;
-    sim.sample_with(&times, end, |tau, y| {
+    let mut on_sample = |tau: f64, y: &wormgear::State| {
         let o = model.outputs(tau, y);
         let outputs = [
             o.xn.to_string(),
@@ -489,12 +534,15 @@ fn simulate(
             o.mesh_force.to_string(),
             (o.mesh_force / static_force).to_string(),
         ];
-        ts.row(
-            std::iter::once(tau.to_string())
-                .chain((0..2 * DOF).map(|k| y[k].to_string()))
-                .chain(outputs)
-                .chain(o.support_forces.iter().map(|f| f.to_string())),
-        );
+        let row = std::iter::once(tau.to_string())
+            .chain((0..2 * DOF).map(|k| y[k].to_string()))
+            .chain(outputs)
+            .chain(o.support_forces.iter().map(|f| f.to_string()));
+        if let Err(e) = ts.write_record(row)
+            && write_error.is_none()
+        {
+            write_error = Some(e);
+        }
         orbit.push((o.xn, o.xn_dot));
         let f = features(&model, tau, y);
         for j in 0..FEATURES {
@@ -506,7 +554,36 @@ fn simulate(
             feats.push(f);
         }
         i += 1;
-    })?;
+    };
+    // The record in blocks of periods (each ends on a sample time).
+    let mut recorded = 0usize;
+    let mut next_sample = 0usize;
+    while recorded < n && !interrupted() && done >= u64::from(transient) {
+        let upto = (recorded + block as usize).min(n);
+        let last = upto * m;
+        let slice = &times[next_sample..=last];
+        sim.sample_with(slice, times[last], &mut on_sample)?;
+        pb.inc((upto - recorded) as u64);
+        recorded = upto;
+        next_sample = last + 1;
+    }
+    pb.finish_and_clear();
+    if let Some(e) = write_error {
+        return Err(usage(format!("{}: {e}", ts_path.display())));
+    }
+    ts.flush().map_err(io("write", &ts_path))?;
+    drop(ts);
+    if interrupted() {
+        record.write("interrupted")?;
+        return Err(CliError::Interrupted {
+            dir: c.out.clone(),
+            done: format!(
+                "{} of {} transient and {recorded} of {n} recorded periods",
+                done.min(u64::from(transient)),
+                transient
+            ),
+        });
+    }
     let elapsed = started.elapsed().as_secs_f64();
     let mut ev = Table::new(["tau", "surface", "direction", "kind"]);
     for e in sim.events() {
@@ -524,7 +601,7 @@ fn simulate(
     }
     out_dir(&c.out)?;
     let mut w = Written(Vec::new());
-    w.file(c.out.join("timeseries.csv"), &ts.text())?;
+    w.0.push(ts_path.clone());
     w.file(c.out.join("events.csv"), &ev.text())?;
     // The recurrence test of the sweeps (the same features and tolerance).
     let ranges: [f64; FEATURES] = std::array::from_fn(|j| f_hi[j] - f_lo[j]);
@@ -572,13 +649,15 @@ fn simulate(
     Ok(())
 }
 
-fn progress(total: u64) -> ProgressBar {
+fn progress(total: u64, what: &str) -> ProgressBar {
     let pb = ProgressBar::new(total);
     if std::io::stderr().is_terminal() {
         pb.set_draw_target(ProgressDrawTarget::stderr());
         pb.set_style(
-            ProgressStyle::with_template("{spinner} {elapsed_precise} {bar:30} {pos}/{len} omega points, {eta} left")
-                .expect("valid template"),
+            ProgressStyle::with_template(&format!(
+                "{{spinner}} {{elapsed_precise}} {{bar:30}} {{pos}}/{{len}} {what}, {{eta}} left"
+            ))
+            .expect("valid template"),
         );
     } else {
         pb.set_draw_target(ProgressDrawTarget::hidden());
@@ -794,6 +873,12 @@ fn bifurcation_cmd(
     compare_seed: bool,
 ) -> Result<RunEnd, CliError> {
     let (lo, hi, points) = params_cli::parse_range(unit.flag(), &range, true)?;
+    if points > MAX_GRID_POINTS {
+        return Err(usage(format!(
+            "{} `{range}`: {points} points is beyond {MAX_GRID_POINTS} per sweep (each point runs hundreds of forcing periods); split the range",
+            unit.flag()
+        )));
+    }
     let mut p = load_params(c)?;
     if let Some(x) = xi_p {
         p.set("mesh_damping_ratio", x)?;
@@ -824,12 +909,19 @@ fn bifurcation_cmd(
     } else {
         &[Branch::Up]
     };
-    let pb = progress((points * branches.len()) as u64);
+    let pb = progress((points * branches.len()) as u64, "omega points");
     let started = Instant::now();
-    let pts = bifurcation::sweep(&p, &grid, branches, &opts, &|pt| {
-        report_failure(pt, &pb);
-        pb.inc(1);
-    })?;
+    let pts = bifurcation::sweep_until(
+        &p,
+        &grid,
+        branches,
+        &opts,
+        &|pt| {
+            report_failure(pt, &pb);
+            pb.inc(1);
+        },
+        &STOP,
+    )?;
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     out_dir(&c.out)?;
@@ -850,6 +942,14 @@ fn bifurcation_cmd(
     let table = bifurcation_table(&pts, b, (min, max), seed, p.mesh_damping_ratio);
     w.file(c.out.join("bifurcations.txt"), &table)?;
     record.failures = failures(&pts);
+    if interrupted() {
+        record.write("interrupted")?;
+        w.report();
+        return Err(CliError::Interrupted {
+            dir: c.out.clone(),
+            done: format!("{} of {} points", pts.len(), points * branches.len()),
+        });
+    }
     record.write("complete")?;
     w.0.push(record.path().to_path_buf());
     w.report();
@@ -876,7 +976,7 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
         o
     })?;
     let grid = bifurcation::omega_grid(0.1, 2.5, points)?;
-    let pb = progress((points * 2 * study.len()) as u64);
+    let pb = progress((points * 2 * study.len()) as u64, "omega points");
     // Six independent continuations (3 damping values x 2 directions) run in parallel.
     let mut sequences = Vec::new();
     for xi in study {
@@ -894,10 +994,17 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
     let runs: Vec<Vec<SweepPoint>> = sequences
         .par_iter()
         .map(|(_, p, branch, omegas)| {
-            let mut pts = bifurcation::continuation(p, *branch, omegas, &opts.point, &|pt| {
-                report_failure(pt, &pb);
-                pb.inc(1);
-            });
+            let mut pts = bifurcation::continuation_until(
+                p,
+                *branch,
+                omegas,
+                &opts.point,
+                &|pt| {
+                    report_failure(pt, &pb);
+                    pb.inc(1);
+                },
+                &STOP,
+            );
             pts.sort_by(|a, b| a.omega().total_cmp(&b.omega()));
             pts
         })
@@ -965,6 +1072,14 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
     w.file(c.out.join("damping_summary.txt"), &text)?;
     w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels))?;
     record.failures = failures(&all);
+    if interrupted() {
+        record.write("interrupted")?;
+        w.report();
+        return Err(CliError::Interrupted {
+            dir: c.out.clone(),
+            done: format!("{} of {} points", all.len(), points * 2 * study.len()),
+        });
+    }
     record.write("complete")?;
     w.0.push(record.path().to_path_buf());
     w.report();
@@ -1079,11 +1194,16 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
+    install_interrupt_handler();
     match run(Cli::parse()) {
         Ok(RunEnd::Done) => ExitCode::SUCCESS,
         Ok(RunEnd::PointsFailed(n)) => {
             eprintln!("wormgear: {n} points failed (status `failed` in summary.csv); every other point is complete");
             ExitCode::from(3)
+        }
+        Err(e @ CliError::Interrupted { .. }) => {
+            eprintln!("wormgear: {e}");
+            ExitCode::from(130)
         }
         Err(e) => {
             eprintln!("wormgear: error: {e}");
