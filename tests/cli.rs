@@ -702,3 +702,48 @@ fn sigint_mid_simulate_writes_the_recorded_part() {
     assert!(!rows.is_empty() && rows.len() < 200_000 * 8, "{} rows", rows.len());
     assert!(rows.iter().all(|r| r.len() == 30), "no torn row");
 }
+
+#[test]
+fn the_damping_study_takes_its_values_and_range() {
+    let dir = tmp("damping-values");
+    let o = wormgear(&[
+        "damping-study",
+        "--values",
+        "0.2,0.5",
+        "--omega",
+        "0.6:0.9",
+        "--points",
+        "3",
+        "--transient",
+        "20",
+        "--record",
+        "6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = csv(&dir.join("damping_summary.csv"));
+    assert_eq!(
+        rows.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(),
+        vec!["0.2", "0.5"]
+    );
+    let (h, rows) = csv(&dir.join("xi_0.5").join("summary.csv"));
+    let at = h.split(',').position(|c| c == "omega").unwrap();
+    let omegas: Vec<f64> = rows.iter().map(|r| r[at].parse().unwrap()).collect();
+    assert!(
+        omegas.iter().all(|w| (0.6..=0.9).contains(w)) && omegas.len() == 6,
+        "{omegas:?}"
+    );
+    let run = run_toml(&dir);
+    assert_eq!(run["run"]["xi_p_values"].as_array().unwrap().len(), 2);
+    for bad in [["--values", "-1"], ["--omega", "0.9:0.6"]] {
+        let o = wormgear(&[
+            "damping-study",
+            bad[0],
+            bad[1],
+            "--out",
+            dir.join("bad").to_str().unwrap(),
+        ]);
+        assert!(!o.status.success() && stderr(&o).contains(bad[0]), "{}", stderr(&o));
+    }
+}

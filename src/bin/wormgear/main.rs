@@ -169,7 +169,9 @@ enum Command {
         #[arg(long)]
         compare_seed: bool,
     },
-    /// The seed's study: xi_p in {0.08, 1.0, 1.2} over omega in [0.1, 2.5].
+    /// The damping study: one two-way diagram per mesh damping ratio (the seed's: xi_p in
+    /// {0.08, 1.0, 1.2} over omega in [0.1, 2.5]).
+    #[command(allow_negative_numbers = true)]
     DampingStudy {
         #[command(flatten)]
         params: ParamArgs,
@@ -178,6 +180,12 @@ enum Command {
         /// Omega points per diagram.
         #[arg(long, default_value_t = 600)]
         points: usize,
+        /// The mesh damping ratios, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "0.08,1.0,1.2")]
+        values: Vec<f64>,
+        /// The omega range MIN:MAX of every diagram.
+        #[arg(long, default_value = "0.1:2.5")]
+        omega: String,
         #[command(flatten)]
         settle: SettleArgs,
     },
@@ -958,28 +966,47 @@ fn bifurcation_cmd(
     Ok(sweep_exit(&pts))
 }
 
-fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEnd, CliError> {
+fn damping_study(
+    c: &Common,
+    points: usize,
+    study: &[f64],
+    omega: &str,
+    settle: &SettleArgs,
+) -> Result<RunEnd, CliError> {
     let base = load_params(c)?;
-    let study = [0.08, 1.0, 1.2];
     let opts = sweep_options(c, settle, 1)?;
-    if points < 2 {
-        return Err(usage("--points must be >= 2"));
+    if !(2..=MAX_GRID_POINTS).contains(&points) {
+        return Err(usage(format!("--points {points} must be in [2, {MAX_GRID_POINTS}]")));
     }
+    if study.is_empty() || study.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+        return Err(usage("--values must be finite damping ratios >= 0, comma-separated"));
+    }
+    let (w_min, w_max) = omega
+        .split_once(':')
+        .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+        .filter(|(a, b)| a.is_finite() && b.is_finite() && *a > 0.0 && b > a)
+        .ok_or_else(|| usage(format!("--omega `{omega}`: expected MIN:MAX with 0 < MIN < MAX")))?;
     let mut record = RunRecord::start(&c.out, &base, {
         let mut o = vec![
             opt_str("run_command", "damping-study"),
             opt("points", points),
-            opt_str("xi_p_values", "0.08 1.0 1.2"),
-            opt_str("omega", "0.1:2.5"),
+            opt(
+                "xi_p_values",
+                format!(
+                    "[{}]",
+                    study.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+                ),
+            ),
+            opt_str("omega", omega),
         ];
         o.extend(run_options(&opts, &c.method, settle));
         o
     })?;
-    let grid = bifurcation::omega_grid(0.1, 2.5, points)?;
+    let grid = bifurcation::omega_grid(w_min, w_max, points)?;
     let pb = progress((points * 2 * study.len()) as u64, "omega points");
     // Six independent continuations (3 damping values x 2 directions) run in parallel.
     let mut sequences = Vec::new();
-    for xi in study {
+    for &xi in study {
         let mut p = base.clone();
         p.set("mesh_damping_ratio", xi)?;
         for branch in [Branch::Up, Branch::Down] {
@@ -1035,7 +1062,7 @@ fn damping_study(c: &Common, points: usize, settle: &SettleArgs) -> Result<RunEn
         let seed = c.preset.as_deref() == Some("seed");
         w.file(
             dir.join("bifurcations.txt"),
-            &bifurcation_table(&pts, b, (0.1, 2.5), seed, *xi),
+            &bifurcation_table(&pts, b, (w_min, w_max), seed, *xi),
         )?;
         let mut intervals = bifurcation::chaotic_intervals(&pts, Branch::Up);
         intervals.extend(bifurcation::chaotic_intervals(&pts, Branch::Down));
@@ -1165,8 +1192,10 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             params,
             run,
             points,
+            values,
+            omega,
             settle,
-        } => damping_study(&Common::new(&params, Some(&run)), points, &settle),
+        } => damping_study(&Common::new(&params, Some(&run)), points, &values, &omega, &settle),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "wormgear", &mut std::io::stdout());
