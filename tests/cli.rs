@@ -747,3 +747,88 @@ fn the_damping_study_takes_its_values_and_range() {
         assert!(!o.status.success() && stderr(&o).contains(bad[0]), "{}", stderr(&o));
     }
 }
+
+#[test]
+fn any_parameter_can_be_swept_at_a_fixed_operating_point() {
+    // The stiffness fluctuation ka swept at omega = 1.2 both ways: the same files, the
+    // parameter as the first column and the fixed omega beside it.
+    let dir = tmp("param-sweep");
+    let o = wormgear(&[
+        "bifurcation",
+        "--sweep",
+        "mesh_stiffness_fluctuation=0:0.4:5",
+        "--omega",
+        "1.2",
+        "--both-directions",
+        "--transient",
+        "40",
+        "--record",
+        "16",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = csv(&dir.join("summary.csv"));
+    let cols: Vec<&str> = h.split(',').collect();
+    assert_eq!(cols[0], "mesh_stiffness_fluctuation");
+    assert_eq!(&cols[cols.len() - 3..], &["omega", "worm_rpm", "mesh_hz"]);
+    assert_eq!(rows.len(), 10, "5 values x 2 branches");
+    let values: Vec<f64> = rows
+        .iter()
+        .filter(|r| r[1] == "up")
+        .map(|r| r[0].parse().unwrap())
+        .collect();
+    assert_eq!(values, vec![0.0, 0.1, 0.2, 0.30000000000000004, 0.4]);
+    assert!(rows.iter().all(|r| r[cols.len() - 3] == "1.2"));
+    // Each point is the ω-sweep's point for that parameter value: the first, from the static
+    // equilibrium at ka = 0, is the same as an omega sweep's first point with ka = 0.
+    let single = tmp("param-sweep-ref");
+    let o2 = wormgear(&[
+        "bifurcation",
+        "--omega",
+        "1.2:1.3:3",
+        "--set",
+        "mesh_stiffness_fluctuation=0",
+        "--transient",
+        "40",
+        "--record",
+        "16",
+        "--out",
+        single.to_str().unwrap(),
+    ]);
+    assert!(o2.status.success(), "{}", stderr(&o2));
+    let (_, reference) = csv(&single.join("summary.csv"));
+    assert_eq!(
+        rows[0][2..13],
+        reference[0][2..13],
+        "the ka = 0 point equals the omega sweep's"
+    );
+    assert!(dir.join("bifurcation.png").exists() && dir.join("bifurcations.txt").exists());
+    let table = std::fs::read_to_string(dir.join("bifurcations.txt")).unwrap();
+    assert!(table.contains("mesh_stiffness_fluctuation"), "{table}");
+    // Refused before any work: an unknown name (with a suggestion), a value out of range.
+    let o = wormgear(&[
+        "bifurcation",
+        "--sweep",
+        "mesh_stifness_fluctuation=0:0.4:5",
+        "--omega",
+        "1.2",
+    ]);
+    assert!(
+        stderr(&o).contains("did you mean `mesh_stiffness_fluctuation`"),
+        "{}",
+        stderr(&o)
+    );
+    let o = wormgear(&[
+        "bifurcation",
+        "--sweep",
+        "mesh_stiffness_fluctuation=0:1.5:5",
+        "--omega",
+        "1.2",
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("mesh_stiffness_fluctuation"),
+        "{}",
+        stderr(&o)
+    );
+}

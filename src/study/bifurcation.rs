@@ -139,12 +139,56 @@ pub fn continuation_until(
     progress: &(dyn Fn(&SweepPoint) + Sync),
     stop: &AtomicBool,
 ) -> Vec<SweepPoint> {
-    let mut out = Vec::with_capacity(omegas.len());
+    continue_along(
+        omegas.iter().map(|&w| Ok((params.clone(), w))),
+        branch,
+        opts,
+        progress,
+        stop,
+    )
+}
+
+/// One continuation along `values` of the parameter `name` at the fixed mesh frequency
+/// `omega`: each point starts from the previous one's end state, as along ω. A value the
+/// parameter refuses is an error before anything runs. Stops as [`continuation_until`] does.
+#[allow(clippy::too_many_arguments)]
+pub fn parameter_continuation_until(
+    params: &Params,
+    name: &str,
+    omega: f64,
+    branch: Branch,
+    values: &[f64],
+    opts: &PointOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+    stop: &AtomicBool,
+) -> Result<Vec<SweepPoint>> {
+    let mut steps = Vec::with_capacity(values.len());
+    for &v in values {
+        let mut p = params.clone();
+        p.set(name, v)?;
+        p.validate()?;
+        steps.push((p, omega));
+    }
+    Ok(continue_along(steps.into_iter().map(Ok), branch, opts, progress, stop))
+}
+
+/// The continuation loop: runs `(parameters, ω)` in order, each from the previous end state.
+/// A failed point is kept (status failed) and the next one starts from the static
+/// equilibrium, with the transient bound doubled as for any start from equilibrium.
+fn continue_along(
+    steps: impl Iterator<Item = Result<(Params, f64)>>,
+    branch: Branch,
+    opts: &PointOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+    stop: &AtomicBool,
+) -> Vec<SweepPoint> {
+    let mut out = Vec::new();
     let mut state = None;
-    for &omega in omegas {
+    for step in steps {
         if stop.load(Ordering::Relaxed) {
             break;
         }
+        let Ok((params, omega)) = step else { break };
         let start = if state.is_some() {
             Start::Continued
         } else {
@@ -157,7 +201,7 @@ pub fn continuation_until(
             o.transient_converging_max = o.transient_converging_max.max(o.transient_max);
             o.chaotic_transient = o.chaotic_transient.saturating_mul(2);
         }
-        let result = match run_point(params, omega, state.as_ref(), &o) {
+        let result = match run_point(&params, omega, state.as_ref(), &o) {
             Ok(r) => {
                 state = Some(r.end_state);
                 r

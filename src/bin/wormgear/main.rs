@@ -136,7 +136,7 @@ enum Command {
         samples: u32,
     },
     /// Bifurcation diagram over omega (Poincaré section at the meshing period).
-    #[command(allow_negative_numbers = true, group(clap::ArgGroup::new("speed").required(true).multiple(false)))]
+    #[command(allow_negative_numbers = true, group(clap::ArgGroup::new("speed").multiple(false)))]
     Bifurcation {
         #[command(flatten)]
         params: ParamArgs,
@@ -151,6 +151,11 @@ enum Command {
         /// The sweep in mesh frequency z1 * speed [Hz]: MIN:MAX:POINTS.
         #[arg(long, allow_hyphen_values = true, group = "speed")]
         mesh_hz: Option<String>,
+        /// Sweep a parameter instead, at a fixed operating point: NAME=MIN:MAX:POINTS, e.g.
+        /// backlash=5e-5:2e-4:200. Then --omega, --worm-rpm or --mesh-hz is one value (none:
+        /// the parameters' worm_speed).
+        #[arg(long, value_name = "NAME=MIN:MAX:POINTS", allow_hyphen_values = true)]
+        sweep: Option<String>,
         /// Mesh damping ratio (shorthand for --set mesh_damping_ratio=V).
         #[arg(long)]
         xi_p: Option<f64>,
@@ -699,44 +704,93 @@ fn report_failure(p: &SweepPoint, pb: &ProgressBar) {
     }
 }
 
+/// What a sweep's points are laid out along.
+#[derive(Clone, Copy)]
+enum Abscissa<'a> {
+    Omega,
+    /// A parameter at the fixed ω: the points' `omega()` holds the parameter's value (the
+    /// projection `parameter_sweep_cmd` makes for the tables, detection and plots).
+    Parameter {
+        name: &'a str,
+        omega: f64,
+    },
+}
+
+impl Abscissa<'_> {
+    fn name(&self) -> &str {
+        match self {
+            Abscissa::Omega => "omega",
+            Abscissa::Parameter { name, .. } => name,
+        }
+    }
+}
+
 /// points.csv and summary.csv. Columns without a unit suffix are dimensionless (ω, and xn in
-/// units of b_c); `worm_rpm` and `mesh_hz` give ω in engineers' units.
-fn sweep_csvs(p: &Params, points: &[SweepPoint]) -> (String, String) {
-    let mut pts = Table::new(["omega", "branch", "xn", "xn_dot", "worm_rpm", "mesh_hz"]);
-    let mut sum = Table::new([
-        "omega",
-        "branch",
-        "start",
-        "status",
-        "motion",
-        "period",
-        "impacts_per_period",
-        "xn_min",
-        "xn_max",
-        "lyapunov",
-        "lyapunov_err",
-        "transient_periods",
-        "record_periods",
-        "worm_rpm",
-        "mesh_hz",
-    ]);
+/// units of b_c); `worm_rpm` and `mesh_hz` give ω in engineers' units. A parameter sweep has
+/// the parameter (SI, by name) first and the fixed ω as an `omega` column before them.
+fn sweep_csvs(p: &Params, points: &[SweepPoint], x: Abscissa) -> (String, String) {
+    let fixed = |mut cols: Vec<&'static str>| {
+        if let Abscissa::Parameter { .. } = x {
+            cols.insert(cols.len() - 2, "omega");
+        }
+        cols
+    };
+    let mut pts = Table::new(
+        std::iter::once(x.name().to_string()).chain(
+            fixed(vec!["branch", "xn", "xn_dot", "worm_rpm", "mesh_hz"])
+                .into_iter()
+                .map(String::from),
+        ),
+    );
+    let mut sum = Table::new(
+        std::iter::once(x.name().to_string()).chain(
+            fixed(vec![
+                "branch",
+                "start",
+                "status",
+                "motion",
+                "period",
+                "impacts_per_period",
+                "xn_min",
+                "xn_max",
+                "lyapunov",
+                "lyapunov_err",
+                "transient_periods",
+                "record_periods",
+                "worm_rpm",
+                "mesh_hz",
+            ])
+            .into_iter()
+            .map(String::from),
+        ),
+    );
     let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
     for q in points {
-        let (rpm, hz) = engineering_units(p, q.omega());
+        let omega = match x {
+            Abscissa::Omega => q.omega(),
+            Abscissa::Parameter { omega, .. } => omega,
+        };
+        let (rpm, hz) = engineering_units(p, omega);
+        let units = |mut v: Vec<String>| {
+            if let Abscissa::Parameter { .. } = x {
+                v.push(omega.to_string());
+            }
+            v.push(rpm.to_string());
+            v.push(hz.to_string());
+            v
+        };
         for s in &q.result.section {
-            pts.row([
+            pts.row(units(vec![
                 q.omega().to_string(),
                 q.branch.name().to_string(),
                 s[0].to_string(),
                 s[1].to_string(),
-                rpm.to_string(),
-                hz.to_string(),
-            ]);
+            ]));
         }
         let p = q;
         let r = &p.result;
         let (lyap, lyap_err) = r.lyapunov.map(|l| (num(l.mean), num(l.half_width))).unwrap_or_default();
-        sum.row([
+        sum.row(units(vec![
             r.omega.to_string(),
             p.branch.name().to_string(),
             p.start.name().to_string(),
@@ -750,9 +804,7 @@ fn sweep_csvs(p: &Params, points: &[SweepPoint]) -> (String, String) {
             lyap_err,
             r.transient_periods.to_string(),
             r.record_periods.to_string(),
-            rpm.to_string(),
-            hz.to_string(),
-        ]);
+        ]));
     }
     (pts.text(), sum.text())
 }
@@ -798,21 +850,55 @@ fn tally(points: &[SweepPoint]) -> (usize, usize, usize) {
 }
 
 fn bifurcation_table(points: &[SweepPoint], b: f64, range: (f64, f64), compare_seed: bool, xi_p: f64) -> String {
-    let found = bifurcation::detect(points, b, 0.05 * b.max(1e-3));
+    bifurcation_table_along(points, b, range, compare_seed, xi_p, "omega")
+}
+
+/// The table along any abscissa (`along` names it; the points' `omega()` holds it).
+fn bifurcation_table_along(
+    points: &[SweepPoint],
+    b: f64,
+    range: (f64, f64),
+    compare_seed: bool,
+    xi_p: f64,
+    along: &str,
+) -> String {
+    let mut found = bifurcation::detect(points, b, 0.05 * b.max(1e-3));
+    // Along a parameter that sets the backlash b itself, grazing (xn_min reaching b) would
+    // be judged against one b: it is left out, and said so.
+    let b_swept = ["backlash", "characteristic_length"].contains(&along);
+    if b_swept {
+        found.retain(|f| f.kind != bifurcation::Kind::Grazing);
+    }
+    // ω reads well to 4 decimals; a parameter in SI units may be 1e-4 or 1e9.
+    let fmt = |v: f64| {
+        if along == "omega" {
+            format!("{v:.4}")
+        } else {
+            format!("{v:.4e}")
+        }
+    };
     let mark = |f: &bifurcation::Bifurcation| if f.coarse { " (coarse)" } else { "" };
     let mut t = String::from("Detected bifurcations (location ± the spacing of the classified points around it):\n");
-    let _ = writeln!(t, "  {:<24} {:>9} {:>8} {:>6}  detail", "kind", "omega", "±", "branch");
+    let (wx, wr) = if along == "omega" { (9, 8) } else { (10, 10) };
+    let _ = writeln!(
+        t,
+        "  {:<24} {:>wx$} {:>wr$} {:>6}  detail",
+        "kind", along, "±", "branch"
+    );
     for f in &found {
         let _ = writeln!(
             t,
-            "  {:<24} {:>9.4} {:>8.4} {:>6}  {}{}",
+            "  {:<24} {:>wx$} {:>wr$} {:>6}  {}{}",
             f.kind.name(),
-            f.omega,
-            f.resolution,
+            fmt(f.omega),
+            fmt(f.resolution),
             f.branch.name(),
             f.detail,
             mark(f)
         );
+    }
+    if b_swept {
+        t.push_str("  (grazing is not detected along a parameter that changes the backlash b)\n");
     }
     if found.is_empty() {
         t.push_str("  (none)\n");
@@ -934,7 +1020,7 @@ fn bifurcation_cmd(
     let elapsed = started.elapsed().as_secs_f64();
     out_dir(&c.out)?;
     let mut w = Written(Vec::new());
-    let (points_csv, summary_csv) = sweep_csvs(&p, &pts);
+    let (points_csv, summary_csv) = sweep_csvs(&p, &pts, Abscissa::Omega);
     w.file(c.out.join("points.csv"), &points_csv)?;
     w.file(c.out.join("summary.csv"), &summary_csv)?;
     let b = p.groups()?.b;
@@ -964,6 +1050,157 @@ fn bifurcation_cmd(
     print!("{table}");
     println!("{} omega points in {elapsed:.4} s", pts.len());
     Ok(sweep_exit(&pts))
+}
+
+/// `bifurcation --sweep NAME=MIN:MAX:POINTS`: a parameter swept at a fixed operating point,
+/// with the same classification, both directions and the same files as an ω sweep.
+fn parameter_sweep_cmd(
+    c: &Common,
+    spec: &str,
+    speed: Option<(SpeedUnit, String)>,
+    xi_p: Option<f64>,
+    settle: &SettleArgs,
+    both: bool,
+) -> Result<RunEnd, CliError> {
+    let (name, range) = spec
+        .split_once('=')
+        .ok_or_else(|| usage(format!("--sweep `{spec}`: expected NAME=MIN:MAX:POINTS")))?;
+    let name = name.trim();
+    let pspec = Params::spec(name).map_err(|_| {
+        let hint = params_cli::did_you_mean(name)
+            .map(|n| format!(" (did you mean `{n}`?)"))
+            .unwrap_or_default();
+        usage(format!("--sweep: unknown parameter `{name}`{hint}"))
+    })?;
+    if name == "worm_speed" {
+        return Err(usage(
+            "--sweep worm_speed: sweep the speed with --worm-rpm MIN:MAX:POINTS (or --omega) instead",
+        ));
+    }
+    let (lo, hi, points) = params_cli::parse_range("--sweep", range, false)?;
+    if points > MAX_GRID_POINTS {
+        return Err(usage(format!(
+            "--sweep: {points} points is beyond {MAX_GRID_POINTS} per sweep"
+        )));
+    }
+    let mut p = load_params(c)?;
+    if let Some(x) = xi_p {
+        p.set("mesh_damping_ratio", x)?;
+    }
+    let omega = match &speed {
+        Some((unit, v)) => {
+            let v: f64 = v
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| usage(format!("{} `{v}`: with --sweep it is one value > 0", unit.flag())))?;
+            unit.to_omega(&p, v)
+        }
+        None => p.groups()?.omega,
+    };
+    // Both ends must make a valid model before anything runs.
+    for v in [lo, hi] {
+        let mut q = p.clone();
+        q.set(name, v).map_err(|e| usage(format!("--sweep {name}: {e}")))?;
+        q.validate().map_err(|e| usage(format!("--sweep {name} = {v}: {e}")))?;
+    }
+    let values: Vec<f64> = (0..points)
+        .map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64)
+        .collect();
+    let opts = sweep_options(c, settle, 1)?;
+    let (rpm, hz) = engineering_units(&p, omega);
+    eprintln!("operating point: omega = {omega:.6}, worm speed {rpm:.1} rpm, mesh frequency {hz:.1} Hz");
+    let mut record = RunRecord::start(&c.out, &p, {
+        let mut o = vec![
+            opt_str("run_command", "bifurcation --sweep"),
+            opt_str("sweep", spec),
+            opt("omega", omega),
+            opt("both_directions", both),
+        ];
+        o.extend(run_options(&opts, &c.method, settle));
+        o
+    })?;
+    let branches: &[Branch] = if both {
+        &[Branch::Up, Branch::Down]
+    } else {
+        &[Branch::Up]
+    };
+    let pb = progress((points * branches.len()) as u64, &format!("{name} points"));
+    let started = Instant::now();
+    let runs: Vec<wormgear::Result<Vec<(f64, SweepPoint)>>> = branches
+        .par_iter()
+        .map(|&branch| {
+            let mut vals = values.clone();
+            if branch == Branch::Down {
+                vals.reverse();
+            }
+            let pts = bifurcation::parameter_continuation_until(
+                &p,
+                name,
+                omega,
+                branch,
+                &vals,
+                &opts.point,
+                &|pt| {
+                    report_failure(pt, &pb);
+                    pb.inc(1);
+                },
+                &STOP,
+            )?;
+            Ok(vals.into_iter().zip(pts).collect())
+        })
+        .collect();
+    pb.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let mut pairs: Vec<(f64, SweepPoint)> = Vec::new();
+    for r in runs {
+        let mut branch = r?;
+        branch.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pairs.extend(branch);
+    }
+    // The points with the parameter's value as their abscissa (in the place of ω), for the
+    // tables, the detection and the plots, which lay points out along it.
+    let view: Vec<SweepPoint> = pairs
+        .iter()
+        .map(|(v, q)| {
+            let mut q = q.clone();
+            q.result.omega = *v;
+            q
+        })
+        .collect();
+    let mut w = Written(Vec::new());
+    let (points_csv, summary_csv) = sweep_csvs(&p, &view, Abscissa::Parameter { name, omega });
+    w.file(c.out.join("points.csv"), &points_csv)?;
+    w.file(c.out.join("summary.csv"), &summary_csv)?;
+    let b = p.groups()?.b;
+    let title = format!(
+        "Bifurcation diagram over {name} [{}], omega = {omega:.4}, {}",
+        pspec.unit,
+        changed_parameters(&p)
+    );
+    let x_desc = format!("{name} [{}] ({})", pspec.unit, pspec.symbol);
+    w.plot(c.out.join("bifurcation.png"), |path| {
+        plot::bifurcation_along(path, &view, &title, &[], &x_desc)
+    })?;
+    let table = bifurcation_table_along(&view, b, (lo, hi), false, p.mesh_damping_ratio, name);
+    w.file(c.out.join("bifurcations.txt"), &table)?;
+    let real: Vec<SweepPoint> = pairs.into_iter().map(|(_, q)| q).collect();
+    record.failures = failures(&real);
+    if interrupted() {
+        record.write("interrupted")?;
+        w.report();
+        return Err(CliError::Interrupted {
+            dir: c.out.clone(),
+            done: format!("{} of {} points", view.len(), points * branches.len()),
+        });
+    }
+    record.write("complete")?;
+    w.0.push(record.path().to_path_buf());
+    w.report();
+    print!("{table}");
+    println!("{} {name} points in {elapsed:.4} s", view.len());
+    Ok(sweep_exit(&view))
 }
 
 fn damping_study(
@@ -1055,7 +1292,7 @@ fn damping_study(
         let p = &sequences[2 * i].1;
         let dir = c.out.join(format!("xi_{xi}"));
         out_dir(&dir)?;
-        let (points_csv, summary_csv) = sweep_csvs(p, &pts);
+        let (points_csv, summary_csv) = sweep_csvs(p, &pts, Abscissa::Omega);
         w.file(dir.join("points.csv"), &points_csv)?;
         w.file(dir.join("summary.csv"), &summary_csv)?;
         let b = p.groups()?.b;
@@ -1167,27 +1404,31 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             omega,
             worm_rpm,
             mesh_hz,
+            sweep,
             xi_p,
             settle,
             both_directions,
             chunks,
             compare_seed,
-        } => bifurcation_cmd(
-            &Common::new(&params, Some(&run)),
-            [
+        } => {
+            let speed = [
                 (SpeedUnit::Omega, omega),
                 (SpeedUnit::WormRpm, worm_rpm),
                 (SpeedUnit::MeshHz, mesh_hz),
             ]
             .into_iter()
-            .find_map(|(u, v)| v.map(|v| (u, v)))
-            .expect("clap requires one"),
-            xi_p,
-            &settle,
-            both_directions,
-            chunks,
-            compare_seed,
-        ),
+            .find_map(|(u, v)| v.map(|v| (u, v)));
+            let c = Common::new(&params, Some(&run));
+            if let Some(spec) = sweep {
+                return parameter_sweep_cmd(&c, &spec, speed, xi_p, &settle, both_directions);
+            }
+            let Some(speed) = speed else {
+                return Err(usage(
+                    "give the sweep: --omega, --worm-rpm or --mesh-hz MIN:MAX:POINTS, or --sweep NAME=MIN:MAX:POINTS",
+                ));
+            };
+            bifurcation_cmd(&c, speed, xi_p, &settle, both_directions, chunks, compare_seed)
+        }
         Command::DampingStudy {
             params,
             run,

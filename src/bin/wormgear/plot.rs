@@ -163,6 +163,7 @@ fn bifurcation_panel(
     title: &str,
     markers: &[(Kind, f64)],
     (y0, y1): (f64, f64),
+    x_desc: &str,
 ) -> Result<(), String> {
     let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
     let mut chart = ChartBuilder::on(area)
@@ -175,7 +176,7 @@ fn bifurcation_panel(
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc("omega (mesh frequency / omega_n)")
+        .x_desc(x_desc)
         .y_desc("xn at the section")
         .label_style(("sans-serif", 15))
         .draw()
@@ -273,11 +274,24 @@ fn section_range(points: &[SweepPoint]) -> (f64, f64) {
     bounds(points.iter().flat_map(|p| p.result.section.iter().map(|s| s[0])))
 }
 
+const OMEGA_AXIS: &str = "omega (mesh frequency / omega_n)";
+
 pub fn bifurcation(path: &Path, points: &[SweepPoint], title: &str, markers: &[(Kind, f64)]) -> Result<(), String> {
+    bifurcation_along(path, points, title, markers, OMEGA_AXIS)
+}
+
+/// A bifurcation diagram along any abscissa (the points' `omega()`), labelled `x_desc`.
+pub fn bifurcation_along(
+    path: &Path,
+    points: &[SweepPoint],
+    title: &str,
+    markers: &[(Kind, f64)],
+    x_desc: &str,
+) -> Result<(), String> {
     init_font()?;
     let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    bifurcation_panel(&root, points, title, markers, section_range(points))?;
+    bifurcation_panel(&root, points, title, markers, section_range(points), x_desc)?;
     root.present().map_err(err)
 }
 
@@ -290,7 +304,7 @@ pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)]) -> Result<(), 
     let all: Vec<SweepPoint> = panels.iter().flat_map(|(_, p)| p.iter().cloned()).collect();
     let range = section_range(&all);
     for (area, (title, pts)) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
-        bifurcation_panel(area, pts, title, &[], range)?;
+        bifurcation_panel(area, pts, title, &[], range, OMEGA_AXIS)?;
     }
     root.present().map_err(err)
 }
