@@ -624,6 +624,10 @@ impl Groups {
         for (name, v) in [
             ("the static mesh deflection fg / a1 (units of b_c)", self.fg / self.a1),
             ("the load's mesh deflection fe / a3 (units of b_c)", self.fe / self.a3),
+            (
+                "the fluctuating load's mesh deflection fe (1 + |eps_e|) / a3 (units of b_c)",
+                self.fe * (1.0 + self.eps_e.abs()) / self.a3,
+            ),
         ] {
             if v.abs() > MAX_SCALE || v.is_nan() {
                 return bad(

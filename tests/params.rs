@@ -250,3 +250,20 @@ fn readme_parameter_table_matches_the_code() {
         "README's parameter table is stale: run `cargo run --example param_table`"
     );
 }
+
+#[test]
+fn a_load_fluctuation_beyond_any_torque_range_is_refused() {
+    // Found by the fuzzer: eps_e = 1e308 was accepted, and after the divergence it made the
+    // output power overflow. The fluctuating load is bounded as the load itself is.
+    let p = Params {
+        load_torque_fluctuation: 1e308,
+        ..Params::default()
+    };
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("eps_e"), "{e}");
+    let q = Params {
+        load_torque_fluctuation: 0.5,
+        ..Params::default()
+    };
+    assert!(q.validate().is_ok(), "a real fluctuation is fine");
+}

@@ -44,6 +44,8 @@ def test_1_a_status_a_getter_cannot_provide_is_discard_and_leaves_the_instance_h
     ("characteristic_length", 1e308), ("input_torque", 1e308), ("load_torque", 1e308),
     ("mesh_damping_ratio", 1e308), ("support_damping_ratio", 1e308), ("wheel_mass", 4.9e-324),
     ("worm_speed", 1e15), ("wheel_inertia", 1e-12),
+    # Found by the fuzzer (seed 20261214): the output power overflowed after the divergence.
+    ("load_torque_fluctuation", 1e308),
 ])
 def test_2_3_values_that_break_the_model_are_refused_where_they_are_set(binary, name, value):
     """Each value is valid alone; the model they make is not (non-finite groups, NaN outputs,
