@@ -832,3 +832,65 @@ fn any_parameter_can_be_swept_at_a_fixed_operating_point() {
         stderr(&o)
     );
 }
+
+#[test]
+fn figures_come_as_png_and_svg_with_the_diagram_panels_and_a_truthful_legend() {
+    let dir = tmp("figures");
+    let markers = dir.join("markers.csv");
+    std::fs::write(&markers, "label,omega\nmy reference,0.65\n").unwrap();
+    let o = wormgear(&[
+        "bifurcation",
+        "--omega",
+        "0.5:0.8:4",
+        "--transient",
+        "30",
+        "--record",
+        "8",
+        "--markers",
+        markers.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(&std::fs::read(dir.join("bifurcation.png")).unwrap()[1..4], b"PNG");
+    let svg = std::fs::read_to_string(dir.join("bifurcation.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+    for text in [
+        "largest Lyapunov exp.",
+        "impacts / period",
+        "xn = +b (contact)",
+        "up xn min/max",
+        "my reference 0.65",
+    ] {
+        assert!(svg.contains(text), "the diagram lacks `{text}`");
+    }
+    // The legend names only the regimes present: the low-speed points are period-1 or 2.
+    let (h, rows) = csv(&dir.join("summary.csv"));
+    let motion = h.split(',').position(|c| c == "motion").unwrap();
+    for (label, motion_name) in [("chaotic", "chaotic"), ("quasi-periodic", "quasi-periodic")] {
+        let present = rows.iter().any(|r| r[motion] == motion_name);
+        assert_eq!(svg.contains(&format!(">\n{label}\n<")), present, "{label}");
+    }
+    assert!(!svg.contains(">\n-0\n<") && !svg.contains(">\n-0.0\n<"), "a -0 tick");
+    let sim = tmp("figures-sim");
+    let o = wormgear(&[
+        "simulate",
+        "--omega",
+        "1.2",
+        "--transient",
+        "20",
+        "--periods",
+        "4",
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["phase", "poincare", "time"] {
+        assert!(
+            std::fs::read_to_string(sim.join(format!("{f}.svg")))
+                .unwrap()
+                .starts_with("<svg"),
+            "{f}"
+        );
+    }
+}

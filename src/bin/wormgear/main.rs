@@ -173,6 +173,10 @@ enum Command {
         /// --preset seed).
         #[arg(long)]
         compare_seed: bool,
+        /// Reference values to mark on the diagram: a CSV file of `label,omega` lines (a
+        /// header line is allowed), drawn as dashed lines with their labels.
+        #[arg(long, value_name = "FILE")]
+        markers: Option<PathBuf>,
     },
     /// The damping study: one two-way diagram per mesh damping ratio (the seed's: xi_p in
     /// {0.08, 1.0, 1.2} over omega in [0.1, 2.5]).
@@ -307,11 +311,13 @@ impl Written {
         self.0.push(path);
         Ok(())
     }
+    /// A figure: `draw` writes `path` (PNG) and its SVG sibling.
     fn plot(&mut self, path: PathBuf, draw: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), CliError> {
         draw(&path).map_err(|reason| CliError::Plot {
             path: path.clone(),
             reason,
         })?;
+        self.0.push(plot::svg_path(&path));
         self.0.push(path);
         Ok(())
     }
@@ -704,6 +710,34 @@ fn report_failure(p: &SweepPoint, pb: &ProgressBar) {
     }
 }
 
+/// Reference markers from a CSV file of `label,omega` lines.
+fn read_markers(path: &Path) -> Result<Vec<(String, f64)>, CliError> {
+    let text = std::fs::read_to_string(path).map_err(io("read", path))?;
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let Some((label, value)) = line.rsplit_once(',') else {
+            return Err(usage(format!("{}:{}: expected `label,omega`", path.display(), k + 1)));
+        };
+        match value.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => out.push((label.trim().to_string(), v)),
+            _ if k == 0 => {} // a header line
+            _ => {
+                return Err(usage(format!(
+                    "{}:{}: `{}` is not a number",
+                    path.display(),
+                    k + 1,
+                    value.trim()
+                )));
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// What a sweep's points are laid out along.
 #[derive(Clone, Copy)]
 enum Abscissa<'a> {
@@ -965,6 +999,7 @@ fn bifurcation_cmd(
     both: bool,
     chunks: usize,
     compare_seed: bool,
+    marks: Vec<(String, f64)>,
 ) -> Result<RunEnd, CliError> {
     let (lo, hi, points) = params_cli::parse_range(unit.flag(), &range, true)?;
     if points > MAX_GRID_POINTS {
@@ -1029,9 +1064,20 @@ fn bifurcation_cmd(
         "Bifurcation diagram, {}, omega in [{min}, {max}]",
         changed_parameters(&p)
     );
-    let markers: &[(bifurcation::Kind, f64)] = if seed { SEED_BIFURCATIONS } else { &[] };
+    let mut reference = if seed {
+        plot::seed_markers(SEED_BIFURCATIONS)
+    } else {
+        Vec::new()
+    };
+    reference.extend(marks);
+    let diagram = plot::Diagram {
+        title: &title,
+        markers: &reference,
+        b,
+        x_desc: plot::OMEGA_AXIS,
+    };
     w.plot(c.out.join("bifurcation.png"), |path| {
-        plot::bifurcation(path, &pts, &title, markers)
+        plot::bifurcation(path, &pts, &diagram)
     })?;
     let table = bifurcation_table(&pts, b, (min, max), seed, p.mesh_damping_ratio);
     w.file(c.out.join("bifurcations.txt"), &table)?;
@@ -1180,8 +1226,20 @@ fn parameter_sweep_cmd(
         changed_parameters(&p)
     );
     let x_desc = format!("{name} [{}] ({})", pspec.unit, pspec.symbol);
+    // Along a parameter that sets b, there is no one contact line to draw.
+    let b_line = if ["backlash", "characteristic_length"].contains(&name) {
+        f64::NAN
+    } else {
+        b
+    };
+    let diagram = plot::Diagram {
+        title: &title,
+        markers: &[],
+        b: b_line,
+        x_desc: &x_desc,
+    };
     w.plot(c.out.join("bifurcation.png"), |path| {
-        plot::bifurcation_along(path, &view, &title, &[], &x_desc)
+        plot::bifurcation(path, &view, &diagram)
     })?;
     let table = bifurcation_table_along(&view, b, (lo, hi), false, p.mesh_damping_ratio, name);
     w.file(c.out.join("bifurcations.txt"), &table)?;
@@ -1329,12 +1387,13 @@ fn damping_study(
             },
             if grazing.is_empty() { "none".into() } else { grazing }
         );
-        panels.push((format!("xi_p = {xi}; {}", changed_parameters(p)), pts.clone()));
+        panels.push((format!("xi_p = {xi}; {}", changed_parameters(&base)), pts.clone()));
         all.extend(pts);
     }
     w.file(c.out.join("damping_summary.csv"), &summary.text())?;
     w.file(c.out.join("damping_summary.txt"), &text)?;
-    w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels))?;
+    let b = base.groups()?.b;
+    w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels, b))?;
     record.failures = failures(&all);
     if interrupted() {
         record.write("interrupted")?;
@@ -1410,6 +1469,7 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             both_directions,
             chunks,
             compare_seed,
+            markers,
         } => {
             let speed = [
                 (SpeedUnit::Omega, omega),
@@ -1427,7 +1487,11 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
                     "give the sweep: --omega, --worm-rpm or --mesh-hz MIN:MAX:POINTS, or --sweep NAME=MIN:MAX:POINTS",
                 ));
             };
-            bifurcation_cmd(&c, speed, xi_p, &settle, both_directions, chunks, compare_seed)
+            let marks = match &markers {
+                Some(file) => read_markers(file)?,
+                None => Vec::new(),
+            };
+            bifurcation_cmd(&c, speed, xi_p, &settle, both_directions, chunks, compare_seed, marks)
         }
         Command::DampingStudy {
             params,

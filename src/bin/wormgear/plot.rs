@@ -1,11 +1,12 @@
-//! PNG figures with plotters (bitmap backend, pure-Rust text rendering). Text is set in
-//! DejaVu Sans, embedded in the binary (the `dejavu` crate), so the plots need no system
-//! font; `WORMGEAR_FONT` (a .ttf file) replaces it.
+//! Figures with plotters, each written twice: PNG (bitmap backend, pure-Rust text) and SVG
+//! (vector, for papers) from one generic drawing function. Text is set in DejaVu Sans,
+//! embedded in the binary (the `dejavu` crate), so the plots need no system font;
+//! `WORMGEAR_FONT` (a .ttf file) replaces it.
 
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use wormgear::analysis::Motion;
 use wormgear::bifurcation::{Branch, Kind, SweepPoint};
@@ -32,6 +33,33 @@ fn err<E: std::fmt::Display>(e: E) -> String {
     format!("plot: {e}")
 }
 
+/// The SVG sibling of a PNG path.
+pub fn svg_path(png: &Path) -> PathBuf {
+    png.with_extension("svg")
+}
+
+/// Draws a figure as `path` (PNG) and its SVG sibling: `$body` runs once per backend with
+/// `$root` bound to the drawing area.
+macro_rules! png_and_svg {
+    ($path:expr, $size:expr, |$root:ident| $body:expr) => {{
+        init_font()?;
+        {
+            let $root = BitMapBackend::new($path, $size).into_drawing_area();
+            $root.fill(&WHITE).map_err(err)?;
+            $body?;
+            $root.present().map_err(err)?;
+        }
+        {
+            let svg = svg_path($path);
+            let $root = SVGBackend::new(&svg, $size).into_drawing_area();
+            $root.fill(&WHITE).map_err(err)?;
+            $body?;
+            $root.present().map_err(err)?;
+        }
+        Ok(())
+    }};
+}
+
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
@@ -43,19 +71,38 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+/// A tick label: as few digits as the axis needs, and never "-0".
+fn tick(v: &f64) -> String {
+    // A tick the axis placed at zero but computed as ±1e-17 is zero.
+    if v.abs() < 1e-13 {
+        return "0".into();
+    }
+    let s = if v.abs() >= 1e4 || v.abs() < 1e-3 {
+        format!("{v:.2e}")
+    } else {
+        let t = format!("{v:.3}");
+        let t = t.trim_end_matches('0').trim_end_matches('.').to_string();
+        if t.is_empty() { "0".into() } else { t }
+    };
+    if s == "-0" || s.chars().all(|c| c == '-' || c == '0' || c == '.') && s.starts_with('-') {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A line chart with a caption, axis labels and a light mesh, on the whole of `root`.
-fn line_chart<'a, 'b>(
-    root: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+fn line_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
     title: &str,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
     (x_desc, y_desc): (&str, &str),
-) -> Result<Chart<'a, 'b>, String> {
-    root.fill(&WHITE).map_err(err)?;
+) -> Result<Chart<'a, DB>, String> {
     let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 24))
+        .caption(title, ("sans-serif", 22))
         .margin(20)
         .x_label_area_size(50)
         .y_label_area_size(70)
@@ -65,30 +112,44 @@ fn line_chart<'a, 'b>(
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 16))
         .draw()
         .map_err(err)?;
     Ok(chart)
 }
 
-/// The legend box of every figure.
-fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, font: u32) -> Result<(), String> {
+/// The legend box, at `position` (the figures leave that corner free of data).
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    font: u32,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
     chart
         .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
+        .position(position)
+        .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .label_font(("sans-serif", font))
         .draw()
         .map_err(err)
 }
 
-/// The phase portrait (xn, xn'), with optional Poincaré section points on top.
-pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, title: &str) -> Result<(), String> {
-    init_font()?;
-    let root = BitMapBackend::new(path, (1000, 760)).into_drawing_area();
+/// A y range with a free band at the top for the legend, so it covers no data.
+fn with_legend_band((y0, y1): (f64, f64), share: f64) -> (f64, f64) {
+    (y0, y1 + (y1 - y0) * share)
+}
+
+fn draw_phase<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    orbit: &[(f64, f64)],
+    section: Option<&[(f64, f64)]>,
+    title: &str,
+) -> Result<(), String> {
     let xr = bounds(orbit.iter().map(|p| p.0));
-    let yr = bounds(orbit.iter().map(|p| p.1));
-    let mut chart = line_chart(&root, title, xr, yr, ("xn (mesh deflection / b_c)", "dxn/dtau"))?;
+    let yr = with_legend_band(bounds(orbit.iter().map(|p| p.1)), 0.22);
+    let mut chart = line_chart(root, title, xr, yr, ("xn (mesh deflection / b_c)", "dxn/dtau"))?;
     let line_color = if section.is_some() {
         RGBColor(170, 190, 230)
     } else {
@@ -106,31 +167,44 @@ pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, 
             .label(format!("Poincare section ({} points)", pts.len()))
             .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
     }
-    legend(&mut chart, 16)?;
-    root.present().map_err(err)
+    legend(&mut chart, 16, SeriesLabelPosition::UpperRight)
 }
 
-/// xn over time with the backlash limits ±b.
-pub fn time(path: &Path, series: &[(f64, f64)], b: f64, title: &str) -> Result<(), String> {
-    init_font()?;
-    let root = BitMapBackend::new(path, (1200, 600)).into_drawing_area();
+/// The phase portrait (xn, xn'), with optional Poincaré section points on top.
+pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, title: &str) -> Result<(), String> {
+    png_and_svg!(path, (1000, 760), |root| draw_phase(&root, orbit, section, title))
+}
+
+fn draw_time<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    series: &[(f64, f64)],
+    b: f64,
+    title: &str,
+) -> Result<(), String> {
     let (x0, x1) = bounds(series.iter().map(|p| p.0));
-    let yr = bounds(series.iter().map(|p| p.1).chain([b * 1.1, -b * 1.1]));
-    let mut chart = line_chart(&root, title, (x0, x1), yr, ("tau = omega_n t", "xn"))?;
-    for (level, label) in [(b, "+b (drive-side contact)"), (-b, "-b (back-side contact)")] {
+    let yr = with_legend_band(bounds(series.iter().map(|p| p.1).chain([b * 1.1, -b * 1.1])), 0.25);
+    let mut chart = line_chart(root, title, (x0, x1), yr, ("tau = omega_n t", "xn"))?;
+    for (level, label, color) in [
+        (b, "+b (drive-side contact)", RED),
+        (-b, "-b (back-side contact)", RGBColor(200, 120, 0)),
+    ] {
         chart
-            .draw_series(LineSeries::new([(x0, level), (x1, level)], RED.stroke_width(2)))
+            .draw_series(LineSeries::new([(x0, level), (x1, level)], color.stroke_width(2)))
             .map_err(err)?
             .label(label)
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
     }
     chart
         .draw_series(LineSeries::new(series.iter().copied(), BLUE.stroke_width(2)))
         .map_err(err)?
         .label("xn")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    legend(&mut chart, 16)?;
-    root.present().map_err(err)
+    legend(&mut chart, 16, SeriesLabelPosition::UpperRight)
+}
+
+/// xn over time with the backlash limits ±b.
+pub fn time(path: &Path, series: &[(f64, f64)], b: f64, title: &str) -> Result<(), String> {
+    png_and_svg!(path, (1200, 600), |root| draw_time(&root, series, b, title))
 }
 
 fn region_color(m: Motion) -> Option<RGBColor> {
@@ -147,6 +221,7 @@ fn region_color(m: Motion) -> Option<RGBColor> {
 /// The legend label of a region colour.
 fn region_label(m: Motion) -> &'static str {
     match m {
+        Motion::Periodic(1) => "period-1",
         Motion::Periodic(2) => "period-2",
         Motion::Periodic(_) => "period-n > 2",
         Motion::QuasiPeriodic => "quasi-periodic",
@@ -155,38 +230,24 @@ fn region_label(m: Motion) -> &'static str {
     }
 }
 
-/// One bifurcation diagram in `area`: section xn against ω, up and down branches in two
-/// colours, background coloured by the classification of the up branch (down if alone).
-fn bifurcation_panel(
-    area: &DrawingArea<BitMapBackend, Shift>,
-    points: &[SweepPoint],
-    title: &str,
-    markers: &[(Kind, f64)],
-    (y0, y1): (f64, f64),
-    x_desc: &str,
-) -> Result<(), String> {
-    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(x_desc)
-        .y_desc("xn at the section")
-        .label_style(("sans-serif", 15))
-        .draw()
-        .map_err(err)?;
-    let base = if points.iter().any(|p| p.branch == Branch::Up) {
+const UP: RGBColor = RGBColor(20, 60, 200);
+const DOWN: RGBColor = RGBColor(220, 60, 20);
+
+/// The branch drawn as the background's classification: up, or down when alone.
+fn base_branch(points: &[SweepPoint]) -> Branch {
+    if points.iter().any(|p| p.branch == Branch::Up) {
         Branch::Up
     } else {
         Branch::Down
-    };
-    let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
+    }
+}
+
+/// The background bands of the classification along the abscissa.
+fn draw_regions<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    bp: &[&SweepPoint],
+    (y0, y1): (f64, f64),
+) -> Result<(), String> {
     for (i, p) in bp.iter().enumerate() {
         if let Some(c) = region_color(p.motion()) {
             let lo = if i > 0 {
@@ -204,33 +265,104 @@ fn bifurcation_panel(
                 .map_err(err)?;
         }
     }
-    for (branch, color) in [
-        (Branch::Up, RGBColor(20, 60, 200)),
-        (Branch::Down, RGBColor(220, 60, 20)),
-    ] {
-        let pts: Vec<(f64, f64)> = points
+    Ok(())
+}
+
+/// Options of a bifurcation diagram.
+pub struct Diagram<'a> {
+    pub title: &'a str,
+    /// Reference values drawn as dashed vertical lines (the seed's, or a file's).
+    pub markers: &'a [(String, f64)],
+    /// The dimensionless backlash: the xn = +b contact line.
+    pub b: f64,
+    pub x_desc: &'a str,
+}
+
+pub const OMEGA_AXIS: &str = "omega (mesh frequency / omega_n)";
+
+/// One bifurcation diagram in `area`: section xn against the abscissa, up branch as rings and
+/// down as dots, the xn min/max envelope of each, the contact line xn = +b, the background
+/// coloured by the classification, and a legend of exactly what is drawn.
+fn bifurcation_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    points: &[SweepPoint],
+    d: &Diagram,
+    (y0, y1): (f64, f64),
+    with_x_desc: bool,
+) -> Result<(), String> {
+    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+    let mut chart = ChartBuilder::on(area)
+        .caption(d.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(if with_x_desc { 45 } else { 25 })
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(if with_x_desc { d.x_desc } else { "" })
+        .y_desc("xn at the section")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    let base = base_branch(points);
+    let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
+    draw_regions(&mut chart, &bp, (y0, y1))?;
+    if (y0..=y1).contains(&d.b) {
+        let gray = RGBColor(90, 90, 90);
+        chart
+            .draw_series(LineSeries::new([(x0, d.b), (x1, d.b)], gray.stroke_width(1)))
+            .map_err(err)?
+            .label("xn = +b (contact)")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], gray));
+    }
+    for (branch, color) in [(Branch::Up, UP), (Branch::Down, DOWN)] {
+        let mine: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == branch).collect();
+        let pts: Vec<(f64, f64)> = mine
             .iter()
-            .filter(|p| p.branch == branch)
             .flat_map(|p| p.result.section.iter().map(move |s| (p.omega(), s[0])))
             .collect();
         if pts.is_empty() {
             continue;
         }
-        // Up: rings, down: dots, so that coinciding branches both stay visible.
-        let style = if branch == Branch::Up {
-            color.stroke_width(1)
+        // Up: rings, down: dots, so that coinciding branches both stay visible; the legend
+        // shows the marker that is drawn.
+        let name = format!("{} sweep", branch.name());
+        if branch == Branch::Up {
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.stroke_width(1))))
+                .map_err(err)?
+                .label(name)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.stroke_width(1)));
         } else {
-            color.filled()
-        };
-        let radius = if branch == Branch::Up { 3 } else { 1 };
-        chart
-            .draw_series(pts.iter().map(|p| Circle::new(*p, radius, style)))
-            .map_err(err)?
-            .label(format!("{} sweep", branch.name()))
-            .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, 1, color.filled())))
+                .map_err(err)?
+                .label(name)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 2, color.filled()));
+        }
+        // The envelope: min and max of xn over each point's record.
+        let ok: Vec<&&SweepPoint> = mine.iter().filter(|p| p.result.xn_min.is_finite()).collect();
+        let light = color.mix(0.45);
+        for (k, pick) in [(0, true), (1, false)] {
+            let line: Vec<(f64, f64)> = ok
+                .iter()
+                .map(|p| (p.omega(), if pick { p.result.xn_min } else { p.result.xn_max }))
+                .collect();
+            let s = chart
+                .draw_series(LineSeries::new(line, light.stroke_width(1)))
+                .map_err(err)?;
+            if k == 0 {
+                s.label(format!("{} xn min/max", branch.name()))
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], light));
+            }
+        }
     }
-    // Reference values (the seed's), as dashed vertical lines labelled at the top.
-    for (kind, w) in markers.iter().filter(|(_, w)| (x0..=x1).contains(w)) {
+    let visible: Vec<&(String, f64)> = d.markers.iter().filter(|(_, w)| (x0..=x1).contains(w)).collect();
+    for (label, w) in &visible {
         let dash = (0..40).map(|i| {
             let a = y0 + (y1 - y0) * i as f64 / 40.0;
             PathElement::new(vec![(*w, a), (*w, a + 0.5 * (y1 - y0) / 40.0)], BLACK.mix(0.7))
@@ -238,20 +370,20 @@ fn bifurcation_panel(
         chart.draw_series(dash).map_err(err)?;
         chart
             .draw_series([Text::new(
-                format!("{} {w}", kind.name()),
+                format!("{label} {w}"),
                 (*w + 0.004 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
                 ("sans-serif", 13).into_font().transform(FontTransform::Rotate90),
             )])
             .map_err(err)?;
     }
-    if !markers.is_empty() {
+    if !visible.is_empty() {
         chart
             .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
             .map_err(err)?
-            .label("seed's values")
+            .label("reference values")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.7)));
     }
-    // Only the regimes drawn get a legend entry.
+    // Only the regimes drawn get a legend entry (period-1 is the white background).
     let mut shown: Vec<&'static str> = Vec::new();
     for p in &bp {
         let m = p.motion();
@@ -266,45 +398,161 @@ fn bifurcation_panel(
                 .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], c.filled()));
         }
     }
-    legend(&mut chart, 14)
+    legend(&mut chart, 13, SeriesLabelPosition::UpperRight)
 }
 
-/// The range of the section's xn over `points`, padded.
-fn section_range(points: &[SweepPoint]) -> (f64, f64) {
-    bounds(points.iter().flat_map(|p| p.result.section.iter().map(|s| s[0])))
-}
-
-const OMEGA_AXIS: &str = "omega (mesh frequency / omega_n)";
-
-pub fn bifurcation(path: &Path, points: &[SweepPoint], title: &str, markers: &[(Kind, f64)]) -> Result<(), String> {
-    bifurcation_along(path, points, title, markers, OMEGA_AXIS)
-}
-
-/// A bifurcation diagram along any abscissa (the points' `omega()`), labelled `x_desc`.
-pub fn bifurcation_along(
-    path: &Path,
+/// A small panel under the diagram: one quantity per point of each branch.
+fn value_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     points: &[SweepPoint],
-    title: &str,
-    markers: &[(Kind, f64)],
-    x_desc: &str,
+    y_desc: &str,
+    value: impl Fn(&SweepPoint) -> Option<f64>,
+    x_desc: Option<&str>,
+    zero_line: bool,
 ) -> Result<(), String> {
-    init_font()?;
-    let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    bifurcation_panel(&root, points, title, markers, section_range(points), x_desc)?;
-    root.present().map_err(err)
+    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+    let vals: Vec<f64> = points.iter().filter_map(&value).collect();
+    let (y0, y1) = bounds(vals.iter().copied().chain(if zero_line { Some(0.0) } else { None }));
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(if x_desc.is_some() { 45 } else { 25 })
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_desc.unwrap_or(""))
+        .y_desc(y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .y_labels(4)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    let base = base_branch(points);
+    let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
+    draw_regions(&mut chart, &bp, (y0, y1))?;
+    if zero_line && y0 < 0.0 && y1 > 0.0 {
+        chart
+            .draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.5)))
+            .map_err(err)?;
+    }
+    for (branch, color) in [(Branch::Up, UP), (Branch::Down, DOWN)] {
+        let pts: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.branch == branch)
+            .filter_map(|p| value(p).map(|v| (p.omega(), v)))
+            .collect();
+        if branch == Branch::Up {
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.stroke_width(1))))
+                .map_err(err)?;
+        } else {
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, 2, color.filled())))
+                .map_err(err)?;
+        }
+    }
+    Ok(())
 }
 
-/// Several diagrams stacked in one figure.
-pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)]) -> Result<(), String> {
-    init_font()?;
-    let root = BitMapBackend::new(path, (1400, 600 * panels.len() as u32)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
+/// The range of the section's xn over `points`, with the contact line +b and a band at the
+/// top for the legend.
+fn section_range(points: &[SweepPoint], b: f64) -> (f64, f64) {
+    let (y0, y1) = bounds(
+        points
+            .iter()
+            .flat_map(|p| {
+                p.result
+                    .section
+                    .iter()
+                    .map(|s| s[0])
+                    .chain([p.result.xn_min, p.result.xn_max])
+            })
+            .chain([b]),
+    );
+    with_legend_band((y0, y1), 0.35)
+}
+
+fn draw_bifurcation<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    points: &[SweepPoint],
+    d: &Diagram,
+) -> Result<(), String> {
+    // The diagram on top; the largest Lyapunov exponent and the impacts per forcing period
+    // underneath on the same abscissa.
+    let (top, rest) = root.split_vertically(620);
+    let (lyap, impacts) = rest.split_vertically(190);
+    bifurcation_panel(&top, points, d, section_range(points, d.b), false)?;
+    value_panel(
+        &lyap,
+        points,
+        "largest Lyapunov exp.",
+        |p| p.result.lyapunov.map(|l| l.mean),
+        None,
+        true,
+    )?;
+    value_panel(
+        &impacts,
+        points,
+        "impacts / period",
+        |p| Some(p.result.impacts_per_period()).filter(|v| v.is_finite()),
+        Some(d.x_desc),
+        false,
+    )
+}
+
+/// The bifurcation figure (PNG and SVG).
+pub fn bifurcation(path: &Path, points: &[SweepPoint], d: &Diagram) -> Result<(), String> {
+    png_and_svg!(path, (1400, 1050), |root| draw_bifurcation(&root, points, d))
+}
+
+fn draw_stacked<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panels: &[(String, Vec<SweepPoint>)],
+    b: f64,
+) -> Result<(), String> {
     // One y range for every panel, so that the damping levels compare at a glance.
     let all: Vec<SweepPoint> = panels.iter().flat_map(|(_, p)| p.iter().cloned()).collect();
-    let range = section_range(&all);
-    for (area, (title, pts)) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
-        bifurcation_panel(area, pts, title, &[], range, OMEGA_AXIS)?;
+    let range = section_range(&all, b);
+    let n = panels.len();
+    for (k, (area, (title, pts))) in root.split_evenly((n, 1)).iter().zip(panels).enumerate() {
+        let d = Diagram {
+            title,
+            markers: &[],
+            b,
+            x_desc: OMEGA_AXIS,
+        };
+        bifurcation_panel(area, pts, &d, range, k + 1 == n)?;
     }
-    root.present().map_err(err)
+    Ok(())
+}
+
+/// Several diagrams stacked in one figure on one y range (PNG and SVG).
+pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)], b: f64) -> Result<(), String> {
+    png_and_svg!(path, (1400, 560 * panels.len() as u32), |root| draw_stacked(
+        &root, panels, b
+    ))
+}
+
+/// The seed's bifurcations as reference markers.
+pub fn seed_markers(seed: &[(Kind, f64)]) -> Vec<(String, f64)> {
+    seed.iter().map(|(k, w)| (k.name().to_string(), *w)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick;
+
+    #[test]
+    fn ticks_have_no_negative_zero_and_few_digits() {
+        assert_eq!(tick(&-5.55e-17), "0");
+        assert_eq!(tick(&-0.0), "0");
+        assert_eq!(tick(&0.25), "0.25");
+        assert_eq!(tick(&-0.1), "-0.1");
+        assert_eq!(tick(&1.0), "1");
+        assert_eq!(tick(&2e-4), "2.00e-4");
+        assert_eq!(tick(&-0.0004), "-4.00e-4");
+    }
 }

@@ -79,13 +79,32 @@ impl RunRecord {
     }
 }
 
+/// A value in six significant digits, without trailing zeros (616.666667, 5e-5, 2e9).
+pub fn short(v: f64) -> String {
+    let s = format!("{v:.5e}");
+    let (mantissa, exp) = s.split_once('e').expect("exponent form");
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    let exp: i32 = exp.parse().expect("an integer exponent");
+    if (-4..6).contains(&exp) {
+        let digits = (5 - exp).max(0) as usize;
+        let f = format!("{v:.digits$}");
+        if f.contains('.') {
+            f.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            f
+        }
+    } else {
+        format!("{mantissa}e{exp}")
+    }
+}
+
 /// The parameters that differ from the defaults, as `symbol = value` (for figure titles).
 pub fn changed_parameters(p: &Params) -> String {
     let d = Params::default();
     let mut v: Vec<String> = PARAMETERS
         .iter()
         .filter(|s| (s.get)(p).to_bits() != (s.get)(&d).to_bits() && s.name != "worm_speed")
-        .map(|s| format!("{} = {}", s.symbol, (s.get)(p)))
+        .map(|s| format!("{} = {}", s.symbol, short((s.get)(p))))
         .collect();
     if p.formulation != d.formulation {
         v.push(p.formulation.name().to_string());
@@ -117,5 +136,21 @@ mod tests {
         assert_eq!(changed_parameters(&p), "ka = 0.4");
         p.mesh_damping_ratio = 1.0;
         assert_eq!(changed_parameters(&p), "ka = 0.4, xi_p = 1");
+        p.load_torque = 1850.0 / 3.0;
+        assert!(
+            changed_parameters(&p).contains("Te = 616.667"),
+            "{}",
+            changed_parameters(&p)
+        );
+    }
+
+    #[test]
+    fn short_numbers() {
+        assert_eq!(short(616.6666666666666), "616.667");
+        assert_eq!(short(5e-5), "5e-5");
+        assert_eq!(short(2e9), "2e9");
+        assert_eq!(short(0.0029), "0.0029");
+        assert_eq!(short(50.0), "50");
+        assert_eq!(short(0.0), "0");
     }
 }
