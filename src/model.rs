@@ -178,9 +178,10 @@ pub struct WormGearModel {
     /// own vibratory angle counts), and the rotations have no dampers to ground.
     shaft: bool,
     kappa: f64,
-    /// (φ, cos φ, sin φ) of the last phase asked for. Dormand–Prince's last two stages and
-    /// the step-end event sample share one point, so this saves two of every nine phase
-    /// evaluations. It holds exactly what recomputation gives, so no result depends on it.
+    /// (key, cos φ, sin φ) of the last phase asked for (the key: τ, or φ in shaft-angle
+    /// mode). Dormand–Prince's last two stages and the step-end event sample share one point,
+    /// so this saves two of every nine phase evaluations. It holds exactly what recomputation
+    /// gives, so no result depends on it.
     phase_memo: Cell<(f64, f64, f64)>,
 }
 
@@ -293,16 +294,6 @@ impl WormGearModel {
         }
     }
 
-    /// dφ/dτ at y.
-    #[inline]
-    fn phase_rate(&self, y: &State) -> f64 {
-        if self.shaft {
-            self.nominal_omega + self.kappa * y[DOF + 6]
-        } else {
-            self.nominal_omega
-        }
-    }
-
     /// The mesh phase anchor (phase0, tau0, ω0): φ0(τ) = phase0 + ω0 (τ - tau0).
     pub fn phase_anchor(&self) -> (f64, f64, f64) {
         (self.phase0, self.tau0, self.nominal_omega)
@@ -334,13 +325,29 @@ impl WormGearModel {
 
     /// Mesh deflection xn and its τ-derivative; `cs` = (cos, sin) of the phase.
     #[inline]
-    fn mesh(&self, y: &State, (c, s): (f64, f64)) -> (f64, f64) {
+    fn mesh(&self, y: &State, cs: (f64, f64)) -> (f64, f64) {
+        if self.shaft {
+            self.mesh_k::<true>(y, cs)
+        } else {
+            self.mesh_k::<false>(y, cs)
+        }
+    }
+
+    /// [`mesh`](Self::mesh) for one excitation mode (`SHAFT`), resolved at compile time so
+    /// that the prescribed-frequency kernel carries no trace of the other mode.
+    #[inline(always)]
+    fn mesh_k<const SHAFT: bool>(&self, y: &State, (c, s): (f64, f64)) -> (f64, f64) {
         let gr = &self.groups;
         // cos(φ + ψ1) and sin(φ + ψ1) by the addition theorem: one sin_cos per evaluation.
         let cp = c * self.cos_psi1 - s * self.sin_psi1;
         let sp = s * self.cos_psi1 + c * self.sin_psi1;
         let mut xn = -gr.em * cp;
-        let mut xn_dot = gr.em * self.phase_rate(y) * sp;
+        let rate = if SHAFT {
+            self.nominal_omega + self.kappa * y[DOF + 6]
+        } else {
+            self.nominal_omega
+        };
+        let mut xn_dot = gr.em * rate * sp;
         for i in 0..DOF {
             xn += self.g[i] * y[i];
             xn_dot += self.g[i] * y[DOF + i];
@@ -363,13 +370,29 @@ impl WormGearModel {
 
     #[inline(always)]
     fn cos_sin(&self, tau: f64, y: &State) -> (f64, f64) {
-        let phase = self.mesh_phase(tau, y);
-        let (p, c, s) = self.phase_memo.get();
-        if p == phase {
+        if self.shaft {
+            self.cos_sin_k::<true>(tau, y)
+        } else {
+            self.cos_sin_k::<false>(tau, y)
+        }
+    }
+
+    #[inline(always)]
+    fn cos_sin_k<const SHAFT: bool>(&self, tau: f64, y: &State) -> (f64, f64) {
+        // The memo's key: τ with a prescribed frequency (the phase is a function of τ alone,
+        // and a hit then costs no phase evaluation), the phase itself with the shaft angle.
+        let key = if SHAFT {
+            self.phase(tau) + self.kappa * y[6]
+        } else {
+            tau
+        };
+        let (k, c, s) = self.phase_memo.get();
+        if k == key {
             return (c, s);
         }
+        let phase = if SHAFT { key } else { self.phase(tau) };
         let (s, c) = crate::trig::sin_cos(phase);
-        self.phase_memo.set((phase, c, s));
+        self.phase_memo.set((key, c, s));
         (c, s)
     }
 
@@ -563,18 +586,19 @@ impl WormGearModel {
     }
 }
 
-impl OdeSystem<STATE_DIM> for WormGearModel {
-    #[inline]
-    fn rhs(&self, tau: f64, y: &State, dy: &mut State) {
+impl WormGearModel {
+    /// The right-hand side for one excitation mode (`SHAFT`), resolved at compile time.
+    #[inline(always)]
+    fn rhs_k<const SHAFT: bool>(&self, tau: f64, y: &State, dy: &mut State) {
         let gr = &self.groups;
-        let cs = self.cos_sin(tau, y);
-        let (xn, xn_dot) = self.mesh(y, cs);
+        let cs = self.cos_sin_k::<SHAFT>(tau, y);
+        let (xn, xn_dot) = self.mesh_k::<SHAFT>(y, cs);
         let spring = self.stiffness_factor(cs) * dead_zone(xn, gr.b);
         for i in 0..DOF {
             dy[i] = y[DOF + i];
             dy[DOF + i] = -self.damping[i] * y[DOF + i] - self.coupling_k[i] * spring - self.coupling_c[i] * xn_dot;
         }
-        if self.shaft {
+        if SHAFT {
             let p = spring + self.mesh_damping * xn_dot;
             dy[DOF + 6] += gr.mu[6] * self.phase_reaction(cs, p, xn);
         }
@@ -583,6 +607,17 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
         }
         for r in 0..2 {
             dy[DOF + 6 + r] += self.force_const[r] + self.force_cos[r] * cs.0;
+        }
+    }
+}
+
+impl OdeSystem<STATE_DIM> for WormGearModel {
+    #[inline]
+    fn rhs(&self, tau: f64, y: &State, dy: &mut State) {
+        if self.shaft {
+            self.rhs_k::<true>(tau, y, dy)
+        } else {
+            self.rhs_k::<false>(tau, y, dy)
         }
     }
 
