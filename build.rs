@@ -23,8 +23,14 @@ fn git_commit() {
         "cargo:rustc-env=WORMGEAR_GIT_COMMIT={commit}{}",
         if dirty { "-modified" } else { "" }
     );
+    // Rebuilt when the commit changes (HEAD and the branch it names), not on every index
+    // refresh: "-modified" says the tree had uncommitted changes when this was built.
     println!("cargo:rerun-if-changed=.git/HEAD");
-    println!("cargo:rerun-if-changed=.git/index");
+    if let Ok(head) = std::fs::read_to_string(".git/HEAD")
+        && let Some(branch) = head.trim().strip_prefix("ref: ")
+    {
+        println!("cargo:rerun-if-changed=.git/{branch}");
+    }
 }
 
 fn main() {
