@@ -29,7 +29,13 @@ fn git_commit() {
     if let Ok(head) = std::fs::read_to_string(".git/HEAD")
         && let Some(branch) = head.trim().strip_prefix("ref: ")
     {
-        println!("cargo:rerun-if-changed=.git/{branch}");
+        // A packed ref has no file of its own (watching a missing file would rebuild always).
+        let loose = format!(".git/{branch}");
+        if std::path::Path::new(&loose).exists() {
+            println!("cargo:rerun-if-changed={loose}");
+        } else if std::path::Path::new(".git/packed-refs").exists() {
+            println!("cargo:rerun-if-changed=.git/packed-refs");
+        }
     }
 }
 
