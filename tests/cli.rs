@@ -894,3 +894,50 @@ fn figures_come_as_png_and_svg_with_the_diagram_panels_and_a_truthful_legend() {
         );
     }
 }
+
+#[test]
+fn section_only_records_one_row_per_period_and_nothing_else_grows() {
+    let dir = tmp("section-only");
+    let o = wormgear(&[
+        "simulate",
+        "--omega",
+        "0.95",
+        "--preset",
+        "seed",
+        "--periods",
+        "50",
+        "--section-only",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = csv(&dir.join("section.csv"));
+    assert!(h.starts_with("tau,x1"));
+    assert_eq!(rows.len(), 51, "one row per forcing period and the record's start");
+    // The rows are one forcing period apart: the section.
+    let tau: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    let period = std::f64::consts::TAU / 0.95;
+    assert!(tau.windows(2).all(|w| ((w[1] - w[0]) / period - 1.0).abs() < 1e-9));
+    for absent in ["timeseries.csv", "events.csv", "phase.png", "time.png"] {
+        assert!(!dir.join(absent).exists(), "{absent} written with --section-only");
+    }
+    assert!(dir.join("poincare.png").exists() && dir.join("poincare.svg").exists());
+    assert_eq!(run_toml(&dir)["run"]["section_only"].as_bool(), Some(true));
+    // The seed preset's omega = 0.95 is period 2 with the section alone too.
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("period-2"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    // Without it, a request whose series cannot fit is refused and --section-only offered.
+    let o = wormgear(&[
+        "simulate",
+        "--omega",
+        "1.2",
+        "--periods",
+        "2000000",
+        "--out",
+        dir.join("big").to_str().unwrap(),
+    ]);
+    assert!(stderr(&o).contains("--section-only"), "{}", stderr(&o));
+}

@@ -134,6 +134,10 @@ enum Command {
         /// Samples per forcing period in timeseries.csv.
         #[arg(long, default_value_t = 64)]
         samples: u32,
+        /// Record only the Poincaré section: section.csv, one row per forcing period, instead
+        /// of timeseries.csv (memory and disk stay bounded for any --periods); no events.csv.
+        #[arg(long)]
+        section_only: bool,
     },
     /// Bifurcation diagram over omega (Poincaré section at the meshing period).
     #[command(allow_negative_numbers = true, group(clap::ArgGroup::new("speed").multiple(false)))]
@@ -442,14 +446,51 @@ fn engineering_units(p: &Params, omega: f64) -> (f64, f64) {
     (mesh / p.worm_threads * 60.0 / TAU, mesh / TAU)
 }
 
-fn simulate(
-    c: &Common,
-    speed: Option<(SpeedUnit, f64)>,
-    xi_p: Option<f64>,
+/// What `simulate` records.
+struct Record {
     periods: u32,
     transient: u32,
     samples: u32,
-) -> Result<(), CliError> {
+    section_only: bool,
+}
+
+/// The last `cap` items pushed (what the plots show of a long run).
+struct Tail<T> {
+    items: std::collections::VecDeque<T>,
+    cap: usize,
+}
+
+impl<T> Tail<T> {
+    fn new(cap: usize) -> Self {
+        Tail {
+            items: std::collections::VecDeque::new(),
+            cap,
+        }
+    }
+    fn push(&mut self, v: T) {
+        if self.items.len() == self.cap {
+            self.items.pop_front();
+        }
+        self.items.push_back(v);
+    }
+}
+
+/// Periods of the record the plots and the period test keep (the steady state's tail).
+const PLOT_PERIODS: usize = 1000;
+/// Section points the Poincaré map keeps.
+const PLOT_SECTION: usize = 100_000;
+/// Contact events kept for events.csv (the impact counters count every one).
+const MAX_EVENTS: usize = 2_000_000;
+
+fn simulate(c: &Common, speed: Option<(SpeedUnit, f64)>, xi_p: Option<f64>, shape: Record) -> Result<(), CliError> {
+    let Record {
+        periods,
+        transient,
+        samples,
+        section_only,
+    } = shape;
+    // One sample per period at the section when only the section is recorded.
+    let samples = if section_only { 1 } else { samples };
     if let Some((unit, v)) = speed
         && !(v.is_finite() && v > 0.0)
     {
@@ -459,9 +500,9 @@ fn simulate(
         return Err(usage("--periods and --samples must be >= 1"));
     }
     let total = u64::from(periods) * u64::from(samples) + 1;
-    if total > MAX_SAMPLES {
+    if !section_only && total > MAX_SAMPLES {
         return Err(usage(format!(
-            "--periods {periods} x --samples {samples} = {total} samples: beyond {MAX_SAMPLES}, what the plots can hold in memory (timeseries.csv streams, the phase portrait does not); lower --samples or --periods"
+            "--periods {periods} x --samples {samples} = {total} samples: beyond {MAX_SAMPLES} rows of timeseries.csv (some 6 GB); lower --samples or --periods, or record the section only (--section-only)"
         )));
     }
     let mut p = load_params(c)?;
@@ -491,6 +532,7 @@ fn simulate(
             opt("periods", periods),
             opt("transient", transient),
             opt("samples", samples),
+            opt("section_only", section_only),
             opt("rtol", rtol),
             opt("atol", atol),
             opt_str("method", &c.method),
@@ -500,6 +542,8 @@ fn simulate(
         rtol,
         atol,
         method: c.method(),
+        record_events: !section_only,
+        max_logged_events: MAX_EVENTS,
         ..SimOptions::default()
     };
     let mut sim = Simulation::new(&p, &opts)?;
@@ -522,7 +566,7 @@ fn simulate(
     }
     let transient_impacts = sim.impacts();
     sim.reset_impacts();
-    let times: Vec<f64> = (0..=n * m).map(|i| t0 + i as f64 * period / m as f64).collect();
+    let time_at = |i: usize| t0 + i as f64 * period / m as f64;
     let header = std::iter::once("tau".to_string())
         .chain(COORDINATES.iter().map(|n| n.to_string()))
         .chain(COORDINATES.iter().map(|n| format!("{n}_dot")))
@@ -530,14 +574,14 @@ fn simulate(
         .chain(["t_s", "mesh_force_N", "dynamic_factor"].map(String::from))
         .chain(COORDINATES[..6].iter().map(|n| format!("support_force_{n}_N")));
     // The series streams to its file: memory holds only what the plots need.
-    let ts_path = c.out.join("timeseries.csv");
+    let ts_path = c.out.join(if section_only { "section.csv" } else { "timeseries.csv" });
     let mut ts = csv::Writer::from_path(&ts_path).map_err(|e| usage(format!("{}: {e}", ts_path.display())))?;
     ts.write_record(header)
         .map_err(|e| usage(format!("{}: {e}", ts_path.display())))?;
     let mut write_error: Option<csv::Error> = None;
-    let mut orbit = Vec::with_capacity(times.len());
-    let mut section = Vec::with_capacity(n + 1);
-    let mut feats: Vec<[f64; FEATURES]> = Vec::new();
+    let mut orbit: Tail<(f64, f64, f64)> = Tail::new(PLOT_PERIODS * m + 1);
+    let mut section: Tail<(f64, f64)> = Tail::new(PLOT_SECTION);
+    let mut feats: Tail<[f64; FEATURES]> = Tail::new(PLOT_PERIODS + 1);
     let mut f_lo = [f64::INFINITY; FEATURES];
     let mut f_hi = [f64::NEG_INFINITY; FEATURES];
     let mut i = 0usize;
@@ -562,7 +606,9 @@ fn simulate(
         {
             write_error = Some(e);
         }
-        orbit.push((o.xn, o.xn_dot));
+        if !section_only {
+            orbit.push((tau, o.xn, o.xn_dot));
+        }
         let f = features(&model, tau, y);
         for j in 0..FEATURES {
             f_lo[j] = f_lo[j].min(f[j]);
@@ -580,8 +626,8 @@ fn simulate(
     while recorded < n && !interrupted() && done >= u64::from(transient) {
         let upto = (recorded + block as usize).min(n);
         let last = upto * m;
-        let slice = &times[next_sample..=last];
-        sim.sample_with(slice, times[last], &mut on_sample)?;
+        let slice: Vec<f64> = (next_sample..=last).map(time_at).collect();
+        sim.sample_with(&slice, time_at(last), &mut on_sample)?;
         pb.inc((upto - recorded) as u64);
         recorded = upto;
         next_sample = last + 1;
@@ -605,7 +651,13 @@ fn simulate(
     }
     let elapsed = started.elapsed().as_secs_f64();
     let mut ev = Table::new(["tau", "surface", "direction", "kind"]);
-    for e in sim.events() {
+    let (events, dropped) = sim.take_events();
+    if dropped > 0 {
+        eprintln!(
+            "note: events.csv lists the first {MAX_EVENTS} contact events; {dropped} more were counted, not listed"
+        );
+    }
+    for e in &events {
         let kind = match e.impact() {
             Some(Contact::DriveSide) => "impact-drive",
             Some(Contact::BackSide) => "impact-back",
@@ -621,11 +673,17 @@ fn simulate(
     out_dir(&c.out)?;
     let mut w = Written(Vec::new());
     w.0.push(ts_path.clone());
-    w.file(c.out.join("events.csv"), &ev.text())?;
+    if !section_only {
+        w.file(c.out.join("events.csv"), &ev.text())?;
+    }
     // The recurrence test of the sweeps (the same features and tolerance).
     let ranges: [f64; FEATURES] = std::array::from_fn(|j| f_hi[j] - f_lo[j]);
     let po = PointOptions::default();
-    let per = detect_period(&feats[1..], po.max_period, po.period_tolerance, Some(&ranges));
+    // The period test over the record's tail (at most PLOT_PERIODS periods), skipping the
+    // record's first point (the transient's end) when the record is that short.
+    let feats: Vec<[f64; FEATURES]> = feats.items.into_iter().collect();
+    let skip = usize::from(n < PLOT_PERIODS + 1);
+    let per = detect_period(&feats[skip..], po.max_period, po.period_tolerance, Some(&ranges));
     let imp = sim.impacts();
     let label = if per > 0 {
         format!("period-{per}")
@@ -633,26 +691,35 @@ fn simulate(
         format!("no period up to {} over {n} periods", po.max_period)
     };
     let title = format!("omega = {omega}, {}: {label}", changed_parameters(&p));
-    w.plot(c.out.join("phase.png"), |path| {
-        plot::phase(path, &orbit, None, &format!("Phase portrait, {title}"))
-    })?;
+    let orbit: Vec<(f64, f64, f64)> = orbit.items.into_iter().collect();
+    let phase_orbit: Vec<(f64, f64)> = orbit.iter().map(|o| (o.1, o.2)).collect();
+    let section: Vec<(f64, f64)> = section.items.into_iter().collect();
+    let section_points = &section[usize::from(n < PLOT_SECTION)..];
+    if !section_only {
+        w.plot(c.out.join("phase.png"), |path| {
+            plot::phase(path, &phase_orbit, None, &format!("Phase portrait, {title}"))
+        })?;
+    }
     w.plot(c.out.join("poincare.png"), |path| {
-        plot::phase(path, &orbit, Some(&section[1..]), &format!("Poincare map, {title}"))
-    })?;
-    let last = (n.min(10) * m).min(orbit.len());
-    let tail: Vec<(f64, f64)> = times[times.len() - last..]
-        .iter()
-        .zip(&orbit[orbit.len() - last..])
-        .map(|(t, o)| (*t, o.0))
-        .collect();
-    w.plot(c.out.join("time.png"), |path| {
-        plot::time(
+        plot::phase(
             path,
-            &tail,
-            g.b,
-            &format!("xn over the last {} periods, {title}", n.min(10)),
+            &phase_orbit,
+            Some(section_points),
+            &format!("Poincare map, {title}"),
         )
     })?;
+    if !section_only {
+        let last = (n.min(10) * m).min(orbit.len());
+        let tail: Vec<(f64, f64)> = orbit[orbit.len() - last..].iter().map(|o| (o.0, o.1)).collect();
+        w.plot(c.out.join("time.png"), |path| {
+            plot::time(
+                path,
+                &tail,
+                g.b,
+                &format!("xn over the last {} periods, {title}", n.min(10)),
+            )
+        })?;
+    }
     record.write("complete")?;
     w.0.push(record.path().to_path_buf());
     w.report();
@@ -1439,6 +1506,7 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             periods,
             transient,
             samples,
+            section_only,
         } => {
             let speed = [
                 (SpeedUnit::Omega, omega),
@@ -1447,15 +1515,13 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             ]
             .into_iter()
             .find_map(|(u, v)| v.map(|v| (u, v)));
-            simulate(
-                &Common::new(&params, Some(&run)),
-                speed,
-                xi_p,
+            let shape = Record {
                 periods,
                 transient,
                 samples,
-            )
-            .map(|()| RunEnd::Done)
+                section_only,
+            };
+            simulate(&Common::new(&params, Some(&run)), speed, xi_p, shape).map(|()| RunEnd::Done)
         }
         Command::Bifurcation {
             params,

@@ -147,8 +147,9 @@ fn draw_phase<DB: DrawingBackend>(
     section: Option<&[(f64, f64)]>,
     title: &str,
 ) -> Result<(), String> {
-    let xr = bounds(orbit.iter().map(|p| p.0));
-    let yr = with_legend_band(bounds(orbit.iter().map(|p| p.1)), 0.22);
+    let all = || orbit.iter().chain(section.unwrap_or(&[]));
+    let xr = bounds(all().map(|p| p.0));
+    let yr = with_legend_band(bounds(all().map(|p| p.1)), 0.22);
     let mut chart = line_chart(root, title, xr, yr, ("xn (mesh deflection / b_c)", "dxn/dtau"))?;
     let line_color = if section.is_some() {
         RGBColor(170, 190, 230)
