@@ -941,3 +941,73 @@ fn section_only_records_one_row_per_period_and_nothing_else_grows() {
     ]);
     assert!(stderr(&o).contains("--section-only"), "{}", stderr(&o));
 }
+
+#[test]
+fn resume_continues_an_interrupted_sweep_to_the_files_of_an_uninterrupted_run() {
+    let args = [
+        "bifurcation",
+        "--omega",
+        "0.3:2.4:240",
+        "--both-directions",
+        "--settling",
+        "fixed",
+        "--transient",
+        "900",
+        "--record",
+        "200",
+    ];
+    let whole = tmp("resume-whole");
+    let o = wormgear(&[&args[..], &["--out", whole.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The same sweep, interrupted part-way by a real SIGINT, then resumed.
+    let part = tmp("resume-part");
+    let started = std::cell::Cell::new(None);
+    let o = interrupt(
+        &[&args[..], &["--out", part.to_str().unwrap()]].concat(),
+        || match started.get() {
+            None => {
+                if part.join("run.toml").exists() {
+                    started.set(Some(std::time::Instant::now()));
+                }
+                false
+            }
+            Some(t) => t.elapsed().as_millis() > 700,
+        },
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--resume"),
+        "the message says how to continue: {}",
+        stderr(&o)
+    );
+    assert!(part.join("resume.toml").exists());
+    let o = wormgear(&["bifurcation", "--resume", part.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "summary.csv",
+        "points.csv",
+        "bifurcations.txt",
+        "bifurcation.png",
+        "bifurcation.svg",
+    ] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(part.join(f)).unwrap(),
+            "{f} differs from the uninterrupted run's"
+        );
+    }
+    let run = run_toml(&part);
+    assert_eq!(run["run"]["status"].as_str(), Some("complete"));
+    assert_eq!(run["run"]["resumed"].as_bool(), Some(true));
+    assert!(
+        !part.join("resume.toml").exists(),
+        "a completed run keeps no resume state"
+    );
+    // A complete run has nothing to resume.
+    let o = wormgear(&["bifurcation", "--resume", part.to_str().unwrap()]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("not interrupted"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -15,6 +15,7 @@
 
 use crate::analysis::Motion;
 use crate::error::{Error, Result};
+use crate::model::State;
 use crate::params::Params;
 use crate::study::settle::{PointOptions, PointResult, Status, run_point};
 use rayon::prelude::*;
@@ -139,12 +140,29 @@ pub fn continuation_until(
     progress: &(dyn Fn(&SweepPoint) + Sync),
     stop: &AtomicBool,
 ) -> Vec<SweepPoint> {
+    continuation_resumed(params, branch, omegas, opts, progress, stop, None)
+}
+
+/// [`continuation_until`] whose first point starts from `initial` (the end state of the
+/// point before it, as a resumed sweep has it) instead of the static equilibrium: with the
+/// end state of an interrupted continuation's last point, the points that follow are those
+/// the uninterrupted continuation would have computed, bit for bit.
+pub fn continuation_resumed(
+    params: &Params,
+    branch: Branch,
+    omegas: &[f64],
+    opts: &PointOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+    stop: &AtomicBool,
+    initial: Option<State>,
+) -> Vec<SweepPoint> {
     continue_along(
         omegas.iter().map(|&w| Ok((params.clone(), w))),
         branch,
         opts,
         progress,
         stop,
+        initial,
     )
 }
 
@@ -169,7 +187,14 @@ pub fn parameter_continuation_until(
         p.validate()?;
         steps.push((p, omega));
     }
-    Ok(continue_along(steps.into_iter().map(Ok), branch, opts, progress, stop))
+    Ok(continue_along(
+        steps.into_iter().map(Ok),
+        branch,
+        opts,
+        progress,
+        stop,
+        None,
+    ))
 }
 
 /// The continuation loop: runs `(parameters, ω)` in order, each from the previous end state.
@@ -181,9 +206,10 @@ fn continue_along(
     opts: &PointOptions,
     progress: &(dyn Fn(&SweepPoint) + Sync),
     stop: &AtomicBool,
+    initial: Option<State>,
 ) -> Vec<SweepPoint> {
     let mut out = Vec::new();
-    let mut state = None;
+    let mut state = initial;
     for step in steps {
         if stop.load(Ordering::Relaxed) {
             break;

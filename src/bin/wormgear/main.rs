@@ -181,6 +181,10 @@ enum Command {
         /// header line is allowed), drawn as dashed lines with their labels.
         #[arg(long, value_name = "FILE")]
         markers: Option<PathBuf>,
+        /// Continue the interrupted omega sweep in DIR (its run.toml holds everything else):
+        /// the final files are those of an uninterrupted run.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["omega", "worm_rpm", "mesh_hz", "sweep"])]
+        resume: Option<PathBuf>,
     },
     /// The damping study: one two-way diagram per mesh damping ratio (the seed's: xi_p in
     /// {0.08, 1.0, 1.2} over omega in [0.1, 2.5]).
@@ -762,6 +766,14 @@ fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<Sweep
     Ok(opts)
 }
 
+/// The callback of a sweep: reports a failed point and advances the progress bar.
+fn counting(pb: &ProgressBar) -> impl Fn(&SweepPoint) + Sync + '_ {
+    move |pt| {
+        report_failure(pt, pb);
+        pb.inc(1);
+    }
+}
+
 /// Every failed point, with where its branch continues (printed to stderr as they happen).
 fn report_failure(p: &SweepPoint, pb: &ProgressBar) {
     if let Status::Failed(_) = p.result.status {
@@ -1066,8 +1078,12 @@ fn bifurcation_cmd(
     both: bool,
     chunks: usize,
     compare_seed: bool,
-    marks: Vec<(String, f64)>,
+    markers: Option<PathBuf>,
 ) -> Result<RunEnd, CliError> {
+    let marks = match &markers {
+        Some(file) => read_markers(file)?,
+        None => Vec::new(),
+    };
     let (lo, hi, points) = params_cli::parse_range(unit.flag(), &range, true)?;
     if points > MAX_GRID_POINTS {
         return Err(usage(format!(
@@ -1088,14 +1104,19 @@ fn bifurcation_cmd(
         );
     }
     let opts = sweep_options(c, settle, chunks)?;
+    let seed = compare_seed || c.preset.as_deref() == Some("seed");
     let mut record = RunRecord::start(&c.out, &p, {
         let mut o = vec![
             opt_str("run_command", "bifurcation"),
             opt_str(&unit.flag()[2..].replace('-', "_"), &range),
-            opt_str("omega_range", &format!("{min}:{max}:{points}")),
+            opt_str("omega_range", &format!("{min:?}:{max:?}:{points}")),
             opt("both_directions", both),
             opt("chunks", chunks),
+            opt("compare_seed", seed),
         ];
+        if let Some(m) = &markers {
+            o.push(opt_str("markers", &m.display().to_string()));
+        }
         o.extend(run_options(&opts, &c.method, settle));
         o
     })?;
@@ -1107,29 +1128,405 @@ fn bifurcation_cmd(
     };
     let pb = progress((points * branches.len()) as u64, "omega points");
     let started = Instant::now();
-    let pts = bifurcation::sweep_until(
-        &p,
-        &grid,
-        branches,
-        &opts,
-        &|pt| {
-            report_failure(pt, &pb);
-            pb.inc(1);
-        },
-        &STOP,
-    )?;
+    let pts = bifurcation::sweep_until(&p, &grid, branches, &opts, &counting(&pb), &STOP)?;
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
+    if interrupted() && chunks == 1 {
+        let states: Vec<(Branch, usize, Option<wormgear::State>)> = branches
+            .iter()
+            .map(|&b| {
+                let mine: Vec<&SweepPoint> = pts.iter().filter(|p| p.branch == b).collect();
+                (b, mine.len(), next_state(&mine, b))
+            })
+            .collect();
+        write_resume(&c.out, &states)?;
+    }
+    let failure_list = failures(&pts);
+    finish_sweep(
+        c,
+        &p,
+        &pts,
+        (min, max),
+        seed,
+        marks,
+        branches.len() * points,
+        &mut record,
+        elapsed,
+        failure_list,
+    )
+}
+
+/// The state the next point of a branch starts from: the end state of the point that ran
+/// last (each branch is a prefix of its sweep order), none after a failed point or none.
+fn next_state(mine: &[&SweepPoint], b: Branch) -> Option<wormgear::State> {
+    let last = match b {
+        Branch::Up => mine.iter().max_by(|x, y| x.omega().total_cmp(&y.omega())),
+        Branch::Down => mine.iter().min_by(|x, y| x.omega().total_cmp(&y.omega())),
+    };
+    last.filter(|p| !matches!(p.result.status, Status::Failed(_)))
+        .map(|p| p.result.end_state)
+}
+
+/// Where each branch of an interrupted sweep stopped: how many points it completed and the
+/// state its next point starts from, bit for bit (hexadecimal IEEE bits), so that
+/// `--resume` continues exactly as the uninterrupted run would.
+fn write_resume(out: &Path, branches: &[(Branch, usize, Option<wormgear::State>)]) -> Result<(), CliError> {
+    let mut s =
+        String::from("# Where the interrupted sweep stopped: `wormgear bifurcation --resume DIR` continues it.\n");
+    for (b, done, state) in branches {
+        let _ = writeln!(s, "\n[{}]\ndone = {done}", b.name());
+        if let Some(y) = state {
+            let bits: Vec<String> = y.iter().map(|v| format!("\"{:016x}\"", v.to_bits())).collect();
+            let _ = writeln!(s, "next_state = [{}]", bits.join(", "));
+        }
+    }
+    let path = out.join("resume.toml");
+    std::fs::write(&path, s).map_err(io("write", &path))
+}
+
+fn bad_resume(dir: &Path, why: impl std::fmt::Display) -> CliError {
+    usage(format!("--resume {}: {why}", dir.display()))
+}
+
+/// A summary.csv row and its points.csv rows back as the point they were written from (for
+/// the files, the table and the plots; the end state is not in them and is not needed).
+fn point_from_csv(dir: &Path, row: &csv::StringRecord, section: Vec<[f64; 2]>) -> Result<SweepPoint, CliError> {
+    use wormgear::study::settle::{LyapunovEstimate, PointResult};
+    let field = |k: usize| row.get(k).unwrap_or("");
+    let num = |k: usize| -> f64 { field(k).parse().unwrap_or(f64::NAN) };
+    let int = |k: usize| -> Result<u32, CliError> {
+        field(k)
+            .parse()
+            .map_err(|_| bad_resume(dir, format!("summary.csv: `{}` is not a count", field(k))))
+    };
+    let branch = match field(1) {
+        "up" => Branch::Up,
+        "down" => Branch::Down,
+        other => return Err(bad_resume(dir, format!("summary.csv: unknown branch `{other}`"))),
+    };
+    let start = match field(2) {
+        "continued" => bifurcation::Start::Continued,
+        _ => bifurcation::Start::Equilibrium,
+    };
+    let failed = |reason: &str| -> wormgear::Error {
+        use wormgear::Error;
+        match reason {
+            "diverged" => Error::Diverged {
+                t: 0.0,
+                reason: String::new(),
+            },
+            "step size underflow" => Error::StepSizeUnderflow {
+                t: 0.0,
+                h: 0.0,
+                h_min: 0.0,
+            },
+            "step budget" => Error::StepBudgetExhausted {
+                t: 0.0,
+                target: 0.0,
+                budget: 0,
+            },
+            "invalid parameter" => Error::InvalidCombination {
+                quantity: "",
+                value: 0.0,
+                reason: String::new(),
+            },
+            "invalid option" => Error::InvalidOption {
+                field: "",
+                reason: String::new(),
+            },
+            "invalid snapshot" => Error::InvalidSnapshot(String::new()),
+            _ => Error::InvalidArgument(String::new()),
+        }
+    };
+    let status = match field(3) {
+        "ok" => Status::Ok,
+        "unsettled" => Status::Unsettled,
+        other => Status::Failed(failed(other.strip_prefix("failed: ").unwrap_or(other))),
+    };
+    let motion = match field(4) {
+        "quasi-periodic" => Motion::QuasiPeriodic,
+        "chaotic" => Motion::Chaotic,
+        "undetermined" => Motion::Undetermined,
+        m => Motion::Periodic(
+            m.strip_prefix("period-")
+                .and_then(|n| n.parse().ok())
+                .ok_or_else(|| bad_resume(dir, format!("summary.csv: unknown motion `{m}`")))?,
+        ),
+    };
+    let lyapunov = (!field(9).is_empty()).then(|| LyapunovEstimate {
+        mean: num(9),
+        half_width: if field(10).is_empty() { f64::INFINITY } else { num(10) },
+    });
+    Ok(SweepPoint {
+        branch,
+        start,
+        result: PointResult {
+            omega: field(0)
+                .parse()
+                .map_err(|_| bad_resume(dir, "summary.csv: an omega is not a number"))?,
+            status,
+            motion,
+            section,
+            period: int(5)?,
+            lyapunov,
+            impacts_drive_per_period: num(6),
+            impacts_back_per_period: 0.0,
+            xn_min: num(7),
+            xn_max: num(8),
+            transient_periods: int(11)?,
+            record_periods: int(12)?,
+            end_state: wormgear::State::zeros(),
+            end_tau: 0.0,
+        },
+    })
+}
+
+/// `bifurcation --resume DIR`: continues an interrupted omega sweep from its run.toml,
+/// resume.toml and the complete points' CSVs; the final files are those of an uninterrupted run.
+fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
+    let run_path = dir.join("run.toml");
+    let text = std::fs::read_to_string(&run_path).map_err(io("read", &run_path))?;
+    let table: toml::Table = text.parse().map_err(|e| bad_resume(dir, format!("run.toml: {e}")))?;
+    let run = table
+        .get("run")
+        .and_then(|r| r.as_table())
+        .ok_or_else(|| bad_resume(dir, "run.toml has no [run] table"))?;
+    let get = |k: &str| {
+        run.get(k)
+            .ok_or_else(|| bad_resume(dir, format!("run.toml has no `{k}`")))
+    };
+    let string = |k: &str| -> Result<String, CliError> {
+        get(k)?
+            .as_str()
+            .map(String::from)
+            .ok_or_else(|| bad_resume(dir, format!("`{k}` is not a string")))
+    };
+    let float = |k: &str| -> Result<f64, CliError> {
+        let v = get(k)?;
+        v.as_float()
+            .or_else(|| v.as_integer().map(|i| i as f64))
+            .ok_or_else(|| bad_resume(dir, format!("`{k}` is not a number")))
+    };
+    let int = |k: &str| -> Result<u32, CliError> {
+        get(k)?
+            .as_integer()
+            .and_then(|i| u32::try_from(i).ok())
+            .ok_or_else(|| bad_resume(dir, format!("`{k}` is not a count")))
+    };
+    let flag = |k: &str| -> Result<bool, CliError> {
+        get(k)?
+            .as_bool()
+            .ok_or_else(|| bad_resume(dir, format!("`{k}` is not true or false")))
+    };
+    if string("status")? != "interrupted" {
+        return Err(bad_resume(
+            dir,
+            "its run.toml says the run is not interrupted: nothing to resume",
+        ));
+    }
+    if string("run_command")? != "bifurcation" || int("chunks")? != 1 {
+        return Err(bad_resume(
+            dir,
+            "only an omega sweep in one chunk per branch can be resumed",
+        ));
+    }
+    let mut p = Params::default();
+    params_cli::apply_file(&mut p, &run_path)?;
+    p.validate()?;
+    let settle = SettleArgs {
+        transient: int("transient")?,
+        transient_converging: int("transient_converging")?,
+        record: int("record")?,
+        settling: string("settling")?,
+        lyapunov: string("lyapunov")?,
+    };
+    let c = Common {
+        set: Vec::new(),
+        preset: None,
+        params: None,
+        out: dir.to_path_buf(),
+        rtol: Some(float("rtol")?),
+        atol: Some(float("atol")?),
+        method: string("method")?,
+    };
+    let opts = sweep_options(&c, &settle, 1)?;
+    let range = string("omega_range")?;
+    let parts: Vec<f64> = range.split(':').filter_map(|t| t.parse().ok()).collect();
+    let [min, max, n] = parts[..] else {
+        return Err(bad_resume(dir, format!("omega_range `{range}` is not MIN:MAX:POINTS")));
+    };
+    let points = n as usize;
+    let both = flag("both_directions")?;
+    let seed = flag("compare_seed")?;
+    let marks = match run.get("markers").and_then(|m| m.as_str()) {
+        Some(file) => read_markers(Path::new(file))?,
+        None => Vec::new(),
+    };
+    let old_failures: Vec<String> = get("failed_points")?
+        .as_array()
+        .map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect())
+        .unwrap_or_default();
+    // Where each branch stopped.
+    let resume_path = dir.join("resume.toml");
+    let rtext = std::fs::read_to_string(&resume_path).map_err(io("read", &resume_path))?;
+    let rtable: toml::Table = rtext
+        .parse()
+        .map_err(|e| bad_resume(dir, format!("resume.toml: {e}")))?;
+    let branches: Vec<Branch> = if both {
+        vec![Branch::Up, Branch::Down]
+    } else {
+        vec![Branch::Up]
+    };
+    let mut stops = Vec::new();
+    for &b in &branches {
+        let t = rtable
+            .get(b.name())
+            .and_then(|t| t.as_table())
+            .ok_or_else(|| bad_resume(dir, format!("resume.toml has no [{}]", b.name())))?;
+        let done = t.get("done").and_then(|d| d.as_integer()).unwrap_or(-1);
+        let done = usize::try_from(done).map_err(|_| bad_resume(dir, "resume.toml: a bad `done`"))?;
+        let state = match t.get("next_state").and_then(|s| s.as_array()) {
+            None => None,
+            Some(a) => {
+                let bits: Vec<f64> = a
+                    .iter()
+                    .filter_map(|v| {
+                        v.as_str()
+                            .and_then(|h| u64::from_str_radix(h, 16).ok())
+                            .map(f64::from_bits)
+                    })
+                    .collect();
+                if bits.len() != wormgear::model::STATE_DIM || bits.iter().any(|v| !v.is_finite()) {
+                    return Err(bad_resume(dir, "resume.toml: a bad next_state"));
+                }
+                Some(wormgear::State::from_column_slice(&bits))
+            }
+        };
+        stops.push((b, done, state));
+    }
+    // The complete points, as written.
+    let mut sums = csv::Reader::from_path(dir.join("summary.csv")).map_err(|e| bad_resume(dir, e))?;
+    let mut pts_rd = csv::Reader::from_path(dir.join("points.csv")).map_err(|e| bad_resume(dir, e))?;
+    let mut sections: Vec<csv::StringRecord> = pts_rd
+        .records()
+        .collect::<Result<_, _>>()
+        .map_err(|e| bad_resume(dir, e))?;
+    sections.reverse();
+    let mut old = Vec::new();
+    for row in sums.records() {
+        let row = row.map_err(|e| bad_resume(dir, e))?;
+        let mut section = Vec::new();
+        while sections
+            .last()
+            .is_some_and(|s| s.get(0) == row.get(0) && s.get(1) == row.get(1))
+        {
+            let s = sections.pop().expect("checked");
+            let v = |k: usize| s.get(k).and_then(|t| t.parse::<f64>().ok()).unwrap_or(f64::NAN);
+            section.push([v(2), v(3)]);
+        }
+        old.push(point_from_csv(dir, &row, section)?);
+    }
+    let grid = bifurcation::omega_grid(min, max, points)?;
+    let mut record = RunRecord::start(dir, &p, {
+        let skip = ["command", "version", "commit", "status", "seconds", "failed_points"];
+        let mut o: Vec<(String, String)> = run
+            .iter()
+            .filter(|(k, _)| !skip.contains(&k.as_str()))
+            .map(|(k, v)| (k.clone(), v.to_string()))
+            .collect();
+        o.push(opt("resumed", true));
+        o
+    })?;
+    let mut tasks = Vec::new();
+    for (b, done, state) in &stops {
+        let mut order = grid.clone();
+        if *b == Branch::Down {
+            order.reverse();
+        }
+        let mine: Vec<f64> = old.iter().filter(|q| q.branch == *b).map(|q| q.omega()).collect();
+        let mut expect: Vec<f64> = order.iter().take(*done).copied().collect();
+        expect.sort_by(f64::total_cmp);
+        if mine.len() != *done || mine.iter().zip(&expect).any(|(a, e)| a.to_bits() != e.to_bits()) {
+            return Err(bad_resume(
+                dir,
+                format!(
+                    "the {} branch's points in summary.csv do not match resume.toml",
+                    b.name()
+                ),
+            ));
+        }
+        tasks.push((*b, order[*done..].to_vec(), *state));
+    }
+    let remaining: usize = tasks.iter().map(|t| t.1.len()).sum();
+    eprintln!("resuming: {} points done, {remaining} to go", old.len());
+    let pb = progress(remaining as u64, "omega points");
+    let started = Instant::now();
+    let runs: Vec<Vec<SweepPoint>> = tasks
+        .par_iter()
+        .map(|(b, omegas, state)| {
+            bifurcation::continuation_resumed(&p, *b, omegas, &opts.point, &counting(&pb), &STOP, *state)
+        })
+        .collect();
+    pb.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let new: Vec<SweepPoint> = runs.iter().flatten().cloned().collect();
+    let mut failure_list = old_failures;
+    failure_list.extend(failures(&new));
+    let mut pts = Vec::new();
+    let mut again = Vec::new();
+    for (k, (b, done, state)) in stops.iter().enumerate() {
+        let mut mine: Vec<SweepPoint> = old.iter().filter(|q| q.branch == *b).cloned().collect();
+        let fresh: Vec<&SweepPoint> = runs[k].iter().collect();
+        let next = if fresh.is_empty() {
+            *state
+        } else {
+            next_state(&fresh, *b)
+        };
+        again.push((*b, done + runs[k].len(), next));
+        mine.extend(runs[k].iter().cloned());
+        mine.sort_by(|x, y| x.omega().total_cmp(&y.omega()));
+        pts.extend(mine);
+    }
+    if interrupted() {
+        write_resume(dir, &again)?;
+    }
+    finish_sweep(
+        &c,
+        &p,
+        &pts,
+        (min, max),
+        seed,
+        marks,
+        points * branches.len(),
+        &mut record,
+        elapsed,
+        failure_list,
+    )
+}
+
+/// The files of an omega sweep from its points (a fresh run's or a resumed one's).
+#[allow(clippy::too_many_arguments)]
+fn finish_sweep(
+    c: &Common,
+    p: &Params,
+    pts: &[SweepPoint],
+    (min, max): (f64, f64),
+    seed: bool,
+    marks: Vec<(String, f64)>,
+    total: usize,
+    record: &mut RunRecord,
+    elapsed: f64,
+    failure_list: Vec<String>,
+) -> Result<RunEnd, CliError> {
     out_dir(&c.out)?;
     let mut w = Written(Vec::new());
-    let (points_csv, summary_csv) = sweep_csvs(&p, &pts, Abscissa::Omega);
+    let (points_csv, summary_csv) = sweep_csvs(p, pts, Abscissa::Omega);
     w.file(c.out.join("points.csv"), &points_csv)?;
     w.file(c.out.join("summary.csv"), &summary_csv)?;
     let b = p.groups()?.b;
-    let seed = compare_seed || c.preset.as_deref() == Some("seed");
     let title = format!(
         "Bifurcation diagram, {}, omega in [{min}, {max}]",
-        changed_parameters(&p)
+        changed_parameters(p)
     );
     let mut reference = if seed {
         plot::seed_markers(SEED_BIFURCATIONS)
@@ -1144,25 +1541,31 @@ fn bifurcation_cmd(
         x_desc: plot::OMEGA_AXIS,
     };
     w.plot(c.out.join("bifurcation.png"), |path| {
-        plot::bifurcation(path, &pts, &diagram)
+        plot::bifurcation(path, pts, &diagram)
     })?;
-    let table = bifurcation_table(&pts, b, (min, max), seed, p.mesh_damping_ratio);
+    let table = bifurcation_table(pts, b, (min, max), seed, p.mesh_damping_ratio);
     w.file(c.out.join("bifurcations.txt"), &table)?;
-    record.failures = failures(&pts);
+    record.failures = failure_list;
     if interrupted() {
         record.write("interrupted")?;
         w.report();
+        let resume = if c.out.join("resume.toml").exists() {
+            format!("; continue it with `wormgear bifurcation --resume {}`", c.out.display())
+        } else {
+            String::new()
+        };
         return Err(CliError::Interrupted {
             dir: c.out.clone(),
-            done: format!("{} of {} points", pts.len(), points * branches.len()),
+            done: format!("{} of {total} points{resume}", pts.len()),
         });
     }
+    let _ = std::fs::remove_file(c.out.join("resume.toml"));
     record.write("complete")?;
     w.0.push(record.path().to_path_buf());
     w.report();
     print!("{table}");
     println!("{} omega points in {elapsed:.4} s", pts.len());
-    Ok(sweep_exit(&pts))
+    Ok(sweep_exit(pts))
 }
 
 /// `bifurcation --sweep NAME=MIN:MAX:POINTS`: a parameter swept at a fixed operating point,
@@ -1255,10 +1658,7 @@ fn parameter_sweep_cmd(
                 branch,
                 &vals,
                 &opts.point,
-                &|pt| {
-                    report_failure(pt, &pb);
-                    pb.inc(1);
-                },
+                &counting(&pb),
                 &STOP,
             )?;
             Ok(vals.into_iter().zip(pts).collect())
@@ -1383,17 +1783,7 @@ fn damping_study(
     let runs: Vec<Vec<SweepPoint>> = sequences
         .par_iter()
         .map(|(_, p, branch, omegas)| {
-            let mut pts = bifurcation::continuation_until(
-                p,
-                *branch,
-                omegas,
-                &opts.point,
-                &|pt| {
-                    report_failure(pt, &pb);
-                    pb.inc(1);
-                },
-                &STOP,
-            );
+            let mut pts = bifurcation::continuation_until(p, *branch, omegas, &opts.point, &counting(&pb), &STOP);
             pts.sort_by(|a, b| a.omega().total_cmp(&b.omega()));
             pts
         })
@@ -1536,7 +1926,11 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             chunks,
             compare_seed,
             markers,
+            resume,
         } => {
+            if let Some(dir) = resume {
+                return resume_cmd(&dir);
+            }
             let speed = [
                 (SpeedUnit::Omega, omega),
                 (SpeedUnit::WormRpm, worm_rpm),
@@ -1553,11 +1947,7 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
                     "give the sweep: --omega, --worm-rpm or --mesh-hz MIN:MAX:POINTS, or --sweep NAME=MIN:MAX:POINTS",
                 ));
             };
-            let marks = match &markers {
-                Some(file) => read_markers(file)?,
-                None => Vec::new(),
-            };
-            bifurcation_cmd(&c, speed, xi_p, &settle, both_directions, chunks, compare_seed, marks)
+            bifurcation_cmd(&c, speed, xi_p, &settle, both_directions, chunks, compare_seed, markers)
         }
         Command::DampingStudy {
             params,
