@@ -1011,3 +1011,43 @@ fn resume_continues_an_interrupted_sweep_to_the_files_of_an_uninterrupted_run() 
         stderr(&o)
     );
 }
+
+#[test]
+fn a_running_sweep_streams_its_finished_points() {
+    let dir = tmp("stream");
+    let seen_running = std::cell::Cell::new(false);
+    let o = interrupt(
+        &[
+            "bifurcation",
+            "--omega",
+            "0.3:2.4:240",
+            "--both-directions",
+            "--settling",
+            "fixed",
+            "--transient",
+            "900",
+            "--record",
+            "200",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+        || {
+            // Rows appear in summary.csv while run.toml still says `running`.
+            let rows = std::fs::read_to_string(dir.join("summary.csv")).map_or(0, |t| t.lines().count());
+            let running =
+                std::fs::read_to_string(dir.join("run.toml")).is_ok_and(|t| t.contains("status = \"running\""));
+            if rows > 3 && running {
+                seen_running.set(true);
+            }
+            seen_running.get()
+        },
+    );
+    assert!(seen_running.get(), "no point was streamed while the sweep ran");
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    // At the end the files are complete and sorted (branch, then omega).
+    let (_, rows) = csv(&dir.join("summary.csv"));
+    let key: Vec<(String, f64)> = rows.iter().map(|r| (r[1].clone(), r[0].parse().unwrap())).collect();
+    let mut sorted = key.clone();
+    sorted.sort_by(|a, b| (a.0 != "up").cmp(&(b.0 != "up")).then(a.1.total_cmp(&b.1)));
+    assert_eq!(key, sorted);
+}

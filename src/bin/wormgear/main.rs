@@ -766,6 +766,56 @@ fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<Sweep
     Ok(opts)
 }
 
+/// Appends each finished point's rows to points.csv and summary.csv while a sweep runs, in
+/// the order points finish, so that a crash loses nothing finished (run.toml's `status`
+/// says the files are partial); the complete files are rewritten sorted at the end.
+struct Streamed {
+    params: Params,
+    files: std::sync::Mutex<Option<(std::fs::File, std::fs::File)>>,
+}
+
+impl Streamed {
+    /// Starts both files with their headers, or (`append`) continues existing ones.
+    fn open(out: &Path, params: &Params, append: bool) -> Result<Streamed, CliError> {
+        let open = |name: &str| -> Result<std::fs::File, CliError> {
+            let path = out.join(name);
+            std::fs::OpenOptions::new()
+                .create(true)
+                .append(append)
+                .write(true)
+                .truncate(!append)
+                .open(&path)
+                .map_err(io("open", &path))
+        };
+        let (mut pts, mut sum) = (open("points.csv")?, open("summary.csv")?);
+        if !append {
+            use std::io::Write;
+            let (ph, sh) = sweep_csvs(params, &[], Abscissa::Omega);
+            pts.write_all(ph.as_bytes())
+                .map_err(io("write", &out.join("points.csv")))?;
+            sum.write_all(sh.as_bytes())
+                .map_err(io("write", &out.join("summary.csv")))?;
+        }
+        Ok(Streamed {
+            params: params.clone(),
+            files: std::sync::Mutex::new(Some((pts, sum))),
+        })
+    }
+
+    fn push(&self, pt: &SweepPoint) {
+        use std::io::Write;
+        let (p, s) = sweep_csvs(&self.params, std::slice::from_ref(pt), Abscissa::Omega);
+        let body = |t: &str| t.split_once('\n').map(|(_, rest)| rest.to_string()).unwrap_or_default();
+        let mut guard = self.files.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((pf, sf)) = guard.as_mut()
+            && (pf.write_all(body(&p).as_bytes()).is_err() || sf.write_all(body(&s).as_bytes()).is_err())
+        {
+            eprintln!("warning: cannot stream the finished points (the files are written at the end)");
+            *guard = None;
+        }
+    }
+}
+
 /// The callback of a sweep: reports a failed point and advances the progress bar.
 fn counting(pb: &ProgressBar) -> impl Fn(&SweepPoint) + Sync + '_ {
     move |pt| {
@@ -1128,7 +1178,14 @@ fn bifurcation_cmd(
     };
     let pb = progress((points * branches.len()) as u64, "omega points");
     let started = Instant::now();
-    let pts = bifurcation::sweep_until(&p, &grid, branches, &opts, &counting(&pb), &STOP)?;
+    let stream = Streamed::open(&c.out, &p, false)?;
+    let count = counting(&pb);
+    let on_point = |pt: &SweepPoint| {
+        count(pt);
+        stream.push(pt);
+    };
+    let pts = bifurcation::sweep_until(&p, &grid, branches, &opts, &on_point, &STOP)?;
+    drop(stream);
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     if interrupted() && chunks == 1 {
@@ -1461,12 +1518,20 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     eprintln!("resuming: {} points done, {remaining} to go", old.len());
     let pb = progress(remaining as u64, "omega points");
     let started = Instant::now();
+    // The new points stream after the complete ones already in the files.
+    let stream = Streamed::open(dir, &p, true)?;
+    let count = counting(&pb);
+    let on_point = |pt: &SweepPoint| {
+        count(pt);
+        stream.push(pt);
+    };
     let runs: Vec<Vec<SweepPoint>> = tasks
         .par_iter()
         .map(|(b, omegas, state)| {
-            bifurcation::continuation_resumed(&p, *b, omegas, &opts.point, &counting(&pb), &STOP, *state)
+            bifurcation::continuation_resumed(&p, *b, omegas, &opts.point, &on_point, &STOP, *state)
         })
         .collect();
+    drop(stream);
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let new: Vec<SweepPoint> = runs.iter().flatten().cloned().collect();
