@@ -91,6 +91,13 @@ fn tick(v: &f64) -> String {
     }
 }
 
+/// A caption size that fits `title` in `width` pixels (at most `max`, at least 11).
+fn caption_size(title: &str, width: u32, max: u32) -> u32 {
+    // DejaVu Sans averages about 0.55 em per character.
+    let fit = (f64::from(width) * 0.95 / (0.55 * title.chars().count().max(1) as f64)) as u32;
+    fit.clamp(11, max)
+}
+
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A line chart with a caption, axis labels and a light mesh, on the whole of `root`.
@@ -101,8 +108,9 @@ fn line_chart<'a, DB: DrawingBackend>(
     (y0, y1): (f64, f64),
     (x_desc, y_desc): (&str, &str),
 ) -> Result<Chart<'a, DB>, String> {
+    let size = caption_size(title, root.dim_in_pixel().0, 22);
     let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 22))
+        .caption(title, ("sans-serif", size))
         .margin(20)
         .x_label_area_size(50)
         .y_label_area_size(70)
@@ -292,8 +300,9 @@ fn bifurcation_panel<DB: DrawingBackend>(
     with_x_desc: bool,
 ) -> Result<(), String> {
     let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+    let size = caption_size(d.title, area.dim_in_pixel().0, 20);
     let mut chart = ChartBuilder::on(area)
-        .caption(d.title, ("sans-serif", 20))
+        .caption(d.title, ("sans-serif", size))
         .margin(12)
         .x_label_area_size(if with_x_desc { 45 } else { 25 })
         .y_label_area_size(70)
@@ -545,6 +554,14 @@ pub fn seed_markers(seed: &[(Kind, f64)]) -> Vec<(String, f64)> {
 #[cfg(test)]
 mod tests {
     use super::tick;
+
+    #[test]
+    fn long_captions_shrink_to_fit() {
+        assert_eq!(super::caption_size("short", 1000, 22), 22);
+        let long = "x".repeat(120);
+        let size = super::caption_size(&long, 1000, 22);
+        assert!(size < 22 && f64::from(size) * 0.55 * 120.0 <= 1000.0, "{size}");
+    }
 
     #[test]
     fn ticks_have_no_negative_zero_and_few_digits() {
