@@ -1051,3 +1051,51 @@ fn a_running_sweep_streams_its_finished_points() {
     sorted.sort_by(|a, b| (a.0 != "up").cmp(&(b.0 != "up")).then(a.1.total_cmp(&b.1)));
     assert_eq!(key, sorted);
 }
+
+#[test]
+fn simulate_and_sweeps_show_progress_on_a_terminal_only() {
+    // script(1) gives the child a pseudo-terminal; without one nothing is drawn.
+    assert!(
+        Command::new("script").arg("--version").output().is_ok(),
+        "script(1) (util-linux) is needed for this test"
+    );
+    let dir = tmp("tty");
+    let exe = env!("CARGO_BIN_EXE_wormgear");
+    let cmd = format!("{exe} simulate --omega 1.2 --periods 2000 --out {}", dir.display());
+    let o = Command::new("script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let tty = String::from_utf8_lossy(&o.stdout);
+    assert!(tty.contains("forcing periods"), "no progress on a terminal: {tty}");
+    let plain = wormgear(&[
+        "simulate",
+        "--omega",
+        "1.2",
+        "--periods",
+        "20",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        !stderr(&plain).contains("forcing periods"),
+        "progress drawn without a terminal"
+    );
+    let o = wormgear(&[
+        "bifurcation",
+        "--omega",
+        "0.5:0.6:3",
+        "--transient",
+        "20",
+        "--record",
+        "6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&o).contains("rpm") && stderr(&o).contains("Hz"),
+        "the omega sweep says its speeds: {}",
+        stderr(&o)
+    );
+}

@@ -1146,13 +1146,12 @@ fn bifurcation_cmd(
         p.set("mesh_damping_ratio", x)?;
     }
     let (min, max) = (unit.to_omega(&p, lo), unit.to_omega(&p, hi));
-    if unit != SpeedUnit::Omega {
-        let (a, b) = (engineering_units(&p, min), engineering_units(&p, max));
-        eprintln!(
-            "sweep: omega {min:.6}..{max:.6} (worm speed {:.1}..{:.1} rpm, mesh frequency {:.1}..{:.1} Hz)",
-            a.0, b.0, a.1, b.1
-        );
-    }
+    // The sweep in all three units: an omega range is a range of real speeds.
+    let (a, b) = (engineering_units(&p, min), engineering_units(&p, max));
+    eprintln!(
+        "sweep: omega {min:.6}..{max:.6} (worm speed {:.1}..{:.1} rpm, mesh frequency {:.1}..{:.1} Hz)",
+        a.0, b.0, a.1, b.1
+    );
     let opts = sweep_options(c, settle, chunks)?;
     let seed = compare_seed || c.preset.as_deref() == Some("seed");
     let mut record = RunRecord::start(&c.out, &p, {
