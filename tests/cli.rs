@@ -1099,3 +1099,54 @@ fn simulate_and_sweeps_show_progress_on_a_terminal_only() {
         stderr(&o)
     );
 }
+
+#[test]
+fn an_interrupted_parameter_sweep_resumes_to_the_uninterrupted_files() {
+    let args = [
+        "bifurcation",
+        "--sweep",
+        "mesh_stiffness_fluctuation=0:0.5:200",
+        "--omega",
+        "1.3",
+        "--both-directions",
+        "--settling",
+        "fixed",
+        "--transient",
+        "900",
+        "--record",
+        "200",
+    ];
+    let whole = tmp("presume-whole");
+    let o = wormgear(&[&args[..], &["--out", whole.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let part = tmp("presume-part");
+    let started = std::cell::Cell::new(None);
+    let o = interrupt(
+        &[&args[..], &["--out", part.to_str().unwrap()]].concat(),
+        || match started.get() {
+            None => {
+                if part.join("run.toml").exists() {
+                    started.set(Some(std::time::Instant::now()));
+                }
+                false
+            }
+            Some(t) => t.elapsed().as_millis() > 700,
+        },
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let o = wormgear(&["bifurcation", "--resume", part.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "summary.csv",
+        "points.csv",
+        "bifurcations.txt",
+        "bifurcation.png",
+        "bifurcation.svg",
+    ] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(part.join(f)).unwrap(),
+            "{f} differs from the uninterrupted run's"
+        );
+    }
+}

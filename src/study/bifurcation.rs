@@ -180,6 +180,23 @@ pub fn parameter_continuation_until(
     progress: &(dyn Fn(&SweepPoint) + Sync),
     stop: &AtomicBool,
 ) -> Result<Vec<SweepPoint>> {
+    parameter_continuation_resumed(params, name, omega, branch, values, opts, progress, stop, None)
+}
+
+/// [`parameter_continuation_until`] whose first point starts from `initial` (as
+/// [`continuation_resumed`] does along ω).
+#[allow(clippy::too_many_arguments)]
+pub fn parameter_continuation_resumed(
+    params: &Params,
+    name: &str,
+    omega: f64,
+    branch: Branch,
+    values: &[f64],
+    opts: &PointOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+    stop: &AtomicBool,
+    initial: Option<State>,
+) -> Result<Vec<SweepPoint>> {
     let mut steps = Vec::with_capacity(values.len());
     for &v in values {
         let mut p = params.clone();
@@ -193,7 +210,7 @@ pub fn parameter_continuation_until(
         opts,
         progress,
         stop,
-        None,
+        initial,
     ))
 }
 

@@ -1380,12 +1380,17 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
             "its run.toml says the run is not interrupted: nothing to resume",
         ));
     }
-    if string("run_command")? != "bifurcation" || int("chunks")? != 1 {
-        return Err(bad_resume(
-            dir,
-            "only an omega sweep in one chunk per branch can be resumed",
-        ));
-    }
+    // An omega sweep (one chunk per branch) or a parameter sweep.
+    let sweep_spec = match string("run_command")?.as_str() {
+        "bifurcation" if int("chunks")? == 1 => None,
+        "bifurcation --sweep" => Some(string("sweep")?),
+        _ => {
+            return Err(bad_resume(
+                dir,
+                "only an omega sweep in one chunk per branch or a parameter sweep can be resumed",
+            ));
+        }
+    };
     let mut p = Params::default();
     params_cli::apply_file(&mut p, &run_path)?;
     p.validate()?;
@@ -1406,14 +1411,29 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
         method: string("method")?,
     };
     let opts = sweep_options(&c, &settle, 1)?;
-    let range = string("omega_range")?;
-    let parts: Vec<f64> = range.split(':').filter_map(|t| t.parse().ok()).collect();
-    let [min, max, n] = parts[..] else {
-        return Err(bad_resume(dir, format!("omega_range `{range}` is not MIN:MAX:POINTS")));
+    // The abscissa in sweep order (ascending; the down branch reverses it).
+    let (grid, min, max, along) = match &sweep_spec {
+        None => {
+            let range = string("omega_range")?;
+            let parts: Vec<f64> = range.split(':').filter_map(|t| t.parse().ok()).collect();
+            let [min, max, n] = parts[..] else {
+                return Err(bad_resume(dir, format!("omega_range `{range}` is not MIN:MAX:POINTS")));
+            };
+            (bifurcation::omega_grid(min, max, n as usize)?, min, max, None)
+        }
+        Some(spec) => {
+            let (name, range) = spec
+                .split_once('=')
+                .ok_or_else(|| bad_resume(dir, format!("sweep `{spec}` is not NAME=MIN:MAX:POINTS")))?;
+            let (lo, hi, n) = params_cli::parse_range("--sweep", range, false)?;
+            let values: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
+            let spec = Params::spec(name.trim())?;
+            (values, lo, hi, Some((spec, float("omega")?)))
+        }
     };
-    let points = n as usize;
+    let points = grid.len();
     let both = flag("both_directions")?;
-    let seed = flag("compare_seed")?;
+    let seed = run.get("compare_seed").and_then(|v| v.as_bool()).unwrap_or(false);
     let marks = match run.get("markers").and_then(|m| m.as_str()) {
         Some(file) => read_markers(Path::new(file))?,
         None => Vec::new(),
@@ -1482,7 +1502,6 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
         }
         old.push(point_from_csv(dir, &row, section)?);
     }
-    let grid = bifurcation::omega_grid(min, max, points)?;
     let mut record = RunRecord::start(dir, &p, {
         let skip = ["command", "version", "commit", "status", "seconds", "failed_points"];
         let mut o: Vec<(String, String)> = run
@@ -1517,25 +1536,61 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     eprintln!("resuming: {} points done, {remaining} to go", old.len());
     let pb = progress(remaining as u64, "omega points");
     let started = Instant::now();
-    // The new points stream after the complete ones already in the files.
-    let stream = Streamed::open(dir, &p, true)?;
+    // The new points of an omega sweep stream after the complete ones already in the files.
+    let stream = match along {
+        None => Some(Streamed::open(dir, &p, true)?),
+        Some(_) => None,
+    };
     let count = counting(&pb);
     let on_point = |pt: &SweepPoint| {
         count(pt);
-        stream.push(pt);
+        if let Some(s) = &stream {
+            s.push(pt);
+        }
     };
-    let runs: Vec<Vec<SweepPoint>> = tasks
+    let results: Vec<wormgear::Result<(Vec<SweepPoint>, Vec<SweepPoint>)>> = tasks
         .par_iter()
-        .map(|(b, omegas, state)| {
-            bifurcation::continuation_resumed(&p, *b, omegas, &opts.point, &on_point, &STOP, *state)
+        .map(|(b, xs, state)| match along {
+            None => {
+                let pts = bifurcation::continuation_resumed(&p, *b, xs, &opts.point, &on_point, &STOP, *state);
+                Ok((pts.clone(), pts))
+            }
+            Some((spec, omega)) => {
+                let real = bifurcation::parameter_continuation_resumed(
+                    &p,
+                    spec.name,
+                    omega,
+                    *b,
+                    xs,
+                    &opts.point,
+                    &on_point,
+                    &STOP,
+                    *state,
+                )?;
+                // With the parameter's value as the abscissa, as the files have them.
+                let view = real
+                    .iter()
+                    .zip(xs)
+                    .map(|(q, v)| {
+                        let mut q = q.clone();
+                        q.result.omega = *v;
+                        q
+                    })
+                    .collect();
+                Ok((view, real))
+            }
         })
         .collect();
     drop(stream);
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
-    let new: Vec<SweepPoint> = runs.iter().flatten().cloned().collect();
+    let mut runs = Vec::new();
     let mut failure_list = old_failures;
-    failure_list.extend(failures(&new));
+    for r in results {
+        let (view, real) = r?;
+        failure_list.extend(failures(&real));
+        runs.push(view);
+    }
     let mut pts = Vec::new();
     let mut again = Vec::new();
     for (k, (b, done, state)) in stops.iter().enumerate() {
@@ -1554,18 +1609,39 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     if interrupted() {
         write_resume(dir, &again)?;
     }
-    finish_sweep(
-        &c,
-        &p,
-        &pts,
-        (min, max),
-        seed,
-        marks,
-        points * branches.len(),
-        &mut record,
-        elapsed,
-        failure_list,
-    )
+    match along {
+        None => finish_sweep(
+            &c,
+            &p,
+            &pts,
+            (min, max),
+            seed,
+            marks,
+            points * branches.len(),
+            &mut record,
+            elapsed,
+            failure_list,
+        ),
+        Some((spec, omega)) => {
+            let sweep = ParameterSweep {
+                name: spec.name,
+                unit: spec.unit,
+                symbol: spec.symbol,
+                omega,
+                range: (min, max),
+            };
+            finish_parameter_sweep(
+                &c,
+                &p,
+                &sweep,
+                &pts,
+                points * branches.len(),
+                &mut record,
+                elapsed,
+                failure_list,
+            )
+        }
+    }
 }
 
 /// The files of an omega sweep from its points (a fresh run's or a resumed one's).
@@ -1746,17 +1822,75 @@ fn parameter_sweep_cmd(
             q
         })
         .collect();
+    if interrupted() {
+        let states: Vec<(Branch, usize, Option<wormgear::State>)> = branches
+            .iter()
+            .map(|&b| {
+                let mine: Vec<&SweepPoint> = view.iter().filter(|p| p.branch == b).collect();
+                (b, mine.len(), next_state(&mine, b))
+            })
+            .collect();
+        write_resume(&c.out, &states)?;
+    }
+    let real: Vec<SweepPoint> = pairs.into_iter().map(|(_, q)| q).collect();
+    let failure_list = failures(&real);
+    let sweep = ParameterSweep {
+        name,
+        unit: pspec.unit,
+        symbol: pspec.symbol,
+        omega,
+        range: (lo, hi),
+    };
+    finish_parameter_sweep(
+        c,
+        &p,
+        &sweep,
+        &view,
+        points * branches.len(),
+        &mut record,
+        elapsed,
+        failure_list,
+    )
+}
+
+/// What a parameter sweep runs along, for its files.
+struct ParameterSweep<'a> {
+    name: &'a str,
+    unit: &'a str,
+    symbol: &'a str,
+    omega: f64,
+    range: (f64, f64),
+}
+
+/// The files of a parameter sweep from its points (with the value as their abscissa).
+#[allow(clippy::too_many_arguments)]
+fn finish_parameter_sweep(
+    c: &Common,
+    p: &Params,
+    sweep: &ParameterSweep,
+    view: &[SweepPoint],
+    total: usize,
+    record: &mut RunRecord,
+    elapsed: f64,
+    failure_list: Vec<String>,
+) -> Result<RunEnd, CliError> {
+    let ParameterSweep {
+        name,
+        unit,
+        symbol,
+        omega,
+        range: (lo, hi),
+    } = *sweep;
     let mut w = Written(Vec::new());
-    let (points_csv, summary_csv) = sweep_csvs(&p, &view, Abscissa::Parameter { name, omega });
+    let (points_csv, summary_csv) = sweep_csvs(p, view, Abscissa::Parameter { name, omega });
     w.file(c.out.join("points.csv"), &points_csv)?;
     w.file(c.out.join("summary.csv"), &summary_csv)?;
     let b = p.groups()?.b;
     let title = format!(
-        "Bifurcation diagram over {name} [{}], omega = {omega:.4}, {}",
-        pspec.unit,
-        changed_parameters(&p)
+        "Bifurcation diagram over {name} [{unit}], omega = {omega:.4}, {}",
+        changed_parameters(p)
     );
-    let x_desc = format!("{name} [{}] ({})", pspec.unit, pspec.symbol);
+    let x_desc = format!("{name} [{unit}] ({symbol})");
     // Along a parameter that sets b, there is no one contact line to draw.
     let b_line = if ["backlash", "characteristic_length"].contains(&name) {
         f64::NAN
@@ -1770,26 +1904,30 @@ fn parameter_sweep_cmd(
         x_desc: &x_desc,
     };
     w.plot(c.out.join("bifurcation.png"), |path| {
-        plot::bifurcation(path, &view, &diagram)
+        plot::bifurcation(path, view, &diagram)
     })?;
-    let table = bifurcation_table_along(&view, b, (lo, hi), false, p.mesh_damping_ratio, name);
+    let table = bifurcation_table_along(view, b, (lo, hi), false, p.mesh_damping_ratio, name);
     w.file(c.out.join("bifurcations.txt"), &table)?;
-    let real: Vec<SweepPoint> = pairs.into_iter().map(|(_, q)| q).collect();
-    record.failures = failures(&real);
+    record.failures = failure_list;
     if interrupted() {
         record.write("interrupted")?;
         w.report();
         return Err(CliError::Interrupted {
             dir: c.out.clone(),
-            done: format!("{} of {} points", view.len(), points * branches.len()),
+            done: format!(
+                "{} of {total} points; continue it with `wormgear bifurcation --resume {}`",
+                view.len(),
+                c.out.display()
+            ),
         });
     }
+    let _ = std::fs::remove_file(c.out.join("resume.toml"));
     record.write("complete")?;
     w.0.push(record.path().to_path_buf());
     w.report();
     print!("{table}");
     println!("{} {name} points in {elapsed:.4} s", view.len());
-    Ok(sweep_exit(&view))
+    Ok(sweep_exit(view))
 }
 
 fn damping_study(
