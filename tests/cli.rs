@@ -1150,3 +1150,59 @@ fn an_interrupted_parameter_sweep_resumes_to_the_uninterrupted_files() {
         );
     }
 }
+
+#[test]
+fn an_interrupted_damping_study_resumes_to_the_uninterrupted_files() {
+    let args = [
+        "damping-study",
+        "--values",
+        "0.08,0.5",
+        "--omega",
+        "0.5:1.6",
+        "--points",
+        "120",
+        "--settling",
+        "fixed",
+        "--transient",
+        "900",
+        "--record",
+        "200",
+    ];
+    let whole = tmp("dresume-whole");
+    let o = wormgear(&[&args[..], &["--out", whole.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let part = tmp("dresume-part");
+    let started = std::cell::Cell::new(None);
+    let o = interrupt(
+        &[&args[..], &["--out", part.to_str().unwrap()]].concat(),
+        || match started.get() {
+            None => {
+                if part.join("run.toml").exists() {
+                    started.set(Some(std::time::Instant::now()));
+                }
+                false
+            }
+            Some(t) => t.elapsed().as_millis() > 700,
+        },
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let o = wormgear(&["damping-study", "--resume", part.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "damping_summary.csv",
+        "damping_summary.txt",
+        "damping_study.png",
+        "damping_study.svg",
+        "xi_0.08/summary.csv",
+        "xi_0.08/points.csv",
+        "xi_0.5/summary.csv",
+        "xi_0.5/points.csv",
+        "xi_0.5/bifurcations.txt",
+    ] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(part.join(f)).unwrap(),
+            "{f} differs from the uninterrupted run's"
+        );
+    }
+}

@@ -203,6 +203,10 @@ enum Command {
         /// The omega range MIN:MAX of every diagram.
         #[arg(long, default_value = "0.1:2.5")]
         omega: String,
+        /// Continue the interrupted damping study in DIR (its run.toml holds everything
+        /// else): the final files are those of an uninterrupted run.
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
         #[command(flatten)]
         settle: SettleArgs,
     },
@@ -1188,11 +1192,11 @@ fn bifurcation_cmd(
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     if interrupted() && chunks == 1 {
-        let states: Vec<(Branch, usize, Option<wormgear::State>)> = branches
+        let states: Vec<(String, usize, Option<wormgear::State>)> = branches
             .iter()
             .map(|&b| {
                 let mine: Vec<&SweepPoint> = pts.iter().filter(|p| p.branch == b).collect();
-                (b, mine.len(), next_state(&mine, b))
+                (b.name().to_string(), mine.len(), next_state(&mine, b))
             })
             .collect();
         write_resume(&c.out, &states)?;
@@ -1226,11 +1230,10 @@ fn next_state(mine: &[&SweepPoint], b: Branch) -> Option<wormgear::State> {
 /// Where each branch of an interrupted sweep stopped: how many points it completed and the
 /// state its next point starts from, bit for bit (hexadecimal IEEE bits), so that
 /// `--resume` continues exactly as the uninterrupted run would.
-fn write_resume(out: &Path, branches: &[(Branch, usize, Option<wormgear::State>)]) -> Result<(), CliError> {
-    let mut s =
-        String::from("# Where the interrupted sweep stopped: `wormgear bifurcation --resume DIR` continues it.\n");
-    for (b, done, state) in branches {
-        let _ = writeln!(s, "\n[{}]\ndone = {done}", b.name());
+fn write_resume(out: &Path, lanes: &[(String, usize, Option<wormgear::State>)]) -> Result<(), CliError> {
+    let mut s = String::from("# Where the interrupted run stopped: `wormgear <command> --resume DIR` continues it.\n");
+    for (lane, done, state) in lanes {
+        let _ = writeln!(s, "\n[\"{lane}\"]\ndone = {done}");
         if let Some(y) = state {
             let bits: Vec<String> = y.iter().map(|v| format!("\"{:016x}\"", v.to_bits())).collect();
             let _ = writeln!(s, "next_state = [{}]", bits.join(", "));
@@ -1337,8 +1340,49 @@ fn point_from_csv(dir: &Path, row: &csv::StringRecord, section: Vec<[f64; 2]>) -
     })
 }
 
-/// `bifurcation --resume DIR`: continues an interrupted omega sweep from its run.toml,
-/// resume.toml and the complete points' CSVs; the final files are those of an uninterrupted run.
+/// Reads a directory's points.csv and summary.csv back as the points they were written from.
+fn read_points(dir: &Path, data: &Path) -> Result<Vec<SweepPoint>, CliError> {
+    let mut sums = csv::Reader::from_path(data.join("summary.csv")).map_err(|e| bad_resume(dir, e))?;
+    let mut pts_rd = csv::Reader::from_path(data.join("points.csv")).map_err(|e| bad_resume(dir, e))?;
+    let mut sections: Vec<csv::StringRecord> = pts_rd
+        .records()
+        .collect::<Result<_, _>>()
+        .map_err(|e| bad_resume(dir, e))?;
+    sections.reverse();
+    let mut old = Vec::new();
+    for row in sums.records() {
+        let row = row.map_err(|e| bad_resume(dir, e))?;
+        let mut section = Vec::new();
+        while sections
+            .last()
+            .is_some_and(|s| s.get(0) == row.get(0) && s.get(1) == row.get(1))
+        {
+            let s = sections.pop().expect("checked");
+            let v = |k: usize| s.get(k).and_then(|t| t.parse::<f64>().ok()).unwrap_or(f64::NAN);
+            section.push([v(2), v(3)]);
+        }
+        old.push(point_from_csv(dir, &row, section)?);
+    }
+    Ok(old)
+}
+
+/// One continuation of a resumed run.
+struct Lane {
+    /// Its table in resume.toml ("up", or "xi_1.2/down" in a damping study).
+    label: String,
+    params: Params,
+    branch: Branch,
+    /// Which set of files it belongs to (the damping value's index; 0 for a sweep).
+    group: usize,
+    /// Its abscissa values in sweep order, the complete ones first.
+    order: Vec<f64>,
+    done: usize,
+    state: Option<wormgear::State>,
+}
+
+/// `--resume DIR`: continues an interrupted omega sweep, parameter sweep or damping study
+/// from its run.toml, resume.toml and the complete points' CSVs; the final files are those
+/// of an uninterrupted run.
 fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     let run_path = dir.join("run.toml");
     let text = std::fs::read_to_string(&run_path).map_err(io("read", &run_path))?;
@@ -1369,25 +1413,39 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
             .and_then(|i| u32::try_from(i).ok())
             .ok_or_else(|| bad_resume(dir, format!("`{k}` is not a count")))
     };
-    let flag = |k: &str| -> Result<bool, CliError> {
-        get(k)?
-            .as_bool()
-            .ok_or_else(|| bad_resume(dir, format!("`{k}` is not true or false")))
-    };
     if string("status")? != "interrupted" {
         return Err(bad_resume(
             dir,
             "its run.toml says the run is not interrupted: nothing to resume",
         ));
     }
-    // An omega sweep (one chunk per branch) or a parameter sweep.
-    let sweep_spec = match string("run_command")?.as_str() {
-        "bifurcation" if int("chunks")? == 1 => None,
-        "bifurcation --sweep" => Some(string("sweep")?),
+    /// What was interrupted.
+    enum Kind {
+        Omega,
+        Parameter(&'static wormgear::params::ParamSpec, f64, (f64, f64)),
+        Damping(Vec<f64>),
+    }
+    let command = string("run_command")?;
+    let kind = match command.as_str() {
+        "bifurcation" if int("chunks")? == 1 => Kind::Omega,
+        "bifurcation --sweep" => {
+            let spec = string("sweep")?;
+            let (name, range) = spec
+                .split_once('=')
+                .ok_or_else(|| bad_resume(dir, format!("sweep `{spec}` is not NAME=MIN:MAX:POINTS")))?;
+            let (lo, hi, _) = params_cli::parse_range("--sweep", range, false)?;
+            Kind::Parameter(Params::spec(name.trim())?, float("omega")?, (lo, hi))
+        }
+        "damping-study" => Kind::Damping(
+            get("xi_p_values")?
+                .as_array()
+                .map(|a| a.iter().filter_map(|v| v.as_float()).collect())
+                .unwrap_or_default(),
+        ),
         _ => {
             return Err(bad_resume(
                 dir,
-                "only an omega sweep in one chunk per branch or a parameter sweep can be resumed",
+                "only an omega sweep in one chunk per branch, a parameter sweep or a damping study can be resumed",
             ));
         }
     };
@@ -1412,27 +1470,37 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     };
     let opts = sweep_options(&c, &settle, 1)?;
     // The abscissa in sweep order (ascending; the down branch reverses it).
-    let (grid, min, max, along) = match &sweep_spec {
-        None => {
+    let (grid, min, max) = match &kind {
+        Kind::Omega => {
             let range = string("omega_range")?;
             let parts: Vec<f64> = range.split(':').filter_map(|t| t.parse().ok()).collect();
             let [min, max, n] = parts[..] else {
                 return Err(bad_resume(dir, format!("omega_range `{range}` is not MIN:MAX:POINTS")));
             };
-            (bifurcation::omega_grid(min, max, n as usize)?, min, max, None)
+            (bifurcation::omega_grid(min, max, n as usize)?, min, max)
         }
-        Some(spec) => {
-            let (name, range) = spec
-                .split_once('=')
-                .ok_or_else(|| bad_resume(dir, format!("sweep `{spec}` is not NAME=MIN:MAX:POINTS")))?;
-            let (lo, hi, n) = params_cli::parse_range("--sweep", range, false)?;
+        Kind::Parameter(_, _, (lo, hi)) => {
+            let n = string("sweep")?
+                .rsplit(':')
+                .next()
+                .and_then(|t| t.parse::<usize>().ok())
+                .unwrap_or(0);
             let values: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
-            let spec = Params::spec(name.trim())?;
-            (values, lo, hi, Some((spec, float("omega")?)))
+            (values, *lo, *hi)
+        }
+        Kind::Damping(_) => {
+            let range = string("omega")?;
+            let (a, b) = range
+                .split_once(':')
+                .and_then(|(a, b)| Some((a.parse::<f64>().ok()?, b.parse::<f64>().ok()?)))
+                .ok_or_else(|| bad_resume(dir, format!("omega `{range}` is not MIN:MAX")))?;
+            (bifurcation::omega_grid(a, b, int("points")? as usize)?, a, b)
         }
     };
-    let points = grid.len();
-    let both = flag("both_directions")?;
+    let both = match &kind {
+        Kind::Damping(_) => true,
+        _ => get("both_directions")?.as_bool().unwrap_or(false),
+    };
     let seed = run.get("compare_seed").and_then(|v| v.as_bool()).unwrap_or(false);
     let marks = match run.get("markers").and_then(|m| m.as_str()) {
         Some(file) => read_markers(Path::new(file))?,
@@ -1442,7 +1510,7 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
         .as_array()
         .map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect())
         .unwrap_or_default();
-    // Where each branch stopped.
+    // Where each continuation stopped.
     let resume_path = dir.join("resume.toml");
     let rtext = std::fs::read_to_string(&resume_path).map_err(io("read", &resume_path))?;
     let rtable: toml::Table = rtext
@@ -1453,54 +1521,77 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     } else {
         vec![Branch::Up]
     };
-    let mut stops = Vec::new();
-    for &b in &branches {
-        let t = rtable
-            .get(b.name())
-            .and_then(|t| t.as_table())
-            .ok_or_else(|| bad_resume(dir, format!("resume.toml has no [{}]", b.name())))?;
-        let done = t.get("done").and_then(|d| d.as_integer()).unwrap_or(-1);
-        let done = usize::try_from(done).map_err(|_| bad_resume(dir, "resume.toml: a bad `done`"))?;
-        let state = match t.get("next_state").and_then(|s| s.as_array()) {
-            None => None,
-            Some(a) => {
-                let bits: Vec<f64> = a
-                    .iter()
-                    .filter_map(|v| {
-                        v.as_str()
-                            .and_then(|h| u64::from_str_radix(h, 16).ok())
-                            .map(f64::from_bits)
-                    })
-                    .collect();
-                if bits.len() != wormgear::model::STATE_DIM || bits.iter().any(|v| !v.is_finite()) {
-                    return Err(bad_resume(dir, "resume.toml: a bad next_state"));
+    // The groups of files: one sweep, or one per damping value.
+    let groups: Vec<(String, Params)> = match &kind {
+        Kind::Damping(values) => values
+            .iter()
+            .map(|xi| {
+                let mut q = p.clone();
+                q.set("mesh_damping_ratio", *xi).map(|_| (format!("xi_{xi}"), q))
+            })
+            .collect::<wormgear::Result<_>>()?,
+        _ => vec![(String::new(), p.clone())],
+    };
+    let mut lanes = Vec::new();
+    let mut old_by_group = Vec::new();
+    for (g, (prefix, params)) in groups.iter().enumerate() {
+        let old = read_points(dir, &dir.join(prefix))?;
+        for &b in &branches {
+            let label = if prefix.is_empty() {
+                b.name().to_string()
+            } else {
+                format!("{prefix}/{}", b.name())
+            };
+            let t = rtable
+                .get(&label)
+                .and_then(|t| t.as_table())
+                .ok_or_else(|| bad_resume(dir, format!("resume.toml has no [\"{label}\"]")))?;
+            let done = t.get("done").and_then(|d| d.as_integer()).unwrap_or(-1);
+            let done = usize::try_from(done).map_err(|_| bad_resume(dir, "resume.toml: a bad `done`"))?;
+            let state = match t.get("next_state").and_then(|s| s.as_array()) {
+                None => None,
+                Some(a) => {
+                    let bits: Vec<f64> = a
+                        .iter()
+                        .filter_map(|v| {
+                            v.as_str()
+                                .and_then(|h| u64::from_str_radix(h, 16).ok())
+                                .map(f64::from_bits)
+                        })
+                        .collect();
+                    if bits.len() != wormgear::model::STATE_DIM || bits.iter().any(|v| !v.is_finite()) {
+                        return Err(bad_resume(dir, "resume.toml: a bad next_state"));
+                    }
+                    Some(wormgear::State::from_column_slice(&bits))
                 }
-                Some(wormgear::State::from_column_slice(&bits))
+            };
+            let mut order = grid.clone();
+            if b == Branch::Down {
+                order.reverse();
             }
-        };
-        stops.push((b, done, state));
-    }
-    // The complete points, as written.
-    let mut sums = csv::Reader::from_path(dir.join("summary.csv")).map_err(|e| bad_resume(dir, e))?;
-    let mut pts_rd = csv::Reader::from_path(dir.join("points.csv")).map_err(|e| bad_resume(dir, e))?;
-    let mut sections: Vec<csv::StringRecord> = pts_rd
-        .records()
-        .collect::<Result<_, _>>()
-        .map_err(|e| bad_resume(dir, e))?;
-    sections.reverse();
-    let mut old = Vec::new();
-    for row in sums.records() {
-        let row = row.map_err(|e| bad_resume(dir, e))?;
-        let mut section = Vec::new();
-        while sections
-            .last()
-            .is_some_and(|s| s.get(0) == row.get(0) && s.get(1) == row.get(1))
-        {
-            let s = sections.pop().expect("checked");
-            let v = |k: usize| s.get(k).and_then(|t| t.parse::<f64>().ok()).unwrap_or(f64::NAN);
-            section.push([v(2), v(3)]);
+            let mine: Vec<f64> = old.iter().filter(|q| q.branch == b).map(|q| q.omega()).collect();
+            let mut expect: Vec<f64> = order.iter().take(done).copied().collect();
+            expect.sort_by(f64::total_cmp);
+            if done > order.len()
+                || mine.len() != done
+                || mine.iter().zip(&expect).any(|(a, e)| a.to_bits() != e.to_bits())
+            {
+                return Err(bad_resume(
+                    dir,
+                    format!("the points of {label} do not match resume.toml"),
+                ));
+            }
+            lanes.push(Lane {
+                label,
+                params: params.clone(),
+                branch: b,
+                group: g,
+                order,
+                done,
+                state,
+            });
         }
-        old.push(point_from_csv(dir, &row, section)?);
+        old_by_group.push(old);
     }
     let mut record = RunRecord::start(dir, &p, {
         let skip = ["command", "version", "commit", "status", "seconds", "failed_points"];
@@ -1512,34 +1603,15 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
         o.push(opt("resumed", true));
         o
     })?;
-    let mut tasks = Vec::new();
-    for (b, done, state) in &stops {
-        let mut order = grid.clone();
-        if *b == Branch::Down {
-            order.reverse();
-        }
-        let mine: Vec<f64> = old.iter().filter(|q| q.branch == *b).map(|q| q.omega()).collect();
-        let mut expect: Vec<f64> = order.iter().take(*done).copied().collect();
-        expect.sort_by(f64::total_cmp);
-        if mine.len() != *done || mine.iter().zip(&expect).any(|(a, e)| a.to_bits() != e.to_bits()) {
-            return Err(bad_resume(
-                dir,
-                format!(
-                    "the {} branch's points in summary.csv do not match resume.toml",
-                    b.name()
-                ),
-            ));
-        }
-        tasks.push((*b, order[*done..].to_vec(), *state));
-    }
-    let remaining: usize = tasks.iter().map(|t| t.1.len()).sum();
-    eprintln!("resuming: {} points done, {remaining} to go", old.len());
-    let pb = progress(remaining as u64, "omega points");
+    let remaining: usize = lanes.iter().map(|l| l.order.len() - l.done).sum();
+    let finished: usize = lanes.iter().map(|l| l.done).sum();
+    eprintln!("resuming: {finished} points done, {remaining} to go");
+    let pb = progress(remaining as u64, "points");
     let started = Instant::now();
     // The new points of an omega sweep stream after the complete ones already in the files.
-    let stream = match along {
-        None => Some(Streamed::open(dir, &p, true)?),
-        Some(_) => None,
+    let stream = match kind {
+        Kind::Omega => Some(Streamed::open(dir, &p, true)?),
+        _ => None,
     };
     let count = counting(&pb);
     let on_point = |pt: &SweepPoint| {
@@ -1548,81 +1620,99 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
             s.push(pt);
         }
     };
-    let results: Vec<wormgear::Result<(Vec<SweepPoint>, Vec<SweepPoint>)>> = tasks
+    // Each lane's new points: as the files have them (the abscissa in the place of ω for a
+    // parameter sweep) and as computed.
+    type Ran = (Vec<SweepPoint>, Vec<SweepPoint>);
+    let results: Vec<wormgear::Result<Ran>> = lanes
         .par_iter()
-        .map(|(b, xs, state)| match along {
-            None => {
-                let pts = bifurcation::continuation_resumed(&p, *b, xs, &opts.point, &on_point, &STOP, *state);
-                Ok((pts.clone(), pts))
-            }
-            Some((spec, omega)) => {
-                let real = bifurcation::parameter_continuation_resumed(
-                    &p,
-                    spec.name,
-                    omega,
-                    *b,
-                    xs,
-                    &opts.point,
-                    &on_point,
-                    &STOP,
-                    *state,
-                )?;
-                // With the parameter's value as the abscissa, as the files have them.
-                let view = real
-                    .iter()
-                    .zip(xs)
-                    .map(|(q, v)| {
-                        let mut q = q.clone();
-                        q.result.omega = *v;
-                        q
-                    })
-                    .collect();
-                Ok((view, real))
+        .map(|lane| {
+            let xs = &lane.order[lane.done..];
+            match &kind {
+                Kind::Parameter(spec, omega, _) => {
+                    let real = bifurcation::parameter_continuation_resumed(
+                        &lane.params,
+                        spec.name,
+                        *omega,
+                        lane.branch,
+                        xs,
+                        &opts.point,
+                        &on_point,
+                        &STOP,
+                        lane.state,
+                    )?;
+                    let view = real
+                        .iter()
+                        .zip(xs)
+                        .map(|(q, v)| {
+                            let mut q = q.clone();
+                            q.result.omega = *v;
+                            q
+                        })
+                        .collect();
+                    Ok((view, real))
+                }
+                _ => {
+                    let pts = bifurcation::continuation_resumed(
+                        &lane.params,
+                        lane.branch,
+                        xs,
+                        &opts.point,
+                        &on_point,
+                        &STOP,
+                        lane.state,
+                    );
+                    Ok((pts.clone(), pts))
+                }
             }
         })
         .collect();
     drop(stream);
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
-    let mut runs = Vec::new();
     let mut failure_list = old_failures;
+    let mut new_by_lane = Vec::new();
     for r in results {
         let (view, real) = r?;
         failure_list.extend(failures(&real));
-        runs.push(view);
+        new_by_lane.push(view);
     }
-    let mut pts = Vec::new();
     let mut again = Vec::new();
-    for (k, (b, done, state)) in stops.iter().enumerate() {
-        let mut mine: Vec<SweepPoint> = old.iter().filter(|q| q.branch == *b).cloned().collect();
-        let fresh: Vec<&SweepPoint> = runs[k].iter().collect();
+    let mut merged: Vec<Vec<SweepPoint>> = vec![Vec::new(); groups.len()];
+    for (lane, fresh) in lanes.iter().zip(&new_by_lane) {
+        let refs: Vec<&SweepPoint> = fresh.iter().collect();
         let next = if fresh.is_empty() {
-            *state
+            lane.state
         } else {
-            next_state(&fresh, *b)
+            next_state(&refs, lane.branch)
         };
-        again.push((*b, done + runs[k].len(), next));
-        mine.extend(runs[k].iter().cloned());
+        again.push((lane.label.clone(), lane.done + fresh.len(), next));
+        let mut mine: Vec<SweepPoint> = old_by_group[lane.group]
+            .iter()
+            .filter(|q| q.branch == lane.branch)
+            .cloned()
+            .collect();
+        mine.extend(fresh.iter().cloned());
         mine.sort_by(|x, y| x.omega().total_cmp(&y.omega()));
-        pts.extend(mine);
+        merged[lane.group].extend(mine);
     }
     if interrupted() {
         write_resume(dir, &again)?;
     }
-    match along {
-        None => finish_sweep(
+    let total: usize = lanes.iter().map(|l| l.order.len()).sum();
+    match kind {
+        Kind::Omega => finish_sweep(
             &c,
             &p,
-            &pts,
+            &merged[0],
             (min, max),
             seed,
             marks,
-            points * branches.len(),
+            total,
             &mut record,
             elapsed,
             failure_list,
         ),
-        Some((spec, omega)) => {
+        Kind::Parameter(spec, omega, _) => {
             let sweep = ParameterSweep {
                 name: spec.name,
                 unit: spec.unit,
@@ -1630,17 +1720,19 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
                 omega,
                 range: (min, max),
             };
-            finish_parameter_sweep(
-                &c,
-                &p,
-                &sweep,
-                &pts,
-                points * branches.len(),
-                &mut record,
-                elapsed,
-                failure_list,
-            )
+            finish_parameter_sweep(&c, &p, &sweep, &merged[0], total, &mut record, elapsed, failure_list)
         }
+        Kind::Damping(values) => finish_damping(
+            &c,
+            &p,
+            &values,
+            (min, max),
+            &merged,
+            seed,
+            total,
+            &mut record,
+            failure_list,
+        ),
     }
 }
 
@@ -1823,11 +1915,11 @@ fn parameter_sweep_cmd(
         })
         .collect();
     if interrupted() {
-        let states: Vec<(Branch, usize, Option<wormgear::State>)> = branches
+        let states: Vec<(String, usize, Option<wormgear::State>)> = branches
             .iter()
             .map(|&b| {
                 let mine: Vec<&SweepPoint> = view.iter().filter(|p| p.branch == b).collect();
-                (b, mine.len(), next_state(&mine, b))
+                (b.name().to_string(), mine.len(), next_state(&mine, b))
             })
             .collect();
         write_resume(&c.out, &states)?;
@@ -1962,6 +2054,7 @@ fn damping_study(
                 ),
             ),
             opt_str("omega", omega),
+            opt("compare_seed", c.preset.as_deref() == Some("seed")),
         ];
         o.extend(run_options(&opts, &c.method, settle));
         o
@@ -1991,6 +2084,49 @@ fn damping_study(
         })
         .collect();
     pb.finish_and_clear();
+    if interrupted() {
+        let lanes: Vec<(String, usize, Option<wormgear::State>)> = sequences
+            .iter()
+            .zip(&runs)
+            .map(|((xi, _, b, _), pts)| {
+                let refs: Vec<&SweepPoint> = pts.iter().collect();
+                (format!("xi_{xi}/{}", b.name()), pts.len(), next_state(&refs, *b))
+            })
+            .collect();
+        write_resume(&c.out, &lanes)?;
+    }
+    let per_xi: Vec<Vec<SweepPoint>> = (0..study.len())
+        .map(|i| runs[2 * i].iter().chain(&runs[2 * i + 1]).cloned().collect())
+        .collect();
+    let all: Vec<SweepPoint> = per_xi.iter().flatten().cloned().collect();
+    let failure_list = failures(&all);
+    let seed = c.preset.as_deref() == Some("seed");
+    finish_damping(
+        c,
+        &base,
+        study,
+        (w_min, w_max),
+        &per_xi,
+        seed,
+        points * 2 * study.len(),
+        &mut record,
+        failure_list,
+    )
+}
+
+/// The files of a damping study from each damping value's points (up and down).
+#[allow(clippy::too_many_arguments)]
+fn finish_damping(
+    c: &Common,
+    base: &Params,
+    study: &[f64],
+    (w_min, w_max): (f64, f64),
+    per_xi: &[Vec<SweepPoint>],
+    seed: bool,
+    total: usize,
+    record: &mut RunRecord,
+    failure_list: Vec<String>,
+) -> Result<RunEnd, CliError> {
     let mut panels = Vec::new();
     let mut w = Written(Vec::new());
     let mut summary = Table::new([
@@ -2004,16 +2140,17 @@ fn damping_study(
     let mut text = String::new();
     out_dir(&c.out)?;
     let mut all = Vec::new();
-    for (i, xi) in study.iter().enumerate() {
-        let pts: Vec<SweepPoint> = runs[2 * i].iter().chain(&runs[2 * i + 1]).cloned().collect();
-        let p = &sequences[2 * i].1;
+    for (xi, pts) in study.iter().zip(per_xi) {
+        let pts = pts.clone();
+        let mut p = base.clone();
+        p.set("mesh_damping_ratio", *xi)?;
+        let p = &p;
         let dir = c.out.join(format!("xi_{xi}"));
         out_dir(&dir)?;
         let (points_csv, summary_csv) = sweep_csvs(p, &pts, Abscissa::Omega);
         w.file(dir.join("points.csv"), &points_csv)?;
         w.file(dir.join("summary.csv"), &summary_csv)?;
         let b = p.groups()?.b;
-        let seed = c.preset.as_deref() == Some("seed");
         w.file(
             dir.join("bifurcations.txt"),
             &bifurcation_table(&pts, b, (w_min, w_max), seed, *xi),
@@ -2046,22 +2183,27 @@ fn damping_study(
             },
             if grazing.is_empty() { "none".into() } else { grazing }
         );
-        panels.push((format!("xi_p = {xi}; {}", changed_parameters(&base)), pts.clone()));
+        panels.push((format!("xi_p = {xi}; {}", changed_parameters(base)), pts.clone()));
         all.extend(pts);
     }
     w.file(c.out.join("damping_summary.csv"), &summary.text())?;
     w.file(c.out.join("damping_summary.txt"), &text)?;
     let b = base.groups()?.b;
     w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels, b))?;
-    record.failures = failures(&all);
+    record.failures = failure_list;
     if interrupted() {
         record.write("interrupted")?;
         w.report();
         return Err(CliError::Interrupted {
             dir: c.out.clone(),
-            done: format!("{} of {} points", all.len(), points * 2 * study.len()),
+            done: format!(
+                "{} of {total} points; continue it with `wormgear damping-study --resume {}`",
+                all.len(),
+                c.out.display()
+            ),
         });
     }
+    let _ = std::fs::remove_file(c.out.join("resume.toml"));
     record.write("complete")?;
     w.0.push(record.path().to_path_buf());
     w.report();
@@ -2157,8 +2299,12 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             points,
             values,
             omega,
+            resume,
             settle,
-        } => damping_study(&Common::new(&params, Some(&run)), points, &values, &omega, &settle),
+        } => match resume {
+            Some(dir) => resume_cmd(&dir),
+            None => damping_study(&Common::new(&params, Some(&run)), points, &values, &omega, &settle),
+        },
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "wormgear", &mut std::io::stdout());
