@@ -943,105 +943,18 @@ fn section_only_records_one_row_per_period_and_nothing_else_grows() {
 }
 
 #[test]
-fn resume_continues_an_interrupted_sweep_to_the_files_of_an_uninterrupted_run() {
-    let args = [
-        "bifurcation",
-        "--omega",
-        "0.3:2.4:240",
-        "--both-directions",
-        "--settling",
-        "fixed",
-        "--transient",
-        "900",
-        "--record",
-        "200",
-    ];
-    let whole = tmp("resume-whole");
-    let o = wormgear(&[&args[..], &["--out", whole.to_str().unwrap()]].concat());
-    assert!(o.status.success(), "{}", stderr(&o));
-    // The same sweep, interrupted part-way by a real SIGINT, then resumed.
-    let part = tmp("resume-part");
-    let started = std::cell::Cell::new(None);
-    let o = interrupt(
-        &[&args[..], &["--out", part.to_str().unwrap()]].concat(),
-        || match started.get() {
-            None => {
-                if part.join("run.toml").exists() {
-                    started.set(Some(std::time::Instant::now()));
-                }
-                false
-            }
-            Some(t) => t.elapsed().as_millis() > 700,
-        },
-    );
-    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("--resume"),
-        "the message says how to continue: {}",
-        stderr(&o)
-    );
-    assert!(part.join("resume.toml").exists());
-    let o = wormgear(&["bifurcation", "--resume", part.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    for f in [
-        "summary.csv",
-        "points.csv",
-        "bifurcations.txt",
-        "bifurcation.png",
-        "bifurcation.svg",
-    ] {
-        assert_eq!(
-            std::fs::read(whole.join(f)).unwrap(),
-            std::fs::read(part.join(f)).unwrap(),
-            "{f} differs from the uninterrupted run's"
-        );
-    }
-    let run = run_toml(&part);
-    assert_eq!(run["run"]["status"].as_str(), Some("complete"));
-    assert_eq!(run["run"]["resumed"].as_bool(), Some(true));
-    assert!(
-        !part.join("resume.toml").exists(),
-        "a completed run keeps no resume state"
-    );
-    // A complete run has nothing to resume.
-    let o = wormgear(&["bifurcation", "--resume", part.to_str().unwrap()]);
-    assert!(
-        !o.status.success() && stderr(&o).contains("not interrupted"),
-        "{}",
-        stderr(&o)
-    );
-}
-
-#[test]
 fn a_running_sweep_streams_its_finished_points() {
     let dir = tmp("stream");
     let seen_running = std::cell::Cell::new(false);
-    let o = interrupt(
-        &[
-            "bifurcation",
-            "--omega",
-            "0.3:2.4:240",
-            "--both-directions",
-            "--settling",
-            "fixed",
-            "--transient",
-            "900",
-            "--record",
-            "200",
-            "--out",
-            dir.to_str().unwrap(),
-        ],
-        || {
-            // Rows appear in summary.csv while run.toml still says `running`.
-            let rows = std::fs::read_to_string(dir.join("summary.csv")).map_or(0, |t| t.lines().count());
-            let running =
-                std::fs::read_to_string(dir.join("run.toml")).is_ok_and(|t| t.contains("status = \"running\""));
-            if rows > 3 && running {
-                seen_running.set(true);
-            }
-            seen_running.get()
-        },
-    );
+    let o = interrupt(&[LONG_SWEEP, &["--out", dir.to_str().unwrap()]].concat(), || {
+        // Rows appear in summary.csv while run.toml still says `running`.
+        let rows = std::fs::read_to_string(dir.join("summary.csv")).map_or(0, |t| t.lines().count());
+        let running = std::fs::read_to_string(dir.join("run.toml")).is_ok_and(|t| t.contains("status = \"running\""));
+        if rows > 3 && running {
+            seen_running.set(true);
+        }
+        seen_running.get()
+    });
     assert!(seen_running.get(), "no point was streamed while the sweep ran");
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     // At the end the files are complete and sorted (branch, then omega).
@@ -1100,6 +1013,89 @@ fn simulate_and_sweeps_show_progress_on_a_terminal_only() {
     );
 }
 
+/// Runs `args` to the end in one directory, and in another interrupted by a real SIGINT
+/// `after_ms` after it started and then resumed with `resume`; returns both directories.
+fn run_interrupted_and_resumed(name: &str, args: &[&str], resume: &str, after_ms: u128) -> (PathBuf, PathBuf) {
+    let whole = tmp(&format!("{name}-whole"));
+    let o = wormgear(&[args, &["--out", whole.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let part = tmp(&format!("{name}-part"));
+    let started = std::cell::Cell::new(None);
+    let o = interrupt(&[args, &["--out", part.to_str().unwrap()]].concat(), || {
+        match started.get() {
+            None => {
+                if part.join("run.toml").exists() {
+                    started.set(Some(std::time::Instant::now()));
+                }
+                false
+            }
+            Some(t) => t.elapsed().as_millis() > after_ms,
+        }
+    });
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--resume"),
+        "the message says how to continue: {}",
+        stderr(&o)
+    );
+    assert!(part.join("resume.toml").exists());
+    let o = wormgear(&[resume, "--resume", part.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (whole, part)
+}
+
+fn assert_same_files(whole: &Path, part: &Path, files: &[&str]) {
+    for f in files {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(part.join(f)).unwrap(),
+            "{f} differs from the uninterrupted run's"
+        );
+    }
+}
+
+/// A two-way sweep that runs for seconds: long enough to be interrupted part-way.
+const LONG_SWEEP: &[&str] = &[
+    "bifurcation",
+    "--omega",
+    "0.3:2.4:240",
+    "--both-directions",
+    "--settling",
+    "fixed",
+    "--transient",
+    "900",
+    "--record",
+    "200",
+];
+
+const SWEEP_FILES: &[&str] = &[
+    "summary.csv",
+    "points.csv",
+    "bifurcations.txt",
+    "bifurcation.png",
+    "bifurcation.svg",
+];
+
+#[test]
+fn resume_continues_an_interrupted_sweep_to_the_files_of_an_uninterrupted_run() {
+    let (whole, part) = run_interrupted_and_resumed("resume", LONG_SWEEP, "bifurcation", 700);
+    assert_same_files(&whole, &part, SWEEP_FILES);
+    let run = run_toml(&part);
+    assert_eq!(run["run"]["status"].as_str(), Some("complete"));
+    assert_eq!(run["run"]["resumed"].as_bool(), Some(true));
+    assert!(
+        !part.join("resume.toml").exists(),
+        "a completed run keeps no resume state"
+    );
+    // A complete run has nothing to resume.
+    let o = wormgear(&["bifurcation", "--resume", part.to_str().unwrap()]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("not interrupted"),
+        "{}",
+        stderr(&o)
+    );
+}
+
 #[test]
 fn an_interrupted_parameter_sweep_resumes_to_the_uninterrupted_files() {
     let args = [
@@ -1116,39 +1112,8 @@ fn an_interrupted_parameter_sweep_resumes_to_the_uninterrupted_files() {
         "--record",
         "200",
     ];
-    let whole = tmp("presume-whole");
-    let o = wormgear(&[&args[..], &["--out", whole.to_str().unwrap()]].concat());
-    assert!(o.status.success(), "{}", stderr(&o));
-    let part = tmp("presume-part");
-    let started = std::cell::Cell::new(None);
-    let o = interrupt(
-        &[&args[..], &["--out", part.to_str().unwrap()]].concat(),
-        || match started.get() {
-            None => {
-                if part.join("run.toml").exists() {
-                    started.set(Some(std::time::Instant::now()));
-                }
-                false
-            }
-            Some(t) => t.elapsed().as_millis() > 700,
-        },
-    );
-    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
-    let o = wormgear(&["bifurcation", "--resume", part.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    for f in [
-        "summary.csv",
-        "points.csv",
-        "bifurcations.txt",
-        "bifurcation.png",
-        "bifurcation.svg",
-    ] {
-        assert_eq!(
-            std::fs::read(whole.join(f)).unwrap(),
-            std::fs::read(part.join(f)).unwrap(),
-            "{f} differs from the uninterrupted run's"
-        );
-    }
+    let (whole, part) = run_interrupted_and_resumed("presume", &args, "bifurcation", 700);
+    assert_same_files(&whole, &part, SWEEP_FILES);
 }
 
 #[test]
@@ -1168,41 +1133,20 @@ fn an_interrupted_damping_study_resumes_to_the_uninterrupted_files() {
         "--record",
         "200",
     ];
-    let whole = tmp("dresume-whole");
-    let o = wormgear(&[&args[..], &["--out", whole.to_str().unwrap()]].concat());
-    assert!(o.status.success(), "{}", stderr(&o));
-    let part = tmp("dresume-part");
-    let started = std::cell::Cell::new(None);
-    let o = interrupt(
-        &[&args[..], &["--out", part.to_str().unwrap()]].concat(),
-        || match started.get() {
-            None => {
-                if part.join("run.toml").exists() {
-                    started.set(Some(std::time::Instant::now()));
-                }
-                false
-            }
-            Some(t) => t.elapsed().as_millis() > 700,
-        },
+    let (whole, part) = run_interrupted_and_resumed("dresume", &args, "damping-study", 700);
+    assert_same_files(
+        &whole,
+        &part,
+        &[
+            "damping_summary.csv",
+            "damping_summary.txt",
+            "damping_study.png",
+            "damping_study.svg",
+            "xi_0.08/summary.csv",
+            "xi_0.08/points.csv",
+            "xi_0.5/summary.csv",
+            "xi_0.5/points.csv",
+            "xi_0.5/bifurcations.txt",
+        ],
     );
-    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
-    let o = wormgear(&["damping-study", "--resume", part.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    for f in [
-        "damping_summary.csv",
-        "damping_summary.txt",
-        "damping_study.png",
-        "damping_study.svg",
-        "xi_0.08/summary.csv",
-        "xi_0.08/points.csv",
-        "xi_0.5/summary.csv",
-        "xi_0.5/points.csv",
-        "xi_0.5/bifurcations.txt",
-    ] {
-        assert_eq!(
-            std::fs::read(whole.join(f)).unwrap(),
-            std::fs::read(part.join(f)).unwrap(),
-            "{f} differs from the uninterrupted run's"
-        );
-    }
 }

@@ -1640,16 +1640,7 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
                         &STOP,
                         lane.state,
                     )?;
-                    let view = real
-                        .iter()
-                        .zip(xs)
-                        .map(|(q, v)| {
-                            let mut q = q.clone();
-                            q.result.omega = *v;
-                            q
-                        })
-                        .collect();
-                    Ok((view, real))
+                    Ok((along_values(&real, xs), real))
                 }
                 _ => {
                     let pts = bifurcation::continuation_resumed(
@@ -1906,14 +1897,8 @@ fn parameter_sweep_cmd(
     }
     // The points with the parameter's value as their abscissa (in the place of ω), for the
     // tables, the detection and the plots, which lay points out along it.
-    let view: Vec<SweepPoint> = pairs
-        .iter()
-        .map(|(v, q)| {
-            let mut q = q.clone();
-            q.result.omega = *v;
-            q
-        })
-        .collect();
+    let (values_done, real_done): (Vec<f64>, Vec<SweepPoint>) = pairs.iter().cloned().unzip();
+    let view = along_values(&real_done, &values_done);
     if interrupted() {
         let states: Vec<(String, usize, Option<wormgear::State>)> = branches
             .iter()
@@ -1943,6 +1928,20 @@ fn parameter_sweep_cmd(
         elapsed,
         failure_list,
     )
+}
+
+/// The points with the swept parameter's values as their abscissa (in the place of ω): the
+/// form the tables, the detection and the plots lay points out along.
+fn along_values(points: &[SweepPoint], values: &[f64]) -> Vec<SweepPoint> {
+    points
+        .iter()
+        .zip(values)
+        .map(|(q, v)| {
+            let mut q = q.clone();
+            q.result.omega = *v;
+            q
+        })
+        .collect()
 }
 
 /// What a parameter sweep runs along, for its files.
