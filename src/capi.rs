@@ -379,11 +379,6 @@ pub unsafe extern "C" fn wg_model_set_inputs(model: *mut WgModel, inputs: *const
             return null(if model.is_null() { "model" } else { "inputs" });
         };
         let mut p = m.stepper.params().clone();
-        if p.excitation == Excitation::ShaftAngle && inputs.worm_speed.to_bits() != p.worm_speed.to_bits() {
-            return fail(Error::InvalidArgument(
-                "in shaft-angle mode the worm's speed is a state: pass the current worm_speed (or the default) unchanged".into(),
-            ));
-        }
         for (name, value) in [
             ("input_torque", inputs.input_torque),
             ("load_torque", inputs.load_torque),

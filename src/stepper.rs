@@ -239,6 +239,11 @@ impl Stepper {
     /// New parameters from the current time on (see [`Simulation::set_params`] for what
     /// may change).
     pub fn set_params(&mut self, params: &Params) -> Result<()> {
+        if self.rotation.is_some() && params.worm_speed.to_bits() != self.params.worm_speed.to_bits() {
+            return Err(Error::InvalidArgument(
+                "in shaft-angle mode the worm's speed is a state, set by the torques on the shafts: worm_speed is the prescribed-frequency mode's input (initial_worm_speed sets the start)".into(),
+            ));
+        }
         self.sim.set_params(params)?;
         self.params = params.clone();
         Ok(())

@@ -39,6 +39,31 @@ pub struct RealVar {
     pub depends_on: &'static [&'static str],
 }
 
+impl RealVar {
+    /// A variable with a unit: a parameter is fixed, an input or output continuous, and it
+    /// depends on no input (set `depends_on` with struct update syntax where it does).
+    pub const fn new(
+        name: &'static str,
+        causality: Causality,
+        unit: &'static str,
+        start: f64,
+        description: &'static str,
+    ) -> RealVar {
+        RealVar {
+            name,
+            causality,
+            variability: match causality {
+                Causality::Parameter => Variability::Fixed,
+                _ => Variability::Continuous,
+            },
+            unit: Some(unit),
+            start,
+            description,
+            depends_on: &[],
+        }
+    }
+}
+
 /// The unit definitions a small FMU may use: name and SI base exponents (kg, m, s, A, rad).
 pub const UNITS: &[(&str, [i32; 5])] = &[
     ("s", [0, 0, 1, 0, 0]),
@@ -455,17 +480,7 @@ pub fn guid<M: RealModel>() -> &'static str {
         .lock()
         .unwrap_or_else(|e| e.into_inner());
     map.entry(M::NAME).or_insert_with(|| {
-        let b = body::<M>("{GUID}", env!("CARGO_PKG_VERSION"));
-        let h1 = crate::fnv1a(crate::FNV_OFFSET, b.as_bytes());
-        let h2 = crate::fnv1a(0x8422_2325_cbf2_9ce4, b.as_bytes());
-        let g = format!(
-            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-            h1 >> 32,
-            (h1 >> 16) & 0xffff,
-            h1 & 0xffff,
-            h2 >> 48,
-            h2 & 0xffff_ffff_ffff
-        );
+        let g = crate::guid_of(&body::<M>("{GUID}", env!("CARGO_PKG_VERSION")));
         Box::leak(g.into_boxed_str())
     })
 }

@@ -11,36 +11,17 @@
 //! ```
 
 use crate::error::{PackError, Result, io};
-use crate::{read, read_text, write_fmu};
+use crate::{cargo_build, read, read_text, release_dir, write_fmu};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn release_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
-        .join("release")
-}
-
-fn cargo() -> String {
-    std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
-}
-
 fn build(root: &Path) -> Result<()> {
-    eprintln!("fmu-pack: building the motor and load libraries");
-    let status = Command::new(cargo())
-        .args(["build", "--release", "-p", "drivetrain-motor", "-p", "drivetrain-load"])
-        .current_dir(root)
-        .status()
-        .map_err(io("run", "cargo"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(PackError::Build(format!(
-            "cargo build of the drivetrain FMUs failed ({status})"
-        )))
-    }
+    cargo_build(
+        root,
+        &["-p", "drivetrain-motor", "-p", "drivetrain-load"],
+        "the motor and load libraries",
+    )
 }
 
 /// The model description the crate's `<name>-model-description` binary prints.

@@ -65,26 +65,38 @@ pub(crate) fn read_text(path: &Path) -> Result<String> {
     String::from_utf8(read(path)?).map_err(|_| PackError::NotUtf8(path.to_path_buf()))
 }
 
-fn build_library(root: &Path) -> Result<()> {
+/// `cargo build --release ARGS` in the workspace (`what` names it in messages).
+pub(crate) fn cargo_build(root: &Path, args: &[&str], what: &str) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("fmu-pack: building the release library (cargo build --release --lib -p wormgear)");
+    eprintln!("fmu-pack: building {what} (cargo build --release {})", args.join(" "));
     let status = Command::new(cargo)
-        .args(["build", "--release", "--lib", "-p", "wormgear"])
+        .arg("build")
+        .arg("--release")
+        .args(args)
         .current_dir(root)
         .status()
         .map_err(io("run", "cargo"))?;
     if status.success() {
         Ok(())
     } else {
-        Err(PackError::Build(format!("cargo build failed ({status})")))
+        Err(PackError::Build(format!("cargo build of {what} failed ({status})")))
     }
 }
 
-fn default_lib(root: &Path) -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
+fn build_library(root: &Path) -> Result<()> {
+    cargo_build(root, &["--lib", "-p", "wormgear"], "the release library")
+}
+
+/// Where cargo puts the release build.
+pub(crate) fn release_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    target.join("release").join("libwormgear.so")
+        .unwrap_or_else(|| root.join("target"))
+        .join("release")
+}
+
+fn default_lib(root: &Path) -> PathBuf {
+    release_dir(root).join("libwormgear.so")
 }
 
 pub(crate) fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<()> {

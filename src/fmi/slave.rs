@@ -462,18 +462,6 @@ impl FmuModel for Slave {
             Self::check_settable(v, phase)?;
             finite(&v.name, value)?;
             match v.binding {
-                Binding::Param(i)
-                    if phase == Phase::Running
-                        && params.excitation == Excitation::ShaftAngle
-                        && PARAMETERS[i].name == "worm_speed"
-                        && value.to_bits() != params.worm_speed.to_bits() =>
-                {
-                    return Err(bad_value(
-                        &v.name,
-                        value,
-                        "in shaft-angle mode the worm's speed is a state, set by the torques on the shafts: worm_speed is the prescribed-frequency mode's input (initial_worm_speed sets the start)",
-                    ));
-                }
                 Binding::Param(i) => params.set(PARAMETERS[i].name, value)?,
                 Binding::RelativeTolerance if (MIN_TOLERANCE..1.0).contains(&value) => solver.rtol = value,
                 Binding::AbsoluteTolerance if value >= 1e-300 => solver.atol = value,

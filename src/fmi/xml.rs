@@ -225,19 +225,7 @@ fn scalar_variable(v: &Variable) -> String {
 /// table gives a new GUID and stale binaries refuse a newer description.
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| {
-        let b = body("{GUID}");
-        let h1 = fmi2::fnv1a(fmi2::FNV_OFFSET, b.as_bytes());
-        let h2 = fmi2::fnv1a(0x8422_2325_cbf2_9ce4, b.as_bytes());
-        format!(
-            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-            h1 >> 32,
-            (h1 >> 16) & 0xffff,
-            h1 & 0xffff,
-            h2 >> 48,
-            h2 & 0xffff_ffff_ffff
-        )
-    })
+    GUID.get_or_init(|| fmi2::guid_of(&body("{GUID}")))
 }
 
 /// The complete modelDescription.xml.

@@ -1727,6 +1727,39 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     }
 }
 
+/// Ends a sweep's run once its files are written: marks run.toml complete (dropping the
+/// resume state) and lists the files; after SIGINT, marks it interrupted instead and says
+/// how to continue (`command --resume`, where resume.toml was written).
+fn end_sweep(
+    c: &Common,
+    w: &mut Written,
+    record: &mut RunRecord,
+    failures: Vec<String>,
+    (done, total): (usize, usize),
+    command: &str,
+) -> Result<(), CliError> {
+    record.failures = failures;
+    let resume_state = c.out.join("resume.toml");
+    if interrupted() {
+        record.write("interrupted")?;
+        w.report();
+        let resume = if resume_state.exists() {
+            format!("; continue it with `wormgear {command} --resume {}`", c.out.display())
+        } else {
+            String::new()
+        };
+        return Err(CliError::Interrupted {
+            dir: c.out.clone(),
+            done: format!("{done} of {total} points{resume}"),
+        });
+    }
+    let _ = std::fs::remove_file(&resume_state);
+    record.write("complete")?;
+    w.0.push(record.path().to_path_buf());
+    w.report();
+    Ok(())
+}
+
 /// The files of an omega sweep from its points (a fresh run's or a resumed one's).
 #[allow(clippy::too_many_arguments)]
 fn finish_sweep(
@@ -1768,24 +1801,7 @@ fn finish_sweep(
     })?;
     let table = bifurcation_table(pts, b, (min, max), seed, p.mesh_damping_ratio);
     w.file(c.out.join("bifurcations.txt"), &table)?;
-    record.failures = failure_list;
-    if interrupted() {
-        record.write("interrupted")?;
-        w.report();
-        let resume = if c.out.join("resume.toml").exists() {
-            format!("; continue it with `wormgear bifurcation --resume {}`", c.out.display())
-        } else {
-            String::new()
-        };
-        return Err(CliError::Interrupted {
-            dir: c.out.clone(),
-            done: format!("{} of {total} points{resume}", pts.len()),
-        });
-    }
-    let _ = std::fs::remove_file(c.out.join("resume.toml"));
-    record.write("complete")?;
-    w.0.push(record.path().to_path_buf());
-    w.report();
+    end_sweep(c, &mut w, record, failure_list, (pts.len(), total), "bifurcation")?;
     print!("{table}");
     println!("{} omega points in {elapsed:.4} s", pts.len());
     Ok(sweep_exit(pts))
@@ -1999,23 +2015,7 @@ fn finish_parameter_sweep(
     })?;
     let table = bifurcation_table_along(view, b, (lo, hi), false, p.mesh_damping_ratio, name);
     w.file(c.out.join("bifurcations.txt"), &table)?;
-    record.failures = failure_list;
-    if interrupted() {
-        record.write("interrupted")?;
-        w.report();
-        return Err(CliError::Interrupted {
-            dir: c.out.clone(),
-            done: format!(
-                "{} of {total} points; continue it with `wormgear bifurcation --resume {}`",
-                view.len(),
-                c.out.display()
-            ),
-        });
-    }
-    let _ = std::fs::remove_file(c.out.join("resume.toml"));
-    record.write("complete")?;
-    w.0.push(record.path().to_path_buf());
-    w.report();
+    end_sweep(c, &mut w, record, failure_list, (view.len(), total), "bifurcation")?;
     print!("{table}");
     println!("{} {name} points in {elapsed:.4} s", view.len());
     Ok(sweep_exit(view))
@@ -2189,23 +2189,7 @@ fn finish_damping(
     w.file(c.out.join("damping_summary.txt"), &text)?;
     let b = base.groups()?.b;
     w.plot(c.out.join("damping_study.png"), |path| plot::stacked(path, &panels, b))?;
-    record.failures = failure_list;
-    if interrupted() {
-        record.write("interrupted")?;
-        w.report();
-        return Err(CliError::Interrupted {
-            dir: c.out.clone(),
-            done: format!(
-                "{} of {total} points; continue it with `wormgear damping-study --resume {}`",
-                all.len(),
-                c.out.display()
-            ),
-        });
-    }
-    let _ = std::fs::remove_file(c.out.join("resume.toml"));
-    record.write("complete")?;
-    w.0.push(record.path().to_path_buf());
-    w.report();
+    end_sweep(c, &mut w, record, failure_list, (all.len(), total), "damping-study")?;
     print!("{text}");
     Ok(sweep_exit(&all))
 }

@@ -277,6 +277,53 @@ fn draw_regions<'a, DB: DrawingBackend + 'a>(
     Ok(())
 }
 
+/// The axes of one panel of a bifurcation figure.
+struct PanelAxes<'a> {
+    caption: Option<&'a str>,
+    /// The abscissa's label: on the bottom panel only.
+    x_desc: Option<&'a str>,
+    y_desc: &'a str,
+    y_labels: usize,
+    font: u32,
+}
+
+/// A panel on the sweep's abscissa (the points' `omega()`), without a mesh, with the
+/// classification's bands of the base branch drawn; returns it and that branch's points.
+fn sweep_panel<'a, 'p, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    points: &'p [SweepPoint],
+    axes: &PanelAxes,
+    (y0, y1): (f64, f64),
+) -> Result<(Chart<'a, DB>, Vec<&'p SweepPoint>), String> {
+    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+    let mut builder = ChartBuilder::on(area);
+    if let Some(title) = axes.caption {
+        let size = caption_size(title, area.dim_in_pixel().0, 20);
+        builder.caption(title, ("sans-serif", size));
+    }
+    let mut chart = builder
+        .margin(12)
+        .x_label_area_size(if axes.x_desc.is_some() { 45 } else { 25 })
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(axes.x_desc.unwrap_or(""))
+        .y_desc(axes.y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .y_labels(axes.y_labels)
+        .label_style(("sans-serif", axes.font))
+        .draw()
+        .map_err(err)?;
+    let base = base_branch(points);
+    let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
+    draw_regions(&mut chart, &bp, (y0, y1))?;
+    Ok((chart, bp))
+}
+
 /// Options of a bifurcation diagram.
 pub struct Diagram<'a> {
     pub title: &'a str,
@@ -300,27 +347,14 @@ fn bifurcation_panel<DB: DrawingBackend>(
     with_x_desc: bool,
 ) -> Result<(), String> {
     let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
-    let size = caption_size(d.title, area.dim_in_pixel().0, 20);
-    let mut chart = ChartBuilder::on(area)
-        .caption(d.title, ("sans-serif", size))
-        .margin(12)
-        .x_label_area_size(if with_x_desc { 45 } else { 25 })
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(if with_x_desc { d.x_desc } else { "" })
-        .y_desc("xn at the section")
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .label_style(("sans-serif", 15))
-        .draw()
-        .map_err(err)?;
-    let base = base_branch(points);
-    let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
-    draw_regions(&mut chart, &bp, (y0, y1))?;
+    let axes = PanelAxes {
+        caption: Some(d.title),
+        x_desc: with_x_desc.then_some(d.x_desc),
+        y_desc: "xn at the section",
+        y_labels: 10,
+        font: 15,
+    };
+    let (mut chart, bp) = sweep_panel(area, points, &axes, (y0, y1))?;
     if (y0..=y1).contains(&d.b) {
         let gray = RGBColor(90, 90, 90);
         chart
@@ -423,26 +457,14 @@ fn value_panel<DB: DrawingBackend>(
     let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
     let vals: Vec<f64> = points.iter().filter_map(&value).collect();
     let (y0, y1) = bounds(vals.iter().copied().chain(if zero_line { Some(0.0) } else { None }));
-    let mut chart = ChartBuilder::on(area)
-        .margin(12)
-        .x_label_area_size(if x_desc.is_some() { 45 } else { 25 })
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(x_desc.unwrap_or(""))
-        .y_desc(y_desc)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .y_labels(4)
-        .label_style(("sans-serif", 14))
-        .draw()
-        .map_err(err)?;
-    let base = base_branch(points);
-    let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
-    draw_regions(&mut chart, &bp, (y0, y1))?;
+    let axes = PanelAxes {
+        caption: None,
+        x_desc,
+        y_desc,
+        y_labels: 4,
+        font: 14,
+    };
+    let (mut chart, _) = sweep_panel(area, points, &axes, (y0, y1))?;
     if zero_line && y0 < 0.0 && y1 > 0.0 {
         chart
             .draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.5)))

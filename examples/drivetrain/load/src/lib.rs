@@ -15,7 +15,7 @@
 //! quadratic), a 100 N·m step at 1.2 s, and a coupling of 20 kN·m/rad (a flexible jaw
 //! coupling) with 40 N·m·s/rad of damping.
 
-use fmi2::simple::{Causality::*, RealModel, RealVar, Simple, Variability::*};
+use fmi2::simple::{Causality::*, RealModel, RealVar, Simple};
 
 pub const SPEED: usize = 0;
 pub const TORQUE: usize = 1;
@@ -31,27 +31,6 @@ pub const K: usize = 10;
 pub const C: usize = 11;
 pub const SPEED0: usize = 12;
 
-const fn var(
-    name: &'static str,
-    causality: fmi2::simple::Causality,
-    unit: &'static str,
-    start: f64,
-    description: &'static str,
-) -> RealVar {
-    RealVar {
-        name,
-        causality,
-        variability: match causality {
-            Parameter => Fixed,
-            _ => Continuous,
-        },
-        unit: Some(unit),
-        start,
-        description,
-        depends_on: &[],
-    }
-}
-
 #[derive(Clone, Debug)]
 pub struct Load;
 
@@ -64,7 +43,7 @@ impl RealModel for Load {
     const NAME: &'static str = "Load";
     const DESCRIPTION: &'static str = "Driven inertia with viscous and quadratic drag and a load-torque step, behind a compliant coupling: speed in, torque out";
     const VARIABLES: &'static [RealVar] = &[
-        var(
+        RealVar::new(
             "speed",
             Input,
             "rad/s",
@@ -73,7 +52,7 @@ impl RealModel for Load {
         ),
         RealVar {
             depends_on: &["speed"],
-            ..var(
+            ..RealVar::new(
                 "torque",
                 Output,
                 "N.m",
@@ -81,8 +60,8 @@ impl RealModel for Load {
                 "Coupling torque on the driving shaft, positive when it resists (connect to the wheel's load torque input)",
             )
         },
-        var("load_speed", Output, "rad/s", 0.0, "Speed of the load's inertia"),
-        var(
+        RealVar::new("load_speed", Output, "rad/s", 0.0, "Speed of the load's inertia"),
+        RealVar::new(
             "coupling_twist",
             Output,
             "rad",
@@ -91,7 +70,7 @@ impl RealModel for Load {
         ),
         RealVar {
             depends_on: &["speed"],
-            ..var(
+            ..RealVar::new(
                 "power",
                 Output,
                 "W",
@@ -99,44 +78,44 @@ impl RealModel for Load {
                 "Power taken from the driving shaft, torque times speed",
             )
         },
-        var("inertia", Parameter, "kg.m2", 2.0, "Inertia J of the load"),
-        var(
+        RealVar::new("inertia", Parameter, "kg.m2", 2.0, "Inertia J of the load"),
+        RealVar::new(
             "viscous_drag",
             Parameter,
             "N.m.s/rad",
             10.0,
             "Viscous drag coefficient c1",
         ),
-        var(
+        RealVar::new(
             "quadratic_drag",
             Parameter,
             "N.m.s2/rad2",
             1.19,
             "Quadratic drag coefficient c2",
         ),
-        var(
+        RealVar::new(
             "step_torque",
             Parameter,
             "N.m",
             100.0,
             "Extra load torque from step_time on",
         ),
-        var("step_time", Parameter, "s", 1.2, "When the load-torque step comes"),
-        var(
+        RealVar::new("step_time", Parameter, "s", 1.2, "When the load-torque step comes"),
+        RealVar::new(
             "coupling_stiffness",
             Parameter,
             "N.m/rad",
             2e4,
             "Torsional stiffness k of the coupling",
         ),
-        var(
+        RealVar::new(
             "coupling_damping",
             Parameter,
             "N.m.s/rad",
             40.0,
             "Torsional damping c of the coupling",
         ),
-        var(
+        RealVar::new(
             "initial_speed",
             Parameter,
             "rad/s",

@@ -21,7 +21,7 @@
 //! rated 17 A, so the rated torque is k Ia = 41 N·m, which fits the worm's torque range
 //! (the gear's default 300 N·m is a test load; the drivetrain runs it at 26-35 N·m).
 
-use fmi2::simple::{Causality::*, RealModel, RealVar, Simple, Variability::*};
+use fmi2::simple::{Causality::*, RealModel, RealVar, Simple};
 
 pub const SPEED: usize = 0;
 pub const SETPOINT: usize = 1;
@@ -41,27 +41,6 @@ pub const TORQUE0: usize = 13;
 /// Rated speed 1750 rpm.
 pub const RATED_SPEED: f64 = 1750.0 * std::f64::consts::TAU / 60.0;
 
-const fn var(
-    name: &'static str,
-    causality: fmi2::simple::Causality,
-    unit: &'static str,
-    start: f64,
-    description: &'static str,
-) -> RealVar {
-    RealVar {
-        name,
-        causality,
-        variability: match causality {
-            Parameter => Fixed,
-            _ => Continuous,
-        },
-        unit: Some(unit),
-        start,
-        description,
-        depends_on: &[],
-    }
-}
-
 #[derive(Clone, Debug)]
 pub struct Motor;
 
@@ -70,31 +49,31 @@ impl RealModel for Motor {
     const DESCRIPTION: &'static str =
         "DC motor (10 hp, 1750 rpm, 500 V) with a PI speed controller: speed in, air-gap torque out";
     const VARIABLES: &'static [RealVar] = &[
-        var(
+        RealVar::new(
             "speed",
             Input,
             "rad/s",
             157.07963267948966,
             "Shaft speed (connect the driven shaft's speed output)",
         ),
-        var(
+        RealVar::new(
             "speed_setpoint",
             Input,
             "rad/s",
             157.07963267948966,
             "Speed set-point of the PI controller",
         ),
-        var(
+        RealVar::new(
             "torque",
             Output,
             "N.m",
             0.0,
             "Air-gap torque on the shaft, k i (connect to the driven shaft's torque input)",
         ),
-        var("current", Output, "A", 0.0, "Armature current"),
+        RealVar::new("current", Output, "A", 0.0, "Armature current"),
         RealVar {
             depends_on: &["speed", "speed_setpoint"],
-            ..var(
+            ..RealVar::new(
                 "voltage",
                 Output,
                 "V",
@@ -104,7 +83,7 @@ impl RealModel for Motor {
         },
         RealVar {
             depends_on: &["speed", "speed_setpoint"],
-            ..var(
+            ..RealVar::new(
                 "electrical_power",
                 Output,
                 "W",
@@ -112,56 +91,56 @@ impl RealModel for Motor {
                 "Electrical power drawn, voltage times current",
             )
         },
-        var(
+        RealVar::new(
             "armature_resistance",
             Parameter,
             "Ohm",
             3.31,
             "Armature circuit resistance Ra",
         ),
-        var(
+        RealVar::new(
             "armature_inductance",
             Parameter,
             "H",
             0.0408,
             "Armature circuit inductance La",
         ),
-        var(
+        RealVar::new(
             "motor_constant",
             Parameter,
             "V.s/rad",
             2.42,
             "Torque and back-EMF constant k (N.m/A = V.s/rad)",
         ),
-        var(
+        RealVar::new(
             "max_voltage",
             Parameter,
             "V",
             500.0,
             "Largest armature voltage of the drive, either polarity",
         ),
-        var(
+        RealVar::new(
             "proportional_gain",
             Parameter,
             "V.s/rad",
             4.0,
             "Kp of the speed controller (V per rad/s of speed error)",
         ),
-        var(
+        RealVar::new(
             "integral_gain",
             Parameter,
             "V/(rad/s)",
             80.0,
             "Ki of the speed controller (V per rad of integrated speed error)",
         ),
-        var(
+        RealVar::new(
             "initial_speed",
             Parameter,
             "rad/s",
             157.07963267948966,
             "Speed at the start: the controller starts in equilibrium there",
         ),
-        var(
+        RealVar::new(
             "initial_torque",
             Parameter,
             "N.m",
