@@ -6,7 +6,7 @@ The scenario: the motor holds 1500 rpm against the load's drag; at 0.6 s its set
 down to 1000 rpm, so the controller brakes, the torque reverses and the flanks change side
 (impacts); at 1.2 s the load takes a 100 N.m torque step. Writes DIR/drivetrain.csv (every
 connector, SI units, a header line naming what produced it) and DIR/drivetrain.png (speeds,
-mesh force, contact state and torques over time), and prints both paths.
+mesh force, contact state, impact count and torques over time), and prints both paths.
 """
 
 import argparse
@@ -51,7 +51,8 @@ def plot(result, path):
     import matplotlib.pyplot as plt
 
     t = result["time"]
-    fig, ax = plt.subplots(4, 1, sharex=True, figsize=(9, 9), constrained_layout=True)
+    fig, ax = plt.subplots(5, 1, sharex=True, figsize=(9, 10.5), constrained_layout=True,
+                           gridspec_kw={"height_ratios": [3, 2, 1.2, 1.2, 2]})
     ratio = 37 / 3
     ax[0].plot(t, result["WormGear.worm_shaft_speed"] / RPM, label="worm shaft (motor)")
     ax[0].plot(t, result["WormGear.wheel_shaft_speed"] * ratio / RPM, label="wheel shaft x z2/z1", lw=0.8)
@@ -62,14 +63,14 @@ def plot(result, path):
     ax[1].set_ylabel("mesh force [kN]")
     ax[2].step(t, result["WormGear.contact_state"], where="post", lw=0.8)
     ax[2].set_yticks([-1, 0, 1], ["back flank", "separated", "drive flank"])
-    ax2 = ax[2].twinx()
-    ax2.plot(t, result["WormGear.impact_count"], "C3", lw=1)
-    ax2.set_ylabel("impacts", color="C3")
-    ax[3].plot(t, result["Motor.torque"], label="motor torque")
-    ax[3].plot(t, result["Load.torque"] / ratio, label="load torque x z1/z2", lw=0.8)
-    ax[3].set_ylabel("torque [N.m]")
-    ax[3].set_xlabel("time [s]")
-    ax[3].legend(loc="upper right", fontsize=8)
+    ax[2].set_ylim(-1.3, 1.3)
+    ax[3].step(t, result["WormGear.impact_count"], where="post", color="C3", lw=1)
+    ax[3].set_ylabel("impacts")
+    ax[4].plot(t, result["Motor.torque"], label="motor torque")
+    ax[4].plot(t, result["Load.torque"] / ratio, label="load torque x z1/z2", lw=0.8)
+    ax[4].set_ylabel("torque [N.m]")
+    ax[4].set_xlabel("time [s]")
+    ax[4].legend(loc="lower right", fontsize=8)
     fig.suptitle("Drivetrain.ssp: DC motor, worm gear (shaft-angle mode), load; "
                  f"set-point step at {STEP_TIME} s, load step at 1.2 s", fontsize=10)
     fig.savefig(path, dpi=110)

@@ -453,10 +453,15 @@ fn value_panel<DB: DrawingBackend>(
     value: impl Fn(&SweepPoint) -> Option<f64>,
     x_desc: Option<&str>,
     zero_line: bool,
+    when_empty: &str,
 ) -> Result<(), String> {
     let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
     let vals: Vec<f64> = points.iter().filter_map(&value).collect();
-    let (y0, y1) = bounds(vals.iter().copied().chain(if zero_line { Some(0.0) } else { None }));
+    let (y0, y1) = if vals.is_empty() {
+        (-1.0, 1.0)
+    } else {
+        bounds(vals.iter().copied().chain(if zero_line { Some(0.0) } else { None }))
+    };
     let axes = PanelAxes {
         caption: None,
         x_desc,
@@ -465,6 +470,16 @@ fn value_panel<DB: DrawingBackend>(
         font: 14,
     };
     let (mut chart, _) = sweep_panel(area, points, &axes, (y0, y1))?;
+    if vals.is_empty() {
+        // Say why the panel is empty rather than leave a blank axis.
+        chart
+            .draw_series([Text::new(
+                when_empty.to_string(),
+                (x0 + 0.02 * (x1 - x0), y0 + 0.6 * (y1 - y0)),
+                ("sans-serif", 14).into_font(),
+            )])
+            .map_err(err)?;
+    }
     if zero_line && y0 < 0.0 && y1 > 0.0 {
         chart
             .draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.5)))
@@ -524,6 +539,7 @@ fn draw_bifurcation<DB: DrawingBackend>(
         |p| p.result.lyapunov.map(|l| l.mean),
         None,
         true,
+        "no exponent computed: every point settled to a period (--lyapunov always computes them everywhere)",
     )?;
     value_panel(
         &impacts,
@@ -532,6 +548,7 @@ fn draw_bifurcation<DB: DrawingBackend>(
         |p| Some(p.result.impacts_per_period()).filter(|v| v.is_finite()),
         Some(d.x_desc),
         false,
+        "no point has a record",
     )
 }
 
