@@ -18,6 +18,8 @@
 //!   sweeps (re-exported as [`analysis`] and [`bifurcation`]).
 //! - [`stepper`]: the simulation in SI time, what the C interfaces drive; [`outputs`]: every
 //!   output declared once (the record, and the FMU's rows).
+//! - [`plot`]: the figures (PNG and SVG from one drawing function), shared by the CLI and
+//!   the Python package.
 //! - [`fmi`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
 //!   `fmi2` crate (state machine, states, the `fmi2*` exports, the FFI toolkit);
 //!   [`capi`]: the native `wg_*` API on the same toolkit. `unsafe` is allowed only in `capi`
@@ -34,6 +36,7 @@ pub mod model;
 pub mod ode;
 pub mod outputs;
 pub mod params;
+pub mod plot;
 pub mod sim;
 pub mod stepper;
 pub mod study;

@@ -316,6 +316,78 @@ impl Params {
         Ok(())
     }
 
+    /// Sets a parameter from text: a number, or for `formulation` its name or code.
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<()> {
+        if name == "formulation" {
+            self.formulation = Formulation::from_name(value)
+                .or_else(|| value.parse::<i32>().ok().and_then(Formulation::from_code))
+                .ok_or_else(|| {
+                    Error::InvalidArgument(format!(
+                        "formulation `{value}` must be newton-consistent (1) or seed-literal (2)"
+                    ))
+                })?;
+            return Ok(());
+        }
+        Self::spec(name)?;
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| Error::InvalidArgument(format!("`{name}` = `{value}` is not a number")))?;
+        self.set(name, v)
+    }
+
+    /// Applies TOML text of `name = value` pairs (a run's `[run]` table is skipped); returns
+    /// the names it set. Nothing is changed unless every pair is valid.
+    pub fn apply_toml(&mut self, text: &str) -> Result<Vec<String>> {
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e| Error::InvalidArgument(format!("invalid TOML: {e}")))?;
+        let mut p = self.clone();
+        let mut names = Vec::new();
+        for (k, v) in &table {
+            // A run record's provenance (run.toml's [run] table) is not a parameter.
+            if (k == "run" || k == "map") && v.is_table() {
+                continue;
+            }
+            let value = match v {
+                toml::Value::Float(f) => format!("{f:?}"),
+                toml::Value::Integer(i) => i.to_string(),
+                toml::Value::String(s) => s.clone(),
+                other => {
+                    return Err(Error::InvalidArgument(format!(
+                        "`{k}` has a {} value; numbers expected",
+                        other.type_str()
+                    )));
+                }
+            };
+            p.set_by_name(k, &value)?;
+            names.push(k.clone());
+        }
+        *self = p;
+        Ok(names)
+    }
+
+    /// Every parameter as `name = value` TOML that [`Params::apply_toml`] (and the CLI's
+    /// `--params`) loads back to the same bits, with a comment line per parameter (unit and
+    /// description).
+    pub fn to_toml(&self) -> String {
+        let mut s = String::new();
+        for spec in PARAMETERS {
+            let unit = if spec.unit == "1" { "dimensionless" } else { spec.unit };
+            s.push_str(&format!(
+                "# [{unit}] {}\n{} = {:?}\n",
+                spec.description,
+                spec.name,
+                (spec.get)(self)
+            ));
+        }
+        s.push_str(&format!(
+            "# equations: newton-consistent or seed-literal (docs/model.md section 3)\nformulation = \"{}\"\n",
+            self.formulation.name()
+        ));
+        s
+    }
+
     /// The reference frequency ω_n (rad/s).
     pub fn omega_n(&self) -> f64 {
         if self.natural_frequency > 0.0 {
@@ -323,6 +395,14 @@ impl Params {
         } else {
             (self.mesh_stiffness / self.worm_mass).sqrt()
         }
+    }
+
+    /// The dimensionless mesh frequency `omega` in engineers' units: (worm speed [rpm], mesh
+    /// frequency z1 * speed [Hz]).
+    pub fn engineering_units(&self, omega: f64) -> (f64, f64) {
+        use std::f64::consts::TAU;
+        let mesh = omega * self.omega_n();
+        (mesh / self.worm_threads * 60.0 / TAU, mesh / TAU)
     }
 
     /// Sets the worm speed that gives the dimensionless mesh frequency `omega`.
@@ -691,4 +771,56 @@ pub fn markdown_table() -> String {
         ));
     }
     s
+}
+
+/// The shipped parameter sets, by name: `seed` is presets/seed.toml, the calibrated set that
+/// reproduces the seed's bifurcation sequence.
+pub const PRESETS: &[(&str, &str)] = &[("seed", include_str!("../presets/seed.toml"))];
+
+/// The parameters of a shipped set: the defaults, then the preset's values.
+pub fn preset(name: &str) -> Result<Params> {
+    let text = PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| {
+            let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
+            Error::InvalidArgument(format!("unknown preset `{name}`; presets: {}", names.join(", ")))
+        })?;
+    let mut p = Params::default();
+    p.apply_toml(text)?;
+    Ok(p)
+}
+
+/// A value in six significant digits, without trailing zeros (616.666667, 5e-5, 2e9).
+pub fn short(v: f64) -> String {
+    let s = format!("{v:.5e}");
+    let (mantissa, exp) = s.split_once('e').expect("exponent form");
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    let exp: i32 = exp.parse().expect("an integer exponent");
+    if (-4..6).contains(&exp) {
+        let digits = (5 - exp).max(0) as usize;
+        let f = format!("{v:.digits$}");
+        if f.contains('.') {
+            f.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            f
+        }
+    } else {
+        format!("{mantissa}e{exp}")
+    }
+}
+
+/// The parameters that differ from the defaults, as `symbol = value` (for figure titles).
+pub fn changed_parameters(p: &Params) -> String {
+    let d = Params::default();
+    let mut v: Vec<String> = PARAMETERS
+        .iter()
+        .filter(|s| (s.get)(p).to_bits() != (s.get)(&d).to_bits() && s.name != "worm_speed")
+        .map(|s| format!("{} = {}", s.symbol, short((s.get)(p))))
+        .collect();
+    if p.formulation != d.formulation {
+        v.push(p.formulation.name().to_string());
+    }
+    if v.is_empty() { "defaults".into() } else { v.join(", ") }
 }

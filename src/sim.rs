@@ -46,6 +46,26 @@ pub struct SimOptions {
 /// cheaper on both. `benches/sweep.py` prints the work-precision table.
 pub const DOP853_BELOW_RTOL: f64 = 3e-10;
 
+/// The tolerances a user asked for, after defaults: `atol` defaults to `rtol / 100` (units of
+/// b_c). `rtol` must be in (0, 1) and `atol` finite and > 0.
+pub fn tolerances(rtol: Option<f64>, atol: Option<f64>, default_rtol: f64) -> Result<(f64, f64)> {
+    let rtol = rtol.unwrap_or(default_rtol);
+    let atol = atol.unwrap_or(rtol * 1e-2);
+    if !(rtol > 0.0 && rtol < 1.0) {
+        return Err(Error::InvalidOption {
+            field: "rtol",
+            reason: format!("{rtol} must be in (0, 1)"),
+        });
+    }
+    if !(atol > 0.0 && atol.is_finite()) {
+        return Err(Error::InvalidOption {
+            field: "atol",
+            reason: format!("{atol} must be finite and > 0"),
+        });
+    }
+    Ok((rtol, atol))
+}
+
 impl Default for SimOptions {
     fn default() -> Self {
         Self {
@@ -129,6 +149,36 @@ impl ContactEvent {
             _ => None,
         }
     }
+
+    /// `impact-drive`, `impact-back`, `separation` (leaving flank contact) or `support` (a
+    /// bearing clearance's kink): the events.csv `kind` column.
+    pub fn kind(&self) -> &'static str {
+        match self.impact() {
+            Some(Contact::DriveSide) => "impact-drive",
+            Some(Contact::BackSide) => "impact-back",
+            _ if self.surface.index() < 2 => "separation",
+            _ => "support",
+        }
+    }
+
+    /// `rising` or `falling`.
+    pub fn direction_name(&self) -> &'static str {
+        match self.direction {
+            Direction::Rising => "rising",
+            Direction::Falling => "falling",
+        }
+    }
+}
+
+/// How far [`Simulation::run_record`] got.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RecordEnd {
+    /// Transient periods run (all of them unless stopped).
+    pub transient: u32,
+    /// Recorded periods (all of them unless stopped).
+    pub recorded: u32,
+    /// Impacts during the transient (the counters are reset for the record).
+    pub transient_impacts: ImpactCount,
 }
 
 /// Impact counters since the start (or the last reset).
@@ -521,6 +571,60 @@ impl Simulation {
     }
 
     /// Samples the state at `times` (ascending), ending at the last of them.
+    /// A simulation run as `wormgear simulate` and the Python `simulate` run it: `transient`
+    /// forcing periods from the current state, then `periods` x `samples` samples at
+    /// τ = τ_transient + i T / samples (i = 0 ..= periods x samples) passed to `on_sample`.
+    /// It advances in blocks of about 1 % of the run, so that `progress` (periods done) and
+    /// `stop` (checked between blocks) work; the blocks are part of the numbers (each ends a
+    /// step), so both callers use this one loop.
+    pub fn run_record(
+        &mut self,
+        (transient, periods, samples): (u32, u32, u32),
+        stop: &dyn Fn() -> bool,
+        progress: &mut dyn FnMut(u64),
+        on_sample: &mut dyn FnMut(f64, &State),
+    ) -> Result<RecordEnd> {
+        if samples == 0 {
+            return Err(Error::InvalidOption {
+                field: "samples",
+                reason: "must be >= 1".into(),
+            });
+        }
+        let period = self.forcing_period();
+        let tau0 = self.tau();
+        let t0 = tau0 + f64::from(transient) * period;
+        let total = u64::from(transient) + u64::from(periods);
+        let block = total.div_ceil(100).max(1);
+        let mut done = 0u64;
+        while done < u64::from(transient) && !stop() {
+            let next = (done + block).min(u64::from(transient));
+            self.advance_to(tau0 + next as f64 * period)?;
+            progress(next - done);
+            done = next;
+        }
+        let transient_impacts = self.impacts();
+        self.reset_impacts();
+        let m = samples as usize;
+        let n = periods as usize;
+        let time_at = |i: usize| t0 + i as f64 * period / m as f64;
+        let mut recorded = 0usize;
+        let mut next_sample = 0usize;
+        while recorded < n && !stop() && done >= u64::from(transient) {
+            let upto = (recorded + block as usize).min(n);
+            let last = upto * m;
+            let slice: Vec<f64> = (next_sample..=last).map(time_at).collect();
+            self.sample_with(&slice, time_at(last), &mut *on_sample)?;
+            progress((upto - recorded) as u64);
+            recorded = upto;
+            next_sample = last + 1;
+        }
+        Ok(RecordEnd {
+            transient: done.min(u64::from(transient)) as u32,
+            recorded: recorded as u32,
+            transient_impacts,
+        })
+    }
+
     pub fn sample(&mut self, times: &[f64]) -> Result<Vec<State>> {
         let mut out = Vec::with_capacity(times.len());
         let Some(&end) = times.last() else {

@@ -62,6 +62,92 @@ impl Default for SweepOptions {
     }
 }
 
+/// The settings a user gives a sweep, by the names of the CLI's flags and the Python
+/// keywords (one conversion into [`SweepOptions`] for both, so that they run the same
+/// numbers).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSettings {
+    /// Relative tolerance (default 1e-7).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance in units of b_c (default rtol / 100).
+    pub atol: Option<f64>,
+    /// None: DOP853 below [`crate::sim::DOP853_BELOW_RTOL`], else Dormand-Prince 5(4).
+    pub method: Option<crate::ode::Method>,
+    pub settling: crate::study::settle::Settling,
+    /// Most transient periods (adaptive), or exactly this many (fixed).
+    pub transient: u32,
+    /// Most transient periods of a visibly converging point (adaptive only).
+    pub transient_converging: u32,
+    /// Most record periods (adaptive), or exactly this many (fixed).
+    pub record: u32,
+    pub lyapunov: crate::study::settle::LyapunovMode,
+}
+
+impl Default for SweepSettings {
+    fn default() -> Self {
+        let p = PointOptions::default();
+        Self {
+            rtol: None,
+            atol: None,
+            method: None,
+            settling: crate::study::settle::Settling::Adaptive,
+            transient: p.transient_max,
+            transient_converging: p.transient_converging_max,
+            record: p.record_max,
+            lyapunov: crate::study::settle::LyapunovMode::Auto,
+        }
+    }
+}
+
+impl SweepSettings {
+    /// The default relative tolerance of sweeps.
+    pub const RTOL: f64 = 1e-7;
+
+    /// The options of a sweep in one seamless continuation per branch (`chunks` = 1).
+    pub fn options(&self) -> Result<SweepOptions> {
+        use crate::study::settle::Settling;
+        let (rtol, atol) = crate::sim::tolerances(self.rtol, self.atol, Self::RTOL)?;
+        let mut base = SweepOptions::default().point;
+        base.sim.rtol = rtol;
+        base.sim.atol = atol;
+        base.sim.method = self.method;
+        if self.record < 2 {
+            return Err(Error::InvalidOption {
+                field: "record",
+                reason: format!("{} must be >= 2", self.record),
+            });
+        }
+        let mut point = match self.settling {
+            Settling::Fixed => PointOptions {
+                sim: base.sim.clone(),
+                ..PointOptions::fixed(self.transient, self.record)
+            },
+            Settling::Adaptive => {
+                if self.transient_converging < self.transient {
+                    return Err(Error::InvalidOption {
+                        field: "transient_converging",
+                        reason: format!(
+                            "{} must be >= transient ({})",
+                            self.transient_converging, self.transient
+                        ),
+                    });
+                }
+                PointOptions {
+                    transient_max: self.transient,
+                    transient_converging_max: self.transient_converging,
+                    chaotic_transient: self.transient / 3,
+                    record_max: self.record,
+                    record_min: base.record_min.min(self.record),
+                    ..base
+                }
+            }
+        };
+        point.lyapunov = self.lyapunov;
+        point.validate()?;
+        Ok(SweepOptions { point, chunks: 1 })
+    }
+}
+
 /// Where a swept point started.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Start {
@@ -112,9 +198,14 @@ pub fn omega_grid(min: f64, max: f64, points: usize) -> Result<Vec<f64>> {
             "{points} omega points: at least 2 are needed"
         )));
     }
-    Ok((0..points)
-        .map(|i| min + (max - min) * i as f64 / (points - 1) as f64)
-        .collect())
+    Ok(linear_grid(min, max, points))
+}
+
+/// `points` (>= 2) values from `min` to `max` inclusive, evenly spaced: the grid of every
+/// range the CLI and the Python package take (`MIN:MAX:POINTS`), computed one way.
+pub fn linear_grid(min: f64, max: f64, points: usize) -> Vec<f64> {
+    let last = points.saturating_sub(1).max(1) as f64;
+    (0..points).map(|i| min + (max - min) * i as f64 / last).collect()
 }
 
 /// Runs `omegas` in order as one continuation. A failed point is kept (status failed) and

@@ -2,12 +2,13 @@
 //! damping study. Every command writes into `--out DIR` and prints what it wrote.
 
 mod error;
+mod map_cmd;
 mod params_cli;
-mod plot;
 mod record;
 
 use error::{CliError, io, usage};
 use record::{RunRecord, changed_parameters, opt, opt_str};
+use wormgear::plot;
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -18,12 +19,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use wormgear::analysis::{Motion, detect_period, features};
-use wormgear::bifurcation::{self, Branch, SEED_BIFURCATIONS, SweepOptions, SweepPoint};
+use wormgear::bifurcation::{self, Branch, SEED_BIFURCATIONS, SweepOptions, SweepPoint, SweepSettings};
 use wormgear::model::{COORDINATES, Contact, DOF};
 use wormgear::ode::Method;
 use wormgear::params::{PARAMETERS, Params};
 use wormgear::sim::{SimOptions, Simulation};
-use wormgear::study::settle::{FEATURES, LyapunovMode, PointOptions, Status};
+use wormgear::study::settle::{FEATURES, LyapunovMode, PointOptions, Settling, Status};
 
 /// Where the parameters come from (every command).
 #[derive(Args, Debug, Clone, Default)]
@@ -210,6 +211,36 @@ enum Command {
         #[command(flatten)]
         settle: SettleArgs,
     },
+    /// A regime map: omega against one more parameter, each column a two-way continuation
+    /// along omega; writes map.csv, map.png/.svg (the regime chart, one panel per branch,
+    /// hysteresis marked), map.toml and run.toml. Locally on rayon, or on a Dask cluster.
+    #[command(allow_negative_numbers = true)]
+    Map {
+        #[command(flatten)]
+        params: ParamArgs,
+        #[command(flatten)]
+        run: RunArgs,
+        /// The omega grid of every column: MIN:MAX:POINTS, e.g. 0.5:1.8:200.
+        #[arg(long, allow_hyphen_values = true)]
+        omega: String,
+        /// The other parameter, by its SI name: NAME=MIN:MAX:POINTS, e.g.
+        /// load_torque=50:500:50 (one column per value).
+        #[arg(long, value_name = "NAME=MIN:MAX:POINTS", allow_hyphen_values = true)]
+        param: String,
+        #[command(flatten)]
+        settle: SettleArgs,
+        /// Threads for the local run (default: one per core); the map does not depend on it.
+        #[arg(long, conflicts_with = "scheduler")]
+        threads: Option<usize>,
+        /// Run the columns as tasks on this Dask scheduler (e.g. tcp://host:8786), through
+        /// the Python package (`pip install ./python` where this runs and on every worker).
+        #[arg(long, value_name = "ADDRESS")]
+        scheduler: Option<String>,
+        /// The Python interpreter with the wormgear package, for --scheduler (default:
+        /// $WORMGEAR_PYTHON, else python3).
+        #[arg(long, value_name = "PATH")]
+        python: Option<String>,
+    },
     /// Print a shell completion script: wormgear completions bash > /etc/bash_completion.d/wormgear.
     Completions {
         /// bash, zsh, fish, elvish or powershell.
@@ -246,34 +277,34 @@ struct SettleArgs {
 }
 
 impl SettleArgs {
-    fn point_options(&self, base: PointOptions) -> Result<PointOptions, CliError> {
-        if self.record < 2 {
-            return Err(usage("--record must be >= 2"));
+    /// The library's settings of these flags with the tolerances and method of `c`.
+    fn settings(&self, c: &Common) -> SweepSettings {
+        SweepSettings {
+            rtol: c.rtol,
+            atol: c.atol,
+            method: c.method(),
+            settling: if self.settling == "fixed" {
+                Settling::Fixed
+            } else {
+                Settling::Adaptive
+            },
+            transient: self.transient,
+            transient_converging: self.transient_converging,
+            record: self.record,
+            lyapunov: match self.lyapunov.as_str() {
+                "always" => LyapunovMode::Always,
+                "never" => LyapunovMode::Never,
+                _ => LyapunovMode::Auto,
+            },
         }
-        let mut o = if self.settling == "fixed" {
-            PointOptions {
-                sim: base.sim.clone(),
-                ..PointOptions::fixed(self.transient, self.record)
-            }
-        } else {
-            if self.transient_converging < self.transient {
-                return Err(usage("--transient-converging must be >= --transient"));
-            }
-            PointOptions {
-                transient_max: self.transient,
-                transient_converging_max: self.transient_converging,
-                chaotic_transient: self.transient / 3,
-                record_max: self.record,
-                record_min: base.record_min.min(self.record),
-                ..base
-            }
-        };
-        o.lyapunov = match self.lyapunov.as_str() {
-            "always" => LyapunovMode::Always,
-            "never" => LyapunovMode::Never,
-            _ => LyapunovMode::Auto,
-        };
-        Ok(o)
+    }
+}
+
+/// An invalid option named by its flag.
+fn flag_error(e: wormgear::Error) -> CliError {
+    match e {
+        wormgear::Error::InvalidOption { field, reason } => usage(format!("--{} {reason}", field.replace('_', "-"))),
+        e => e.into(),
     }
 }
 
@@ -307,12 +338,7 @@ fn load_params(c: &Common) -> Result<Params, CliError> {
 }
 
 fn tolerances(c: &Common, default_rtol: f64) -> Result<(f64, f64), CliError> {
-    let rtol = c.rtol.unwrap_or(default_rtol);
-    let atol = c.atol.unwrap_or(rtol * 1e-2);
-    if !(rtol > 0.0 && rtol < 1.0 && atol > 0.0 && atol.is_finite()) {
-        return Err(usage(format!("--rtol {rtol} must be in (0, 1) and --atol {atol} > 0")));
-    }
-    Ok((rtol, atol))
+    wormgear::sim::tolerances(c.rtol, c.atol, default_rtol).map_err(flag_error)
 }
 
 struct Written(Vec<PathBuf>);
@@ -449,9 +475,7 @@ impl SpeedUnit {
 
 /// The worm speed [rpm] and mesh frequency [Hz] of ω under `p`.
 fn engineering_units(p: &Params, omega: f64) -> (f64, f64) {
-    use std::f64::consts::TAU;
-    let mesh = omega * p.omega_n();
-    (mesh / p.worm_threads * 60.0 / TAU, mesh / TAU)
+    p.engineering_units(omega)
 }
 
 /// What `simulate` records.
@@ -557,24 +581,11 @@ fn simulate(c: &Common, speed: Option<(SpeedUnit, f64)>, xi_p: Option<f64>, shap
     let mut sim = Simulation::new(&p, &opts)?;
     let model = sim.model().clone();
     let g = model.groups().clone();
-    let period = sim.forcing_period();
-    let t0 = transient as f64 * period;
     let started = Instant::now();
     let n = periods as usize;
     let m = samples as usize;
     // Progress in forcing periods, transient and record; SIGINT stops between blocks.
     let pb = progress(u64::from(transient) + n as u64, "forcing periods");
-    let block = (u64::from(transient) + n as u64).div_ceil(100).max(1);
-    let mut done = 0u64;
-    while done < u64::from(transient) && !interrupted() {
-        let next = (done + block).min(u64::from(transient));
-        sim.advance_to(next as f64 * period)?;
-        pb.inc(next - done);
-        done = next;
-    }
-    let transient_impacts = sim.impacts();
-    sim.reset_impacts();
-    let time_at = |i: usize| t0 + i as f64 * period / m as f64;
     let header = std::iter::once("tau".to_string())
         .chain(COORDINATES.iter().map(|n| n.to_string()))
         .chain(COORDINATES.iter().map(|n| format!("{n}_dot")))
@@ -628,18 +639,13 @@ fn simulate(c: &Common, speed: Option<(SpeedUnit, f64)>, xi_p: Option<f64>, shap
         }
         i += 1;
     };
-    // The record in blocks of periods (each ends on a sample time).
-    let mut recorded = 0usize;
-    let mut next_sample = 0usize;
-    while recorded < n && !interrupted() && done >= u64::from(transient) {
-        let upto = (recorded + block as usize).min(n);
-        let last = upto * m;
-        let slice: Vec<f64> = (next_sample..=last).map(time_at).collect();
-        sim.sample_with(&slice, time_at(last), &mut on_sample)?;
-        pb.inc((upto - recorded) as u64);
-        recorded = upto;
-        next_sample = last + 1;
-    }
+    let end = sim.run_record(
+        (transient, periods, samples),
+        &interrupted,
+        &mut |k| pb.inc(k),
+        &mut on_sample,
+    )?;
+    let (done, recorded, transient_impacts) = (u64::from(end.transient), end.recorded, end.transient_impacts);
     pb.finish_and_clear();
     if let Some(e) = write_error {
         return Err(usage(format!("{}: {e}", ts_path.display())));
@@ -666,17 +672,12 @@ fn simulate(c: &Common, speed: Option<(SpeedUnit, f64)>, xi_p: Option<f64>, shap
         );
     }
     for e in &events {
-        let kind = match e.impact() {
-            Some(Contact::DriveSide) => "impact-drive",
-            Some(Contact::BackSide) => "impact-back",
-            _ if e.surface.index() < 2 => "separation",
-            _ => "support",
-        };
-        let dir = match e.direction {
-            wormgear::ode::Direction::Rising => "rising",
-            wormgear::ode::Direction::Falling => "falling",
-        };
-        ev.row([e.tau.to_string(), e.surface.label(), dir.to_string(), kind.to_string()]);
+        ev.row([
+            e.tau.to_string(),
+            e.surface.label(),
+            e.direction_name().to_string(),
+            e.kind().to_string(),
+        ]);
     }
     out_dir(&c.out)?;
     let mut w = Written(Vec::new());
@@ -760,12 +761,7 @@ fn progress(total: u64, what: &str) -> ProgressBar {
 }
 
 fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<SweepOptions, CliError> {
-    let (rtol, atol) = tolerances(c, 1e-7)?;
-    let mut opts = SweepOptions::default();
-    opts.point.sim.rtol = rtol;
-    opts.point.sim.atol = atol;
-    opts.point.sim.method = c.method();
-    opts.point = settle.point_options(opts.point)?;
+    let mut opts = settle.settings(c).options().map_err(flag_error)?;
     opts.chunks = chunks;
     Ok(opts)
 }
@@ -1485,7 +1481,7 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
                 .next()
                 .and_then(|t| t.parse::<usize>().ok())
                 .unwrap_or(0);
-            let values: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
+            let values = bifurcation::linear_grid(*lo, *hi, n);
             (values, *lo, *hi)
         }
         Kind::Damping(_) => {
@@ -1817,22 +1813,9 @@ fn parameter_sweep_cmd(
     settle: &SettleArgs,
     both: bool,
 ) -> Result<RunEnd, CliError> {
-    let (name, range) = spec
-        .split_once('=')
-        .ok_or_else(|| usage(format!("--sweep `{spec}`: expected NAME=MIN:MAX:POINTS")))?;
-    let name = name.trim();
-    let pspec = Params::spec(name).map_err(|_| {
-        let hint = params_cli::did_you_mean(name)
-            .map(|n| format!(" (did you mean `{n}`?)"))
-            .unwrap_or_default();
-        usage(format!("--sweep: unknown parameter `{name}`{hint}"))
-    })?;
-    if name == "worm_speed" {
-        return Err(usage(
-            "--sweep worm_speed: sweep the speed with --worm-rpm MIN:MAX:POINTS (or --omega) instead",
-        ));
-    }
-    let (lo, hi, points) = params_cli::parse_range("--sweep", range, false)?;
+    let (name, lo, hi, points) = map_cmd::parameter_range("--sweep", spec)?;
+    let name = name.as_str();
+    let pspec = Params::spec(name)?;
     if points > MAX_GRID_POINTS {
         return Err(usage(format!(
             "--sweep: {points} points is beyond {MAX_GRID_POINTS} per sweep"
@@ -1860,9 +1843,7 @@ fn parameter_sweep_cmd(
         q.set(name, v).map_err(|e| usage(format!("--sweep {name}: {e}")))?;
         q.validate().map_err(|e| usage(format!("--sweep {name} = {v}: {e}")))?;
     }
-    let values: Vec<f64> = (0..points)
-        .map(|i| lo + (hi - lo) * i as f64 / (points - 1) as f64)
-        .collect();
+    let values = bifurcation::linear_grid(lo, hi, points);
     let opts = sweep_options(c, settle, 1)?;
     let (rpm, hz) = engineering_units(&p, omega);
     eprintln!("operating point: omega = {omega:.6}, worm speed {rpm:.1} rpm, mesh frequency {hz:.1} Hz");
@@ -2199,6 +2180,8 @@ enum RunEnd {
     Done,
     /// A sweep finished, but this many points failed (exit status 3).
     PointsFailed(usize),
+    /// A map finished, but this many cells failed (exit status 3).
+    CellsFailed(usize),
 }
 
 fn run(cli: Cli) -> Result<RunEnd, CliError> {
@@ -2288,6 +2271,30 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             Some(dir) => resume_cmd(&dir),
             None => damping_study(&Common::new(&params, Some(&run)), points, &values, &omega, &settle),
         },
+        Command::Map {
+            params,
+            run,
+            omega,
+            param,
+            settle,
+            threads,
+            scheduler,
+            python,
+        } => {
+            if threads == Some(0) {
+                return Err(usage("--threads must be >= 1"));
+            }
+            let executor = match scheduler {
+                Some(scheduler) => map_cmd::Executor::Dask {
+                    scheduler,
+                    python: python
+                        .or_else(|| std::env::var("WORMGEAR_PYTHON").ok())
+                        .unwrap_or_else(|| "python3".into()),
+                },
+                None => map_cmd::Executor::Local(threads),
+            };
+            map_cmd::map_cmd(&Common::new(&params, Some(&run)), &omega, &param, &settle, executor)
+        }
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "wormgear", &mut std::io::stdout());
@@ -2320,6 +2327,10 @@ fn main() -> ExitCode {
         Ok(RunEnd::Done) => ExitCode::SUCCESS,
         Ok(RunEnd::PointsFailed(n)) => {
             eprintln!("wormgear: {n} points failed (status `failed` in summary.csv); every other point is complete");
+            ExitCode::from(3)
+        }
+        Ok(RunEnd::CellsFailed(n)) => {
+            eprintln!("wormgear: {n} map cells failed (status `failed: ...` in map.csv); every other cell is complete");
             ExitCode::from(3)
         }
         Err(e @ CliError::Interrupted { .. }) => {

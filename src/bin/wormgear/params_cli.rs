@@ -2,7 +2,7 @@
 
 use crate::error::{CliError, io, usage};
 use std::path::Path;
-use wormgear::params::{Formulation, PARAMETERS, Params};
+use wormgear::params::{PARAMETERS, Params};
 
 /// The parameter name closest to a misspelled one, if any is close (Jaro-Winkler >= 0.8, or
 /// the misspelling is a part of exactly one name).
@@ -22,21 +22,7 @@ pub fn did_you_mean(name: &str) -> Option<&'static str> {
 /// Every parameter as `name = value` TOML, loadable with `--params` (with a comment line
 /// per parameter: unit and description).
 pub fn params_toml(p: &Params) -> String {
-    let mut s = String::new();
-    for spec in PARAMETERS {
-        let unit = if spec.unit == "1" { "dimensionless" } else { spec.unit };
-        s.push_str(&format!(
-            "# [{unit}] {}\n{} = {:?}\n",
-            spec.description,
-            spec.name,
-            (spec.get)(p)
-        ));
-    }
-    s.push_str(&format!(
-        "# equations: newton-consistent or seed-literal (docs/model.md section 3)\nformulation = \"{}\"\n",
-        p.formulation.name()
-    ));
-    s
+    p.to_toml()
 }
 
 fn valid_names() -> String {
@@ -46,30 +32,30 @@ fn valid_names() -> String {
 }
 
 fn set_one(p: &mut Params, name: &str, value: &str, origin: &str) -> Result<(), CliError> {
-    if name == "formulation" {
-        p.formulation = Formulation::from_name(value)
-            .or_else(|| value.parse::<i32>().ok().and_then(Formulation::from_code))
-            .ok_or_else(|| {
-                usage(format!(
-                    "{origin}: formulation `{value}` must be newton-consistent (1) or seed-literal (2)"
-                ))
-            })?;
-        return Ok(());
+    if name != "formulation" && !PARAMETERS.iter().any(|s| s.name == name) {
+        return Err(unknown(name, origin));
     }
-    if !PARAMETERS.iter().any(|s| s.name == name) {
-        let hint = did_you_mean(name)
-            .map(|n| format!(" (did you mean `{n}`?)"))
-            .unwrap_or_default();
-        return Err(usage(format!(
-            "{origin}: unknown parameter `{name}`{hint}; valid names are: {}",
-            valid_names()
-        )));
+    p.set_by_name(name, value)
+        .map_err(|e| usage(format!("{origin}: {}", plain(&e))))
+}
+
+/// An unknown name, with the closest valid one.
+fn unknown(name: &str, origin: &str) -> CliError {
+    let hint = did_you_mean(name)
+        .map(|n| format!(" (did you mean `{n}`?)"))
+        .unwrap_or_default();
+    usage(format!(
+        "{origin}: unknown parameter `{name}`{hint}; valid names are: {}",
+        valid_names()
+    ))
+}
+
+/// The message of a library error without the "invalid argument: " prefix.
+fn plain(e: &wormgear::Error) -> String {
+    match e {
+        wormgear::Error::InvalidArgument(m) => m.clone(),
+        e => e.to_string(),
     }
-    let v: f64 = value
-        .trim()
-        .parse()
-        .map_err(|_| usage(format!("{origin}: `{name}` = `{value}` is not a number")))?;
-    p.set(name, v).map_err(|e| usage(format!("{origin}: {e}")))
 }
 
 /// Applies a TOML file of `name = value` pairs; returns the names it set.
@@ -81,30 +67,10 @@ pub fn apply_file(p: &mut Params, path: &Path) -> Result<Vec<String>, CliError> 
 /// Applies TOML text of `name = value` pairs (`origin` names it in errors); returns the
 /// names it set.
 pub fn apply_toml(p: &mut Params, text: &str, origin: &str) -> Result<Vec<String>, CliError> {
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e| usage(format!("{origin}: invalid TOML: {e}")))?;
-    let mut names = Vec::new();
-    for (k, v) in &table {
-        // A run record's provenance (run.toml's [run] table) is not a parameter.
-        if k == "run" && v.is_table() {
-            continue;
-        }
-        let value = match v {
-            toml::Value::Float(f) => f.to_string(),
-            toml::Value::Integer(i) => i.to_string(),
-            toml::Value::String(s) => s.clone(),
-            other => {
-                return Err(usage(format!(
-                    "{origin}: `{k}` has a {} value; numbers expected",
-                    other.type_str()
-                )));
-            }
-        };
-        set_one(p, k, &value, origin)?;
-        names.push(k.clone());
-    }
-    Ok(names)
+    p.apply_toml(text).map_err(|e| match e {
+        wormgear::Error::UnknownParameter { name, .. } => unknown(&name, origin),
+        e => usage(format!("{origin}: {}", plain(&e))),
+    })
 }
 
 /// Applies `name=value` assignments; returns the names they set.
@@ -121,7 +87,7 @@ pub fn apply_sets(p: &mut Params, sets: &[String]) -> Result<Vec<String>, CliErr
 }
 
 /// The presets shipped with the binary: (name, TOML text).
-pub const PRESETS: &[(&str, &str)] = &[("seed", include_str!("../../../presets/seed.toml"))];
+use wormgear::params::PRESETS;
 
 /// The TOML text of a preset.
 pub fn preset(name: &str) -> Result<&'static str, CliError> {

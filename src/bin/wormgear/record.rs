@@ -8,7 +8,7 @@ use crate::params_cli::params_toml;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use wormgear::params::{PARAMETERS, Params};
+use wormgear::params::Params;
 
 /// A run's record, written when the run starts (status "running") and again when it ends.
 pub struct RunRecord {
@@ -79,38 +79,7 @@ impl RunRecord {
     }
 }
 
-/// A value in six significant digits, without trailing zeros (616.666667, 5e-5, 2e9).
-pub fn short(v: f64) -> String {
-    let s = format!("{v:.5e}");
-    let (mantissa, exp) = s.split_once('e').expect("exponent form");
-    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-    let exp: i32 = exp.parse().expect("an integer exponent");
-    if (-4..6).contains(&exp) {
-        let digits = (5 - exp).max(0) as usize;
-        let f = format!("{v:.digits$}");
-        if f.contains('.') {
-            f.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            f
-        }
-    } else {
-        format!("{mantissa}e{exp}")
-    }
-}
-
-/// The parameters that differ from the defaults, as `symbol = value` (for figure titles).
-pub fn changed_parameters(p: &Params) -> String {
-    let d = Params::default();
-    let mut v: Vec<String> = PARAMETERS
-        .iter()
-        .filter(|s| (s.get)(p).to_bits() != (s.get)(&d).to_bits() && s.name != "worm_speed")
-        .map(|s| format!("{} = {}", s.symbol, short((s.get)(p))))
-        .collect();
-    if p.formulation != d.formulation {
-        v.push(p.formulation.name().to_string());
-    }
-    if v.is_empty() { "defaults".into() } else { v.join(", ") }
-}
+pub use wormgear::params::changed_parameters;
 
 /// An option's value as TOML.
 pub fn opt(name: &str, value: impl std::fmt::Display) -> (String, String) {
@@ -146,6 +115,7 @@ mod tests {
 
     #[test]
     fn short_numbers() {
+        use wormgear::params::short;
         assert_eq!(short(616.6666666666666), "616.667");
         assert_eq!(short(5e-5), "5e-5");
         assert_eq!(short(2e9), "2e9");

@@ -3,13 +3,14 @@
 //! embedded in the binary (the `dejavu` crate), so the plots need no system font;
 //! `WORMGEAR_FONT` (a .ttf file) replaces it.
 
+use crate::analysis::Motion;
+use crate::bifurcation::{Branch, Kind, SweepPoint};
+use crate::study::regime::{Regime, RegimeMap};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use wormgear::analysis::Motion;
-use wormgear::bifurcation::{Branch, Kind, SweepPoint};
 
 /// Registers the font once; the error says what was wrong with `WORMGEAR_FONT`.
 pub fn init_font() -> Result<(), String> {
@@ -588,6 +589,139 @@ pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)], b: f64) -> Res
 /// The seed's bifurcations as reference markers.
 pub fn seed_markers(seed: &[(Kind, f64)]) -> Vec<(String, f64)> {
     seed.iter().map(|(k, w)| (k.name().to_string(), *w)).collect()
+}
+
+fn regime_color(r: Regime) -> RGBColor {
+    match r {
+        Regime::Period1 => RGBColor(198, 219, 239),
+        Regime::Period1Impacting => RGBColor(66, 146, 198),
+        Regime::Period2 => RGBColor(116, 196, 118),
+        Regime::PeriodN => RGBColor(254, 196, 79),
+        Regime::QuasiPeriodic => RGBColor(158, 154, 200),
+        Regime::Chaotic => RGBColor(215, 48, 39),
+        Regime::Unsettled => RGBColor(189, 189, 189),
+        Regime::Failed => RGBColor(37, 37, 37),
+    }
+}
+
+/// The edges of the cells centred on `v` (ascending): midpoints, and half a step outside.
+fn cell_edges(v: &[f64]) -> Vec<f64> {
+    if v.len() == 1 {
+        let h = (v[0].abs() * 0.05).max(1e-12);
+        return vec![v[0] - h, v[0] + h];
+    }
+    let mut e = Vec::with_capacity(v.len() + 1);
+    e.push(v[0] - 0.5 * (v[1] - v[0]));
+    e.extend(v.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(v[v.len() - 1] + 0.5 * (v[v.len() - 1] - v[v.len() - 2]));
+    e
+}
+
+/// A regime map's figure: what it shows and how it is labelled.
+pub struct MapFigure<'a> {
+    pub title: &'a str,
+    /// The second parameter's axis label (name and unit).
+    pub y_desc: &'a str,
+}
+
+fn draw_regime_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &RegimeMap,
+    f: &MapFigure,
+) -> Result<(), String> {
+    let size = caption_size(f.title, root.dim_in_pixel().0, 22);
+    let root = root.titled(f.title, ("sans-serif", size)).map_err(err)?;
+    let (plots, key) = root.split_horizontally(root.dim_in_pixel().0.saturating_sub(300));
+    let values: Vec<f64> = map.columns.iter().map(|c| c.value).collect();
+    let omegas: Vec<f64> = map
+        .columns
+        .first()
+        .map(|c| {
+            c.cells
+                .iter()
+                .filter(|x| x.branch == Branch::Up)
+                .map(|x| x.omega)
+                .collect()
+        })
+        .unwrap_or_default();
+    if values.is_empty() || omegas.is_empty() {
+        return Err("plot: the map has no columns".into());
+    }
+    let (xe, ye) = (cell_edges(&omegas), cell_edges(&values));
+    let hysteresis = map.hysteresis();
+    let mut present = std::collections::BTreeSet::new();
+    let panels = plots.split_evenly((2, 1));
+    for (k, (area, branch)) in panels.iter().zip([Branch::Up, Branch::Down]).enumerate() {
+        let caption = format!(
+            "{} branch (omega swept {})",
+            branch.name(),
+            if branch == Branch::Up { "upwards" } else { "downwards" }
+        );
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(if k == 1 { 45 } else { 30 })
+            .y_label_area_size(90)
+            .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(if k == 1 { OMEGA_AXIS } else { "" })
+            .y_desc(f.y_desc)
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .label_style(("sans-serif", 15))
+            .draw()
+            .map_err(err)?;
+        let mut rects = Vec::new();
+        for (j, col) in map.columns.iter().enumerate() {
+            for (i, cell) in col.cells.iter().filter(|c| c.branch == branch).enumerate() {
+                let r = cell.regime();
+                present.insert(Regime::ALL.iter().position(|x| *x == r).unwrap_or(0));
+                rects.push(Rectangle::new(
+                    [(xe[i], ye[j]), (xe[i + 1], ye[j + 1])],
+                    regime_color(r).filled(),
+                ));
+            }
+        }
+        chart.draw_series(rects).map_err(err)?;
+        // The hysteresis region: cells whose two branches settle to different regimes.
+        chart
+            .draw_series(
+                hysteresis
+                    .iter()
+                    .map(|&(v, w)| Cross::new((w, v), 4, BLACK.stroke_width(1))),
+            )
+            .map_err(err)?;
+    }
+    // The key: every class drawn, then the hysteresis mark.
+    let font = ("sans-serif", 15).into_font();
+    let mut y = 60;
+    for &i in &present {
+        let r = Regime::ALL[i];
+        key.draw(&Rectangle::new([(10, y), (32, y + 16)], regime_color(r).filled()))
+            .map_err(err)?;
+        key.draw(&Rectangle::new([(10, y), (32, y + 16)], BLACK.stroke_width(1)))
+            .map_err(err)?;
+        key.draw(&Text::new(r.label(), (40, y), font.clone())).map_err(err)?;
+        y += 26;
+    }
+    if !hysteresis.is_empty() {
+        key.draw(&Cross::new((21, y + 8), 4, BLACK.stroke_width(1)))
+            .map_err(err)?;
+        key.draw(&Text::new("up and down differ", (40, y), font.clone()))
+            .map_err(err)?;
+        key.draw(&Text::new("(hysteresis)", (40, y + 17), font.clone()))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The regime map's figure: one panel per branch, cells coloured by regime, the hysteresis
+/// region crossed (PNG and SVG).
+pub fn regime_map(path: &Path, map: &RegimeMap, f: &MapFigure) -> Result<(), String> {
+    png_and_svg!(path, (1400, 1000), |root| draw_regime_map(&root, map, f))
 }
 
 #[cfg(test)]

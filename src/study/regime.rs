@@ -1,0 +1,848 @@
+//! Regime maps: the mesh frequency ω against one more parameter (load torque, damping,
+//! backlash, support stiffness, ...). Each column of the map is one value of the parameter
+//! and a two-way continuation along ω (up and down, as [`bifurcation::sweep`] runs them), so
+//! that coexisting attractors and hysteresis show.
+//!
+//! A column is the unit of work: it runs in one call ([`column`]), its result travels as
+//! bytes ([`MapColumn::to_bytes`], exact to the bit, NaN included) and the map is assembled
+//! from columns in any order ([`RegimeMap::from_columns`]). On one machine [`map_until`] runs
+//! the columns on rayon; a Dask cluster runs them as tasks (the Python package). Every column
+//! depends only on its own inputs, so the map is the same bytes whatever ran it.
+
+use crate::analysis::Motion;
+use crate::bifurcation::{self, Branch, Start, SweepOptions, SweepPoint, SweepSettings};
+use crate::codec::{Reader, Writer, invalid};
+use crate::error::{Error, Result};
+use crate::ode::Method;
+use crate::params::{PARAMETERS, Params};
+use crate::study::settle::{LyapunovMode, Settling};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The largest map the CLI and the Python package accept in one call (points of ω × values,
+/// each run on both branches).
+pub const MAX_MAP_POINTS: usize = 10_000_000;
+
+/// What a map sweeps: every column is `params` with `parameter` = `values[j]`, over `omegas`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapSpec {
+    pub params: Params,
+    /// The SI name of the second parameter (a row of [`crate::PARAMETERS`]).
+    pub parameter: String,
+    /// Its values, one column each, ascending.
+    pub values: Vec<f64>,
+    /// The ω grid of every column, ascending.
+    pub omegas: Vec<f64>,
+    /// The solver and settling settings, as the user gave them.
+    pub settings: SweepSettings,
+    /// The options they make (one seamless continuation per branch).
+    pub options: SweepOptions,
+}
+
+impl MapSpec {
+    /// Checks everything before any work: the parameter's name, every value against its rule
+    /// and the whole model at that value, the grids and the options.
+    pub fn new(
+        params: Params,
+        parameter: &str,
+        values: Vec<f64>,
+        omegas: Vec<f64>,
+        settings: SweepSettings,
+    ) -> Result<Self> {
+        let options = settings.options()?;
+        let spec = Self {
+            params,
+            parameter: parameter.to_string(),
+            values,
+            omegas,
+            settings,
+            options,
+        };
+        spec.check()?;
+        Ok(spec)
+    }
+
+    fn check(&self) -> Result<()> {
+        self.params.validate()?;
+        self.options.point.validate()?;
+        if self.options.chunks != 1 {
+            return Err(Error::InvalidOption {
+                field: "chunks",
+                reason: "a map column is one seamless continuation per branch (chunks = 1)".into(),
+            });
+        }
+        let ascending = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
+        if self.omegas.len() < 2 || !ascending(&self.omegas) || self.omegas.iter().any(|w| !(w.is_finite() && *w > 0.0))
+        {
+            return Err(Error::InvalidArgument(
+                "the omega grid needs at least 2 finite values > 0, strictly ascending".into(),
+            ));
+        }
+        if self.values.is_empty() || !ascending(&self.values) || self.values.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidArgument(format!(
+                "the values of `{}` must be finite and strictly ascending (at least one)",
+                self.parameter
+            )));
+        }
+        let points = self.omegas.len().saturating_mul(self.values.len());
+        if points > MAX_MAP_POINTS {
+            return Err(Error::InvalidArgument(format!(
+                "{} x {} = {points} map points is beyond {MAX_MAP_POINTS}; split the map",
+                self.omegas.len(),
+                self.values.len()
+            )));
+        }
+        for j in 0..self.values.len() {
+            self.column_params(j)?;
+        }
+        Ok(())
+    }
+
+    /// The whole spec as TOML: `[map]` (the parameter, its values, the ω grid, the settings)
+    /// and every model parameter by name. Numbers round-trip to the same bits, so a task
+    /// given this text runs exactly the column the caller would have run.
+    pub fn to_toml(&self) -> String {
+        let list = |v: &[f64]| v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ");
+        let s = &self.settings;
+        let mut t = String::from("[map]\n");
+        t.push_str(&format!("format = {SPEC_FORMAT}\n"));
+        t.push_str(&format!("wormgear = \"{}\"\n", env!("CARGO_PKG_VERSION")));
+        t.push_str(&format!("parameter = \"{}\"\n", self.parameter));
+        t.push_str(&format!("values = [{}]\n", list(&self.values)));
+        t.push_str(&format!("omegas = [{}]\n", list(&self.omegas)));
+        if let Some(r) = s.rtol {
+            t.push_str(&format!("rtol = {r:?}\n"));
+        }
+        if let Some(a) = s.atol {
+            t.push_str(&format!("atol = {a:?}\n"));
+        }
+        t.push_str(&format!("method = \"{}\"\n", s.method.map_or("auto", |m| m.name())));
+        t.push_str(&format!("settling = \"{}\"\n", settling_name(s.settling)));
+        t.push_str(&format!("transient = {}\n", s.transient));
+        t.push_str(&format!("transient_converging = {}\n", s.transient_converging));
+        t.push_str(&format!("record = {}\n", s.record));
+        t.push_str(&format!("lyapunov = \"{}\"\n", lyapunov_name(s.lyapunov)));
+        // The parameters after the table would make them part of it: a top-level file of
+        // parameters first, then the [map] table.
+        format!("{}\n{t}", self.params.to_toml())
+    }
+
+    /// Reads [`MapSpec::to_toml`] back, with every check of [`MapSpec::new`].
+    pub fn from_toml(text: &str) -> Result<Self> {
+        let bad = |what: String| Error::InvalidArgument(format!("map spec: {what}"));
+        let table: toml::Table = text.parse().map_err(|e| bad(format!("invalid TOML: {e}")))?;
+        let map = table
+            .get("map")
+            .and_then(|m| m.as_table())
+            .ok_or_else(|| bad("no [map] table".into()))?;
+        let format = map.get("format").and_then(|v| v.as_integer());
+        if format != Some(SPEC_FORMAT) {
+            return Err(bad(format!(
+                "format {format:?}; this build reads {SPEC_FORMAT} (mixed versions on the cluster?)"
+            )));
+        }
+        let mut params = Params::default();
+        params.apply_toml(text)?;
+        let text_of = |k: &str| {
+            map.get(k)
+                .and_then(|v| v.as_str())
+                .ok_or_else(|| bad(format!("`{k}` missing")))
+        };
+        let floats = |k: &str| -> Result<Vec<f64>> {
+            map.get(k)
+                .and_then(|v| v.as_array())
+                .ok_or_else(|| bad(format!("`{k}` missing")))?
+                .iter()
+                .map(|v| {
+                    v.as_float()
+                        .or_else(|| v.as_integer().map(|i| i as f64))
+                        .ok_or_else(|| bad(format!("`{k}` holds a non-number")))
+                })
+                .collect()
+        };
+        let count = |k: &str| -> Result<u32> {
+            map.get(k)
+                .and_then(|v| v.as_integer())
+                .and_then(|i| u32::try_from(i).ok())
+                .ok_or_else(|| bad(format!("`{k}` must be a count")))
+        };
+        let float = |k: &str| map.get(k).and_then(|v| v.as_float());
+        let settings = SweepSettings {
+            rtol: float("rtol"),
+            atol: float("atol"),
+            method: method_of(text_of("method")?)?,
+            settling: settling_of(text_of("settling")?)?,
+            transient: count("transient")?,
+            transient_converging: count("transient_converging")?,
+            record: count("record")?,
+            lyapunov: lyapunov_of(text_of("lyapunov")?)?,
+        };
+        Self::new(
+            params,
+            text_of("parameter")?,
+            floats("values")?,
+            floats("omegas")?,
+            settings,
+        )
+    }
+
+    /// The parameters of column `j`.
+    pub fn column_params(&self, j: usize) -> Result<Params> {
+        let value = *self
+            .values
+            .get(j)
+            .ok_or_else(|| Error::InvalidArgument(format!("column {j} of {}", self.values.len())))?;
+        let mut p = self.params.clone();
+        p.set(&self.parameter, value)?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    pub fn columns(&self) -> usize {
+        self.values.len()
+    }
+
+    /// Map points (ω × values); each runs on both branches.
+    pub fn points(&self) -> usize {
+        self.omegas.len() * self.values.len()
+    }
+}
+
+/// The version of [`MapSpec::to_toml`]'s layout.
+const SPEC_FORMAT: i64 = 1;
+
+pub fn settling_name(s: Settling) -> &'static str {
+    match s {
+        Settling::Adaptive => "adaptive",
+        Settling::Fixed => "fixed",
+    }
+}
+
+pub fn settling_of(name: &str) -> Result<Settling> {
+    match name {
+        "adaptive" => Ok(Settling::Adaptive),
+        "fixed" => Ok(Settling::Fixed),
+        _ => Err(Error::InvalidOption {
+            field: "settling",
+            reason: format!("`{name}`: adaptive or fixed"),
+        }),
+    }
+}
+
+pub fn lyapunov_name(l: LyapunovMode) -> &'static str {
+    match l {
+        LyapunovMode::Auto => "auto",
+        LyapunovMode::Always => "always",
+        LyapunovMode::Never => "never",
+    }
+}
+
+pub fn lyapunov_of(name: &str) -> Result<LyapunovMode> {
+    match name {
+        "auto" => Ok(LyapunovMode::Auto),
+        "always" => Ok(LyapunovMode::Always),
+        "never" => Ok(LyapunovMode::Never),
+        _ => Err(Error::InvalidOption {
+            field: "lyapunov",
+            reason: format!("`{name}`: auto, always or never"),
+        }),
+    }
+}
+
+/// `auto` (None), `dopri5` or `dop853`.
+pub fn method_of(name: &str) -> Result<Option<Method>> {
+    match name {
+        "auto" => Ok(None),
+        "dopri5" => Ok(Some(Method::Dopri5)),
+        "dop853" => Ok(Some(Method::Dop853)),
+        _ => Err(Error::InvalidOption {
+            field: "method",
+            reason: format!("`{name}`: auto, dopri5 or dop853"),
+        }),
+    }
+}
+
+/// One point of the map on one branch: the summary of a swept point (no section).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapCell {
+    pub omega: f64,
+    pub branch: Branch,
+    pub start: Start,
+    /// `ok`, `unsettled` or `failed: reason` (the summary's status column).
+    pub status: String,
+    /// The whole message of a failure, else empty.
+    pub detail: String,
+    pub motion: Motion,
+    pub period: u32,
+    /// Entries into flank contact per forcing period (> 0: the flanks separate and impact).
+    pub impacts_per_period: f64,
+    /// Largest Lyapunov exponent and its half width (NaN where none was computed).
+    pub lyapunov: f64,
+    pub lyapunov_err: f64,
+    pub xn_min: f64,
+    pub xn_max: f64,
+    pub transient_periods: u32,
+    pub record_periods: u32,
+}
+
+impl MapCell {
+    fn of(p: &SweepPoint) -> Self {
+        let r = &p.result;
+        let (lyapunov, lyapunov_err) = r.lyapunov.map_or((f64::NAN, f64::NAN), |l| (l.mean, l.half_width));
+        Self {
+            omega: r.omega,
+            branch: p.branch,
+            start: p.start,
+            status: r.status.label(),
+            detail: r.status.detail(),
+            motion: r.motion,
+            period: r.period,
+            impacts_per_period: r.impacts_per_period(),
+            lyapunov,
+            lyapunov_err,
+            xn_min: r.xn_min,
+            xn_max: r.xn_max,
+            transient_periods: r.transient_periods,
+            record_periods: r.record_periods,
+        }
+    }
+
+    pub fn failed(&self) -> bool {
+        self.status.starts_with("failed")
+    }
+
+    /// The regime a chart colours: the motion, and whether the flanks separate.
+    pub fn regime(&self) -> Regime {
+        if self.failed() {
+            return Regime::Failed;
+        }
+        let separated = self.impacts_per_period > 0.0;
+        match self.motion {
+            Motion::Periodic(1) if separated => Regime::Period1Impacting,
+            Motion::Periodic(1) => Regime::Period1,
+            Motion::Periodic(2) => Regime::Period2,
+            Motion::Periodic(_) => Regime::PeriodN,
+            Motion::QuasiPeriodic => Regime::QuasiPeriodic,
+            Motion::Chaotic => Regime::Chaotic,
+            Motion::Undetermined => Regime::Unsettled,
+        }
+    }
+}
+
+/// The classes of a regime chart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Regime {
+    /// Period-1 in permanent contact (no separation).
+    Period1,
+    /// Period-1 with flank separation and impacts.
+    Period1Impacting,
+    Period2,
+    PeriodN,
+    QuasiPeriodic,
+    Chaotic,
+    Unsettled,
+    Failed,
+}
+
+impl Regime {
+    pub const ALL: [Regime; 8] = [
+        Regime::Period1,
+        Regime::Period1Impacting,
+        Regime::Period2,
+        Regime::PeriodN,
+        Regime::QuasiPeriodic,
+        Regime::Chaotic,
+        Regime::Unsettled,
+        Regime::Failed,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Regime::Period1 => "period-1, in contact",
+            Regime::Period1Impacting => "period-1, separating (impacts)",
+            Regime::Period2 => "period-2",
+            Regime::PeriodN => "period-n > 2",
+            Regime::QuasiPeriodic => "quasi-periodic",
+            Regime::Chaotic => "chaotic",
+            Regime::Unsettled => "unsettled",
+            Regime::Failed => "failed (diverged, ...)",
+        }
+    }
+}
+
+/// One finished column: the parameter's value and its cells, the up branch then the down
+/// branch, each in ascending ω.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapColumn {
+    pub index: usize,
+    pub value: f64,
+    pub cells: Vec<MapCell>,
+}
+
+const MAGIC: &[u8; 4] = b"WGMC";
+const VERSION: u16 = 1;
+
+fn write_str(w: &mut Writer, s: &str) {
+    w.u64(s.len() as u64);
+    w.bytes(s.as_bytes());
+}
+
+fn read_str(r: &mut Reader) -> Result<String> {
+    let n = usize::try_from(r.u64()?).map_err(|_| invalid("string length"))?;
+    String::from_utf8(r.take(n)?.to_vec()).map_err(|_| invalid("a map column's text is not UTF-8"))
+}
+
+impl MapColumn {
+    /// A column whose task could not run at all (a lost worker, a panic): every cell failed
+    /// with `reason`, so that the map stays complete and says what happened.
+    pub fn failed(spec: &MapSpec, index: usize, reason: &str) -> Self {
+        let mut cells = Vec::with_capacity(2 * spec.omegas.len());
+        for branch in [Branch::Up, Branch::Down] {
+            for &omega in &spec.omegas {
+                cells.push(MapCell {
+                    omega,
+                    branch,
+                    start: Start::Equilibrium,
+                    status: format!("failed: {reason}"),
+                    detail: reason.to_string(),
+                    motion: Motion::Undetermined,
+                    period: 0,
+                    impacts_per_period: f64::NAN,
+                    lyapunov: f64::NAN,
+                    lyapunov_err: f64::NAN,
+                    xn_min: f64::NAN,
+                    xn_max: f64::NAN,
+                    transient_periods: 0,
+                    record_periods: 0,
+                });
+            }
+        }
+        Self {
+            index,
+            value: spec.values.get(index).copied().unwrap_or(f64::NAN),
+            cells,
+        }
+    }
+
+    /// The bytes a task returns: every number by its bits.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut w = Writer::default();
+        w.bytes(MAGIC);
+        w.u16(VERSION);
+        w.u64(self.index as u64);
+        w.u64(self.value.to_bits());
+        w.u64(self.cells.len() as u64);
+        for c in &self.cells {
+            w.u64(c.omega.to_bits());
+            w.bool(c.branch == Branch::Down);
+            w.bool(c.start == Start::Continued);
+            write_str(&mut w, &c.status);
+            write_str(&mut w, &c.detail);
+            let (tag, n) = match c.motion {
+                Motion::Periodic(n) => (0, n),
+                Motion::QuasiPeriodic => (1, 0),
+                Motion::Chaotic => (2, 0),
+                Motion::Undetermined => (3, 0),
+            };
+            w.u32(tag);
+            w.u32(n);
+            w.u32(c.period);
+            for v in [c.impacts_per_period, c.lyapunov, c.lyapunov_err, c.xn_min, c.xn_max] {
+                w.u64(v.to_bits());
+            }
+            w.u32(c.transient_periods);
+            w.u32(c.record_periods);
+        }
+        w.0
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        let mut r = Reader::new(bytes);
+        if r.take(4)? != MAGIC {
+            return Err(invalid("not a wormgear map column"));
+        }
+        let version = r.u16()?;
+        if version != VERSION {
+            return Err(invalid(format!(
+                "a map column of format {version}; this build reads {VERSION} (mixed versions on the cluster?)"
+            )));
+        }
+        let index = usize::try_from(r.u64()?).map_err(|_| invalid("column index"))?;
+        let value = f64::from_bits(r.u64()?);
+        let n = usize::try_from(r.u64()?).map_err(|_| invalid("cell count"))?;
+        let mut cells = Vec::with_capacity(n.min(1 << 20));
+        for _ in 0..n {
+            let omega = f64::from_bits(r.u64()?);
+            let branch = if r.bool()? { Branch::Down } else { Branch::Up };
+            let start = if r.bool()? {
+                Start::Continued
+            } else {
+                Start::Equilibrium
+            };
+            let status = read_str(&mut r)?;
+            let detail = read_str(&mut r)?;
+            let (tag, k) = (r.u32()?, r.u32()?);
+            let motion = match tag {
+                0 => Motion::Periodic(k),
+                1 => Motion::QuasiPeriodic,
+                2 => Motion::Chaotic,
+                3 => Motion::Undetermined,
+                t => return Err(invalid(format!("motion tag {t}"))),
+            };
+            let period = r.u32()?;
+            let mut f = [0.0; 5];
+            for v in &mut f {
+                *v = f64::from_bits(r.u64()?);
+            }
+            cells.push(MapCell {
+                omega,
+                branch,
+                start,
+                status,
+                detail,
+                motion,
+                period,
+                impacts_per_period: f[0],
+                lyapunov: f[1],
+                lyapunov_err: f[2],
+                xn_min: f[3],
+                xn_max: f[4],
+                transient_periods: r.u32()?,
+                record_periods: r.u32()?,
+            });
+        }
+        if !r.at_end() {
+            return Err(invalid("trailing bytes after a map column"));
+        }
+        Ok(Self { index, value, cells })
+    }
+}
+
+/// Runs column `j`: both branches along ω at the column's value. Failed points are in the
+/// cells (their branch continues from the static equilibrium); only a bad `j` is an error.
+pub fn column(spec: &MapSpec, j: usize) -> Result<MapColumn> {
+    column_until(spec, j, &AtomicBool::new(false))
+}
+
+/// [`column`] that stops between points once `stop` is set (the column is then partial, and
+/// [`map_until`] leaves it out).
+pub fn column_until(spec: &MapSpec, j: usize, stop: &AtomicBool) -> Result<MapColumn> {
+    let p = spec.column_params(j)?;
+    let points = bifurcation::sweep_until(
+        &p,
+        &spec.omegas,
+        &[Branch::Up, Branch::Down],
+        &spec.options,
+        &|_| {},
+        stop,
+    )?;
+    Ok(MapColumn {
+        index: j,
+        value: spec.values[j],
+        cells: points.iter().map(MapCell::of).collect(),
+    })
+}
+
+/// Runs every column on rayon; `on_column` sees each as it finishes. Once `stop` is set the
+/// columns in flight finish their current points and are left out, as are those not started:
+/// the result holds the complete columns, in column order.
+pub fn map_until(spec: &MapSpec, on_column: &(dyn Fn(&MapColumn) + Sync), stop: &AtomicBool) -> Result<Vec<MapColumn>> {
+    spec.check()?;
+    let columns: Vec<Option<MapColumn>> = (0..spec.columns())
+        .into_par_iter()
+        .map(|j| {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let c = column_until(spec, j, stop)?;
+            if stop.load(Ordering::Relaxed) && c.cells.len() < 2 * spec.omegas.len() {
+                return Ok(None);
+            }
+            on_column(&c);
+            Ok(Some(c))
+        })
+        .collect::<Result<_>>()?;
+    Ok(columns.into_iter().flatten().collect())
+}
+
+/// A map assembled from its columns, in column order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegimeMap {
+    pub parameter: String,
+    pub columns: Vec<MapColumn>,
+}
+
+impl RegimeMap {
+    /// Sorts the columns and checks that each belongs to `spec` (index, value, cells).
+    pub fn from_columns(spec: &MapSpec, mut columns: Vec<MapColumn>) -> Result<Self> {
+        columns.sort_by_key(|c| c.index);
+        for c in &columns {
+            let expected = spec.values.get(c.index).copied();
+            if expected.map(f64::to_bits) != Some(c.value.to_bits()) || c.cells.len() != 2 * spec.omegas.len() {
+                return Err(Error::InvalidArgument(format!(
+                    "column {} (value {}, {} cells) does not belong to this map",
+                    c.index,
+                    c.value,
+                    c.cells.len()
+                )));
+            }
+        }
+        if columns.windows(2).any(|w| w[0].index == w[1].index) {
+            return Err(Error::InvalidArgument("a column appears twice".into()));
+        }
+        Ok(Self {
+            parameter: spec.parameter.clone(),
+            columns,
+        })
+    }
+
+    /// True when every column of `spec` is here.
+    pub fn is_complete(&self, spec: &MapSpec) -> bool {
+        self.columns.len() == spec.columns()
+    }
+
+    pub fn cells(&self) -> impl Iterator<Item = (f64, &MapCell)> {
+        self.columns
+            .iter()
+            .flat_map(|c| c.cells.iter().map(move |cell| (c.value, cell)))
+    }
+
+    /// Cells whose up and down branches settle to different regimes: the hysteresis
+    /// region, as (value, ω).
+    pub fn hysteresis(&self) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        for c in &self.columns {
+            let n = c.cells.len() / 2;
+            let (up, down) = c.cells.split_at(n);
+            for (u, d) in up.iter().zip(down) {
+                let (ru, rd) = (u.regime(), d.regime());
+                let settled = |r: Regime| !matches!(r, Regime::Failed | Regime::Unsettled);
+                if ru != rd && settled(ru) && settled(rd) {
+                    out.push((c.value, u.omega));
+                }
+            }
+        }
+        out
+    }
+
+    /// map.csv: one row per cell, columns by value, the up branch then the down branch, in
+    /// ascending ω. Numbers are Rust's shortest round-trip form (read back to the same bits);
+    /// an empty field is "none" (no record, or no exponent computed).
+    pub fn csv(&self, params: &Params) -> String {
+        let mut out = format!(
+            "omega,{},branch,start,status,motion,period,impacts_per_period,lyapunov,lyapunov_err,xn_min,xn_max,transient_periods,record_periods,worm_rpm,mesh_hz\n",
+            self.parameter
+        );
+        let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
+        for (value, c) in self.cells() {
+            // A parameter that scales omega_n (a stiffness, an inertia) changes the real speed
+            // of a given ω: the engineers' units are of this column's parameters.
+            let mut p = params.clone();
+            let units = p
+                .set(&self.parameter, value)
+                .map_or((f64::NAN, f64::NAN), |_| p.engineering_units(c.omega));
+            let status = if c.status.contains([',', '"', '\n']) {
+                format!("\"{}\"", c.status.replace('"', "\"\""))
+            } else {
+                c.status.clone()
+            };
+            out.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                c.omega,
+                value,
+                c.branch.name(),
+                c.start.name(),
+                status,
+                c.motion.label(),
+                c.period,
+                num(c.impacts_per_period),
+                num(c.lyapunov),
+                num(c.lyapunov_err),
+                num(c.xn_min),
+                num(c.xn_max),
+                c.transient_periods,
+                c.record_periods,
+                num(units.0),
+                num(units.1),
+            ));
+        }
+        out
+    }
+
+    /// Counts of (ok, unsettled, failed) cells.
+    pub fn tally(&self) -> (usize, usize, usize) {
+        let mut t = (0, 0, 0);
+        for (_, c) in self.cells() {
+            match c.status.as_str() {
+                "ok" => t.0 += 1,
+                "unsettled" => t.1 += 1,
+                _ => t.2 += 1,
+            }
+        }
+        t
+    }
+}
+
+/// Writes a map's files into `dir` (which must exist): map.csv, map.png and map.svg (the
+/// regime chart), and map.toml (the spec, which [`MapSpec::from_toml`] and the CLI's
+/// `--params` read back, and a `[run]` table saying what produced the map and how complete
+/// it is). `producer` and `executor` say what ran it ("wormgear map", "local, 2 threads",
+/// "dask tcp://..."). Returns the paths written.
+pub fn write_files(
+    dir: &Path,
+    spec: &MapSpec,
+    map: &RegimeMap,
+    producer: &str,
+    executor: &str,
+) -> std::result::Result<Vec<PathBuf>, String> {
+    let write = |name: &str, text: &str| -> std::result::Result<PathBuf, String> {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Ok(path)
+    };
+    let mut written = vec![write("map.csv", &map.csv(&spec.params))?];
+    let (ok, unsettled, failed) = map.tally();
+    let quoted = |v: &str| toml::Value::String(v.to_string()).to_string();
+    let run = format!(
+        "\n[run]\nproducer = {}\nexecutor = {}\ncomplete = {}\ncolumns_done = {}\ncolumns = {}\ncells_ok = {ok}\ncells_unsettled = {unsettled}\ncells_failed = {failed}\nhysteresis_cells = {}\n",
+        quoted(producer),
+        quoted(executor),
+        map.is_complete(spec),
+        map.columns.len(),
+        spec.columns(),
+        map.hysteresis().len()
+    );
+    written.push(write("map.toml", &(spec.to_toml() + &run))?);
+    if !map.columns.is_empty() {
+        let png = dir.join("map.png");
+        let unit = PARAMETERS
+            .iter()
+            .find(|p| p.name == spec.parameter)
+            .map_or("", |p| p.unit);
+        let title = format!(
+            "Regime map over omega and {} ({}){}",
+            spec.parameter,
+            crate::params::changed_parameters(&spec.params),
+            if map.is_complete(spec) { "" } else { ", partial" }
+        );
+        crate::plot::regime_map(
+            &png,
+            map,
+            &crate::plot::MapFigure {
+                title: &title,
+                y_desc: &if unit == "1" {
+                    format!("{} (dimensionless)", spec.parameter)
+                } else {
+                    format!("{} [{unit}]", spec.parameter)
+                },
+            },
+        )?;
+        written.push(png.clone());
+        written.push(crate::plot::svg_path(&png));
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> MapSpec {
+        let o = SweepSettings {
+            settling: Settling::Fixed,
+            transient: 20,
+            record: 8,
+            ..SweepSettings::default()
+        };
+        MapSpec::new(
+            Params::default(),
+            "mesh_damping_ratio",
+            vec![0.05, 0.1],
+            bifurcation::omega_grid(0.8, 1.2, 3).unwrap(),
+            o,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_column_travels_as_bytes_bit_for_bit() {
+        let s = spec();
+        let c = column(&s, 1).unwrap();
+        assert_eq!(c.cells.len(), 6);
+        let back = MapColumn::from_bytes(&c.to_bytes()).unwrap();
+        // NaN fields compare by bits through the bytes again.
+        assert_eq!(back.to_bytes(), c.to_bytes());
+        assert_eq!(back.value, 0.1);
+        let failed = MapColumn::failed(&s, 0, "worker lost");
+        assert_eq!(
+            MapColumn::from_bytes(&failed.to_bytes()).unwrap().to_bytes(),
+            failed.to_bytes()
+        );
+        let mut bytes = c.to_bytes();
+        bytes.push(0);
+        assert!(MapColumn::from_bytes(&bytes).is_err());
+        assert!(MapColumn::from_bytes(&bytes[..bytes.len() - 9]).is_err());
+    }
+
+    #[test]
+    fn a_spec_round_trips_through_toml_to_the_bit() {
+        let mut p = Params::default();
+        p.set("load_torque", 0.1 + 0.2).unwrap();
+        let s = MapSpec::new(
+            p,
+            "mesh_damping_ratio",
+            vec![0.05, 1.0 / 3.0],
+            bifurcation::omega_grid(0.8, 1.2, 7).unwrap(),
+            SweepSettings {
+                rtol: Some(1e-8),
+                lyapunov: LyapunovMode::Always,
+                method: Some(Method::Dop853),
+                ..SweepSettings::default()
+            },
+        )
+        .unwrap();
+        let back = MapSpec::from_toml(&s.to_toml()).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.values[1].to_bits(), (1.0f64 / 3.0).to_bits());
+        assert!(MapSpec::from_toml(&s.to_toml().replace("format = 1", "format = 2")).is_err());
+    }
+
+    #[test]
+    fn bad_specs_are_refused_before_any_work() {
+        let s = spec();
+        let bad = |name: &str, values: Vec<f64>| {
+            MapSpec::new(s.params.clone(), name, values, s.omegas.clone(), s.settings.clone()).unwrap_err()
+        };
+        assert!(matches!(bad("no_such", vec![1.0]), Error::UnknownParameter { .. }));
+        assert!(matches!(
+            bad("mesh_damping_ratio", vec![-1.0]),
+            Error::InvalidParameter {
+                field: "mesh_damping_ratio",
+                ..
+            }
+        ));
+        assert!(matches!(
+            bad("mesh_damping_ratio", vec![0.2, 0.1]),
+            Error::InvalidArgument(_)
+        ));
+        assert!(matches!(bad("mesh_damping_ratio", vec![]), Error::InvalidArgument(_)));
+    }
+
+    #[test]
+    fn columns_assemble_in_any_order_and_foreign_ones_are_refused() {
+        let s = spec();
+        let a = column(&s, 0).unwrap();
+        let b = column(&s, 1).unwrap();
+        let m1 = RegimeMap::from_columns(&s, vec![a.clone(), b.clone()]).unwrap();
+        let m2 = RegimeMap::from_columns(&s, vec![b.clone(), a.clone()]).unwrap();
+        assert_eq!(m1.csv(&s.params), m2.csv(&s.params));
+        assert!(m1.is_complete(&s));
+        let mut wrong = b.clone();
+        wrong.index = 0;
+        assert!(RegimeMap::from_columns(&s, vec![wrong]).is_err());
+        assert!(RegimeMap::from_columns(&s, vec![a.clone(), a]).is_err());
+        // 2 columns x 3 omegas x 2 branches, plus the header.
+        assert_eq!(m1.csv(&s.params).lines().count(), 13);
+    }
+}
