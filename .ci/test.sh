@@ -23,11 +23,15 @@ cargo run --release -p fmu-pack -- --drivetrain
 echo "== fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
 cargo build --release --lib --features fault-injection --target-dir "${CARGO_TARGET_DIR:-target}/fault"
 
-echo "== fmpy, C and C++ tests (with the function x state table, the ports, the drivetrain SSP)"
+echo "== Python tests: fmpy, C and C++ (the function x state table, the ports, the drivetrain SSP),"
+echo "   the wormgear package (against the CLI, bit for bit) and regime maps on a 2-process Dask cluster"
 .venv/bin/python -m pytest -q tests/python
 
 echo "== the drivetrain example's documented run"
 .venv/bin/python examples/drivetrain/drivetrain.py --out out/drivetrain
+
+echo "== the Python example's documented run (pip install ./python was done by .ci/setup.sh)"
+.venv/bin/python examples/python/regime_map.py --out out/python-map
 
 echo "== fuzz: random FMI call sequences, fixed seed (fuzz/)"
 cargo run --release -q -p wormgear-fuzz -- --seed 1 --sequences 3000

@@ -42,6 +42,9 @@ pub mod stepper;
 pub mod study;
 pub mod trig;
 
+/// The library's version (every output says which produced it).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 pub use error::{Error, Result};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};
 pub use params::{Formulation, Groups, PARAMETERS, Params};

@@ -490,6 +490,7 @@ fn every_flag_has_help_and_none_is_offered_where_it_does_nothing() {
         "simulate",
         "bifurcation",
         "damping-study",
+        "map",
         "completions",
         "man",
     ] {
@@ -1149,4 +1150,108 @@ fn an_interrupted_damping_study_resumes_to_the_uninterrupted_files() {
             "xi_0.5/bifurcations.txt",
         ],
     );
+}
+
+#[test]
+fn a_regime_map_is_the_same_bytes_on_any_number_of_threads_and_shows_the_seed_phenomena() {
+    let run = |threads: &str| {
+        let dir = tmp(&format!("map-{threads}"));
+        let o = wormgear(&[
+            "map",
+            "--preset",
+            "seed",
+            "--omega",
+            "1.0:1.8:24",
+            "--param",
+            "mesh_damping_ratio=0.04:0.12:4",
+            "--threads",
+            threads,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        dir
+    };
+    let (one, two) = (run("1"), run("2"));
+    for f in ["map.csv", "map.png", "map.svg"] {
+        assert_eq!(
+            std::fs::read(one.join(f)).unwrap(),
+            std::fs::read(two.join(f)).unwrap(),
+            "{f} differs between 1 and 2 threads"
+        );
+    }
+    let (h, rows) = csv(&one.join("map.csv"));
+    assert!(h.starts_with("omega,mesh_damping_ratio,branch,start,status,motion,period,impacts_per_period,lyapunov"));
+    // 4 columns x 24 omegas x 2 branches, up then down in each column.
+    assert_eq!(rows.len(), 4 * 24 * 2);
+    assert!(rows[..24].iter().all(|r| r[2] == "up") && rows[24..48].iter().all(|r| r[2] == "down"));
+    let motions: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[5].as_str()).collect();
+    assert!(
+        motions.contains("period-2") && motions.contains("chaotic"),
+        "{motions:?}"
+    );
+    let run = run_toml(&one);
+    assert_eq!(run["run"]["status"].as_str(), Some("complete"));
+    let map: toml::Table = std::fs::read_to_string(one.join("map.toml")).unwrap().parse().unwrap();
+    assert_eq!(map["map"]["parameter"].as_str(), Some("mesh_damping_ratio"));
+    assert_eq!(map["run"]["complete"].as_bool(), Some(true));
+    assert_eq!(map["run"]["columns_done"].as_integer(), Some(4));
+}
+
+#[test]
+fn bad_map_arguments_are_clear_errors_that_leave_nothing() {
+    let dir = tmp("map-bad");
+    let out = dir.join("out");
+    let o_ = out.to_str().unwrap();
+    for (args, expect) in [
+        (
+            vec!["--param", "mesh_dampin_ratio=0.1:0.2:3"],
+            "did you mean `mesh_damping_ratio`",
+        ),
+        (vec!["--param", "mesh_damping_ratio=-1:0.2:3"], "mesh_damping_ratio"),
+        (vec!["--param", "worm_speed=1:2:3"], "--omega"),
+        (vec!["--param", "mesh_damping_ratio=0.1:0.2"], "MIN:MAX:POINTS"),
+        (
+            vec!["--param", "mesh_damping_ratio=0.1:0.2:3", "--record", "1"],
+            "--record",
+        ),
+        (
+            vec!["--param", "mesh_damping_ratio=0.1:0.2:3", "--threads", "0"],
+            "--threads",
+        ),
+    ] {
+        let mut a = vec!["map", "--omega", "1:1.5:5", "--out", o_];
+        a.extend(args);
+        let o = wormgear(&a);
+        assert!(!o.status.success(), "{a:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expect), "{a:?}: {}", stderr(&o));
+        assert!(!out.exists(), "{a:?} left {}", out.display());
+    }
+}
+
+#[test]
+fn a_map_with_diverging_points_reports_them_and_exits_with_3() {
+    let dir = tmp("map-diverge");
+    let o = wormgear(&[
+        "map",
+        "--set",
+        "mesh_damping_ratio=0.01",
+        "--omega",
+        "0.5:2.5:6",
+        "--param",
+        "mesh_stiffness_fluctuation=0.1:0.95:3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("map cells failed"), "{}", stderr(&o));
+    let (_, rows) = csv(&dir.join("map.csv"));
+    assert_eq!(rows.len(), 3 * 6 * 2);
+    let failed: Vec<_> = rows.iter().filter(|r| r[4] != "ok").collect();
+    assert!(!failed.is_empty() && failed.iter().all(|r| r[4] == "failed: diverged"));
+    // The weak fluctuation runs everywhere; the strong one diverges somewhere.
+    assert!(rows.iter().filter(|r| r[1] == "0.1").all(|r| r[4] == "ok"));
+    assert!(failed.iter().any(|r| r[1] == "0.95"));
+    let run = run_toml(&dir);
+    assert_eq!(run["run"]["failed_points"].as_array().map(Vec::len), Some(failed.len()));
 }

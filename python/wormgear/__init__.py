@@ -1,0 +1,331 @@
+"""wormgear: the nonlinear dynamics of a worm-gear pair, from Python.
+
+An 8-DOF bending-torsional-axial model with backlash, support clearances and time-varying
+mesh stiffness, integrated in Rust (Dormand-Prince 5(4) with event location at every kink).
+The numbers are those of the `wormgear` CLI, bit for bit.
+
+    >>> import wormgear
+    >>> p = wormgear.Params.preset("seed")
+    >>> run = wormgear.simulate(p, omega=1.45, periods=50)
+    >>> run.xn.shape
+    (3201,)
+    >>> summary, points = wormgear.bifurcation(p, omega=wormgear.grid(1.2, 1.7, 60))
+    >>> m = wormgear.regime_map(p, "mesh_damping_ratio", wormgear.grid(0.04, 0.12, 5),
+    ...                         wormgear.grid(1.0, 1.8, 40), out="map")
+
+Every long call releases the GIL, so Python threads run in parallel, and stops at Ctrl-C
+between points. `regime_map(..., client=dask.distributed.Client(...))` runs the map's
+columns as Dask tasks (docs/scaling.md).
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, NamedTuple, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._errors import (
+    DivergenceError,
+    InvalidOptionError,
+    InvalidParameterError,
+    StepBudgetError,
+    WormgearError,
+)
+from ._native import MapSpec, Params, grid
+
+__version__: str = _native.__version__
+
+ParamsLike = Union[Params, Mapping[str, Any]]
+
+__all__ = [
+    "Params",
+    "MapSpec",
+    "simulate",
+    "bifurcation",
+    "regime_map",
+    "grid",
+    "SimulationResult",
+    "Bifurcation",
+    "RegimeMap",
+    "WormgearError",
+    "InvalidParameterError",
+    "InvalidOptionError",
+    "DivergenceError",
+    "StepBudgetError",
+    "__version__",
+]
+
+
+def _frame(columns: dict, as_frame: Optional[bool]):
+    """A pandas DataFrame when pandas is installed (or `as_frame` is True), else the dict of
+    numpy arrays itself (strings as object arrays)."""
+    if as_frame is not False:
+        try:
+            import pandas as pd
+        except ImportError:
+            if as_frame:
+                raise
+        else:
+            return pd.DataFrame(columns)
+    return {k: (v if isinstance(v, np.ndarray) else np.asarray(v, dtype=object)) for k, v in columns.items()}
+
+
+@dataclass
+class SimulationResult:
+    """One simulated operating point: the record after the transient.
+
+    Times: `tau` (dimensionless, tau = omega_n t) and `t` [s]. `states` has one row per
+    sample and the columns `state_names` (the 8 coordinates in units of b_c, then their
+    tau-derivatives). SI outputs: `mesh_force_N`, `dynamic_factor` (mesh force over the
+    static one), `support_forces_N` (columns `support_force_names`). `xn`, `xn_dot`: the
+    relative mesh displacement and velocity (units of b_c); `contact`: 0 separated, 1 drive
+    side, -1 back side. `events`: every located contact event from the start, the transient's
+    too (tau, surface, direction, kind), a DataFrame with pandas; `impacts_drive` and
+    `impacts_back` count the record's, `transient_impacts` the transient's."""
+
+    omega: float
+    worm_rpm: float
+    mesh_hz: float
+    tau: np.ndarray
+    t: np.ndarray
+    states: np.ndarray
+    state_names: list
+    xn: np.ndarray
+    xn_dot: np.ndarray
+    P: np.ndarray
+    contact: np.ndarray
+    mesh_force_N: np.ndarray
+    dynamic_factor: np.ndarray
+    support_forces_N: np.ndarray
+    support_force_names: list
+    events: Any
+    events_dropped: int
+    impacts_drive: int
+    impacts_back: int
+    transient_impacts: int
+    periods: int
+    transient: int
+    samples: int
+    rtol: float
+    atol: float
+    method: str
+    params: Params = field(repr=False)
+
+    @property
+    def impacts_per_period(self) -> float:
+        """Entries into flank contact (both sides) per forcing period of the record."""
+        return (self.impacts_drive + self.impacts_back) / max(self.periods, 1)
+
+    def state(self, name: str) -> np.ndarray:
+        """One column of `states` by name ("x1", "theta2_dot", ...)."""
+        return self.states[:, self.state_names.index(name)]
+
+
+def simulate(
+    params: ParamsLike,
+    omega: Optional[float] = None,
+    periods: int = 100,
+    transient: int = 300,
+    samples: int = 64,
+    *,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    method: str = "auto",
+    events: bool = True,
+    as_frame: Optional[bool] = None,
+) -> SimulationResult:
+    """Simulates one operating point as `wormgear simulate` does, to the same bits.
+
+    omega: the dimensionless mesh frequency (None: the parameters' worm_speed).
+    periods: forcing periods recorded after `transient` discarded ones, `samples` per period
+    (the record has periods * samples + 1 samples, the section every `samples`-th).
+    rtol/atol: tolerances (defaults 1e-8 and rtol/100); method: "auto", "dopri5", "dop853".
+
+    Raises InvalidParameterError / InvalidOptionError (ValueError) for bad input and
+    DivergenceError or StepBudgetError if the integration fails."""
+    p = params if isinstance(params, Params) else Params.from_dict(dict(params))
+    d = _native.simulate(
+        p, omega, periods, transient, samples, rtol=rtol, atol=atol, method=method, events=events
+    )
+    d["events"] = _frame(d["events"], as_frame)
+    return SimulationResult(params=p, **d)
+
+
+class Bifurcation(NamedTuple):
+    """A sweep's results: `summary` has one row per (omega, branch), the columns of the CLI's
+    summary.csv (plus `detail`, a failure's whole message); `points` one row per section
+    point (omega, branch, xn, xn_dot, worm_rpm, mesh_hz). Each is a pandas DataFrame when
+    pandas is installed, else a dict of numpy arrays."""
+
+    summary: Any
+    points: Any
+
+
+def bifurcation(
+    params: ParamsLike,
+    omega: Sequence[float],
+    both_directions: bool = True,
+    *,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    method: str = "auto",
+    settling: str = "adaptive",
+    transient: Optional[int] = None,
+    transient_converging: Optional[int] = None,
+    record: Optional[int] = None,
+    lyapunov: str = "auto",
+    progress: Optional[Callable[[int, int], None]] = None,
+    as_frame: Optional[bool] = None,
+) -> Bifurcation:
+    """A bifurcation sweep over the ascending `omega` grid as `wormgear bifurcation` runs it
+    (each branch one seamless continuation, so the result is the same on any machine).
+
+    both_directions: sweep down as well as up (jumps and hysteresis show).
+    Settling, as the CLI's flags: `transient` (most periods, default 300),
+    `transient_converging` (1500), `record` (400), `settling` ("adaptive" or "fixed"),
+    `lyapunov` ("auto", "always", "never"); rtol (default 1e-7), atol, method.
+    progress(done, total) is called after every point. A point whose integration fails is
+    kept with status "failed: ..." and its branch continues from the static equilibrium;
+    only bad input raises."""
+    p = params if isinstance(params, Params) else Params.from_dict(dict(params))
+    summary, points = _native.bifurcation(
+        p,
+        [float(w) for w in omega],
+        both_directions,
+        rtol=rtol,
+        atol=atol,
+        method=method,
+        settling=settling,
+        transient=transient,
+        transient_converging=transient_converging,
+        record=record,
+        lyapunov=lyapunov,
+        progress=progress,
+    )
+    return Bifurcation(_frame(summary, as_frame), _frame(points, as_frame))
+
+
+@dataclass
+class RegimeMap:
+    """A regime map: `table` has one row per (value, branch, omega) with the columns of
+    map.csv (and `regime`, the chart's class); a DataFrame with pandas. `complete` is False
+    when it was interrupted; `files` lists what `out=` wrote (map.csv, map.toml, map.png,
+    map.svg)."""
+
+    spec: MapSpec
+    columns: list
+    table: Any
+    complete: bool
+    executor: str
+    files: list
+    cells_ok: int
+    cells_unsettled: int
+    cells_failed: int
+    hysteresis_cells: int
+
+    def csv(self) -> str:
+        """map.csv's text (the CLI's `wormgear map` writes the same bytes)."""
+        return _native.map_csv(self.spec, self.columns)
+
+    def write(self, out: str) -> list:
+        """Writes map.csv, map.toml, map.png and map.svg into the directory `out`."""
+        self.files = _native.write_map(self.spec, self.columns, str(out), self.executor)
+        return self.files
+
+
+def _progress_printer(total: int) -> Callable[[int], None]:
+    done = [0]
+
+    def tick(_index: int) -> None:
+        done[0] += 1
+        end = "\n" if done[0] == total else ""
+        print(f"\rwormgear map: {done[0]}/{total} columns", end=end, file=sys.stderr, flush=True)
+
+    return tick
+
+
+def regime_map(
+    params: ParamsLike,
+    param: str,
+    values: Sequence[float],
+    omega: Sequence[float],
+    *,
+    client: Any = None,
+    threads: Optional[int] = None,
+    out: Optional[str] = None,
+    progress: bool = False,
+    on_column: Optional[Callable[[int, bytes], None]] = None,
+    as_frame: Optional[bool] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    method: str = "auto",
+    settling: str = "adaptive",
+    transient: Optional[int] = None,
+    transient_converging: Optional[int] = None,
+    record: Optional[int] = None,
+    lyapunov: str = "auto",
+) -> RegimeMap:
+    """A regime map of omega against the parameter `param` (an SI name), the twin of
+    `wormgear map --omega ... --param NAME=...`: one column per value of `values`
+    (ascending), each a two-way continuation along the ascending `omega` grid.
+
+    Without `client` the columns run here on rayon (`threads`, default one per core); with
+    `client` (a dask.distributed.Client) each column is one Dask task, and results stream
+    back as they finish (`on_column(index, column_bytes)`, `progress` prints a count). The
+    map is the same bytes either way, and on any number of threads or workers. A task lost
+    with its worker is rerun by Dask; one that cannot run at all, or a point that diverges,
+    is reported in the status column ("failed: ..."), never lost.
+
+    out: a directory to write map.csv, map.toml, map.png and map.svg into. Settling and
+    solver options as for `bifurcation`."""
+    p = params if isinstance(params, Params) else Params.from_dict(dict(params))
+    spec = MapSpec(
+        p,
+        param,
+        [float(v) for v in values],
+        [float(w) for w in omega],
+        rtol=rtol,
+        atol=atol,
+        method=method,
+        settling=settling,
+        transient=transient,
+        transient_converging=transient_converging,
+        record=record,
+        lyapunov=lyapunov,
+    )
+    tick = _progress_printer(spec.columns) if progress else None
+
+    def seen(index: int, column: bytes) -> None:
+        if tick:
+            tick(index)
+        if on_column:
+            on_column(index, column)
+
+    if client is None:
+        columns = list(_native.run_map(spec, threads, seen))
+        executor = f"local, {threads} threads" if threads else "local, one thread per core"
+    else:
+        from ._dask import run_columns
+
+        found = run_columns(client, spec, seen)
+        columns = [found[j] for j in sorted(found)]
+        executor = f"dask {getattr(client.scheduler, 'address', client)}"
+    ok, unsettled, failed, hysteresis = _native.map_tally(spec, columns)
+    result = RegimeMap(
+        spec=spec,
+        columns=columns,
+        table=_frame(_native.map_table(spec, columns), as_frame),
+        complete=len(columns) == spec.columns,
+        executor=executor,
+        files=[],
+        cells_ok=ok,
+        cells_unsettled=unsettled,
+        cells_failed=failed,
+        hysteresis_cells=hysteresis,
+    )
+    if out is not None:
+        result.write(out)
+    return result

@@ -1,0 +1,62 @@
+"""Regime-map columns as Dask tasks. dask.distributed does the scheduling, the retries of
+tasks lost with a worker, the dashboard and the worker management; this module only submits
+one task per column and collects the results as they finish (no scheduler of our own).
+
+A task receives the map's spec as its exact TOML text and returns the column as bytes
+(every number by its bits), so a column computed on any worker is the column computed here.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from typing import Callable, Dict
+
+from . import _native
+
+
+def column_task(spec_toml: str, index: int) -> bytes:
+    """The body of one Dask task: column `index` of the map (runs on a worker, without the
+    GIL, so a worker's threads run columns in parallel)."""
+    return _native.run_column(spec_toml, index)
+
+
+def _reason(error: BaseException) -> str:
+    text = f"{type(error).__name__}: {error}".replace("\n", " ")
+    return text[:300]
+
+
+def run_columns(client, spec, on_column: Callable[[int, bytes], None]) -> Dict[int, bytes]:
+    """Submits every column of `spec` to `client` and returns {index: column bytes}.
+
+    Tasks are keyed by the spec's digest, so resubmitting the same map reuses finished
+    columns still held by the cluster. A task that raises is retried twice (Dask's
+    `retries`); a task whose workers keep dying ends as Dask's KilledWorker after
+    `distributed.scheduler.allowed-failures` attempts. Either way the column is kept, every
+    cell `failed: <reason>`, so the map stays complete and says what happened. Ctrl-C
+    cancels the outstanding tasks and re-raises."""
+    from distributed import as_completed
+
+    text = spec.to_toml()
+    digest = hashlib.sha256(text.encode()).hexdigest()[:16]
+    futures = {}
+    for j in range(spec.columns):
+        fut = client.submit(column_task, text, j, key=f"wormgear-column-{digest}-{j}", retries=2)
+        futures[fut.key] = (j, fut)
+    found: Dict[int, bytes] = {}
+    try:
+        for fut in as_completed([f for _, f in futures.values()]):
+            j = futures[fut.key][0]
+            try:
+                column = fut.result()
+            except Exception as error:  # the task's own exception, or KilledWorker
+                column = _native.failed_column(spec, j, _reason(error))
+            found[j] = column
+            on_column(j, column)
+    except KeyboardInterrupt:
+        client.cancel([f for _, f in futures.values()])
+        raise
+    finally:
+        # Release the results on the cluster once they are here.
+        for _, f in futures.values():
+            f.release()
+    return found

@@ -1,0 +1,161 @@
+"""Type stubs of the extension module `wormgear._native` (python/src/lib.rs). Use the
+package's functions (`wormgear.simulate`, `bifurcation`, `regime_map`); these are what they
+call."""
+
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+__version__: str
+WORMGEAR_VERSION: str
+
+class Params:
+    """The model's SI parameters by name; every value checked when set (a ValueError,
+    `InvalidParameterError`, naming the field). Round-trips exactly through `to_dict` /
+    `from_dict`, `to_toml` / `from_toml` and pickle."""
+
+    def __init__(self, **values: Union[float, str]) -> None: ...
+    @staticmethod
+    def names() -> list[str]:
+        """Every name Params takes: the SI parameters, then `formulation`."""
+    @staticmethod
+    def describe() -> list[dict[str, Any]]:
+        """One dict per parameter: name, symbol, unit, default, description."""
+    @staticmethod
+    def preset(name: str) -> Params:
+        """A shipped parameter set ("seed")."""
+    @staticmethod
+    def from_dict(values: Mapping[str, Union[float, str]]) -> Params: ...
+    @staticmethod
+    def from_toml(text: str) -> Params:
+        """The defaults with the `name = value` pairs of `text` (run.toml and map.toml load)."""
+    def to_dict(self) -> dict[str, Union[float, str]]: ...
+    def to_toml(self) -> str: ...
+    def validate(self) -> None:
+        """Checks the whole model (InvalidParameterError if it cannot be integrated)."""
+    def copy(self) -> Params: ...
+    @property
+    def omega(self) -> float:
+        """The dimensionless mesh frequency of worm_speed."""
+    @property
+    def omega_n(self) -> float:
+        """The reference frequency omega_n [rad/s]."""
+    def engineering_units(self, omega: float) -> tuple[float, float]:
+        """(worm speed [rpm], mesh frequency [Hz]) of a dimensionless omega."""
+    def with_omega(self, omega: float) -> Params:
+        """A copy whose worm_speed gives `omega`."""
+    def __getattr__(self, name: str) -> Any: ...
+    def __setattr__(self, name: str, value: Union[float, str]) -> None: ...
+
+    # The SI parameters (Params.describe() has units and descriptions).
+    characteristic_length: float
+    backlash: float
+    support_clearance: float
+    input_torque: float
+    load_torque: float
+    load_torque_fluctuation: float
+    transmission_error_amplitude: float
+    transmission_error_phase: float
+    mesh_stiffness: float
+    mesh_stiffness_fluctuation: float
+    mesh_stiffness_phase: float
+    mesh_damping_ratio: float
+    normal_module: float
+    worm_threads: float
+    wheel_teeth: float
+    worm_pitch_diameter: float
+    normal_pressure_angle: float
+    worm_mass: float
+    worm_inertia: float
+    wheel_mass: float
+    wheel_inertia: float
+    worm_support_stiffness_x: float
+    worm_support_stiffness_y: float
+    worm_support_stiffness_z: float
+    wheel_support_stiffness_x: float
+    wheel_support_stiffness_y: float
+    wheel_support_stiffness_z: float
+    support_damping_ratio: float
+    worm_torsional_damping_ratio: float
+    wheel_torsional_damping_ratio: float
+    natural_frequency: float
+    worm_speed: float
+    initial_worm_speed: float
+    formulation: str
+
+ParamsLike = Union[Params, Mapping[str, Union[float, str]]]
+
+class MapSpec:
+    """What a regime map sweeps, checked in full when made; pickles by its exact TOML."""
+
+    def __init__(
+        self,
+        params: ParamsLike,
+        parameter: str,
+        values: Sequence[float],
+        omega: Sequence[float],
+        *,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        method: str = "auto",
+        settling: str = "adaptive",
+        transient: Optional[int] = None,
+        transient_converging: Optional[int] = None,
+        record: Optional[int] = None,
+        lyapunov: str = "auto",
+    ) -> None: ...
+    @staticmethod
+    def from_toml(text: str) -> MapSpec: ...
+    def to_toml(self) -> str: ...
+    @property
+    def parameter(self) -> str: ...
+    @property
+    def values(self) -> list[float]: ...
+    @property
+    def omega(self) -> list[float]: ...
+    @property
+    def params(self) -> Params: ...
+    @property
+    def columns(self) -> int: ...
+    @property
+    def points(self) -> int: ...
+
+def simulate(
+    params: ParamsLike,
+    omega: Optional[float] = None,
+    periods: int = 100,
+    transient: int = 300,
+    samples: int = 64,
+    *,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    method: str = "auto",
+    events: bool = True,
+) -> dict[str, Any]: ...
+def bifurcation(
+    params: ParamsLike,
+    omega: Sequence[float],
+    both_directions: bool = True,
+    *,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    method: str = "auto",
+    settling: str = "adaptive",
+    transient: Optional[int] = None,
+    transient_converging: Optional[int] = None,
+    record: Optional[int] = None,
+    lyapunov: str = "auto",
+    progress: Optional[Callable[[int, int], object]] = None,
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]: ...
+def grid(min: float, max: float, points: int) -> list[float]:
+    """`points` values from min to max inclusive, as the CLI computes MIN:MAX:POINTS."""
+def run_column(spec_toml: str, index: int) -> bytes:
+    """Column `index` of the map whose spec is `spec_toml` (a Dask task's body)."""
+def failed_column(spec: MapSpec, index: int, reason: str) -> bytes: ...
+def run_map(
+    spec: MapSpec, threads: Optional[int] = None, on_column: Optional[Callable[[int, bytes], object]] = None
+) -> list[bytes]: ...
+def map_csv(spec: MapSpec, columns: Sequence[bytes]) -> str: ...
+def map_table(spec: MapSpec, columns: Sequence[bytes]) -> dict[str, np.ndarray]: ...
+def map_tally(spec: MapSpec, columns: Sequence[bytes]) -> tuple[int, int, int, int]: ...
+def write_map(spec: MapSpec, columns: Sequence[bytes], out: str, executor: str) -> list[str]: ...

@@ -1,0 +1,379 @@
+"""The Python package `wormgear` (python/, PyO3): parameters, simulate, bifurcation and
+regime maps, checked against the CLI to the bit, against hand-made expectations, and for
+the GIL being released."""
+
+import csv
+import math
+import pickle
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import wormgear
+
+ROOT = Path(__file__).resolve().parents[2]
+CLI = ROOT / "target" / "release" / "wormgear"
+
+
+def cli(*args, check=True):
+    if not CLI.is_file():
+        raise FileNotFoundError(f"{CLI} is missing: run `cargo build --release` first")
+    r = subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise AssertionError(f"wormgear {' '.join(map(str, args))}: rc {r.returncode}\n{r.stderr}")
+    return r
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def number(text):
+    """A CSV field as the CLI wrote it: Rust's shortest round-trip form, empty for none."""
+    return math.nan if text == "" else float(text)
+
+
+def same_bits(a, b):
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64))
+
+
+# --- Params ---------------------------------------------------------------------------------
+
+
+def test_every_si_parameter_is_there_by_name_with_its_cli_default():
+    table = {row["name"]: row for row in wormgear.Params.describe()}
+    cli_toml = cli("params", "--toml").stdout
+    cli_values = wormgear.Params.from_toml(cli_toml)
+    p = wormgear.Params()
+    assert set(wormgear.Params.names()) == set(table) | {"formulation"}
+    for name, row in table.items():
+        assert getattr(p, name) == row["default"] == getattr(cli_values, name), name
+        assert row["unit"] and row["description"]
+
+
+def test_bad_values_raise_value_errors_that_name_the_field():
+    with pytest.raises(ValueError) as e:
+        wormgear.Params(mesh_damping_ratio=-0.5)
+    assert isinstance(e.value, wormgear.InvalidParameterError)
+    assert e.value.field == "mesh_damping_ratio" and "mesh_damping_ratio" in str(e.value)
+    p = wormgear.Params()
+    with pytest.raises(wormgear.InvalidParameterError) as e:
+        p.backlash = float("nan")
+    assert e.value.field == "backlash"
+    assert p.backlash == wormgear.Params().backlash, "a refused value changes nothing"
+    with pytest.raises(ValueError) as e:
+        wormgear.Params(mesh_dampin_ratio=0.1)
+    assert e.value.field == "mesh_dampin_ratio"
+    with pytest.raises(wormgear.InvalidParameterError, match="must be a number") as e:
+        wormgear.Params(load_torque="heavy")
+    assert e.value.field == "load_torque"
+    with pytest.raises(AttributeError, match="no parameter `nonsense`"):
+        _ = p.nonsense
+    with pytest.raises(ValueError, match="formulation"):
+        p.formulation = "newtonian"
+    # Each value is fine alone; the model as a whole is checked too.
+    q = wormgear.Params(natural_frequency=1e-300)
+    with pytest.raises(wormgear.InvalidParameterError):
+        q.validate()
+
+
+def test_dict_toml_and_pickle_round_trips_are_exact_and_agree_with_the_cli(tmp_path):
+    p = wormgear.Params.preset("seed")
+    p.load_torque = 0.1 + 0.2  # not a short decimal
+    p.mesh_stiffness_phase = 1.0 / 3.0
+    p.formulation = "seed-literal"
+    d = p.to_dict()
+    assert d["formulation"] == "seed-literal" and d["load_torque"] == 0.1 + 0.2
+    for back in (
+        wormgear.Params.from_dict(d),
+        wormgear.Params(**d),
+        wormgear.Params.from_toml(p.to_toml()),
+        pickle.loads(pickle.dumps(p)),
+    ):
+        assert back == p
+        for name in wormgear.Params.names():
+            a, b = getattr(back, name), getattr(p, name)
+            assert a == b and (not isinstance(a, float) or math.copysign(1, a) == math.copysign(1, b)), name
+    # The CLI reads the Python TOML and writes it back unchanged.
+    f = tmp_path / "p.toml"
+    f.write_text(p.to_toml())
+    assert cli("params", "--params", f, "--toml").stdout == p.to_toml()
+    assert wormgear.Params.preset("seed") == wormgear.Params.from_toml(cli("params", "--preset", "seed", "--toml").stdout)
+    with pytest.raises(wormgear.InvalidOptionError, match="unknown preset"):
+        wormgear.Params.preset("nope")
+
+
+def test_engineering_units_by_hand():
+    p = wormgear.Params()
+    omega_n = p.omega_n
+    w = 1.3
+    rpm, hz = p.engineering_units(w)
+    assert hz == pytest.approx(w * omega_n / (2 * math.pi), rel=1e-15)
+    assert rpm == pytest.approx(hz / p.worm_threads * 60, rel=1e-15)
+    assert p.with_omega(w).omega == pytest.approx(w, rel=1e-14)
+
+
+# --- simulate -------------------------------------------------------------------------------
+
+
+def test_simulate_gives_the_cli_numbers_bit_for_bit(tmp_path):
+    out = tmp_path / "sim"
+    cli("simulate", "--preset", "seed", "--omega", 1.45, "--periods", 20, "--transient", 40, "--samples", 16, "--out", out)
+    rows = read_csv(out / "timeseries.csv")
+    r = wormgear.simulate(wormgear.Params.preset("seed"), omega=1.45, periods=20, transient=40, samples=16, as_frame=False)
+    assert len(rows) == len(r.tau) == 20 * 16 + 1
+    col = lambda name: [number(row[name]) for row in rows]
+    assert same_bits(r.tau, col("tau"))
+    assert same_bits(r.t, col("t_s"))
+    for k, name in enumerate(r.state_names):
+        assert same_bits(r.states[:, k], col(name)), name
+    for name in ("xn", "xn_dot", "P", "mesh_force_N", "dynamic_factor"):
+        assert same_bits(getattr(r, name), col(name)), name
+    assert np.array_equal(r.contact, [int(row["contact"]) for row in rows])
+    for k, name in enumerate(r.support_force_names):
+        assert same_bits(r.support_forces_N[:, k], col(name)), name
+    events = read_csv(out / "events.csv")
+    assert same_bits(r.events["tau"], [float(e["tau"]) for e in events])
+    assert list(r.events["kind"]) == [e["kind"] for e in events]
+    assert list(r.events["surface"]) == [e["surface"] for e in events]
+    # The events run from the start; the record's impacts are its drive- and back-side
+    # entries, and the transient's are counted apart.
+    kinds = list(r.events["kind"])
+    record = [k for k, tau in zip(kinds, r.events["tau"]) if tau > r.tau[0]]
+    assert r.impacts_drive == record.count("impact-drive") and r.impacts_back == record.count("impact-back")
+    assert r.impacts_drive > 0
+    assert kinds.count("impact-drive") + kinds.count("impact-back") == r.impacts_drive + r.impacts_back + r.transient_impacts
+
+
+def test_simulate_samples_where_it_says_and_in_si():
+    p = wormgear.Params()
+    r = wormgear.simulate(p, omega=0.9, periods=5, transient=3, samples=10)
+    period = 2 * math.pi / 0.9
+    assert r.tau[0] == pytest.approx(3 * period, rel=1e-14)
+    assert np.allclose(np.diff(r.tau), period / 10, rtol=1e-12)
+    assert np.allclose(r.t, r.tau / p.omega_n, rtol=1e-15)
+    assert r.states.shape == (51, 16) and r.support_forces_N.shape == (51, 6)
+    assert r.state("x1") is not None and np.array_equal(r.state("x1"), r.states[:, 0])
+    # The default parameters: permanent drive-side contact; once settled, the mesh force
+    # averages the static one over whole periods (the mean balances the load torque).
+    settled = wormgear.simulate(p, omega=0.9, periods=20, transient=300, samples=32)
+    assert np.all(settled.contact == 1)
+    assert abs(settled.dynamic_factor[:-1].mean() - 1) < 0.01, settled.dynamic_factor[:-1].mean()
+
+
+def test_bad_options_and_divergence_raise_typed_errors():
+    p = wormgear.Params()
+    for kwargs, field in [
+        (dict(rtol=2.0), "rtol"),
+        (dict(method="rk4"), "method"),
+        (dict(periods=0), "periods"),
+        (dict(omega=-1.0), "omega"),
+        (dict(periods=10_000_000, samples=64), "samples"),
+    ]:
+        with pytest.raises(wormgear.InvalidOptionError) as e:
+            wormgear.simulate(p, **kwargs)
+        assert e.value.field == field and isinstance(e.value, ValueError)
+    with pytest.raises(wormgear.InvalidOptionError) as e:
+        wormgear.bifurcation(p, [0.8, 0.9], settling="sometimes")
+    assert e.value.field == "settling"
+    with pytest.raises(wormgear.InvalidOptionError):
+        wormgear.bifurcation(p, [0.9, 0.8])
+    # The seed's printed equations diverge (docs/model.md): a typed error, not a crash.
+    literal = wormgear.Params(formulation="seed-literal")
+    with pytest.raises(wormgear.DivergenceError) as e:
+        wormgear.simulate(literal, omega=1.0, periods=50)
+    message = str(e.value)
+    assert isinstance(e.value, ArithmeticError)
+    assert "diverged" in message or "underflow" in message, message
+
+
+# --- bifurcation ----------------------------------------------------------------------------
+
+
+def test_bifurcation_gives_the_cli_numbers_bit_for_bit(tmp_path):
+    out = tmp_path / "sweep"
+    cli("bifurcation", "--preset", "seed", "--omega", "1.2:1.7:14", "--both-directions", "--out", out)
+    p = wormgear.Params.preset("seed")
+    seen = []
+    summary, points = wormgear.bifurcation(
+        p, wormgear.grid(1.2, 1.7, 14), both_directions=True, as_frame=False, progress=lambda d, t: seen.append((d, t))
+    )
+    assert seen[-1] == (28, 28)
+    rows = read_csv(out / "summary.csv")
+    assert len(rows) == len(summary["omega"]) == 28
+    for name in rows[0]:
+        got = summary[name]
+        want = [row[name] for row in rows]
+        if got.dtype == object:
+            assert list(got) == want, name
+        else:
+            assert same_bits(got, [number(w) for w in want]), name
+    prow = read_csv(out / "points.csv")
+    for name in prow[0]:
+        got, want = points[name], [row[name] for row in prow]
+        if got.dtype == object:
+            assert list(got) == want, name
+        else:
+            assert same_bits(got, [number(w) for w in want]), name
+    # The seed preset is not all period-1 over this range.
+    assert len(set(summary["motion"])) > 1
+
+
+def test_bifurcation_returns_dataframes_with_pandas_and_keeps_failed_points():
+    pd = pytest.importorskip("pandas")
+    literal = wormgear.Params(formulation="seed-literal")
+    summary, points = wormgear.bifurcation(literal, [1.0, 1.2], both_directions=True)
+    assert isinstance(summary, pd.DataFrame) and isinstance(points, pd.DataFrame)
+    assert len(summary) == 4
+    assert all(s.startswith("failed") for s in summary["status"]), list(summary["status"])
+    assert all(d for d in summary["detail"])
+    assert len(points) == 0
+
+
+# --- threads --------------------------------------------------------------------------------
+
+
+def test_the_gil_is_released_so_threads_run_in_parallel():
+    p = wormgear.Params.preset("seed")
+    args = dict(omega=1.45, periods=40_000, transient=10, samples=1, events=False)
+    t0 = time.perf_counter()
+    reference = wormgear.simulate(p, **args).xn
+    single = time.perf_counter() - t0
+    assert single > 0.2, "the reference run is too short to tell"
+    results = {}
+
+    def work(k):
+        results[k] = wormgear.simulate(p, **args).xn
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    ticks = [time.perf_counter()]
+    for t in threads:
+        t.start()
+    # Python keeps running here while both integrations run: with the GIL held by either,
+    # this loop would stop for the whole call.
+    while any(t.is_alive() for t in threads):
+        ticks.append(time.perf_counter())
+    for t in threads:
+        t.join()
+    gaps = np.diff(ticks)
+    assert len(ticks) > 1000 and gaps.max() < 0.25 * single, (len(ticks), gaps.max(), single)
+    assert same_bits(results[0], reference) and same_bits(results[1], reference)
+
+
+# --- regime maps ----------------------------------------------------------------------------
+
+MAP = dict(param="mesh_damping_ratio", values=(0.04, 0.12, 4), omega=(1.0, 1.8, 24))
+
+
+def _map_args():
+    return (
+        wormgear.Params.preset("seed"),
+        MAP["param"],
+        wormgear.grid(*MAP["values"]),
+        wormgear.grid(*MAP["omega"]),
+    )
+
+
+def test_a_regime_map_is_the_cli_map_bit_for_bit_on_any_thread_count(tmp_path):
+    one = wormgear.regime_map(*_map_args(), threads=1, out=tmp_path / "py1")
+    two = wormgear.regime_map(*_map_args(), threads=2, out=tmp_path / "py2")
+    assert one.csv() == two.csv()
+    assert one.complete and one.cells_ok + one.cells_unsettled + one.cells_failed == 4 * 24 * 2
+    out = tmp_path / "cli"
+    cli("map", "--preset", "seed", "--omega", "1.0:1.8:24", "--param", "mesh_damping_ratio=0.04:0.12:4", "--threads", 1, "--out", out)
+    for name in ("map.csv", "map.png", "map.svg"):
+        assert (tmp_path / "py1" / name).read_bytes() == (out / name).read_bytes(), name
+        assert (tmp_path / "py2" / name).read_bytes() == (out / name).read_bytes(), name
+    rows = read_csv(out / "map.csv")
+    assert list(rows[0])[:8] == ["omega", "mesh_damping_ratio", "branch", "start", "status", "motion", "period", "impacts_per_period"]
+    assert "lyapunov" in rows[0]
+    # The seed preset's phenomena show: period doubling and chaos.
+    motions = {r["motion"] for r in rows}
+    assert "period-2" in motions and "chaotic" in motions
+    # map.toml reads back as the same spec and loads as parameters.
+    spec = wormgear.MapSpec.from_toml((out / "map.toml").read_text())
+    assert spec.values == wormgear.grid(*MAP["values"]) and spec.omega == wormgear.grid(*MAP["omega"])
+    assert wormgear.Params.from_toml((out / "map.toml").read_text()) == wormgear.Params.preset("seed")
+
+
+def test_the_table_matches_map_csv_and_every_cell_is_there():
+    m = wormgear.regime_map(*_map_args(), as_frame=False)
+    rows = list(csv.DictReader(m.csv().splitlines()))
+    t = m.table
+    assert len(rows) == len(t["omega"]) == 4 * 24 * 2
+    assert same_bits(t["omega"], [float(r["omega"]) for r in rows])
+    assert same_bits(t["mesh_damping_ratio"], [float(r["mesh_damping_ratio"]) for r in rows])
+    assert list(t["status"]) == [r["status"] for r in rows]
+    assert same_bits(t["lyapunov"], [number(r["lyapunov"]) for r in rows])
+    # Each (value, branch) has the whole omega grid, up then down.
+    for v in wormgear.grid(*MAP["values"]):
+        for b in ("up", "down"):
+            w = [r["omega"] for r in rows if float(r["mesh_damping_ratio"]) == v and r["branch"] == b]
+            assert [float(x) for x in w] == wormgear.grid(*MAP["omega"])
+
+
+def test_a_map_with_diverging_points_reports_them_in_the_status_column(tmp_path):
+    p = wormgear.Params(mesh_damping_ratio=0.01)
+    m = wormgear.regime_map(
+        p, "mesh_stiffness_fluctuation", [0.1, 0.95], wormgear.grid(0.5, 2.5, 6), as_frame=False, out=tmp_path
+    )
+    status = list(m.table["status"])
+    assert m.complete and len(status) == 2 * 6 * 2
+    failed = [s for s, ka in zip(status, m.table["mesh_stiffness_fluctuation"]) if s.startswith("failed")]
+    assert failed and all(s == "failed: diverged" for s in failed)
+    assert all(s == "ok" for s, ka in zip(status, m.table["mesh_stiffness_fluctuation"]) if ka == 0.1)
+    assert m.cells_failed == len(failed)
+    assert (tmp_path / "map.png").stat().st_size > 10_000
+
+
+def test_bad_map_specs_are_refused_before_any_work():
+    p = wormgear.Params()
+    with pytest.raises(wormgear.InvalidParameterError) as e:
+        wormgear.regime_map(p, "mesh_damping_ratio", [-1.0, 0.1], [0.8, 0.9])
+    assert e.value.field == "mesh_damping_ratio"
+    with pytest.raises(wormgear.InvalidParameterError):
+        wormgear.regime_map(p, "no_such", [1.0], [0.8, 0.9])
+    with pytest.raises(wormgear.InvalidOptionError):
+        wormgear.regime_map(p, "worm_speed", [1.0, 2.0], [0.8, 0.9])
+    with pytest.raises(wormgear.InvalidOptionError):
+        wormgear.regime_map(p, "mesh_damping_ratio", [0.1, 0.2], [0.9, 0.8])
+    with pytest.raises(wormgear.InvalidOptionError):
+        wormgear.regime_map(p, "mesh_damping_ratio", [0.1, 0.2], [0.8, 0.9], threads=0)
+
+
+def test_the_example_runs_and_writes_the_map_and_its_png(tmp_path):
+    import sys
+
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "python" / "regime_map.py"), "--out", str(tmp_path), "--quick"],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "map.png").stat().st_size > 10_000
+    rows = read_csv(tmp_path / "map.csv")
+    assert rows and {"omega", "branch", "status", "period", "lyapunov"} <= set(rows[0])
+
+
+def test_the_type_stubs_declare_every_parameter_and_native_function():
+    from pathlib import Path as P
+
+    from wormgear import _native
+
+    installed = P(wormgear.__file__).parent
+    assert (installed / "py.typed").is_file(), "the package is not marked typed"
+    stub = (installed / "_native.pyi").read_text()
+    for name in wormgear.Params.names():
+        assert f"    {name}: " in stub, f"Params.{name} is not in the stub"
+    for name in dir(_native):
+        if name.startswith("_") or name == "WORMGEAR_VERSION":
+            continue
+        assert f"def {name}(" in stub or f"class {name}" in stub, f"_native.{name} is not in the stub"
+    for fn in (wormgear.simulate, wormgear.bifurcation, wormgear.regime_map):
+        assert fn.__doc__ and len(fn.__doc__) > 200
