@@ -51,7 +51,8 @@ try:
 except AttributeError:  # a dict of numpy arrays without pandas
     from collections import Counter
 
-    print(Counter(zip(table["branch"], table["motion"])))
+    for (branch, motion), n in sorted(Counter(zip(table["branch"], table["motion"])).items()):
+        print(f"{branch:5} {motion:15} {n}")
 
 # %% The files
 for f in m.files:

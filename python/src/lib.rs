@@ -781,8 +781,11 @@ fn column_bytes(spec: &MapSpec, index: usize, stop: &AtomicBool) -> wormgear::Re
 }
 
 /// Runs column `index` of the spec given as TOML (a Dask task's body): the column's bytes.
+/// It uses `threads` cores (default 1: a Dask task is one thread's work; the column's two
+/// branches then run one after the other), whatever the machine has.
 #[pyfunction]
-fn run_column<'py>(py: Python<'py>, spec_toml: &str, index: usize) -> PyResult<Bound<'py, PyBytes>> {
+#[pyo3(signature = (spec_toml, index, threads=1))]
+fn run_column<'py>(py: Python<'py>, spec_toml: &str, index: usize, threads: usize) -> PyResult<Bound<'py, PyBytes>> {
     let spec = check(MapSpec::from_toml(spec_toml))?;
     if index >= spec.columns() {
         return Err(py_err(wormgear::Error::InvalidArgument(format!(
@@ -790,12 +793,26 @@ fn run_column<'py>(py: Python<'py>, spec_toml: &str, index: usize) -> PyResult<B
             spec.columns()
         ))));
     }
+    let pool = thread_pool(threads)?;
     let bytes = run_detached(
         py,
-        |stop, _: &mpsc::Sender<()>| column_bytes(&spec, index, stop),
+        |stop, _: &mpsc::Sender<()>| pool.install(|| column_bytes(&spec, index, stop)),
         |_, ()| Ok(()),
     )?;
     Ok(PyBytes::new(py, &check(bytes)?))
+}
+
+fn thread_pool(threads: usize) -> PyResult<rayon::ThreadPool> {
+    if threads == 0 {
+        return Err(py_err(wormgear::Error::InvalidOption {
+            field: "threads",
+            reason: "must be >= 1".into(),
+        }));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
 /// A column whose task could not run (a lost worker, ...): every cell `failed: reason`.
@@ -814,22 +831,8 @@ fn run_map<'py>(
     threads: Option<usize>,
     on_column: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyBytes>>> {
-    if threads == Some(0) {
-        return Err(py_err(wormgear::Error::InvalidOption {
-            field: "threads",
-            reason: "must be >= 1".into(),
-        }));
-    }
     let spec = &spec.inner;
-    let pool = match threads {
-        Some(t) => Some(
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?,
-        ),
-        None => None,
-    };
+    let pool = threads.map(thread_pool).transpose()?;
     let columns = run_detached(
         py,
         |stop, tx: &mpsc::Sender<(usize, Vec<u8>)>| {

@@ -21,6 +21,7 @@ columns as Dask tasks (docs/scaling.md).
 from __future__ import annotations
 
 import sys
+import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, NamedTuple, Optional, Sequence, Union
 
@@ -237,12 +238,19 @@ class RegimeMap:
 
 
 def _progress_printer(total: int) -> Callable[[int], None]:
+    """A column count on stderr: rewritten in place on a terminal, else a line per tenth."""
     done = [0]
+    started = time.perf_counter()
+    tty = sys.stderr.isatty()
 
     def tick(_index: int) -> None:
         done[0] += 1
-        end = "\n" if done[0] == total else ""
-        print(f"\rwormgear map: {done[0]}/{total} columns", end=end, file=sys.stderr, flush=True)
+        k = done[0]
+        text = f"wormgear map: {k}/{total} columns, {time.perf_counter() - started:.0f} s"
+        if tty:
+            print("\r" + text, end="\n" if k == total else "", file=sys.stderr, flush=True)
+        elif k == total or k * 10 // total != (k - 1) * 10 // total:
+            print(text, file=sys.stderr, flush=True)
 
     return tick
 

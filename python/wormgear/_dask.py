@@ -15,9 +15,9 @@ from . import _native
 
 
 def column_task(spec_toml: str, index: int) -> bytes:
-    """The body of one Dask task: column `index` of the map (runs on a worker, without the
-    GIL, so a worker's threads run columns in parallel)."""
-    return _native.run_column(spec_toml, index)
+    """The body of one Dask task: column `index` of the map on one core (a worker runs as
+    many tasks at once as it has threads; the GIL is released, so they run in parallel)."""
+    return _native.run_column(spec_toml, index, 1)
 
 
 def _reason(error: BaseException) -> str:

@@ -149,8 +149,9 @@ def bifurcation(
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]: ...
 def grid(min: float, max: float, points: int) -> list[float]:
     """`points` values from min to max inclusive, as the CLI computes MIN:MAX:POINTS."""
-def run_column(spec_toml: str, index: int) -> bytes:
-    """Column `index` of the map whose spec is `spec_toml` (a Dask task's body)."""
+def run_column(spec_toml: str, index: int, threads: int = 1) -> bytes:
+    """Column `index` of the map whose spec is `spec_toml` (a Dask task's body), on
+    `threads` cores (1: a Dask task is one thread's work)."""
 def failed_column(spec: MapSpec, index: int, reason: str) -> bytes: ...
 def run_map(
     spec: MapSpec, threads: Optional[int] = None, on_column: Optional[Callable[[int, bytes], object]] = None
