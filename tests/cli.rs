@@ -1255,3 +1255,53 @@ fn a_map_with_diverging_points_reports_them_and_exits_with_3() {
     let run = run_toml(&dir);
     assert_eq!(run["run"]["failed_points"].as_array().map(Vec::len), Some(failed.len()));
 }
+
+#[test]
+fn sigint_mid_map_keeps_the_complete_columns_and_marks_the_map_partial() {
+    let dir = tmp("map-sigint");
+    let out = dir.to_str().unwrap();
+    // 60 columns of 20 omegas: some seconds of work, interrupted a second in.
+    let started = std::cell::Cell::new(None);
+    let o = interrupt(
+        &[
+            "map",
+            "--preset",
+            "seed",
+            "--omega",
+            "1.0:1.8:20",
+            "--param",
+            "mesh_damping_ratio=0.03:0.12:60",
+            "--settling",
+            "fixed",
+            "--transient",
+            "300",
+            "--record",
+            "200",
+            "--out",
+            out,
+        ],
+        || match started.get() {
+            None => {
+                if dir.join("run.toml").exists() {
+                    started.set(Some(std::time::Instant::now()));
+                }
+                false
+            }
+            Some(t) => t.elapsed().as_millis() > 1000,
+        },
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted: the complete part"), "{}", stderr(&o));
+    assert_eq!(run_toml(&dir)["run"]["status"].as_str(), Some("interrupted"));
+    let map: toml::Table = std::fs::read_to_string(dir.join("map.toml")).unwrap().parse().unwrap();
+    assert_eq!(map["run"]["complete"].as_bool(), Some(false));
+    let done = map["run"]["columns_done"].as_integer().unwrap() as usize;
+    assert!(done < 60, "the map was stopped part-way ({done} columns)");
+    // Only whole columns are written: both branches over the whole omega grid.
+    let (_, rows) = csv(&dir.join("map.csv"));
+    assert_eq!(rows.len(), done * 2 * 20);
+    for column in rows.chunks(40) {
+        assert!(column.iter().all(|r| r[1] == column[0][1]));
+        assert!(column[..20].iter().all(|r| r[2] == "up") && column[20..].iter().all(|r| r[2] == "down"));
+    }
+}

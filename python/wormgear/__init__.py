@@ -60,9 +60,10 @@ __all__ = [
 ]
 
 
-def _frame(columns: dict, as_frame: Optional[bool]):
+def _frame(columns: dict, as_frame: Optional[bool], provenance: Optional[dict] = None):
     """A pandas DataFrame when pandas is installed (or `as_frame` is True), else the dict of
-    numpy arrays itself (strings as object arrays)."""
+    numpy arrays itself (strings as object arrays). A DataFrame carries what produced it in
+    `.attrs` (the wormgear version, the parameters and the options)."""
     if as_frame is not False:
         try:
             import pandas as pd
@@ -70,7 +71,10 @@ def _frame(columns: dict, as_frame: Optional[bool]):
             if as_frame:
                 raise
         else:
-            return pd.DataFrame(columns)
+            frame = pd.DataFrame(columns)
+            if provenance:
+                frame.attrs.update({"wormgear": __version__, **provenance})
+            return frame
     return {k: (v if isinstance(v, np.ndarray) else np.asarray(v, dtype=object)) for k, v in columns.items()}
 
 
@@ -151,7 +155,7 @@ def simulate(
     d = _native.simulate(
         p, omega, periods, transient, samples, rtol=rtol, atol=atol, method=method, events=events
     )
-    d["events"] = _frame(d["events"], as_frame)
+    d["events"] = _frame(d["events"], as_frame, {"params": p.to_dict(), "omega": d["omega"]})
     return SimulationResult(params=p, **d)
 
 
@@ -206,7 +210,15 @@ def bifurcation(
         lyapunov=lyapunov,
         progress=progress,
     )
-    return Bifurcation(_frame(summary, as_frame), _frame(points, as_frame))
+    provenance = {
+        "params": p.to_dict(),
+        "options": dict(
+            both_directions=both_directions, rtol=rtol, atol=atol, method=method, settling=settling,
+            transient=transient, transient_converging=transient_converging, record=record,
+            lyapunov=lyapunov,
+        ),
+    }
+    return Bifurcation(_frame(summary, as_frame, provenance), _frame(points, as_frame, provenance))
 
 
 @dataclass
@@ -325,7 +337,7 @@ def regime_map(
     result = RegimeMap(
         spec=spec,
         columns=columns,
-        table=_frame(_native.map_table(spec, columns), as_frame),
+        table=_frame(_native.map_table(spec, columns), as_frame, {"spec": spec.to_toml(), "executor": executor}),
         complete=len(columns) == spec.columns,
         executor=executor,
         files=[],

@@ -230,6 +230,9 @@ def test_bifurcation_returns_dataframes_with_pandas_and_keeps_failed_points():
     literal = wormgear.Params(formulation="seed-literal")
     summary, points = wormgear.bifurcation(literal, [1.0, 1.2], both_directions=True)
     assert isinstance(summary, pd.DataFrame) and isinstance(points, pd.DataFrame)
+    # What produced it travels with it.
+    assert summary.attrs["wormgear"] == wormgear.__version__
+    assert summary.attrs["params"]["formulation"] == "seed-literal"
     assert len(summary) == 4
     assert all(s.startswith("failed") for s in summary["status"]), list(summary["status"])
     assert all(d for d in summary["detail"])
