@@ -1256,40 +1256,38 @@ fn a_map_with_diverging_points_reports_them_and_exits_with_3() {
     assert_eq!(run["run"]["failed_points"].as_array().map(Vec::len), Some(failed.len()));
 }
 
+/// 60 columns of 20 omegas: some seconds of work, long enough to be interrupted part-way.
+const LONG_MAP: &[&str] = &[
+    "map",
+    "--preset",
+    "seed",
+    "--omega",
+    "1.0:1.8:20",
+    "--param",
+    "mesh_damping_ratio=0.03:0.12:60",
+    "--settling",
+    "fixed",
+    "--transient",
+    "300",
+    "--record",
+    "200",
+];
+
 #[test]
 fn sigint_mid_map_keeps_the_complete_columns_and_marks_the_map_partial() {
     let dir = tmp("map-sigint");
     let out = dir.to_str().unwrap();
-    // 60 columns of 20 omegas: some seconds of work, interrupted a second in.
+    // Interrupted a second in.
     let started = std::cell::Cell::new(None);
-    let o = interrupt(
-        &[
-            "map",
-            "--preset",
-            "seed",
-            "--omega",
-            "1.0:1.8:20",
-            "--param",
-            "mesh_damping_ratio=0.03:0.12:60",
-            "--settling",
-            "fixed",
-            "--transient",
-            "300",
-            "--record",
-            "200",
-            "--out",
-            out,
-        ],
-        || match started.get() {
-            None => {
-                if dir.join("run.toml").exists() {
-                    started.set(Some(std::time::Instant::now()));
-                }
-                false
+    let o = interrupt(&[LONG_MAP, &["--out", out]].concat(), || match started.get() {
+        None => {
+            if dir.join("run.toml").exists() {
+                started.set(Some(std::time::Instant::now()));
             }
-            Some(t) => t.elapsed().as_millis() > 1000,
-        },
-    );
+            false
+        }
+        Some(t) => t.elapsed().as_millis() > 1000,
+    });
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(stderr(&o).contains("interrupted: the complete part"), "{}", stderr(&o));
     assert_eq!(run_toml(&dir)["run"]["status"].as_str(), Some("interrupted"));
@@ -1304,4 +1302,15 @@ fn sigint_mid_map_keeps_the_complete_columns_and_marks_the_map_partial() {
         assert!(column.iter().all(|r| r[1] == column[0][1]));
         assert!(column[..20].iter().all(|r| r[2] == "up") && column[20..].iter().all(|r| r[2] == "down"));
     }
+}
+
+#[test]
+fn resume_continues_an_interrupted_map_to_the_files_of_an_uninterrupted_run() {
+    let (whole, part) = run_interrupted_and_resumed("mresume", LONG_MAP, "map", 1000);
+    assert_same_files(&whole, &part, &["map.csv", "map.png", "map.svg"]);
+    assert!(!part.join("resume.toml").exists(), "a complete map keeps no column log");
+    assert_eq!(run_toml(&part)["run"]["status"].as_str(), Some("complete"));
+    // A complete map is not resumed again.
+    let o = wormgear(&["map", "--resume", part.to_str().unwrap()]);
+    assert!(!o.status.success() && stderr(&o).contains("complete"), "{}", stderr(&o));
 }

@@ -9,7 +9,7 @@ A task receives the map's spec as its exact TOML text and returns the column as 
 from __future__ import annotations
 
 import hashlib
-from typing import Callable, Dict
+from typing import Callable, Dict, Iterable, Optional
 
 from . import _native
 
@@ -25,8 +25,11 @@ def _reason(error: BaseException) -> str:
     return text[:300]
 
 
-def run_columns(client, spec, on_column: Callable[[int, bytes], None]) -> Dict[int, bytes]:
-    """Submits every column of `spec` to `client` and returns {index: column bytes}.
+def run_columns(
+    client, spec, on_column: Callable[[int, bytes], None], indices: Optional[Iterable[int]] = None
+) -> Dict[int, bytes]:
+    """Submits every column of `spec` (or those of `indices`) to `client` and returns
+    {index: column bytes}.
 
     Tasks are keyed by the spec's digest, so resubmitting the same map reuses finished
     columns still held by the cluster. A task that raises is retried twice (Dask's
@@ -39,7 +42,7 @@ def run_columns(client, spec, on_column: Callable[[int, bytes], None]) -> Dict[i
     text = spec.to_toml()
     digest = hashlib.sha256(text.encode()).hexdigest()[:16]
     futures = {}
-    for j in range(spec.columns):
+    for j in range(spec.columns) if indices is None else indices:
         fut = client.submit(column_task, text, j, key=f"wormgear-column-{digest}-{j}", retries=2)
         futures[fut.key] = (j, fut)
     found: Dict[int, bytes] = {}

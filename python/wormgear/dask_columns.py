@@ -15,6 +15,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m wormgear.dask_columns", description=__doc__)
     ap.add_argument("--scheduler", required=True, help="the Dask scheduler, e.g. tcp://host:8786")
     ap.add_argument("--spec", required=True, help="the map's spec (TOML, as MapSpec.to_toml writes it)")
+    ap.add_argument("--columns", help="only these columns, comma-separated (the rest of a resumed map)")
     ap.add_argument(
         "--timeout",
         default=os.environ.get("WORMGEAR_DASK_TIMEOUT", "30s"),
@@ -49,7 +50,10 @@ def main(argv=None) -> int:
             sys.stdout.flush()
 
         try:
-            run_columns(client, spec, emit)
+            indices = None
+            if args.columns is not None:
+                indices = [int(j) for j in args.columns.split(",") if j.strip()]
+            run_columns(client, spec, emit, indices)
         except KeyboardInterrupt:
             return 130
     return 0

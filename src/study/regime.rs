@@ -548,10 +548,21 @@ pub fn column_until(spec: &MapSpec, j: usize, stop: &AtomicBool) -> Result<MapCo
 /// columns in flight finish their current points and are left out, as are those not started:
 /// the result holds the complete columns, in column order.
 pub fn map_until(spec: &MapSpec, on_column: &(dyn Fn(&MapColumn) + Sync), stop: &AtomicBool) -> Result<Vec<MapColumn>> {
+    let all: Vec<usize> = (0..spec.columns()).collect();
+    map_columns_until(spec, &all, on_column, stop)
+}
+
+/// [`map_until`] for the columns `indices` only (the rest of an interrupted map).
+pub fn map_columns_until(
+    spec: &MapSpec,
+    indices: &[usize],
+    on_column: &(dyn Fn(&MapColumn) + Sync),
+    stop: &AtomicBool,
+) -> Result<Vec<MapColumn>> {
     spec.check()?;
-    let columns: Vec<Option<MapColumn>> = (0..spec.columns())
-        .into_par_iter()
-        .map(|j| {
+    let columns: Vec<Option<MapColumn>> = indices
+        .par_iter()
+        .map(|&j| {
             if stop.load(Ordering::Relaxed) {
                 return Ok(None);
             }
@@ -684,6 +695,32 @@ impl RegimeMap {
     }
 }
 
+/// Writes map.toml into `dir`: the spec (which [`MapSpec::from_toml`] and the CLI's
+/// `--params` read back) and a `[run]` table saying what produced the map and how complete it
+/// is. Returns its path.
+pub fn write_spec(
+    dir: &Path,
+    spec: &MapSpec,
+    map: &RegimeMap,
+    producer: &str,
+    executor: &str,
+) -> std::result::Result<PathBuf, String> {
+    let (ok, unsettled, failed) = map.tally();
+    let quoted = |v: &str| toml::Value::String(v.to_string()).to_string();
+    let run = format!(
+        "\n[run]\nproducer = {}\nexecutor = {}\ncomplete = {}\ncolumns_done = {}\ncolumns = {}\ncells_ok = {ok}\ncells_unsettled = {unsettled}\ncells_failed = {failed}\nhysteresis_cells = {}\n",
+        quoted(producer),
+        quoted(executor),
+        map.is_complete(spec),
+        map.columns.len(),
+        spec.columns(),
+        map.hysteresis().len()
+    );
+    let path = dir.join("map.toml");
+    std::fs::write(&path, spec.to_toml() + &run).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
+}
+
 /// Writes a map's files into `dir` (which must exist): map.csv, map.png and map.svg (the
 /// regime chart), and map.toml (the spec, which [`MapSpec::from_toml`] and the CLI's
 /// `--params` read back, and a `[run]` table saying what produced the map and how complete
@@ -702,18 +739,7 @@ pub fn write_files(
         Ok(path)
     };
     let mut written = vec![write("map.csv", &map.csv(&spec.params))?];
-    let (ok, unsettled, failed) = map.tally();
-    let quoted = |v: &str| toml::Value::String(v.to_string()).to_string();
-    let run = format!(
-        "\n[run]\nproducer = {}\nexecutor = {}\ncomplete = {}\ncolumns_done = {}\ncolumns = {}\ncells_ok = {ok}\ncells_unsettled = {unsettled}\ncells_failed = {failed}\nhysteresis_cells = {}\n",
-        quoted(producer),
-        quoted(executor),
-        map.is_complete(spec),
-        map.columns.len(),
-        spec.columns(),
-        map.hysteresis().len()
-    );
-    written.push(write("map.toml", &(spec.to_toml() + &run))?);
+    written.push(write_spec(dir, spec, map, producer, executor)?);
     if !map.columns.is_empty() {
         let png = dir.join("map.png");
         let unit = PARAMETERS

@@ -129,3 +129,20 @@ def test_an_unreachable_scheduler_is_a_clear_error_and_writes_no_map(tmp_path):
     assert "cannot reach the Dask scheduler" in r.stderr, r.stderr
     assert not (tmp_path / "map.csv").exists()
     assert time.monotonic() - t0 < 60
+
+
+def test_the_cli_driver_streams_the_columns_asked_for_as_their_exact_bytes(cluster, tmp_path):
+    spec = wormgear.MapSpec(wormgear.Params.preset("seed"), "mesh_damping_ratio", [0.05, 0.08, 0.11],
+                            wormgear.grid(1.2, 1.6, 8))
+    f = tmp_path / "spec.toml"
+    f.write_text(spec.to_toml())
+    r = subprocess.run(
+        [sys.executable, "-m", "wormgear.dask_columns", "--scheduler", cluster.scheduler_address,
+         "--spec", str(f), "--columns", "2,0"],
+        capture_output=True, text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    lines = dict(line.split(" ", 1) for line in r.stdout.splitlines())
+    assert sorted(lines) == ["0", "2"]
+    for j, hexed in lines.items():
+        assert bytes.fromhex(hexed) == wormgear._native.run_column(spec.to_toml(), int(j))

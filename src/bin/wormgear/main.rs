@@ -221,12 +221,21 @@ enum Command {
         #[command(flatten)]
         run: RunArgs,
         /// The omega grid of every column: MIN:MAX:POINTS, e.g. 0.5:1.8:200.
-        #[arg(long, allow_hyphen_values = true)]
-        omega: String,
+        #[arg(long, allow_hyphen_values = true, required_unless_present = "resume")]
+        omega: Option<String>,
         /// The other parameter, by its SI name: NAME=MIN:MAX:POINTS, e.g.
         /// load_torque=50:500:50 (one column per value).
-        #[arg(long, value_name = "NAME=MIN:MAX:POINTS", allow_hyphen_values = true)]
-        param: String,
+        #[arg(
+            long,
+            value_name = "NAME=MIN:MAX:POINTS",
+            allow_hyphen_values = true,
+            required_unless_present = "resume"
+        )]
+        param: Option<String>,
+        /// Continue the interrupted map in DIR (its map.toml holds the spec, its resume.toml
+        /// the finished columns): the final files are those of an uninterrupted run.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["omega", "param", "set", "preset", "params", "out"])]
+        resume: Option<PathBuf>,
         #[command(flatten)]
         settle: SettleArgs,
         /// Threads for the local run (default: one per core); the map does not depend on it.
@@ -973,16 +982,16 @@ fn sweep_csvs(p: &Params, points: &[SweepPoint], x: Abscissa) -> (String, String
 }
 
 /// The sweep's solver and settling options, for run.toml.
-fn run_options(opts: &SweepOptions, method: &str, settle: &SettleArgs) -> Vec<(String, String)> {
+fn run_options(opts: &SweepOptions, s: &SweepSettings) -> Vec<(String, String)> {
     vec![
         opt("rtol", opts.point.sim.rtol),
         opt("atol", opts.point.sim.atol),
-        opt_str("method", method),
-        opt_str("settling", &settle.settling),
-        opt("transient", settle.transient),
-        opt("transient_converging", settle.transient_converging),
-        opt("record", settle.record),
-        opt_str("lyapunov", &settle.lyapunov),
+        opt_str("method", s.method.map_or("auto", |m| m.name())),
+        opt_str("settling", wormgear::study::regime::settling_name(s.settling)),
+        opt("transient", s.transient),
+        opt("transient_converging", s.transient_converging),
+        opt("record", s.record),
+        opt_str("lyapunov", wormgear::study::regime::lyapunov_name(s.lyapunov)),
     ]
 }
 
@@ -1166,7 +1175,7 @@ fn bifurcation_cmd(
         if let Some(m) = &markers {
             o.push(opt_str("markers", &m.display().to_string()));
         }
-        o.extend(run_options(&opts, &c.method, settle));
+        o.extend(run_options(&opts, &settle.settings(c)));
         o
     })?;
     let grid = bifurcation::omega_grid(min, max, points)?;
@@ -1854,7 +1863,7 @@ fn parameter_sweep_cmd(
             opt("omega", omega),
             opt("both_directions", both),
         ];
-        o.extend(run_options(&opts, &c.method, settle));
+        o.extend(run_options(&opts, &settle.settings(c)));
         o
     })?;
     let branches: &[Branch] = if both {
@@ -2036,7 +2045,7 @@ fn damping_study(
             opt_str("omega", omega),
             opt("compare_seed", c.preset.as_deref() == Some("seed")),
         ];
-        o.extend(run_options(&opts, &c.method, settle));
+        o.extend(run_options(&opts, &settle.settings(c)));
         o
     })?;
     let grid = bifurcation::omega_grid(w_min, w_max, points)?;
@@ -2276,6 +2285,7 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             run,
             omega,
             param,
+            resume,
             settle,
             threads,
             scheduler,
@@ -2293,7 +2303,15 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
                 },
                 None => map_cmd::Executor::Local(threads),
             };
-            map_cmd::map_cmd(&Common::new(&params, Some(&run)), &omega, &param, &settle, executor)
+            match (resume, omega, param) {
+                (Some(dir), _, _) => map_cmd::resume_map(&dir, executor),
+                (None, Some(omega), Some(param)) => {
+                    map_cmd::map_cmd(&Common::new(&params, Some(&run)), &omega, &param, &settle, executor)
+                }
+                _ => Err(usage(
+                    "give --omega MIN:MAX:POINTS and --param NAME=MIN:MAX:POINTS, or --resume DIR",
+                )),
+            }
         }
         Command::Completions { shell } => {
             use clap::CommandFactory;

@@ -69,32 +69,161 @@ pub fn map_cmd(
         }
         e => e.into(),
     })?;
+    let options = vec![
+        opt_str("run_command", "map"),
+        opt_str("omega", omega),
+        opt_str("param", param),
+    ];
+    run_map(&c.out, &spec, options, executor, Vec::new())
+}
+
+/// `wormgear map --resume DIR`: the map of DIR/map.toml, with the columns DIR/resume.toml
+/// holds; the final files are those of an uninterrupted run.
+pub fn resume_map(dir: &Path, executor: Executor) -> Result<crate::RunEnd, CliError> {
+    let bad = |why: String| usage(format!("cannot resume the map in {}: {why}", dir.display()));
+    let spec_path = dir.join("map.toml");
+    let text = std::fs::read_to_string(&spec_path).map_err(io("read", &spec_path))?;
+    let spec = MapSpec::from_toml(&text).map_err(|e| bad(format!("map.toml: {e}")))?;
+    let table: toml::Table = text.parse().map_err(|e| bad(format!("map.toml: {e}")))?;
+    if table
+        .get("run")
+        .and_then(|r| r.get("complete"))
+        .and_then(|v| v.as_bool())
+        == Some(true)
+    {
+        return Err(bad("the map is complete".into()));
+    }
+    let log = dir.join(RESUME);
+    let done = read_columns(&spec, &log).map_err(|e| bad(format!("{RESUME}: {e}")))?;
+    // The command's own options, from the interrupted run's record.
+    let run: toml::Table = std::fs::read_to_string(dir.join("run.toml"))
+        .map_err(io("read", &dir.join("run.toml")))?
+        .parse()
+        .map_err(|e| bad(format!("run.toml: {e}")))?;
+    let original = |k: &str| {
+        run.get("run")
+            .and_then(|r| r.get(k))
+            .and_then(|v| v.as_str())
+            .unwrap_or("")
+            .to_string()
+    };
+    let options = vec![
+        opt_str("run_command", "map"),
+        opt_str("omega", &original("omega")),
+        opt_str("param", &original("param")),
+        opt_str("resumed_from", &format!("{} of {} columns", done.len(), spec.columns())),
+    ];
+    eprintln!("resuming: {} of {} columns are done", done.len(), spec.columns());
+    run_map(dir, &spec, options, executor, done)
+}
+
+/// Where a running map keeps its finished columns (one `cINDEX = "HEX"` line each, appended
+/// as it finishes), so that an interrupted or crashed map loses nothing finished.
+const RESUME: &str = "resume.toml";
+
+/// The complete lines of a column log (a line cut short by a crash is left out).
+fn read_columns(spec: &MapSpec, path: &Path) -> Result<Vec<MapColumn>, String> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(e.to_string()),
+    };
+    let mut columns: Vec<MapColumn> = Vec::new();
+    for line in text.lines().filter(|l| l.starts_with('c')) {
+        let Some((_, hex)) = line.split_once(" = \"") else {
+            continue;
+        };
+        let Some(bytes) = hex.strip_suffix('"').and_then(decode_hex) else {
+            continue;
+        };
+        let column = MapColumn::from_bytes(&bytes).map_err(|e| e.to_string())?;
+        if spec.values.get(column.index).map(|v| v.to_bits()) != Some(column.value.to_bits()) {
+            return Err(format!("column {} is not of this map", column.index));
+        }
+        if !columns.iter().any(|c| c.index == column.index) {
+            columns.push(column);
+        }
+    }
+    Ok(columns)
+}
+
+/// The column log, appended to as columns finish.
+struct ColumnLog(std::sync::Mutex<Option<std::fs::File>>);
+
+impl ColumnLog {
+    fn open(dir: &Path, append: bool) -> Result<ColumnLog, CliError> {
+        let path = dir.join(RESUME);
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(append)
+            .write(true)
+            .truncate(!append)
+            .open(&path)
+            .map_err(io("open", &path))?;
+        if !append {
+            f.write_all(
+                b"# The finished columns of the map in this directory (wormgear map --resume DIR continues it).\n[columns]\n",
+            )
+            .map_err(io("write", &path))?;
+        }
+        Ok(ColumnLog(std::sync::Mutex::new(Some(f))))
+    }
+
+    fn push(&self, c: &MapColumn) {
+        let hex: String = c.to_bytes().iter().map(|b| format!("{b:02x}")).collect();
+        let mut guard = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(f) = guard.as_mut()
+            && writeln!(f, "c{} = \"{hex}\"", c.index).is_err()
+        {
+            eprintln!("warning: cannot keep the finished columns in {RESUME} (the map is written at the end)");
+            *guard = None;
+        }
+    }
+}
+
+/// Runs the columns of `spec` not in `done` and writes the map's files into `out`.
+fn run_map(
+    out: &Path,
+    spec: &MapSpec,
+    options: Vec<(String, String)>,
+    executor: Executor,
+    done: Vec<MapColumn>,
+) -> Result<crate::RunEnd, CliError> {
     let executor_label = match &executor {
         Executor::Local(Some(t)) => format!("local, {t} threads"),
         Executor::Local(None) => format!("local, {} threads", rayon::current_num_threads()),
         Executor::Dask { scheduler, .. } => format!("dask {scheduler}"),
     };
-    let mut record = RunRecord::start(&c.out, &p, {
-        let mut o = vec![
-            opt_str("run_command", "map"),
-            opt_str("omega", omega),
-            opt_str("param", param),
-            opt_str("executor", &executor_label),
-        ];
-        o.extend(crate::run_options(&spec.options, &c.method, settle));
+    let mut record = RunRecord::start(out, &spec.params, {
+        let mut o = options;
+        o.push(opt_str("executor", &executor_label));
+        o.extend(crate::run_options(&spec.options, &spec.settings));
         o
     })?;
+    // The spec first, so that an interrupted map can be resumed from its directory.
+    let empty = RegimeMap::from_columns(spec, Vec::new())?;
+    regime::write_spec(out, spec, &empty, "wormgear map", &executor_label).map_err(usage)?;
+    let log = ColumnLog::open(out, !done.is_empty())?;
+    let todo: Vec<usize> = (0..spec.columns())
+        .filter(|j| !done.iter().any(|c| c.index == *j))
+        .collect();
     eprintln!(
-        "map: {} columns of {name} x {} omega points, both directions ({} points), {executor_label}",
+        "map: {} columns of {} x {} omega points, both directions ({} points), {executor_label}",
         spec.columns(),
+        spec.parameter,
         spec.omegas.len(),
         2 * spec.points()
     );
     let started = Instant::now();
     let pb = progress(spec.columns() as u64, "columns");
-    let columns = match executor {
+    pb.inc(done.len() as u64);
+    let seen = |c: &MapColumn| {
+        log.push(c);
+        pb.inc(1);
+    };
+    let mut columns = match executor {
         Executor::Local(threads) => {
-            let run = || regime::map_until(&spec, &|_| pb.inc(1), &STOP);
+            let run = || regime::map_columns_until(spec, &todo, &seen, &STOP);
             match threads {
                 Some(t) => rayon::ThreadPoolBuilder::new()
                     .num_threads(t)
@@ -104,13 +233,16 @@ pub fn map_cmd(
                 None => run()?,
             }
         }
-        Executor::Dask { scheduler, python } => on_dask(&c.out, &spec, &scheduler, &python, &|| pb.inc(1))?,
+        Executor::Dask { scheduler, python } => on_dask(out, spec, &todo, &scheduler, &python, &seen)?,
     };
     pb.finish_and_clear();
-    let map = RegimeMap::from_columns(&spec, columns)?;
+    drop(log);
+    columns.extend(done);
+    let name = &spec.parameter;
+    let map = RegimeMap::from_columns(spec, columns)?;
     let mut written = crate::Written(
-        regime::write_files(&c.out, &spec, &map, "wormgear map", &executor_label).map_err(|reason| CliError::Plot {
-            path: c.out.join("map.png"),
+        regime::write_files(out, spec, &map, "wormgear map", &executor_label).map_err(|reason| CliError::Plot {
+            path: out.join("map.png"),
             reason,
         })?,
     );
@@ -128,14 +260,20 @@ pub fn map_cmd(
         .map(|(v, c)| format!("{name} {v}, omega {} ({}): {}", c.omega, c.branch.name(), c.detail))
         .collect();
     let done = (map.columns.len(), spec.columns());
-    if interrupted() || !map.is_complete(&spec) {
+    if interrupted() || !map.is_complete(spec) {
         record.write("interrupted")?;
         written.report();
         return Err(CliError::Interrupted {
-            dir: c.out.clone(),
-            done: format!("{} of {} columns", done.0, done.1),
+            dir: out.to_path_buf(),
+            done: format!(
+                "{} of {} columns; continue it with `wormgear map --resume {}`",
+                done.0,
+                done.1,
+                out.display()
+            ),
         });
     }
+    let _ = std::fs::remove_file(out.join(RESUME));
     record.write("complete")?;
     written.0.push(record.path().to_path_buf());
     written.report();
@@ -151,15 +289,18 @@ pub fn map_cmd(
 fn on_dask(
     out: &Path,
     spec: &MapSpec,
+    todo: &[usize],
     scheduler: &str,
     python: &str,
-    tick: &dyn Fn(),
+    seen: &dyn Fn(&MapColumn),
 ) -> Result<Vec<MapColumn>, CliError> {
     let spec_path = out.join("map-spec.toml");
     std::fs::write(&spec_path, spec.to_toml()).map_err(io("write", &spec_path))?;
+    let list: Vec<String> = todo.iter().map(|j| j.to_string()).collect();
     let mut child = Command::new(python)
         .args(["-m", "wormgear.dask_columns", "--scheduler", scheduler, "--spec"])
         .arg(&spec_path)
+        .args(["--columns", &list.join(",")])
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit())
@@ -178,20 +319,21 @@ fn on_dask(
         };
         let bytes = decode_hex(hex.trim())
             .ok_or_else(|| usage(format!("the Dask driver sent a bad line for column {index}")))?;
-        columns.push(MapColumn::from_bytes(&bytes)?);
-        tick();
+        let column = MapColumn::from_bytes(&bytes)?;
+        seen(&column);
+        columns.push(column);
     }
     let status = child.wait().map_err(io("wait for", Path::new(python)))?;
     let _ = std::fs::remove_file(&spec_path);
     let _ = std::io::stderr().flush();
-    if !status.success() && !interrupted() && columns.len() < spec.columns() {
+    if !status.success() && !interrupted() && columns.len() < todo.len() {
         return Err(usage(format!(
             "the Dask driver (`{python} -m wormgear.dask_columns`) ended with {status} after {} of {} columns (its message is above)",
             columns.len(),
-            spec.columns()
+            todo.len()
         )));
     }
-    if columns.len() < spec.columns() {
+    if columns.len() < todo.len() {
         STOP.store(true, std::sync::atomic::Ordering::Relaxed);
     }
     Ok(columns)
