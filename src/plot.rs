@@ -647,8 +647,34 @@ fn draw_regime_map<DB: DrawingBackend>(
     if values.is_empty() || omegas.is_empty() {
         return Err("plot: the map has no columns".into());
     }
-    let (xe, ye) = (cell_edges(&omegas), cell_edges(&values));
-    let hysteresis = map.hysteresis();
+    // Rows: on the values themselves when they are evenly spaced; else one row per value
+    // (a geometric or hand-picked list would squash its small values), labelled by value.
+    let span = values[values.len() - 1] - values[0];
+    let even = values.len() < 3
+        || values
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - span / (values.len() - 1) as f64).abs() <= 1e-9 * span.abs());
+    let rows: Vec<f64> = if even {
+        values.clone()
+    } else {
+        (0..values.len()).map(|j| j as f64).collect()
+    };
+    let ye = if rows.len() == 1 {
+        let h = if rows[0] == 0.0 { 0.5 } else { rows[0].abs() * 0.05 };
+        vec![rows[0] - h, rows[0] + h]
+    } else {
+        cell_edges(&rows)
+    };
+    let xe = cell_edges(&omegas);
+    let value_at = |y: f64| -> f64 {
+        if even {
+            return y;
+        }
+        let k = (y.round().clamp(0.0, (values.len() - 1) as f64)) as usize;
+        values[k]
+    };
+    let y_label = |y: &f64| tick(&value_at(*y));
+    let hysteresis = map.hysteresis_at();
     let mut present = std::collections::BTreeSet::new();
     let panels = plots.split_evenly((2, 1));
     for (k, (area, branch)) in panels.iter().zip([Branch::Up, Branch::Down]).enumerate() {
@@ -670,7 +696,8 @@ fn draw_regime_map<DB: DrawingBackend>(
             .x_desc(if k == 1 { OMEGA_AXIS } else { "" })
             .y_desc(f.y_desc)
             .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .y_label_formatter(&y_label)
+            .y_labels(if even { 10 } else { values.len().min(12) })
             .label_style(("sans-serif", 15))
             .draw()
             .map_err(err)?;
@@ -691,7 +718,7 @@ fn draw_regime_map<DB: DrawingBackend>(
             .draw_series(
                 hysteresis
                     .iter()
-                    .map(|&(v, w)| Cross::new((w, v), 4, BLACK.stroke_width(1))),
+                    .map(|&(j, i)| Cross::new((omegas[i], rows[j]), 4, BLACK.stroke_width(1))),
             )
             .map_err(err)?;
     }

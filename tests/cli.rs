@@ -1208,7 +1208,9 @@ fn bad_map_arguments_are_clear_errors_that_leave_nothing() {
             vec!["--param", "mesh_dampin_ratio=0.1:0.2:3"],
             "did you mean `mesh_damping_ratio`",
         ),
-        (vec!["--param", "mesh_damping_ratio=-1:0.2:3"], "mesh_damping_ratio"),
+        (vec!["--param", "mesh_damping_ratio=-1:0.2:3"], "must be >= 0"),
+        (vec!["--param", "mesh_damping_ratio=0.2,0.1"], "strictly ascending"),
+        (vec!["--param", "mesh_damping_ratio=0.1,x"], "not a number"),
         (vec!["--param", "worm_speed=1:2:3"], "--omega"),
         (vec!["--param", "mesh_damping_ratio=0.1:0.2"], "MIN:MAX:POINTS"),
         (
@@ -1308,9 +1310,41 @@ fn sigint_mid_map_keeps_the_complete_columns_and_marks_the_map_partial() {
 fn resume_continues_an_interrupted_map_to_the_files_of_an_uninterrupted_run() {
     let (whole, part) = run_interrupted_and_resumed("mresume", LONG_MAP, "map", 1000);
     assert_same_files(&whole, &part, &["map.csv", "map.png", "map.svg"]);
+    // It resumed: the finished columns were taken over, not run again.
+    let resumed = run_toml(&part)["run"]["resumed_from"].as_str().unwrap().to_string();
+    let k: usize = resumed.split_whitespace().next().unwrap().parse().unwrap();
+    assert!(k > 0 && k < 60, "{resumed}");
     assert!(!part.join("resume.toml").exists(), "a complete map keeps no column log");
     assert_eq!(run_toml(&part)["run"]["status"].as_str(), Some("complete"));
-    // A complete map is not resumed again.
+    // A complete map is not resumed again, and a resume takes no new settings.
     let o = wormgear(&["map", "--resume", part.to_str().unwrap()]);
     assert!(!o.status.success() && stderr(&o).contains("complete"), "{}", stderr(&o));
+    let o = wormgear(&["map", "--resume", part.to_str().unwrap(), "--record", "800"]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("cannot be used with"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_map_takes_a_list_of_values_one_column_too() {
+    for (list, columns) in [("0.06", 1), ("0.05,0.11", 2)] {
+        let dir = tmp(&format!("map-list-{columns}"));
+        let o = wormgear(&[
+            "map",
+            "--preset",
+            "seed",
+            "--omega",
+            "1.2:1.6:6",
+            "--param",
+            &format!("mesh_damping_ratio={list}"),
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let (_, rows) = csv(&dir.join("map.csv"));
+        assert_eq!(rows.len(), columns * 6 * 2);
+        assert!(dir.join("map.png").exists());
+    }
 }

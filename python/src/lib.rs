@@ -69,19 +69,26 @@ fn check<T>(r: wormgear::Result<T>) -> PyResult<T> {
     r.map_err(py_err)
 }
 
-/// Runs `work` on a scoped thread without the GIL; the calling thread waits in 100 ms slices,
-/// hands each progress message to `on_progress` (with the GIL) and checks for Ctrl-C. On
-/// Ctrl-C it sets the stop flag, lets `work` wind down, and raises the KeyboardInterrupt.
+/// Runs `work` on a scoped thread without the GIL; the calling thread waits for its progress
+/// messages, hands each to `on_progress` (with the GIL), and checks for Ctrl-C at least every
+/// 100 ms however fast the messages come. On Ctrl-C (or an error from `on_progress`) it sets
+/// the stop flag, keeps handing over the messages of the work that winds down (a map's
+/// columns that still finish), and raises the error once the work has stopped.
 fn run_detached<T: Send, P: Send>(
     py: Python<'_>,
     work: impl FnOnce(&AtomicBool, &mpsc::Sender<P>) -> T + Send,
     mut on_progress: impl FnMut(Python<'_>, P) -> PyResult<()>,
 ) -> PyResult<T> {
+    const SLICE: Duration = Duration::from_millis(100);
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<P>();
     // The receiver is not Sync; the lock makes the wait shareable with the detached closure.
     let rx = std::sync::Mutex::new(rx);
     let mut pending: Option<PyErr> = None;
+    let fail = |e: PyErr, pending: &mut Option<PyErr>| {
+        stop.store(true, Ordering::Relaxed);
+        pending.get_or_insert(e);
+    };
     let result = std::thread::scope(|s| {
         let stop = &stop;
         let handle = s.spawn(move || {
@@ -89,38 +96,64 @@ fn run_detached<T: Send, P: Send>(
             drop(tx);
             out
         });
+        let mut checked = std::time::Instant::now();
         loop {
-            match py.detach(|| {
+            let next = py.detach(|| {
                 rx.lock()
                     .map_err(|_| mpsc::RecvTimeoutError::Disconnected)?
-                    .recv_timeout(Duration::from_millis(100))
-            }) {
+                    .recv_timeout(SLICE)
+            });
+            match next {
                 Ok(msg) => {
-                    if pending.is_none()
-                        && let Err(e) = on_progress(py, msg)
-                    {
-                        stop.store(true, Ordering::Relaxed);
-                        pending = Some(e);
+                    if let Err(e) = on_progress(py, msg) {
+                        fail(e, &mut pending);
                     }
                 }
-                Err(mpsc::RecvTimeoutError::Timeout) => {
-                    if pending.is_none()
-                        && let Err(e) = py.check_signals()
-                    {
-                        stop.store(true, Ordering::Relaxed);
-                        pending = Some(e);
-                    }
-                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
                 Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            }
+            if checked.elapsed() >= SLICE {
+                checked = std::time::Instant::now();
+                if let Err(e) = py.check_signals() {
+                    fail(e, &mut pending);
+                }
             }
         }
         py.detach(|| handle.join())
     });
+    // A Ctrl-C that came in the last slice is raised here, before any result is built.
+    if let Err(e) = py.check_signals() {
+        fail(e, &mut pending);
+    }
     if let Some(e) = pending {
         return Err(e);
     }
     result.map_err(|_| PyRuntimeError::new_err("wormgear: internal error (a panic in the native code)"))
 }
+
+/// A count option: an int in [min, max], else InvalidOptionError naming the field (not
+/// Python's OverflowError, an ArithmeticError that reads like a divergence).
+fn count(field: &'static str, v: Option<&Bound<'_, PyAny>>, default: u64, (min, max): (u64, u64)) -> PyResult<u64> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(default);
+    };
+    let bad = |why: String| py_err(wormgear::Error::InvalidOption { field, reason: why });
+    if v.is_instance_of::<pyo3::types::PyBool>() || !v.is_instance_of::<pyo3::types::PyInt>() {
+        return Err(bad(format!(
+            "must be an integer, not {}",
+            v.repr().map(|r| r.to_string()).unwrap_or_default()
+        )));
+    }
+    match v.extract::<i128>() {
+        Ok(n) if n >= i128::from(min) && n <= i128::from(max) => Ok(n as u64),
+        _ => Err(bad(format!(
+            "{} must be in {min}..={max}",
+            v.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))),
+    }
+}
+
+const U32: (u64, u64) = (0, u32::MAX as u64);
 
 // ------------------------------------------------------------------------------------------
 // Params
@@ -166,9 +199,29 @@ impl PyParams {
     #[pyo3(signature = (**values))]
     fn new(values: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut p = Params::default();
+        let mut given = Vec::new();
         if let Some(d) = values {
             for (k, v) in d.iter() {
-                set_value(&mut p, &k.extract::<String>()?, &v)?;
+                let name = k.extract::<String>()?;
+                set_value(&mut p, &name, &v)?;
+                given.push(name);
+            }
+        }
+        // The CLI's rule: an input torque without a load torque gets the static balance
+        // Te = Tg z2/z1 (an unbalanced pair drifts and shifts the mean mesh force), said so.
+        let has = |n: &str| given.iter().any(|g| g == n);
+        if has("input_torque") && !has("load_torque") {
+            p.load_torque = check(p.balanced_load_torque())?;
+            if let Some(d) = values {
+                let message = format!(
+                    "load_torque set to the static balance Tg z2/z1 = {} N m (give load_torque to choose another)",
+                    p.load_torque
+                );
+                let warnings = d.py().import("warnings")?;
+                warnings.call_method1(
+                    "warn",
+                    (message, d.py().get_type::<pyo3::exceptions::PyUserWarning>(), 2),
+                )?;
             }
         }
         Ok(Self { inner: p })
@@ -348,9 +401,9 @@ fn settings(
     atol: Option<f64>,
     method: &str,
     settling: &str,
-    transient: Option<u32>,
-    transient_converging: Option<u32>,
-    record: Option<u32>,
+    transient: Option<&Bound<'_, PyAny>>,
+    transient_converging: Option<&Bound<'_, PyAny>>,
+    record: Option<&Bound<'_, PyAny>>,
     lyapunov: &str,
 ) -> PyResult<SweepSettings> {
     let d = SweepSettings::default();
@@ -359,9 +412,14 @@ fn settings(
         atol,
         method: check(regime::method_of(method))?,
         settling: check(regime::settling_of(settling))?,
-        transient: transient.unwrap_or(d.transient),
-        transient_converging: transient_converging.unwrap_or(d.transient_converging),
-        record: record.unwrap_or(d.record),
+        transient: count("transient", transient, d.transient.into(), U32)? as u32,
+        transient_converging: count(
+            "transient_converging",
+            transient_converging,
+            d.transient_converging.into(),
+            U32,
+        )? as u32,
+        record: count("record", record, d.record.into(), U32)? as u32,
         lyapunov: check(regime::lyapunov_of(lyapunov))?,
     })
 }
@@ -392,27 +450,25 @@ struct Series {
 const MAX_SAMPLES: u64 = 20_000_000;
 
 #[pyfunction]
-#[pyo3(signature = (params, omega=None, periods=100, transient=300, samples=64, *, rtol=None, atol=None, method="auto", events=true))]
+#[pyo3(signature = (params, omega=None, periods=None, transient=None, samples=None, *, rtol=None, atol=None, method="auto", events=true))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
     params: &Bound<'py, PyAny>,
     omega: Option<f64>,
-    periods: u32,
-    transient: u32,
-    samples: u32,
+    periods: Option<Bound<'py, PyAny>>,
+    transient: Option<Bound<'py, PyAny>>,
+    samples: Option<Bound<'py, PyAny>>,
     rtol: Option<f64>,
     atol: Option<f64>,
     method: &str,
     events: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut p = params_of(params)?;
-    if periods == 0 || samples == 0 {
-        return Err(py_err(wormgear::Error::InvalidOption {
-            field: if periods == 0 { "periods" } else { "samples" },
-            reason: "must be >= 1".into(),
-        }));
-    }
+    // The CLI's defaults: 100 periods after 300, 64 samples per period.
+    let periods = count("periods", periods.as_ref(), 100, (1, U32.1))? as u32;
+    let transient = count("transient", transient.as_ref(), 300, U32)? as u32;
+    let samples = count("samples", samples.as_ref(), 64, (1, U32.1))? as u32;
     let total = u64::from(periods) * u64::from(samples) + 1;
     if total > MAX_SAMPLES {
         return Err(py_err(wormgear::Error::InvalidOption {
@@ -516,7 +572,8 @@ fn simulate<'py>(
     d.set_item("samples", samples)?;
     d.set_item("rtol", rtol)?;
     d.set_item("atol", atol)?;
-    d.set_item("method", method)?;
+    // The pair that ran (`auto` resolved by the tolerance).
+    d.set_item("method", opts.resolved_method().name())?;
     Ok(d)
 }
 
@@ -594,9 +651,9 @@ fn sweep<'py>(
     atol: Option<f64>,
     method: &str,
     settling: &str,
-    transient: Option<u32>,
-    transient_converging: Option<u32>,
-    record: Option<u32>,
+    transient: Option<Bound<'_, PyAny>>,
+    transient_converging: Option<Bound<'_, PyAny>>,
+    record: Option<Bound<'_, PyAny>>,
     lyapunov: &str,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
@@ -607,9 +664,9 @@ fn sweep<'py>(
             atol,
             method,
             settling,
-            transient,
-            transient_converging,
-            record,
+            transient.as_ref(),
+            transient_converging.as_ref(),
+            record.as_ref(),
             lyapunov,
         )?
         .options(),
@@ -652,10 +709,11 @@ fn sweep<'py>(
 /// `points` values from `min` to `max` inclusive, computed as the CLI computes a
 /// `MIN:MAX:POINTS` range (so that the grids agree to the bit).
 #[pyfunction]
-fn grid(min: f64, max: f64, points: usize) -> PyResult<Vec<f64>> {
-    if !(min.is_finite() && max.is_finite() && max > min) || points < 2 {
+fn grid(min: f64, max: f64, points: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let points = count("points", Some(points), 0, (2, regime::MAX_MAP_POINTS as u64))? as usize;
+    if !(min.is_finite() && max.is_finite() && max > min) {
         return Err(py_err(wormgear::Error::InvalidArgument(format!(
-            "grid({min}, {max}, {points}): needs finite min < max and points >= 2"
+            "grid({min}, {max}, {points}): needs finite min < max"
         ))));
     }
     Ok(bifurcation::linear_grid(min, max, points))
@@ -685,24 +743,19 @@ impl PyMapSpec {
         atol: Option<f64>,
         method: &str,
         settling: &str,
-        transient: Option<u32>,
-        transient_converging: Option<u32>,
-        record: Option<u32>,
+        transient: Option<Bound<'_, PyAny>>,
+        transient_converging: Option<Bound<'_, PyAny>>,
+        record: Option<Bound<'_, PyAny>>,
         lyapunov: &str,
     ) -> PyResult<Self> {
-        if parameter == "worm_speed" {
-            return Err(py_err(wormgear::Error::InvalidArgument(
-                "worm_speed is the map's other axis (omega)".into(),
-            )));
-        }
         let s = settings(
             rtol,
             atol,
             method,
             settling,
-            transient,
-            transient_converging,
-            record,
+            transient.as_ref(),
+            transient_converging.as_ref(),
+            record.as_ref(),
             lyapunov,
         )?;
         Ok(Self {
@@ -770,23 +823,26 @@ impl PyMapSpec {
     }
 }
 
-/// One column of a map, computed without the GIL; a panic becomes a column whose cells say
-/// `failed: internal error` (the map stays complete, the failure visible).
+/// One column of a map, computed without the GIL (a panic inside is a failed column, see
+/// `regime::column_until`).
 fn column_bytes(spec: &MapSpec, index: usize, stop: &AtomicBool) -> wormgear::Result<Vec<u8>> {
-    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| regime::column_until(spec, index, stop)));
-    match run {
-        Ok(r) => r.map(|c| c.to_bytes()),
-        Err(_) => Ok(MapColumn::failed(spec, index, "internal error (a panic; please report it)").to_bytes()),
-    }
+    regime::column_until(spec, index, stop).map(|c| c.to_bytes())
 }
 
 /// Runs column `index` of the spec given as TOML (a Dask task's body): the column's bytes.
 /// It uses `threads` cores (default 1: a Dask task is one thread's work; the column's two
 /// branches then run one after the other), whatever the machine has.
 #[pyfunction]
-#[pyo3(signature = (spec_toml, index, threads=1))]
-fn run_column<'py>(py: Python<'py>, spec_toml: &str, index: usize, threads: usize) -> PyResult<Bound<'py, PyBytes>> {
-    let spec = check(MapSpec::from_toml(spec_toml))?;
+#[pyo3(signature = (spec_toml, index, threads=None))]
+fn run_column<'py>(
+    py: Python<'py>,
+    spec_toml: &str,
+    index: &Bound<'py, PyAny>,
+    threads: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let index = count("index", Some(index), 0, (0, u32::MAX.into()))? as usize;
+    let threads = count("threads", threads.as_ref(), 1, (1, 4096))? as usize;
+    let spec = check(MapSpec::from_toml_for_column(spec_toml, index))?;
     if index >= spec.columns() {
         return Err(py_err(wormgear::Error::InvalidArgument(format!(
             "column {index} of a map of {} columns",
@@ -803,12 +859,6 @@ fn run_column<'py>(py: Python<'py>, spec_toml: &str, index: usize, threads: usiz
 }
 
 fn thread_pool(threads: usize) -> PyResult<rayon::ThreadPool> {
-    if threads == 0 {
-        return Err(py_err(wormgear::Error::InvalidOption {
-            field: "threads",
-            reason: "must be >= 1".into(),
-        }));
-    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -822,31 +872,33 @@ fn failed_column<'py>(py: Python<'py>, spec: &PyMapSpec, index: usize, reason: &
 }
 
 /// Runs every column on rayon (`threads`: None is one per core); `on_column(index, bytes)`
-/// sees each as it finishes. Returns the columns' bytes in column order.
+/// sees each complete column as it finishes. Returns the columns' bytes in column order.
 #[pyfunction]
 #[pyo3(signature = (spec, threads=None, on_column=None))]
 fn run_map<'py>(
     py: Python<'py>,
     spec: &PyMapSpec,
-    threads: Option<usize>,
+    threads: Option<Bound<'py, PyAny>>,
     on_column: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyBytes>>> {
     let spec = &spec.inner;
-    let pool = threads.map(thread_pool).transpose()?;
+    let pool = match threads.as_ref().filter(|t| !t.is_none()) {
+        Some(t) => Some(thread_pool(count("threads", Some(t), 1, (1, 4096))? as usize)?),
+        None => None,
+    };
     let columns = run_detached(
         py,
         |stop, tx: &mpsc::Sender<(usize, Vec<u8>)>| {
             let tx = std::sync::Mutex::new(tx.clone());
-            let body = || -> wormgear::Result<Vec<Vec<u8>>> {
-                use rayon::prelude::*;
-                (0..spec.columns())
-                    .into_par_iter()
-                    .map(|j| {
-                        let b = column_bytes(spec, j, stop)?;
-                        let _ = tx.lock().map(|t| t.send((j, b.clone())));
-                        Ok(b)
-                    })
-                    .collect()
+            // The library's map: once stopped, a column cut short is left out.
+            let body = || {
+                regime::map_until(
+                    spec,
+                    &|c| {
+                        let _ = tx.lock().map(|t| t.send((c.index, c.to_bytes())));
+                    },
+                    stop,
+                )
             };
             match &pool {
                 Some(p) => p.install(body),
@@ -858,7 +910,10 @@ fn run_map<'py>(
             None => Ok(()),
         },
     )?;
-    Ok(check(columns)?.iter().map(|b| PyBytes::new(py, b)).collect())
+    Ok(check(columns)?
+        .iter()
+        .map(|c| PyBytes::new(py, &c.to_bytes()))
+        .collect())
 }
 
 fn assemble(spec: &MapSpec, columns: Vec<Vec<u8>>) -> PyResult<RegimeMap> {
@@ -903,6 +958,17 @@ fn map_table<'py>(py: Python<'py>, spec: &PyMapSpec, columns: Vec<Vec<u8>>) -> P
     d.set_item("lyapunov_err", col(&|_, c| c.lyapunov_err))?;
     d.set_item("xn_min", col(&|_, c| c.xn_min))?;
     d.set_item("xn_max", col(&|_, c| c.xn_max))?;
+    let count_col = |f: &dyn Fn(&regime::MapCell) -> u32| {
+        PyArray1::from_vec(py, cells.iter().map(|(_, c)| i64::from(f(c))).collect())
+    };
+    d.set_item("transient_periods", count_col(&|c| c.transient_periods))?;
+    d.set_item("record_periods", count_col(&|c| c.record_periods))?;
+    let units: Vec<(f64, f64)> = cells
+        .iter()
+        .map(|(v, c)| map.engineering_units(&spec.inner.params, *v, c.omega))
+        .collect();
+    d.set_item("worm_rpm", array(py, units.iter().map(|u| u.0).collect()))?;
+    d.set_item("mesh_hz", array(py, units.iter().map(|u| u.1).collect()))?;
     d.set_item(
         "regime",
         cells.iter().map(|(_, c)| c.regime().label()).collect::<Vec<_>>(),
@@ -913,6 +979,7 @@ fn map_table<'py>(py: Python<'py>, spec: &PyMapSpec, columns: Vec<Vec<u8>>) -> P
 /// Writes map.csv, map.toml, map.png and map.svg into `out` (created); returns the paths.
 #[pyfunction]
 fn write_map(
+    py: Python<'_>,
     spec: &PyMapSpec,
     columns: Vec<Vec<u8>>,
     out: std::path::PathBuf,
@@ -921,7 +988,9 @@ fn write_map(
     let map = assemble(&spec.inner, columns)?;
     std::fs::create_dir_all(&out)
         .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("cannot create {}: {e}", out.display())))?;
-    let paths = regime::write_files(&out, &spec.inner, &map, "wormgear (Python) regime_map", executor)
+    let inner = &spec.inner;
+    let paths = py
+        .detach(|| regime::write_files(&out, inner, &map, "wormgear (Python) regime_map", executor))
         .map_err(pyo3::exceptions::PyOSError::new_err)?;
     Ok(paths.iter().map(|p| p.display().to_string()).collect())
 }
@@ -936,6 +1005,9 @@ fn map_tally(spec: &PyMapSpec, columns: Vec<Vec<u8>>) -> PyResult<(usize, usize,
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // Load numpy's C API now: loaded lazily, a pending Ctrl-C could interrupt the import
+    // inside the first array made after a long call.
+    let _ = PyArray1::<f64>::zeros(m.py(), 0, false);
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("WORMGEAR_VERSION", wormgear_version())?;
     m.add_class::<PyParams>()?;

@@ -30,6 +30,7 @@ import numpy as np
 from . import _native
 from ._errors import (
     DivergenceError,
+    MapInterrupted,
     InvalidOptionError,
     InvalidParameterError,
     StepBudgetError,
@@ -56,6 +57,7 @@ __all__ = [
     "InvalidOptionError",
     "DivergenceError",
     "StepBudgetError",
+    "MapInterrupted",
     "__version__",
 ]
 
@@ -225,8 +227,8 @@ def bifurcation(
 class RegimeMap:
     """A regime map: `table` has one row per (value, branch, omega) with the columns of
     map.csv (and `regime`, the chart's class); a DataFrame with pandas. `complete` is False
-    when it was interrupted; `files` lists what `out=` wrote (map.csv, map.toml, map.png,
-    map.svg)."""
+    for the partial map of an interrupted run (`MapInterrupted.partial`); `files` lists what
+    `out=` wrote (map.csv, map.toml, map.png, map.svg)."""
 
     spec: MapSpec
     columns: list
@@ -317,24 +319,41 @@ def regime_map(
         lyapunov=lyapunov,
     )
     tick = _progress_printer(spec.columns) if progress else None
+    finished: dict = {}
 
     def seen(index: int, column: bytes) -> None:
+        finished[index] = column
         if tick:
             tick(index)
         if on_column:
             on_column(index, column)
 
     if client is None:
-        columns = list(_native.run_map(spec, threads, seen))
         executor = f"local, {threads} threads" if threads else "local, one thread per core"
     else:
-        from ._dask import run_columns
-
-        found = run_columns(client, spec, seen)
-        columns = [found[j] for j in sorted(found)]
         executor = f"dask {getattr(client.scheduler, 'address', client)}"
+    try:
+        if client is None:
+            _native.run_map(spec, threads, seen)
+        else:
+            from ._dask import run_columns
+
+            run_columns(client, spec, seen)
+    except KeyboardInterrupt:
+        partial = _assemble(spec, finished, executor, as_frame)
+        if out is not None:
+            partial.write(out)
+        raise MapInterrupted(partial) from None
+    result = _assemble(spec, finished, executor, as_frame)
+    if out is not None:
+        result.write(out)
+    return result
+
+
+def _assemble(spec: MapSpec, finished: dict, executor: str, as_frame: Optional[bool]) -> RegimeMap:
+    columns = [finished[j] for j in sorted(finished)]
     ok, unsettled, failed, hysteresis = _native.map_tally(spec, columns)
-    result = RegimeMap(
+    return RegimeMap(
         spec=spec,
         columns=columns,
         table=_frame(_native.map_table(spec, columns), as_frame, {"spec": spec.to_toml(), "executor": executor}),
@@ -346,6 +365,3 @@ def regime_map(
         cells_failed=failed,
         hysteresis_cells=hysteresis,
     )
-    if out is not None:
-        result.write(out)
-    return result

@@ -31,9 +31,8 @@ def run_columns(
     """Submits every column of `spec` (or those of `indices`) to `client` and returns
     {index: column bytes}.
 
-    Tasks are keyed by the spec's digest, so resubmitting the same map reuses finished
-    columns still held by the cluster. A task that raises is retried twice (Dask's
-    `retries`); a task whose workers keep dying ends as Dask's KilledWorker after
+    Tasks are keyed by the spec's digest and the column (the dashboard names them so). A task
+    that raises is retried twice (Dask's `retries`); a task whose workers keep dying ends as Dask's KilledWorker after
     `distributed.scheduler.allowed-failures` attempts. Either way the column is kept, every
     cell `failed: <reason>`, so the map stays complete and says what happened. Ctrl-C
     cancels the outstanding tasks and re-raises."""
@@ -41,9 +40,11 @@ def run_columns(
 
     text = spec.to_toml()
     digest = hashlib.sha256(text.encode()).hexdigest()[:16]
+    # The spec goes to the workers once, not inside every task.
+    shared = client.scatter(text, broadcast=True)
     futures = {}
     for j in range(spec.columns) if indices is None else indices:
-        fut = client.submit(column_task, text, j, key=f"wormgear-column-{digest}-{j}", retries=2)
+        fut = client.submit(column_task, shared, j, key=f"wormgear-column-{digest}-{j}", retries=2)
         futures[fut.key] = (j, fut)
     found: Dict[int, bytes] = {}
     try:

@@ -28,7 +28,17 @@ class StepBudgetError(WormgearError, RuntimeError):
     """The solver's step budget ran out: the motion is not resolvable at the tolerance."""
 
 
+class MapInterrupted(KeyboardInterrupt):
+    """Ctrl-C during `regime_map`: `partial` is the RegimeMap of the columns that finished
+    (`complete` False; written to `out` if one was given), so that nothing finished is lost."""
+
+    def __init__(self, partial):
+        super().__init__(f"regime map interrupted: {len(partial.columns)} of {partial.spec.columns} columns finished")
+        self.partial = partial
+
+
 __all__ = [
+    "MapInterrupted",
     "WormgearError",
     "InvalidParameterError",
     "InvalidOptionError",

@@ -1,7 +1,7 @@
 """`python -m wormgear.dask_columns --scheduler ADDRESS --spec FILE`: the Dask driver of
 `wormgear map --scheduler`. It runs the map in FILE (a MapSpec's TOML) on the cluster and
-prints one line per finished column, `INDEX HEX-BYTES`, on stdout as it arrives; progress
-and errors go to stderr. The CLI assembles and writes the map, as it does for a local run.
+prints one line per finished column, `WGCOL INDEX HEX-BYTES`, on stdout as it arrives
+(other output is passed over); progress and errors go to stderr. The CLI assembles and writes the map, as it does for a local run.
 """
 
 from __future__ import annotations
@@ -15,7 +15,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m wormgear.dask_columns", description=__doc__)
     ap.add_argument("--scheduler", required=True, help="the Dask scheduler, e.g. tcp://host:8786")
     ap.add_argument("--spec", required=True, help="the map's spec (TOML, as MapSpec.to_toml writes it)")
-    ap.add_argument("--columns", help="only these columns, comma-separated (the rest of a resumed map)")
+    ap.add_argument(
+        "--columns", help="only these columns, comma-separated, or - to read the list from stdin (a resumed map)"
+    )
     ap.add_argument(
         "--timeout",
         default=os.environ.get("WORMGEAR_DASK_TIMEOUT", "30s"),
@@ -46,13 +48,14 @@ def main(argv=None) -> int:
         )
 
         def emit(index: int, column: bytes) -> None:
-            sys.stdout.write(f"{index} {column.hex()}\n")
+            sys.stdout.write(f"WGCOL {index} {column.hex()}\n")
             sys.stdout.flush()
 
         try:
             indices = None
             if args.columns is not None:
-                indices = [int(j) for j in args.columns.split(",") if j.strip()]
+                text = sys.stdin.read() if args.columns == "-" else args.columns
+                indices = [int(j) for j in text.split(",") if j.strip()]
             run_columns(client, spec, emit, indices)
         except KeyboardInterrupt:
             return 130

@@ -64,6 +64,20 @@ impl MapSpec {
     }
 
     fn check(&self) -> Result<()> {
+        self.check_shape()?;
+        for j in 0..self.values.len() {
+            self.column_params(j)?;
+        }
+        Ok(())
+    }
+
+    /// Everything but the model at each column's value (which [`MapSpec::check`] adds).
+    fn check_shape(&self) -> Result<()> {
+        if self.parameter == "worm_speed" {
+            return Err(Error::InvalidArgument(
+                "worm_speed is the map's other axis (omega); map another parameter".into(),
+            ));
+        }
         self.params.validate()?;
         self.options.point.validate()?;
         if self.options.chunks != 1 {
@@ -92,9 +106,6 @@ impl MapSpec {
                 self.omegas.len(),
                 self.values.len()
             )));
-        }
-        for j in 0..self.values.len() {
-            self.column_params(j)?;
         }
         Ok(())
     }
@@ -130,6 +141,22 @@ impl MapSpec {
 
     /// Reads [`MapSpec::to_toml`] back, with every check of [`MapSpec::new`].
     pub fn from_toml(text: &str) -> Result<Self> {
+        let spec = Self::from_toml_unchecked(text)?;
+        spec.check()?;
+        Ok(spec)
+    }
+
+    /// [`MapSpec::from_toml`] for a task that runs column `j` only: the model is checked at
+    /// that column's value alone (the caller checked the others), so that each of n tasks
+    /// does O(1) checking, not O(n).
+    pub fn from_toml_for_column(text: &str, j: usize) -> Result<Self> {
+        let spec = Self::from_toml_unchecked(text)?;
+        spec.check_shape()?;
+        spec.column_params(j)?;
+        Ok(spec)
+    }
+
+    fn from_toml_unchecked(text: &str) -> Result<Self> {
         let bad = |what: String| Error::InvalidArgument(format!("map spec: {what}"));
         let table: toml::Table = text.parse().map_err(|e| bad(format!("invalid TOML: {e}")))?;
         let map = table
@@ -195,6 +222,14 @@ impl MapSpec {
             .ok_or_else(|| Error::InvalidArgument(format!("column {j} of {}", self.values.len())))?;
         let mut p = self.params.clone();
         p.set(&self.parameter, value)?;
+        // A map over a torque keeps the pair balanced (Te = Tg z2/z1, as the CLI does for a
+        // given input torque): the other torque follows, so a column is a load, not an
+        // imbalance the torsional dampers take (docs/model.md section 6).
+        match self.parameter.as_str() {
+            "input_torque" => p.load_torque = p.balanced_load_torque()?,
+            "load_torque" => p.set("input_torque", value * p.worm_threads / p.wheel_teeth)?,
+            _ => {}
+        }
         p.validate()?;
         Ok(p)
     }
@@ -527,21 +562,29 @@ pub fn column(spec: &MapSpec, j: usize) -> Result<MapColumn> {
 
 /// [`column`] that stops between points once `stop` is set (the column is then partial, and
 /// [`map_until`] leaves it out).
+/// A panic inside the column (a bug) becomes a column whose cells say `failed: internal
+/// error`, so that the map stays complete and the failure visible, in the CLI, in Python and
+/// on Dask alike.
 pub fn column_until(spec: &MapSpec, j: usize, stop: &AtomicBool) -> Result<MapColumn> {
     let p = spec.column_params(j)?;
-    let points = bifurcation::sweep_until(
-        &p,
-        &spec.omegas,
-        &[Branch::Up, Branch::Down],
-        &spec.options,
-        &|_| {},
-        stop,
-    )?;
-    Ok(MapColumn {
-        index: j,
-        value: spec.values[j],
-        cells: points.iter().map(MapCell::of).collect(),
-    })
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        bifurcation::sweep_until(
+            &p,
+            &spec.omegas,
+            &[Branch::Up, Branch::Down],
+            &spec.options,
+            &|_| {},
+            stop,
+        )
+    }));
+    match run {
+        Ok(points) => Ok(MapColumn {
+            index: j,
+            value: spec.values[j],
+            cells: points?.iter().map(MapCell::of).collect(),
+        }),
+        Err(_) => Ok(MapColumn::failed(spec, j, "internal error (a panic; please report it)")),
+    }
 }
 
 /// Runs every column on rayon; `on_column` sees each as it finishes. Once `stop` is set the
@@ -622,15 +665,23 @@ impl RegimeMap {
     /// Cells whose up and down branches settle to different regimes: the hysteresis
     /// region, as (value, ω).
     pub fn hysteresis(&self) -> Vec<(f64, f64)> {
+        self.hysteresis_at()
+            .into_iter()
+            .map(|(j, i)| (self.columns[j].value, self.columns[j].cells[i].omega))
+            .collect()
+    }
+
+    /// [`RegimeMap::hysteresis`] as (column position, ω index).
+    pub fn hysteresis_at(&self) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
-        for c in &self.columns {
+        for (j, c) in self.columns.iter().enumerate() {
             let n = c.cells.len() / 2;
             let (up, down) = c.cells.split_at(n);
-            for (u, d) in up.iter().zip(down) {
+            for (i, (u, d)) in up.iter().zip(down).enumerate() {
                 let (ru, rd) = (u.regime(), d.regime());
                 let settled = |r: Regime| !matches!(r, Regime::Failed | Regime::Unsettled);
                 if ru != rd && settled(ru) && settled(rd) {
-                    out.push((c.value, u.omega));
+                    out.push((j, i));
                 }
             }
         }
@@ -647,12 +698,7 @@ impl RegimeMap {
         );
         let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
         for (value, c) in self.cells() {
-            // A parameter that scales omega_n (a stiffness, an inertia) changes the real speed
-            // of a given ω: the engineers' units are of this column's parameters.
-            let mut p = params.clone();
-            let units = p
-                .set(&self.parameter, value)
-                .map_or((f64::NAN, f64::NAN), |_| p.engineering_units(c.omega));
+            let units = self.engineering_units(params, value, c.omega);
             let status = if c.status.contains([',', '"', '\n']) {
                 format!("\"{}\"", c.status.replace('"', "\"\""))
             } else {
@@ -679,6 +725,15 @@ impl RegimeMap {
             ));
         }
         out
+    }
+
+    /// A cell's ω as (worm speed [rpm], mesh frequency [Hz]). A parameter that scales ω_n (a
+    /// stiffness, an inertia) changes the real speed of a given ω: these are the units of the
+    /// column's own parameters.
+    pub fn engineering_units(&self, params: &Params, value: f64, omega: f64) -> (f64, f64) {
+        let mut p = params.clone();
+        p.set(&self.parameter, value)
+            .map_or((f64::NAN, f64::NAN), |_| p.engineering_units(omega))
     }
 
     /// Counts of (ok, unsettled, failed) cells.
@@ -832,6 +887,45 @@ mod tests {
         assert_eq!(back, s);
         assert_eq!(back.values[1].to_bits(), (1.0f64 / 3.0).to_bits());
         assert!(MapSpec::from_toml(&s.to_toml().replace("format = 1", "format = 2")).is_err());
+    }
+
+    #[test]
+    fn a_torque_map_keeps_the_pair_balanced() {
+        let s = spec();
+        let t = MapSpec::new(
+            s.params.clone(),
+            "load_torque",
+            vec![500.0, 1000.0],
+            s.omegas.clone(),
+            s.settings.clone(),
+        )
+        .unwrap();
+        for (j, v) in [500.0, 1000.0].into_iter().enumerate() {
+            let p = t.column_params(j).unwrap();
+            assert_eq!(p.load_torque, v);
+            approx::assert_relative_eq!(p.balanced_load_torque().unwrap(), v, max_relative = 1e-15);
+        }
+        let u = MapSpec::new(
+            s.params.clone(),
+            "input_torque",
+            vec![10.0],
+            s.omegas.clone(),
+            s.settings.clone(),
+        )
+        .unwrap();
+        let p = u.column_params(0).unwrap();
+        assert_eq!(p.load_torque, 10.0 * p.wheel_teeth / p.worm_threads);
+        // The speed is the other axis.
+        assert!(
+            MapSpec::new(
+                s.params.clone(),
+                "worm_speed",
+                vec![1.0],
+                s.omegas.clone(),
+                s.settings.clone()
+            )
+            .is_err()
+        );
     }
 
     #[test]

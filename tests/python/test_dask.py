@@ -44,15 +44,24 @@ def local_map():
 
 def test_the_map_on_dask_is_the_local_map_bit_for_bit(client, local_map, tmp_path):
     seen = []
+    in_flight = []
+
+    def arrived(j, column):
+        # Streamed: the first column arrives while others still run on the workers.
+        if not seen:
+            in_flight.append(sum(len(keys) for keys in client.processing().values()))
+        seen.append(j)
+
     m = wormgear.regime_map(
         wormgear.Params.preset("seed"),
         ARGS["param"],
         ARGS["values"],
         ARGS["omega"],
         client=client,
-        on_column=lambda j, b: seen.append(j),
+        on_column=arrived,
         out=tmp_path,
     )
+    assert in_flight and in_flight[0] > 0, in_flight
     assert m.complete and m.csv() == local_map.csv()
     assert m.columns == local_map.columns
     # Results streamed back one column at a time, each once.
@@ -142,7 +151,7 @@ def test_the_cli_driver_streams_the_columns_asked_for_as_their_exact_bytes(clust
         capture_output=True, text=True,
     )
     assert r.returncode == 0, r.stderr
-    lines = dict(line.split(" ", 1) for line in r.stdout.splitlines())
+    lines = dict(line.split(" ", 2)[1:] for line in r.stdout.splitlines() if line.startswith("WGCOL "))
     assert sorted(lines) == ["0", "2"]
     for j, hexed in lines.items():
         assert bytes.fromhex(hexed) == wormgear._native.run_column(spec.to_toml(), int(j))

@@ -109,6 +109,16 @@ def test_dict_toml_and_pickle_round_trips_are_exact_and_agree_with_the_cli(tmp_p
         wormgear.Params.preset("nope")
 
 
+def test_an_input_torque_alone_gets_the_static_balance_as_in_the_cli():
+    with pytest.warns(UserWarning, match="static balance"):
+        p = wormgear.Params(input_torque=20)
+    cli_p = wormgear.Params.from_toml(cli("params", "--set", "input_torque=20", "--toml").stdout)
+    assert p == cli_p and p.load_torque == 20 * p.wheel_teeth / p.worm_threads
+    # Both given: as given.
+    q = wormgear.Params(input_torque=20, load_torque=100)
+    assert q.load_torque == 100
+
+
 def test_engineering_units_by_hand():
     p = wormgear.Params()
     omega_n = p.omega_n
@@ -160,6 +170,7 @@ def test_simulate_samples_where_it_says_and_in_si():
     assert np.allclose(r.t, r.tau / p.omega_n, rtol=1e-15)
     assert r.states.shape == (51, 16) and r.support_forces_N.shape == (51, 6)
     assert r.state("x1") is not None and np.array_equal(r.state("x1"), r.states[:, 0])
+    assert r.method == "dopri5"  # auto at rtol 1e-8
     # The default parameters: permanent drive-side contact; once settled, the mesh force
     # averages the static one over whole periods (the mean balances the load torque).
     settled = wormgear.simulate(p, omega=0.9, periods=20, transient=300, samples=32)
@@ -175,6 +186,10 @@ def test_bad_options_and_divergence_raise_typed_errors():
         (dict(periods=0), "periods"),
         (dict(omega=-1.0), "omega"),
         (dict(periods=10_000_000, samples=64), "samples"),
+        (dict(periods=-5), "periods"),
+        (dict(transient=2**33), "transient"),
+        (dict(samples=10.0), "samples"),
+        (dict(periods=True), "periods"),
     ]:
         with pytest.raises(wormgear.InvalidOptionError) as e:
             wormgear.simulate(p, **kwargs)
@@ -182,6 +197,12 @@ def test_bad_options_and_divergence_raise_typed_errors():
     with pytest.raises(wormgear.InvalidOptionError) as e:
         wormgear.bifurcation(p, [0.8, 0.9], settling="sometimes")
     assert e.value.field == "settling"
+    with pytest.raises(wormgear.InvalidOptionError) as e:
+        wormgear.bifurcation(p, [0.8, 0.9], record=-1)
+    assert e.value.field == "record" and not isinstance(e.value, ArithmeticError)
+    with pytest.raises(wormgear.InvalidOptionError) as e:
+        wormgear.grid(0.5, 1.0, 10**12)
+    assert e.value.field == "points"
     with pytest.raises(wormgear.InvalidOptionError):
         wormgear.bifurcation(p, [0.9, 0.8])
     # The seed's printed equations diverge (docs/model.md): a typed error, not a crash.
@@ -309,7 +330,10 @@ def test_the_table_matches_map_csv_and_every_cell_is_there():
     m = wormgear.regime_map(*_map_args(), as_frame=False)
     rows = list(csv.DictReader(m.csv().splitlines()))
     t = m.table
+    assert set(rows[0]) <= set(t), set(rows[0]) - set(t)
     assert len(rows) == len(t["omega"]) == 4 * 24 * 2
+    assert same_bits(t["worm_rpm"], [number(r["worm_rpm"]) for r in rows])
+    assert list(t["record_periods"]) == [int(r["record_periods"]) for r in rows]
     assert same_bits(t["omega"], [float(r["omega"]) for r in rows])
     assert same_bits(t["mesh_damping_ratio"], [float(r["mesh_damping_ratio"]) for r in rows])
     assert list(t["status"]) == [r["status"] for r in rows]
@@ -380,3 +404,42 @@ def test_the_type_stubs_declare_every_parameter_and_native_function():
         assert f"def {name}(" in stub or f"class {name}" in stub, f"_native.{name} is not in the stub"
     for fn in (wormgear.simulate, wormgear.bifurcation, wormgear.regime_map):
         assert fn.__doc__ and len(fn.__doc__) > 200
+
+
+def test_ctrl_c_stops_a_call_between_points_and_a_map_keeps_its_finished_columns(tmp_path):
+    import _thread
+
+    p = wormgear.Params.preset("seed")
+    grid = wormgear.grid(0.5, 2.5, 400)
+
+    def interrupted_after(seconds, call):
+        timer = threading.Timer(seconds, _thread.interrupt_main)
+        t0 = time.perf_counter()
+        timer.start()
+        try:
+            call()
+        except KeyboardInterrupt as e:
+            return time.perf_counter() - t0, e
+        finally:
+            timer.cancel()
+        raise AssertionError("the call was not interrupted")
+
+    t0 = time.perf_counter()
+    wormgear.bifurcation(p, grid)
+    full = time.perf_counter() - t0
+    assert full > 1.0, full
+    # A sweep with no progress callback (points every few ms) still sees Ctrl-C.
+    took, e = interrupted_after(0.2, lambda: wormgear.bifurcation(p, grid))
+    assert type(e) is KeyboardInterrupt and took < 0.6 * full, (took, full)
+    took, e = interrupted_after(0.2, lambda: wormgear.simulate(p, omega=1.45, periods=200_000, samples=1, events=False))
+    assert type(e) is KeyboardInterrupt
+    # A map keeps what finished, and writes it.
+    args = (p, "mesh_damping_ratio", wormgear.grid(0.03, 0.12, 60), wormgear.grid(1.0, 1.8, 20))
+    _, e = interrupted_after(
+        1.0, lambda: wormgear.regime_map(*args, threads=1, out=tmp_path, settling="fixed", transient=300, record=200)
+    )
+    assert isinstance(e, wormgear.MapInterrupted)
+    partial = e.partial
+    assert not partial.complete and 0 < len(partial.columns) < 60
+    assert len(partial.table) == len(partial.columns) * 2 * 20
+    assert (tmp_path / "map.csv").read_text() == partial.csv()

@@ -234,7 +234,10 @@ enum Command {
         param: Option<String>,
         /// Continue the interrupted map in DIR (its map.toml holds the spec, its resume.toml
         /// the finished columns): the final files are those of an uninterrupted run.
-        #[arg(long, value_name = "DIR", conflicts_with_all = ["omega", "param", "set", "preset", "params", "out"])]
+        #[arg(long, value_name = "DIR", conflicts_with_all = [
+            "omega", "param", "set", "preset", "params", "out", "rtol", "atol", "method",
+            "transient", "transient_converging", "record", "settling", "lyapunov",
+        ])]
         resume: Option<PathBuf>,
         #[command(flatten)]
         settle: SettleArgs,

@@ -44,6 +44,38 @@ pub fn parameter_range(flag: &str, spec: &str) -> Result<(String, f64, f64, usiz
     Ok((name.to_string(), lo, hi, points))
 }
 
+/// `--param NAME=MIN:MAX:POINTS`, or `NAME=V1,V2,...` (any values, ascending; one or two
+/// columns too): the name and the values.
+fn parameter_values(spec: &str) -> Result<(String, Vec<f64>), CliError> {
+    let (name, list) = spec.split_once('=').unwrap_or((spec, ""));
+    if list.contains(':') {
+        let (name, lo, hi, n) = parameter_range("--param", spec)?;
+        if n > crate::MAX_GRID_POINTS {
+            return Err(usage(format!(
+                "--param: {n} values is beyond {} columns",
+                crate::MAX_GRID_POINTS
+            )));
+        }
+        return Ok((name, linear_grid(lo, hi, n)));
+    }
+    // The list form: the name is checked as in the range form.
+    let (name, ..) = parameter_range("--param", &format!("{name}=0:1:3"))?;
+    let values = list
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| usage(format!("--param {name}: `{}` is not a number", v.trim())))
+        })
+        .collect::<Result<Vec<f64>, CliError>>()?;
+    if values.windows(2).any(|w| w[0] >= w[1]) {
+        return Err(usage(format!("--param {name}: the values must be strictly ascending")));
+    }
+    Ok((name, values))
+}
+
 pub fn map_cmd(
     c: &Common,
     omega: &str,
@@ -51,10 +83,16 @@ pub fn map_cmd(
     settle: &SettleArgs,
     executor: Executor,
 ) -> Result<crate::RunEnd, CliError> {
-    let (name, lo, hi, n) = parameter_range("--param", param)?;
+    let (name, values) = parameter_values(param)?;
     let (wmin, wmax, wn) = params_cli::parse_range("--omega", omega, true)?;
+    if wn.saturating_mul(values.len()) > regime::MAX_MAP_POINTS {
+        return Err(usage(format!(
+            "--omega {wn} points x --param {} values is beyond {} map points; split the map",
+            values.len(),
+            regime::MAX_MAP_POINTS
+        )));
+    }
     let p = load_params(c)?;
-    let values = linear_grid(lo, hi, n);
     let spec = MapSpec::new(
         p.clone(),
         &name,
@@ -160,7 +198,13 @@ impl ColumnLog {
             .truncate(!append)
             .open(&path)
             .map_err(io("open", &path))?;
-        if !append {
+        if append {
+            // A line cut short by a crash must not swallow the next column's.
+            let ends_clean = std::fs::read(&path).map_or(true, |b| b.last().is_none_or(|c| *c == b'\n'));
+            if !ends_clean {
+                f.write_all(b"\n").map_err(io("write", &path))?;
+            }
+        } else {
             f.write_all(
                 b"# The finished columns of the map in this directory (wormgear map --resume DIR continues it).\n[columns]\n",
             )
@@ -296,45 +340,102 @@ fn on_dask(
 ) -> Result<Vec<MapColumn>, CliError> {
     let spec_path = out.join("map-spec.toml");
     std::fs::write(&spec_path, spec.to_toml()).map_err(io("write", &spec_path))?;
-    let list: Vec<String> = todo.iter().map(|j| j.to_string()).collect();
-    let mut child = Command::new(python)
+    // The columns to run go on stdin (a resumed map's list can be long); all: none given.
+    let mut command = Command::new(python);
+    command
         .args(["-m", "wormgear.dask_columns", "--scheduler", scheduler, "--spec"])
-        .arg(&spec_path)
-        .args(["--columns", &list.join(",")])
-        .stdin(Stdio::null())
+        .arg(&spec_path);
+    if todo.len() < spec.columns() {
+        command.args(["--columns", "-"]);
+    }
+    let child = command
+        .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit())
         .spawn()
         .map_err(|e| {
+            let _ = std::fs::remove_file(&spec_path);
             usage(format!(
                 "--scheduler needs Python with the wormgear package and dask.distributed (`pip install ./python`); cannot run `{python}`: {e} (set --python or WORMGEAR_PYTHON)"
             ))
         })?;
+    let result = collect_columns(child, todo, spec, python, seen);
+    let _ = std::fs::remove_file(&spec_path);
+    let columns = result?;
+    if columns.len() < todo.len() {
+        STOP.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+    Ok(columns)
+}
+
+/// The protocol lines' marker: anything else the driver's process prints is passed over.
+const LINE: &str = "WGCOL ";
+
+/// Reads the driver's `WGCOL INDEX HEX` lines as they come; on any error the child is killed
+/// and reaped. A line cut short by an interruption is left out.
+fn collect_columns(
+    mut child: std::process::Child,
+    todo: &[usize],
+    spec: &MapSpec,
+    python: &str,
+    seen: &dyn Fn(&MapColumn),
+) -> Result<Vec<MapColumn>, CliError> {
+    let mut stdin = child.stdin.take().expect("stdin is piped");
     let stdout = child.stdout.take().expect("stdout is piped");
+    let finish = |mut child: std::process::Child, kill: bool| {
+        if kill {
+            let _ = child.kill();
+        }
+        child.wait()
+    };
+    if todo.len() < spec.columns() {
+        let list: Vec<String> = todo.iter().map(|j| j.to_string()).collect();
+        if let Err(e) = writeln!(stdin, "{}", list.join(",")) {
+            let _ = finish(child, true);
+            return Err(usage(format!("cannot pass the columns to the Dask driver: {e}")));
+        }
+    }
+    drop(stdin);
     let mut columns = Vec::new();
+    let mut bad = None;
     for line in BufReader::new(stdout).lines() {
-        let line = line.map_err(io("read the Dask driver's output from", Path::new(python)))?;
-        let Some((index, hex)) = line.split_once(' ') else {
+        let Ok(line) = line else { break };
+        let Some(rest) = line.strip_prefix(LINE) else {
             continue;
         };
-        let bytes = decode_hex(hex.trim())
-            .ok_or_else(|| usage(format!("the Dask driver sent a bad line for column {index}")))?;
-        let column = MapColumn::from_bytes(&bytes)?;
-        seen(&column);
-        columns.push(column);
+        let column = rest
+            .split_once(' ')
+            .and_then(|(_, hex)| decode_hex(hex.trim()))
+            .map(|bytes| MapColumn::from_bytes(&bytes));
+        match column {
+            Some(Ok(c)) if todo.contains(&c.index) => {
+                seen(&c);
+                columns.push(c);
+            }
+            Some(Err(e)) => {
+                bad = Some(e.to_string());
+                break;
+            }
+            _ => {
+                bad = Some(format!("a bad line ({} characters)", line.len()));
+                break;
+            }
+        }
     }
-    let status = child.wait().map_err(io("wait for", Path::new(python)))?;
-    let _ = std::fs::remove_file(&spec_path);
+    let kill = bad.is_some();
+    let status = finish(child, kill).map_err(io("wait for", Path::new(python)))?;
     let _ = std::io::stderr().flush();
+    if let Some(why) = bad
+        && !interrupted()
+    {
+        return Err(usage(format!("the Dask driver sent {why}; the map is not written")));
+    }
     if !status.success() && !interrupted() && columns.len() < todo.len() {
         return Err(usage(format!(
             "the Dask driver (`{python} -m wormgear.dask_columns`) ended with {status} after {} of {} columns (its message is above)",
             columns.len(),
             todo.len()
         )));
-    }
-    if columns.len() < todo.len() {
-        STOP.store(true, std::sync::atomic::Ordering::Relaxed);
     }
     Ok(columns)
 }
