@@ -406,7 +406,19 @@ def test_the_type_stubs_declare_every_parameter_and_native_function():
         assert fn.__doc__ and len(fn.__doc__) > 200
 
 
-def test_ctrl_c_stops_a_call_between_points_and_a_map_keeps_its_finished_columns(tmp_path):
+@pytest.fixture()
+def sigint_raises():
+    """Python's own SIGINT handler (KeyboardInterrupt), whatever this process inherited: a
+    background job of a non-interactive shell starts with SIGINT ignored, and then
+    `_thread.interrupt_main` does nothing."""
+    import signal
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_ctrl_c_stops_a_call_between_points_and_a_map_keeps_its_finished_columns(tmp_path, sigint_raises):
     import _thread
 
     p = wormgear.Params.preset("seed")
