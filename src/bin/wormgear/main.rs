@@ -224,7 +224,8 @@ enum Command {
         #[arg(long, allow_hyphen_values = true, required_unless_present = "resume")]
         omega: Option<String>,
         /// The other parameter, by its SI name: NAME=MIN:MAX:POINTS, e.g.
-        /// load_torque=50:500:50 (one column per value).
+        /// backlash=5e-5:3e-4:50, or a list NAME=V1,V2,... (one column per value). A torque
+        /// keeps the pair balanced: the other torque follows (Te = Tg z2/z1).
         #[arg(
             long,
             value_name = "NAME=MIN:MAX:POINTS",
