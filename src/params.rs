@@ -777,18 +777,22 @@ pub fn markdown_table() -> String {
 /// reproduces the seed's bifurcation sequence.
 pub const PRESETS: &[(&str, &str)] = &[("seed", include_str!("../presets/seed.toml"))];
 
-/// The parameters of a shipped set: the defaults, then the preset's values.
-pub fn preset(name: &str) -> Result<Params> {
-    let text = PRESETS
+/// The TOML text of a shipped set.
+pub fn preset_text(name: &str) -> Result<&'static str> {
+    PRESETS
         .iter()
         .find(|(n, _)| *n == name)
         .map(|(_, t)| *t)
         .ok_or_else(|| {
             let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
             Error::InvalidArgument(format!("unknown preset `{name}`; presets: {}", names.join(", ")))
-        })?;
+        })
+}
+
+/// The parameters of a shipped set: the defaults, then the preset's values.
+pub fn preset(name: &str) -> Result<Params> {
     let mut p = Params::default();
-    p.apply_toml(text)?;
+    p.apply_toml(preset_text(name)?)?;
     Ok(p)
 }
 

@@ -606,6 +606,21 @@ fn operating_points_and_sweeps_can_be_given_in_rpm_or_hz() {
     );
 }
 
+/// A readiness test for [`interrupt`]: true `ms` after the run's `dir/run.toml` appeared
+/// (the run has started its work).
+fn started_then(dir: &Path, ms: u128) -> impl Fn() -> bool + '_ {
+    let started = std::cell::Cell::new(None);
+    move || match started.get() {
+        None => {
+            if dir.join("run.toml").exists() {
+                started.set(Some(std::time::Instant::now()));
+            }
+            false
+        }
+        Some(t) => t.elapsed().as_millis() > ms,
+    }
+}
+
 /// Starts `wormgear args`, waits until `ready` holds (or 60 s), then sends it SIGINT with
 /// kill(1) (a real signal to a real child) and waits for it.
 fn interrupt(args: &[&str], ready: impl Fn() -> bool) -> Output {
@@ -633,7 +648,6 @@ fn sigint_mid_sweep_keeps_the_complete_points_and_marks_the_run_interrupted() {
     let out = dir.to_str().unwrap();
     // Long enough that it is still running when interrupted (2 x 400 points of 2000
     // periods each); interrupted a second after it started, when some points are done.
-    let started = std::cell::Cell::new(None);
     let o = interrupt(
         &[
             "bifurcation",
@@ -649,15 +663,7 @@ fn sigint_mid_sweep_keeps_the_complete_points_and_marks_the_run_interrupted() {
             "--out",
             out,
         ],
-        || match started.get() {
-            None => {
-                if dir.join("run.toml").exists() {
-                    started.set(Some(std::time::Instant::now()));
-                }
-                false
-            }
-            Some(t) => t.elapsed().as_millis() > 1000,
-        },
+        started_then(dir.as_path(), 1000),
     );
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(stderr(&o).contains("interrupted: the complete part"), "{}", stderr(&o));
@@ -1021,18 +1027,10 @@ fn run_interrupted_and_resumed(name: &str, args: &[&str], resume: &str, after_ms
     let o = wormgear(&[args, &["--out", whole.to_str().unwrap()]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     let part = tmp(&format!("{name}-part"));
-    let started = std::cell::Cell::new(None);
-    let o = interrupt(&[args, &["--out", part.to_str().unwrap()]].concat(), || {
-        match started.get() {
-            None => {
-                if part.join("run.toml").exists() {
-                    started.set(Some(std::time::Instant::now()));
-                }
-                false
-            }
-            Some(t) => t.elapsed().as_millis() > after_ms,
-        }
-    });
+    let o = interrupt(
+        &[args, &["--out", part.to_str().unwrap()]].concat(),
+        started_then(&part, after_ms),
+    );
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("--resume"),
@@ -1280,16 +1278,7 @@ fn sigint_mid_map_keeps_the_complete_columns_and_marks_the_map_partial() {
     let dir = tmp("map-sigint");
     let out = dir.to_str().unwrap();
     // Interrupted a second in.
-    let started = std::cell::Cell::new(None);
-    let o = interrupt(&[LONG_MAP, &["--out", out]].concat(), || match started.get() {
-        None => {
-            if dir.join("run.toml").exists() {
-                started.set(Some(std::time::Instant::now()));
-            }
-            false
-        }
-        Some(t) => t.elapsed().as_millis() > 1000,
-    });
+    let o = interrupt(&[LONG_MAP, &["--out", out]].concat(), started_then(dir.as_path(), 1000));
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(stderr(&o).contains("interrupted: the complete part"), "{}", stderr(&o));
     assert_eq!(run_toml(&dir)["run"]["status"].as_str(), Some("interrupted"));

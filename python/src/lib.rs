@@ -410,8 +410,8 @@ fn settings(
     Ok(SweepSettings {
         rtol,
         atol,
-        method: check(regime::method_of(method))?,
-        settling: check(regime::settling_of(settling))?,
+        method: check(wormgear::ode::Method::choice(method))?,
+        settling: check(wormgear::study::settle::Settling::from_name(settling))?,
         transient: count("transient", transient, d.transient.into(), U32)? as u32,
         transient_converging: count(
             "transient_converging",
@@ -420,7 +420,7 @@ fn settings(
             U32,
         )? as u32,
         record: count("record", record, d.record.into(), U32)? as u32,
-        lyapunov: check(regime::lyapunov_of(lyapunov))?,
+        lyapunov: check(wormgear::study::settle::LyapunovMode::from_name(lyapunov))?,
     })
 }
 
@@ -492,7 +492,7 @@ fn simulate<'py>(
     let opts = SimOptions {
         rtol,
         atol,
-        method: check(regime::method_of(method))?,
+        method: check(wormgear::ode::Method::choice(method))?,
         record_events: events,
         max_logged_events: 2_000_000,
         ..SimOptions::default()

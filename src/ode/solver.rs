@@ -22,6 +22,25 @@ pub enum Method {
 }
 
 impl Method {
+    /// A user's choice of pair by name: `auto` (None: chosen by the tolerance, see
+    /// [`crate::sim::SimOptions::method`]), `dopri5` or `dop853`.
+    pub fn choice(name: &str) -> crate::Result<Option<Method>> {
+        match name {
+            "auto" => Ok(None),
+            "dopri5" => Ok(Some(Method::Dopri5)),
+            "dop853" => Ok(Some(Method::Dop853)),
+            _ => Err(crate::Error::InvalidOption {
+                field: "method",
+                reason: format!("`{name}`: auto, dopri5 or dop853"),
+            }),
+        }
+    }
+
+    /// The name of a choice ([`Method::choice`] reads it back).
+    pub fn choice_name(choice: Option<Method>) -> &'static str {
+        choice.map_or("auto", Method::name)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Method::Dopri5 => "dopri5",

@@ -128,12 +128,12 @@ impl MapSpec {
         if let Some(a) = s.atol {
             t.push_str(&format!("atol = {a:?}\n"));
         }
-        t.push_str(&format!("method = \"{}\"\n", s.method.map_or("auto", |m| m.name())));
-        t.push_str(&format!("settling = \"{}\"\n", settling_name(s.settling)));
+        t.push_str(&format!("method = \"{}\"\n", Method::choice_name(s.method)));
+        t.push_str(&format!("settling = \"{}\"\n", s.settling.name()));
         t.push_str(&format!("transient = {}\n", s.transient));
         t.push_str(&format!("transient_converging = {}\n", s.transient_converging));
         t.push_str(&format!("record = {}\n", s.record));
-        t.push_str(&format!("lyapunov = \"{}\"\n", lyapunov_name(s.lyapunov)));
+        t.push_str(&format!("lyapunov = \"{}\"\n", s.lyapunov.name()));
         // The parameters after the table would make them part of it: a top-level file of
         // parameters first, then the [map] table.
         format!("{}\n{t}", self.params.to_toml())
@@ -198,12 +198,12 @@ impl MapSpec {
         let settings = SweepSettings {
             rtol: float("rtol"),
             atol: float("atol"),
-            method: method_of(text_of("method")?)?,
-            settling: settling_of(text_of("settling")?)?,
+            method: Method::choice(text_of("method")?)?,
+            settling: Settling::from_name(text_of("settling")?)?,
             transient: count("transient")?,
             transient_converging: count("transient_converging")?,
             record: count("record")?,
-            lyapunov: lyapunov_of(text_of("lyapunov")?)?,
+            lyapunov: LyapunovMode::from_name(text_of("lyapunov")?)?,
         };
         Self::new(
             params,
@@ -246,57 +246,6 @@ impl MapSpec {
 
 /// The version of [`MapSpec::to_toml`]'s layout.
 const SPEC_FORMAT: i64 = 1;
-
-pub fn settling_name(s: Settling) -> &'static str {
-    match s {
-        Settling::Adaptive => "adaptive",
-        Settling::Fixed => "fixed",
-    }
-}
-
-pub fn settling_of(name: &str) -> Result<Settling> {
-    match name {
-        "adaptive" => Ok(Settling::Adaptive),
-        "fixed" => Ok(Settling::Fixed),
-        _ => Err(Error::InvalidOption {
-            field: "settling",
-            reason: format!("`{name}`: adaptive or fixed"),
-        }),
-    }
-}
-
-pub fn lyapunov_name(l: LyapunovMode) -> &'static str {
-    match l {
-        LyapunovMode::Auto => "auto",
-        LyapunovMode::Always => "always",
-        LyapunovMode::Never => "never",
-    }
-}
-
-pub fn lyapunov_of(name: &str) -> Result<LyapunovMode> {
-    match name {
-        "auto" => Ok(LyapunovMode::Auto),
-        "always" => Ok(LyapunovMode::Always),
-        "never" => Ok(LyapunovMode::Never),
-        _ => Err(Error::InvalidOption {
-            field: "lyapunov",
-            reason: format!("`{name}`: auto, always or never"),
-        }),
-    }
-}
-
-/// `auto` (None), `dopri5` or `dop853`.
-pub fn method_of(name: &str) -> Result<Option<Method>> {
-    match name {
-        "auto" => Ok(None),
-        "dopri5" => Ok(Some(Method::Dopri5)),
-        "dop853" => Ok(Some(Method::Dop853)),
-        _ => Err(Error::InvalidOption {
-            field: "method",
-            reason: format!("`{name}`: auto, dopri5 or dop853"),
-        }),
-    }
-}
 
 /// One point of the map on one branch: the summary of a swept point (no section).
 #[derive(Clone, Debug, PartialEq)]

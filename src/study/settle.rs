@@ -64,6 +64,28 @@ pub enum LyapunovMode {
     Never,
 }
 
+impl LyapunovMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            LyapunovMode::Auto => "auto",
+            LyapunovMode::Always => "always",
+            LyapunovMode::Never => "never",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "auto" => Ok(LyapunovMode::Auto),
+            "always" => Ok(LyapunovMode::Always),
+            "never" => Ok(LyapunovMode::Never),
+            _ => Err(Error::InvalidOption {
+                field: "lyapunov",
+                reason: format!("`{name}`: auto, always or never"),
+            }),
+        }
+    }
+}
+
 /// How the transient and the record end.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Settling {
@@ -72,6 +94,26 @@ pub enum Settling {
     Adaptive,
     /// Exactly `transient_max` then `record_max` periods (a reference run).
     Fixed,
+}
+
+impl Settling {
+    pub fn name(self) -> &'static str {
+        match self {
+            Settling::Adaptive => "adaptive",
+            Settling::Fixed => "fixed",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "adaptive" => Ok(Settling::Adaptive),
+            "fixed" => Ok(Settling::Fixed),
+            _ => Err(Error::InvalidOption {
+                field: "settling",
+                reason: format!("`{name}`: adaptive or fixed"),
+            }),
+        }
+    }
 }
 
 /// Settings of one bifurcation point.

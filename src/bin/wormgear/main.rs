@@ -87,11 +87,8 @@ impl Common {
     }
 
     fn method(&self) -> Option<Method> {
-        match self.method.as_str() {
-            "dopri5" => Some(Method::Dopri5),
-            "dop853" => Some(Method::Dop853),
-            _ => None,
-        }
+        // clap's value_parser admits only the names Method::choice reads.
+        Method::choice(&self.method).ok().flatten()
     }
 }
 
@@ -296,19 +293,12 @@ impl SettleArgs {
             rtol: c.rtol,
             atol: c.atol,
             method: c.method(),
-            settling: if self.settling == "fixed" {
-                Settling::Fixed
-            } else {
-                Settling::Adaptive
-            },
+            // clap's value_parsers admit only the names these read.
+            settling: Settling::from_name(&self.settling).unwrap_or_default(),
             transient: self.transient,
             transient_converging: self.transient_converging,
             record: self.record,
-            lyapunov: match self.lyapunov.as_str() {
-                "always" => LyapunovMode::Always,
-                "never" => LyapunovMode::Never,
-                _ => LyapunovMode::Auto,
-            },
+            lyapunov: LyapunovMode::from_name(&self.lyapunov).unwrap_or_default(),
         }
     }
 }
@@ -990,12 +980,12 @@ fn run_options(opts: &SweepOptions, s: &SweepSettings) -> Vec<(String, String)> 
     vec![
         opt("rtol", opts.point.sim.rtol),
         opt("atol", opts.point.sim.atol),
-        opt_str("method", s.method.map_or("auto", |m| m.name())),
-        opt_str("settling", wormgear::study::regime::settling_name(s.settling)),
+        opt_str("method", Method::choice_name(s.method)),
+        opt_str("settling", s.settling.name()),
         opt("transient", s.transient),
         opt("transient_converging", s.transient_converging),
         opt("record", s.record),
-        opt_str("lyapunov", wormgear::study::regime::lyapunov_name(s.lyapunov)),
+        opt_str("lyapunov", s.lyapunov.name()),
     ]
 }
 
@@ -1784,10 +1774,6 @@ fn finish_sweep(
     failure_list: Vec<String>,
 ) -> Result<RunEnd, CliError> {
     out_dir(&c.out)?;
-    let mut w = Written(Vec::new());
-    let (points_csv, summary_csv) = sweep_csvs(p, pts, Abscissa::Omega);
-    w.file(c.out.join("points.csv"), &points_csv)?;
-    w.file(c.out.join("summary.csv"), &summary_csv)?;
     let b = p.groups()?.b;
     let title = format!(
         "Bifurcation diagram, {}, omega in [{min}, {max}]",
@@ -1805,14 +1791,44 @@ fn finish_sweep(
         b,
         x_desc: plot::OMEGA_AXIS,
     };
-    w.plot(c.out.join("bifurcation.png"), |path| {
-        plot::bifurcation(path, pts, &diagram)
-    })?;
     let table = bifurcation_table(pts, b, (min, max), seed, p.mesh_damping_ratio);
+    let done = format!("{} omega points in {elapsed:.4} s", pts.len());
+    write_sweep(
+        c,
+        p,
+        pts,
+        Abscissa::Omega,
+        &diagram,
+        table,
+        (total, record, failure_list),
+        &done,
+    )
+}
+
+/// The files of a one-dimensional sweep from its points: points.csv, summary.csv, the
+/// diagram and bifurcations.txt, then the end of its run.toml; prints the table and `done`.
+#[allow(clippy::too_many_arguments)]
+fn write_sweep(
+    c: &Common,
+    p: &Params,
+    pts: &[SweepPoint],
+    x: Abscissa,
+    diagram: &plot::Diagram,
+    table: String,
+    (total, record, failure_list): (usize, &mut RunRecord, Vec<String>),
+    done: &str,
+) -> Result<RunEnd, CliError> {
+    let mut w = Written(Vec::new());
+    let (points_csv, summary_csv) = sweep_csvs(p, pts, x);
+    w.file(c.out.join("points.csv"), &points_csv)?;
+    w.file(c.out.join("summary.csv"), &summary_csv)?;
+    w.plot(c.out.join("bifurcation.png"), |path| {
+        plot::bifurcation(path, pts, diagram)
+    })?;
     w.file(c.out.join("bifurcations.txt"), &table)?;
     end_sweep(c, &mut w, record, failure_list, (pts.len(), total), "bifurcation")?;
     print!("{table}");
-    println!("{} omega points in {elapsed:.4} s", pts.len());
+    println!("{done}");
     Ok(sweep_exit(pts))
 }
 
@@ -1982,10 +1998,6 @@ fn finish_parameter_sweep(
         omega,
         range: (lo, hi),
     } = *sweep;
-    let mut w = Written(Vec::new());
-    let (points_csv, summary_csv) = sweep_csvs(p, view, Abscissa::Parameter { name, omega });
-    w.file(c.out.join("points.csv"), &points_csv)?;
-    w.file(c.out.join("summary.csv"), &summary_csv)?;
     let b = p.groups()?.b;
     let title = format!(
         "Bifurcation diagram over {name} [{unit}], omega = {omega:.4}, {}",
@@ -2004,15 +2016,10 @@ fn finish_parameter_sweep(
         b: b_line,
         x_desc: &x_desc,
     };
-    w.plot(c.out.join("bifurcation.png"), |path| {
-        plot::bifurcation(path, view, &diagram)
-    })?;
     let table = bifurcation_table_along(view, b, (lo, hi), false, p.mesh_damping_ratio, name);
-    w.file(c.out.join("bifurcations.txt"), &table)?;
-    end_sweep(c, &mut w, record, failure_list, (view.len(), total), "bifurcation")?;
-    print!("{table}");
-    println!("{} {name} points in {elapsed:.4} s", view.len());
-    Ok(sweep_exit(view))
+    let done = format!("{} {name} points in {elapsed:.4} s", view.len());
+    let x = Abscissa::Parameter { name, omega };
+    write_sweep(c, p, view, x, &diagram, table, (total, record, failure_list), &done)
 }
 
 fn damping_study(

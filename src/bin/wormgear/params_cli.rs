@@ -86,19 +86,9 @@ pub fn apply_sets(p: &mut Params, sets: &[String]) -> Result<Vec<String>, CliErr
     Ok(names)
 }
 
-/// The presets shipped with the binary: (name, TOML text).
-use wormgear::params::PRESETS;
-
 /// The TOML text of a preset.
 pub fn preset(name: &str) -> Result<&'static str, CliError> {
-    PRESETS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t)
-        .ok_or_else(|| {
-            let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
-            usage(format!("unknown preset `{name}`; presets: {}", names.join(", ")))
-        })
+    wormgear::params::preset_text(name).map_err(|e| usage(plain(&e)))
 }
 
 /// Parses `MIN:MAX:POINTS` (the option's name `flag` for messages; `positive`: MIN > 0 is
