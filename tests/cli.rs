@@ -606,32 +606,42 @@ fn operating_points_and_sweeps_can_be_given_in_rpm_or_hz() {
     );
 }
 
-/// A readiness test for [`interrupt`]: true `ms` after the run's `dir/run.toml` appeared
-/// (the run has started its work).
-fn started_then(dir: &Path, ms: u128) -> impl Fn() -> bool + '_ {
-    let started = std::cell::Cell::new(None);
-    move || match started.get() {
-        None => {
-            if dir.join("run.toml").exists() {
-                started.set(Some(std::time::Instant::now()));
-            }
-            false
-        }
-        Some(t) => t.elapsed().as_millis() > ms,
+/// Complete lines (ending in a newline) of a file that a running command appends to; 0
+/// while it does not exist.
+fn complete_lines(path: &Path) -> usize {
+    std::fs::read(path).map_or(0, |b| b.iter().filter(|c| **c == b'\n').count())
+}
+
+/// A readiness test for [`interrupt`]: `n` finished points streamed to `summary` (a sweep's
+/// summary.csv, whose first line is the header).
+fn points_done(summary: PathBuf, n: usize) -> impl Fn() -> bool {
+    move || complete_lines(&summary) > n
+}
+
+/// A readiness test for [`interrupt`]: `n` finished columns in a map's column log
+/// (resume.toml, one `cINDEX = "..."` line per column).
+fn columns_done(dir: &Path, n: usize) -> impl Fn() -> bool + '_ {
+    move || {
+        std::fs::read_to_string(dir.join("resume.toml"))
+            .is_ok_and(|t| t.lines().filter(|l| l.starts_with('c') && l.ends_with('"')).count() >= n)
     }
 }
 
-/// Starts `wormgear args`, waits until `ready` holds (or 60 s), then sends it SIGINT with
-/// kill(1) (a real signal to a real child) and waits for it.
+/// Starts `wormgear args`, waits until `ready` holds (observable progress: it checks every
+/// 20 ms for as long as the machine takes), then sends it SIGINT with kill(1) (a real signal
+/// to a real child) and waits for it. A child that ends before it is ready fails the test.
 fn interrupt(args: &[&str], ready: impl Fn() -> bool) -> Output {
-    let child = Command::new(env!("CARGO_BIN_EXE_wormgear"))
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wormgear"))
         .args(args)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("runs");
-    let t0 = std::time::Instant::now();
-    while !ready() && t0.elapsed().as_secs() < 60 {
+    while !ready() {
+        if child.try_wait().expect("waits").is_some() {
+            let o = child.wait_with_output().unwrap();
+            panic!("{args:?} ended before it could be interrupted: {}", stderr(&o));
+        }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     let status = Command::new("kill")
@@ -639,31 +649,23 @@ fn interrupt(args: &[&str], ready: impl Fn() -> bool) -> Output {
         .status()
         .unwrap();
     assert!(status.success(), "kill -INT failed");
-    child.wait_with_output().unwrap()
+    let o = child.wait_with_output().unwrap();
+    assert_ne!(
+        o.status.code(),
+        Some(0),
+        "{args:?} finished before the interrupt arrived: give it more work"
+    );
+    o
 }
 
 #[test]
 fn sigint_mid_sweep_keeps_the_complete_points_and_marks_the_run_interrupted() {
     let dir = tmp("sigint");
     let out = dir.to_str().unwrap();
-    // Long enough that it is still running when interrupted (2 x 400 points of 2000
-    // periods each); interrupted a second after it started, when some points are done.
+    // Interrupted once a few points are done, with many more to go.
     let o = interrupt(
-        &[
-            "bifurcation",
-            "--omega",
-            "0.3:2.4:400",
-            "--both-directions",
-            "--settling",
-            "fixed",
-            "--transient",
-            "1600",
-            "--record",
-            "400",
-            "--out",
-            out,
-        ],
-        started_then(dir.as_path(), 1000),
+        &[LONG_SWEEP, &["--out", out]].concat(),
+        points_done(dir.join("summary.csv"), 4),
     );
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(stderr(&o).contains("interrupted: the complete part"), "{}", stderr(&o));
@@ -672,7 +674,7 @@ fn sigint_mid_sweep_keeps_the_complete_points_and_marks_the_run_interrupted() {
     let (h, rows) = csv(&dir.join("summary.csv"));
     assert_eq!(h, SUMMARY_HEADER);
     assert!(
-        !rows.is_empty() && rows.len() < 800,
+        (4..2 * LONG_SWEEP_POINTS).contains(&rows.len()),
         "the sweep was stopped part-way ({} rows)",
         rows.len()
     );
@@ -1020,17 +1022,27 @@ fn simulate_and_sweeps_show_progress_on_a_terminal_only() {
     );
 }
 
+/// What an interrupted run is interrupted after: this many finished points streamed to the
+/// summary.csv at this path in its directory, or this many finished map columns.
+#[derive(Clone, Copy)]
+enum After {
+    Points(&'static str, usize),
+    Columns(usize),
+}
+
 /// Runs `args` to the end in one directory, and in another interrupted by a real SIGINT
-/// `after_ms` after it started and then resumed with `resume`; returns both directories.
-fn run_interrupted_and_resumed(name: &str, args: &[&str], resume: &str, after_ms: u128) -> (PathBuf, PathBuf) {
+/// once it has finished what `after` says, then resumed with `resume`; returns both
+/// directories.
+fn run_interrupted_and_resumed(name: &str, args: &[&str], resume: &str, after: After) -> (PathBuf, PathBuf) {
     let whole = tmp(&format!("{name}-whole"));
     let o = wormgear(&[args, &["--out", whole.to_str().unwrap()]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     let part = tmp(&format!("{name}-part"));
-    let o = interrupt(
-        &[args, &["--out", part.to_str().unwrap()]].concat(),
-        started_then(&part, after_ms),
-    );
+    let args = [args, &["--out", part.to_str().unwrap()]].concat();
+    let o = match after {
+        After::Points(file, n) => interrupt(&args, points_done(part.join(file), n)),
+        After::Columns(n) => interrupt(&args, columns_done(&part, n)),
+    };
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("--resume"),
@@ -1053,18 +1065,22 @@ fn assert_same_files(whole: &Path, part: &Path, files: &[&str]) {
     }
 }
 
-/// A two-way sweep that runs for seconds: long enough to be interrupted part-way.
+/// The points of each branch of [`LONG_SWEEP`].
+const LONG_SWEEP_POINTS: usize = 120;
+
+/// A two-way sweep of a few seconds: many points of a fixed length, so that an interrupt
+/// after the first few lands part-way on any machine.
 const LONG_SWEEP: &[&str] = &[
     "bifurcation",
     "--omega",
-    "0.3:2.4:240",
+    "0.3:2.4:120",
     "--both-directions",
     "--settling",
     "fixed",
     "--transient",
-    "900",
+    "300",
     "--record",
-    "200",
+    "100",
 ];
 
 const SWEEP_FILES: &[&str] = &[
@@ -1077,7 +1093,8 @@ const SWEEP_FILES: &[&str] = &[
 
 #[test]
 fn resume_continues_an_interrupted_sweep_to_the_files_of_an_uninterrupted_run() {
-    let (whole, part) = run_interrupted_and_resumed("resume", LONG_SWEEP, "bifurcation", 700);
+    let (whole, part) =
+        run_interrupted_and_resumed("resume", LONG_SWEEP, "bifurcation", After::Points("summary.csv", 3));
     assert_same_files(&whole, &part, SWEEP_FILES);
     let run = run_toml(&part);
     assert_eq!(run["run"]["status"].as_str(), Some("complete"));
@@ -1100,18 +1117,18 @@ fn an_interrupted_parameter_sweep_resumes_to_the_uninterrupted_files() {
     let args = [
         "bifurcation",
         "--sweep",
-        "mesh_stiffness_fluctuation=0:0.5:200",
+        "mesh_stiffness_fluctuation=0:0.5:120",
         "--omega",
         "1.3",
         "--both-directions",
         "--settling",
         "fixed",
         "--transient",
-        "900",
+        "300",
         "--record",
-        "200",
+        "100",
     ];
-    let (whole, part) = run_interrupted_and_resumed("presume", &args, "bifurcation", 700);
+    let (whole, part) = run_interrupted_and_resumed("presume", &args, "bifurcation", After::Points("summary.csv", 3));
     assert_same_files(&whole, &part, SWEEP_FILES);
 }
 
@@ -1124,15 +1141,20 @@ fn an_interrupted_damping_study_resumes_to_the_uninterrupted_files() {
         "--omega",
         "0.5:1.6",
         "--points",
-        "120",
+        "60",
         "--settling",
         "fixed",
         "--transient",
-        "900",
+        "300",
         "--record",
-        "200",
+        "100",
     ];
-    let (whole, part) = run_interrupted_and_resumed("dresume", &args, "damping-study", 700);
+    let (whole, part) = run_interrupted_and_resumed(
+        "dresume",
+        &args,
+        "damping-study",
+        After::Points("xi_0.5/summary.csv", 3),
+    );
     assert_same_files(
         &whole,
         &part,
@@ -1256,53 +1278,62 @@ fn a_map_with_diverging_points_reports_them_and_exits_with_3() {
     assert_eq!(run["run"]["failed_points"].as_array().map(Vec::len), Some(failed.len()));
 }
 
-/// 60 columns of 20 omegas: some seconds of work, long enough to be interrupted part-way.
+/// The columns of [`LONG_MAP`], and the omegas of each.
+const LONG_MAP_COLUMNS: usize = 24;
+const LONG_MAP_OMEGAS: usize = 10;
+
+/// A map of a few seconds: many short columns, so that an interrupt after the first lands
+/// part-way on any machine.
 const LONG_MAP: &[&str] = &[
     "map",
     "--preset",
     "seed",
     "--omega",
-    "1.0:1.8:20",
+    "1.0:1.8:10",
     "--param",
-    "mesh_damping_ratio=0.03:0.12:60",
+    "mesh_damping_ratio=0.03:0.12:24",
     "--settling",
     "fixed",
     "--transient",
-    "300",
+    "150",
     "--record",
-    "200",
+    "50",
 ];
 
 #[test]
 fn sigint_mid_map_keeps_the_complete_columns_and_marks_the_map_partial() {
     let dir = tmp("map-sigint");
     let out = dir.to_str().unwrap();
-    // Interrupted a second in.
-    let o = interrupt(&[LONG_MAP, &["--out", out]].concat(), started_then(dir.as_path(), 1000));
+    // Interrupted once a column is done.
+    let o = interrupt(&[LONG_MAP, &["--out", out]].concat(), columns_done(dir.as_path(), 1));
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(stderr(&o).contains("interrupted: the complete part"), "{}", stderr(&o));
     assert_eq!(run_toml(&dir)["run"]["status"].as_str(), Some("interrupted"));
     let map: toml::Table = std::fs::read_to_string(dir.join("map.toml")).unwrap().parse().unwrap();
     assert_eq!(map["run"]["complete"].as_bool(), Some(false));
     let done = map["run"]["columns_done"].as_integer().unwrap() as usize;
-    assert!(done < 60, "the map was stopped part-way ({done} columns)");
+    assert!(
+        (1..LONG_MAP_COLUMNS).contains(&done),
+        "the map was stopped part-way ({done} columns)"
+    );
     // Only whole columns are written: both branches over the whole omega grid.
     let (_, rows) = csv(&dir.join("map.csv"));
-    assert_eq!(rows.len(), done * 2 * 20);
-    for column in rows.chunks(40) {
+    let n = LONG_MAP_OMEGAS;
+    assert_eq!(rows.len(), done * 2 * n);
+    for column in rows.chunks(2 * n) {
         assert!(column.iter().all(|r| r[1] == column[0][1]));
-        assert!(column[..20].iter().all(|r| r[2] == "up") && column[20..].iter().all(|r| r[2] == "down"));
+        assert!(column[..n].iter().all(|r| r[2] == "up") && column[n..].iter().all(|r| r[2] == "down"));
     }
 }
 
 #[test]
 fn resume_continues_an_interrupted_map_to_the_files_of_an_uninterrupted_run() {
-    let (whole, part) = run_interrupted_and_resumed("mresume", LONG_MAP, "map", 1000);
+    let (whole, part) = run_interrupted_and_resumed("mresume", LONG_MAP, "map", After::Columns(1));
     assert_same_files(&whole, &part, &["map.csv", "map.png", "map.svg"]);
     // It resumed: the finished columns were taken over, not run again.
     let resumed = run_toml(&part)["run"]["resumed_from"].as_str().unwrap().to_string();
     let k: usize = resumed.split_whitespace().next().unwrap().parse().unwrap();
-    assert!(k > 0 && k < 60, "{resumed}");
+    assert!(k > 0 && k < LONG_MAP_COLUMNS, "{resumed}");
     assert!(!part.join("resume.toml").exists(), "a complete map keeps no column log");
     assert_eq!(run_toml(&part)["run"]["status"].as_str(), Some("complete"));
     // A complete map is not resumed again, and a resume takes no new settings.

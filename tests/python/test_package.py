@@ -264,29 +264,33 @@ def test_bifurcation_returns_dataframes_with_pandas_and_keeps_failed_points():
 
 
 def test_the_gil_is_released_so_threads_run_in_parallel():
+    """While one thread is inside a simulation, another runs Python code: a fixed amount of
+    it, small next to the simulation on any machine (both are CPU work of the same machine),
+    finishes while the simulation is still running. With the GIL held for the call, the
+    Python work could only start after the call returned."""
     p = wormgear.Params.preset("seed")
     args = dict(omega=1.45, periods=40_000, transient=10, samples=1, events=False)
-    t0 = time.perf_counter()
     reference = wormgear.simulate(p, **args).xn
-    single = time.perf_counter() - t0
-    assert single > 0.2, "the reference run is too short to tell"
-    results = {}
+    results, entered, done = {}, [threading.Event(), threading.Event()], [threading.Event(), threading.Event()]
 
     def work(k):
+        entered[k].set()
         results[k] = wormgear.simulate(p, **args).xn
+        done[k].set()
 
     threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
-    ticks = [time.perf_counter()]
     for t in threads:
         t.start()
-    # Python keeps running here while both integrations run: with the GIL held by either,
-    # this loop would stop for the whole call.
-    while any(t.is_alive() for t in threads):
-        ticks.append(time.perf_counter())
+    for e in entered:
+        e.wait()
+    # Some 1e5 bytecodes (milliseconds) against some 40 000 forcing periods (a second here).
+    total = 0
+    for i in range(100_000):
+        total += i & 7
+    still_running = not any(d.is_set() for d in done)
     for t in threads:
         t.join()
-    gaps = np.diff(ticks)
-    assert len(ticks) > 1000 and gaps.max() < 0.25 * single, (len(ticks), gaps.max(), single)
+    assert still_running, "the Python work did not run while the simulations ran: the GIL is held"
     assert same_bits(results[0], reference) and same_bits(results[1], reference)
 
 
@@ -419,39 +423,68 @@ def sigint_raises():
 
 
 def test_ctrl_c_stops_a_call_between_points_and_a_map_keeps_its_finished_columns(tmp_path, sigint_raises):
+    """Ctrl-C (interrupt_main: the SIGINT handler's flag) arrives once a call is inside the
+    native code, observed, not guessed: from a progress callback after the k-th point or
+    column, or, for a call without callbacks, from a thread that can only run once the
+    call has released the GIL (the switch interval is made too long for anything else)."""
     import _thread
+    import sys
 
     p = wormgear.Params.preset("seed")
     grid = wormgear.grid(0.5, 2.5, 400)
 
-    def interrupted_after(seconds, call):
-        timer = threading.Timer(seconds, _thread.interrupt_main)
-        t0 = time.perf_counter()
-        timer.start()
+    def interrupted(call):
         try:
             call()
         except KeyboardInterrupt as e:
-            return time.perf_counter() - t0, e
-        finally:
-            timer.cancel()
+            return e
         raise AssertionError("the call was not interrupted")
 
-    t0 = time.perf_counter()
-    wormgear.bifurcation(p, grid)
-    full = time.perf_counter() - t0
-    assert full > 1.0, full
-    # A sweep with no progress callback (points every few ms) still sees Ctrl-C.
-    took, e = interrupted_after(0.2, lambda: wormgear.bifurcation(p, grid))
-    assert type(e) is KeyboardInterrupt and took < 0.6 * full, (took, full)
-    took, e = interrupted_after(0.2, lambda: wormgear.simulate(p, omega=1.45, periods=200_000, samples=1, events=False))
+    # A sweep stops between points: interrupted at its 5th point, it does not run the
+    # other 795 (the native code checks for Ctrl-C at least every 100 ms; these points
+    # take far longer than that together on any machine).
+    calls = []
+
+    def progress(done, total):
+        calls.append(done)
+        if done == 5:
+            _thread.interrupt_main()
+
+    e = interrupted(lambda: wormgear.bifurcation(p, grid, progress=progress, settling="fixed", transient=300, record=100))
     assert type(e) is KeyboardInterrupt
-    # A map keeps what finished, and writes it.
-    args = (p, "mesh_damping_ratio", wormgear.grid(0.03, 0.12, 60), wormgear.grid(1.0, 1.8, 20))
-    _, e = interrupted_after(
-        1.0, lambda: wormgear.regime_map(*args, threads=1, out=tmp_path, settling="fixed", transient=300, record=200)
+    assert 5 <= len(calls) < 2 * len(grid), len(calls)
+
+    def from_inside(call):
+        """Runs `call` with a thread that interrupts it once it has released the GIL."""
+        previous = sys.getswitchinterval()
+        sys.setswitchinterval(1000.0)
+        try:
+            helper = threading.Thread(target=lambda: (time.sleep(0), _thread.interrupt_main()))
+            helper.start()
+            e = interrupted(call)
+            helper.join()
+            return e
+        finally:
+            sys.setswitchinterval(previous)
+
+    # Calls without callbacks see it too: a sweep, and a simulation between blocks.
+    assert type(from_inside(lambda: wormgear.bifurcation(p, grid))) is KeyboardInterrupt
+    e = from_inside(lambda: wormgear.simulate(p, omega=1.45, periods=200_000, samples=1, events=False))
+    assert type(e) is KeyboardInterrupt
+    # A map keeps what finished, and writes it: interrupted once its first column is done.
+    n = 24
+    args = (p, "mesh_damping_ratio", wormgear.grid(0.03, 0.12, n), wormgear.grid(1.0, 1.8, 10))
+
+    def first_column(index, column):
+        _thread.interrupt_main()
+
+    e = interrupted(
+        lambda: wormgear.regime_map(
+            *args, threads=1, out=tmp_path, on_column=first_column, settling="fixed", transient=150, record=50
+        )
     )
     assert isinstance(e, wormgear.MapInterrupted)
     partial = e.partial
-    assert not partial.complete and 0 < len(partial.columns) < 60
-    assert len(partial.table) == len(partial.columns) * 2 * 20
+    assert not partial.complete and 0 < len(partial.columns) < n
+    assert len(partial.table) == len(partial.columns) * 2 * 10
     assert (tmp_path / "map.csv").read_text() == partial.csv()

@@ -774,12 +774,15 @@ fn sweep_options(c: &Common, settle: &SettleArgs, chunks: usize) -> Result<Sweep
 /// says the files are partial); the complete files are rewritten sorted at the end.
 struct Streamed {
     params: Params,
+    /// A parameter sweep's parameter and fixed ω (None: an ω sweep).
+    along: Option<(String, f64)>,
     files: std::sync::Mutex<Option<(std::fs::File, std::fs::File)>>,
 }
 
 impl Streamed {
     /// Starts both files with their headers, or (`append`) continues existing ones.
-    fn open(out: &Path, params: &Params, append: bool) -> Result<Streamed, CliError> {
+    fn open(out: &Path, params: &Params, x: Abscissa, append: bool) -> Result<Streamed, CliError> {
+        out_dir(out)?;
         let open = |name: &str| -> Result<std::fs::File, CliError> {
             let path = out.join(name);
             std::fs::OpenOptions::new()
@@ -793,21 +796,32 @@ impl Streamed {
         let (mut pts, mut sum) = (open("points.csv")?, open("summary.csv")?);
         if !append {
             use std::io::Write;
-            let (ph, sh) = sweep_csvs(params, &[], Abscissa::Omega);
+            let (ph, sh) = sweep_csvs(params, &[], x);
             pts.write_all(ph.as_bytes())
                 .map_err(io("write", &out.join("points.csv")))?;
             sum.write_all(sh.as_bytes())
                 .map_err(io("write", &out.join("summary.csv")))?;
         }
+        let along = match x {
+            Abscissa::Omega => None,
+            Abscissa::Parameter { name, omega } => Some((name.to_string(), omega)),
+        };
         Ok(Streamed {
             params: params.clone(),
+            along,
             files: std::sync::Mutex::new(Some((pts, sum))),
         })
     }
 
+    /// Appends a point: an ω sweep's as it is, a parameter sweep's with the parameter's
+    /// value in the place of ω (as [`along_values`] lays it out).
     fn push(&self, pt: &SweepPoint) {
         use std::io::Write;
-        let (p, s) = sweep_csvs(&self.params, std::slice::from_ref(pt), Abscissa::Omega);
+        let x = match &self.along {
+            None => Abscissa::Omega,
+            Some((name, omega)) => Abscissa::Parameter { name, omega: *omega },
+        };
+        let (p, s) = sweep_csvs(&self.params, std::slice::from_ref(pt), x);
         let body = |t: &str| t.split_once('\n').map(|(_, rest)| rest.to_string()).unwrap_or_default();
         let mut guard = self.files.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((pf, sf)) = guard.as_mut()
@@ -815,6 +829,23 @@ impl Streamed {
         {
             eprintln!("warning: cannot stream the finished points (the files are written at the end)");
             *guard = None;
+        }
+    }
+
+    /// A parameter sweep's callback for one continuation along `values` (in its order):
+    /// streams each finished point with its value as the abscissa.
+    fn along<'a>(
+        &'a self,
+        values: &'a [f64],
+        then: impl Fn(&SweepPoint) + Sync + 'a,
+    ) -> impl Fn(&SweepPoint) + Sync + 'a {
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        move |pt: &SweepPoint| {
+            then(pt);
+            let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if let Some(v) = values.get(i) {
+                self.push(&along_values(std::slice::from_ref(pt), &[*v])[0]);
+            }
         }
     }
 }
@@ -1180,7 +1211,7 @@ fn bifurcation_cmd(
     };
     let pb = progress((points * branches.len()) as u64, "omega points");
     let started = Instant::now();
-    let stream = Streamed::open(&c.out, &p, false)?;
+    let stream = Streamed::open(&c.out, &p, Abscissa::Omega, false)?;
     let count = counting(&pb);
     let on_point = |pt: &SweepPoint| {
         count(pt);
@@ -1607,18 +1638,21 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
     eprintln!("resuming: {finished} points done, {remaining} to go");
     let pb = progress(remaining as u64, "points");
     let started = Instant::now();
-    // The new points of an omega sweep stream after the complete ones already in the files.
-    let stream = match kind {
-        Kind::Omega => Some(Streamed::open(dir, &p, true)?),
-        _ => None,
-    };
+    // The new points stream after the complete ones already in each group's files.
+    let streams = groups
+        .iter()
+        .map(|(prefix, params)| {
+            let x = match &kind {
+                Kind::Parameter(spec, omega, _) => Abscissa::Parameter {
+                    name: spec.name,
+                    omega: *omega,
+                },
+                _ => Abscissa::Omega,
+            };
+            Streamed::open(&dir.join(prefix), params, x, true)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let count = counting(&pb);
-    let on_point = |pt: &SweepPoint| {
-        count(pt);
-        if let Some(s) = &stream {
-            s.push(pt);
-        }
-    };
     // Each lane's new points: as the files have them (the abscissa in the place of ω for a
     // parameter sweep) and as computed.
     type Ran = (Vec<SweepPoint>, Vec<SweepPoint>);
@@ -1626,6 +1660,7 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
         .par_iter()
         .map(|lane| {
             let xs = &lane.order[lane.done..];
+            let stream = &streams[lane.group];
             match &kind {
                 Kind::Parameter(spec, omega, _) => {
                     let real = bifurcation::parameter_continuation_resumed(
@@ -1635,13 +1670,17 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
                         lane.branch,
                         xs,
                         &opts.point,
-                        &on_point,
+                        &stream.along(xs, &count),
                         &STOP,
                         lane.state,
                     )?;
                     Ok((along_values(&real, xs), real))
                 }
                 _ => {
+                    let on_point = |pt: &SweepPoint| {
+                        count(pt);
+                        stream.push(pt);
+                    };
                     let pts = bifurcation::continuation_resumed(
                         &lane.params,
                         lane.branch,
@@ -1656,7 +1695,7 @@ fn resume_cmd(dir: &Path) -> Result<RunEnd, CliError> {
             }
         })
         .collect();
-    drop(stream);
+    drop(streams);
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let mut failure_list = old_failures;
@@ -1893,6 +1932,7 @@ fn parameter_sweep_cmd(
     };
     let pb = progress((points * branches.len()) as u64, &format!("{name} points"));
     let started = Instant::now();
+    let stream = Streamed::open(&c.out, &p, Abscissa::Parameter { name, omega }, false)?;
     let runs: Vec<wormgear::Result<Vec<(f64, SweepPoint)>>> = branches
         .par_iter()
         .map(|&branch| {
@@ -1907,12 +1947,13 @@ fn parameter_sweep_cmd(
                 branch,
                 &vals,
                 &opts.point,
-                &counting(&pb),
+                &stream.along(&vals, counting(&pb)),
                 &STOP,
             )?;
             Ok(vals.into_iter().zip(pts).collect())
         })
         .collect();
+    drop(stream);
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let mut pairs: Vec<(f64, SweepPoint)> = Vec::new();
@@ -2075,14 +2116,27 @@ fn damping_study(
         }
     }
     opts.point.validate()?;
+    // Each damping value's files stream its finished points as they come.
+    let streams = study
+        .iter()
+        .zip(sequences.iter().step_by(2))
+        .map(|(xi, (_, p, _, _))| Streamed::open(&c.out.join(format!("xi_{xi}")), p, Abscissa::Omega, false))
+        .collect::<Result<Vec<_>, _>>()?;
+    let count = counting(&pb);
     let runs: Vec<Vec<SweepPoint>> = sequences
         .par_iter()
-        .map(|(_, p, branch, omegas)| {
-            let mut pts = bifurcation::continuation_until(p, *branch, omegas, &opts.point, &counting(&pb), &STOP);
+        .enumerate()
+        .map(|(i, (_, p, branch, omegas))| {
+            let on_point = |pt: &SweepPoint| {
+                count(pt);
+                streams[i / 2].push(pt);
+            };
+            let mut pts = bifurcation::continuation_until(p, *branch, omegas, &opts.point, &on_point, &STOP);
             pts.sort_by(|a, b| a.omega().total_cmp(&b.omega()));
             pts
         })
         .collect();
+    drop(streams);
     pb.finish_and_clear();
     if interrupted() {
         let lanes: Vec<(String, usize, Option<wormgear::State>)> = sequences
