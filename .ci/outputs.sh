@@ -9,8 +9,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=$(realpath -m "${1:?usage: .ci/outputs.sh DIR}")
 rm -rf "$out" && mkdir -p "$out"
-cargo build --release -q --bin wormgear 2>/dev/null || cargo build --release -q -p wormgear-cli
+# (-p wormgear-cli since the workspace split; the root package's binary before it)
+cargo build --release -q -p wormgear-cli 2>/dev/null || cargo build --release -q --bin wormgear
 cargo run --release -q -p fmu-pack -- --drivetrain --run --results "$out/fmu" >/dev/null
+rm -rf "$out/fmu/binary"   # the unpacked library itself differs with every code change
 wg=target/release/wormgear
 run() { "$wg" "$@" >/dev/null 2>&1 || [ $? -eq 3 ]; }
 run simulate --omega 1.2 --transient 50 --periods 20 --out "$out/simulate"

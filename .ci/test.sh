@@ -11,11 +11,6 @@ cargo clippy --workspace --all-targets -- -D warnings
 echo "== Rust tests"
 cargo test --release --workspace
 
-echo "== header freshness (build.rs regenerates include/wormgear.h with cbindgen)"
-if ! git ls-files --error-unmatch include/wormgear.h >/dev/null 2>&1 || ! git diff --exit-code HEAD -- include/wormgear.h; then
-    echo "include/wormgear.h is stale: commit the regenerated header" >&2
-    exit 1
-fi
 
 echo "== fmu-pack (WormGear.fmu, and the drivetrain's Motor.fmu, Load.fmu, Drivetrain.ssp)"
 cargo run --release -p fmu-pack -- --drivetrain

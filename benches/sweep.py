@@ -109,7 +109,9 @@ def build_baseline(rev):
         subprocess.run(["git", "worktree", "add", "--detach", "--force", str(src), rev], cwd=ROOT, check=True,
                        capture_output=True)
     subprocess.run(["git", "checkout", "--detach", "--quiet", rev], cwd=src, check=True)
-    subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "wormgear", "--target-dir",
+    # Before the workspace split the CLI was the root package's binary; after it, wormgear-cli's.
+    package = ["-p", "wormgear-cli"] if (src / "cli" / "Cargo.toml").exists() else []
+    subprocess.run(["cargo", "build", "--release", "--quiet", *package, "--bin", "wormgear", "--target-dir",
                     str(src.parent / "target")], cwd=src, check=True)
     return src.parent / "target" / "release" / "wormgear"
 
@@ -150,7 +152,7 @@ def main():
 
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
     print(f"machine: {os.cpu_count()} cores ({cpu}), {platform.system()} {platform.release()}; {date.today()}")
-    subprocess.run(["cargo", "build", "--release", "--quiet", "--bin", "wormgear"], cwd=ROOT, check=True)
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "wormgear-cli"], cwd=ROOT, check=True)
     exe = ROOT / "target" / "release" / "wormgear"
     base = build_baseline(args.baseline)
     out = ROOT / "target" / "bench-sweep"

@@ -148,7 +148,7 @@ def agreement(adaptive, fixed):
 
 
 def main():
-    sh("cargo", "build", "--release", "--quiet", "--bin", "wormgear", "--example", "sensitivity")
+    sh("cargo", "build", "--release", "--quiet", "-p", "wormgear-cli", "-p", "wormgear-study", "--example", "sensitivity")
     OUT.mkdir(parents=True, exist_ok=True)
     IMG.mkdir(parents=True, exist_ok=True)
     print("sweeps ...", flush=True)

@@ -10,9 +10,9 @@
 use crate::analysis::Motion;
 use crate::error::Error;
 use crate::params::{Excitation, Formulation, Params};
+use crate::settle::{PointOptions, Status, run_point};
 use crate::sim::SimOptions;
 use crate::stepper::Stepper;
-use crate::study::settle::{PointOptions, Status, run_point};
 use fmi2::ffi_toolkit::{catch, inject_fault};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};

@@ -5,21 +5,24 @@
 //! transmission error (docs/model.md), integrated by adaptive Runge–Kutta pairs with dense
 //! output and event location at every kink, and shipped as an FMI 2.0 Co-Simulation FMU.
 //!
-//! Every arrow points down this list:
+//! This crate is what the FMU and the C library are made of, and no more: its dependencies
+//! are the ones they need. The studies (sweeps, maps, figures, saved files) are the
+//! `wormgear-study` crate, the `wormgear` command the `wormgear-cli` crate.
+//!
+//! Every module uses only modules above it in this list:
 //! - [`error`], [`codec`]: the typed error; the bytes of saved states (each layer below writes
 //!   and checks its own part).
+//! - [`trig`]: the mesh phase's sine and cosine.
 //! - [`ode`]: the integrators (Dormand–Prince 5(4), DOP853, step control, dense output,
 //!   event location), generic over the right-hand side; nothing of the gear.
 //! - [`params`]: the SI parameter table, validation, the dimensionless groups and their
-//!   ranges; [`model`]: the right-hand side of both formulations, outputs, energy;
-//!   [`trig`]: the mesh phase's sine and cosine.
+//!   ranges; [`model`]: the right-hand side of both formulations, outputs, energy.
 //! - [`sim`]: the simulation API in dimensionless time (advance, sample, events, snapshots).
-//! - [`study`]: sections, period and chaos classification, adaptive settling, bifurcation
-//!   sweeps (re-exported as [`analysis`] and [`bifurcation`]).
-//! - [`stepper`]: the simulation in SI time, what the C interfaces drive; [`outputs`]: every
-//!   output declared once (the record, and the FMU's rows).
-//! - [`plot`]: the figures (PNG and SVG from one drawing function), shared by the CLI and
-//!   the Python package.
+//! - [`analysis`]: sections, period and chaos classification; [`settle`]: one point of a
+//!   bifurcation diagram run until its answer is known (the C API's `wg_bifurcation_point`,
+//!   so it lives here rather than in the study crate, which re-exports both).
+//! - [`outputs`]: every output declared once (the record, and the FMU's rows);
+//!   [`stepper`]: the simulation in SI time, what the C interfaces drive.
 //! - [`fmi`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
 //!   `fmi2` crate (state machine, states, the `fmi2*` exports, the FFI toolkit);
 //!   [`capi`]: the native `wg_*` API on the same toolkit. `unsafe` is allowed only in `capi`
@@ -28,6 +31,7 @@
 #![deny(unsafe_code)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 
+pub mod analysis;
 pub mod capi;
 pub mod codec;
 pub mod error;
@@ -36,10 +40,9 @@ pub mod model;
 pub mod ode;
 pub mod outputs;
 pub mod params;
-pub mod plot;
+pub mod settle;
 pub mod sim;
 pub mod stepper;
-pub mod study;
 pub mod trig;
 
 /// The library's version (every output says which produced it).
@@ -49,7 +52,6 @@ pub use error::{Error, Result};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};
 pub use params::{Formulation, Groups, PARAMETERS, Params};
 pub use sim::{ContactEvent, ImpactCount, SimOptions, Simulation};
-pub use study::{analysis, bifurcation};
 
 /// The README's Rust example runs as a doctest, so that it cannot go stale.
 #[cfg(doctest)]

@@ -336,39 +336,8 @@ impl Params {
         self.set(name, v)
     }
 
-    /// Applies TOML text of `name = value` pairs (a run's `[run]` table is skipped); returns
-    /// the names it set. Nothing is changed unless every pair is valid.
-    pub fn apply_toml(&mut self, text: &str) -> Result<Vec<String>> {
-        let table: toml::Table = text
-            .parse()
-            .map_err(|e| Error::InvalidArgument(format!("invalid TOML: {e}")))?;
-        let mut p = self.clone();
-        let mut names = Vec::new();
-        for (k, v) in &table {
-            // A run record's provenance (run.toml's [run] table) is not a parameter.
-            if (k == "run" || k == "map") && v.is_table() {
-                continue;
-            }
-            let value = match v {
-                toml::Value::Float(f) => format!("{f:?}"),
-                toml::Value::Integer(i) => i.to_string(),
-                toml::Value::String(s) => s.clone(),
-                other => {
-                    return Err(Error::InvalidArgument(format!(
-                        "`{k}` has a {} value; numbers expected",
-                        other.type_str()
-                    )));
-                }
-            };
-            p.set_by_name(k, &value)?;
-            names.push(k.clone());
-        }
-        *self = p;
-        Ok(names)
-    }
-
-    /// Every parameter as `name = value` TOML that [`Params::apply_toml`] (and the CLI's
-    /// `--params`) loads back to the same bits, with a comment line per parameter (unit and
+    /// Every parameter as `name = value` TOML that `wormgear_study::params_file` (and the
+    /// CLI's `--params`) loads back to the same bits, with a comment line per parameter (unit and
     /// description).
     pub fn to_toml(&self) -> String {
         let mut s = String::new();
@@ -771,29 +740,6 @@ pub fn markdown_table() -> String {
         ));
     }
     s
-}
-
-/// The shipped parameter sets, by name: `seed` is presets/seed.toml, the calibrated set that
-/// reproduces the seed's bifurcation sequence.
-pub const PRESETS: &[(&str, &str)] = &[("seed", include_str!("../presets/seed.toml"))];
-
-/// The TOML text of a shipped set.
-pub fn preset_text(name: &str) -> Result<&'static str> {
-    PRESETS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t)
-        .ok_or_else(|| {
-            let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
-            Error::InvalidArgument(format!("unknown preset `{name}`; presets: {}", names.join(", ")))
-        })
-}
-
-/// The parameters of a shipped set: the defaults, then the preset's values.
-pub fn preset(name: &str) -> Result<Params> {
-    let mut p = Params::default();
-    p.apply_toml(preset_text(name)?)?;
-    Ok(p)
 }
 
 /// A value in six significant digits, without trailing zeros (616.666667, 5e-5, 2e9).

@@ -15,11 +15,11 @@ use pyo3::types::{PyBytes, PyDict, PyList, PyType};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
-use wormgear::bifurcation::{self, Branch, SweepPoint, SweepSettings};
 use wormgear::model::{COORDINATES, DOF};
 use wormgear::params::{PARAMETERS, Params};
 use wormgear::sim::{SimOptions, Simulation};
-use wormgear::study::regime::{self, MapColumn, MapSpec, RegimeMap};
+use wormgear_study::bifurcation::{self, Branch, SweepPoint, SweepSettings};
+use wormgear_study::regime::{self, MapColumn, MapSpec, RegimeMap};
 
 /// The exception class of a library error (defined in `wormgear/_errors.py`, where they
 /// also derive from ValueError, ArithmeticError or RuntimeError as fits).
@@ -256,7 +256,7 @@ impl PyParams {
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
         Ok(Self {
-            inner: check(wormgear::params::preset(name))?,
+            inner: check(wormgear_study::params_file::preset(name))?,
         })
     }
 
@@ -324,7 +324,7 @@ impl PyParams {
     #[staticmethod]
     fn from_toml(text: &str) -> PyResult<Self> {
         let mut p = Params::default();
-        check(p.apply_toml(text))?;
+        check(wormgear_study::params_file::apply_toml(&mut p, text))?;
         Ok(Self { inner: p })
     }
 
@@ -411,7 +411,7 @@ fn settings(
         rtol,
         atol,
         method: check(wormgear::ode::Method::choice(method))?,
-        settling: check(wormgear::study::settle::Settling::from_name(settling))?,
+        settling: check(wormgear::settle::Settling::from_name(settling))?,
         transient: count("transient", transient, d.transient.into(), U32)? as u32,
         transient_converging: count(
             "transient_converging",
@@ -420,7 +420,7 @@ fn settings(
             U32,
         )? as u32,
         record: count("record", record, d.record.into(), U32)? as u32,
-        lyapunov: check(wormgear::study::settle::LyapunovMode::from_name(lyapunov))?,
+        lyapunov: check(wormgear::settle::LyapunovMode::from_name(lyapunov))?,
     })
 }
 

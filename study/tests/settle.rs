@@ -2,12 +2,12 @@
 
 use wormgear::Params;
 use wormgear::analysis::{CHAOS_THRESHOLD, Motion};
-use wormgear::bifurcation::{Branch, SweepOptions, SweepPoint, omega_grid, sweep};
-use wormgear::study::settle::{PointOptions, Status};
+use wormgear::settle::{PointOptions, Status};
+use wormgear_study::bifurcation::{Branch, SweepOptions, SweepPoint, omega_grid, sweep};
 
 /// The shipped seed preset (presets/seed.toml), read as any user's file would be.
 fn seed_preset() -> Params {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/presets/seed.toml")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../presets/seed.toml")).unwrap();
     let table: toml::Table = text.parse().unwrap();
     let mut p = Params::default();
     for (k, v) in &table {
@@ -123,7 +123,7 @@ fn the_seed_preset_shows_the_seeds_sequence() {
 #[test]
 fn a_point_has_an_overall_step_budget_and_an_absurd_omega_is_refused_at_once() {
     use wormgear::Error;
-    use wormgear::study::settle::run_point;
+    use wormgear::settle::run_point;
     let p = Params::default();
     // ω = 1e-9: a forcing period of 1e9 natural periods cannot be resolved in 2e5 steps.
     match run_point(&p, 1e-9, None, &PointOptions::default()) {

@@ -1,13 +1,14 @@
 //! Analysis tools: classification against known regimes, synthetic sequences, detection.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 use common::Rng;
 use wormgear::analysis::{Motion, classify, detect_period, lyapunov_exponent, poincare_section};
-use wormgear::bifurcation::{Branch, Kind, Start, SweepPoint, chaotic_intervals, detect};
 use wormgear::model::State;
 use wormgear::ode::{OdeSystem, SolverOptions, Vector};
-use wormgear::study::settle::{LyapunovEstimate, LyapunovMode, PointOptions, PointResult, Status, run_point};
+use wormgear::settle::{LyapunovEstimate, LyapunovMode, PointOptions, PointResult, Status, run_point};
 use wormgear::{Params, SimOptions, Simulation};
+use wormgear_study::bifurcation::{Branch, Kind, Start, SweepPoint, chaotic_intervals, detect};
 
 /// x'' + 0.3 x' - x + x^3 = gamma cos(1.2 t).
 struct Duffing {

@@ -8,12 +8,12 @@
 //! the chaotic intervals.
 use wormgear::Params;
 use wormgear::analysis::Motion;
-use wormgear::bifurcation::{
+use wormgear_study::bifurcation::{
     Branch, Kind, SweepOptions, chaotic_intervals, compare_with_seed, detect, omega_grid, sweep,
 };
 
 fn seed_preset() -> Params {
-    let text = include_str!("../presets/seed.toml");
+    let text = include_str!("../../presets/seed.toml");
     let table: toml::Table = text.parse().expect("the preset parses");
     let mut p = Params::default();
     for (k, v) in &table {

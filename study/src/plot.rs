@@ -3,14 +3,14 @@
 //! embedded in the binary (the `dejavu` crate), so the plots need no system font;
 //! `WORMGEAR_FONT` (a .ttf file) replaces it.
 
-use crate::analysis::Motion;
 use crate::bifurcation::{Branch, Kind, SweepPoint};
-use crate::study::regime::{Regime, RegimeMap};
+use crate::regime::{Regime, RegimeMap};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
+use wormgear::analysis::Motion;
 
 /// Registers the font once; the error says what was wrong with `WORMGEAR_FONT`.
 pub fn init_font() -> Result<(), String> {

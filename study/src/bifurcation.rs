@@ -13,13 +13,13 @@
 //! A point whose integration fails does not end the sweep: it is kept with
 //! [`Status::Failed`], and its branch continues from the static equilibrium.
 
-use crate::analysis::Motion;
-use crate::error::{Error, Result};
-use crate::model::State;
-use crate::params::Params;
-use crate::study::settle::{PointOptions, PointResult, Status, run_point};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
+use wormgear::analysis::Motion;
+use wormgear::error::{Error, Result};
+use wormgear::model::State;
+use wormgear::params::Params;
+use wormgear::settle::{PointOptions, PointResult, Status, run_point};
 
 /// Sweep direction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -49,7 +49,7 @@ impl Default for SweepOptions {
     fn default() -> Self {
         Self {
             point: PointOptions {
-                sim: crate::sim::SimOptions {
+                sim: wormgear::sim::SimOptions {
                     rtol: 1e-7,
                     atol: 1e-9,
                     record_events: false,
@@ -71,16 +71,16 @@ pub struct SweepSettings {
     pub rtol: Option<f64>,
     /// Absolute tolerance in units of b_c (default rtol / 100).
     pub atol: Option<f64>,
-    /// None: DOP853 below [`crate::sim::DOP853_BELOW_RTOL`], else Dormand-Prince 5(4).
-    pub method: Option<crate::ode::Method>,
-    pub settling: crate::study::settle::Settling,
+    /// None: DOP853 below [`wormgear::sim::DOP853_BELOW_RTOL`], else Dormand-Prince 5(4).
+    pub method: Option<wormgear::ode::Method>,
+    pub settling: wormgear::settle::Settling,
     /// Most transient periods (adaptive), or exactly this many (fixed).
     pub transient: u32,
     /// Most transient periods of a visibly converging point (adaptive only).
     pub transient_converging: u32,
     /// Most record periods (adaptive), or exactly this many (fixed).
     pub record: u32,
-    pub lyapunov: crate::study::settle::LyapunovMode,
+    pub lyapunov: wormgear::settle::LyapunovMode,
 }
 
 impl Default for SweepSettings {
@@ -90,11 +90,11 @@ impl Default for SweepSettings {
             rtol: None,
             atol: None,
             method: None,
-            settling: crate::study::settle::Settling::Adaptive,
+            settling: wormgear::settle::Settling::Adaptive,
             transient: p.transient_max,
             transient_converging: p.transient_converging_max,
             record: p.record_max,
-            lyapunov: crate::study::settle::LyapunovMode::Auto,
+            lyapunov: wormgear::settle::LyapunovMode::Auto,
         }
     }
 }
@@ -105,8 +105,8 @@ impl SweepSettings {
 
     /// The options of a sweep in one seamless continuation per branch (`chunks` = 1).
     pub fn options(&self) -> Result<SweepOptions> {
-        use crate::study::settle::Settling;
-        let (rtol, atol) = crate::sim::tolerances(self.rtol, self.atol, Self::RTOL)?;
+        use wormgear::settle::Settling;
+        let (rtol, atol) = wormgear::sim::tolerances(self.rtol, self.atol, Self::RTOL)?;
         let mut base = SweepOptions::default().point;
         base.sim.rtol = rtol;
         base.sim.atol = atol;

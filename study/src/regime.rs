@@ -9,16 +9,16 @@
 //! the columns on rayon; a Dask cluster runs them as tasks (the Python package). Every column
 //! depends only on its own inputs, so the map is the same bytes whatever ran it.
 
-use crate::analysis::Motion;
 use crate::bifurcation::{self, Branch, Start, SweepOptions, SweepPoint, SweepSettings};
-use crate::codec::{Reader, Writer, invalid};
-use crate::error::{Error, Result};
-use crate::ode::Method;
-use crate::params::{PARAMETERS, Params};
-use crate::study::settle::{LyapunovMode, Settling};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
+use wormgear::analysis::Motion;
+use wormgear::codec::{Reader, Writer, invalid};
+use wormgear::error::{Error, Result};
+use wormgear::ode::Method;
+use wormgear::params::{PARAMETERS, Params};
+use wormgear::settle::{LyapunovMode, Settling};
 
 /// The largest map the CLI and the Python package accept in one call (points of ω × values,
 /// each run on both branches).
@@ -28,7 +28,7 @@ pub const MAX_MAP_POINTS: usize = 10_000_000;
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapSpec {
     pub params: Params,
-    /// The SI name of the second parameter (a row of [`crate::PARAMETERS`]).
+    /// The SI name of the second parameter (a row of [`wormgear::params::PARAMETERS`]).
     pub parameter: String,
     /// Its values, one column each, ascending.
     pub values: Vec<f64>,
@@ -170,7 +170,7 @@ impl MapSpec {
             )));
         }
         let mut params = Params::default();
-        params.apply_toml(text)?;
+        crate::params_file::apply_toml(&mut params, text)?;
         let text_of = |k: &str| {
             map.get(k)
                 .and_then(|v| v.as_str())
@@ -753,7 +753,7 @@ pub fn write_files(
         let title = format!(
             "Regime map over omega and {} ({}){}",
             spec.parameter,
-            crate::params::changed_parameters(&spec.params),
+            wormgear::params::changed_parameters(&spec.params),
             if map.is_complete(spec) { "" } else { ", partial" }
         );
         crate::plot::regime_map(

@@ -67,7 +67,7 @@ impl RunRecord {
         s.push_str("\n[run]\n");
         let _ = writeln!(s, "command = {}", toml_string(&command_line()));
         let _ = writeln!(s, "version = {}", toml_string(env!("CARGO_PKG_VERSION")));
-        let _ = writeln!(s, "commit = {}", toml_string(env!("WORMGEAR_GIT_COMMIT")));
+        let _ = writeln!(s, "commit = {}", toml_string(wormgear_study::COMMIT));
         let _ = writeln!(s, "status = {}", toml_string(status));
         let _ = writeln!(s, "seconds = {:.3}", self.started.elapsed().as_secs_f64());
         for (k, v) in &self.options {

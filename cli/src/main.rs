@@ -8,7 +8,7 @@ mod record;
 
 use error::{CliError, io, usage};
 use record::{RunRecord, changed_parameters, opt, opt_str};
-use wormgear::plot;
+use wormgear_study::plot;
 
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -19,12 +19,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use wormgear::analysis::{Motion, detect_period, features};
-use wormgear::bifurcation::{self, Branch, SEED_BIFURCATIONS, SweepOptions, SweepPoint, SweepSettings};
 use wormgear::model::{COORDINATES, Contact, DOF};
 use wormgear::ode::Method;
 use wormgear::params::{PARAMETERS, Params};
+use wormgear::settle::{FEATURES, LyapunovMode, PointOptions, Settling, Status};
 use wormgear::sim::{SimOptions, Simulation};
-use wormgear::study::settle::{FEATURES, LyapunovMode, PointOptions, Settling, Status};
+use wormgear_study::bifurcation::{self, Branch, SEED_BIFURCATIONS, SweepOptions, SweepPoint, SweepSettings};
 
 /// Where the parameters come from (every command).
 #[derive(Args, Debug, Clone, Default)]
@@ -1280,7 +1280,7 @@ fn bad_resume(dir: &Path, why: impl std::fmt::Display) -> CliError {
 /// A summary.csv row and its points.csv rows back as the point they were written from (for
 /// the files, the table and the plots; the end state is not in them and is not needed).
 fn point_from_csv(dir: &Path, row: &csv::StringRecord, section: Vec<[f64; 2]>) -> Result<SweepPoint, CliError> {
-    use wormgear::study::settle::{LyapunovEstimate, PointResult};
+    use wormgear::settle::{LyapunovEstimate, PointResult};
     let field = |k: usize| row.get(k).unwrap_or("");
     let num = |k: usize| -> f64 { field(k).parse().unwrap_or(f64::NAN) };
     let int = |k: usize| -> Result<u32, CliError> {

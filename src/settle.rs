@@ -43,7 +43,7 @@
 //! report no exponent. [`LyapunovMode::Always`] runs it on every record (then a periodic
 //! record holds at least four blocks, so that λ has an uncertainty).
 
-use super::analysis::{self, CHAOS_THRESHOLD, Motion, features, renormalise, twin_direction};
+use crate::analysis::{self, CHAOS_THRESHOLD, Motion, features, renormalise, twin_direction};
 use crate::error::{Error, Result};
 use crate::model::{State, WormGearModel};
 use crate::params::Params;

@@ -11,8 +11,8 @@ use std::io::{BufRead, BufReader, Write as _};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Instant;
-use wormgear::bifurcation::{linear_grid, omega_grid};
-use wormgear::study::regime::{self, MapColumn, MapSpec, RegimeMap};
+use wormgear_study::bifurcation::{linear_grid, omega_grid};
+use wormgear_study::regime::{self, MapColumn, MapSpec, RegimeMap};
 
 /// Where the columns run.
 pub enum Executor {

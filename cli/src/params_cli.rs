@@ -67,7 +67,7 @@ pub fn apply_file(p: &mut Params, path: &Path) -> Result<Vec<String>, CliError> 
 /// Applies TOML text of `name = value` pairs (`origin` names it in errors); returns the
 /// names it set.
 pub fn apply_toml(p: &mut Params, text: &str, origin: &str) -> Result<Vec<String>, CliError> {
-    p.apply_toml(text).map_err(|e| match e {
+    wormgear_study::params_file::apply_toml(p, text).map_err(|e| match e {
         wormgear::Error::UnknownParameter { name, .. } => unknown(&name, origin),
         e => usage(format!("{origin}: {}", plain(&e))),
     })
@@ -88,7 +88,7 @@ pub fn apply_sets(p: &mut Params, sets: &[String]) -> Result<Vec<String>, CliErr
 
 /// The TOML text of a preset.
 pub fn preset(name: &str) -> Result<&'static str, CliError> {
-    wormgear::params::preset_text(name).map_err(|e| usage(plain(&e)))
+    wormgear_study::params_file::preset_text(name).map_err(|e| usage(plain(&e)))
 }
 
 /// Parses `MIN:MAX:POINTS` (the option's name `flag` for messages; `positive`: MIN > 0 is
