@@ -15,6 +15,7 @@
 //! - [`trig`]: the mesh phase's sine and cosine.
 //! - [`ode`]: the integrators (Dormand–Prince 5(4), DOP853, step control, dense output,
 //!   event location), generic over the right-hand side; nothing of the gear.
+//! - [`dof`]: the coordinates and the state's layout.
 //! - [`params`]: the SI parameter table, validation, the dimensionless groups and their
 //!   ranges; [`model`]: the right-hand side of both formulations, outputs, energy.
 //! - [`sim`]: the simulation API in dimensionless time (advance, sample, events, snapshots).
@@ -34,6 +35,7 @@
 pub mod analysis;
 pub mod capi;
 pub mod codec;
+pub mod dof;
 pub mod error;
 pub mod fmi;
 pub mod model;

@@ -17,16 +17,11 @@
 //! rotation rows carry ±(a1 + a3) kp f(xn) with no mesh damping at all.
 
 use crate::error::Result;
-use crate::ode::{OdeSystem, Vector};
+use crate::ode::OdeSystem;
 use crate::params::{Excitation, Formulation, Groups, Params};
 use std::cell::Cell;
 
-pub const DOF: usize = 8;
-pub const STATE_DIM: usize = 16;
-pub type State = Vector<STATE_DIM>;
-
-/// Names of the generalised coordinates, in state order.
-pub const COORDINATES: [&str; DOF] = ["x1", "y1", "z1", "x2", "y2", "z2", "u1", "u2"];
+pub use crate::dof::{COORDINATES, DOF, STATE_DIM, State};
 
 /// Dead zone f(X; B) (docs/model.md §2): the spring force of a clearance of half-width B.
 #[inline]

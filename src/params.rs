@@ -587,7 +587,7 @@ impl Groups {
                     *mu,
                     format!(
                         "coordinate {} has a mass ratio to the worm outside [{MIN_MASS_RATIO:e}, {MAX_MASS_RATIO:e}] (check its mass or inertia): no pair is that unbalanced, and its energy would not be representable",
-                        crate::model::COORDINATES[i]
+                        crate::dof::COORDINATES[i]
                     ),
                 );
             }
@@ -611,7 +611,7 @@ impl Groups {
             let k_support = if i < 6 { self.k[i] } else { 0.0 };
             let stiffness = k_support.max(self.mu[i] * self.km * (1.0 + self.ka) * g * g);
             let rate = 2.0 * self.xi[i] + 2.0 * self.xi_p * self.mu[i] * g * g;
-            let name = crate::model::COORDINATES[i];
+            let name = crate::dof::COORDINATES[i];
             // The groups are finite here; an overflow to infinity fails these comparisons too.
             if stiffness.sqrt() > MAX_FREQUENCY_RATIO {
                 return bad(
@@ -665,7 +665,7 @@ impl Groups {
                     load / self.k[i],
                     format!(
                         "support {} is too soft for its share of the mean mesh force (check its stiffness)",
-                        crate::model::COORDINATES[i]
+                        crate::dof::COORDINATES[i]
                     ),
                 );
             }

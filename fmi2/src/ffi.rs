@@ -121,9 +121,9 @@ macro_rules! register_fmu {
         #[unsafe(no_mangle)]
         pub fn fmi2_registered_fmu() -> &'static $crate::ffi::Fmu {
             static FMU: $crate::ffi::Fmu = $crate::ffi::Fmu {
-                guid: <$model as $crate::FmuModel>::guid,
+                guid: <$model as $crate::model::FmuModel>::guid,
                 instantiate: |name, sink, logging_on| {
-                    ::std::boxed::Box::new($crate::Instance::<$model>::new(name, sink, logging_on))
+                    ::std::boxed::Box::new($crate::instance::Instance::<$model>::new(name, sink, logging_on))
                 },
             };
             &FMU

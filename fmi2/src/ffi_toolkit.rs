@@ -1,7 +1,7 @@
-//! What both C interfaces (`fmi/ffi.rs`, the FMI exports, and `capi.rs`, the native `wg_*`
-//! API) need at the boundary: one panic boundary that keeps the panic's message and place for
-//! the log and prints nothing on the host's stderr, and the guards that turn C pointers into
-//! Rust slices and strings.
+//! What every C interface built on this crate needs at the boundary (the `fmi2*` exports of
+//! [`crate::ffi`], and any native API an FMU crate adds beside them): one panic boundary
+//! that keeps the panic's message and place for the log and prints nothing on the host's
+//! stderr, and the guards that turn C pointers into Rust slices and strings.
 
 #![allow(unsafe_code)]
 
@@ -16,8 +16,9 @@ thread_local! {
 }
 
 /// Installs, once, a panic hook that keeps quiet about panics inside a boundary (they are
-/// reported through the API: fmi2Fatal with a logged message, or WG_STATUS_INTERNAL_ERROR) and
-/// records their message and place; panics elsewhere go to the hook that was there before.
+/// reported through the API: fmi2Fatal with a logged message, or a native API's own
+/// internal-error status) and records their message and place; panics elsewhere go to the
+/// hook that was there before.
 fn install_hook() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
@@ -68,12 +69,12 @@ pub fn catch<R>(f: impl FnOnce() -> R) -> Result<R, String> {
     result.map_err(|_| message.unwrap_or_else(|| "a panic".to_string()))
 }
 
-/// Under the `fault-injection` feature, panics when `WORMGEAR_FAULT` names `func` (the
+/// Under the `fault-injection` feature, panics when `FFI_FAULT_INJECT` names `func` (the
 /// tests of the panic boundaries use it); compiled out otherwise.
 #[inline]
 pub fn inject_fault(func: &str) {
     #[cfg(feature = "fault-injection")]
-    if std::env::var("WORMGEAR_FAULT").is_ok_and(|f| f == func) {
+    if std::env::var("FFI_FAULT_INJECT").is_ok_and(|f| f == func) {
         panic!("fault injected into {func}");
     }
     #[cfg(not(feature = "fault-injection"))]

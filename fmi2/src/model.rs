@@ -3,22 +3,7 @@
 //! knows nothing of the state machine, the statuses, the logging rules or the C types; it
 //! is to this layer what `model.h` is to Reference-FMUs' `fmi2Functions.c`.
 
-/// Where in the FMI state machine a saved state was taken, as far as a model cares.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SavedIn {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-}
-
-impl SavedIn {
-    /// After fmi2ExitInitializationMode.
-    pub fn initialized(self) -> bool {
-        matches!(self, SavedIn::StepComplete | SavedIn::StepFailed | SavedIn::Terminated)
-    }
-}
+pub use crate::states::SavedIn;
 
 /// How a communication step ended.
 #[derive(Debug)]

@@ -5,24 +5,10 @@
 //! as bytes) and [`model_description`] writes its modelDescription.xml from the same table.
 //! The drivetrain's Motor and Load FMUs are built this way.
 
+use crate::description::{DefaultExperiment, Kind, ModelDescription, ScalarVariable, Unit};
 use crate::model::{FmuModel, SavedIn, StepLog, StepOutcome};
-use std::fmt::Write;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    /// Set before fmi2ExitInitializationMode only.
-    Fixed,
-    /// May change between communication steps.
-    Tunable,
-    Continuous,
-}
+pub use crate::description::{Causality, Variability};
 
 /// One Real variable. Its value reference is its index in the table.
 #[derive(Clone, Copy, Debug)]
@@ -64,26 +50,35 @@ impl RealVar {
     }
 }
 
-/// The unit definitions a small FMU may use: name and SI base exponents (kg, m, s, A, rad).
-pub const UNITS: &[(&str, [i32; 5])] = &[
-    ("s", [0, 0, 1, 0, 0]),
-    ("rad/s", [0, 0, -1, 0, 1]),
-    ("rad", [0, 0, 0, 0, 1]),
-    ("N.m", [1, 2, -2, 0, 0]),
-    ("N.m.s/rad", [1, 2, -1, 0, -1]),
-    ("N.m.s2/rad2", [1, 2, 0, 0, -2]),
-    ("N.m/rad", [1, 2, -2, 0, -1]),
-    ("kg.m2", [1, 2, 0, 0, 0]),
-    ("V", [1, 2, -3, -1, 0]),
-    ("A", [0, 0, 0, 1, 0]),
-    ("Ohm", [1, 2, -3, -2, 0]),
-    ("H", [1, 2, -2, -2, 0]),
-    ("V.s/rad", [1, 2, -2, -1, -1]),
-    ("V.s/rad2", [1, 2, -2, -1, -2]),
-    ("V/(rad/s)", [1, 2, -2, -1, -1]),
-    ("W", [1, 2, -3, 0, 0]),
-    ("J", [1, 2, -2, 0, 0]),
+/// The unit definitions a small FMU may use (the base-unit exponents of each; a model
+/// description lists the ones its variables use).
+pub const UNITS: &[Unit] = &[
+    unit("s", &[("s", 1)]),
+    unit("rad/s", &[("s", -1), ("rad", 1)]),
+    unit("rad", &[("rad", 1)]),
+    unit("N.m", &[("kg", 1), ("m", 2), ("s", -2)]),
+    unit("N.m.s/rad", &[("kg", 1), ("m", 2), ("s", -1), ("rad", -1)]),
+    unit("N.m.s2/rad2", &[("kg", 1), ("m", 2), ("rad", -2)]),
+    unit("N.m/rad", &[("kg", 1), ("m", 2), ("s", -2), ("rad", -1)]),
+    unit("kg.m2", &[("kg", 1), ("m", 2)]),
+    unit("V", &[("kg", 1), ("m", 2), ("s", -3), ("A", -1)]),
+    unit("A", &[("A", 1)]),
+    unit("Ohm", &[("kg", 1), ("m", 2), ("s", -3), ("A", -2)]),
+    unit("H", &[("kg", 1), ("m", 2), ("s", -2), ("A", -2)]),
+    unit("V.s/rad", &[("kg", 1), ("m", 2), ("s", -2), ("A", -1), ("rad", -1)]),
+    unit("V.s/rad2", &[("kg", 1), ("m", 2), ("s", -2), ("A", -1), ("rad", -2)]),
+    unit("V/(rad/s)", &[("kg", 1), ("m", 2), ("s", -2), ("A", -1), ("rad", -1)]),
+    unit("W", &[("kg", 1), ("m", 2), ("s", -3)]),
+    unit("J", &[("kg", 1), ("m", 2), ("s", -2)]),
 ];
+
+const fn unit(name: &'static str, base: &'static [(&'static str, i32)]) -> Unit {
+    Unit {
+        name,
+        base,
+        display: None,
+    }
+}
 
 /// What a small FMU's model provides. Values are addressed by table index (`v[K]`).
 pub trait RealModel: Clone + Send + 'static {
@@ -366,108 +361,51 @@ impl<M: RealModel> FmuModel for Simple<M> {
     }
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+/// `M`'s model description, with `version` as the FMU's version.
+pub fn description<M: RealModel>(version: &'static str) -> ModelDescription<'static> {
+    let units: Vec<Unit> = UNITS
+        .iter()
+        .filter(|u| M::VARIABLES.iter().any(|v| v.unit == Some(u.name)))
+        .copied()
+        .collect();
+    ModelDescription {
+        model_name: M::NAME,
+        model_identifier: M::NAME,
+        description: M::DESCRIPTION,
+        author: None,
+        version,
+        generation_tool: format!("fmi2 simple {version}"),
+        units,
+        enumerations: &[],
+        log_categories: crate::logger::log_categories::<Simple<M>>().copied().collect(),
+        default_experiment: DefaultExperiment {
+            start: M::DEFAULT_EXPERIMENT.0,
+            stop: M::DEFAULT_EXPERIMENT.1,
+            tolerance: None,
+            step: M::DEFAULT_EXPERIMENT.2,
+        },
+        variables: M::VARIABLES
+            .iter()
+            .enumerate()
+            .map(|(vr, v)| ScalarVariable {
+                name: v.name,
+                value_reference: vr as u32,
+                description: v.description,
+                causality: v.causality,
+                variability: v.variability,
+                kind: Kind::Real,
+                declared_type: None,
+                unit: v.unit,
+                display_unit: None,
+                start: (v.causality != Causality::Output).then_some(v.start),
+                depends_on: v.depends_on,
+            })
+            .collect(),
+    }
 }
 
-fn body<M: RealModel>(guid: &str, version: &str) -> String {
-    let mut x = String::new();
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{0}" guid="{guid}" description="{1}" version="{version}" generationTool="fmi2 simple {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
-        M::NAME,
-        esc(M::DESCRIPTION)
-    );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        M::NAME
-    );
-    x.push_str("  <UnitDefinitions>\n");
-    for (name, [kg, m, s, a, rad]) in UNITS {
-        if !M::VARIABLES.iter().any(|v| v.unit == Some(name)) {
-            continue;
-        }
-        let mut base = String::new();
-        for (sym, e) in [("kg", kg), ("m", m), ("s", s), ("A", a), ("rad", rad)] {
-            if *e != 0 {
-                let _ = write!(base, r#" {sym}="{e}""#);
-            }
-        }
-        let _ = writeln!(
-            x,
-            "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>",
-            esc(name)
-        );
-    }
-    x.push_str("  </UnitDefinitions>\n");
-    let (start, stop, step) = M::DEFAULT_EXPERIMENT;
-    let _ = writeln!(
-        x,
-        r#"  <DefaultExperiment startTime="{start:?}" stopTime="{stop:?}" stepSize="{step:?}"/>"#
-    );
-    x.push_str("  <ModelVariables>\n");
-    for (vr, v) in M::VARIABLES.iter().enumerate() {
-        let (causality, variability) = match (v.causality, v.variability) {
-            (Causality::Parameter, Variability::Fixed) => ("parameter", "fixed"),
-            (Causality::Parameter, _) => ("parameter", "tunable"),
-            (Causality::Input, _) => ("input", "continuous"),
-            (Causality::Output, _) => ("output", "continuous"),
-        };
-        let initial = if v.causality == Causality::Parameter {
-            r#" initial="exact""#
-        } else {
-            ""
-        };
-        let unit = v.unit.map(|u| format!(r#" unit="{}""#, esc(u))).unwrap_or_default();
-        let start = if v.causality == Causality::Output {
-            String::new()
-        } else {
-            format!(r#" start="{:?}""#, v.start)
-        };
-        let _ = writeln!(
-            x,
-            "    <ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{causality}\" variability=\"{variability}\"{initial}>\n      <Real{unit}{start}/>\n    </ScalarVariable>",
-            v.name,
-            esc(v.description)
-        );
-    }
-    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
-    for v in M::VARIABLES.iter().filter(|v| v.causality == Causality::Output) {
-        let deps: Vec<String> = v
-            .depends_on
-            .iter()
-            .map(|d| {
-                let k = M::VARIABLES
-                    .iter()
-                    .position(|i| i.name == *d && i.causality == Causality::Input)
-                    .unwrap_or_else(|| panic!("{} depends on {d}, which is not an input", v.name));
-                (k + 1).to_string()
-            })
-            .collect();
-        let index = M::VARIABLES
-            .iter()
-            .position(|w| w.name == v.name)
-            .expect("in the table")
-            + 1;
-        let _ = writeln!(
-            x,
-            "      <Unknown index=\"{index}\" dependencies=\"{}\"/>",
-            deps.join(" ")
-        );
-    }
-    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-    for (k, v) in M::VARIABLES.iter().enumerate() {
-        if v.causality == Causality::Output {
-            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", k + 1);
-        }
-    }
-    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
-    x
+fn body<M: RealModel>(guid: &str, version: &'static str) -> String {
+    description::<M>(version).xml(guid)
 }
 
 /// The GUID: a hash of the model description, so any change of the table changes it.
@@ -480,7 +418,7 @@ pub fn guid<M: RealModel>() -> &'static str {
         .lock()
         .unwrap_or_else(|e| e.into_inner());
     map.entry(M::NAME).or_insert_with(|| {
-        let g = crate::guid_of(&body::<M>("{GUID}", env!("CARGO_PKG_VERSION")));
+        let g = crate::hash::guid_of(&body::<M>("{GUID}", env!("CARGO_PKG_VERSION")));
         Box::leak(g.into_boxed_str())
     })
 }

@@ -3,19 +3,19 @@
 //! Byte format, all numbers little-endian:
 //!
 //! ```text
-//! magic      8 bytes  the model's (`FmuModel::STATE_MAGIC`; WormGear: "WRMGEAR\0")
-//! version    u16      the model's payload format (`FmuModel::STATE_VERSION`; WormGear: 1)
+//! magic      8 bytes  the model's (`FmuModel::STATE_MAGIC`)
+//! version    u16      the model's payload format (`FmuModel::STATE_VERSION`)
 //! fmi state  u16      bit of the FMI state machine
 //! length     u64      payload length in bytes
-//! payload    ...      the model's `write_state` (WormGear: `Slave::write_state`)
+//! payload    ...      the model's `FmuModel::write_state`
 //! checksum   u64      FNV-1a 64 of every byte before it
 //! ```
 //!
 //! Deserialization checks the magic, version, length and checksum and the FMI state; the
-//! model reads and checks its payload itself, each layer its own part (src/codec.rs).
+//! model reads and checks its payload itself, each layer its own part.
 
-use crate::instance::saved_in;
 use crate::model::FmuModel;
+use crate::states::saved_in;
 
 const HEADER: usize = 8 + 2 + 2 + 8;
 
@@ -28,7 +28,7 @@ pub struct Snapshot<M> {
 
 /// The checksum of a serialized state: FNV-1a 64 of every byte before it.
 pub fn checksum(body: &[u8]) -> u64 {
-    crate::fnv1a(crate::FNV_OFFSET, body)
+    crate::hash::fnv1a(crate::hash::FNV_OFFSET, body)
 }
 
 pub fn serialize<M: FmuModel>(s: &Snapshot<M>) -> Vec<u8> {

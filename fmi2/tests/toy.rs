@@ -1,6 +1,6 @@
 //! The generic layer on a model of its own: a first-order lag x' = (u - x) / tau_lag, stepped
-//! exactly, behind the same 34 exports as WormGear. Nothing here is worm-gear specific, which
-//! is the point: the layer serves any model (the drivetrain's motor and load FMUs too).
+//! exactly, behind the 34 exports of the layer. Nothing here belongs to any one product, which
+//! is the point: the layer serves any model.
 
 use fmi2::ffi::*;
 use fmi2::{FmuModel, SavedIn, StepLog, StepOutcome};

@@ -20,7 +20,8 @@ use error::{PackError, Result, io};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
-use wormgear::fmi::xml::{MODEL_IDENTIFIER, check_model_description};
+use wormgear::fmi::config::MODEL_IDENTIFIER;
+use wormgear::fmi::xml::check_model_description;
 
 #[derive(Parser, Debug)]
 #[command(version, about = "Build and pack the wormgear FMI 2.0 Co-Simulation FMU")]

@@ -1,7 +1,10 @@
 //! The worm-gear FMU on the generic FMI 2.0 layer (the `fmi2` crate).
 //!
+//! - [`config`]: what the FMU says of itself besides its variables (names, log categories,
+//!   units, enumerations, the default experiment).
 //! - [`variables`]: the one table of FMU variables.
-//! - [`xml`]: modelDescription.xml generated from it, and checked against it.
+//! - [`xml`]: modelDescription.xml generated from it by the generic layer's writer, and
+//!   checked against it.
 //! - [`slave`]: the worm-gear model as an [`fmi2::FmuModel`] (values, step, state bytes); no
 //!   FMI state machine, no C.
 //! - [`instance`], [`model`], [`state`], [`ffi`]: the generic layer, re-exported: the state
@@ -11,6 +14,7 @@
 
 pub use fmi2::{ffi, instance, model, state};
 
+pub mod config;
 pub mod slave;
 pub mod variables;
 pub mod xml;

@@ -40,7 +40,7 @@ impl SolverSettings {
     }
 
     /// Reads settings as `fmi2SetReal` would accept them.
-    pub fn read(r: &mut Reader) -> crate::Result<Self> {
+    pub fn read(r: &mut Reader) -> crate::error::Result<Self> {
         let s = SolverSettings {
             rtol: r.finite()?,
             atol: r.finite()?,
@@ -143,7 +143,7 @@ pub enum SlaveError {
     CommunicationPoint { t_c: f64, t: f64 },
     /// The model refused the values or the step (its own typed error).
     #[error(transparent)]
-    Model(#[from] crate::Error),
+    Model(#[from] crate::error::Error),
 }
 
 type R<T> = Result<T, SlaveError>;
@@ -316,7 +316,7 @@ impl Slave {
                 self.last_successful_time = stepper.time();
                 StepResult::Ok(StepEvents { events, dropped })
             }
-            Err(e) if e.is_divergence() || matches!(e, crate::Error::StepBudgetExhausted { .. }) => {
+            Err(e) if e.is_divergence() || matches!(e, crate::error::Error::StepBudgetExhausted { .. }) => {
                 self.terminated = true;
                 self.last_successful_time = stepper.reached_time();
                 StepResult::Discard(
@@ -346,13 +346,7 @@ impl Slave {
 }
 
 /// Log categories of this model, before the FMI layer's status categories.
-pub const MODEL_LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Contact events located during a step: impacts, separations, support contacts",
-    ),
-    ("logSolver", "Solver statistics per communication step"),
-];
+pub use super::config::MODEL_LOG_CATEGORIES;
 
 impl FmuModel for Slave {
     type Error = SlaveError;
@@ -616,7 +610,7 @@ impl Slave {
     /// Reads what `write_state` wrote, with every value checked as strictly as the setters
     /// and the stepper would check it: a running model must be there from initialization
     /// mode on and not before, a terminated run only in StepFailed or Terminated.
-    fn read(r: &mut Reader, saved_in: SavedIn) -> crate::Result<Slave> {
+    fn read(r: &mut Reader, saved_in: SavedIn) -> crate::error::Result<Slave> {
         let initialized = saved_in.initialized();
         let has_model = saved_in != SavedIn::Instantiated;
         let params = Params::read(r)?;

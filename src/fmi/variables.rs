@@ -3,71 +3,9 @@
 
 use crate::outputs::{OUTPUTS, OutputType};
 use crate::params::{PARAMETERS, ParamSpec};
+pub use fmi2::description::{Causality, Kind, Variability};
 use std::collections::HashMap;
 use std::sync::OnceLock;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-    /// An Integer with a declared enumeration type (`Variable::declared_type`).
-    Enumeration,
-}
-
-impl Kind {
-    pub fn xml_element(self) -> &'static str {
-        match self {
-            Kind::Real => "Real",
-            Kind::Integer => "Integer",
-            Kind::Boolean => "Boolean",
-            Kind::Enumeration => "Enumeration",
-        }
-    }
-    /// The FMI get/set function family the kind is accessed through.
-    pub fn api(self) -> Kind {
-        match self {
-            Kind::Enumeration => Kind::Integer,
-            k => k,
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-}
-
-impl Causality {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-impl Variability {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
 
 /// Which value a variable reads or writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,7 +36,7 @@ pub struct Variable {
     pub start: Option<f64>,
     pub description: String,
     pub binding: Binding,
-    /// The enumeration type of an Enumeration (a name of `xml::ENUMERATIONS`).
+    /// The enumeration type of an Enumeration (a name of `config::ENUMERATIONS`).
     pub declared_type: Option<&'static str>,
     /// Outputs: the inputs it depends on directly (ModelStructure's `dependencies`).
     pub depends_on: &'static [&'static str],

@@ -24,12 +24,12 @@ pub enum Method {
 impl Method {
     /// A user's choice of pair by name: `auto` (None: chosen by the tolerance, see
     /// [`crate::sim::SimOptions::method`]), `dopri5` or `dop853`.
-    pub fn choice(name: &str) -> crate::Result<Option<Method>> {
+    pub fn choice(name: &str) -> crate::error::Result<Option<Method>> {
         match name {
             "auto" => Ok(None),
             "dopri5" => Ok(Some(Method::Dopri5)),
             "dop853" => Ok(Some(Method::Dop853)),
-            _ => Err(crate::Error::InvalidOption {
+            _ => Err(crate::error::Error::InvalidOption {
                 field: "method",
                 reason: format!("`{name}`: auto, dopri5 or dop853"),
             }),

@@ -112,7 +112,7 @@ def binary(fmu, tmp_path_factory):
 @pytest.fixture(scope="session")
 def fault_binary():
     """The library built with the `fault-injection` feature (.ci/test.sh builds it): with
-    WORMGEAR_FAULT=<fmi2 function> that function panics inside its boundary."""
+    FFI_FAULT_INJECT=<fmi2 function> that function panics inside its boundary."""
     from fmi_raw import Binary
 
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))

@@ -137,11 +137,11 @@ def reach(b, state):
         assert i.DoStep(0.0, 1e-5, 1) == ERROR  # illegal in Instantiated
     elif state == "Fatal":
         i.initialize()
-        os.environ["WORMGEAR_FAULT"] = "fmi2Terminate"
+        os.environ["FFI_FAULT_INJECT"] = "fmi2Terminate"
         try:
             assert i.Terminate() == 4
         finally:
-            del os.environ["WORMGEAR_FAULT"]
+            del os.environ["FFI_FAULT_INJECT"]
     observed = i.fmi_state()
     assert observed == (None if state == "Fatal" else state), (state, observed, i.messages[-2:])
     return i
@@ -183,7 +183,7 @@ from pathlib import Path
 b = Binary(Path({str(fault_binary.lib._name)!r}), Path({str(fault_binary_md())!r}))
 i = b.instance()
 i.initialize()
-os.environ["WORMGEAR_FAULT"] = "fmi2DoStep"
+os.environ["FFI_FAULT_INJECT"] = "fmi2DoStep"
 s = i.DoStep(0.0, 1e-5, 1)
 print(s, [m for m in i.messages if m[1] == "logStatusFatal"])
 """)
@@ -209,11 +209,11 @@ def test_a_panic_behind_the_native_api_is_internal_error_with_its_message(fault_
     n = Native(Path(fault_binary.lib._name))
     p = n.params()
     model = ctypes.c_void_p()
-    os.environ["WORMGEAR_FAULT"] = "wg_model_new"
+    os.environ["FFI_FAULT_INJECT"] = "wg_model_new"
     try:
         status = n.lib.wg_model_new(ctypes.byref(p), None, ctypes.byref(model))
     finally:
-        del os.environ["WORMGEAR_FAULT"]
+        del os.environ["FFI_FAULT_INJECT"]
     assert status == 5, (status, n.error())
     assert not model.value
     assert "fault injected into wg_model_new" in n.error() and "ffi_toolkit.rs" in n.error(), n.error()

@@ -188,6 +188,19 @@ mod tests {
     use fmi2::FmuModel;
 
     #[test]
+    fn the_model_description_passes_the_layers_check_and_declares_every_log_category() {
+        let xml = fmi2::simple::model_description::<Load>();
+        let want = fmi2::simple::description::<Load>(env!("CARGO_PKG_VERSION"));
+        let diffs = fmi2::check::differences(&xml, &want, fmi2::simple::guid::<Load>());
+        assert!(diffs.is_empty(), "{}", diffs.join("\n"));
+        // What fmi2SetDebugLogging accepts is what the file declares.
+        for (name, _) in fmi2::logger::log_categories::<Simple<Load>>() {
+            assert!(xml.contains(&format!("<Category name=\"{name}\"")), "{name}");
+        }
+        assert!(!fmi2::check::differences(&xml.replacen("unit=\"rad/s\"", "unit=\"rad\"", 1), &want, "x").is_empty());
+    }
+
+    #[test]
     fn a_driven_load_settles_where_the_coupling_carries_the_drag_and_the_step() {
         let mut m = LoadFmu::new();
         m.set_real(&[STEP_TIME as u32], &[0.0]).unwrap();
