@@ -11,12 +11,11 @@ cargo clippy --workspace --all-targets -- -D warnings
 echo "== Rust tests"
 cargo test --release --workspace
 
-
 echo "== fmu-pack (WormGear.fmu, and the drivetrain's Motor.fmu, Load.fmu, Drivetrain.ssp)"
 cargo run --release -p fmu-pack -- --drivetrain
 
 echo "== fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
-cargo build --release --lib --features fault-injection --target-dir "${CARGO_TARGET_DIR:-target}/fault"
+bash .ci/fault-build.sh
 
 echo "== Python tests: fmpy, C and C++ (the function x state table, the ports, the drivetrain SSP),"
 echo "   the wormgear package (against the CLI, bit for bit) and regime maps on a 2-process Dask cluster"

@@ -52,7 +52,8 @@ typedef struct {
 
 
 /**
- * Result codes of the native API.
+ * The result codes of the native C API (`wg_*`); `ErrorKind::info` says which each kind
+ * of failure returns.
  */
 typedef enum {
   WG_STATUS_OK = 0,

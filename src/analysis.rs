@@ -208,4 +208,14 @@ impl Motion {
             Motion::Undetermined => "undetermined".into(),
         }
     }
+
+    /// The motion a [`Motion::label`] names.
+    pub fn from_label(label: &str) -> Option<Self> {
+        match label {
+            "quasi-periodic" => Some(Motion::QuasiPeriodic),
+            "chaotic" => Some(Motion::Chaotic),
+            "undetermined" => Some(Motion::Undetermined),
+            _ => label.strip_prefix("period-")?.parse().ok().map(Motion::Periodic),
+        }
+    }
 }

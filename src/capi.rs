@@ -17,22 +17,7 @@ use fmi2::ffi_toolkit::{catch, inject_fault};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};
 
-/// Result codes of the native API.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WgStatus {
-    Ok = 0,
-    /// A null pointer, a non-finite or negative step, a bad option.
-    InvalidArgument = 1,
-    /// A parameter out of range (the message names it).
-    InvalidParameter = 2,
-    /// The trajectory diverged; the model keeps its last good state.
-    Diverged = 3,
-    /// The solver's step budget ran out before the target time.
-    StepBudgetExhausted = 4,
-    /// A bug: a panic was caught at the boundary.
-    InternalError = 5,
-}
+pub use crate::error::WgStatus;
 
 /// SI parameters (see the README's parameter table; same names, same units).
 #[repr(C)]
@@ -209,22 +194,9 @@ fn remember(msg: &str) {
     LAST_ERROR.with(|e| *e.borrow_mut() = c);
 }
 
-fn status_of(e: &Error) -> WgStatus {
-    match e {
-        Error::InvalidParameter { .. } | Error::UnknownParameter { .. } | Error::InvalidCombination { .. } => {
-            WgStatus::InvalidParameter
-        }
-        Error::Diverged { .. } | Error::StepSizeUnderflow { .. } => WgStatus::Diverged,
-        Error::StepBudgetExhausted { .. } => WgStatus::StepBudgetExhausted,
-        Error::InvalidOption { .. } | Error::InvalidArgument(_) | Error::InvalidSnapshot(_) => {
-            WgStatus::InvalidArgument
-        }
-    }
-}
-
 fn fail(e: Error) -> WgStatus {
     remember(&e.to_string());
-    status_of(&e)
+    e.kind().info().c_status
 }
 
 fn null(what: &str) -> WgStatus {
@@ -504,8 +476,8 @@ pub unsafe extern "C" fn wg_bifurcation_point(
             transient_periods: r.transient_periods,
             record_periods: r.record_periods,
             points_written: n,
-            impacts_drive_per_period: r.impacts_drive_per_period,
-            impacts_back_per_period: r.impacts_back_per_period,
+            impacts_drive_per_period: r.impacts_by_side.map_or(f64::NAN, |s| s[0]),
+            impacts_back_per_period: r.impacts_by_side.map_or(f64::NAN, |s| s[1]),
             xn_min: r.xn_min,
             xn_max: r.xn_max,
         };

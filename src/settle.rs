@@ -44,7 +44,7 @@
 //! record holds at least four blocks, so that λ has an uncertainty).
 
 use crate::analysis::{self, CHAOS_THRESHOLD, Motion, features, renormalise, twin_direction};
-use crate::error::{Error, Result};
+use crate::error::{Error, ErrorKind, Result};
 use crate::model::{State, WormGearModel};
 use crate::params::Params;
 use crate::sim::{SimOptions, Simulation};
@@ -53,7 +53,8 @@ use crate::sim::{SimOptions, Simulation};
 pub const FEATURES: usize = 14;
 
 /// When the Lyapunov twin runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum LyapunovMode {
     /// Only on records that did not settle to a period (where λ decides chaos).
     #[default]
@@ -87,7 +88,8 @@ impl LyapunovMode {
 }
 
 /// How the transient and the record end.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Settling {
     /// By the criterion of this module, within the bounds of [`PointOptions`].
     #[default]
@@ -244,7 +246,24 @@ pub enum Status {
     /// Neither a period nor chaos was established within the bounds.
     Unsettled,
     /// The integration failed (divergence, step budget, ...).
-    Failed(Error),
+    Failed(Failure),
+}
+
+/// Why a point failed: the kind (whose label is the `status` column's `failed: LABEL`) and
+/// the whole message.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    pub kind: ErrorKind,
+    pub message: String,
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Self {
+            kind: e.kind(),
+            message: e.to_string(),
+        }
+    }
 }
 
 impl Status {
@@ -254,29 +273,36 @@ impl Status {
         match self {
             Status::Ok => "ok".into(),
             Status::Unsettled => "unsettled".into(),
-            Status::Failed(e) => format!(
-                "failed: {}",
-                match e {
-                    Error::Diverged { .. } => "diverged",
-                    Error::StepSizeUnderflow { .. } => "step size underflow",
-                    Error::StepBudgetExhausted { .. } => "step budget",
-                    Error::InvalidParameter { .. }
-                    | Error::UnknownParameter { .. }
-                    | Error::InvalidCombination { .. } => "invalid parameter",
-                    Error::InvalidOption { .. } => "invalid option",
-                    Error::InvalidArgument(_) => "invalid argument",
-                    Error::InvalidSnapshot(_) => "invalid snapshot",
-                }
-            ),
+            Status::Failed(f) => format!("failed: {}", f.kind.label()),
+        }
+    }
+
+    /// The status a [`Status::label`] names, with `detail` as a failure's message (the label
+    /// holds only its kind); `None` for a label no status has.
+    pub fn from_label(label: &str, detail: &str) -> Option<Self> {
+        match label {
+            "ok" => Some(Status::Ok),
+            "unsettled" => Some(Status::Unsettled),
+            _ => {
+                let kind = ErrorKind::from_label(label.strip_prefix("failed: ")?)?;
+                Some(Status::Failed(Failure {
+                    kind,
+                    message: detail.to_string(),
+                }))
+            }
         }
     }
 
     /// The full message of a failure ("" otherwise).
     pub fn detail(&self) -> String {
         match self {
-            Status::Failed(e) => e.to_string(),
+            Status::Failed(f) => f.message.clone(),
             _ => String::new(),
         }
+    }
+
+    pub fn failed(&self) -> bool {
+        matches!(self, Status::Failed(_))
     }
 }
 
@@ -299,9 +325,11 @@ pub struct PointResult {
     /// The period (0 unless the motion is periodic).
     pub period: u32,
     pub lyapunov: Option<LyapunovEstimate>,
-    /// Impacts (entries into flank contact) per forcing period over the record.
-    pub impacts_drive_per_period: f64,
-    pub impacts_back_per_period: f64,
+    /// Impacts (entries into flank contact) per forcing period over the record: both
+    /// flanks together, and (drive side, back side) where they were counted apart (a point
+    /// read back from a summary.csv, which holds the total only, has no split).
+    pub impacts_per_period: f64,
+    pub impacts_by_side: Option<[f64; 2]>,
     /// Extrema of xn over the record (dense samples and section points).
     pub xn_min: f64,
     pub xn_max: f64,
@@ -313,9 +341,6 @@ pub struct PointResult {
 }
 
 impl PointResult {
-    pub fn impacts_per_period(&self) -> f64 {
-        self.impacts_drive_per_period + self.impacts_back_per_period
-    }
     pub fn motion(&self) -> Motion {
         self.motion
     }
@@ -323,13 +348,13 @@ impl PointResult {
     pub fn failed(omega: f64, error: Error) -> Self {
         Self {
             omega,
-            status: Status::Failed(error),
+            status: Status::Failed(error.into()),
             motion: Motion::Undetermined,
             section: Vec::new(),
             period: 0,
             lyapunov: None,
-            impacts_drive_per_period: f64::NAN,
-            impacts_back_per_period: f64::NAN,
+            impacts_per_period: f64::NAN,
+            impacts_by_side: None,
             xn_min: f64::NAN,
             xn_max: f64::NAN,
             transient_periods: 0,
@@ -786,8 +811,8 @@ pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &Poin
             _ => 0,
         },
         lyapunov: rec.lyapunov(block, period),
-        impacts_drive_per_period: imp.drive_side as f64 / n,
-        impacts_back_per_period: imp.back_side as f64 / n,
+        impacts_per_period: imp.drive_side as f64 / n + imp.back_side as f64 / n,
+        impacts_by_side: Some([imp.drive_side as f64 / n, imp.back_side as f64 / n]),
         xn_min,
         xn_max,
         transient_periods: rec.start_period,

@@ -267,3 +267,33 @@ fn a_load_fluctuation_beyond_any_torque_range_is_refused() {
     };
     assert!(q.validate().is_ok(), "a real fluctuation is fine");
 }
+
+#[test]
+fn titles_name_every_parameter_that_differs_from_the_defaults() {
+    use wormgear::params::changed_parameters;
+    let mut p = Params::default();
+    assert_eq!(changed_parameters(&p), "defaults");
+    p.mesh_stiffness_fluctuation = 0.4;
+    p.set_omega(1.3).unwrap();
+    // ka, not the damping ratio, and the speed (shown as omega) is not repeated.
+    assert_eq!(changed_parameters(&p), "ka = 0.4");
+    p.mesh_damping_ratio = 1.0;
+    assert_eq!(changed_parameters(&p), "ka = 0.4, xi_p = 1");
+    p.load_torque = 1850.0 / 3.0;
+    assert!(
+        changed_parameters(&p).contains("Te = 616.667"),
+        "{}",
+        changed_parameters(&p)
+    );
+}
+
+#[test]
+fn short_numbers() {
+    use wormgear::params::short;
+    assert_eq!(short(616.6666666666666), "616.667");
+    assert_eq!(short(5e-5), "5e-5");
+    assert_eq!(short(2e9), "2e9");
+    assert_eq!(short(0.0029), "0.0029");
+    assert_eq!(short(50.0), "50");
+    assert_eq!(short(0.0), "0");
+}

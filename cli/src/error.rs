@@ -18,8 +18,10 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
-    #[error("plot {}: {reason}", path.display())]
-    Plot { path: PathBuf, reason: String },
+    #[error(transparent)]
+    Plot(#[from] wormgear_study::plot::PlotError),
+    #[error(transparent)]
+    File(#[from] wormgear_study::files::map_files::FileError),
     /// SIGINT: what was complete is written, and run.toml says `interrupted`.
     #[error("interrupted: the complete part ({done}) is in {}, marked `status = \"interrupted\"` in its run.toml", dir.display())]
     Interrupted { dir: PathBuf, done: String },

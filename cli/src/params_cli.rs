@@ -19,10 +19,27 @@ pub fn did_you_mean(name: &str) -> Option<&'static str> {
         .map(|(_, n)| n)
 }
 
-/// Every parameter as `name = value` TOML, loadable with `--params` (with a comment line
-/// per parameter: unit and description).
-pub fn params_toml(p: &Params) -> String {
-    p.to_toml()
+/// The parameter table with the values in force (`wormgear params`).
+pub fn print_params(p: &Params) {
+    println!(
+        "{:<30} {:>6} {:>20} {:>20}  description",
+        "name", "unit", "default", "value"
+    );
+    for spec in PARAMETERS {
+        let v = (spec.get)(p);
+        println!(
+            "{:<30} {:>6} {:>20} {:>20}  {}",
+            spec.name, spec.unit, spec.default, v, spec.description
+        );
+    }
+    let desc = "Equations: newton-consistent or seed-literal (docs/model.md section 3)";
+    println!(
+        "{:<30} {:>6} {:>20} {:>20}  {desc}",
+        "formulation",
+        "-",
+        "newton-consistent",
+        p.formulation.name()
+    );
 }
 
 fn valid_names() -> String {

@@ -171,55 +171,46 @@ class Bifurcation(NamedTuple):
     points: Any
 
 
+def _with_sweep_settings(fn):
+    """Gives `fn`, which takes the sweep settings as `**settings`, those settings as
+    keyword-only parameters of its signature and a section of its docstring, from the one
+    table the CLI's flags and the files use too (`_native.SWEEP_SETTINGS`)."""
+    import inspect
+
+    sig = inspect.signature(fn)
+    params = [p for p in sig.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+    lines = []
+    for s in _native.SWEEP_SETTINGS:
+        params.append(inspect.Parameter(s["name"], inspect.Parameter.KEYWORD_ONLY, default=None))
+        choices = f" ({', '.join(repr(c) for c in s['choices'])})" if s["choices"] else ""
+        lines.append(f"    {s['name']}{choices}, default {s['default']}: {s['help']}.")
+    fn.__signature__ = sig.replace(parameters=params)
+    fn.__doc__ = (fn.__doc__ or "") + "\n\n    Sweep settings (None or absent: the default):\n" + "\n".join(lines)
+    return fn
+
+
+@_with_sweep_settings
 def bifurcation(
     params: ParamsLike,
     omega: Sequence[float],
     both_directions: bool = True,
     *,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    method: str = "auto",
-    settling: str = "adaptive",
-    transient: Optional[int] = None,
-    transient_converging: Optional[int] = None,
-    record: Optional[int] = None,
-    lyapunov: str = "auto",
     progress: Optional[Callable[[int, int], None]] = None,
     as_frame: Optional[bool] = None,
+    **settings: Any,
 ) -> Bifurcation:
     """A bifurcation sweep over the ascending `omega` grid as `wormgear bifurcation` runs it
     (each branch one seamless continuation, so the result is the same on any machine).
 
     both_directions: sweep down as well as up (jumps and hysteresis show).
-    Settling, as the CLI's flags: `transient` (most periods, default 300),
-    `transient_converging` (1500), `record` (400), `settling` ("adaptive" or "fixed"),
-    `lyapunov` ("auto", "always", "never"); rtol (default 1e-7), atol, method.
     progress(done, total) is called after every point. A point whose integration fails is
     kept with status "failed: ..." and its branch continues from the static equilibrium;
     only bad input raises."""
     p = params if isinstance(params, Params) else Params.from_dict(dict(params))
     summary, points = _native.bifurcation(
-        p,
-        [float(w) for w in omega],
-        both_directions,
-        rtol=rtol,
-        atol=atol,
-        method=method,
-        settling=settling,
-        transient=transient,
-        transient_converging=transient_converging,
-        record=record,
-        lyapunov=lyapunov,
-        progress=progress,
+        p, [float(w) for w in omega], both_directions, progress=progress, **settings
     )
-    provenance = {
-        "params": p.to_dict(),
-        "options": dict(
-            both_directions=both_directions, rtol=rtol, atol=atol, method=method, settling=settling,
-            transient=transient, transient_converging=transient_converging, record=record,
-            lyapunov=lyapunov,
-        ),
-    }
+    provenance = {"params": p.to_dict(), "options": dict(both_directions=both_directions, **settings)}
     return Bifurcation(_frame(summary, as_frame, provenance), _frame(points, as_frame, provenance))
 
 
@@ -269,6 +260,7 @@ def _progress_printer(total: int) -> Callable[[int], None]:
     return tick
 
 
+@_with_sweep_settings
 def regime_map(
     params: ParamsLike,
     param: str,
@@ -281,14 +273,7 @@ def regime_map(
     progress: bool = False,
     on_column: Optional[Callable[[int, bytes], None]] = None,
     as_frame: Optional[bool] = None,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    method: str = "auto",
-    settling: str = "adaptive",
-    transient: Optional[int] = None,
-    transient_converging: Optional[int] = None,
-    record: Optional[int] = None,
-    lyapunov: str = "auto",
+    **settings: Any,
 ) -> RegimeMap:
     """A regime map of omega against the parameter `param` (an SI name), the twin of
     `wormgear map --omega ... --param NAME=...`: one column per value of `values`
@@ -301,23 +286,9 @@ def regime_map(
     with its worker is rerun by Dask; one that cannot run at all, or a point that diverges,
     is reported in the status column ("failed: ..."), never lost.
 
-    out: a directory to write map.csv, map.toml, map.png and map.svg into. Settling and
-    solver options as for `bifurcation`."""
+    out: a directory to write map.csv, map.toml, map.png and map.svg into."""
     p = params if isinstance(params, Params) else Params.from_dict(dict(params))
-    spec = MapSpec(
-        p,
-        param,
-        [float(v) for v in values],
-        [float(w) for w in omega],
-        rtol=rtol,
-        atol=atol,
-        method=method,
-        settling=settling,
-        transient=transient,
-        transient_converging=transient_converging,
-        record=record,
-        lyapunov=lyapunov,
-    )
+    spec = MapSpec(p, param, [float(v) for v in values], [float(w) for w in omega], **settings)
     tick = _progress_printer(spec.columns) if progress else None
     finished: dict = {}
 

@@ -5,27 +5,15 @@ working; `field` names the parameter or option at fault, where there is one."""
 from __future__ import annotations
 
 
-class WormgearError(Exception):
-    """Base class of every wormgear error."""
-
-    field: str | None = None
-
-
-class InvalidParameterError(WormgearError, ValueError):
-    """A parameter out of its range, an unknown name, or a combination the model cannot
-    integrate. `field` is the parameter's name."""
-
-
-class InvalidOptionError(WormgearError, ValueError):
-    """A solver, settling or grid option out of range. `field` is the option's name."""
-
-
-class DivergenceError(WormgearError, ArithmeticError):
-    """The trajectory left every physical bound, or the step size underflowed."""
-
-
-class StepBudgetError(WormgearError, RuntimeError):
-    """The solver's step budget ran out: the motion is not resolvable at the tolerance."""
+# Made by the native module from the one table of error kinds (each kind is bound to its
+# class there), here under their public names.
+from ._native import (  # noqa: E402
+    DivergenceError,
+    InvalidOptionError,
+    InvalidParameterError,
+    StepBudgetError,
+    WormgearError,
+)
 
 
 class MapInterrupted(KeyboardInterrupt):

@@ -2,12 +2,49 @@
 package's functions (`wormgear.simulate`, `bifurcation`, `regime_map`); these are what they
 call."""
 
-from typing import Any, Callable, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Literal, Mapping, Optional, Sequence, TypedDict, Union
+
+from typing_extensions import Unpack
 
 import numpy as np
 
 __version__: str
 WORMGEAR_VERSION: str
+SWEEP_SETTINGS: list[dict[str, Any]]
+"""The sweep settings: one dict per setting (name, default, help, choices), the table the
+CLI's flags, run.toml and map.toml use too."""
+
+# BEGIN sweep settings (generated from SWEEP_SETTINGS by tests/python/test_package.py)
+class SweepSettings(TypedDict, total=False):
+    """The sweep settings, by the names of the CLI's flags (None or absent: the default)."""
+
+    rtol: Optional[float]
+    """Relative tolerance of the solver (default 1e-7)."""
+    atol: Optional[float]
+    """Absolute tolerance of the solver (units of b_c) (default rtol / 100)."""
+    method: Optional[Literal["auto", "dopri5", "dop853"]]
+    """The Runge-Kutta pair: auto (DOP853 below rtol 3e-10, where it is cheaper; else Dormand-Prince 5(4)), dopri5 or dop853 (default auto)."""
+    settling: Optional[Literal["adaptive", "fixed"]]
+    """adaptive (each point runs until its answer is known) or fixed (exactly --transient then --record periods) (default adaptive)."""
+    transient: Optional[int]
+    """Most forcing periods of transient per point (adaptive: it ends when the Poincare section has settled, or here unless it is visibly converging; a transient far from any recurrence is recorded after a third of this; fixed: exactly this many). Doubled for a start from equilibrium (default 300)."""
+    transient_converging: Optional[int]
+    """Most forcing periods of transient for a point whose section is visibly converging (a slow spiral towards an orbit near a bifurcation); adaptive settling only (default 1500)."""
+    record: Optional[int]
+    """Most forcing periods recorded per point (adaptive: until the period is confirmed or chaos is established; fixed: exactly this many) (default 400)."""
+    lyapunov: Optional[Literal["auto", "always", "never"]]
+    """When the Lyapunov twin runs: auto (only where no period settled, where it decides chaos), always, or never (default auto)."""
+# END sweep settings
+
+class WormgearError(Exception):
+    """Base class of every wormgear error; `field` names the parameter or option at fault."""
+
+    field: Optional[str]
+
+class InvalidParameterError(WormgearError, ValueError): ...
+class InvalidOptionError(WormgearError, ValueError): ...
+class DivergenceError(WormgearError, ArithmeticError): ...
+class StepBudgetError(WormgearError, RuntimeError): ...
 
 class Params:
     """The model's SI parameters by name; every value checked when set (a ValueError,
@@ -94,15 +131,7 @@ class MapSpec:
         parameter: str,
         values: Sequence[float],
         omega: Sequence[float],
-        *,
-        rtol: Optional[float] = None,
-        atol: Optional[float] = None,
-        method: str = "auto",
-        settling: str = "adaptive",
-        transient: Optional[int] = None,
-        transient_converging: Optional[int] = None,
-        record: Optional[int] = None,
-        lyapunov: str = "auto",
+        **settings: Unpack[SweepSettings],
     ) -> None: ...
     @staticmethod
     def from_toml(text: str) -> MapSpec: ...
@@ -137,15 +166,8 @@ def bifurcation(
     omega: Sequence[float],
     both_directions: bool = True,
     *,
-    rtol: Optional[float] = None,
-    atol: Optional[float] = None,
-    method: str = "auto",
-    settling: str = "adaptive",
-    transient: Optional[int] = None,
-    transient_converging: Optional[int] = None,
-    record: Optional[int] = None,
-    lyapunov: str = "auto",
     progress: Optional[Callable[[int, int], object]] = None,
+    **settings: Unpack[SweepSettings],
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]: ...
 def grid(min: float, max: float, points: int) -> list[float]:
     """`points` values from min to max inclusive, as the CLI computes MIN:MAX:POINTS."""

@@ -316,7 +316,7 @@ impl Slave {
                 self.last_successful_time = stepper.time();
                 StepResult::Ok(StepEvents { events, dropped })
             }
-            Err(e) if e.is_divergence() || matches!(e, crate::error::Error::StepBudgetExhausted { .. }) => {
+            Err(e) if e.kind().info().fmi_discard => {
                 self.terminated = true;
                 self.last_successful_time = stepper.reached_time();
                 StepResult::Discard(

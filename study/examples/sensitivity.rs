@@ -8,9 +8,8 @@
 //! the chaotic intervals.
 use wormgear::Params;
 use wormgear::analysis::Motion;
-use wormgear_study::bifurcation::{
-    Branch, Kind, SweepOptions, chaotic_intervals, compare_with_seed, detect, omega_grid, sweep,
-};
+use wormgear_study::bifurcation::{Branch, Kind, chaotic_intervals, compare_with_seed, detect, omega_grid, sweep};
+use wormgear_study::settings::SweepOptions;
 
 fn seed_preset() -> Params {
     let text = include_str!("../../presets/seed.toml");

@@ -13,6 +13,7 @@
 //! A point whose integration fails does not end the sweep: it is kept with
 //! [`Status::Failed`], and its branch continues from the static equilibrium.
 
+use crate::settings::SweepOptions;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use wormgear::analysis::Motion;
@@ -35,116 +36,9 @@ impl Branch {
             Branch::Down => "down",
         }
     }
-}
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct SweepOptions {
-    pub point: PointOptions,
-    /// Contiguous chunks per branch: 1 is one seamless continuation (the default); more run
-    /// in parallel and restart from the static equilibrium at each seam.
-    pub chunks: usize,
-}
-
-impl Default for SweepOptions {
-    fn default() -> Self {
-        Self {
-            point: PointOptions {
-                sim: wormgear::sim::SimOptions {
-                    rtol: 1e-7,
-                    atol: 1e-9,
-                    record_events: false,
-                    ..Default::default()
-                },
-                ..PointOptions::default()
-            },
-            chunks: 1,
-        }
-    }
-}
-
-/// The settings a user gives a sweep, by the names of the CLI's flags and the Python
-/// keywords (one conversion into [`SweepOptions`] for both, so that they run the same
-/// numbers).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SweepSettings {
-    /// Relative tolerance (default 1e-7).
-    pub rtol: Option<f64>,
-    /// Absolute tolerance in units of b_c (default rtol / 100).
-    pub atol: Option<f64>,
-    /// None: DOP853 below [`wormgear::sim::DOP853_BELOW_RTOL`], else Dormand-Prince 5(4).
-    pub method: Option<wormgear::ode::Method>,
-    pub settling: wormgear::settle::Settling,
-    /// Most transient periods (adaptive), or exactly this many (fixed).
-    pub transient: u32,
-    /// Most transient periods of a visibly converging point (adaptive only).
-    pub transient_converging: u32,
-    /// Most record periods (adaptive), or exactly this many (fixed).
-    pub record: u32,
-    pub lyapunov: wormgear::settle::LyapunovMode,
-}
-
-impl Default for SweepSettings {
-    fn default() -> Self {
-        let p = PointOptions::default();
-        Self {
-            rtol: None,
-            atol: None,
-            method: None,
-            settling: wormgear::settle::Settling::Adaptive,
-            transient: p.transient_max,
-            transient_converging: p.transient_converging_max,
-            record: p.record_max,
-            lyapunov: wormgear::settle::LyapunovMode::Auto,
-        }
-    }
-}
-
-impl SweepSettings {
-    /// The default relative tolerance of sweeps.
-    pub const RTOL: f64 = 1e-7;
-
-    /// The options of a sweep in one seamless continuation per branch (`chunks` = 1).
-    pub fn options(&self) -> Result<SweepOptions> {
-        use wormgear::settle::Settling;
-        let (rtol, atol) = wormgear::sim::tolerances(self.rtol, self.atol, Self::RTOL)?;
-        let mut base = SweepOptions::default().point;
-        base.sim.rtol = rtol;
-        base.sim.atol = atol;
-        base.sim.method = self.method;
-        if self.record < 2 {
-            return Err(Error::InvalidOption {
-                field: "record",
-                reason: format!("{} must be >= 2", self.record),
-            });
-        }
-        let mut point = match self.settling {
-            Settling::Fixed => PointOptions {
-                sim: base.sim.clone(),
-                ..PointOptions::fixed(self.transient, self.record)
-            },
-            Settling::Adaptive => {
-                if self.transient_converging < self.transient {
-                    return Err(Error::InvalidOption {
-                        field: "transient_converging",
-                        reason: format!(
-                            "{} must be >= transient ({})",
-                            self.transient_converging, self.transient
-                        ),
-                    });
-                }
-                PointOptions {
-                    transient_max: self.transient,
-                    transient_converging_max: self.transient_converging,
-                    chaotic_transient: self.transient / 3,
-                    record_max: self.record,
-                    record_min: base.record_min.min(self.record),
-                    ..base
-                }
-            }
-        };
-        point.lyapunov = self.lyapunov;
-        point.validate()?;
-        Ok(SweepOptions { point, chunks: 1 })
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Branch::Up, Branch::Down].into_iter().find(|b| b.name() == name)
     }
 }
 
@@ -163,6 +57,12 @@ impl Start {
             Start::Continued => "continued",
             Start::Equilibrium => "equilibrium",
         }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Start::Continued, Start::Equilibrium]
+            .into_iter()
+            .find(|s| s.name() == name)
     }
 }
 

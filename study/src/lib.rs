@@ -8,17 +8,22 @@
 //! - [`analysis`], [`settle`]: one point's classification (re-exported from `wormgear`,
 //!   where the C API's `wg_bifurcation_point` needs them).
 //! - [`params_file`]: parameters as TOML, and the shipped presets.
+//! - [`settings`]: the settings of a sweep, declared once (names, defaults, help).
 //! - [`bifurcation`]: sweeps along ω or a parameter with continuation, and the detection of
 //!   grazing, jumps, period doubling and chaos.
 //! - [`regime`]: regime maps, ω against one more parameter, a column at a time.
 //! - [`plot`]: every figure, PNG and SVG from one drawing function.
+//! - [`files`]: the saved files, one type each: run.toml, resume.toml, the sweep CSVs, the
+//!   map's files.
 
 pub use wormgear::{analysis, settle};
 
 pub mod bifurcation;
+pub mod files;
 pub mod params_file;
 pub mod plot;
 pub mod regime;
+pub mod settings;
 
 /// The version of the library that computed the results (every output says it).
 pub const VERSION: &str = wormgear::VERSION;

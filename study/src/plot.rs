@@ -43,22 +43,37 @@ pub fn svg_path(png: &Path) -> PathBuf {
 /// `$root` bound to the drawing area.
 macro_rules! png_and_svg {
     ($path:expr, $size:expr, |$root:ident| $body:expr) => {{
-        init_font()?;
-        {
-            let $root = BitMapBackend::new($path, $size).into_drawing_area();
-            $root.fill(&WHITE).map_err(err)?;
-            $body?;
-            $root.present().map_err(err)?;
-        }
-        {
-            let svg = svg_path($path);
-            let $root = SVGBackend::new(&svg, $size).into_drawing_area();
-            $root.fill(&WHITE).map_err(err)?;
-            $body?;
-            $root.present().map_err(err)?;
-        }
-        Ok(())
+        let draw = || -> Result<(), String> {
+            init_font()?;
+            {
+                let $root = BitMapBackend::new($path, $size).into_drawing_area();
+                $root.fill(&WHITE).map_err(err)?;
+                $body?;
+                $root.present().map_err(err)?;
+            }
+            {
+                let svg = svg_path($path);
+                let $root = SVGBackend::new(&svg, $size).into_drawing_area();
+                $root.fill(&WHITE).map_err(err)?;
+                $body?;
+                $root.present().map_err(err)?;
+            }
+            Ok(())
+        };
+        draw().map_err(|reason| PlotError {
+            path: $path.to_path_buf(),
+            reason,
+        })
     }};
+}
+
+/// A figure that could not be drawn or written.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("cannot draw {}: {reason}", path.display())]
+pub struct PlotError {
+    /// The PNG's path (its SVG sibling beside it).
+    pub path: PathBuf,
+    pub reason: String,
 }
 
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -181,7 +196,7 @@ fn draw_phase<DB: DrawingBackend>(
 }
 
 /// The phase portrait (xn, xn'), with optional Poincaré section points on top.
-pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, title: &str) -> Result<(), String> {
+pub fn phase(path: &Path, orbit: &[(f64, f64)], section: Option<&[(f64, f64)]>, title: &str) -> Result<(), PlotError> {
     png_and_svg!(path, (1000, 760), |root| draw_phase(&root, orbit, section, title))
 }
 
@@ -213,7 +228,7 @@ fn draw_time<DB: DrawingBackend>(
 }
 
 /// xn over time with the backlash limits ±b.
-pub fn time(path: &Path, series: &[(f64, f64)], b: f64, title: &str) -> Result<(), String> {
+pub fn time(path: &Path, series: &[(f64, f64)], b: f64, title: &str) -> Result<(), PlotError> {
     png_and_svg!(path, (1200, 600), |root| draw_time(&root, series, b, title))
 }
 
@@ -546,7 +561,7 @@ fn draw_bifurcation<DB: DrawingBackend>(
         &impacts,
         points,
         "impacts / period",
-        |p| Some(p.result.impacts_per_period()).filter(|v| v.is_finite()),
+        |p| Some(p.result.impacts_per_period).filter(|v| v.is_finite()),
         Some(d.x_desc),
         false,
         "no point has a record",
@@ -554,7 +569,7 @@ fn draw_bifurcation<DB: DrawingBackend>(
 }
 
 /// The bifurcation figure (PNG and SVG).
-pub fn bifurcation(path: &Path, points: &[SweepPoint], d: &Diagram) -> Result<(), String> {
+pub fn bifurcation(path: &Path, points: &[SweepPoint], d: &Diagram) -> Result<(), PlotError> {
     png_and_svg!(path, (1400, 1050), |root| draw_bifurcation(&root, points, d))
 }
 
@@ -580,7 +595,7 @@ fn draw_stacked<DB: DrawingBackend>(
 }
 
 /// Several diagrams stacked in one figure on one y range (PNG and SVG).
-pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)], b: f64) -> Result<(), String> {
+pub fn stacked(path: &Path, panels: &[(String, Vec<SweepPoint>)], b: f64) -> Result<(), PlotError> {
     png_and_svg!(path, (1400, 560 * panels.len() as u32), |root| draw_stacked(
         &root, panels, b
     ))
@@ -747,7 +762,7 @@ fn draw_regime_map<DB: DrawingBackend>(
 
 /// The regime map's figure: one panel per branch, cells coloured by regime, the hysteresis
 /// region crossed (PNG and SVG).
-pub fn regime_map(path: &Path, map: &RegimeMap, f: &MapFigure) -> Result<(), String> {
+pub fn regime_map(path: &Path, map: &RegimeMap, f: &MapFigure) -> Result<(), PlotError> {
     png_and_svg!(path, (1400, 1000), |root| draw_regime_map(&root, map, f))
 }
 

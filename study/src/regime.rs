@@ -9,16 +9,17 @@
 //! the columns on rayon; a Dask cluster runs them as tasks (the Python package). Every column
 //! depends only on its own inputs, so the map is the same bytes whatever ran it.
 
-use crate::bifurcation::{self, Branch, Start, SweepOptions, SweepPoint, SweepSettings};
+use crate::bifurcation::{self, Branch, Start, SweepPoint};
+use crate::settings::{SweepOptions, SweepSettings};
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 use wormgear::analysis::Motion;
 use wormgear::codec::{Reader, Writer, invalid};
+use wormgear::error::ErrorKind;
 use wormgear::error::{Error, Result};
-use wormgear::ode::Method;
-use wormgear::params::{PARAMETERS, Params};
-use wormgear::settle::{LyapunovMode, Settling};
+use wormgear::params::Params;
+use wormgear::settle::{Failure, Status};
 
 /// The largest map the CLI and the Python package accept in one call (points of ω × values,
 /// each run on both branches).
@@ -110,36 +111,31 @@ impl MapSpec {
         Ok(())
     }
 
-    /// The whole spec as TOML: `[map]` (the parameter, its values, the ω grid, the settings)
-    /// and every model parameter by name. Numbers round-trip to the same bits, so a task
-    /// given this text runs exactly the column the caller would have run.
+    /// The whole spec as TOML: every model parameter by name, then `[map]` (the
+    /// parameter, its values, the ω grid, the settings). Numbers round-trip to the same
+    /// bits, so a task given this text runs exactly the column the caller would have run.
     pub fn to_toml(&self) -> String {
-        let list = |v: &[f64]| v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ");
-        let s = &self.settings;
-        let mut t = String::from("[map]\n");
-        t.push_str(&format!("format = {SPEC_FORMAT}\n"));
-        t.push_str(&format!("wormgear = \"{}\"\n", env!("CARGO_PKG_VERSION")));
-        t.push_str(&format!("parameter = \"{}\"\n", self.parameter));
-        t.push_str(&format!("values = [{}]\n", list(&self.values)));
-        t.push_str(&format!("omegas = [{}]\n", list(&self.omegas)));
-        if let Some(r) = s.rtol {
-            t.push_str(&format!("rtol = {r:?}\n"));
-        }
-        if let Some(a) = s.atol {
-            t.push_str(&format!("atol = {a:?}\n"));
-        }
-        t.push_str(&format!("method = \"{}\"\n", Method::choice_name(s.method)));
-        t.push_str(&format!("settling = \"{}\"\n", s.settling.name()));
-        t.push_str(&format!("transient = {}\n", s.transient));
-        t.push_str(&format!("transient_converging = {}\n", s.transient_converging));
-        t.push_str(&format!("record = {}\n", s.record));
-        t.push_str(&format!("lyapunov = \"{}\"\n", s.lyapunov.name()));
+        let table = SpecTable {
+            map: MapSection {
+                format: SPEC_FORMAT,
+                wormgear: crate::VERSION.to_string(),
+                parameter: self.parameter.clone(),
+                values: self.values.clone(),
+                omegas: self.omegas.clone(),
+                settings: self.settings.clone(),
+            },
+        };
         // The parameters after the table would make them part of it: a top-level file of
         // parameters first, then the [map] table.
-        format!("{}\n{t}", self.params.to_toml())
+        format!(
+            "{}\n{}",
+            self.params.to_toml(),
+            toml::to_string(&table).expect("a map spec is TOML")
+        )
     }
 
-    /// Reads [`MapSpec::to_toml`] back, with every check of [`MapSpec::new`].
+    /// Reads [`MapSpec::to_toml`] back (a map.toml too), with every check of
+    /// [`MapSpec::new`].
     pub fn from_toml(text: &str) -> Result<Self> {
         let spec = Self::from_toml_unchecked(text)?;
         spec.check()?;
@@ -158,60 +154,28 @@ impl MapSpec {
 
     fn from_toml_unchecked(text: &str) -> Result<Self> {
         let bad = |what: String| Error::InvalidArgument(format!("map spec: {what}"));
-        let table: toml::Table = text.parse().map_err(|e| bad(format!("invalid TOML: {e}")))?;
-        let map = table
-            .get("map")
-            .and_then(|m| m.as_table())
-            .ok_or_else(|| bad("no [map] table".into()))?;
-        let format = map.get("format").and_then(|v| v.as_integer());
+        #[derive(Deserialize)]
+        struct Format {
+            map: FormatOnly,
+        }
+        #[derive(Deserialize)]
+        struct FormatOnly {
+            format: Option<i64>,
+        }
+        // The format first, so that a spec of another version says so, whatever it holds.
+        let format = toml::from_str::<Format>(text)
+            .map_err(|e| bad(e.to_string()))?
+            .map
+            .format;
         if format != Some(SPEC_FORMAT) {
             return Err(bad(format!(
                 "format {format:?}; this build reads {SPEC_FORMAT} (mixed versions on the cluster?)"
             )));
         }
-        let mut params = Params::default();
-        crate::params_file::apply_toml(&mut params, text)?;
-        let text_of = |k: &str| {
-            map.get(k)
-                .and_then(|v| v.as_str())
-                .ok_or_else(|| bad(format!("`{k}` missing")))
-        };
-        let floats = |k: &str| -> Result<Vec<f64>> {
-            map.get(k)
-                .and_then(|v| v.as_array())
-                .ok_or_else(|| bad(format!("`{k}` missing")))?
-                .iter()
-                .map(|v| {
-                    v.as_float()
-                        .or_else(|| v.as_integer().map(|i| i as f64))
-                        .ok_or_else(|| bad(format!("`{k}` holds a non-number")))
-                })
-                .collect()
-        };
-        let count = |k: &str| -> Result<u32> {
-            map.get(k)
-                .and_then(|v| v.as_integer())
-                .and_then(|i| u32::try_from(i).ok())
-                .ok_or_else(|| bad(format!("`{k}` must be a count")))
-        };
-        let float = |k: &str| map.get(k).and_then(|v| v.as_float());
-        let settings = SweepSettings {
-            rtol: float("rtol"),
-            atol: float("atol"),
-            method: Method::choice(text_of("method")?)?,
-            settling: Settling::from_name(text_of("settling")?)?,
-            transient: count("transient")?,
-            transient_converging: count("transient_converging")?,
-            record: count("record")?,
-            lyapunov: LyapunovMode::from_name(text_of("lyapunov")?)?,
-        };
-        Self::new(
-            params,
-            text_of("parameter")?,
-            floats("values")?,
-            floats("omegas")?,
-            settings,
-        )
+        let table: SpecTable = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
+        let params = crate::params_file::from_toml(text)?;
+        let m = table.map;
+        Self::new(params, &m.parameter, m.values, m.omegas, m.settings)
     }
 
     /// The parameters of column `j`.
@@ -247,16 +211,32 @@ impl MapSpec {
 /// The version of [`MapSpec::to_toml`]'s layout.
 const SPEC_FORMAT: i64 = 1;
 
+/// The `[map]` table of a spec.
+#[derive(Serialize, Deserialize)]
+struct MapSection {
+    format: i64,
+    /// The version of the library that wrote it.
+    wormgear: String,
+    parameter: String,
+    values: Vec<f64>,
+    omegas: Vec<f64>,
+    #[serde(flatten)]
+    settings: SweepSettings,
+}
+
+#[derive(Serialize, Deserialize)]
+struct SpecTable {
+    map: MapSection,
+}
+
 /// One point of the map on one branch: the summary of a swept point (no section).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapCell {
     pub omega: f64,
     pub branch: Branch,
     pub start: Start,
-    /// `ok`, `unsettled` or `failed: reason` (the summary's status column).
-    pub status: String,
-    /// The whole message of a failure, else empty.
-    pub detail: String,
+    /// `ok`, `unsettled` or failed, with the failure's kind and message.
+    pub status: Status,
     pub motion: Motion,
     pub period: u32,
     /// Entries into flank contact per forcing period (> 0: the flanks separate and impact).
@@ -278,11 +258,10 @@ impl MapCell {
             omega: r.omega,
             branch: p.branch,
             start: p.start,
-            status: r.status.label(),
-            detail: r.status.detail(),
+            status: r.status.clone(),
             motion: r.motion,
             period: r.period,
-            impacts_per_period: r.impacts_per_period(),
+            impacts_per_period: r.impacts_per_period,
             lyapunov,
             lyapunov_err,
             xn_min: r.xn_min,
@@ -293,7 +272,7 @@ impl MapCell {
     }
 
     pub fn failed(&self) -> bool {
-        self.status.starts_with("failed")
+        self.status.failed()
     }
 
     /// The regime a chart colours: the motion, and whether the flanks separate.
@@ -388,8 +367,10 @@ impl MapColumn {
                     omega,
                     branch,
                     start: Start::Equilibrium,
-                    status: format!("failed: {reason}"),
-                    detail: reason.to_string(),
+                    status: Status::Failed(Failure {
+                        kind: ErrorKind::Internal,
+                        message: reason.to_string(),
+                    }),
                     motion: Motion::Undetermined,
                     period: 0,
                     impacts_per_period: f64::NAN,
@@ -421,8 +402,8 @@ impl MapColumn {
             w.u64(c.omega.to_bits());
             w.bool(c.branch == Branch::Down);
             w.bool(c.start == Start::Continued);
-            write_str(&mut w, &c.status);
-            write_str(&mut w, &c.detail);
+            write_str(&mut w, &c.status.label());
+            write_str(&mut w, &c.status.detail());
             let (tag, n) = match c.motion {
                 Motion::Periodic(n) => (0, n),
                 Motion::QuasiPeriodic => (1, 0),
@@ -464,8 +445,9 @@ impl MapColumn {
             } else {
                 Start::Equilibrium
             };
-            let status = read_str(&mut r)?;
-            let detail = read_str(&mut r)?;
+            let (label, detail) = (read_str(&mut r)?, read_str(&mut r)?);
+            let status = Status::from_label(&label, &detail)
+                .ok_or_else(|| invalid(format!("a map cell's status `{label}` is none this build knows")))?;
             let (tag, k) = (r.u32()?, r.u32()?);
             let motion = match tag {
                 0 => Motion::Periodic(k),
@@ -484,7 +466,6 @@ impl MapColumn {
                 branch,
                 start,
                 status,
-                detail,
                 motion,
                 period,
                 impacts_per_period: f[0],
@@ -648,11 +629,7 @@ impl RegimeMap {
         let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
         for (value, c) in self.cells() {
             let units = self.engineering_units(params, value, c.omega);
-            let status = if c.status.contains([',', '"', '\n']) {
-                format!("\"{}\"", c.status.replace('"', "\"\""))
-            } else {
-                c.status.clone()
-            };
+            let status = c.status.label();
             out.push_str(&format!(
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                 c.omega,
@@ -689,94 +666,21 @@ impl RegimeMap {
     pub fn tally(&self) -> (usize, usize, usize) {
         let mut t = (0, 0, 0);
         for (_, c) in self.cells() {
-            match c.status.as_str() {
-                "ok" => t.0 += 1,
-                "unsettled" => t.1 += 1,
-                _ => t.2 += 1,
+            match c.status {
+                Status::Ok => t.0 += 1,
+                Status::Unsettled => t.1 += 1,
+                Status::Failed(_) => t.2 += 1,
             }
         }
         t
     }
 }
 
-/// Writes map.toml into `dir`: the spec (which [`MapSpec::from_toml`] and the CLI's
-/// `--params` read back) and a `[run]` table saying what produced the map and how complete it
-/// is. Returns its path.
-pub fn write_spec(
-    dir: &Path,
-    spec: &MapSpec,
-    map: &RegimeMap,
-    producer: &str,
-    executor: &str,
-) -> std::result::Result<PathBuf, String> {
-    let (ok, unsettled, failed) = map.tally();
-    let quoted = |v: &str| toml::Value::String(v.to_string()).to_string();
-    let run = format!(
-        "\n[run]\nproducer = {}\nexecutor = {}\ncomplete = {}\ncolumns_done = {}\ncolumns = {}\ncells_ok = {ok}\ncells_unsettled = {unsettled}\ncells_failed = {failed}\nhysteresis_cells = {}\n",
-        quoted(producer),
-        quoted(executor),
-        map.is_complete(spec),
-        map.columns.len(),
-        spec.columns(),
-        map.hysteresis().len()
-    );
-    let path = dir.join("map.toml");
-    std::fs::write(&path, spec.to_toml() + &run).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(path)
-}
-
-/// Writes a map's files into `dir` (which must exist): map.csv, map.png and map.svg (the
-/// regime chart), and map.toml (the spec, which [`MapSpec::from_toml`] and the CLI's
-/// `--params` read back, and a `[run]` table saying what produced the map and how complete
-/// it is). `producer` and `executor` say what ran it ("wormgear map", "local, 2 threads",
-/// "dask tcp://..."). Returns the paths written.
-pub fn write_files(
-    dir: &Path,
-    spec: &MapSpec,
-    map: &RegimeMap,
-    producer: &str,
-    executor: &str,
-) -> std::result::Result<Vec<PathBuf>, String> {
-    let write = |name: &str, text: &str| -> std::result::Result<PathBuf, String> {
-        let path = dir.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        Ok(path)
-    };
-    let mut written = vec![write("map.csv", &map.csv(&spec.params))?];
-    written.push(write_spec(dir, spec, map, producer, executor)?);
-    if !map.columns.is_empty() {
-        let png = dir.join("map.png");
-        let unit = PARAMETERS
-            .iter()
-            .find(|p| p.name == spec.parameter)
-            .map_or("", |p| p.unit);
-        let title = format!(
-            "Regime map over omega and {} ({}){}",
-            spec.parameter,
-            wormgear::params::changed_parameters(&spec.params),
-            if map.is_complete(spec) { "" } else { ", partial" }
-        );
-        crate::plot::regime_map(
-            &png,
-            map,
-            &crate::plot::MapFigure {
-                title: &title,
-                y_desc: &if unit == "1" {
-                    format!("{} (dimensionless)", spec.parameter)
-                } else {
-                    format!("{} [{unit}]", spec.parameter)
-                },
-            },
-        )?;
-        written.push(png.clone());
-        written.push(crate::plot::svg_path(&png));
-    }
-    Ok(written)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wormgear::ode::Method;
+    use wormgear::settle::{LyapunovMode, Settling};
 
     fn spec() -> MapSpec {
         let o = SweepSettings {

@@ -85,7 +85,7 @@ fn a_linear_in_contact_system_is_period_one_without_impacts_and_a_negative_expon
     };
     let r = run_point(&p, 0.3, None, &always).unwrap();
     assert_eq!(r.period, 1);
-    assert_eq!(r.impacts_per_period(), 0.0);
+    assert_eq!(r.impacts_per_period, 0.0);
     let lam = r.lyapunov.unwrap();
     assert!(lam.mean + lam.half_width < 0.0, "exponent {lam:?}");
     assert_eq!(r.motion(), Motion::Periodic(1));
@@ -158,8 +158,8 @@ fn synthetic(branch: Branch, omega: f64, period: u32, mean: f64, xn_min: f64) ->
                 mean: if period == 0 { 0.1 } else { -0.01 },
                 half_width: 0.001,
             }),
-            impacts_drive_per_period: 0.0,
-            impacts_back_per_period: 0.0,
+            impacts_per_period: 0.0,
+            impacts_by_side: Some([0.0, 0.0]),
             xn_min,
             xn_max: mean + 1.0,
             transient_periods: 10,

@@ -3,7 +3,8 @@
 use wormgear::Params;
 use wormgear::analysis::{CHAOS_THRESHOLD, Motion};
 use wormgear::settle::{PointOptions, Status};
-use wormgear_study::bifurcation::{Branch, SweepOptions, SweepPoint, omega_grid, sweep};
+use wormgear_study::bifurcation::{Branch, SweepPoint, omega_grid, sweep};
+use wormgear_study::settings::SweepOptions;
 
 /// The shipped seed preset (presets/seed.toml), read as any user's file would be.
 fn seed_preset() -> Params {
@@ -42,7 +43,7 @@ fn check_invariants(points: &[SweepPoint]) {
             // An unsettled point never carries a period.
             Status::Unsettled => assert_eq!((r.period, r.motion), (0, Motion::Undetermined), "{}", r.omega),
             Status::Ok => assert_ne!(r.motion, Motion::Undetermined),
-            Status::Failed(e) => panic!("omega {}: {e}", r.omega),
+            Status::Failed(f) => panic!("omega {}: {}", r.omega, f.message),
         }
         // Chaos only where λ's lower bound is above the threshold.
         if r.motion == Motion::Chaotic {
@@ -116,8 +117,8 @@ fn the_seed_preset_shows_the_seeds_sequence() {
             .collect::<Vec<_>>()
     );
     // No impacts before the grazing (0.51), impacts after it.
-    assert_eq!(up[0].result.impacts_per_period(), 0.0);
-    assert!(up[1].result.impacts_per_period() > 0.5);
+    assert_eq!(up[0].result.impacts_per_period, 0.0);
+    assert!(up[1].result.impacts_per_period > 0.5);
 }
 
 #[test]
@@ -153,7 +154,7 @@ fn a_diverged_sweep_reports_divergence_not_an_invalid_argument() {
     assert_eq!(points.len(), 4);
     for pt in &points {
         match &pt.result.status {
-            Status::Failed(e) => assert!(e.is_divergence(), "{e}"),
+            Status::Failed(f) => assert!(f.kind.info().divergence, "{}", f.message),
             other => panic!("{other:?}"),
         }
     }

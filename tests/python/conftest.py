@@ -119,6 +119,5 @@ def fault_binary():
     path = target / "fault" / "release" / "libwormgear.so"
     if not path.is_file():
         raise FileNotFoundError(
-            f"{path} is missing: run `cargo build --release --lib --features fault-injection "
-            f"--target-dir target/fault` first")
+            f"{path} is missing: run `bash .ci/fault-build.sh` first")
     return Binary(path, ROOT / "modelDescription.xml")

@@ -3,6 +3,7 @@ regime maps, checked against the CLI to the bit, against hand-made expectations,
 the GIL being released."""
 
 import csv
+import os
 import math
 import pickle
 import subprocess
@@ -392,7 +393,31 @@ def test_the_example_runs_and_writes_the_map_and_its_png(tmp_path):
     assert rows and {"omega", "branch", "status", "period", "lyapunov"} <= set(rows[0])
 
 
+def settings_stub_block(table):
+    """The stubs' block of the sweep settings, generated from the one table."""
+    lines = [
+        "class SweepSettings(TypedDict, total=False):",
+        '    """The sweep settings, by the names of the CLI\'s flags (None or absent: the default)."""',
+        "",
+    ]
+    for s in table:
+        if s["choices"]:
+            kind = "Literal[" + ", ".join(f'"{c}"' for c in s["choices"]) + "]"
+        elif s["name"] in ("rtol", "atol"):
+            kind = "float"
+        else:
+            kind = "int"
+        lines += [f"    {s['name']}: Optional[{kind}]", f'    """{s["help"]} (default {s["default"]})."""']
+    return "\n".join(lines) + "\n"
+
+
+STUB_BEGIN = "# BEGIN sweep settings (generated from SWEEP_SETTINGS by tests/python/test_package.py)\n"
+STUB_END = "# END sweep settings\n"
+
+
 def test_the_type_stubs_declare_every_parameter_and_native_function():
+    """The stubs declare what the module has; their block of sweep settings is the table's
+    (WORMGEAR_WRITE_STUBS=1 rewrites it in python/wormgear/_native.pyi)."""
     from pathlib import Path as P
 
     from wormgear import _native
@@ -405,9 +430,39 @@ def test_the_type_stubs_declare_every_parameter_and_native_function():
     for name in dir(_native):
         if name.startswith("_") or name == "WORMGEAR_VERSION":
             continue
-        assert f"def {name}(" in stub or f"class {name}" in stub, f"_native.{name} is not in the stub"
+        assert f"def {name}(" in stub or f"class {name}" in stub or f"\n{name}: " in stub, f"_native.{name} is not in the stub"
     for fn in (wormgear.simulate, wormgear.bifurcation, wormgear.regime_map):
         assert fn.__doc__ and len(fn.__doc__) > 200
+    block = settings_stub_block(_native.SWEEP_SETTINGS)
+    source = P(__file__).resolve().parents[2] / "python" / "wormgear" / "_native.pyi"
+    text = source.read_text()
+    head, rest = text.split(STUB_BEGIN)
+    _, tail = rest.split(STUB_END)
+    if os.environ.get("WORMGEAR_WRITE_STUBS"):
+        source.write_text(head + STUB_BEGIN + block + STUB_END + tail)
+    assert STUB_BEGIN + block + STUB_END in stub, "the stubs' sweep settings are stale: WORMGEAR_WRITE_STUBS=1 pytest -k stubs"
+
+
+def test_the_sweep_settings_are_one_table_for_the_functions_and_their_errors():
+    from wormgear import _native
+
+    names = [s["name"] for s in _native.SWEEP_SETTINGS]
+    assert names == ["rtol", "atol", "method", "settling", "transient", "transient_converging", "record", "lyapunov"]
+    import inspect
+
+    for fn in (wormgear.bifurcation, wormgear.regime_map):
+        sig = inspect.signature(fn)
+        assert all(sig.parameters[n].kind is inspect.Parameter.KEYWORD_ONLY for n in names), fn
+        assert all(n in fn.__doc__ for n in names)
+    with pytest.raises(wormgear.InvalidOptionError, match="tolerance") as e:
+        wormgear.bifurcation(wormgear.Params(), [0.8, 0.9], tolerance=1e-8)
+    assert "rtol" in str(e.value)
+    # The classes are bound to the kinds by type: each derives from the built-in it refines.
+    assert issubclass(wormgear.InvalidParameterError, ValueError)
+    assert issubclass(wormgear.DivergenceError, ArithmeticError)
+    assert issubclass(wormgear.StepBudgetError, RuntimeError)
+    assert all(issubclass(c, wormgear.WormgearError) for c in (
+        wormgear.InvalidParameterError, wormgear.InvalidOptionError, wormgear.DivergenceError, wormgear.StepBudgetError))
 
 
 @pytest.fixture()

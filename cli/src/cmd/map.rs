@@ -4,14 +4,20 @@
 //! which streams each finished column back here as bytes; this process writes the files
 //! either way, so a map is the same bytes whatever ran it.
 
+use crate::args::MapArgs;
+use crate::common::{
+    Common, MAX_GRID_POINTS, RunEnd, STOP, flag_error, interrupted, progress, start_record, write_record,
+};
 use crate::error::{CliError, io, usage};
-use crate::record::{RunRecord, opt_str};
-use crate::{Common, STOP, SettleArgs, interrupted, load_params, params_cli, progress};
+use crate::params_cli;
 use std::io::{BufRead, BufReader, Write as _};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Instant;
 use wormgear_study::bifurcation::{linear_grid, omega_grid};
+use wormgear_study::files::map_files;
+use wormgear_study::files::resume::{self, ColumnLog};
+use wormgear_study::files::run_record::{Job, MapJob, RunStatus};
 use wormgear_study::regime::{self, MapColumn, MapSpec, RegimeMap};
 
 /// Where the columns run.
@@ -20,6 +26,16 @@ pub enum Executor {
     Local(Option<usize>),
     /// A Dask scheduler's address, through this Python interpreter.
     Dask { scheduler: String, python: String },
+}
+
+impl Executor {
+    fn label(&self) -> String {
+        match self {
+            Executor::Local(Some(t)) => format!("local, {t} threads"),
+            Executor::Local(None) => format!("local, {} threads", rayon::current_num_threads()),
+            Executor::Dask { scheduler, .. } => format!("dask {scheduler}"),
+        }
+    }
 }
 
 /// `NAME=MIN:MAX:POINTS` of a parameter (`flag` names it in errors); the parameter must be
@@ -50,10 +66,9 @@ fn parameter_values(spec: &str) -> Result<(String, Vec<f64>), CliError> {
     let (name, list) = spec.split_once('=').unwrap_or((spec, ""));
     if list.contains(':') {
         let (name, lo, hi, n) = parameter_range("--param", spec)?;
-        if n > crate::MAX_GRID_POINTS {
+        if n > MAX_GRID_POINTS {
             return Err(usage(format!(
-                "--param: {n} values is beyond {} columns",
-                crate::MAX_GRID_POINTS
+                "--param: {n} values is beyond {MAX_GRID_POINTS} columns"
             )));
         }
         return Ok((name, linear_grid(lo, hi, n)));
@@ -76,13 +91,32 @@ fn parameter_values(spec: &str) -> Result<(String, Vec<f64>), CliError> {
     Ok((name, values))
 }
 
-pub fn map_cmd(
-    c: &Common,
-    omega: &str,
-    param: &str,
-    settle: &SettleArgs,
-    executor: Executor,
-) -> Result<crate::RunEnd, CliError> {
+pub fn run(a: &MapArgs) -> Result<RunEnd, CliError> {
+    if a.threads == Some(0) {
+        return Err(usage("--threads must be >= 1"));
+    }
+    let executor = match &a.scheduler {
+        Some(scheduler) => Executor::Dask {
+            scheduler: scheduler.clone(),
+            python: a
+                .python
+                .clone()
+                .or_else(|| std::env::var("WORMGEAR_PYTHON").ok())
+                .unwrap_or_else(|| "python3".into()),
+        },
+        None => Executor::Local(a.threads),
+    };
+    match (&a.resume, &a.omega, &a.param) {
+        (Some(dir), _, _) => resume_map(dir, executor),
+        (None, Some(omega), Some(param)) => new_map(a, omega, param, executor),
+        _ => Err(usage(
+            "give --omega MIN:MAX:POINTS and --param NAME=MIN:MAX:POINTS, or --resume DIR",
+        )),
+    }
+}
+
+fn new_map(a: &MapArgs, omega: &str, param: &str, executor: Executor) -> Result<RunEnd, CliError> {
+    let c = Common::new(&a.params, Some(&a.run));
     let (name, values) = parameter_values(param)?;
     let (wmin, wmax, wn) = params_cli::parse_range("--omega", omega, true)?;
     if wn.saturating_mul(values.len()) > regime::MAX_MAP_POINTS {
@@ -92,162 +126,83 @@ pub fn map_cmd(
             regime::MAX_MAP_POINTS
         )));
     }
-    let p = load_params(c)?;
-    let spec = MapSpec::new(
-        p.clone(),
-        &name,
-        values,
-        omega_grid(wmin, wmax, wn)?,
-        settle.settings(c),
-    )
-    .map_err(|e| match e {
-        wormgear::Error::InvalidOption { .. } => crate::flag_error(e),
-        wormgear::Error::InvalidParameter { .. } | wormgear::Error::InvalidCombination { .. } => {
-            usage(format!("--param {name}: {e}"))
-        }
-        e => e.into(),
-    })?;
-    let options = vec![
-        opt_str("run_command", "map"),
-        opt_str("omega", omega),
-        opt_str("param", param),
-    ];
-    run_map(&c.out, &spec, options, executor, Vec::new())
+    let p = c.load_params()?;
+    let spec =
+        MapSpec::new(p, &name, values, omega_grid(wmin, wmax, wn)?, c.settings(&a.settle)).map_err(|e| match e {
+            wormgear::Error::InvalidOption { .. } => flag_error(e),
+            wormgear::Error::InvalidParameter { .. } | wormgear::Error::InvalidCombination { .. } => {
+                usage(format!("--param {name}: {e}"))
+            }
+            e => e.into(),
+        })?;
+    let job = MapJob {
+        omega: omega.to_string(),
+        param: param.to_string(),
+        resumed_from: None,
+        executor: executor.label(),
+        settings: ran_settings(&spec),
+    };
+    run_map(&c.out, &spec, job, executor, Vec::new())
+}
+
+/// The settings as the map runs them, for run.toml: the tolerances resolved.
+fn ran_settings(spec: &MapSpec) -> wormgear_study::settings::SweepSettings {
+    wormgear_study::settings::SweepSettings {
+        rtol: Some(spec.options.point.sim.rtol),
+        atol: Some(spec.options.point.sim.atol),
+        ..spec.settings.clone()
+    }
 }
 
 /// `wormgear map --resume DIR`: the map of DIR/map.toml, with the columns DIR/resume.toml
 /// holds; the final files are those of an uninterrupted run.
-pub fn resume_map(dir: &Path, executor: Executor) -> Result<crate::RunEnd, CliError> {
+fn resume_map(dir: &Path, executor: Executor) -> Result<RunEnd, CliError> {
     let bad = |why: String| usage(format!("cannot resume the map in {}: {why}", dir.display()));
-    let spec_path = dir.join("map.toml");
-    let text = std::fs::read_to_string(&spec_path).map_err(io("read", &spec_path))?;
-    let spec = MapSpec::from_toml(&text).map_err(|e| bad(format!("map.toml: {e}")))?;
-    let table: toml::Table = text.parse().map_err(|e| bad(format!("map.toml: {e}")))?;
-    if table
-        .get("run")
-        .and_then(|r| r.get("complete"))
-        .and_then(|v| v.as_bool())
-        == Some(true)
-    {
+    let (spec, run) = map_files::read_spec(dir).map_err(|e| bad(e.to_string()))?;
+    if run.complete {
         return Err(bad("the map is complete".into()));
     }
-    let log = dir.join(RESUME);
-    let done = read_columns(&spec, &log).map_err(|e| bad(format!("{RESUME}: {e}")))?;
+    let mut done = Vec::new();
+    for (index, bytes) in ColumnLog::read(dir).map_err(|e| bad(e.to_string()))? {
+        let column = MapColumn::from_bytes(&bytes).map_err(|e| bad(format!("{}: {e}", resume::FILE)))?;
+        if column.index != index || spec.values.get(index).map(|v| v.to_bits()) != Some(column.value.to_bits()) {
+            return Err(bad(format!("{}: column {index} is not of this map", resume::FILE)));
+        }
+        done.push(column);
+    }
     // The command's own options, from the interrupted run's record.
-    let run: toml::Table = std::fs::read_to_string(dir.join("run.toml"))
-        .map_err(io("read", &dir.join("run.toml")))?
-        .parse()
-        .map_err(|e| bad(format!("run.toml: {e}")))?;
-    let original = |k: &str| {
-        run.get("run")
-            .and_then(|r| r.get(k))
-            .and_then(|v| v.as_str())
-            .unwrap_or("")
-            .to_string()
+    let (_, info) = wormgear_study::files::run_record::read(&dir.join("run.toml")).map_err(|e| bad(e.to_string()))?;
+    let Job::Map(original) = info.job else {
+        return Err(bad("its run.toml is not a map's".into()));
     };
-    let options = vec![
-        opt_str("run_command", "map"),
-        opt_str("omega", &original("omega")),
-        opt_str("param", &original("param")),
-        opt_str("resumed_from", &format!("{} of {} columns", done.len(), spec.columns())),
-    ];
     eprintln!("resuming: {} of {} columns are done", done.len(), spec.columns());
-    run_map(dir, &spec, options, executor, done)
-}
-
-/// Where a running map keeps its finished columns (one `cINDEX = "HEX"` line each, appended
-/// as it finishes), so that an interrupted or crashed map loses nothing finished.
-const RESUME: &str = "resume.toml";
-
-/// The complete lines of a column log (a line cut short by a crash is left out).
-fn read_columns(spec: &MapSpec, path: &Path) -> Result<Vec<MapColumn>, String> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => return Err(e.to_string()),
+    let job = MapJob {
+        resumed_from: Some(format!("{} of {} columns", done.len(), spec.columns())),
+        executor: executor.label(),
+        settings: ran_settings(&spec),
+        ..original
     };
-    let mut columns: Vec<MapColumn> = Vec::new();
-    for line in text.lines().filter(|l| l.starts_with('c')) {
-        let Some((_, hex)) = line.split_once(" = \"") else {
-            continue;
-        };
-        let Some(bytes) = hex.strip_suffix('"').and_then(decode_hex) else {
-            continue;
-        };
-        let column = MapColumn::from_bytes(&bytes).map_err(|e| e.to_string())?;
-        if spec.values.get(column.index).map(|v| v.to_bits()) != Some(column.value.to_bits()) {
-            return Err(format!("column {} is not of this map", column.index));
-        }
-        if !columns.iter().any(|c| c.index == column.index) {
-            columns.push(column);
-        }
-    }
-    Ok(columns)
-}
-
-/// The column log, appended to as columns finish.
-struct ColumnLog(std::sync::Mutex<Option<std::fs::File>>);
-
-impl ColumnLog {
-    fn open(dir: &Path, append: bool) -> Result<ColumnLog, CliError> {
-        let path = dir.join(RESUME);
-        let mut f = std::fs::OpenOptions::new()
-            .create(true)
-            .append(append)
-            .write(true)
-            .truncate(!append)
-            .open(&path)
-            .map_err(io("open", &path))?;
-        if append {
-            // A line cut short by a crash must not swallow the next column's.
-            let ends_clean = std::fs::read(&path).map_or(true, |b| b.last().is_none_or(|c| *c == b'\n'));
-            if !ends_clean {
-                f.write_all(b"\n").map_err(io("write", &path))?;
-            }
-        } else {
-            f.write_all(
-                b"# The finished columns of the map in this directory (wormgear map --resume DIR continues it).\n[columns]\n",
-            )
-            .map_err(io("write", &path))?;
-        }
-        Ok(ColumnLog(std::sync::Mutex::new(Some(f))))
-    }
-
-    fn push(&self, c: &MapColumn) {
-        let hex: String = c.to_bytes().iter().map(|b| format!("{b:02x}")).collect();
-        let mut guard = self.0.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(f) = guard.as_mut()
-            && writeln!(f, "c{} = \"{hex}\"", c.index).is_err()
-        {
-            eprintln!("warning: cannot keep the finished columns in {RESUME} (the map is written at the end)");
-            *guard = None;
-        }
-    }
+    run_map(dir, &spec, job, executor, done)
 }
 
 /// Runs the columns of `spec` not in `done` and writes the map's files into `out`.
 fn run_map(
     out: &Path,
     spec: &MapSpec,
-    options: Vec<(String, String)>,
+    job: MapJob,
     executor: Executor,
     done: Vec<MapColumn>,
-) -> Result<crate::RunEnd, CliError> {
-    let executor_label = match &executor {
-        Executor::Local(Some(t)) => format!("local, {t} threads"),
-        Executor::Local(None) => format!("local, {} threads", rayon::current_num_threads()),
-        Executor::Dask { scheduler, .. } => format!("dask {scheduler}"),
-    };
-    let mut record = RunRecord::start(out, &spec.params, {
-        let mut o = options;
-        o.push(opt_str("executor", &executor_label));
-        o.extend(crate::run_options(&spec.options, &spec.settings));
-        o
-    })?;
+) -> Result<RunEnd, CliError> {
+    let executor_label = job.executor.clone();
+    let mut record = start_record(out, &spec.params, Job::Map(job))?;
     // The spec first, so that an interrupted map can be resumed from its directory.
     let empty = RegimeMap::from_columns(spec, Vec::new())?;
-    regime::write_spec(out, spec, &empty, "wormgear map", &executor_label).map_err(usage)?;
-    let log = ColumnLog::open(out, !done.is_empty())?;
+    map_files::write_spec(
+        out,
+        spec,
+        &map_files::MapRun::of(spec, &empty, "wormgear map", &executor_label),
+    )?;
+    let log = ColumnLog::open(out, !done.is_empty()).map_err(io("open", &out.join(resume::FILE)))?;
     let todo: Vec<usize> = (0..spec.columns())
         .filter(|j| !done.iter().any(|c| c.index == *j))
         .collect();
@@ -262,34 +217,54 @@ fn run_map(
     let pb = progress(spec.columns() as u64, "columns");
     pb.inc(done.len() as u64);
     let seen = |c: &MapColumn| {
-        log.push(c);
+        if !log.push(c.index, &c.to_bytes()) {
+            eprintln!(
+                "warning: cannot keep the finished columns in {} (the map is written at the end)",
+                resume::FILE
+            );
+        }
         pb.inc(1);
     };
     let mut columns = match executor {
-        Executor::Local(threads) => {
-            let run = || regime::map_columns_until(spec, &todo, &seen, &STOP);
-            match threads {
-                Some(t) => rayon::ThreadPoolBuilder::new()
-                    .num_threads(t)
-                    .build()
-                    .map_err(|e| usage(format!("--threads {t}: {e}")))?
-                    .install(run)?,
-                None => run()?,
-            }
-        }
+        Executor::Local(threads) => local(spec, &todo, threads, &seen)?,
         Executor::Dask { scheduler, python } => on_dask(out, spec, &todo, &scheduler, &python, &seen)?,
     };
     pb.finish_and_clear();
     drop(log);
     columns.extend(done);
-    let name = &spec.parameter;
     let map = RegimeMap::from_columns(spec, columns)?;
-    let mut written = crate::Written(
-        regime::write_files(out, spec, &map, "wormgear map", &executor_label).map_err(|reason| CliError::Plot {
-            path: out.join("map.png"),
-            reason,
-        })?,
-    );
+    let written = map_files::write_files(out, spec, &map, "wormgear map", &executor_label)?;
+    finish_map(out, spec, &map, &mut record, written, started)
+}
+
+/// The columns `todo` on rayon (on `threads` threads, or one per core).
+fn local(
+    spec: &MapSpec,
+    todo: &[usize],
+    threads: Option<usize>,
+    seen: &(dyn Fn(&MapColumn) + Sync),
+) -> Result<Vec<MapColumn>, CliError> {
+    let run = || regime::map_columns_until(spec, todo, seen, &STOP);
+    Ok(match threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| usage(format!("--threads {t}: {e}")))?
+            .install(run)?,
+        None => run()?,
+    })
+}
+
+/// The end of a map's run: its record, and the message.
+fn finish_map(
+    out: &Path,
+    spec: &MapSpec,
+    map: &RegimeMap,
+    record: &mut wormgear_study::files::run_record::RunRecord,
+    written: Vec<std::path::PathBuf>,
+    started: Instant,
+) -> Result<RunEnd, CliError> {
+    let mut written = crate::common::Written(written);
     let (ok, unsettled, failed) = map.tally();
     eprintln!(
         "{} of {} columns in {:.1} s: {ok} cells ok, {unsettled} unsettled, {failed} failed; {} cells where the branches differ",
@@ -298,33 +273,40 @@ fn run_map(
         started.elapsed().as_secs_f64(),
         map.hysteresis().len()
     );
-    record.failures = map
+    let name = &spec.parameter;
+    record.info.failed_points = map
         .cells()
         .filter(|(_, c)| c.failed())
-        .map(|(v, c)| format!("{name} {v}, omega {} ({}): {}", c.omega, c.branch.name(), c.detail))
+        .map(|(v, c)| {
+            format!(
+                "{name} {v}, omega {} ({}): {}",
+                c.omega,
+                c.branch.name(),
+                c.status.detail()
+            )
+        })
         .collect();
-    let done = (map.columns.len(), spec.columns());
     if interrupted() || !map.is_complete(spec) {
-        record.write("interrupted")?;
+        write_record(record, RunStatus::Interrupted)?;
         written.report();
         return Err(CliError::Interrupted {
             dir: out.to_path_buf(),
             done: format!(
                 "{} of {} columns; continue it with `wormgear map --resume {}`",
-                done.0,
-                done.1,
+                map.columns.len(),
+                spec.columns(),
                 out.display()
             ),
         });
     }
-    let _ = std::fs::remove_file(out.join(RESUME));
-    record.write("complete")?;
+    let _ = std::fs::remove_file(out.join(resume::FILE));
+    write_record(record, RunStatus::Complete)?;
     written.0.push(record.path().to_path_buf());
     written.report();
     Ok(if failed > 0 {
-        crate::RunEnd::CellsFailed(failed)
+        RunEnd::CellsFailed(failed)
     } else {
-        crate::RunEnd::Done
+        RunEnd::Done
     })
 }
 
@@ -371,6 +353,13 @@ fn on_dask(
 /// The protocol lines' marker: anything else the driver's process prints is passed over.
 const LINE: &str = "WGCOL ";
 
+/// One protocol line's column, if the line is whole.
+fn column_of(line: &str) -> Option<wormgear::Result<MapColumn>> {
+    let rest = line.strip_prefix(LINE)?;
+    let (_, hex) = rest.split_once(' ')?;
+    resume::decode_hex(hex.trim()).map(|bytes| MapColumn::from_bytes(&bytes))
+}
+
 /// Reads the driver's `WGCOL INDEX HEX` lines as they come; on any error the child is killed
 /// and reaped. A line cut short by an interruption is left out.
 fn collect_columns(
@@ -400,14 +389,10 @@ fn collect_columns(
     let mut bad = None;
     for line in BufReader::new(stdout).lines() {
         let Ok(line) = line else { break };
-        let Some(rest) = line.strip_prefix(LINE) else {
+        if !line.starts_with(LINE) {
             continue;
-        };
-        let column = rest
-            .split_once(' ')
-            .and_then(|(_, hex)| decode_hex(hex.trim()))
-            .map(|bytes| MapColumn::from_bytes(&bytes));
-        match column {
+        }
+        match column_of(&line) {
             Some(Ok(c)) if todo.contains(&c.index) => {
                 seen(&c);
                 columns.push(c);
@@ -422,8 +407,7 @@ fn collect_columns(
             }
         }
     }
-    let kill = bad.is_some();
-    let status = finish(child, kill).map_err(io("wait for", Path::new(python)))?;
+    let status = finish(child, bad.is_some()).map_err(io("wait for", Path::new(python)))?;
     let _ = std::io::stderr().flush();
     if let Some(why) = bad
         && !interrupted()
@@ -438,14 +422,4 @@ fn collect_columns(
         )));
     }
     Ok(columns)
-}
-
-fn decode_hex(s: &str) -> Option<Vec<u8>> {
-    if !s.len().is_multiple_of(2) {
-        return None;
-    }
-    (0..s.len())
-        .step_by(2)
-        .map(|i| u8::from_str_radix(s.get(i..i + 2)?, 16).ok())
-        .collect()
 }

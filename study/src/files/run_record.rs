@@ -1,0 +1,237 @@
+//! run.toml: what produced the results in a directory. Every parameter as `name = value`
+//! lines (so that `--params run.toml` repeats the run's parameters), then a `[run]` table
+//! ([`RunInfo`]): the command line, version and commit, the status, the seconds taken, the
+//! job and its settings, and the failed points. Written when a run starts (`running`) and
+//! again when it ends (`complete` or `interrupted`).
+
+use crate::settings::SweepSettings;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use wormgear::error::{Error, Result};
+use wormgear::params::Params;
+
+/// How far a run got. A directory's files are complete when its run.toml says `complete`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RunStatus {
+    Running,
+    Interrupted,
+    Complete,
+}
+
+/// The `[run]` table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunInfo {
+    /// The command line, quoted where a shell would need it.
+    pub command: String,
+    pub version: String,
+    pub commit: String,
+    pub status: RunStatus,
+    pub seconds: f64,
+    #[serde(flatten)]
+    pub job: Job,
+    /// One line per failed point.
+    #[serde(default)]
+    pub failed_points: Vec<String>,
+}
+
+/// What ran, by the `run_command` that ran it, with its options.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "run_command")]
+pub enum Job {
+    #[serde(rename = "simulate")]
+    Simulate(SimulateJob),
+    #[serde(rename = "bifurcation")]
+    OmegaSweep(OmegaSweepJob),
+    #[serde(rename = "bifurcation --sweep")]
+    ParameterSweep(ParameterSweepJob),
+    #[serde(rename = "damping-study")]
+    DampingStudy(DampingJob),
+    #[serde(rename = "map")]
+    Map(MapJob),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimulateJob {
+    pub omega: f64,
+    pub worm_rpm: f64,
+    pub mesh_hz: f64,
+    pub periods: u32,
+    pub transient: u32,
+    pub samples: u32,
+    pub section_only: bool,
+    pub rtol: f64,
+    pub atol: f64,
+    pub method: String,
+}
+
+/// A sweep over ω, in the unit it was given in.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OmegaSweepJob {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worm_rpm: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh_hz: Option<String>,
+    /// The ω grid as `MIN:MAX:POINTS`, the ends to the bit.
+    pub omega_range: String,
+    pub both_directions: bool,
+    pub chunks: usize,
+    pub compare_seed: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub markers: Option<String>,
+    #[serde(flatten)]
+    pub settings: SweepSettings,
+    /// Finished by `--resume`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub resumed: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParameterSweepJob {
+    /// `NAME=MIN:MAX:POINTS`.
+    pub sweep: String,
+    pub omega: f64,
+    pub both_directions: bool,
+    #[serde(flatten)]
+    pub settings: SweepSettings,
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub resumed: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DampingJob {
+    pub points: usize,
+    pub xi_p_values: Vec<f64>,
+    /// `MIN:MAX`.
+    pub omega: String,
+    pub compare_seed: bool,
+    #[serde(flatten)]
+    pub settings: SweepSettings,
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub resumed: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MapJob {
+    /// `MIN:MAX:POINTS`, as given.
+    pub omega: String,
+    /// `NAME=MIN:MAX:POINTS` or `NAME=V1,V2,...`, as given.
+    pub param: String,
+    /// "K of N columns", where a resumed map took over K finished columns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resumed_from: Option<String>,
+    pub executor: String,
+    #[serde(flatten)]
+    pub settings: SweepSettings,
+}
+
+impl Job {
+    /// The settings of a sweep (none for `simulate`).
+    pub fn settings(&self) -> Option<&SweepSettings> {
+        match self {
+            Job::Simulate(_) => None,
+            Job::OmegaSweep(j) => Some(&j.settings),
+            Job::ParameterSweep(j) => Some(&j.settings),
+            Job::DampingStudy(j) => Some(&j.settings),
+            Job::Map(j) => Some(&j.settings),
+        }
+    }
+
+    /// Marks the job as finished by `--resume`.
+    pub fn resumed(mut self) -> Self {
+        match &mut self {
+            Job::OmegaSweep(j) => j.resumed = true,
+            Job::ParameterSweep(j) => j.resumed = true,
+            Job::DampingStudy(j) => j.resumed = true,
+            Job::Simulate(_) | Job::Map(_) => {}
+        }
+        self
+    }
+}
+
+#[derive(Serialize, Deserialize)]
+struct RunTable<T> {
+    run: T,
+}
+
+const HEADER: &str = "# What produced the results in this directory. Load the parameters back with\n# `wormgear <command> --params run.toml` (the [run] table is skipped there).\n";
+
+/// The command line, quoted where a shell would need it.
+pub fn command_line() -> String {
+    std::env::args()
+        .map(|a| {
+            if a.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c)) && !a.is_empty() {
+                a
+            } else {
+                format!("'{}'", a.replace('\'', r"'\''"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A run's record: written when it starts, and again when it ends.
+pub struct RunRecord {
+    path: PathBuf,
+    params: Params,
+    pub info: RunInfo,
+    started: Instant,
+}
+
+impl RunRecord {
+    /// Creates `dir` (so that a bad output directory fails before any work) and writes the
+    /// record of `job` with status `running`.
+    pub fn start(dir: &Path, params: &Params, job: Job) -> std::io::Result<RunRecord> {
+        std::fs::create_dir_all(dir)?;
+        let record = RunRecord {
+            path: dir.join("run.toml"),
+            params: params.clone(),
+            info: RunInfo {
+                command: command_line(),
+                version: crate::VERSION.into(),
+                commit: crate::COMMIT.into(),
+                status: RunStatus::Running,
+                seconds: 0.0,
+                job,
+                failed_points: Vec::new(),
+            },
+            started: Instant::now(),
+        };
+        record.write(RunStatus::Running)?;
+        Ok(record)
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Writes the record with `status` and the seconds since the start (to the millisecond).
+    pub fn write(&self, status: RunStatus) -> std::io::Result<()> {
+        let info = RunInfo {
+            status,
+            seconds: (self.started.elapsed().as_secs_f64() * 1e3).round() / 1e3,
+            ..self.info.clone()
+        };
+        std::fs::write(&self.path, text(&self.params, &info))
+    }
+}
+
+/// The text of a run.toml.
+pub fn text(params: &Params, info: &RunInfo) -> String {
+    let table = toml::to_string(&RunTable { run: info }).expect("a run record is TOML");
+    format!("{HEADER}{}\n{table}", params.to_toml())
+}
+
+/// Reads a run.toml back: its parameters and its `[run]` table. A file this build cannot
+/// read (not a run record, or one of a format it does not know) is an error that says why.
+pub fn read(path: &Path) -> Result<(Params, RunInfo)> {
+    let bad = |why: String| Error::InvalidArgument(format!("{}: {why}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+    let table: RunTable<RunInfo> =
+        toml::from_str(&text).map_err(|e| bad(format!("not a run record this build reads: {e}")))?;
+    let params = crate::params_file::from_toml(&text).map_err(|e| bad(e.to_string()))?;
+    Ok((params, table.run))
+}
