@@ -401,6 +401,15 @@ impl Params {
     }
 }
 
+/// A combination of parameters that cannot run.
+fn bad(quantity: &'static str, value: f64, reason: String) -> Result<()> {
+    Err(Error::InvalidCombination {
+        quantity,
+        value,
+        reason,
+    })
+}
+
 /// Dimensionless groups and derived geometry (docs/model.md §4). Index `i` runs over the
 /// generalised coordinates x1, y1, z1, x2, y2, z2, u1, u2 (u_i = R_i θ_i / b_c).
 #[derive(Clone, Debug, PartialEq)]
@@ -476,38 +485,9 @@ impl Groups {
         let (sb, cb) = beta.sin_cos();
         let m1 = p.worm_mass;
         let m2 = p.wheel_mass;
-        let mass = [
-            m1,
-            m1,
-            m1,
-            m2,
-            m2,
-            m2,
-            p.worm_inertia / (r1 * r1),
-            p.wheel_inertia / (r2 * r2),
-        ];
-        let kk = [
-            p.worm_support_stiffness_x,
-            p.worm_support_stiffness_y,
-            p.worm_support_stiffness_z,
-            p.wheel_support_stiffness_x,
-            p.wheel_support_stiffness_y,
-            p.wheel_support_stiffness_z,
-        ];
+        let (mass, k, xi) = Self::inertia_and_springs(p, wn, r1, r2);
         let mu = mass.map(|m| m1 / m);
-        let k: [f64; 6] = std::array::from_fn(|i| kk[i] / (mass[i] * wn * wn));
-        // C = 2 ζ sqrt(K m)  =>  ξ = C / (2 m ωn) = ζ sqrt(K / m) / ωn.
-        let mut xi = [0.0; 8];
-        for i in 0..6 {
-            xi[i] = p.support_damping_ratio * (kk[i] / mass[i]).sqrt() / wn;
-        }
-        // The torsional dampers act on the vibration about the prescribed motion; with the
-        // shaft angle there is no prescribed motion, and the drivetrain holds the speed.
         let shaft = p.excitation == Excitation::ShaftAngle;
-        if !shaft {
-            xi[6] = p.worm_torsional_damping_ratio;
-            xi[7] = p.wheel_torsional_damping_ratio;
-        }
         let speed = if shaft { p.initial_worm_speed } else { p.worm_speed };
         let w2 = wn * wn;
         Self {
@@ -544,19 +524,62 @@ impl Groups {
         .checked()
     }
 
+    /// The coordinates' masses (the rotations' as R² / I), the supports' stiffnesses over
+    /// m ω_n² and every coordinate's damping ratio.
+    fn inertia_and_springs(p: &Params, wn: f64, r1: f64, r2: f64) -> ([f64; 8], [f64; 6], [f64; 8]) {
+        let (m1, m2) = (p.worm_mass, p.wheel_mass);
+        let mass = [
+            m1,
+            m1,
+            m1,
+            m2,
+            m2,
+            m2,
+            p.worm_inertia / (r1 * r1),
+            p.wheel_inertia / (r2 * r2),
+        ];
+        let kk = [
+            p.worm_support_stiffness_x,
+            p.worm_support_stiffness_y,
+            p.worm_support_stiffness_z,
+            p.wheel_support_stiffness_x,
+            p.wheel_support_stiffness_y,
+            p.wheel_support_stiffness_z,
+        ];
+        let k: [f64; 6] = std::array::from_fn(|i| kk[i] / (mass[i] * wn * wn));
+        // C = 2 ζ sqrt(K m)  =>  ξ = C / (2 m ωn) = ζ sqrt(K / m) / ωn.
+        let mut xi = [0.0; 8];
+        for i in 0..6 {
+            xi[i] = p.support_damping_ratio * (kk[i] / mass[i]).sqrt() / wn;
+        }
+        // The torsional dampers act on the vibration about the prescribed motion; with the
+        // shaft angle there is no prescribed motion, and the drivetrain holds the speed.
+        if p.excitation != Excitation::ShaftAngle {
+            xi[6] = p.worm_torsional_damping_ratio;
+            xi[7] = p.wheel_torsional_damping_ratio;
+        }
+        (mass, k, xi)
+    }
+
     /// Refuses combinations that no explicit integrator can follow: every group must be
     /// finite, and the model's rates and scales within the ranges of [`limits`]. Each field of
     /// the table can be valid while their combination is not (a huge `characteristic_length`
     /// makes the backlash numerically zero, a denormal mass an infinite mass ratio).
     fn checked(self) -> Result<Self> {
-        use limits::*;
-        let bad = |quantity: &'static str, value: f64, reason: String| {
-            Err(Error::InvalidCombination {
-                quantity,
-                value,
-                reason,
-            })
-        };
+        self.check_finite()?;
+        self.check_masses_and_time_scale()?;
+        self.check_rates()?;
+        self.check_scales()?;
+        self.check_loads()?;
+        Ok(self)
+    }
+
+    /// The coordinates' couplings to the mesh, g_i = ∂x_n/∂q_i in magnitude.
+    fn couplings(&self) -> [f64; 8] {
+        [self.a1, self.a2, self.a3, self.a1, self.a2, self.a3, self.a1, self.a3]
+    }
+
+    fn check_finite(&self) -> Result<()> {
         let all = [
             ("omega_n", self.omega_n),
             ("the force scale M1 omega_n^2 b_c", self.force_scale),
@@ -580,6 +603,11 @@ impl Groups {
                 );
             }
         }
+        Ok(())
+    }
+
+    fn check_masses_and_time_scale(&self) -> Result<()> {
+        use limits::*;
         for (i, mu) in self.mu.iter().enumerate() {
             if !(MIN_MASS_RATIO..=MAX_MASS_RATIO).contains(mu) {
                 return bad(
@@ -604,10 +632,14 @@ impl Groups {
                 ),
             );
         }
-        // The fastest linear rate of any coordinate, relative to omega_n: its support spring,
-        // its share of the mesh spring and the two dampers.
-        let g = [self.a1, self.a2, self.a3, self.a1, self.a2, self.a3, self.a1, self.a3];
-        for (i, g) in g.iter().enumerate() {
+        Ok(())
+    }
+
+    /// The fastest linear rate of any coordinate, relative to omega_n: its support spring,
+    /// its share of the mesh spring and the two dampers.
+    fn check_rates(&self) -> Result<()> {
+        use limits::*;
+        for (i, g) in self.couplings().iter().enumerate() {
             let k_support = if i < 6 { self.k[i] } else { 0.0 };
             let stiffness = k_support.max(self.mu[i] * self.km * (1.0 + self.ka) * g * g);
             let rate = 2.0 * self.xi[i] + 2.0 * self.xi_p * self.mu[i] * g * g;
@@ -639,6 +671,11 @@ impl Groups {
                 format!("beyond {MAX_OMEGA:e}: the mesh excitation would be unresolvable (check worm_speed)"),
             );
         }
+        Ok(())
+    }
+
+    fn check_scales(&self) -> Result<()> {
+        use limits::*;
         for (name, v) in [
             ("b = B / b_c", self.b),
             ("bj = Bj / b_c", self.bj),
@@ -654,9 +691,15 @@ impl Groups {
                 );
             }
         }
-        // The starting equilibrium: each support carries its share of the mean mesh force.
+        Ok(())
+    }
+
+    /// The starting equilibrium: each support carries its share of the mean mesh force, and
+    /// the torques deflect the mesh by a representable number of clearances.
+    fn check_loads(&self) -> Result<()> {
+        use limits::*;
         let p = self.mean_mesh_force();
-        for (i, g) in g.iter().take(6).enumerate() {
+        for (i, g) in self.couplings().iter().take(6).enumerate() {
             let load = self.mu[i] * g * p;
             let deflection = (load / self.k[i]).abs();
             if load != 0.0 && (deflection.is_nan() || deflection > MAX_SCALE) {
@@ -686,7 +729,7 @@ impl Groups {
                 );
             }
         }
-        Ok(self)
+        Ok(())
     }
 
     /// Mean dimensionless mesh force in a periodic steady state (docs/model.md §6, "The mean load

@@ -600,224 +600,321 @@ fn advance_period(
 /// continues from a previous state (continuation); `None` starts from the static
 /// equilibrium.
 pub fn run_point(params: &Params, omega: f64, start: Option<&State>, opts: &PointOptions) -> Result<PointResult> {
-    opts.validate()?;
-    if !(omega.is_finite() && omega > 0.0) {
-        return Err(Error::InvalidArgument(format!(
-            "omega = {omega} must be finite and > 0"
-        )));
-    }
-    let mut p = params.clone();
-    p.set_omega(omega)?;
-    let mut sim_opts = opts.sim.clone();
-    sim_opts.max_steps = opts.max_steps_per_period;
-    let mut sim = match start {
-        Some(y) => Simulation::with_state(&p, &sim_opts, 0.0, *y)?,
-        None => Simulation::new(&p, &sim_opts)?,
-    };
-    sim.limit_total_steps(Some(opts.max_steps_per_point));
-    let model = sim.model().clone();
-    let period = sim.forcing_period();
-    // An explicit solver needs some ten steps per natural period (2π in τ) at the least: a
-    // forcing period that spans more natural periods than the budget allows is refused at
-    // once, not after the whole point budget has been spent.
-    let fewest_steps = 10.0 * period / std::f64::consts::TAU;
-    if fewest_steps > opts.max_steps_per_period as f64 {
-        return Err(Error::InvalidArgument(format!(
-            "omega = {omega}: a forcing period spans {:.3e} natural periods and needs at least {fewest_steps:.3e} steps, beyond max_steps_per_period = {}",
-            period / std::f64::consts::TAU,
-            opts.max_steps_per_period
-        )));
-    }
-    let samples = opts.samples_per_period as usize;
-    let d0 = opts.lyapunov_d0;
-    let project = |d: &mut State| model.remove_neutral_rotation(d);
-    let dir = twin_direction(project)?;
-    let settle_tol = opts.period_tolerance / 10.0;
-    let noise = (10.0 * opts.sim.rtol).max(1e-6);
-    let block = opts.lyapunov_block as usize;
-    let fixed = opts.settling == Settling::Fixed;
-    let extended_max = opts.transient_converging_max;
-    let budget = extended_max + opts.record_max;
+    let mut s = Settler::new(params, omega, start, opts)?;
+    let motion = s.run()?;
+    Ok(s.result(omega, motion))
+}
 
-    let mut history = History::default();
-    let mut record: Option<Record> = None;
-    let mut twin: Option<Simulation> = None;
-    let mut phase = Phase::Transient;
-    let mut k = 0u32;
-    // The twin starts d0 away from the trajectory, along the projected diagonal.
-    let new_twin = |sim: &Simulation| {
-        let mut twin = Simulation::with_state(&p, &sim_opts, sim.tau(), sim.state() + dir * d0)?;
-        twin.limit_total_steps(Some(opts.max_steps_per_point));
-        Ok::<_, Error>(twin)
-    };
-    let start_record = |sim: &mut Simulation, k: u32, with_twin: bool| -> Result<(Record, Option<Simulation>)> {
-        sim.reset_impacts();
-        let twin = if with_twin { Some(new_twin(sim)?) } else { None };
-        Ok((Record::new(k), twin))
-    };
-    if opts.transient_max == 0 {
-        let with_twin = opts.lyapunov != LyapunovMode::Never;
-        let (r, t) = start_record(&mut sim, 0, with_twin)?;
-        record = Some(r);
-        twin = t;
-        phase = Phase::Probe;
+/// What one forcing period decided.
+enum Verdict {
+    /// Go on with the next period.
+    Next,
+    /// The classification is known.
+    Done(Motion),
+}
+
+/// One point on its way to a classification: the trajectory, the section's history, the
+/// record and the twin, and the phase it is in. [`Settler::run`] advances one forcing
+/// period at a time and asks the phase's method what that period decided.
+struct Settler<'a> {
+    opts: &'a PointOptions,
+    params: Params,
+    sim_opts: SimOptions,
+    sim: Simulation,
+    model: WormGearModel,
+    period: f64,
+    /// The twin's starting direction (all components, the neutral rotation projected out).
+    dir: State,
+    /// The settling test's tolerance and noise floor.
+    settle_tol: f64,
+    noise: f64,
+    fixed: bool,
+    /// Periods of transient and record the point may take in all.
+    budget: u32,
+    history: History,
+    record: Option<Record>,
+    twin: Option<Simulation>,
+    phase: Phase,
+    k: u32,
+}
+
+impl<'a> Settler<'a> {
+    fn new(params: &Params, omega: f64, start: Option<&State>, opts: &'a PointOptions) -> Result<Self> {
+        opts.validate()?;
+        if !(omega.is_finite() && omega > 0.0) {
+            return Err(Error::InvalidArgument(format!(
+                "omega = {omega} must be finite and > 0"
+            )));
+        }
+        let mut p = params.clone();
+        p.set_omega(omega)?;
+        let mut sim_opts = opts.sim.clone();
+        sim_opts.max_steps = opts.max_steps_per_period;
+        let mut sim = match start {
+            Some(y) => Simulation::with_state(&p, &sim_opts, 0.0, *y)?,
+            None => Simulation::new(&p, &sim_opts)?,
+        };
+        sim.limit_total_steps(Some(opts.max_steps_per_point));
+        let model = sim.model().clone();
+        let period = sim.forcing_period();
+        // An explicit solver needs some ten steps per natural period (2π in τ) at the least:
+        // a forcing period that spans more natural periods than the budget allows is
+        // refused at once, not after the whole point budget has been spent.
+        let fewest_steps = 10.0 * period / std::f64::consts::TAU;
+        if fewest_steps > opts.max_steps_per_period as f64 {
+            return Err(Error::InvalidArgument(format!(
+                "omega = {omega}: a forcing period spans {:.3e} natural periods and needs at least {fewest_steps:.3e} steps, beyond max_steps_per_period = {}",
+                period / std::f64::consts::TAU,
+                opts.max_steps_per_period
+            )));
+        }
+        let dir = twin_direction(|d: &mut State| model.remove_neutral_rotation(d))?;
+        let mut s = Self {
+            opts,
+            params: p,
+            sim_opts,
+            sim,
+            model,
+            period,
+            dir,
+            settle_tol: opts.period_tolerance / 10.0,
+            noise: (10.0 * opts.sim.rtol).max(1e-6),
+            fixed: opts.settling == Settling::Fixed,
+            budget: opts.transient_converging_max + opts.record_max,
+            history: History::default(),
+            record: None,
+            twin: None,
+            phase: Phase::Transient,
+            k: 0,
+        };
+        if opts.transient_max == 0 {
+            s.start_record(opts.lyapunov != LyapunovMode::Never)?;
+            s.phase = Phase::Probe;
+        }
+        Ok(s)
     }
-    let motion = loop {
-        k += 1;
-        let t_end = f64::from(k) * period;
-        let data = advance_period(&mut sim, &model, t_end, period, samples)?;
-        history.0.push(data);
-        if let Some(rec) = record.as_mut() {
+
+    /// A twin d0 away from the trajectory, along the projected diagonal.
+    fn new_twin(&self) -> Result<Simulation> {
+        let d0 = self.opts.lyapunov_d0;
+        let mut twin = Simulation::with_state(
+            &self.params,
+            &self.sim_opts,
+            self.sim.tau(),
+            self.sim.state() + self.dir * d0,
+        )?;
+        twin.limit_total_steps(Some(self.opts.max_steps_per_point));
+        Ok(twin)
+    }
+
+    /// Starts the record here (and the impact count with it), with or without the twin.
+    fn start_record(&mut self, with_twin: bool) -> Result<()> {
+        self.sim.reset_impacts();
+        self.twin = if with_twin { Some(self.new_twin()?) } else { None };
+        self.record = Some(Record::new(self.k));
+        Ok(())
+    }
+
+    fn run(&mut self) -> Result<Motion> {
+        loop {
+            let rec_len = self.advance()?;
+            let verdict = match self.phase {
+                Phase::Transient => self.transient()?,
+                Phase::Confirm(n) if !self.fixed => self.confirm(n, rec_len)?,
+                _ => Verdict::Next,
+            };
+            if let Verdict::Done(m) = verdict {
+                return Ok(m);
+            }
+            if self.fixed {
+                if let Some(m) = self.fixed_end(rec_len) {
+                    return Ok(m);
+                }
+                continue;
+            }
+            if self.phase == Phase::Probe
+                && rec_len >= self.opts.record_min as usize
+                && rec_len.is_multiple_of(self.opts.lyapunov_block as usize)
+                && let Verdict::Done(m) = self.probe(rec_len)?
+            {
+                return Ok(m);
+            }
+            if self.k >= self.budget + self.opts.record_max {
+                return Ok(Motion::Undetermined);
+            }
+        }
+    }
+
+    /// Integrates the next forcing period, into the history and the record (with the twin
+    /// renormalised at its end); returns the record's length before any phase change.
+    fn advance(&mut self) -> Result<usize> {
+        self.k += 1;
+        let t_end = f64::from(self.k) * self.period;
+        let samples = self.opts.samples_per_period as usize;
+        let data = advance_period(&mut self.sim, &self.model, t_end, self.period, samples)?;
+        self.history.0.push(data);
+        if let Some(rec) = self.record.as_mut() {
             rec.data.push(data);
-            if let Some(tw) = twin.as_mut() {
+            if let Some(tw) = self.twin.as_mut() {
                 tw.advance_to(t_end)?;
-                let (ln, next) = renormalise(sim.state(), tw.state(), d0, &dir, project);
+                let project = |d: &mut State| self.model.remove_neutral_rotation(d);
+                let (ln, next) = renormalise(self.sim.state(), tw.state(), self.opts.lyapunov_d0, &self.dir, project);
                 rec.growth.push(ln);
                 tw.nudge_state(t_end, next)?;
             }
         }
-        let rec_len = record.as_ref().map_or(0, Record::len);
-        match phase {
-            Phase::Transient => {
-                let settled = if fixed || k < opts.transient_min {
-                    None
-                } else {
-                    history.settled(opts.max_period, settle_tol, noise)
-                };
-                // A transient that is visibly converging may run on, up to
-                // `transient_converging_max` (checked every 32 periods).
-                let at_check = k.is_multiple_of(TREND_WINDOWS[0] as u32);
-                let converging = settled.is_none()
-                    && !fixed
-                    && k >= opts.transient_max
-                    && k < extended_max
-                    && at_check
-                    && history.converging(opts.max_period).is_some();
-                let chaotic_looking = !fixed
-                    && settled.is_none()
-                    && k >= opts.chaotic_transient.max(opts.transient_min)
-                    && k < opts.transient_max
-                    && at_check
-                    && history.nearest_recurrence(opts.max_period) > 10.0 * opts.period_tolerance
-                    && history.converging(opts.max_period).is_none();
-                let give_up = chaotic_looking
-                    || k >= opts.transient_max && !converging && (fixed || at_check || k >= extended_max);
-                if settled.is_some() || give_up {
-                    let with_twin = match opts.lyapunov {
-                        LyapunovMode::Always => true,
-                        LyapunovMode::Never => false,
-                        LyapunovMode::Auto => settled.is_none() || fixed,
-                    };
-                    let (r, t) = start_record(&mut sim, k, with_twin)?;
-                    record = Some(r);
-                    twin = t;
-                    phase = settled.map_or(Phase::Probe, Phase::Confirm);
-                }
-            }
-            Phase::Confirm(n) if !fixed => {
-                // With the twin asked for everywhere, long enough for λ's blocks too.
-                let for_lyapunov = if twin.is_some() { 4 * opts.lyapunov_block } else { 0 };
-                let needed = opts.record_min.max(4 * n).max(for_lyapunov) as usize;
-                if rec_len >= needed {
-                    let rec = record.as_ref().expect("recording");
-                    let found = rec.period(opts);
-                    if found > 0 {
-                        break Motion::Periodic(found);
-                    }
-                    // The record does not recur: keep it and look further, with the twin.
-                    phase = Phase::Probe;
-                    if twin.is_none() && opts.lyapunov != LyapunovMode::Never {
-                        twin = Some(new_twin(&sim)?);
-                        record.as_mut().expect("recording").growth.clear();
-                    }
-                }
-            }
-            _ => {}
-        }
-        if fixed {
-            if rec_len >= opts.record_max as usize {
-                let rec = record.as_ref().expect("recording");
-                let n = rec.period(opts);
-                let lyap = rec.lyapunov(block, period);
-                break if n > 0 {
-                    Motion::Periodic(n)
-                } else {
-                    match lyap {
-                        Some(l) if l.mean > CHAOS_THRESHOLD => Motion::Chaotic,
-                        Some(_) => Motion::QuasiPeriodic,
-                        None => Motion::Undetermined,
-                    }
-                };
-            }
-            continue;
-        }
-        if phase == Phase::Probe && rec_len >= opts.record_min as usize && rec_len.is_multiple_of(block) {
-            let rec = record.as_ref().expect("recording");
-            // A late settling restarts the record from here (what came before was transient),
-            // if the budget still allows the confirmation.
-            if let Some(n) = history.settled(opts.max_period, settle_tol, noise)
-                && k + opts.record_min.max(4 * n) <= budget
-            {
-                let with_twin = opts.lyapunov == LyapunovMode::Always;
-                let (r, t) = start_record(&mut sim, k, with_twin)?;
-                record = Some(r);
-                twin = t;
-                phase = Phase::Confirm(n);
-                continue;
-            }
-            let lyap = rec.lyapunov(block, period);
-            if let Some(l) = lyap
-                && l.mean - l.half_width > CHAOS_THRESHOLD
-            {
-                break Motion::Chaotic;
-            }
-            if rec_len >= opts.record_max as usize || k >= budget {
-                let n = rec.period(opts);
-                let converging = history.converging(opts.max_period).is_some();
-                break if n > 0 && history.recurrence_trusted(n) {
-                    // Recurrent over the whole record, though not settled by the strict test.
-                    Motion::Periodic(n)
-                } else if n > 0 {
-                    // A slow transient that happens to recur within the tolerance.
-                    Motion::Undetermined
-                } else {
-                    match lyap {
-                        Some(l) if l.mean + l.half_width < CHAOS_THRESHOLD && !converging => Motion::QuasiPeriodic,
-                        _ => Motion::Undetermined,
-                    }
-                };
-            }
-        }
-        if k >= budget + opts.record_max {
-            break Motion::Undetermined;
-        }
-    };
-    let rec = record.expect("a classification ends a record");
-    let n = rec.len() as f64;
-    let imp = sim.impacts();
-    let xn_min = rec.data.iter().map(|d| d.lo[0]).fold(f64::INFINITY, f64::min);
-    let xn_max = rec.data.iter().map(|d| d.hi[0]).fold(f64::NEG_INFINITY, f64::max);
-    Ok(PointResult {
-        omega,
-        status: if motion == Motion::Undetermined {
-            Status::Unsettled
+        Ok(self.record.as_ref().map_or(0, Record::len))
+    }
+
+    /// The transient ends when the section has settled, or at its bounds (later for a
+    /// visibly converging one, at once for one far from any recurrence): the record starts.
+    fn transient(&mut self) -> Result<Verdict> {
+        let (o, k, fixed) = (self.opts, self.k, self.fixed);
+        let settled = if fixed || k < o.transient_min {
+            None
         } else {
-            Status::Ok
-        },
-        motion,
-        section: rec.data.iter().map(|d| [d.section[0], d.section[1]]).collect(),
-        period: match motion {
-            Motion::Periodic(n) => n,
-            _ => 0,
-        },
-        lyapunov: rec.lyapunov(block, period),
-        impacts_per_period: imp.drive_side as f64 / n + imp.back_side as f64 / n,
-        impacts_by_side: Some([imp.drive_side as f64 / n, imp.back_side as f64 / n]),
-        xn_min,
-        xn_max,
-        transient_periods: rec.start_period,
-        record_periods: rec.len() as u32,
-        end_state: *sim.state(),
-        end_tau: sim.tau(),
-    })
+            self.history.settled(o.max_period, self.settle_tol, self.noise)
+        };
+        // Checked every 32 periods.
+        let at_check = k.is_multiple_of(TREND_WINDOWS[0] as u32);
+        let extended_max = o.transient_converging_max;
+        // A transient that is visibly converging may run on, up to `transient_converging_max`.
+        let converging = settled.is_none()
+            && !fixed
+            && k >= o.transient_max
+            && k < extended_max
+            && at_check
+            && self.history.converging(o.max_period).is_some();
+        let chaotic_looking = !fixed
+            && settled.is_none()
+            && k >= o.chaotic_transient.max(o.transient_min)
+            && k < o.transient_max
+            && at_check
+            && self.history.nearest_recurrence(o.max_period) > 10.0 * o.period_tolerance
+            && self.history.converging(o.max_period).is_none();
+        let give_up =
+            chaotic_looking || k >= o.transient_max && !converging && (fixed || at_check || k >= extended_max);
+        if settled.is_some() || give_up {
+            let with_twin = match o.lyapunov {
+                LyapunovMode::Always => true,
+                LyapunovMode::Never => false,
+                LyapunovMode::Auto => settled.is_none() || fixed,
+            };
+            self.start_record(with_twin)?;
+            self.phase = settled.map_or(Phase::Probe, Phase::Confirm);
+        }
+        Ok(Verdict::Next)
+    }
+
+    /// Settled with period n: the record confirms it over max(record_min, 4n) periods, or
+    /// goes on as unsettled (with the twin).
+    fn confirm(&mut self, n: u32, rec_len: usize) -> Result<Verdict> {
+        let o = self.opts;
+        // With the twin asked for everywhere, long enough for λ's blocks too.
+        let for_lyapunov = if self.twin.is_some() { 4 * o.lyapunov_block } else { 0 };
+        let needed = o.record_min.max(4 * n).max(for_lyapunov) as usize;
+        if rec_len < needed {
+            return Ok(Verdict::Next);
+        }
+        let found = self.record.as_ref().expect("recording").period(o);
+        if found > 0 {
+            return Ok(Verdict::Done(Motion::Periodic(found)));
+        }
+        // The record does not recur: keep it and look further, with the twin.
+        self.phase = Phase::Probe;
+        if self.twin.is_none() && o.lyapunov != LyapunovMode::Never {
+            self.twin = Some(self.new_twin()?);
+            self.record.as_mut().expect("recording").growth.clear();
+        }
+        Ok(Verdict::Next)
+    }
+
+    /// A fixed run ends at `record_max` recorded periods, classified by period and λ.
+    fn fixed_end(&self, rec_len: usize) -> Option<Motion> {
+        if rec_len < self.opts.record_max as usize {
+            return None;
+        }
+        let rec = self.record.as_ref().expect("recording");
+        let n = rec.period(self.opts);
+        let lyap = rec.lyapunov(self.opts.lyapunov_block as usize, self.period);
+        Some(if n > 0 {
+            Motion::Periodic(n)
+        } else {
+            match lyap {
+                Some(l) if l.mean > CHAOS_THRESHOLD => Motion::Chaotic,
+                Some(_) => Motion::QuasiPeriodic,
+                None => Motion::Undetermined,
+            }
+        })
+    }
+
+    /// An unsettled record, after each block: a late settling restarts it (what came before
+    /// was transient, if the budget still allows the confirmation); λ's bound may establish
+    /// chaos; at the bounds the record's recurrence or λ decide, else it is undetermined.
+    fn probe(&mut self, rec_len: usize) -> Result<Verdict> {
+        let o = self.opts;
+        if let Some(n) = self.history.settled(o.max_period, self.settle_tol, self.noise)
+            && self.k + o.record_min.max(4 * n) <= self.budget
+        {
+            self.start_record(o.lyapunov == LyapunovMode::Always)?;
+            self.phase = Phase::Confirm(n);
+            return Ok(Verdict::Next);
+        }
+        let rec = self.record.as_ref().expect("recording");
+        let lyap = rec.lyapunov(o.lyapunov_block as usize, self.period);
+        if let Some(l) = lyap
+            && l.mean - l.half_width > CHAOS_THRESHOLD
+        {
+            return Ok(Verdict::Done(Motion::Chaotic));
+        }
+        if rec_len < o.record_max as usize && self.k < self.budget {
+            return Ok(Verdict::Next);
+        }
+        let n = rec.period(o);
+        let converging = self.history.converging(o.max_period).is_some();
+        Ok(Verdict::Done(if n > 0 && self.history.recurrence_trusted(n) {
+            // Recurrent over the whole record, though not settled by the strict test.
+            Motion::Periodic(n)
+        } else if n > 0 {
+            // A slow transient that happens to recur within the tolerance.
+            Motion::Undetermined
+        } else {
+            match lyap {
+                Some(l) if l.mean + l.half_width < CHAOS_THRESHOLD && !converging => Motion::QuasiPeriodic,
+                _ => Motion::Undetermined,
+            }
+        }))
+    }
+
+    /// The point's result once `motion` is known.
+    fn result(self, omega: f64, motion: Motion) -> PointResult {
+        let rec = self.record.expect("a classification ends a record");
+        let n = rec.len() as f64;
+        let imp = self.sim.impacts();
+        let xn_min = rec.data.iter().map(|d| d.lo[0]).fold(f64::INFINITY, f64::min);
+        let xn_max = rec.data.iter().map(|d| d.hi[0]).fold(f64::NEG_INFINITY, f64::max);
+        PointResult {
+            omega,
+            status: if motion == Motion::Undetermined {
+                Status::Unsettled
+            } else {
+                Status::Ok
+            },
+            motion,
+            section: rec.data.iter().map(|d| [d.section[0], d.section[1]]).collect(),
+            period: match motion {
+                Motion::Periodic(n) => n,
+                _ => 0,
+            },
+            lyapunov: rec.lyapunov(self.opts.lyapunov_block as usize, self.period),
+            impacts_per_period: imp.drive_side as f64 / n + imp.back_side as f64 / n,
+            impacts_by_side: Some([imp.drive_side as f64 / n, imp.back_side as f64 / n]),
+            xn_min,
+            xn_max,
+            transient_periods: rec.start_period,
+            record_periods: rec.len() as u32,
+            end_state: *self.sim.state(),
+            end_tau: self.sim.tau(),
+        }
+    }
 }

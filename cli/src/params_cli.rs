@@ -149,3 +149,25 @@ pub fn parse_range(flag: &str, s: &str, positive: bool) -> Result<(f64, f64, usi
     }
     Ok((a, b, c as usize))
 }
+
+/// `NAME=MIN:MAX:POINTS` of a parameter (`flag` names it in errors); the parameter must be
+/// a model parameter other than the speed.
+pub fn parameter_range(flag: &str, spec: &str) -> Result<(String, f64, f64, usize), CliError> {
+    let (name, range) = spec
+        .split_once('=')
+        .ok_or_else(|| usage(format!("{flag} `{spec}`: expected NAME=MIN:MAX:POINTS")))?;
+    let name = name.trim();
+    wormgear::Params::spec(name).map_err(|_| {
+        let hint = did_you_mean(name)
+            .map(|n| format!(" (did you mean `{n}`?)"))
+            .unwrap_or_default();
+        usage(format!("{flag}: unknown parameter `{name}`{hint}"))
+    })?;
+    if name == "worm_speed" {
+        return Err(usage(format!(
+            "{flag} worm_speed: sweep the speed with --omega MIN:MAX:POINTS instead"
+        )));
+    }
+    let (lo, hi, points) = parse_range(flag, range, false)?;
+    Ok((name.to_string(), lo, hi, points))
+}

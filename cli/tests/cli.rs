@@ -815,7 +815,10 @@ fn any_parameter_can_be_swept_at_a_fixed_operating_point() {
     assert!(dir.join("bifurcation.png").exists() && dir.join("bifurcations.txt").exists());
     let table = std::fs::read_to_string(dir.join("bifurcations.txt")).unwrap();
     assert!(table.contains("mesh_stiffness_fluctuation"), "{table}");
-    // Refused before any work: an unknown name (with a suggestion), a value out of range.
+}
+
+#[test]
+fn a_parameter_sweep_is_refused_before_any_work_for_an_unknown_name_or_a_value_out_of_range() {
     let o = wormgear(&[
         "bifurcation",
         "--sweep",

@@ -99,6 +99,37 @@ fn check(status: c_int, what: &str) -> Result<()> {
 }
 
 /// Runs the default experiment; returns the path of the CSV.
+/// The outputs a run records: the Real ones, then the Integer ones, by value reference, and
+/// the CSV header (time, then their names).
+struct Columns {
+    reals: Vec<c_uint>,
+    ints: Vec<c_uint>,
+    header: Vec<String>,
+}
+
+impl Columns {
+    fn of_outputs() -> Self {
+        let outputs: Vec<_> = variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .collect();
+        let of = |kind: Kind| outputs.iter().filter(move |v| v.kind == kind);
+        let mut header = vec!["time".to_string()];
+        header.extend(of(Kind::Real).map(|v| v.name.clone()));
+        header.extend(of(Kind::Integer).map(|v| v.name.clone()));
+        Self {
+            reals: of(Kind::Real).map(|v| v.value_reference).collect(),
+            ints: of(Kind::Integer).map(|v| v.value_reference).collect(),
+            header,
+        }
+    }
+}
+
+/// One row: the time, the Real outputs, the Integer outputs.
+type Row = (f64, Vec<f64>, Vec<c_int>);
+
+/// The default experiment through the packed binary's fmi2* functions, from its
+/// `DefaultExperiment`, every output read after each step; returns the CSV's path.
 pub fn run_default_experiment(fmu: &Path, results: &Path) -> Result<PathBuf> {
     let so = extract_binary(fmu, &results.join("binary"))?;
     let so = std::fs::canonicalize(&so).map_err(io("resolve", &so))?;
@@ -107,29 +138,7 @@ pub fn run_default_experiment(fmu: &Path, results: &Path) -> Result<PathBuf> {
     let lib = unsafe { Library::new(&so) }?;
     // SAFETY: the binary is an FMI 2.0 FMU's: each symbol has the standard's signature.
     let f = unsafe { Functions::load(&lib) }?;
-    let outputs: Vec<_> = variables()
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .collect();
-    let reals: Vec<c_uint> = outputs
-        .iter()
-        .filter(|v| v.kind == Kind::Real)
-        .map(|v| v.value_reference)
-        .collect();
-    let ints: Vec<c_uint> = outputs
-        .iter()
-        .filter(|v| v.kind == Kind::Integer)
-        .map(|v| v.value_reference)
-        .collect();
-    let mut header = vec!["time".to_string()];
-    header.extend(outputs.iter().filter(|v| v.kind == Kind::Real).map(|v| v.name.clone()));
-    header.extend(
-        outputs
-            .iter()
-            .filter(|v| v.kind == Kind::Integer)
-            .map(|v| v.name.clone()),
-    );
-
+    let cols = Columns::of_outputs();
     let callbacks = Callbacks {
         logger: std::ptr::null(),
         allocate: std::ptr::null(),
@@ -145,64 +154,79 @@ pub fn run_default_experiment(fmu: &Path, results: &Path) -> Result<PathBuf> {
         return Err(PackError::Instantiate);
     }
     let mut rows = Vec::new();
-    let result = (|| -> Result<()> {
-        // SAFETY: `c` is a live instance; the arrays passed below have the stated lengths.
-        unsafe {
-            check(
-                (f.setup)(c, 1, DEFAULT_TOLERANCE, DEFAULT_START_TIME, 1, DEFAULT_STOP_TIME),
-                "fmi2SetupExperiment",
-            )?;
-            check((f.enter)(c), "fmi2EnterInitializationMode")?;
-            check((f.exit)(c), "fmi2ExitInitializationMode")?;
-        }
-        let steps = ((DEFAULT_STOP_TIME - DEFAULT_START_TIME) / DEFAULT_STEP_SIZE).round() as usize;
-        let mut rv = vec![0.0; reals.len()];
-        let mut iv = vec![0 as c_int; ints.len()];
-        for k in 0..=steps {
-            let t = DEFAULT_START_TIME + k as f64 * DEFAULT_STEP_SIZE;
-            // SAFETY: as above.
-            unsafe {
-                check(
-                    (f.get_real)(c, reals.as_ptr(), reals.len(), rv.as_mut_ptr()),
-                    "fmi2GetReal",
-                )?;
-                check(
-                    (f.get_integer)(c, ints.as_ptr(), ints.len(), iv.as_mut_ptr()),
-                    "fmi2GetInteger",
-                )?;
-            }
-            rows.push((t, rv.clone(), iv.clone()));
-            if k < steps {
-                // SAFETY: as above.
-                unsafe {
-                    check(
-                        (f.do_step)(c, t, DEFAULT_STEP_SIZE, 1),
-                        &format!("fmi2DoStep at t = {t}"),
-                    )?
-                };
-            }
-        }
-        // SAFETY: as above.
-        unsafe { check((f.terminate)(c), "fmi2Terminate") }
-    })();
+    let result = simulate(&f, c, &cols, &mut rows);
     // SAFETY: `c` came from fmi2Instantiate and is freed exactly once.
     unsafe { (f.free)(c) };
     result?;
     let csv_path = results.join("default_experiment.csv");
-    let mut csv = csv::Writer::from_path(&csv_path)?;
-    csv.write_record(&header)?;
-    for (t, r, i) in &rows {
+    write_csv(&csv_path, &cols.header, &rows)?;
+    report(&cols, &rows);
+    Ok(csv_path)
+}
+
+/// Sets the experiment up, then steps it to the end, reading every output at every
+/// communication point.
+fn simulate(f: &Functions, c: Component, cols: &Columns, rows: &mut Vec<Row>) -> Result<()> {
+    // SAFETY: `c` is a live instance; the arrays passed below have the stated lengths.
+    unsafe {
+        check(
+            (f.setup)(c, 1, DEFAULT_TOLERANCE, DEFAULT_START_TIME, 1, DEFAULT_STOP_TIME),
+            "fmi2SetupExperiment",
+        )?;
+        check((f.enter)(c), "fmi2EnterInitializationMode")?;
+        check((f.exit)(c), "fmi2ExitInitializationMode")?;
+    }
+    let (reals, ints) = (&cols.reals, &cols.ints);
+    let steps = ((DEFAULT_STOP_TIME - DEFAULT_START_TIME) / DEFAULT_STEP_SIZE).round() as usize;
+    let mut rv = vec![0.0; reals.len()];
+    let mut iv = vec![0 as c_int; ints.len()];
+    for k in 0..=steps {
+        let t = DEFAULT_START_TIME + k as f64 * DEFAULT_STEP_SIZE;
+        // SAFETY: as above.
+        unsafe {
+            check(
+                (f.get_real)(c, reals.as_ptr(), reals.len(), rv.as_mut_ptr()),
+                "fmi2GetReal",
+            )?;
+            check(
+                (f.get_integer)(c, ints.as_ptr(), ints.len(), iv.as_mut_ptr()),
+                "fmi2GetInteger",
+            )?;
+        }
+        rows.push((t, rv.clone(), iv.clone()));
+        if k < steps {
+            // SAFETY: as above.
+            unsafe {
+                check(
+                    (f.do_step)(c, t, DEFAULT_STEP_SIZE, 1),
+                    &format!("fmi2DoStep at t = {t}"),
+                )?
+            };
+        }
+    }
+    // SAFETY: as above.
+    unsafe { check((f.terminate)(c), "fmi2Terminate") }
+}
+
+fn write_csv(path: &Path, header: &[String], rows: &[Row]) -> Result<()> {
+    let mut csv = csv::Writer::from_path(path)?;
+    csv.write_record(header)?;
+    for (t, r, i) in rows {
         let fields = std::iter::once(t.to_string())
             .chain(r.iter().map(f64::to_string))
             .chain(i.iter().map(i32::to_string));
         csv.write_record(fields)?;
     }
-    csv.flush().map_err(io("write", &csv_path))?;
-    let col = |name: &str| header.iter().position(|h| h == name).map(|i| i - 1);
+    csv.flush().map_err(io("write", path))
+}
+
+/// One line about the run: its rows, the mean mesh force of its second half, its impacts.
+fn report(cols: &Columns, rows: &[Row]) {
+    let col = |name: &str| cols.header.iter().position(|h| h == name).map(|i| i - 1);
     if let (Some(fm), Some(last)) = (col("mesh_force"), rows.last()) {
         let half = &rows[rows.len() / 2..];
         let mean = half.iter().map(|r| r.1[fm]).sum::<f64>() / half.len() as f64;
-        let impacts = col("impact_count").map(|i| last.2[i - reals.len()]).unwrap_or(0);
+        let impacts = col("impact_count").map(|i| last.2[i - cols.reals.len()]).unwrap_or(0);
         eprintln!(
             "fmu-pack: default experiment {}..{} s, step {} s: {} rows; mean mesh force over the second half {:.1} N; {} impacts",
             DEFAULT_START_TIME,
@@ -213,5 +237,4 @@ pub fn run_default_experiment(fmu: &Path, results: &Path) -> Result<PathBuf> {
             impacts
         );
     }
-    Ok(csv_path)
 }

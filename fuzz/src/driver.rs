@@ -315,7 +315,56 @@ pub fn run(data: &[u8], config: &Config, table: &Table) -> Report {
     seq.report
 }
 
+/// The logger of a new sequence: its environment, every category as loggingOn says.
+fn install_logger(env: usize, null_name: bool, logging_on: bool) {
+    let categories = logger::categories();
+    logger::install(Log {
+        env,
+        // With a NULL instanceName the FMU names itself "" in its messages.
+        instance_name: if null_name { String::new() } else { "fuzzed".into() },
+        enabled: vec![logging_on; categories.len()],
+        categories,
+        ..Log::default()
+    });
+}
+
 impl<'a> Sequence<'a> {
+    /// fmi2Instantiate with these arguments, counted, traced and timed.
+    fn call_instantiate(
+        (name, fmu_type, guid, functions): (*const c_char, c_int, *const c_char, *const fmi2CallbackFunctions),
+        logging_on: bool,
+        what: &str,
+        config: &Config,
+        report: &mut Report,
+    ) -> fmi2Component {
+        let t0 = thread_cpu_time();
+        // SAFETY: valid or NULL strings and a callback struct that outlives the instance
+        // (the caller moves it into the sequence, dropped after fmi2FreeInstance).
+        let c = unsafe {
+            fmi2Instantiate(
+                name,
+                fmu_type,
+                guid,
+                c"".as_ptr(),
+                functions,
+                0,
+                c_int::from(logging_on),
+            )
+        };
+        report.calls += 1;
+        report.statuses[2][if c.is_null() { ERROR } else { OK } as usize] += 1;
+        let what = format!("{what} -> {c:p}");
+        report.trace.push(what.clone());
+        if config.trace {
+            eprintln!("  {what}");
+        }
+        let dt = thread_cpu_time() - t0;
+        if dt > config.call_budget {
+            report.failure = Some(format!("{what}: took {dt:?} of CPU"));
+        }
+        c
+    }
+
     fn instantiate(
         input: &mut Input<'a>,
         config: &'a Config,
@@ -334,15 +383,7 @@ impl<'a> Sequence<'a> {
             stepFinished: None,
             componentEnvironment: env as *mut c_void,
         });
-        let categories = logger::categories();
-        logger::install(Log {
-            env,
-            // With a NULL instanceName the FMU names itself "" in its messages.
-            instance_name: if variant == 0 { String::new() } else { "fuzzed".into() },
-            enabled: vec![logging_on; categories.len()],
-            categories,
-            ..Log::default()
-        });
+        install_logger(env, variant == 0, logging_on);
         let (name_ptr, fmu_type, guid_ptr, functions): (*const c_char, c_int, *const c_char, *const _) = match variant {
             0 => (std::ptr::null(), 1, guid.as_ptr(), &*callbacks),
             1 => (name.as_ptr(), 1, c"{not-this-fmu}".as_ptr(), &*callbacks),
@@ -350,40 +391,23 @@ impl<'a> Sequence<'a> {
             3 => (name.as_ptr(), 1, guid.as_ptr(), std::ptr::null()),
             _ => (name.as_ptr(), 1, guid.as_ptr(), &*callbacks),
         };
-        let t0 = thread_cpu_time();
-        // SAFETY: valid or NULL strings and a callback struct that outlives the instance
-        // (`callbacks` moves into the sequence and is dropped after fmi2FreeInstance).
-        let c = unsafe {
-            fmi2Instantiate(
-                name_ptr,
-                fmu_type,
-                guid_ptr,
-                c"".as_ptr(),
-                functions,
-                0,
-                c_int::from(logging_on),
-            )
-        };
-        report.calls += 1;
-        report.statuses[2][if c.is_null() { ERROR } else { OK } as usize] += 1;
-        let what = format!("Instantiate(variant {variant}, loggingOn {logging_on}) -> {c:p}");
-        report.trace.push(what.clone());
-        if config.trace {
-            eprintln!("  {what}");
-        }
-        let dt = thread_cpu_time() - t0;
-        if dt > config.call_budget {
-            report.failure = Some(format!("{what}: took {dt:?} of CPU"));
-        }
+        let what = format!("Instantiate(variant {variant}, loggingOn {logging_on})");
+        let c = Self::call_instantiate(
+            (name_ptr, fmu_type, guid_ptr, functions),
+            logging_on,
+            &what,
+            config,
+            report,
+        );
         let should_fail = variant < 4;
         if c.is_null() != should_fail {
             report.failure = Some(format!(
-                "{what}: expected {}",
+                "{what} -> {c:p}: expected {}",
                 if should_fail { "NULL" } else { "an instance" }
             ));
         }
         if let Some(v) = logger::with(|l| std::mem::take(&mut l.violations)).filter(|v| !v.is_empty()) {
-            report.failure = Some(format!("{what}: {}", v.join("; ")));
+            report.failure = Some(format!("{what} -> {c:p}: {}", v.join("; ")));
         }
         if c.is_null() {
             // SAFETY: `env` came from Box::into_raw above and nothing else holds it.
@@ -524,6 +548,35 @@ impl<'a> Sequence<'a> {
         let t0 = thread_cpu_time();
         let out = self.call(name);
         let dt = thread_cpu_time() - t0;
+        let line = self.record_call(index, &out, state_before, dt);
+        let status = out.status.unwrap_or(OK);
+        let last_message = logger::with(|l| l.last.clone()).unwrap_or_default();
+        if out.on_instance {
+            self.expect_transition(name, &out, &line, &last_message);
+            if self.time.is_none() {
+                self.sync_time();
+            }
+            if status == ERROR && self.has_logger {
+                let errors = logger::with(|l| l.by_status[3]).unwrap_or(0);
+                if errors == errors_before {
+                    self.fail(format!("{line}: fmi2Error without a logged message"));
+                }
+            }
+        } else if self.state != state_before {
+            self.fail(format!("{line}: a call on another component changed this instance"));
+        }
+        let must_not_change = status == ERROR || !out.on_instance || PURE.contains(&name);
+        self.compare_snapshots(before.as_deref(), must_not_change, &line, &last_message);
+        if name == "DoStep" && status == OK {
+            self.check_outputs(&line);
+        }
+        true
+    }
+
+    /// Counts the call, traces it, and fails it where it broke a rule of every call: its CPU
+    /// budget, its own problem, the logger's rules, a status that is no fmi2Status or Fatal.
+    /// Returns its trace line.
+    fn record_call(&mut self, index: usize, out: &Outcome, state_before: State, dt: Duration) -> String {
         self.report.calls += 1;
         let status = out.status.unwrap_or(OK);
         if (0..5).contains(&status) {
@@ -570,50 +623,38 @@ impl<'a> Sequence<'a> {
                 self.fail(format!("{line}: fmi2Fatal ({last_message})"));
             }
         }
-        if out.on_instance {
-            self.expect_transition(name, &out, &line, &last_message);
-            if self.time.is_none() {
-                self.sync_time();
-            }
-            if status == ERROR && self.has_logger {
-                let errors = logger::with(|l| l.by_status[3]).unwrap_or(0);
-                if errors == errors_before {
-                    self.fail(format!("{line}: fmi2Error without a logged message"));
-                }
-            }
-        } else if self.state != state_before {
-            self.fail(format!("{line}: a call on another component changed this instance"));
-        }
+        line
+    }
+
+    /// The instance after the call against before it: in the state the table says, and
+    /// byte-identical where the call must not change it.
+    fn compare_snapshots(&mut self, before: Option<&[u8]>, must_not_change: bool, line: &str, last_message: &str) {
         let after = self.snapshot();
-        if let (Some(a), Some(b)) = (&after, &before) {
-            if let Some(observed) = header_state(a)
-                && observed != self.state
-            {
-                self.fail(format!(
-                    "{line}: the instance is in {observed:?}, the table says {:?} ({last_message})",
-                    self.state
-                ));
-            }
-            let must_not_change = status == ERROR || !out.on_instance || PURE.contains(&name);
-            if must_not_change && model_bytes(a) != model_bytes(b) {
-                let (a, b) = (model_bytes(a), model_bytes(b));
-                let at = a
-                    .iter()
-                    .zip(b)
-                    .position(|(x, y)| x != y)
-                    .unwrap_or(a.len().min(b.len()));
-                self.fail(format!(
-                    "{line}: the call changed the instance's state (from byte {} of the payload, {} -> {} bytes; {last_message})",
-                    at,
-                    b.len(),
-                    a.len()
-                ));
-            }
+        let (Some(a), Some(b)) = (after.as_deref(), before) else {
+            return;
+        };
+        if let Some(observed) = header_state(a)
+            && observed != self.state
+        {
+            self.fail(format!(
+                "{line}: the instance is in {observed:?}, the table says {:?} ({last_message})",
+                self.state
+            ));
         }
-        if name == "DoStep" && status == OK {
-            self.check_outputs(&line);
+        if must_not_change && model_bytes(a) != model_bytes(b) {
+            let (a, b) = (model_bytes(a), model_bytes(b));
+            let at = a
+                .iter()
+                .zip(b)
+                .position(|(x, y)| x != y)
+                .unwrap_or(a.len().min(b.len()));
+            self.fail(format!(
+                "{line}: the call changed the instance's state (from byte {} of the payload, {} -> {} bytes; {last_message})",
+                at,
+                b.len(),
+                a.len()
+            ));
         }
-        true
     }
 
     /// The state after the call, from the table; a failure where the status contradicts it.
@@ -1310,17 +1351,11 @@ impl<'a> Sequence<'a> {
         o
     }
 
-    fn deserialize(&mut self, c: fmi2Component) -> Outcome {
-        let mut bytes = if self.blobs.is_empty() {
-            (0..self.input.below(64)).map(|_| self.input.byte()).collect()
-        } else {
-            self.blobs[self.input.below(self.blobs.len())].clone()
-        };
-        let mut mutation = "none";
+    /// Mutates a serialized state as the input says; returns what was done.
+    fn mutate(&mut self, bytes: &mut Vec<u8>) -> &'static str {
         match self.input.below(20) {
-            0..=8 => {}
+            0..=8 => "none",
             9..=15 if bytes.len() > 28 => {
-                mutation = "bytes flipped, checksum recomputed";
                 for _ in 0..1 + self.input.below(4) {
                     let i = 20 + self.input.below(bytes.len() - 28);
                     bytes[i] ^= 1 << self.input.below(8);
@@ -1329,31 +1364,41 @@ impl<'a> Sequence<'a> {
                     let body = bytes.len() - 8;
                     let sum = checksum(&bytes[..body]).to_le_bytes();
                     bytes[body..].copy_from_slice(&sum);
+                    "bytes flipped, checksum recomputed"
                 } else {
-                    mutation = "bytes flipped";
+                    "bytes flipped"
                 }
             }
             16 if !bytes.is_empty() => {
-                mutation = "truncated";
                 bytes.truncate(self.input.below(bytes.len()));
+                "truncated"
             }
             17 => {
-                mutation = "extended";
                 bytes.extend_from_slice(&[0; 9]);
+                "extended"
             }
             18 if bytes.len() > 12 => {
-                mutation = "FMI state field changed, checksum recomputed";
                 let bit: u16 = 1 << self.input.below(10);
                 bytes[10..12].copy_from_slice(&bit.to_le_bytes());
                 let body = bytes.len() - 8;
                 let sum = checksum(&bytes[..body]).to_le_bytes();
                 bytes[body..].copy_from_slice(&sum);
+                "FMI state field changed, checksum recomputed"
             }
             _ => {
-                mutation = "random";
                 bytes.iter_mut().for_each(|b| *b = self.input.byte());
+                "random"
             }
         }
+    }
+
+    fn deserialize(&mut self, c: fmi2Component) -> Outcome {
+        let mut bytes = if self.blobs.is_empty() {
+            (0..self.input.below(64)).map(|_| self.input.byte()).collect()
+        } else {
+            self.blobs[self.input.below(self.blobs.len())].clone()
+        };
+        let mutation = self.mutate(&mut bytes);
         let from_blob = !self.blobs.is_empty();
         let null = self.input.percent(5);
         let overwrite = !self.held.is_empty() && (self.input.percent(20) || self.held.len() >= MAX_HELD);

@@ -82,6 +82,15 @@ fn display_unit_of(unit: Option<&str>) -> Option<&'static str> {
 }
 
 fn build() -> Vec<Variable> {
+    let mut v = parameter_variables();
+    v.extend(setting_variables());
+    v.extend(output_variables());
+    v
+}
+
+/// Every model parameter: an input if it is one of [`INPUTS`], else a fixed or tunable
+/// parameter.
+fn parameter_variables() -> Vec<Variable> {
     let mut v = Vec::new();
     for (i, spec) in PARAMETERS.iter().enumerate() {
         let input = INPUTS.contains(&spec.name);
@@ -107,6 +116,12 @@ fn build() -> Vec<Variable> {
             depends_on: &[],
         });
     }
+    v
+}
+
+/// The equations, the excitation and the solver settings.
+fn setting_variables() -> Vec<Variable> {
+    let mut v = Vec::new();
     let param = |name: &str, vr, kind, variability, unit, start, desc: &str, binding| Variable {
         name: name.to_string(),
         value_reference: vr,
@@ -177,6 +192,12 @@ fn build() -> Vec<Variable> {
             Binding::Excitation,
         )
     });
+    v
+}
+
+/// Every output of [`OUTPUTS`].
+fn output_variables() -> Vec<Variable> {
+    let mut v = Vec::new();
     for (i, o) in OUTPUTS.iter().enumerate() {
         let (kind, variability) = match o.output_type {
             OutputType::Real => (Kind::Real, Variability::Continuous),

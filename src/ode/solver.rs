@@ -545,36 +545,11 @@ impl<const N: usize> Solver<N> {
         let t0 = self.t;
         let ulp_floor = 16.0 * f64::EPSILON * t0.abs().max(1.0);
         if t_limit - t0 <= ulp_floor {
-            // Closer than rounding can resolve: snap onto the target.
-            self.t = t_limit;
-            self.dense.set_point(t_limit, &self.y);
-            self.pending = None;
-            return Ok(StepOutcome {
-                t_start: t0,
-                t_end: t_limit,
-                events: None,
-            });
+            return Ok(self.snap_to(t_limit));
         }
         let h_floor = self.opts.h_min.max(ulp_floor);
+        self.look_ahead(sys, t0, t_limit);
         let mut cut_at_kink = false;
-        // Not twice in a row: a prediction that did not come true (a near-tangency) would
-        // otherwise shorten every following step too.
-        let lookahead = self.opts.method == Method::Dop853 && !self.cut_by_lookahead;
-        self.cut_by_lookahead = false;
-        if lookahead {
-            // DOP853 takes long steps, and a kink inside one costs several rejections of 12
-            // evaluations each: look ahead on the last interpolant and end the trial just
-            // past a predicted crossing (the locator then finds it near the step's end).
-            let h = self.h.min(self.opts.h_max).min(t_limit - t0);
-            // A crossing predicted within the first 5 % is left to the locator: it is most
-            // likely a tangency at the start.
-            if let Some(tk) = self.events.predicted_kink(sys, &self.dense, h)
-                && tk > t0 + 0.05 * h
-            {
-                self.h = self.h.min((tk - t0) * 1.02 + 1e-3 * h);
-                self.cut_by_lookahead = true;
-            }
-        }
         loop {
             let remaining = t_limit - t0;
             let mut h = self.h.min(self.opts.h_max);
@@ -592,26 +567,9 @@ impl<const N: usize> Solver<N> {
             }
             let trial = self.attempt(sys, t0, h);
             let err = self.error_norm(&trial, h);
+            // Rejected: err > 1, or NaN from an overflowing trial.
             if err.is_nan() || err > 1.0 {
-                // Rejected (err > 1 or NaN from an overflowing trial).
-                self.stats.rejected += 1;
-                self.h = self.controller.rejected(h, err);
-                // A kink inside the trial makes the error grow like h² rather than like the
-                // method's order, so the controller's shrink is far too timid there and the
-                // step is rejected again and again. Once per step, retry up to just past the
-                // kink instead: the smooth part was within the controller's step already, and
-                // the part past the kink is made short enough for its error (∝ length²).
-                if !cut_at_kink
-                    && err.is_finite()
-                    && let Some(theta) = self
-                        .events
-                        .kink_fraction(sys, t0, h, &hermite(&self.y, &self.k1, &trial, h))
-                    && theta > 0.0
-                {
-                    cut_at_kink = true;
-                    let past = (1.0 - theta) * (0.25 / err).sqrt().min(0.5);
-                    self.h = self.h.max(h * (theta + past));
-                }
+                self.reject(sys, (t0, h, err), &trial, &mut cut_at_kink);
                 if self.h < h_floor {
                     return Err(Error::StepSizeUnderflow {
                         t: t0,
@@ -621,60 +579,143 @@ impl<const N: usize> Solver<N> {
                 }
                 continue;
             }
-            let h_new = self.controller.accepted(h, err);
-            self.stats.accepted += 1;
             let t1 = if last { t_limit } else { t0 + h };
-            let (y1, k_end) = (*trial.y1(), *trial.k_end());
-            self.fill_interpolant(trial, t0, h, t1 - t0);
-            let tol = self.opts.event_time_tol;
-            let mut found = self.events.locate(sys, &self.dense, &y1, tol);
-            if found.is_some() && self.pending.is_some() {
-                // The stand-in suggested a crossing: locate it on the real interpolant.
-                self.finish_dense(sys);
-                found = self.events.locate(sys, &self.dense, &y1, tol);
-            }
-            let outcome = match found {
-                None => {
-                    if let Err(e) = check_divergence(self.opts.divergence_bound, t1, &y1) {
-                        return self.refuse(e);
-                    }
-                    self.t = t1;
-                    self.y = y1;
-                    self.k1 = k_end;
-                    StepOutcome {
-                        t_start: t0,
-                        t_end: t1,
-                        events: self.events.finish_step(t1),
-                    }
-                }
-                Some(set) => {
-                    self.stats.events += 1;
-                    let he = set.t - t0;
-                    if he > 0.0 {
-                        // Retake the step so that no stage samples the far side of the kink.
-                        let retake = self.attempt(sys, t0, he);
-                        if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, retake.y1()) {
-                            return self.refuse(e);
-                        }
-                        let (y, k) = (*retake.y1(), *retake.k_end());
-                        self.fill_interpolant(retake, t0, he, he);
-                        self.t = set.t;
-                        self.y = y;
-                        self.k1 = k;
-                    }
-                    let set = self
-                        .events
-                        .finish_event(sys, &self.y, set, he, self.opts.event_time_tol);
-                    StepOutcome {
-                        t_start: t0,
-                        t_end: self.t,
-                        events: Some(set),
-                    }
-                }
-            };
-            self.h = h_new;
-            return Ok(outcome);
+            return self.accept(sys, trial, (t0, h, err), t1);
         }
+    }
+
+    /// A target closer than rounding can resolve: the solution snaps onto it.
+    fn snap_to(&mut self, t_limit: f64) -> StepOutcome {
+        let t0 = self.t;
+        self.t = t_limit;
+        self.dense.set_point(t_limit, &self.y);
+        self.pending = None;
+        StepOutcome {
+            t_start: t0,
+            t_end: t_limit,
+            events: None,
+        }
+    }
+
+    /// DOP853 takes long steps, and a kink inside one costs several rejections of 12
+    /// evaluations each: it looks ahead on the last interpolant and ends the trial just past
+    /// a predicted crossing (the locator then finds it near the step's end). Not twice in a
+    /// row: a prediction that did not come true (a near-tangency) would otherwise shorten
+    /// every following step too.
+    fn look_ahead<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t0: f64, t_limit: f64) {
+        let lookahead = self.opts.method == Method::Dop853 && !self.cut_by_lookahead;
+        self.cut_by_lookahead = false;
+        if !lookahead {
+            return;
+        }
+        let h = self.h.min(self.opts.h_max).min(t_limit - t0);
+        // A crossing predicted within the first 5 % is left to the locator: it is most
+        // likely a tangency at the start.
+        if let Some(tk) = self.events.predicted_kink(sys, &self.dense, h)
+            && tk > t0 + 0.05 * h
+        {
+            self.h = self.h.min((tk - t0) * 1.02 + 1e-3 * h);
+            self.cut_by_lookahead = true;
+        }
+    }
+
+    /// The next trial's size after the trial `(t0, h)` was rejected with error `err`.
+    fn reject<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        (t0, h, err): (f64, f64, f64),
+        trial: &Trial<N>,
+        cut_at_kink: &mut bool,
+    ) {
+        self.stats.rejected += 1;
+        self.h = self.controller.rejected(h, err);
+        // A kink inside the trial makes the error grow like h² rather than like the
+        // method's order, so the controller's shrink is far too timid there and the step
+        // is rejected again and again. Once per step, retry up to just past the kink
+        // instead: the smooth part was within the controller's step already, and the part
+        // past the kink is made short enough for its error (∝ length²).
+        if !*cut_at_kink
+            && err.is_finite()
+            && let Some(theta) = self
+                .events
+                .kink_fraction(sys, t0, h, &hermite(&self.y, &self.k1, trial, h))
+            && theta > 0.0
+        {
+            *cut_at_kink = true;
+            let past = (1.0 - theta) * (0.25 / err).sqrt().min(0.5);
+            self.h = self.h.max(h * (theta + past));
+        }
+    }
+
+    /// Accepts the trial `(t0, h)` with error `err` ending at `t1`: it ends there, or at the
+    /// first crossing located inside it, where the step is retaken.
+    fn accept<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        trial: Trial<N>,
+        (t0, h, err): (f64, f64, f64),
+        t1: f64,
+    ) -> Result<StepOutcome, Error> {
+        let h_new = self.controller.accepted(h, err);
+        self.stats.accepted += 1;
+        let (y1, k_end) = (*trial.y1(), *trial.k_end());
+        self.fill_interpolant(trial, t0, h, t1 - t0);
+        let tol = self.opts.event_time_tol;
+        let mut found = self.events.locate(sys, &self.dense, &y1, tol);
+        if found.is_some() && self.pending.is_some() {
+            // The stand-in suggested a crossing: locate it on the real interpolant.
+            self.finish_dense(sys);
+            found = self.events.locate(sys, &self.dense, &y1, tol);
+        }
+        let outcome = match found {
+            None => {
+                if let Err(e) = check_divergence(self.opts.divergence_bound, t1, &y1) {
+                    return self.refuse(e);
+                }
+                self.t = t1;
+                self.y = y1;
+                self.k1 = k_end;
+                StepOutcome {
+                    t_start: t0,
+                    t_end: t1,
+                    events: self.events.finish_step(t1),
+                }
+            }
+            Some(set) => self.end_at_event(sys, t0, set)?,
+        };
+        self.h = h_new;
+        Ok(outcome)
+    }
+
+    /// Ends the step at the located crossings `set`: the step is retaken from `t0` to end
+    /// there exactly, so that no stage samples the far side of the kink.
+    fn end_at_event<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        t0: f64,
+        set: EventSet,
+    ) -> Result<StepOutcome, Error> {
+        self.stats.events += 1;
+        let he = set.t - t0;
+        if he > 0.0 {
+            let retake = self.attempt(sys, t0, he);
+            if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, retake.y1()) {
+                return self.refuse(e);
+            }
+            let (y, k) = (*retake.y1(), *retake.k_end());
+            self.fill_interpolant(retake, t0, he, he);
+            self.t = set.t;
+            self.y = y;
+            self.k1 = k;
+        }
+        let set = self
+            .events
+            .finish_event(sys, &self.y, set, he, self.opts.event_time_tol);
+        Ok(StepOutcome {
+            t_start: t0,
+            t_end: self.t,
+            events: Some(set),
+        })
     }
 }
 

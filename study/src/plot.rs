@@ -380,48 +380,84 @@ fn bifurcation_panel<DB: DrawingBackend>(
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], gray));
     }
     for (branch, color) in [(Branch::Up, UP), (Branch::Down, DOWN)] {
-        let mine: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == branch).collect();
-        let pts: Vec<(f64, f64)> = mine
-            .iter()
-            .flat_map(|p| p.result.section.iter().map(move |s| (p.omega(), s[0])))
-            .collect();
-        if pts.is_empty() {
-            continue;
-        }
-        // Up: rings, down: dots, so that coinciding branches both stay visible; the legend
-        // shows the marker that is drawn.
-        let name = format!("{} sweep", branch.name());
-        if branch == Branch::Up {
+        draw_branch(&mut chart, points, branch, color)?;
+    }
+    draw_markers(&mut chart, d.markers, (x0, x1), (y0, y1))?;
+    // Only the regimes drawn get a legend entry (period-1 is the white background).
+    let mut shown: Vec<&'static str> = Vec::new();
+    for p in &bp {
+        let m = p.motion();
+        if let Some(c) = region_color(m)
+            && !shown.contains(&region_label(m))
+        {
+            shown.push(region_label(m));
             chart
-                .draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.stroke_width(1))))
+                .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
                 .map_err(err)?
-                .label(name)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.stroke_width(1)));
-        } else {
-            chart
-                .draw_series(pts.iter().map(|p| Circle::new(*p, 1, color.filled())))
-                .map_err(err)?
-                .label(name)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 2, color.filled()));
-        }
-        // The envelope: min and max of xn over each point's record.
-        let ok: Vec<&&SweepPoint> = mine.iter().filter(|p| p.result.xn_min.is_finite()).collect();
-        let light = color.mix(0.45);
-        for (k, pick) in [(0, true), (1, false)] {
-            let line: Vec<(f64, f64)> = ok
-                .iter()
-                .map(|p| (p.omega(), if pick { p.result.xn_min } else { p.result.xn_max }))
-                .collect();
-            let s = chart
-                .draw_series(LineSeries::new(line, light.stroke_width(1)))
-                .map_err(err)?;
-            if k == 0 {
-                s.label(format!("{} xn min/max", branch.name()))
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], light));
-            }
+                .label(region_label(m))
+                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], c.filled()));
         }
     }
-    let visible: Vec<&(String, f64)> = d.markers.iter().filter(|(_, w)| (x0..=x1).contains(w)).collect();
+    legend(&mut chart, 13, SeriesLabelPosition::UpperRight)
+}
+
+/// One branch's section points (up: rings, down: dots, so that coinciding branches both
+/// stay visible; the legend shows the marker that is drawn) and its xn min/max envelope.
+fn draw_branch<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    points: &[SweepPoint],
+    branch: Branch,
+    color: RGBColor,
+) -> Result<(), String> {
+    let mine: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == branch).collect();
+    let pts: Vec<(f64, f64)> = mine
+        .iter()
+        .flat_map(|p| p.result.section.iter().map(move |s| (p.omega(), s[0])))
+        .collect();
+    if pts.is_empty() {
+        return Ok(());
+    }
+    let name = format!("{} sweep", branch.name());
+    if branch == Branch::Up {
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.stroke_width(1))))
+            .map_err(err)?
+            .label(name)
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.stroke_width(1)));
+    } else {
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(*p, 1, color.filled())))
+            .map_err(err)?
+            .label(name)
+            .legend(move |(x, y)| Circle::new((x + 10, y), 2, color.filled()));
+    }
+    // The envelope: min and max of xn over each point's record.
+    let ok: Vec<&&SweepPoint> = mine.iter().filter(|p| p.result.xn_min.is_finite()).collect();
+    let light = color.mix(0.45);
+    for (k, pick) in [(0, true), (1, false)] {
+        let line: Vec<(f64, f64)> = ok
+            .iter()
+            .map(|p| (p.omega(), if pick { p.result.xn_min } else { p.result.xn_max }))
+            .collect();
+        let s = chart
+            .draw_series(LineSeries::new(line, light.stroke_width(1)))
+            .map_err(err)?;
+        if k == 0 {
+            s.label(format!("{} xn min/max", branch.name()))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], light));
+        }
+    }
+    Ok(())
+}
+
+/// Reference values inside the x range as dashed vertical lines with their labels.
+fn draw_markers<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    markers: &[(String, f64)],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<(), String> {
+    let visible: Vec<&(String, f64)> = markers.iter().filter(|(_, w)| (x0..=x1).contains(w)).collect();
     for (label, w) in &visible {
         let dash = (0..40).map(|i| {
             let a = y0 + (y1 - y0) * i as f64 / 40.0;
@@ -443,22 +479,7 @@ fn bifurcation_panel<DB: DrawingBackend>(
             .label("reference values")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.7)));
     }
-    // Only the regimes drawn get a legend entry (period-1 is the white background).
-    let mut shown: Vec<&'static str> = Vec::new();
-    for p in &bp {
-        let m = p.motion();
-        if let Some(c) = region_color(m)
-            && !shown.contains(&region_label(m))
-        {
-            shown.push(region_label(m));
-            chart
-                .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
-                .map_err(err)?
-                .label(region_label(m))
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], c.filled()));
-        }
-    }
-    legend(&mut chart, 13, SeriesLabelPosition::UpperRight)
+    Ok(())
 }
 
 /// A small panel under the diagram: one quantity per point of each branch.
@@ -639,6 +660,72 @@ pub struct MapFigure<'a> {
     pub y_desc: &'a str,
 }
 
+/// Where a map's cells go: the ω and the rows (the values themselves when they are evenly
+/// spaced; else one row per value, since a geometric or hand-picked list would squash its
+/// small values), and the cells' edges.
+struct MapGrid {
+    values: Vec<f64>,
+    omegas: Vec<f64>,
+    even: bool,
+    rows: Vec<f64>,
+    xe: Vec<f64>,
+    ye: Vec<f64>,
+}
+
+impl MapGrid {
+    fn of(map: &RegimeMap) -> Result<Self, String> {
+        let values: Vec<f64> = map.columns.iter().map(|c| c.value).collect();
+        let omegas: Vec<f64> = map
+            .columns
+            .first()
+            .map(|c| {
+                c.cells
+                    .iter()
+                    .filter(|x| x.branch == Branch::Up)
+                    .map(|x| x.omega)
+                    .collect()
+            })
+            .unwrap_or_default();
+        if values.is_empty() || omegas.is_empty() {
+            return Err("plot: the map has no columns".into());
+        }
+        let span = values[values.len() - 1] - values[0];
+        let even = values.len() < 3
+            || values
+                .windows(2)
+                .all(|w| ((w[1] - w[0]) - span / (values.len() - 1) as f64).abs() <= 1e-9 * span.abs());
+        let rows: Vec<f64> = if even {
+            values.clone()
+        } else {
+            (0..values.len()).map(|j| j as f64).collect()
+        };
+        let ye = if rows.len() == 1 {
+            let h = if rows[0] == 0.0 { 0.5 } else { rows[0].abs() * 0.05 };
+            vec![rows[0] - h, rows[0] + h]
+        } else {
+            cell_edges(&rows)
+        };
+        let xe = cell_edges(&omegas);
+        Ok(Self {
+            values,
+            omegas,
+            even,
+            rows,
+            xe,
+            ye,
+        })
+    }
+
+    /// The value a row stands for.
+    fn value_at(&self, y: f64) -> f64 {
+        if self.even {
+            return y;
+        }
+        let k = (y.round().clamp(0.0, (self.values.len() - 1) as f64)) as usize;
+        self.values[k]
+    }
+}
+
 fn draw_regime_map<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     map: &RegimeMap,
@@ -647,100 +734,85 @@ fn draw_regime_map<DB: DrawingBackend>(
     let size = caption_size(f.title, root.dim_in_pixel().0, 22);
     let root = root.titled(f.title, ("sans-serif", size)).map_err(err)?;
     let (plots, key) = root.split_horizontally(root.dim_in_pixel().0.saturating_sub(300));
-    let values: Vec<f64> = map.columns.iter().map(|c| c.value).collect();
-    let omegas: Vec<f64> = map
-        .columns
-        .first()
-        .map(|c| {
-            c.cells
-                .iter()
-                .filter(|x| x.branch == Branch::Up)
-                .map(|x| x.omega)
-                .collect()
-        })
-        .unwrap_or_default();
-    if values.is_empty() || omegas.is_empty() {
-        return Err("plot: the map has no columns".into());
-    }
-    // Rows: on the values themselves when they are evenly spaced; else one row per value
-    // (a geometric or hand-picked list would squash its small values), labelled by value.
-    let span = values[values.len() - 1] - values[0];
-    let even = values.len() < 3
-        || values
-            .windows(2)
-            .all(|w| ((w[1] - w[0]) - span / (values.len() - 1) as f64).abs() <= 1e-9 * span.abs());
-    let rows: Vec<f64> = if even {
-        values.clone()
-    } else {
-        (0..values.len()).map(|j| j as f64).collect()
-    };
-    let ye = if rows.len() == 1 {
-        let h = if rows[0] == 0.0 { 0.5 } else { rows[0].abs() * 0.05 };
-        vec![rows[0] - h, rows[0] + h]
-    } else {
-        cell_edges(&rows)
-    };
-    let xe = cell_edges(&omegas);
-    let value_at = |y: f64| -> f64 {
-        if even {
-            return y;
-        }
-        let k = (y.round().clamp(0.0, (values.len() - 1) as f64)) as usize;
-        values[k]
-    };
-    let y_label = |y: &f64| tick(&value_at(*y));
+    let grid = MapGrid::of(map)?;
     let hysteresis = map.hysteresis_at();
     let mut present = std::collections::BTreeSet::new();
     let panels = plots.split_evenly((2, 1));
     for (k, (area, branch)) in panels.iter().zip([Branch::Up, Branch::Down]).enumerate() {
-        let caption = format!(
-            "{} branch (omega swept {})",
-            branch.name(),
-            if branch == Branch::Up { "upwards" } else { "downwards" }
-        );
-        let mut chart = ChartBuilder::on(area)
-            .caption(caption, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(if k == 1 { 45 } else { 30 })
-            .y_label_area_size(90)
-            .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(if k == 1 { OMEGA_AXIS } else { "" })
-            .y_desc(f.y_desc)
-            .x_label_formatter(&tick)
-            .y_label_formatter(&y_label)
-            .y_labels(if even { 10 } else { values.len().min(12) })
-            .label_style(("sans-serif", 15))
-            .draw()
-            .map_err(err)?;
-        let mut rects = Vec::new();
-        for (j, col) in map.columns.iter().enumerate() {
-            for (i, cell) in col.cells.iter().filter(|c| c.branch == branch).enumerate() {
-                let r = cell.regime();
-                present.insert(Regime::ALL.iter().position(|x| *x == r).unwrap_or(0));
-                rects.push(Rectangle::new(
-                    [(xe[i], ye[j]), (xe[i + 1], ye[j + 1])],
-                    regime_color(r).filled(),
-                ));
-            }
-        }
-        chart.draw_series(rects).map_err(err)?;
-        // The hysteresis region: cells whose two branches settle to different regimes.
-        chart
-            .draw_series(
-                hysteresis
-                    .iter()
-                    .map(|&(j, i)| Cross::new((omegas[i], rows[j]), 4, BLACK.stroke_width(1))),
-            )
-            .map_err(err)?;
+        draw_map_panel(area, k == 1, branch, map, &grid, f, &hysteresis, &mut present)?;
     }
-    // The key: every class drawn, then the hysteresis mark.
+    draw_map_key(&key, &present, !hysteresis.is_empty())
+}
+
+/// One branch's panel of the map: every cell coloured by its regime, the hysteresis
+/// region (cells whose two branches settle to different regimes) crossed.
+#[allow(clippy::too_many_arguments)]
+fn draw_map_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    bottom: bool,
+    branch: Branch,
+    map: &RegimeMap,
+    grid: &MapGrid,
+    f: &MapFigure,
+    hysteresis: &[(usize, usize)],
+    present: &mut std::collections::BTreeSet<usize>,
+) -> Result<(), String> {
+    let caption = format!(
+        "{} branch (omega swept {})",
+        branch.name(),
+        if branch == Branch::Up { "upwards" } else { "downwards" }
+    );
+    let (xe, ye) = (&grid.xe, &grid.ye);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(if bottom { 45 } else { 30 })
+        .y_label_area_size(90)
+        .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])
+        .map_err(err)?;
+    let y_label = |y: &f64| tick(&grid.value_at(*y));
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(if bottom { OMEGA_AXIS } else { "" })
+        .y_desc(f.y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&y_label)
+        .y_labels(if grid.even { 10 } else { grid.values.len().min(12) })
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    let mut rects = Vec::new();
+    for (j, col) in map.columns.iter().enumerate() {
+        for (i, cell) in col.cells.iter().filter(|c| c.branch == branch).enumerate() {
+            let r = cell.regime();
+            present.insert(Regime::ALL.iter().position(|x| *x == r).unwrap_or(0));
+            rects.push(Rectangle::new(
+                [(xe[i], ye[j]), (xe[i + 1], ye[j + 1])],
+                regime_color(r).filled(),
+            ));
+        }
+    }
+    chart.draw_series(rects).map_err(err)?;
+    chart
+        .draw_series(
+            hysteresis
+                .iter()
+                .map(|&(j, i)| Cross::new((grid.omegas[i], grid.rows[j]), 4, BLACK.stroke_width(1))),
+        )
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The key: every class drawn, then the hysteresis mark.
+fn draw_map_key<DB: DrawingBackend>(
+    key: &DrawingArea<DB, Shift>,
+    present: &std::collections::BTreeSet<usize>,
+    hysteresis: bool,
+) -> Result<(), String> {
     let font = ("sans-serif", 15).into_font();
     let mut y = 60;
-    for &i in &present {
+    for &i in present {
         let r = Regime::ALL[i];
         key.draw(&Rectangle::new([(10, y), (32, y + 16)], regime_color(r).filled()))
             .map_err(err)?;
@@ -749,7 +821,7 @@ fn draw_regime_map<DB: DrawingBackend>(
         key.draw(&Text::new(r.label(), (40, y), font.clone())).map_err(err)?;
         y += 26;
     }
-    if !hysteresis.is_empty() {
+    if hysteresis {
         key.draw(&Cross::new((21, y + 8), 4, BLACK.stroke_width(1)))
             .map_err(err)?;
         key.draw(&Text::new("up and down differ", (40, y), font.clone()))

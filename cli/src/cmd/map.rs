@@ -9,7 +9,7 @@ use crate::common::{
     Common, MAX_GRID_POINTS, RunEnd, STOP, flag_error, interrupted, progress, start_record, write_record,
 };
 use crate::error::{CliError, io, usage};
-use crate::params_cli;
+use crate::params_cli::{self, parameter_range};
 use std::io::{BufRead, BufReader, Write as _};
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -36,28 +36,6 @@ impl Executor {
             Executor::Dask { scheduler, .. } => format!("dask {scheduler}"),
         }
     }
-}
-
-/// `NAME=MIN:MAX:POINTS` of a parameter (`flag` names it in errors); the parameter must be
-/// a model parameter other than the speed.
-pub fn parameter_range(flag: &str, spec: &str) -> Result<(String, f64, f64, usize), CliError> {
-    let (name, range) = spec
-        .split_once('=')
-        .ok_or_else(|| usage(format!("{flag} `{spec}`: expected NAME=MIN:MAX:POINTS")))?;
-    let name = name.trim();
-    wormgear::Params::spec(name).map_err(|_| {
-        let hint = params_cli::did_you_mean(name)
-            .map(|n| format!(" (did you mean `{n}`?)"))
-            .unwrap_or_default();
-        usage(format!("{flag}: unknown parameter `{name}`{hint}"))
-    })?;
-    if name == "worm_speed" {
-        return Err(usage(format!(
-            "{flag} worm_speed: sweep the speed with --omega MIN:MAX:POINTS instead"
-        )));
-    }
-    let (lo, hi, points) = params_cli::parse_range(flag, range, false)?;
-    Ok((name.to_string(), lo, hi, points))
 }
 
 /// `--param NAME=MIN:MAX:POINTS`, or `NAME=V1,V2,...` (any values, ascending; one or two

@@ -4,9 +4,9 @@
 
 use crate::args::BifurcationArgs;
 use crate::cmd::bifurcation::{branches, dedup};
-use crate::cmd::map::parameter_range;
 use crate::common::{Common, MAX_GRID_POINTS, RunEnd, STOP, interrupted, progress, start_record};
 use crate::error::{CliError, usage};
+use crate::params_cli::parameter_range;
 use crate::sweeps::{self, Streamed, SweepFiles, TableOf, along_values, counting};
 use rayon::prelude::*;
 use std::time::Instant;

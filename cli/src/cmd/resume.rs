@@ -4,10 +4,10 @@
 
 use crate::cmd::bifurcation::{self as omega_sweep, OmegaSweep, branches};
 use crate::cmd::damping::{self, DampingStudy, value_dir};
-use crate::cmd::map::parameter_range;
 use crate::cmd::param_sweep::{self, ParameterSweep};
 use crate::common::{Common, RunEnd, STOP, interrupted, progress, start_record};
 use crate::error::{CliError, usage};
+use crate::params_cli::parameter_range;
 use crate::sweeps::{self, Streamed, along_values, counting};
 use rayon::prelude::*;
 use std::path::Path;
