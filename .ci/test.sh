@@ -1,34 +1,54 @@
 #!/usr/bin/env bash
-# The README's test command: sets up what the tests need, then runs every check.
+# The README's test command: sets up what the tests need, then runs every check. Each stage
+# prints its name and how long it took. Everything is built once, by one `cargo build
+# --workspace --all-targets` (one feature resolution for every crate, so that `cargo test`
+# and the tools after it rebuild nothing); the tools then run from target/release.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+target="${CARGO_TARGET_DIR:-target}/release"
+began=$SECONDS
+stage_start=$SECONDS
+stage() {
+    local now=$SECONDS
+    [ -n "${stage_name:-}" ] && echo "   ($((now - stage_start)) s)"
+    stage_name="$1"
+    stage_start=$now
+    echo "== $1"
+}
+
+stage "setup: the venv with fmpy and the Python package, valgrind"
 bash .ci/setup.sh
 
-echo "== format and lints"
+stage "format and lints"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
 
-echo "== Rust tests"
+stage "build: every crate, test and tool of the workspace"
+cargo build --release --workspace --all-targets
+
+stage "Rust tests (the header is generated and checked fresh by tests/header.rs)"
 cargo test --release --workspace
 
-echo "== fmu-pack (WormGear.fmu, and the drivetrain's Motor.fmu, Load.fmu, Drivetrain.ssp)"
-cargo run --release -p fmu-pack -- --drivetrain
+stage "fmu-pack (WormGear.fmu, and the drivetrain's Motor.fmu, Load.fmu, Drivetrain.ssp)"
+"$target/fmu-pack" --no-build --drivetrain
 
-echo "== fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
+stage "fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
 bash .ci/fault-build.sh
 
-echo "== Python tests: fmpy, C and C++ (the function x state table, the ports, the drivetrain SSP),"
-echo "   the wormgear package (against the CLI, bit for bit) and regime maps on a 2-process Dask cluster"
+stage "Python tests: fmpy, C and C++ (the function x state table, the ports, the drivetrain SSP), the wormgear package (against the CLI, bit for bit) and regime maps on a 2-process Dask cluster"
 .venv/bin/python -m pytest -q tests/python
 
-echo "== the drivetrain example's documented run"
+stage "the drivetrain example's documented run"
 .venv/bin/python examples/drivetrain/drivetrain.py --out out/drivetrain
 
-echo "== the Python example's documented run (pip install ./python was done by .ci/setup.sh)"
+stage "the Python example's documented run (pip install ./python was done by .ci/setup.sh)"
 .venv/bin/python examples/python/regime_map.py --out out/python-map
 
-echo "== fuzz: random FMI call sequences, fixed seed (fuzz/)"
-cargo run --release -q -p wormgear-fuzz -- --seed 1 --sequences 3000
+stage "fuzz: random FMI call sequences, fixed seed (fuzz/)"
+"$target/fmi-fuzz" --seed 1 --sequences 3000
 
-echo "== valgrind memcheck: C/C++ examples, bad calls, a fuzz seed"
+stage "valgrind memcheck: C/C++ examples, bad calls, a fuzz seed"
 bash tests/valgrind.sh
+
+stage "done"
+echo "all checks passed in $((SECONDS - began)) s"

@@ -93,7 +93,7 @@ def native() -> Native:
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     path = target / "release" / "libwormgear.so"
     if not path.is_file():
-        raise FileNotFoundError(f"{path} is missing: run `cargo build --release --lib` first")
+        raise FileNotFoundError(f"{path} is missing: run `cargo build --release -p wormgear --lib` first")
     return Native(path)
 
 

@@ -7,11 +7,13 @@ import zipfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-LIB = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "libwormgear.so"
+RELEASE = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release"
+LIB = RELEASE / "libwormgear.so"
 
 
 def pack(*args):
-    return subprocess.run(["cargo", "run", "-q", "--release", "-p", "fmu-pack", "--", "--no-build", *args],
+    """The fmu-pack the workspace build made (.ci/test.sh builds it with everything else)."""
+    return subprocess.run([str(RELEASE / "fmu-pack"), "--no-build", *args],
                           cwd=ROOT, capture_output=True, text=True, timeout=600)
 
 

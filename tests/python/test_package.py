@@ -22,7 +22,7 @@ CLI = ROOT / "target" / "release" / "wormgear"
 
 def cli(*args, check=True):
     if not CLI.is_file():
-        raise FileNotFoundError(f"{CLI} is missing: run `cargo build --release` first")
+        raise FileNotFoundError(f"{CLI} is missing: run `cargo build --release -p wormgear-cli` first")
     r = subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True)
     if check and r.returncode != 0:
         raise AssertionError(f"wormgear {' '.join(map(str, args))}: rc {r.returncode}\n{r.stderr}")
