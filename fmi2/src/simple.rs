@@ -423,6 +423,19 @@ pub fn guid<M: RealModel>() -> &'static str {
     })
 }
 
+/// Every way `xml` differs from `M`'s model description, and every log category the
+/// instance accepts that `xml` does not declare (empty: the file is `M`'s).
+pub fn check_description<M: RealModel>(xml: &str) -> Vec<String> {
+    let want = description::<M>(env!("CARGO_PKG_VERSION"));
+    let mut diffs = crate::check::differences(xml, &want, guid::<M>());
+    for (name, _) in crate::logger::log_categories::<Simple<M>>() {
+        if !xml.contains(&format!("<Category name=\"{name}\"")) {
+            diffs.push(format!("log category {name} is not declared"));
+        }
+    }
+    diffs
+}
+
 /// The complete modelDescription.xml of `M`'s FMU.
 pub fn model_description<M: RealModel>() -> String {
     body::<M>(guid::<M>(), env!("CARGO_PKG_VERSION"))

@@ -224,14 +224,10 @@ mod tests {
     #[test]
     fn the_model_description_passes_the_layers_check_and_declares_every_log_category() {
         let xml = fmi2::simple::model_description::<Motor>();
-        let want = fmi2::simple::description::<Motor>(env!("CARGO_PKG_VERSION"));
-        let diffs = fmi2::check::differences(&xml, &want, fmi2::simple::guid::<Motor>());
+        let diffs = fmi2::simple::check_description::<Motor>(&xml);
         assert!(diffs.is_empty(), "{}", diffs.join("\n"));
-        // What fmi2SetDebugLogging accepts is what the file declares.
-        for (name, _) in fmi2::logger::log_categories::<Simple<Motor>>() {
-            assert!(xml.contains(&format!("<Category name=\"{name}\"")), "{name}");
-        }
-        assert!(!fmi2::check::differences(&xml.replacen("unit=\"rad/s\"", "unit=\"rad\"", 1), &want, "x").is_empty());
+        let changed = xml.replacen("unit=\"rad/s\"", "unit=\"rad\"", 1);
+        assert!(!fmi2::simple::check_description::<Motor>(&changed).is_empty());
     }
 
     #[test]
