@@ -170,7 +170,7 @@ pub(crate) fn renormalise<const N: usize>(
     project(&mut diff);
     let d = diff.norm();
     let next = if d > 0.0 { a + diff * (d0 / d) } else { a + dir * d0 };
-    ((d.max(f64::MIN_POSITIVE) / d0).ln(), next)
+    (crate::trig::ln(d.max(f64::MIN_POSITIVE) / d0), next)
 }
 
 /// How a response is classified.

@@ -219,8 +219,8 @@ impl WormGearModel {
             }
         }
         let damping = gr.xi.map(|x| 2.0 * x);
-        let (sin_phi1, cos_phi1) = gr.phi1.sin_cos();
-        let (sin_psi1, cos_psi1) = gr.psi1.sin_cos();
+        let (sin_phi1, cos_phi1) = crate::trig::sin_cos_any(gr.phi1);
+        let (sin_psi1, cos_psi1) = crate::trig::sin_cos_any(gr.psi1);
         let shaft = gr.excitation == Excitation::ShaftAngle;
         let kappa = params.worm_threads * gr.bc / gr.r1;
         let nominal_omega = gr.omega;

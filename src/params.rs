@@ -478,11 +478,11 @@ impl Groups {
         }
         let wn = p.omega_n();
         let bc = p.characteristic_length;
-        let beta = (p.worm_threads * p.normal_module / p.worm_pitch_diameter).atan();
+        let beta = crate::trig::atan(p.worm_threads * p.normal_module / p.worm_pitch_diameter);
         let r1 = p.worm_pitch_diameter / 2.0;
         let r2 = p.normal_module * p.wheel_teeth / 2.0;
-        let (sa, ca) = p.normal_pressure_angle.sin_cos();
-        let (sb, cb) = beta.sin_cos();
+        let (sa, ca) = crate::trig::sin_cos_any(p.normal_pressure_angle);
+        let (sb, cb) = crate::trig::sin_cos_any(beta);
         let m1 = p.worm_mass;
         let m2 = p.wheel_mass;
         let (mass, k, xi) = Self::inertia_and_springs(p, wn, r1, r2);

@@ -17,7 +17,7 @@ const TAU_LO: f64 = 2.449_293_598_294_706_4e-16;
 /// a·b = p + e exactly.
 fn two_prod(a: f64, b: f64) -> (f64, f64) {
     let p = a * b;
-    (p, a.mul_add(b, -p))
+    (p, crate::trig::fma(a, b, -p))
 }
 
 /// a + b = s + e exactly.
@@ -74,8 +74,8 @@ impl ShaftRotation {
         let k = (h / TAU).floor();
         if k != 0.0 {
             // h - k·TAU is exact in one fused operation (the result is below 2π).
-            h = (-k).mul_add(TAU, h);
-            l = (-k).mul_add(TAU_LO, l);
+            h = crate::trig::fma(-k, TAU, h);
+            l = crate::trig::fma(-k, TAU_LO, l);
             self.periods = self.periods.saturating_add(k as i64);
         }
         (h, l) = two_sum(h, l);
@@ -279,7 +279,7 @@ impl Stepper {
         let (f1, f2) = model.mesh_rotation_forces(tau, y);
         let mesh_phase = model.mesh_phase(tau, y);
         let energy_scale = g.force_scale * g.bc;
-        let load = self.params.load_torque * (1.0 + g.eps_e * mesh_phase.cos());
+        let load = self.params.load_torque * (1.0 + g.eps_e * crate::trig::cos(mesh_phase));
         let mesh_frequency = match &self.rotation {
             Some(_) => z1 * worm_shaft_speed,
             None => z1 * speed,

@@ -1,5 +1,15 @@
-//! sin and cos of the mesh phase, the one transcendental function of the right-hand side.
+//! The transcendental functions of the model and the solver, each from one pure-Rust
+//! implementation, so that every platform's binary computes the same bits: the platforms' C
+//! math libraries (glibc, msvcrt, mingw's) differ in the last bits, and a trajectory through
+//! impacts carries such differences to every digit. [`sin_cos`] of the mesh phase is this
+//! module's own table-driven routine; the rest ([`exp`], [`ln`], [`pow`], [`atan`],
+//! [`fma`], and sin and cos of other angles) are the `libm` crate's, a port of musl's.
+//! clippy.toml forbids the platform's (`f64::sin` and the like) in the crates that build the
+//! FMU and the C library.
 //!
+//! # The mesh phase
+//!
+//! sin and cos of the mesh phase are the one transcendental function of the right-hand side.
 //! A profile of a sweep put libm's `sincos` at 29 % of all the time: every stage, every
 //! event sample and every Illinois iteration needs the phase. This is a pure function of its
 //! argument (no cache, so a restored run repeats the same bits), about 4× cheaper than libm:
@@ -14,6 +24,38 @@
 //! The error against libm is at most 2 units in the last place (measured on 10⁶ arguments,
 //! asserted ≤ 3). Beyond |x| = 10⁸ rad the reduction would lose exactness;
 //! there libm is used.
+
+/// `(sin x, cos x)` of any angle (libm's; [`sin_cos`] is the mesh phase's fast one).
+pub fn sin_cos_any(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
+pub fn cos(x: f64) -> f64 {
+    libm::cos(x)
+}
+
+pub fn exp(x: f64) -> f64 {
+    libm::exp(x)
+}
+
+/// The natural logarithm.
+pub fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
+/// `x` to the power `y`.
+pub fn pow(x: f64, y: f64) -> f64 {
+    libm::pow(x, y)
+}
+
+pub fn atan(x: f64) -> f64 {
+    libm::atan(x)
+}
+
+/// `a b + c` with one rounding.
+pub fn fma(a: f64, b: f64, c: f64) -> f64 {
+    libm::fma(a, b, c)
+}
 
 use std::f64::consts::TAU;
 use std::sync::LazyLock;
@@ -63,7 +105,7 @@ static TABLES: LazyLock<Tables> = LazyLock::new(|| {
         let kf = k as f64;
         let node = kf * d1 + kf * d2;
         let e = ((kf * d1 - node) + kf * d2) + kf * d3;
-        let (s, c) = node.sin_cos();
+        let (s, c) = sin_cos_any(node);
         sin[k] = s + e * c;
         cos[k] = c - e * s;
     }
@@ -78,7 +120,7 @@ static TABLES: LazyLock<Tables> = LazyLock::new(|| {
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= REDUCTION_LIMIT {
-        return x.sin_cos();
+        return sin_cos_any(x);
     }
     let t = &*TABLES;
     // Round to nearest by the 1.5·2⁵² trick (f64::round is a libm call without SSE4.1).
@@ -95,6 +137,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
+    // The expectations are the platform's libm, independent of the libm crate used here.
+    #![allow(clippy::disallowed_methods)]
     use super::*;
 
     fn ulps(a: f64, b: f64) -> f64 {
@@ -131,8 +175,13 @@ mod tests {
         assert!((s - 1.0).abs() < 1e-16 && c.abs() < 1e-16);
         for x in [2e8, -3e9, f64::INFINITY, f64::NAN] {
             let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
+            let (s0, c0) = sin_cos_any(x);
             assert!(s.to_bits() == s0.to_bits() && c.to_bits() == c0.to_bits(), "{x}");
+            let (s1, c1) = x.sin_cos();
+            assert!(
+                ulps(s, s1) <= 1.0 && ulps(c, c1) <= 1.0 || x.is_nan() || x.is_infinite(),
+                "{x}"
+            );
         }
     }
 }

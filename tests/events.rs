@@ -1,6 +1,10 @@
 //! Event location when surfaces cross together or the switching functions misbehave:
 //! simultaneous crossings switch in one event, nothing livelocks, chattering is resolved.
 
+// Independent expectations (exact solutions, the geometry by hand) use the platform's libm,
+// not the one implementation the model computes with (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 mod common;
 use wormgear::model::{EVENT_COUNT, Surface, dead_zone};
 use wormgear::ode::{Direction, OdeSystem, Solver, SolverOptions, Vector, illinois};

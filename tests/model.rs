@@ -1,5 +1,9 @@
 //! The worm-gear model: both formulations row by row, energy, divergence, sampling.
 
+// Independent expectations (exact solutions, the geometry by hand) use the platform's libm,
+// not the one implementation the model computes with (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 mod common;
 use approx::assert_relative_eq;
 use common::Rng;

@@ -1,5 +1,9 @@
 //! Parameters: defaults, dimensionless groups against hand-computed values, validation.
 
+// Independent expectations (exact solutions, the geometry by hand) use the platform's libm,
+// not the one implementation the model computes with (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 use approx::assert_relative_eq;
 use wormgear::params::Excitation;
 use wormgear::{Error, Formulation, PARAMETERS, Params};

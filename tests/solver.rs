@@ -1,5 +1,9 @@
 //! The integrators on problems with known solutions.
 
+// Independent expectations (exact solutions, the geometry by hand) use the platform's libm,
+// not the one implementation the model computes with (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 mod common;
 use common::loglog_slope;
 use wormgear::Error;

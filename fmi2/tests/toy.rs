@@ -2,6 +2,10 @@
 //! exactly, behind the 34 exports of the layer. Nothing here belongs to any one product, which
 //! is the point: the layer serves any model.
 
+// Independent expectations (exact solutions, the geometry by hand) use the platform's libm,
+// not the one implementation the model computes with (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 use fmi2::ffi::*;
 use fmi2::{FmuModel, SavedIn, StepLog, StepOutcome};
 use std::ffi::CString;

@@ -180,7 +180,8 @@ impl<'a> Input<'a> {
 
     /// Log-uniform in [lo, hi].
     fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + self.unit() * (hi.ln() - lo.ln())).exp()
+        let ln = wormgear::trig::ln;
+        wormgear::trig::exp(ln(lo) + self.unit() * (ln(hi) - ln(lo)))
     }
 }
 

@@ -11,6 +11,7 @@
 
 use crate::codec::{Reader, Writer, invalid};
 use crate::error::Result;
+use crate::trig::{exp, ln, pow};
 
 /// Fraction of the optimal step actually proposed.
 pub const SAFETY: f64 = 0.9;
@@ -97,14 +98,14 @@ impl StepController {
             err_prev: s.err_prev.max(ERR_PREV_FLOOR),
             last_rejected: s.last_rejected,
         };
-        self.ln_err_prev = self.state.err_prev.ln();
+        self.ln_err_prev = ln(self.state.err_prev);
     }
 
     /// The step after an accepted step of size `h` with error `err` (≤ 1).
     pub fn accepted(&mut self, h: f64, err: f64) -> f64 {
-        let ln_err = err.max(1e-300).ln();
+        let ln_err = ln(err.max(1e-300));
         let fac =
-            ((self.alpha * ln_err - self.beta * self.ln_err_prev).exp() / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
+            (exp(self.alpha * ln_err - self.beta * self.ln_err_prev) / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
         let mut h_new = h / fac;
         if self.state.last_rejected {
             h_new = h_new.min(h);
@@ -114,7 +115,7 @@ impl StepController {
             self.ln_err_prev = ln_err;
         } else {
             self.state.err_prev = ERR_PREV_FLOOR;
-            self.ln_err_prev = ERR_PREV_FLOOR.ln();
+            self.ln_err_prev = ln(ERR_PREV_FLOOR);
         }
         self.state.last_rejected = false;
         h_new
@@ -125,7 +126,7 @@ impl StepController {
     pub fn rejected(&mut self, h: f64, err: f64) -> f64 {
         self.state.last_rejected = true;
         let shrink = if err.is_finite() {
-            MAX_SHRINK.min(err.powf(self.alpha) / SAFETY)
+            MAX_SHRINK.min(pow(err, self.alpha) / SAFETY)
         } else {
             MAX_SHRINK
         };

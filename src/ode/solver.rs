@@ -470,7 +470,7 @@ impl<const N: usize> Solver<N> {
         let h1 = if dmax <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / dmax).powf(1.0 / f64::from(self.opts.method.order()))
+            crate::trig::pow(0.01 / dmax, 1.0 / f64::from(self.opts.method.order()))
         };
         (100.0 * h0).min(h1).min(self.opts.h_max)
     }

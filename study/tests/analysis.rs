@@ -1,5 +1,9 @@
 //! Analysis tools: classification against known regimes, synthetic sequences, detection.
 
+// Independent expectations (exact solutions, the geometry by hand) use the platform's libm,
+// not the one implementation the model computes with (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 #[path = "../../tests/common/mod.rs"]
 mod common;
 use common::Rng;

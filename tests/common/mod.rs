@@ -1,5 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
+// Independent expectations use the platform's libm (clippy.toml).
+#![allow(clippy::disallowed_methods)]
 
 /// A small deterministic generator (SplitMix64), so that "random" test states are
 /// reproducible without a dependency.
