@@ -16,7 +16,7 @@ stage() {
     echo "== $1"
 }
 
-stage "setup: the venv with fmpy and the Python package, valgrind"
+stage "setup: the venv with fmpy, the toolchains, the Python package's wheel"
 bash .ci/setup.sh
 
 stage "format and lints"
@@ -29,19 +29,19 @@ cargo build --release --workspace --all-targets
 stage "Rust tests (the header is generated and checked fresh by tests/header.rs)"
 cargo test --release --workspace
 
-stage "fmu-pack (WormGear.fmu, and the drivetrain's Motor.fmu, Load.fmu, Drivetrain.ssp)"
-"$target/fmu-pack" --no-build --drivetrain
+stage "platforms: WormGear.fmu, Motor.fmu and Load.fmu for linux64 (glibc 2.17, cargo zigbuild) and win64 (rustc-web, mingw-w64), and Drivetrain.ssp"
+PATH="$PWD/.venv/bin:$PATH" "$target/fmu-pack" --all-platforms --drivetrain
 
 stage "fault-injection build (a panic forced inside each boundary, for tests/python/test_state_table.py)"
 bash .ci/fault-build.sh
 
-stage "Python tests: fmpy, C and C++ (the function x state table, the ports, the drivetrain SSP), the wormgear package (against the CLI, bit for bit) and regime maps on a 2-process Dask cluster"
+stage "Python tests: fmpy, C and C++ (the state table, the ports, the drivetrain SSP), every platform's binary (win64 under Wine), the wormgear package's wheel (against the CLI, bit for bit) and regime maps on a 2-process Dask cluster"
 .venv/bin/python -m pytest -q tests/python
 
 stage "the drivetrain example's documented run"
 .venv/bin/python examples/drivetrain/drivetrain.py --out out/drivetrain
 
-stage "the Python example's documented run (pip install ./python was done by .ci/setup.sh)"
+stage "the Python example's documented run (the wheel was installed by .ci/setup.sh)"
 .venv/bin/python examples/python/regime_map.py --out out/python-map
 
 stage "fuzz: random FMI call sequences, fixed seed (fuzz/)"

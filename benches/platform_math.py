@@ -42,6 +42,7 @@ def sweep(points):
 
 
 def instructions(exe, out):
+    out.mkdir(parents=True, exist_ok=True)
     log = out / "callgrind.out"
     subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={log}", str(exe), *sweep(20),
                     "--out", str(out / "cg")], check=True, capture_output=True, env={**os.environ, "RAYON_NUM_THREADS": "1"})

@@ -11,6 +11,7 @@
 //! ```
 
 use crate::error::{PackError, Result, io};
+use crate::platforms::{self, Binaries};
 use crate::{cargo_build, read, read_text, release_dir, write_fmu};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -37,44 +38,52 @@ fn model_description(root: &Path, name: &str) -> Result<String> {
     String::from_utf8(out.stdout).map_err(|_| PackError::Build(format!("{name}'s model description is not UTF-8")))
 }
 
-/// Packs one small FMU and checks what it wrote.
-fn pack_simple(root: &Path, name: &str, lib: &str, out: &Path) -> Result<()> {
-    let library = read(&release_dir(root).join(lib))?;
+/// Packs one small FMU (its library `stem` of every platform of `bins`) and checks what it
+/// wrote.
+fn pack_simple(root: &Path, name: &str, stem: &str, bins: &[Binaries], out: &Path) -> Result<()> {
     let md = model_description(root, name)?;
     if !md.contains(&format!(r#"modelIdentifier="{name}""#)) {
         return Err(PackError::Build(format!("the model description is not {name}'s")));
     }
-    let so = format!("binaries/linux64/{name}.so");
-    write_fmu(
-        out,
-        &[(&so, &library, 0o755), ("modelDescription.xml", md.as_bytes(), 0o644)],
-    )?;
+    let libraries: Vec<(String, Vec<u8>)> = bins
+        .iter()
+        .map(|b| Ok((b.entry(name), platforms::read_library(b, stem)?)))
+        .collect::<Result<_>>()?;
+    let mut files: Vec<(&str, &[u8], u32)> = libraries
+        .iter()
+        .map(|(e, l)| (e.as_str(), l.as_slice(), 0o755))
+        .collect();
+    files.push(("modelDescription.xml", md.as_bytes(), 0o644));
+    write_fmu(out, &files)?;
     let file = std::fs::File::open(out).map_err(io("reopen", out))?;
     let mut zip = zip::ZipArchive::new(file)?;
     let mut back = String::new();
     zip.by_name("modelDescription.xml")?
         .read_to_string(&mut back)
         .map_err(io("read the model description in", out))?;
-    if back != md || zip.len() != 2 {
+    if back != md || zip.len() != files.len() {
+        let mut expected: Vec<String> = libraries.iter().map(|l| l.0.clone()).collect();
+        expected.push("modelDescription.xml".into());
         return Err(PackError::Layout {
             found: zip.file_names().filter_map(|n| n.ok().map(|s| s.to_string())).collect(),
-            expected: vec![so, "modelDescription.xml".into()],
+            expected,
         });
     }
-    eprintln!("fmu-pack: wrote {} ({name}, {} bytes)", out.display(), library.len());
+    let size: usize = libraries.iter().map(|l| l.1.len()).sum();
+    eprintln!("fmu-pack: wrote {} ({name}, {size} bytes of binaries)", out.display());
     Ok(())
 }
 
 /// Packs Motor.fmu, Load.fmu and Drivetrain.ssp next to SystemStructure.ssd; returns the SSP.
-pub fn pack(root: &Path, wormgear_fmu: &Path, build_first: bool) -> Result<PathBuf> {
+pub fn pack(root: &Path, wormgear_fmu: &Path, build_first: bool, bins: &[Binaries]) -> Result<PathBuf> {
     if build_first {
         build(root)?;
     }
     let dir = root.join("examples").join("drivetrain");
     let motor = dir.join("Motor.fmu");
     let load = dir.join("Load.fmu");
-    pack_simple(root, "Motor", "libmotor.so", &motor)?;
-    pack_simple(root, "Load", "libload.so", &load)?;
+    pack_simple(root, "Motor", "motor", bins, &motor)?;
+    pack_simple(root, "Load", "load", bins, &load)?;
     let ssd = read_text(&dir.join("SystemStructure.ssd"))?;
     let ssp = dir.join("Drivetrain.ssp");
     let (m, w, l) = (read(&motor)?, read(wormgear_fmu)?, read(&load)?);

@@ -13,6 +13,7 @@
 mod doc;
 mod drivetrain;
 mod error;
+mod platforms;
 mod runner;
 
 use clap::Parser;
@@ -45,9 +46,13 @@ struct Args {
     /// examples/drivetrain/Drivetrain.ssp (SystemStructure.ssd and the three FMUs).
     #[arg(long)]
     drivetrain: bool,
+    /// Carry a binary for every platform this machine can build: linux64 against glibc
+    /// 2.17 (cargo zigbuild) and win64 (Debian's rustc-web and mingw-w64), instead of the
+    /// host's release build only.
+    #[arg(long, conflicts_with = "lib")]
+    all_platforms: bool,
 }
 
-const SO_ENTRY: &str = "binaries/linux64/WormGear.so";
 const MD_ENTRY: &str = "modelDescription.xml";
 const DOC_ENTRY: &str = "documentation/index.html";
 
@@ -88,16 +93,32 @@ fn build_library(root: &Path) -> Result<()> {
     cargo_build(root, &["--lib", "-p", "wormgear"], "the release library")
 }
 
-/// Where cargo puts the release build.
-pub(crate) fn release_dir(root: &Path) -> PathBuf {
+/// The target directory of the workspace.
+pub(crate) fn target_dir(root: &Path) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"))
-        .join("release")
 }
 
-fn default_lib(root: &Path) -> PathBuf {
-    release_dir(root).join("libwormgear.so")
+/// Where cargo puts the release build.
+pub(crate) fn release_dir(root: &Path) -> PathBuf {
+    target_dir(root).join("release")
+}
+
+/// The binaries to pack: every platform's, or the host's (`--lib` replaces its library).
+fn binaries(root: &Path, args: &Args) -> Result<Vec<platforms::Binaries>> {
+    let target = target_dir(root);
+    if args.all_platforms {
+        return if args.no_build {
+            Ok(platforms::built(&target))
+        } else {
+            platforms::build_all(root, &target)
+        };
+    }
+    if !args.no_build {
+        build_library(root)?;
+    }
+    Ok(vec![platforms::host(&release_dir(root))])
 }
 
 pub(crate) fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<()> {
@@ -116,20 +137,18 @@ pub(crate) fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<()
     Ok(())
 }
 
-/// Reopens the FMU and checks its layout and model description.
-fn verify(out: &Path, library: &[u8]) -> Result<()> {
+/// Reopens the FMU and checks its layout, its model description and its binaries.
+fn verify(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
     let file = std::fs::File::open(out).map_err(io("reopen", out))?;
     let mut zip = zip::ZipArchive::new(file)?;
     let names: Vec<String> = zip
         .file_names()
         .map(|n| n.map(|s| s.to_string()))
         .collect::<std::result::Result<_, _>>()?;
-    let expected = [SO_ENTRY, MD_ENTRY, DOC_ENTRY];
+    let mut expected: Vec<String> = entries.iter().map(|e| e.0.clone()).collect();
+    expected.extend([MD_ENTRY.to_string(), DOC_ENTRY.to_string()]);
     if names != expected {
-        return Err(PackError::Layout {
-            found: names,
-            expected: expected.map(String::from).to_vec(),
-        });
+        return Err(PackError::Layout { found: names, expected });
     }
     let mut md = String::new();
     zip.by_name(MD_ENTRY)?
@@ -143,29 +162,41 @@ fn verify(out: &Path, library: &[u8]) -> Result<()> {
             hint: "",
         });
     }
-    let mut so = Vec::new();
-    zip.by_name(SO_ENTRY)?
-        .read_to_end(&mut so)
-        .map_err(io("read the binary in", out))?;
-    if so != library {
-        return Err(PackError::BinaryMismatch);
+    for (entry, library) in entries {
+        let mut so = Vec::new();
+        zip.by_name(entry)?
+            .read_to_end(&mut so)
+            .map_err(io("read the binary in", out))?;
+        if &so != library {
+            return Err(PackError::BinaryMismatch);
+        }
     }
     Ok(())
 }
 
+/// The FMU's binaries as (entry, bytes), from `--lib`, the host's build or every platform's.
+fn binary_entries(root: &Path, args: &Args, bins: &[platforms::Binaries]) -> Result<Vec<(String, Vec<u8>)>> {
+    if let Some(lib) = &args.lib {
+        if !lib.is_file() {
+            return Err(PackError::Build(format!(
+                "the shared library {} is missing: build it with `cargo build --release -p wormgear --lib` or pass --lib",
+                lib.display()
+            )));
+        }
+        return Ok(vec![(
+            platforms::host(&release_dir(root)).entry(MODEL_IDENTIFIER),
+            read(lib)?,
+        )]);
+    }
+    bins.iter()
+        .map(|b| Ok((b.entry(MODEL_IDENTIFIER), platforms::read_library(b, "wormgear")?)))
+        .collect()
+}
+
 fn run(args: &Args) -> Result<()> {
     let root = workspace_root();
-    if !args.no_build {
-        build_library(&root)?;
-    }
-    let lib_path = args.lib.clone().unwrap_or_else(|| default_lib(&root));
-    if !lib_path.is_file() {
-        return Err(PackError::Build(format!(
-            "the shared library {} is missing: build it with `cargo build --release --lib` or pass --lib",
-            lib_path.display()
-        )));
-    }
-    let library = read(&lib_path)?;
+    let bins = binaries(&root, args)?;
+    let entries = binary_entries(&root, args, &bins)?;
     let md_path = root.join(MD_ENTRY);
     let md = read_text(&md_path)?;
     let diffs = check_model_description(&md);
@@ -182,28 +213,26 @@ fn run(args: &Args) -> Result<()> {
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io("create", dir))?;
     }
-    write_fmu(
-        &args.out,
-        &[
-            (SO_ENTRY, &library, 0o755),
-            (MD_ENTRY, md.as_bytes(), 0o644),
-            (DOC_ENTRY, html.as_bytes(), 0o644),
-        ],
-    )?;
-    verify(&args.out, &library)?;
+    let mut files: Vec<(&str, &[u8], u32)> = entries.iter().map(|(e, b)| (e.as_str(), b.as_slice(), 0o755)).collect();
+    files.extend([(MD_ENTRY, md.as_bytes(), 0o644), (DOC_ENTRY, html.as_bytes(), 0o644)]);
+    write_fmu(&args.out, &files)?;
+    verify(&args.out, &entries)?;
     let fmu = std::fs::canonicalize(&args.out).unwrap_or_else(|_| args.out.clone());
     println!("{}", fmu.display());
+    let platforms: Vec<&str> = bins.iter().map(|b| b.platform).collect();
     eprintln!(
-        "fmu-pack: wrote {} ({MODEL_IDENTIFIER}, {} bytes), layout and model description verified",
+        "fmu-pack: wrote {} ({MODEL_IDENTIFIER}, {} bytes, {}), layout and model description verified",
         fmu.display(),
-        std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0)
+        std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0),
+        platforms.join(" and ")
     );
     if args.run {
         let csv = runner::run_default_experiment(&fmu, &args.results)?;
         println!("{}", csv.display());
     }
     if args.drivetrain {
-        let ssp = drivetrain::pack(&root, &fmu, !args.no_build)?;
+        let build_first = !args.no_build && !args.all_platforms;
+        let ssp = drivetrain::pack(&root, &fmu, build_first, &bins)?;
         println!("{}", ssp.display());
     }
     Ok(())
