@@ -4,7 +4,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::{DOF, State};
-use crate::ode::{OdeSystem, Solver, SolverOptions, Vector};
+use crate::ode::{OdeSystem, Solver, SolverOptions, StepOutcome, Vector};
 
 /// Features compared for recurrence: xn, xn' and the support coordinates. The rotations are
 /// left out: they have no stiffness, so an unbalanced torque makes them drift.
@@ -68,6 +68,17 @@ pub fn integrate_to<S: OdeSystem<N> + ?Sized, const N: usize>(
     t_end: f64,
     max_steps: u64,
 ) -> Result<()> {
+    integrate_observed(sys, solver, t_end, max_steps, |_, _| Ok(()))
+}
+
+/// [`integrate_to`] that hands `after_step` the solver and what each step did.
+pub fn integrate_observed<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    solver: &mut Solver<N>,
+    t_end: f64,
+    max_steps: u64,
+    mut after_step: impl FnMut(&mut Solver<N>, &StepOutcome) -> Result<()>,
+) -> Result<()> {
     let mut steps = 0u64;
     while solver.t() < t_end {
         if steps >= max_steps {
@@ -77,8 +88,9 @@ pub fn integrate_to<S: OdeSystem<N> + ?Sized, const N: usize>(
                 budget: max_steps,
             });
         }
-        solver.step(sys, t_end)?;
+        let outcome = solver.step(sys, t_end)?;
         steps += 1;
+        after_step(solver, &outcome)?;
     }
     Ok(())
 }

@@ -112,6 +112,30 @@ impl Surface {
     }
 }
 
+/// ∂f/∂y, 16 × 16.
+pub type Jacobian = nalgebra::SMatrix<f64, STATE_DIM, STATE_DIM>;
+
+/// Which side of each switching surface a point is on: the mesh in contact (|xn| > b),
+/// and each support outside its clearance (|q_i| > bj). The slope of every dead zone, so
+/// the Jacobian, follows from it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Sides {
+    pub mesh: bool,
+    pub supports: [bool; 6],
+}
+
+impl Sides {
+    /// From the signs of the switching functions in the order of `event_functions`
+    /// (xn − b, xn + b, then q_j − bj, q_j + bj for each support).
+    pub fn from_signs(g: &[f64]) -> Self {
+        let outside = |k: usize| g[k] > 0.0 || g[k + 1] < 0.0;
+        Self {
+            mesh: outside(0),
+            supports: std::array::from_fn(|j| outside(2 + 2 * j)),
+        }
+    }
+}
+
 /// Derived outputs at one point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outputs {
@@ -536,6 +560,66 @@ impl WormGearModel {
         y[DOF + 7] += ratio * c1;
         self.set_phase_anchor(phase0, tau, omega0);
         (c0, c1)
+    }
+
+    /// The neutral direction of the rotations as a unit state (positions u1, u2 along
+    /// (g8, −g7), everything else zero): moving along it changes no force, so the flow
+    /// carries it unchanged ([`WormGearModel::remove_neutral_rotation`]).
+    pub fn neutral_rotation(&self) -> State {
+        let (g7, g8) = (self.g[6], self.g[7]);
+        let norm = (g7 * g7 + g8 * g8).sqrt();
+        let mut n = State::zeros();
+        n[6] = g8 / norm;
+        n[7] = -g7 / norm;
+        n
+    }
+
+    /// The sides of the switching surfaces at `(tau, y)`, read from the state.
+    pub fn sides(&self, tau: f64, y: &State) -> Sides {
+        let mut g = [0.0; EVENT_COUNT];
+        self.event_functions(tau, y, &mut g);
+        Sides::from_signs(&g)
+    }
+
+    /// The Jacobian ∂f/∂y at `tau` on the sides `sides` of the switching surfaces: the
+    /// matrix of the variational equations. Each dead zone contributes its slope there (1
+    /// outside the clearance, 0 inside). The field is continuous across every switching
+    /// surface, so a crossing adds no jump (the saltation matrix is the identity); only the
+    /// slope changes, which is why the sides are an argument: on a surface the state alone
+    /// cannot say which slope the step ahead needs. Prescribed-frequency mode only (in
+    /// shaft-angle mode the phase depends on the state): `None` there.
+    pub fn jacobian(&self, tau: f64, sides: Sides) -> Option<Jacobian> {
+        if self.shaft {
+            return None;
+        }
+        let gr = &self.groups;
+        // With a prescribed frequency the phase is τ's alone (the state is not read).
+        let cs = self.cos_sin_k::<false>(tau, &State::zeros());
+        let mesh_slope = if sides.mesh { self.stiffness_factor(cs) } else { 0.0 };
+        let mut j = Jacobian::zeros();
+        for i in 0..DOF {
+            j[(i, DOF + i)] = 1.0;
+            j[(DOF + i, DOF + i)] = -self.damping[i];
+            for c in 0..DOF {
+                j[(DOF + i, c)] -= self.coupling_k[i] * mesh_slope * self.g[c];
+                j[(DOF + i, DOF + c)] -= self.coupling_c[i] * self.g[c];
+            }
+        }
+        for i in 0..6 {
+            if sides.supports[i] {
+                j[(DOF + i, i)] -= gr.k[i];
+            }
+        }
+        Some(j)
+    }
+
+    /// The trace of ∂f/∂y: the same everywhere (the dampers act in and out of contact), so
+    /// the Floquet multipliers of an orbit of period T multiply to exp(T · trace)
+    /// (Liouville).
+    pub fn jacobian_trace(&self) -> f64 {
+        (0..DOF)
+            .map(|i| -self.damping[i] - self.coupling_c[i] * self.g[i])
+            .sum()
     }
 
     /// Removes from a state difference its component along the neutral direction of the

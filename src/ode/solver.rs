@@ -338,6 +338,21 @@ impl<const N: usize> Solver<N> {
         self.pending = None;
     }
 
+    /// The sides of the switching surfaces the locator holds (±1 each, in the order of
+    /// `event_functions`): after a located crossing, the side the trajectory entered, even
+    /// where the state sits on the surface itself.
+    pub fn event_signs(&self) -> &[f64] {
+        self.events.signs()
+    }
+
+    /// Recomputes f at the current point and keeps everything else (the sides, the step
+    /// size, the controller): for a system whose field depends on the sides of the surfaces
+    /// as well as on the state (the variational equations), after those sides changed at a
+    /// located crossing. f of a continuous field comes out the same.
+    pub fn refresh_slope<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
+        self.evaluate_point(sys);
+    }
+
     /// Moves to a nearby point without forgetting the step size and controller state (a
     /// renormalised twin trajectory): recomputes f and re-reads the sides of the surfaces.
     pub fn jump_to<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t: f64, y: Vector<N>) {

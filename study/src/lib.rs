@@ -20,6 +20,7 @@ pub use wormgear::{analysis, settle};
 
 pub mod bifurcation;
 pub mod files;
+pub mod orbits;
 pub mod params_file;
 pub mod plot;
 pub mod regime;

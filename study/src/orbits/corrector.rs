@@ -1,0 +1,146 @@
+//! One point of a branch: the pseudo-arclength corrector (Newton's method on G = 0 and one
+//! more equation that fixes where along the branch the point lies), the tangent there, and
+//! everything the branch files report about the orbit.
+
+use super::problem::{Evaluation, Problem, UNKNOWNS, Unknowns};
+use super::profile::{Profile, profile};
+use super::variational::Matrix;
+use nalgebra::{Complex, SMatrix};
+use wormgear::dof::{STATE_DIM, State};
+use wormgear::error::{Error, Result};
+
+type Square = SMatrix<f64, UNKNOWNS, UNKNOWNS>;
+
+/// Settings of the Newton corrector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CorrectorOptions {
+    /// Converged when |G|∞ ≤ tolerance · max(1, |y|∞).
+    pub tolerance: f64,
+    pub max_iterations: u32,
+}
+
+impl Default for CorrectorOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-9,
+            max_iterations: 8,
+        }
+    }
+}
+
+/// A converged orbit on a branch.
+#[derive(Clone, Debug)]
+pub struct BranchPoint {
+    /// The parameter's value.
+    pub lambda: f64,
+    /// (y, μ).
+    pub u: Unknowns,
+    /// The unit tangent of the branch here, oriented along the continuation.
+    pub tangent: Unknowns,
+    pub monodromy: Matrix,
+    /// The 15 multipliers across the neutral direction, by decreasing modulus.
+    pub multipliers: Vec<Complex<f64>>,
+    pub profile: Profile,
+    /// |G|∞ at the solution and the Newton iterations it took.
+    pub residual: f64,
+    pub newton_iterations: u32,
+    /// |ln |Π μ| − kT · trace J|: how far the multipliers are from Liouville's formula.
+    pub liouville_error: f64,
+}
+
+impl BranchPoint {
+    pub fn y(&self) -> State {
+        self.u.fixed_rows::<STATE_DIM>(0).into_owned()
+    }
+
+    /// Every multiplier strictly inside the unit circle.
+    pub fn stable(&self) -> bool {
+        self.multipliers.iter().all(|m| m.norm() < 1.0)
+    }
+
+    pub fn unstable_count(&self) -> usize {
+        self.multipliers.iter().filter(|m| m.norm() > 1.0).count()
+    }
+}
+
+/// The unit vector t with J t = 0 (the branch's direction), oriented so that tᵀ t_prev > 0.
+pub fn tangent(ev: &Evaluation, previous: &Unknowns) -> Result<Unknowns> {
+    let m = bordered(ev, previous);
+    let mut e = Unknowns::zeros();
+    e[STATE_DIM] = 1.0;
+    let t = m
+        .lu()
+        .solve(&e)
+        .ok_or_else(|| Error::InvalidArgument("continuation: the tangent system is singular".into()))?;
+    let t = t.normalize();
+    Ok(if t.dot(previous) < 0.0 { -t } else { t })
+}
+
+/// [J; cᵀ]: the Jacobian with one more row.
+fn bordered(ev: &Evaluation, c: &Unknowns) -> Square {
+    Square::from_fn(|i, j| if i < STATE_DIM { ev.jacobian[(i, j)] } else { c[j] })
+}
+
+/// Newton's method on [G(u); cᵀ (u − u_pred)] = 0 from `u_pred`. Returns the solution, its
+/// evaluation and the iterations.
+pub fn correct(
+    problem: &Problem,
+    u_pred: &Unknowns,
+    c: &Unknowns,
+    o: &CorrectorOptions,
+) -> Result<(Unknowns, Evaluation, u32)> {
+    let mut u = *u_pred;
+    let mut last = f64::INFINITY;
+    for it in 0..=o.max_iterations {
+        let ev = problem.evaluate(&u)?;
+        let r = ev.residual_norm();
+        let y_size = u.fixed_rows::<STATE_DIM>(0).amax().max(1.0);
+        if r <= o.tolerance * y_size {
+            return Ok((u, ev, it));
+        }
+        if it == o.max_iterations || !r.is_finite() || (it >= 2 && r > 2.0 * last) {
+            break;
+        }
+        last = r;
+        let mut rhs = Unknowns::zeros();
+        rhs.fixed_rows_mut::<STATE_DIM>(0).copy_from(&ev.residual);
+        rhs[STATE_DIM] = c.dot(&(u - u_pred));
+        let delta = bordered(&ev, c)
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| Error::InvalidArgument("continuation: the Newton system is singular".into()))?;
+        u -= delta;
+    }
+    Err(Error::InvalidArgument(format!(
+        "continuation: Newton's method did not converge (residual {last:.3e})"
+    )))
+}
+
+/// The branch point at the solution `u` with its evaluation `ev`.
+pub fn branch_point(
+    problem: &Problem,
+    u: Unknowns,
+    ev: Evaluation,
+    tangent: Unknowns,
+    iterations: u32,
+) -> Result<BranchPoint> {
+    let lambda = problem.lambda(u[STATE_DIM]);
+    let (model, duration) = problem.model(lambda)?;
+    let y: State = u.fixed_rows::<STATE_DIM>(0).into_owned();
+    let profile = profile(&model, &y, duration, &problem.flow)?;
+    let multipliers = ev.multipliers();
+    // The neutral multiplier is exactly 1, so the product of the other 15 is det M.
+    let log_product: f64 = multipliers.iter().map(|m| wormgear::trig::ln(m.norm())).sum();
+    let liouville_error = (log_product - duration * model.jacobian_trace()).abs();
+    Ok(BranchPoint {
+        lambda,
+        u,
+        tangent,
+        monodromy: ev.flow.jacobian,
+        multipliers,
+        profile,
+        residual: ev.residual_norm(),
+        newton_iterations: iterations,
+        liouville_error,
+    })
+}
