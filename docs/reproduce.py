@@ -28,6 +28,10 @@ VARIANT = ["--set", "mesh_damping_ratio=0.065", "--set", "mesh_stiffness_fluctua
 A1, A3 = 0.24725039, 0.90658129
 
 
+# The continuation interval: past the period-2 branch's return to period 1 (1.789).
+CONTINUATION = "0.3:1.9"
+
+
 REUSE = "--reuse" in sys.argv  # keep the runs already in target/reproduction (for editing the page)
 
 
@@ -98,11 +102,12 @@ def low_jump(out, f):
     return jumps[0] if jumps else None
 
 
-def intervals(rows):
+def spans(rows, inside):
+    """The omega spans, in the rows' order, of consecutive rows for which `inside(row)`."""
     out, start, prev = [], None, None
     for r in rows:
         w = float(r["omega"])
-        if r["motion"] == "chaotic":
+        if inside(r):
             start = w if start is None else start
             prev = w
         elif start is not None:
@@ -111,6 +116,10 @@ def intervals(rows):
     if start is not None:
         out.append((start, prev))
     return out
+
+
+def intervals(rows):
+    return spans(rows, lambda r: r["motion"] == "chaotic")
 
 
 def worst_error(f):
@@ -145,6 +154,86 @@ def agreement(adaptive, fixed):
     b = {(r["omega"], r["branch"]): r["motion"] for r in summary(fixed)}
     same = sum(a[k] == b[k] for k in a)
     return same, len(a)
+
+
+def continuation():
+    """`wormgear continue` over CONTINUATION: (special points, branch rows, branches)."""
+    out = OUT / "continuation"
+    if not (REUSE and (out / "special_points.csv").exists()):
+        sh(W, "continue", "--preset", "seed", "--omega", CONTINUATION, "--out", out)
+    shutil.copy(out / "continuation.png", IMG / "seed_continuation.png")
+    special = list(csv.DictReader(open(out / "special_points.csv")))
+    rows = [r for r in csv.DictReader(open(out / "branch.csv")) if r["kind"] == ""]
+    return special, rows
+
+
+def stable_spans(rows, branch):
+    """The omega spans (in the branch's order) over which its orbits are stable."""
+    return spans([r for r in rows if r["branch"] == branch], lambda r: r["stable"] == "true")
+
+
+def continuation_section(special, rows, fs):
+    """The page's continuation section: the special points against the sweep's features."""
+    def of(kind, branch=None, period=None):
+        return [float(s["omega"]) for s in special if s["kind"] == kind
+                and (branch is None or s["branch"] == branch) and (period is None or s["period"] == period)]
+
+    folds = sorted(of("LP", "0"))
+    p1_pd = sorted(of("PD", "0"))
+    main_pd = [w for w in p1_pd if w > folds[-1]]
+    grazing = of("GR", "0")
+    hyst = fs["_hysteresis"][0] if fs["_hysteresis"] else None
+    lower = [main_pd[0]] + [min(of("PD", period=str(k))) for k in (2, 4, 8) if of("PD", period=str(k))]
+    upper = [main_pd[-1]] + [max(of("PD", period=str(k))) for k in (2, 4, 8) if of("PD", period=str(k))]
+
+    def ratios(ws):
+        return ", ".join(f"{(ws[i] - ws[i - 1]) / (ws[i + 1] - ws[i]):.2f}" for i in range(1, len(ws) - 1))
+
+    spans = ", ".join(f"[{a:.5f}, {b:.5f}]" for a, b in stable_spans(rows, "0"))
+    points = "\n".join(
+        f"| {s['kind']} | {float(s['omega']):.6f} | {s['branch']} | {s['period']} | "
+        + (f"{float(s['multiplier_modulus']):.6f}, {float(s['multiplier_argument']):.4f}" if s["multiplier_modulus"] else "")
+        + f" | {s['surface']} | {'stable' if s['stable_before'] == 'true' else 'unstable'} → "
+        f"{'stable' if s['stable_after'] == 'true' else 'unstable'} |"
+        for s in special)
+    hyst_text = (f"the sweeps differ on [{hyst[0]:.4f}, {hyst[1]:.4f}] (to their spacing of "
+                 f"{fs['jump'][1]:.4f})" if hyst else "the sweeps show no hysteresis")
+    return f"""## The branches behind the sweep
+
+`wormgear continue --preset seed --omega {CONTINUATION}` follows the periodic orbits
+themselves (shooting with the monodromy matrix, pseudo-arclength continuation, docs/model.md
+§9), unstable ones included, and refines every special point to 1e-7 of the interval.
+
+![continuation of the seed preset over the two-way sweep](img/seed_continuation.png)
+
+Branches are drawn solid where stable and dashed where not, over the two-way sweep's
+section points (grey); the lower panel is the largest multiplier's modulus.
+
+- **The jump is a pair of folds.** The period-1 branch folds at {folds[0]:.5f} and
+  {folds[-1]:.5f}; {hyst_text}, inside the folds. Between them the middle branch is unstable.
+  The sweep's jump, {fs['jump'][0]:.4f} ± {fs['jump'][1]:.4f}, is the lower fold.
+- **The grazing** (the orbit's minimum of xn − b reaches zero: the teeth first separate) is at
+  {grazing[0]:.5f}; the sweep puts it at {fs['grazing'][0]:.4f}.
+- **The period doubling** is at {main_pd[0]:.5f} (the sweep: {fs['period doubling'][0]:.4f} ±
+  {fs['period doubling'][1]:.4f}). A narrow period-2 window also opens and closes just inside
+  the upper fold ({", ".join(f"{w:.5f}" for w in p1_pd if w < folds[-1])}), which no sweep of
+  this spacing resolves.
+- **No stable period-1 orbit coexists with the period-2 window.** The period-1 branch is
+  stable on {spans}: unstable from its period doubling at {main_pd[0]:.5f} until the inverse
+  doubling at {main_pd[-1]:.5f}, where the period-2 branch returns to it. So the seed's
+  "period 1 from 1.7195" is not a coexisting attractor the sweep missed: in this model the
+  period-2 window lasts to {main_pd[-1]:.5f}.
+- **The cascade.** Period doublings on the way in: {", ".join(f"{w:.5f}" for w in lower)};
+  on the way out: {", ".join(f"{w:.5f}" for w in upper)}. The ratios of consecutive gaps are
+  {ratios(lower)} (in) and {ratios(upper)} (out): not yet near Feigenbaum's 4.669 after
+  three doublings, in a system whose period map is only piecewise smooth. The sweep's chaos
+  starts at {fs['chaos onset'][0]:.4f}, above the last doubling followed (period 8 to 16).
+
+| kind | ω | branch | period | multiplier (\|μ\|, arg) | surface | stability |
+|---|---|---|---|---|---|---|
+{points}
+
+"""
 
 
 def main():
@@ -189,12 +278,14 @@ def main():
         damping[xi] = features(OUT / "damping" / f"xi_{xi}")
     s_same, s_n = agreement(seed, ref_seed)
     d_same, d_n = agreement(defaults, ref_def)
+    print("continuation ...", flush=True)
+    cont = continuation_section(*continuation(), fs)
     version = sh(W, "--version").strip()
-    write_page(fs, fv, fh, fd, damping, regimes, sens, (s_same, s_n), (d_same, d_n), tg_seed_rows, version)
+    write_page(fs, fv, fh, fd, damping, regimes, sens, (s_same, s_n), (d_same, d_n), tg_seed_rows, version, cont)
     print("wrote docs/reproduction.md")
 
 
-def write_page(fs, fv, fh, fd, damping, regimes, sens, agree_seed, agree_def, tg_seed_rows, version):
+def write_page(fs, fv, fh, fd, damping, regimes, sens, agree_seed, agree_def, tg_seed_rows, version, cont):
     ok, unsettled, failed = fs["_counts"]
     e_seed, k_seed = worst_error(fs)
     e_var, k_var = worst_error(fv)
@@ -273,13 +364,15 @@ the damping; here it is not: at ξp = 1.0 and 1.2 the mesh mode is overdamped, t
 resonance no longer folds over, and the jump just above the grazing disappears (the table's
 third column).
 
-## What still disagrees, and why
+""" + cont + f"""## What still disagrees, and why
 
 - **The chaos ends early.** It ends at {fs["chaos end"][0]:.3f} where the seed's ends at
   1.7195 ({100 * abs(fs["chaos end"][0] - 1.7195) / 1.7195:.1f} %), and a period-2 window
   follows that lasts to {fs["period 1 from"][0]:.3f}; that gap is the largest ({k_seed},
-  {100 * e_seed:.1f} %). No single parameter tried moves this end without moving the grazing
-  or the period doubling as much (the sensitivity table below).
+  {100 * e_seed:.1f} %). The continuation above shows that no stable period-1 orbit hides
+  under that window: the period-1 branch is unstable until the period-2 branch returns to it.
+  No single parameter tried moves this end without moving the grazing or the period doubling
+  as much (the sensitivity table below).
 - **A variant** with ξp = 0.065, ka = 0.23 and φ1 = 0.4 rad (`{" ".join(VARIANT)}`) narrows
   the worst difference to {100 * e_var:.1f} % ({k_var}), at the price of the seed's stated
   ξ = 0.08:

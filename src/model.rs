@@ -613,6 +613,32 @@ impl WormGearModel {
         Some(j)
     }
 
+    /// `out = J Φ` for `J = jacobian(tau, sides)` and a 16 × 16 `phi`, both column-major
+    /// slices of 256, from J's structure: [[0, I], [K, C]] with K and C diagonal plus the
+    /// mesh's rank one (coupling ⊗ g). 8× fewer operations than the product of the full
+    /// matrices, which the variational equations would take at every stage. None in
+    /// shaft-angle mode, as [`WormGearModel::jacobian`].
+    pub fn jacobian_product(&self, tau: f64, sides: Sides, phi: &[f64], out: &mut [f64]) -> Option<()> {
+        if self.shaft || phi.len() != STATE_DIM * STATE_DIM || out.len() != phi.len() {
+            return None;
+        }
+        let cs = self.cos_sin_k::<false>(tau, &State::zeros());
+        let mesh_slope = if sides.mesh { self.stiffness_factor(cs) } else { 0.0 };
+        let k = &self.groups.k;
+        for (col, o) in phi.chunks_exact(STATE_DIM).zip(out.chunks_exact_mut(STATE_DIM)) {
+            let (q, v) = col.split_at(DOF);
+            let (gq, gv) = (0..DOF).fold((0.0, 0.0), |(a, b), j| (a + self.g[j] * q[j], b + self.g[j] * v[j]));
+            let (o_q, o_v) = o.split_at_mut(DOF);
+            o_q.copy_from_slice(v);
+            for i in 0..DOF {
+                let support = if i < 6 && sides.supports[i] { k[i] * q[i] } else { 0.0 };
+                o_v[i] =
+                    -self.damping[i] * v[i] - self.coupling_k[i] * mesh_slope * gq - self.coupling_c[i] * gv - support;
+            }
+        }
+        Some(())
+    }
+
     /// The trace of ∂f/∂y: the same everywhere (the dampers act in and out of contact), so
     /// the Floquet multipliers of an orbit of period T multiply to exp(T · trace)
     /// (Liouville).

@@ -107,6 +107,13 @@ pub enum Command {
     /// hysteresis marked), map.toml and run.toml. Locally on rayon, or on a Dask cluster.
     #[command(allow_negative_numbers = true)]
     Map(MapArgs),
+    /// Continue periodic orbits over an interval (not a grid) by shooting and
+    /// pseudo-arclength continuation: their Floquet multipliers and stability, the folds,
+    /// period doublings (followed onto the doubled branch), torus bifurcations and grazings
+    /// refined; writes branch.csv, special_points.csv, continuation.png/.svg over a two-way
+    /// brute-force sweep, and run.toml.
+    #[command(name = "continue", allow_negative_numbers = true)]
+    Continue(ContinueArgs),
     /// Print a shell completion script: wormgear completions bash > /etc/bash_completion.d/wormgear.
     Completions {
         /// bash, zsh, fish, elvish or powershell.
@@ -247,6 +254,79 @@ pub struct MapArgs {
     /// $WORMGEAR_PYTHON, else python3).
     #[arg(long, value_name = "PATH")]
     pub python: Option<String>,
+}
+
+/// The defaults of the continuation settings, as flag defaults.
+fn continuation_default(name: &str) -> String {
+    let d = wormgear_study::orbits::settings::ContinuationSettings::default();
+    match name {
+        "max_period" => d.max_period.to_string(),
+        "orbit_rtol" => d.orbit_rtol.to_string(),
+        "orbit_atol" => d.orbit_atol.to_string(),
+        "newton_tolerance" => d.newton_tolerance.to_string(),
+        "step" => d.step.to_string(),
+        "min_step" => d.min_step.to_string(),
+        "max_step" => d.max_step.to_string(),
+        "max_points" => d.max_points.to_string(),
+        "refine_tolerance" => d.refine_tolerance.to_string(),
+        _ => unreachable!("a continuation setting"),
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// The output directory; --rtol, --atol and --method are those of the starting
+    /// simulation and of the two-way sweep drawn under the branches.
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// The continuation interval of omega, MIN:MAX (e.g. 0.3:1.2); with --param, the fixed
+    /// omega of the parameter's continuation.
+    #[arg(long, allow_hyphen_values = true)]
+    pub omega: String,
+    /// Continue an SI parameter instead, at the fixed --omega: NAME=MIN:MAX, e.g.
+    /// mesh_damping_ratio=0.05:0.5.
+    #[arg(long, value_name = "NAME=MIN:MAX", allow_hyphen_values = true)]
+    pub param: Option<String>,
+    /// Where the first branch starts, from a settled simulation (default: the interval's
+    /// start); followed both ways from an interior start.
+    #[arg(long)]
+    pub start: Option<f64>,
+    /// Period doublings are followed onto the doubled branch up to this period.
+    #[arg(long, default_value_t = continuation_default("max_period").parse().unwrap())]
+    pub max_period: u32,
+    /// Relative tolerance of the orbits' flow and monodromy (DOP853).
+    #[arg(long, default_value_t = continuation_default("orbit_rtol").parse().unwrap())]
+    pub orbit_rtol: f64,
+    /// Absolute tolerance of the orbits' flow and monodromy.
+    #[arg(long, default_value_t = continuation_default("orbit_atol").parse().unwrap())]
+    pub orbit_atol: f64,
+    /// Newton's tolerance on the periodicity residual (relative to the state's size).
+    #[arg(long, default_value_t = continuation_default("newton_tolerance").parse().unwrap())]
+    pub newton_tolerance: f64,
+    /// First arclength step (scaled: the state, and the parameter over the interval).
+    #[arg(long, default_value_t = continuation_default("step").parse().unwrap())]
+    pub step: f64,
+    /// Smallest arclength step: below it a branch is given up.
+    #[arg(long, default_value_t = continuation_default("min_step").parse().unwrap())]
+    pub min_step: f64,
+    /// Largest arclength step.
+    #[arg(long, default_value_t = continuation_default("max_step").parse().unwrap())]
+    pub max_step: f64,
+    /// Points per branch at the most.
+    #[arg(long, default_value_t = continuation_default("max_points").parse().unwrap())]
+    pub max_points: usize,
+    /// Special points are refined until the parameter is bracketed to this fraction of
+    /// the interval.
+    #[arg(long, default_value_t = continuation_default("refine_tolerance").parse().unwrap())]
+    pub refine_tolerance: f64,
+    /// Points of the two-way brute-force sweep drawn under the branches (0: none).
+    #[arg(long, default_value_t = 241)]
+    pub sweep_points: usize,
+    /// How the sweep's points and the starting simulation settle.
+    #[command(flatten)]
+    pub settle: SettleArgs,
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@ pub enum CliError {
     #[error(transparent)]
     Plot(#[from] wormgear_study::plot::PlotError),
     #[error(transparent)]
-    File(#[from] wormgear_study::files::map_files::FileError),
+    File(#[from] wormgear_study::files::FileError),
     /// SIGINT: what was complete is written, and run.toml says `interrupted`.
     #[error("interrupted: the complete part ({done}) is in {}, marked `status = \"interrupted\"` in its run.toml", dir.display())]
     Interrupted { dir: PathBuf, done: String },

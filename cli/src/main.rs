@@ -1,5 +1,5 @@
 //! `wormgear`: simulate the worm-gear pair, sweep bifurcation diagrams, run the seed's
-//! damping study, draw regime maps. Every command writes into `--out DIR` and prints what
+//! damping study, draw regime maps, continue periodic orbits. Every command writes into `--out DIR` and prints what
 //! it wrote.
 //!
 //! Modules, each using only those above it: [`error`] (what can go wrong), [`args`] (the
@@ -53,6 +53,7 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
             None => cmd::damping::run(&a),
         },
         Command::Map(a) => cmd::map::run(&a),
+        Command::Continue(a) => cmd::continuation::run_cmd(&a),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "wormgear", &mut std::io::stdout());
             Ok(RunEnd::Done)

@@ -491,6 +491,7 @@ fn every_flag_has_help_and_none_is_offered_where_it_does_nothing() {
         "bifurcation",
         "damping-study",
         "map",
+        "continue",
         "completions",
         "man",
     ] {
@@ -1369,5 +1370,111 @@ fn a_map_takes_a_list_of_values_one_column_too() {
         let (_, rows) = csv(&dir.join("map.csv"));
         assert_eq!(rows.len(), columns * 6 * 2);
         assert!(dir.join("map.png").exists());
+    }
+}
+
+#[test]
+fn continue_writes_the_branches_the_special_points_the_figure_and_its_record() {
+    let dir = tmp("continue");
+    let out = dir.to_str().unwrap();
+    let o = wormgear(&[
+        "continue",
+        "--preset",
+        "seed",
+        "--omega",
+        "0.45:0.7",
+        "--sweep-points",
+        "26",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&dir.join("special_points.csv"));
+    assert!(
+        header.starts_with("kind,omega,branch,period,multiplier_modulus,multiplier_argument,surface,refined_to"),
+        "{header}"
+    );
+    let kinds: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    // The jump's two folds, the grazing below it, and the narrow period-2 window's two
+    // period doublings near the upper fold.
+    for (kind, n) in [("LP", 2), ("GR", 1), ("PD", 2)] {
+        assert_eq!(kinds.iter().filter(|k| **k == kind).count(), n, "{kind}: {kinds:?}");
+    }
+    let fold_mu: Vec<f64> = rows
+        .iter()
+        .filter(|r| r[0] == "LP")
+        .map(|r| r[4].parse().unwrap())
+        .collect();
+    assert!(
+        fold_mu.iter().all(|m| (m - 1.0).abs() < 1e-5),
+        "a fold's multiplier is +1: {fold_mu:?}"
+    );
+    let (header, rows) = csv(&dir.join("branch.csv"));
+    let cols: Vec<&str> = header.split(',').collect();
+    for c in [
+        "omega",
+        "branch",
+        "period",
+        "kind",
+        "stable",
+        "xn",
+        "xn_min",
+        "xn_max",
+        "x1",
+        "u2_dot",
+        "mu1_modulus",
+        "mu15_argument",
+        "liouville_error",
+        "worm_rpm",
+        "mesh_hz",
+    ] {
+        assert!(cols.contains(&c), "branch.csv lacks {c}: {header}");
+    }
+    let col = |name: &str| cols.iter().position(|c| *c == name).unwrap();
+    // Each row's stability is its multipliers': stable exactly when all are inside.
+    for r in rows.iter().filter(|r| r[col("kind")].is_empty()) {
+        let largest: f64 = r[col("mu1_modulus")].parse().unwrap();
+        assert_eq!(r[col("stable")] == "true", largest < 1.0, "{r:?}");
+        assert!(r[col("liouville_error")].parse::<f64>().unwrap() < 1e-6);
+    }
+    for f in [
+        "continuation.png",
+        "continuation.svg",
+        "sweep_points.csv",
+        "sweep_summary.csv",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    let record = run_toml(&dir);
+    let run = record["run"].as_table().unwrap();
+    assert_eq!(run["status"].as_str(), Some("complete"));
+    assert_eq!(run["run_command"].as_str(), Some("continue"));
+    assert_eq!(run["interval"].as_str(), Some("0.45:0.7"));
+    assert_eq!(run["special_points"].as_integer(), Some(5));
+    assert!(run.contains_key("orbit_rtol") && run["sweep"].as_table().unwrap().contains_key("settling"));
+}
+
+#[test]
+fn continue_refuses_bad_intervals_and_parameters_before_any_work() {
+    for (args, says) in [
+        (vec!["--omega", "1.2:0.3"], "MAX must be larger than MIN"),
+        (vec!["--omega", "0.3:1.2:100"], "expected MIN:MAX"),
+        (vec!["--omega", "-0.3:1.2"], "MIN must be > 0"),
+        (
+            vec!["--omega", "0.8", "--param", "backlsh=1e-4:2e-4"],
+            "unknown parameter",
+        ),
+        (vec!["--omega", "0.8", "--param", "backlash=-1e-4:2e-4"], "backlash"),
+        (vec!["--omega", "0.3:1.2", "--start", "2.0"], "outside the interval"),
+        (vec!["--omega", "0.3:1.2", "--step", "1.0"], "--step"),
+        (vec!["--omega", "0.3:1.2", "--max-period", "0"], "--max-period"),
+    ] {
+        let dir = tmp("continue-bad");
+        let mut all = vec!["continue", "--out", dir.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let o = wormgear(&all);
+        assert!(!o.status.success(), "{args:?} ran");
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+        assert!(!dir.join("branch.csv").exists());
     }
 }

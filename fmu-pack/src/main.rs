@@ -231,8 +231,9 @@ fn run(args: &Args) -> Result<()> {
         println!("{}", csv.display());
     }
     if args.drivetrain {
-        let build_first = !args.no_build && !args.all_platforms;
-        let ssp = drivetrain::pack(&root, &fmu, build_first, &bins)?;
+        // The host build too with --all-platforms: the model descriptions come from the
+        // host's `<name>-model-description` programs (a fresh clone has none yet).
+        let ssp = drivetrain::pack(&root, &fmu, !args.no_build, &bins)?;
         println!("{}", ssp.display());
     }
     Ok(())

@@ -7,8 +7,9 @@
 //! Modules, each using only those above it: [`errors`] (the exception classes of the one
 //! table of error kinds), [`detach`] (long calls without the GIL, Ctrl-C between points),
 //! [`options`] (counts, and the sweep settings by the table's names), [`params`],
-//! [`simulate`], [`sweep`], [`map`].
+//! [`simulate`], [`sweep`], [`map`], [`continuation`].
 
+mod continuation;
 mod detach;
 mod errors;
 mod map;
@@ -28,6 +29,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("WORMGEAR_VERSION", wormgear::VERSION)?;
     m.add("SWEEP_SETTINGS", options::table(m.py())?)?;
+    m.add("CONTINUATION_SETTINGS", continuation::table(m.py())?)?;
     errors::register(m)?;
     m.add_class::<params::PyParams>()?;
     m.add_class::<map::PyMapSpec>()?;
@@ -41,5 +43,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(map::map_table, m)?)?;
     m.add_function(wrap_pyfunction!(map::map_tally, m)?)?;
     m.add_function(wrap_pyfunction!(map::write_map, m)?)?;
+    m.add_function(wrap_pyfunction!(continuation::continuation, m)?)?;
     Ok(())
 }

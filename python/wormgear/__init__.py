@@ -12,6 +12,8 @@ The numbers are those of the `wormgear` CLI, bit for bit.
     >>> summary, points = wormgear.bifurcation(p, omega=wormgear.grid(1.2, 1.7, 60))
     >>> m = wormgear.regime_map(p, "mesh_damping_ratio", wormgear.grid(0.04, 0.12, 5),
     ...                         wormgear.grid(1.0, 1.8, 40), out="map")
+    >>> c = wormgear.continuation(p, (0.3, 1.2))
+    >>> c.special_points[["kind", "omega", "branch"]]
 
 Every long call releases the GIL, so Python threads run in parallel, and stops at Ctrl-C
 between points. `regime_map(..., client=dask.distributed.Client(...))` runs the map's
@@ -48,10 +50,12 @@ __all__ = [
     "simulate",
     "bifurcation",
     "regime_map",
+    "continuation",
     "grid",
     "SimulationResult",
     "Bifurcation",
     "RegimeMap",
+    "Continuation",
     "WormgearError",
     "InvalidParameterError",
     "InvalidOptionError",
@@ -62,21 +66,29 @@ __all__ = [
 ]
 
 
+def _pandas(as_frame: Optional[bool]):
+    """pandas, when it is installed and `as_frame` is not False (True insists on it)."""
+    if as_frame is False:
+        return None
+    try:
+        import pandas as pd
+    except ImportError:
+        if as_frame:
+            raise
+        return None
+    return pd
+
+
 def _frame(columns: dict, as_frame: Optional[bool], provenance: Optional[dict] = None):
     """A pandas DataFrame when pandas is installed (or `as_frame` is True), else the dict of
     numpy arrays itself (strings as object arrays). A DataFrame carries what produced it in
     `.attrs` (the wormgear version, the parameters and the options)."""
-    if as_frame is not False:
-        try:
-            import pandas as pd
-        except ImportError:
-            if as_frame:
-                raise
-        else:
-            frame = pd.DataFrame(columns)
-            if provenance:
-                frame.attrs.update({"wormgear": __version__, **provenance})
-            return frame
+    pd = _pandas(as_frame)
+    if pd is not None:
+        frame = pd.DataFrame(columns)
+        if provenance:
+            frame.attrs.update({"wormgear": __version__, **provenance})
+        return frame
     return {k: (v if isinstance(v, np.ndarray) else np.asarray(v, dtype=object)) for k, v in columns.items()}
 
 
@@ -335,4 +347,133 @@ def _assemble(spec: MapSpec, finished: dict, executor: str, as_frame: Optional[b
         cells_unsettled=unsettled,
         cells_failed=failed,
         hysteresis_cells=hysteresis,
+    )
+
+
+def _csv_frame(text: Optional[str], as_frame: Optional[bool], provenance: dict):
+    """A CSV table of the native code as a DataFrame (pandas reads it), or a dict of numpy
+    arrays: numbers as floats (an empty field is NaN), `true`/`false` as bools, else
+    strings."""
+    if text is None:
+        return None
+    import io
+
+    pd = _pandas(as_frame)
+    if pd is not None:
+        frame = pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""])
+        frame.attrs.update({"wormgear": __version__, **provenance})
+        return frame
+    import csv
+
+    rows = list(csv.reader(io.StringIO(text)))
+    header, body = rows[0], rows[1:]
+    columns = {}
+    for j, name in enumerate(header):
+        cells = [r[j] for r in body]
+        if cells and all(c in ("true", "false") for c in cells):
+            columns[name] = np.array([c == "true" for c in cells])
+            continue
+        try:
+            columns[name] = np.array([float(c) if c else np.nan for c in cells])
+        except ValueError:
+            columns[name] = np.asarray(cells, dtype=object)
+    return columns
+
+
+def _with_continuation_settings(fn):
+    """The continuation settings (`_native.CONTINUATION_SETTINGS`), then the sweep settings,
+    as keyword-only parameters and sections of the docstring, as `_with_sweep_settings`."""
+    import inspect
+
+    fn = _with_sweep_settings(fn)
+    sig = fn.__signature__
+    params = list(sig.parameters.values())
+    lines = []
+    for s in _native.CONTINUATION_SETTINGS:
+        params.append(inspect.Parameter(s["name"], inspect.Parameter.KEYWORD_ONLY, default=None))
+        lines.append(f"    {s['name']}, default {s['default']}: {s['help']}.")
+    fn.__signature__ = sig.replace(parameters=params)
+    head, sweep = fn.__doc__.split("\n\n    Sweep settings", 1)
+    fn.__doc__ = (
+        head
+        + "\n\n    Continuation settings (None or absent: the default):\n"
+        + "\n".join(lines)
+        + "\n\n    Sweep settings, for the starting simulation and the sweep"
+        + sweep
+    )
+    return fn
+
+
+@dataclass
+class Continuation:
+    """Periodic orbits continued over an interval (`wormgear continue`'s results).
+
+    `branch`: one row per orbit of every branch (branch.csv's columns: the parameter, branch
+    id, period k, the point's kind, stability and unstable multipliers, xn at the section
+    and its extremes, the section state, the multipliers by modulus and argument, the
+    Liouville check, Newton's residual); `special_points`: one row per fold (LP), period
+    doubling (PD), Neimark-Sacker point (NS) or grazing (GR), refined on the branch;
+    `sweep_summary` and `sweep_points`: the two-way brute-force sweep over the interval (None
+    without `sweep_points`). DataFrames with pandas, else dicts of numpy arrays.
+    `branches`: one dict per branch (id, period, parent, orbits, first, last, ending);
+    `table`: the special points as the CLI prints them; `notes`: what could not be done;
+    `files`: what `out=` wrote."""
+
+    branch: Any
+    special_points: Any
+    sweep_summary: Any
+    sweep_points: Any
+    branches: list
+    table: str
+    notes: list
+    orbits: int
+    files: list
+
+
+@_with_continuation_settings
+def continuation(
+    params: ParamsLike,
+    range: Sequence[float],
+    parameter: str = "omega",
+    *,
+    omega: Optional[float] = None,
+    start: Optional[float] = None,
+    sweep_points: int = 0,
+    out: Optional[str] = None,
+    progress: Optional[Callable[[int, int, float], None]] = None,
+    as_frame: Optional[bool] = None,
+    **settings: Any,
+) -> Continuation:
+    """Periodic orbits followed over `range` = (min, max) by shooting and pseudo-arclength
+    continuation, the twin of `wormgear continue` (the same numbers and files, bit for bit).
+
+    parameter: "omega" (the dimensionless mesh frequency), or an SI parameter's name
+    continued at the fixed `omega`. The first branch starts from a settled simulation at
+    `start` (default: the interval's start); period doublings are followed onto the branch
+    of twice the period up to `max_period`. sweep_points: a two-way brute-force sweep over
+    the interval with this many points each way, drawn under the branches (0: none).
+    out: a directory for branch.csv, special_points.csv, the sweep's files, continuation.png
+    and .svg, and run.toml. progress(branch, period, value) is called after every orbit.
+
+    Ctrl-C stops the work between orbits and raises KeyboardInterrupt."""
+    p = params if isinstance(params, Params) else Params.from_dict(dict(params))
+    lo, hi = (float(v) for v in range)
+    d = _native.continuation(
+        p, (lo, hi), parameter, omega, start, sweep_points, None if out is None else str(out),
+        progress=progress, **settings
+    )
+    provenance = {
+        "params": p.to_dict(),
+        "options": dict(range=(lo, hi), parameter=parameter, omega=omega, start=start, sweep_points=sweep_points, **settings),
+    }
+    return Continuation(
+        branch=_csv_frame(d["branch"], as_frame, provenance),
+        special_points=_csv_frame(d["special_points"], as_frame, provenance),
+        sweep_summary=_csv_frame(d["sweep_summary"], as_frame, provenance),
+        sweep_points=_csv_frame(d["sweep_points"], as_frame, provenance),
+        branches=d["branches"],
+        table=d["table"],
+        notes=d["notes"],
+        orbits=d["orbits"],
+        files=d["files"],
     )

@@ -14,6 +14,10 @@ SWEEP_SETTINGS: list[dict[str, Any]]
 """The sweep settings: one dict per setting (name, default, help, choices), the table the
 CLI's flags, run.toml and map.toml use too."""
 
+CONTINUATION_SETTINGS: list[dict[str, Any]]
+"""The continuation settings: one dict per setting (name, default, help), the names of the
+CLI's `continue` flags (with `_` for `-`) and of run.toml's keys."""
+
 # BEGIN sweep settings (generated from SWEEP_SETTINGS by tests/python/test_package.py)
 class SweepSettings(TypedDict, total=False):
     """The sweep settings, by the names of the CLI's flags (None or absent: the default)."""
@@ -169,6 +173,23 @@ def bifurcation(
     progress: Optional[Callable[[int, int], object]] = None,
     **settings: Unpack[SweepSettings],
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]: ...
+def continuation(
+    params: ParamsLike,
+    range: tuple[float, float],
+    parameter: str = "omega",
+    omega: Optional[float] = None,
+    start: Optional[float] = None,
+    sweep_points: Optional[int] = None,
+    out: Optional[str] = None,
+    *,
+    progress: Optional[Callable[[int, int, float], object]] = None,
+    **settings: Any,
+) -> dict[str, Any]:
+    """Periodic orbits continued in `parameter` over `range` (`wormgear continue`): the
+    texts of branch.csv and special_points.csv (`branch`, `special_points`), the sweep's
+    (`sweep_summary`, `sweep_points`, None without one), `branches`, `table`, `notes`,
+    `orbits` and `files` (what `out` got). `settings`: the continuation settings
+    (CONTINUATION_SETTINGS) and the sweep settings (SWEEP_SETTINGS)."""
 def grid(min: float, max: float, points: int) -> list[float]:
     """`points` values from min to max inclusive, as the CLI computes MIN:MAX:POINTS."""
 def run_column(spec_toml: str, index: int, threads: int = 1) -> bytes:

@@ -280,54 +280,67 @@ pub(crate) struct Dop853Step<const N: usize> {
     pub err3: Vector<N>,
 }
 
-fn stage_state<const N: usize>(y: &Vector<N>, h: f64, k: &[Vector<N>], row: &[(usize, f64)]) -> Vector<N> {
-    let mut acc = Vector::<N>::zeros();
+/// `out = y + h Σ a_j k_j` over the row: the state of a stage. In place with fused
+/// updates (for 272 unknowns the temporaries of `acc += k * a` cost more than the sums);
+/// the same roundings as the sum written out: each product, then each addition.
+fn stage_state<const N: usize>(y: &Vector<N>, h: f64, k: &[Vector<N>], row: &[(usize, f64)], out: &mut Vector<N>) {
+    out.as_mut_slice().fill(0.0);
     for &(j, a) in row {
-        acc += k[j] * a;
+        out.axpy(a, &k[j], 1.0);
     }
-    y + acc * h
+    out.axpy(1.0, y, h);
 }
 
-/// One step of size `h` from `(t, y)` with `k0 = f(t, y)`: twelve new evaluations
-/// (eleven stages and the FSAL stage).
-pub(crate) fn step<S: OdeSystem<N> + ?Sized, const N: usize>(
+/// One step of size `h` from `(t, y)` with `k0 = f(t, y)` into `s`: twelve new
+/// evaluations (eleven stages and the FSAL stage). In place: for the variational equations a
+/// step's stages are 35 kB, which moving by value would copy several times.
+pub(crate) fn step_into<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
     t: f64,
     y: &Vector<N>,
     k0: &Vector<N>,
     h: f64,
-) -> Dop853Step<N> {
+    s: &mut Dop853Step<N>,
+) {
     use tableau::*;
-    let mut k = [Vector::<N>::zeros(); ALL_STAGES];
-    k[0] = *k0;
+    s.k[0].copy_from(k0);
+    let mut yi = Vector::<N>::zeros();
     for i in 1..12 {
-        let yi = stage_state(y, h, &k[..i], A[i]);
-        let mut ki = Vector::<N>::zeros();
-        sys.rhs(t + C[i] * h, &yi, &mut ki);
-        k[i] = ki;
+        stage_state(y, h, &s.k[..i], A[i], &mut yi);
+        s.k[i].as_mut_slice().fill(0.0);
+        sys.rhs(t + C[i] * h, &yi, &mut s.k[i]);
     }
-    let mut bk = Vector::<N>::zeros();
-    let mut err5 = Vector::<N>::zeros();
+    // bk in y1 until the end: y1 = y + h bk.
+    s.y1.as_mut_slice().fill(0.0);
+    s.err5.as_mut_slice().fill(0.0);
     for j in 0..12 {
         if B[j] != 0.0 {
-            bk += k[j] * B[j];
+            s.y1.axpy(B[j], &s.k[j], 1.0);
         }
         if ER[j] != 0.0 {
-            err5 += k[j] * ER[j];
+            s.err5.axpy(ER[j], &s.k[j], 1.0);
         }
     }
-    let mut err3 = bk;
+    s.err3.copy_from(&s.y1);
     for &(j, w) in &BHH {
-        err3 -= k[j] * w;
+        s.err3.axpy(-w, &s.k[j], 1.0);
     }
-    let y1 = y + bk * h;
-    let mut k12 = Vector::<N>::zeros();
-    sys.rhs(t + h, &y1, &mut k12);
-    k[12] = k12;
-    Dop853Step { k, y1, err5, err3 }
+    s.y1.axpy(1.0, y, h);
+    s.k[12].as_mut_slice().fill(0.0);
+    sys.rhs(t + h, &s.y1, &mut s.k[12]);
 }
 
 impl<const N: usize> Dop853Step<N> {
+    /// A step's storage, to be filled by [`step_into`].
+    pub fn boxed() -> Box<Self> {
+        Box::new(Self {
+            k: [Vector::<N>::zeros(); ALL_STAGES],
+            y1: Vector::<N>::zeros(),
+            err5: Vector::<N>::zeros(),
+            err3: Vector::<N>::zeros(),
+        })
+    }
+
     /// `f(t + h, y1)`: the next step's first stage.
     pub fn k_end(&self) -> &Vector<N> {
         &self.k[STEP_STAGES - 1]
@@ -360,20 +373,21 @@ impl<const N: usize> Dop853Step<N> {
         y0: &Vector<N>,
     ) {
         use tableau::*;
+        let mut yi = Vector::<N>::zeros();
         for i in STEP_STAGES..ALL_STAGES {
-            let yi = stage_state(y0, h, &self.k[..i], A[i]);
-            let mut ki = Vector::<N>::zeros();
-            sys.rhs(t0 + C[i] * h, &yi, &mut ki);
-            self.k[i] = ki;
+            stage_state(y0, h, &self.k[..i], A[i], &mut yi);
+            self.k[i].as_mut_slice().fill(0.0);
+            sys.rhs(t0 + C[i] * h, &yi, &mut self.k[i]);
         }
         let extra: [Vector<N>; 4] = std::array::from_fn(|r| {
             let mut acc = Vector::<N>::zeros();
             for (j, d) in D[r].iter().enumerate() {
                 if *d != 0.0 {
-                    acc += self.k[j] * *d;
+                    acc.axpy(*d, &self.k[j], 1.0);
                 }
             }
-            acc * h
+            acc *= h;
+            acc
         });
         d.set_hermite_based(t0, h, y0, &self.k[0], &self.y1, self.k_end(), &extra);
     }

@@ -40,7 +40,7 @@ fn fixed_fsal<S: OdeSystem<N> + ?Sized, const N: usize>(
     y0: &Vector<N>,
     t1: f64,
     steps: usize,
-    step: impl Fn(&S, f64, &Vector<N>, &Vector<N>, f64) -> (Vector<N>, Vector<N>),
+    mut step: impl FnMut(&S, f64, &Vector<N>, &Vector<N>, f64) -> (Vector<N>, Vector<N>),
 ) -> Vector<N> {
     let steps = steps.max(1);
     let h = (t1 - t0) / steps as f64;
@@ -75,8 +75,9 @@ pub fn dop853_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
     t1: f64,
     steps: usize,
 ) -> Vector<N> {
+    let mut r = dop853::Dop853Step::boxed();
     fixed_fsal(sys, t0, y0, t1, steps, |s, t, y, k, h| {
-        let r = dop853::step(s, t, y, k, h);
+        dop853::step_into(s, t, y, k, h, &mut r);
         (r.y1, *r.k_end())
     })
 }

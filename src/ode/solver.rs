@@ -275,6 +275,8 @@ pub struct Solver<const N: usize> {
     dense: DenseStep<N>,
     /// Set while `dense` holds only the cubic Hermite stand-in of a DOP853 step.
     pending: Option<PendingDense<N>>,
+    /// A DOP853 step's storage for the next trial (the last pending or rejected one).
+    spare: Option<Box<dop853::Dop853Step<N>>>,
     /// The last step was shortened by DOP853's look-ahead to a predicted crossing.
     cut_by_lookahead: bool,
     events: EventLocator,
@@ -310,6 +312,7 @@ impl<const N: usize> Solver<N> {
             h: 0.0,
             dense: DenseStep::point(t0, &y0),
             pending: None,
+            spare: None,
             cut_by_lookahead: false,
             events: EventLocator::new(n_ev),
             stats: SolverStats::default(),
@@ -335,7 +338,7 @@ impl<const N: usize> Solver<N> {
         sys.rhs(self.t, &self.y, &mut self.k1);
         self.stats.rhs_evals += 1;
         self.dense.set_point(self.t, &self.y);
-        self.pending = None;
+        self.clear_pending();
     }
 
     /// The sides of the switching surfaces the locator holds (±1 each, in the order of
@@ -441,6 +444,7 @@ impl<const N: usize> Solver<N> {
             self.stats.rhs_evals += 3;
             p.step.fill_dense(sys, &mut self.dense, p.t0, p.h, &p.y0);
             self.dense.h = p.span;
+            self.spare = Some(p.step);
         }
     }
     pub fn stats(&self) -> SolverStats {
@@ -498,7 +502,9 @@ impl<const N: usize> Solver<N> {
             }
             Method::Dop853 => {
                 self.stats.rhs_evals += 12;
-                Trial::Dop853(Box::new(dop853::step(sys, t0, &self.y, &self.k1, h)))
+                let mut s = self.spare.take().unwrap_or_else(dop853::Dop853Step::boxed);
+                dop853::step_into(sys, t0, &self.y, &self.k1, h, &mut s);
+                Trial::Dop853(s)
             }
         }
     }
@@ -523,7 +529,7 @@ impl<const N: usize> Solver<N> {
     /// lands on a target). A DOP853 step gets the cubic Hermite interpolant of its ends for
     /// now, and its own is built when needed ([`Solver::dense`]).
     fn fill_interpolant(&mut self, trial: Trial<N>, t0: f64, h: f64, span: f64) {
-        self.pending = None;
+        self.clear_pending();
         match trial {
             Trial::Dopri5(s) => s.fill_dense(&mut self.dense, t0, h, &self.y, &self.k1),
             Trial::Dop853(s) => {
@@ -541,10 +547,17 @@ impl<const N: usize> Solver<N> {
         self.dense.h = span;
     }
 
+    /// Drops the put-off interpolant, keeping its storage for the next trial.
+    fn clear_pending(&mut self) {
+        if let Some(p) = self.pending.take() {
+            self.spare = Some(p.step);
+        }
+    }
+
     /// Keeps the last good point after a refused step end.
     fn refuse(&mut self, e: Error) -> Result<StepOutcome, Error> {
         self.dense.set_point(self.t, &self.y);
-        self.pending = None;
+        self.clear_pending();
         Err(e)
     }
 
@@ -585,6 +598,9 @@ impl<const N: usize> Solver<N> {
             // Rejected: err > 1, or NaN from an overflowing trial.
             if err.is_nan() || err > 1.0 {
                 self.reject(sys, (t0, h, err), &trial, &mut cut_at_kink);
+                if let Trial::Dop853(s) = trial {
+                    self.spare = Some(s);
+                }
                 if self.h < h_floor {
                     return Err(Error::StepSizeUnderflow {
                         t: t0,
@@ -604,7 +620,7 @@ impl<const N: usize> Solver<N> {
         let t0 = self.t;
         self.t = t_limit;
         self.dense.set_point(t_limit, &self.y);
-        self.pending = None;
+        self.clear_pending();
         StepOutcome {
             t_start: t0,
             t_end: t_limit,

@@ -207,7 +207,7 @@ fn in_a_regime_that_never_separates_the_multipliers_match_a_fixed_step_monodromy
     assert_eq!(o.period, 1);
     let model = model_at(omega);
     let duration = std::f64::consts::TAU / omega;
-    let pr = profile(&model, &o.y0, duration, &FlowOptions::default()).unwrap();
+    let pr = profile(&model, &o.y0, duration, 1, &FlowOptions::default()).unwrap();
     assert_eq!(pr.crossings, 0, "the regime must not cross any surface");
     assert!(pr.g_min[0].value > 0.01, "xn stays above b by {}", pr.g_min[0].value);
     let steps = 40_000;
@@ -285,7 +285,16 @@ fn the_seed_branch_folds_bracket_the_hysteresis_and_its_period_doubling_lies_bet
     // The period doubling: between the up sweep's last period-1 point and its first period-2.
     // Near it the multiplier is close to −1 and a transient alternates for long: the sweep
     // classifies after 3000 periods.
+    // Three doublings on [0.3, 1.2]: a narrow period-2 window just inside the upper fold
+    // (0.613 to 0.621, an inverse pair) and the one that starts the period-2 branch, near 0.866.
     let pd = special(&d, 0, Kind::PeriodDoubling);
+    assert_eq!(pd.len(), 3, "{pd:?}");
+    let window: Vec<f64> = pd.iter().copied().filter(|w| *w < hi).collect();
+    assert!(
+        window.len() == 2 && window.iter().all(|w| *w > lo),
+        "{pd:?} within the folds {lo}, {hi}"
+    );
+    let pd: Vec<f64> = pd.into_iter().filter(|w| *w > 0.8).collect();
     assert_eq!(pd.len(), 1, "{pd:?}");
     let pts = two_way(&grid(0.85, 0.88, 0.002), PointOptions::fixed(3000, 32));
     let up: Vec<&SweepPoint> = pts.iter().filter(|p| p.branch == SweepBranch::Up).collect();
@@ -301,8 +310,12 @@ fn the_seed_branch_folds_bracket_the_hysteresis_and_its_period_doubling_lies_bet
         pd[0]
     );
     // The period-2 branch born there is stable at first.
-    let child = &d.branches[1];
-    assert_eq!((child.period, child.parent), (2, Some(0)));
+    let child = d
+        .branches
+        .iter()
+        .find(|b| b.parent == Some(0) && (b.points[0].lambda - pd[0]).abs() < 1e-3)
+        .expect("a branch born at the doubling");
+    assert_eq!(child.period, 2);
     assert!(child.points[1].stable());
 }
 
@@ -370,10 +383,87 @@ fn the_jacobian_on_each_side_is_the_derivative_of_the_right_hand_side_there() {
         let sides = model.sides(0.4, &y);
         assert_eq!(sides.mesh, mesh);
         let j = model.jacobian(0.4, sides).unwrap();
+        // The structured product J Φ is the full one.
+        let phi = Matrix::from_fn(|r, c| ((r * 7 + c * 3) % 11) as f64 - 5.0 + 0.1 * c as f64);
+        let mut prod = Matrix::zeros();
+        model
+            .jacobian_product(0.4, sides, phi.as_slice(), prod.as_mut_slice())
+            .unwrap();
+        let full = j * phi;
+        assert!(
+            (prod - full).amax() <= 1e-12 * full.amax(),
+            "J Φ (mesh in contact: {mesh})"
+        );
+        for supports in [[true; 6], [true, false, true, false, false, true]] {
+            let s = Sides { mesh, supports };
+            model
+                .jacobian_product(0.4, s, phi.as_slice(), prod.as_mut_slice())
+                .unwrap();
+            let full = model.jacobian(0.4, s).unwrap() * phi;
+            assert!((prod - full).amax() <= 1e-12 * full.amax(), "J Φ ({s:?})");
+        }
         for c in 0..STATE_DIM {
             let d = rhs_difference(&model, 0.4, &y, c);
             let err = (j.column(c) - d).amax() / d.amax().max(1.0);
             assert!(err < 1e-6, "column {c} (mesh in contact: {mesh}): {err:.1e}");
         }
+    }
+}
+
+#[test]
+fn the_cascade_is_followed_to_period_8_each_branch_between_its_parents_doublings_and_the_sweep_agrees_between_them() {
+    let spec = Spec {
+        parameter: Parameter::Omega,
+        range: (0.9, 1.7),
+        start: None,
+        flow: FlowOptions::default(),
+        options: Default::default(),
+        settle: SweepOptions::default().point,
+    };
+    let d = run(&seed(), &spec, &mut |_, _, _| true).unwrap();
+    let mut born_at = vec![0.9];
+    let mut parent_pd = Vec::new();
+    for k in [2u32, 4, 8] {
+        let b = d
+            .branches
+            .iter()
+            .find(|b| b.period == k)
+            .unwrap_or_else(|| panic!("no period-{k} branch"));
+        // It runs from one doubling of its parent to the other, through the nonsmooth
+        // points the corrector leaps over.
+        let pd = special(&d, b.id, Kind::PeriodDoubling);
+        assert_eq!(pd.len(), 2, "period {k}: {pd:?} ({})", b.ending.describe());
+        if k > 2 {
+            let (first, last) = (b.points[0].lambda, b.points.last().unwrap().lambda);
+            assert_eq!(b.ending, wormgear_study::orbits::branch::Ending::Collapsed);
+            let parents: &Vec<f64> = &parent_pd;
+            assert!(
+                parents.iter().any(|p| (p - first).abs() < 1e-9) && parents.iter().any(|p| (p - last).abs() < 1e-6),
+                "period {k} from {first} to {last}, parent's doublings {parents:?}"
+            );
+        }
+        let (lo, hi) = (pd[0].min(pd[1]), pd[0].max(pd[1]));
+        born_at.push(lo);
+        parent_pd = vec![lo, hi];
+    }
+    // The doublings nest and come closer (a converging cascade).
+    let gaps: Vec<f64> = born_at.windows(2).skip(1).map(|w| w[1] - w[0]).collect();
+    assert!(gaps.windows(2).all(|g| g[1] < g[0]), "doublings at {born_at:?}");
+    // Brute force from rest, with long transients, between consecutive doublings: the
+    // period the continuation says is stable there.
+    let opts = PointOptions::fixed(3000, 64);
+    for (w, k) in [
+        (0.5 * (born_at[1] + born_at[2]), 4),
+        (0.5 * (born_at[2] + born_at[3]), 8),
+    ] {
+        let b = d.branches.iter().find(|b| b.period == k).unwrap();
+        let near = b
+            .points
+            .iter()
+            .min_by(|p, q| (p.lambda - w).abs().total_cmp(&(q.lambda - w).abs()))
+            .unwrap();
+        assert!(near.stable(), "period {k} at {} unstable", near.lambda);
+        let r = run_point(&seed(), w, None, &opts).unwrap();
+        assert_eq!(r.motion, Motion::Periodic(k), "omega {w}");
     }
 }

@@ -543,3 +543,82 @@ def test_ctrl_c_stops_a_call_between_points_and_a_map_keeps_its_finished_columns
     assert not partial.complete and 0 < len(partial.columns) < n
     assert len(partial.table) == len(partial.columns) * 2 * 10
     assert (tmp_path / "map.csv").read_text() == partial.csv()
+
+
+# --- continuation ---------------------------------------------------------------------------
+
+
+def test_continuation_is_the_cli_continuation_bit_for_bit(tmp_path):
+    """`wormgear.continuation` runs the CLI's `continue`: the same files to the byte, and
+    tables that hold the files' numbers to the bit."""
+    cli_out, py_out = tmp_path / "cli", tmp_path / "py"
+    cli("continue", "--preset", "seed", "--omega", "0.45:0.7", "--sweep-points", "0", "--out", cli_out)
+    seen = []
+    c = wormgear.continuation(
+        wormgear.Params.preset("seed"),
+        (0.45, 0.7),
+        out=py_out,
+        as_frame=False,
+        progress=lambda b, k, w: seen.append((b, k, w)),
+    )
+    for name in ("branch.csv", "special_points.csv"):
+        assert (py_out / name).read_bytes() == (cli_out / name).read_bytes(), name
+    assert {Path(f).name for f in c.files} == {
+        "branch.csv", "special_points.csv", "continuation.png", "continuation.svg", "run.toml"
+    }
+    assert "run_command = \"continue\"" in (py_out / "run.toml").read_text()
+    # One progress call per orbit continued: not for a branch's first orbits (a doubled
+    # branch's birth and first step) nor for the point where it ends; each an orbit of the
+    # table.
+    # The table holds the orbits and, in their places, the refined special points.
+    assert len(c.branch["omega"]) == c.orbits + len(c.special_points["kind"])
+    rows = set(zip(c.branch["branch"].astype(int), c.branch["period"].astype(int), c.branch["omega"]))
+    assert len(set(seen)) == len(seen) and set(seen) <= rows
+    assert c.orbits - 3 * len(c.branches) <= len(seen) < c.orbits
+    assert {(b["id"], b["period"]) for b in c.branches} == {(b, k) for b, k, _ in seen}
+    for table, name in ((c.branch, "branch.csv"), (c.special_points, "special_points.csv")):
+        rows = read_csv(cli_out / name)
+        for col in rows[0]:
+            got, want = table[col], [row[col] for row in rows]
+            if got.dtype == object:
+                assert list(got) == want, col
+            elif got.dtype == bool:
+                assert list(got) == [w == "true" for w in want], col
+            else:
+                assert same_bits(got, [number(w) for w in want]), col
+    # The jump's two folds, the narrow period-2 window's doublings and the grazing where
+    # the back flank first loses contact; a doubling's multiplier crossed at -1, a fold's at +1.
+    kinds = sorted(c.special_points["kind"])
+    assert kinds == ["GR", "LP", "LP", "PD", "PD"], kinds
+    for kind, mod, arg in zip(
+        c.special_points["kind"], c.special_points["multiplier_modulus"], c.special_points["multiplier_argument"]
+    ):
+        if kind == "PD":
+            assert abs(mod - 1) < 1e-6 and abs(abs(arg) - math.pi) < 1e-9
+        if kind == "LP":
+            assert abs(mod - 1) < 1e-5 and arg == 0
+    assert c.table.splitlines()[0].split()[:2] == ["kind", "omega"]
+
+
+def test_continuation_refuses_bad_input_before_any_work():
+    p = wormgear.Params.preset("seed")
+    bad = [
+        dict(range=(0.7, 0.45)),
+        dict(range=(0.0, 0.5)),
+        dict(range=(0.45, 0.7), start=0.9),
+        dict(range=(0.45, 0.7), max_period=0),
+        dict(range=(0.45, 0.7), orbit_rtol=-1e-9),
+        dict(range=(0.45, 0.7), no_such_setting=1),
+        dict(range=(0.45, 0.7), omega=0.5),
+        dict(range=(0.05, 0.1), parameter="mesh_damping_ratio"),
+        dict(range=(0.05, 0.1), parameter="no_such_parameter", omega=0.5),
+        dict(range=(0.45, 0.7), sweep_points=-1),
+    ]
+    for kwargs in bad:
+        with pytest.raises(ValueError) as e:
+            wormgear.continuation(p, **kwargs)
+        assert isinstance(e.value, wormgear.WormgearError), kwargs
+    with pytest.raises(wormgear.InvalidOptionError, match="continuation settings are max_period"):
+        wormgear.continuation(p, (0.45, 0.7), no_such_setting=1)
+    names = [s["name"] for s in wormgear._native.CONTINUATION_SETTINGS]
+    assert "max_period" in names and all(f"    {n}, default" in wormgear.continuation.__doc__ for n in names)

@@ -2,6 +2,7 @@
 //! crate's shared modules (`args`, `common`, `sweeps`).
 
 pub mod bifurcation;
+pub mod continuation;
 pub mod damping;
 pub mod map;
 pub mod param_sweep;

@@ -3,25 +3,13 @@
 //! the CLI's `--params` read back) and a `[run]` table ([`MapRun`]) saying what produced the
 //! map and how complete it is.
 
-use crate::plot::{self, MapFigure, PlotError};
+use super::{FileError, write};
+use crate::plot::{self, MapFigure};
 use crate::regime::{MapSpec, RegimeMap};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use wormgear::error::{Error, Result};
 use wormgear::params::PARAMETERS;
-
-/// A file that could not be written, or a figure that could not be drawn.
-#[derive(Debug, thiserror::Error)]
-pub enum FileError {
-    #[error("cannot write {}: {source}", path.display())]
-    Write {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error(transparent)]
-    Plot(#[from] PlotError),
-}
 
 /// map.toml's `[run]` table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,14 +47,6 @@ impl MapRun {
 #[derive(Serialize, Deserialize)]
 struct RunTable {
     run: MapRun,
-}
-
-fn write(path: PathBuf, text: &str) -> std::result::Result<PathBuf, FileError> {
-    std::fs::write(&path, text).map_err(|source| FileError::Write {
-        path: path.clone(),
-        source,
-    })?;
-    Ok(path)
 }
 
 /// Writes map.toml into `dir`; returns its path.

@@ -4,6 +4,7 @@
 //! job and its settings, and the failed points. Written when a run starts (`running`) and
 //! again when it ends (`complete` or `interrupted`).
 
+use crate::orbits::settings::ContinuationSettings;
 use crate::settings::SweepSettings;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -50,6 +51,8 @@ pub enum Job {
     DampingStudy(DampingJob),
     #[serde(rename = "map")]
     Map(MapJob),
+    #[serde(rename = "continue")]
+    Continue(ContinueJob),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -128,6 +131,69 @@ pub struct MapJob {
     pub settings: SweepSettings,
 }
 
+/// A continuation of periodic orbits, with the two-way sweep drawn under it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContinueJob {
+    /// What was continued (`omega`, or an SI parameter's name) over `MIN:MAX`.
+    pub parameter: String,
+    pub interval: String,
+    /// The fixed ω of an SI parameter's continuation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<f64>,
+    /// Where the first branch started from a settled simulation.
+    pub start: f64,
+    #[serde(flatten)]
+    pub continuation: ContinuationSettings,
+    /// Points of the two-way brute-force sweep (0: none). Its settings (and the settling of
+    /// the starting simulation) are the sweep settings, under `[run.sweep]`.
+    pub sweep_points: usize,
+    pub sweep: SweepSettings,
+    /// What was found.
+    pub branches: usize,
+    pub orbits: usize,
+    pub special_points: usize,
+    /// What could not be done (a branch switch that failed).
+    #[serde(default)]
+    pub notes: Vec<String>,
+}
+
+impl ContinueJob {
+    /// The record of `spec`'s continuation before it runs (what it finds is filled in by
+    /// [`ContinueJob::found`]).
+    pub fn new(
+        spec: &crate::orbits::diagram::Spec,
+        continuation: ContinuationSettings,
+        sweep_points: usize,
+        sweep: SweepSettings,
+    ) -> Self {
+        let (lo, hi) = spec.range;
+        ContinueJob {
+            parameter: spec.parameter.name().to_string(),
+            interval: format!("{lo:?}:{hi:?}"),
+            omega: match spec.parameter {
+                crate::orbits::problem::Parameter::Si { omega, .. } => Some(omega),
+                crate::orbits::problem::Parameter::Omega => None,
+            },
+            start: spec.start.unwrap_or(lo),
+            continuation,
+            sweep_points,
+            sweep,
+            branches: 0,
+            orbits: 0,
+            special_points: 0,
+            notes: Vec::new(),
+        }
+    }
+
+    /// Records what the continuation found.
+    pub fn found(&mut self, d: &crate::orbits::diagram::Diagram) {
+        self.branches = d.branches.len();
+        self.orbits = d.orbit_count();
+        self.special_points = super::continuation_files::special_count(d);
+        self.notes = d.notes.clone();
+    }
+}
+
 impl Job {
     /// The settings of a sweep (none for `simulate`).
     pub fn settings(&self) -> Option<&SweepSettings> {
@@ -137,6 +203,7 @@ impl Job {
             Job::ParameterSweep(j) => Some(&j.settings),
             Job::DampingStudy(j) => Some(&j.settings),
             Job::Map(j) => Some(&j.settings),
+            Job::Continue(j) => Some(&j.sweep),
         }
     }
 
@@ -146,7 +213,7 @@ impl Job {
             Job::OmegaSweep(j) => j.resumed = true,
             Job::ParameterSweep(j) => j.resumed = true,
             Job::DampingStudy(j) => j.resumed = true,
-            Job::Simulate(_) | Job::Map(_) => {}
+            Job::Simulate(_) | Job::Map(_) | Job::Continue(_) => {}
         }
         self
     }

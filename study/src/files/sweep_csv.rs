@@ -5,6 +5,7 @@
 //! and `mesh_hz` give ω in engineers' units. A parameter sweep has the parameter (SI, by
 //! name) first and the fixed ω as an `omega` column before the engineers' units.
 
+use super::{CsvTable, num};
 use crate::bifurcation::{Branch, Start, SweepPoint};
 use std::collections::HashMap;
 use std::path::Path;
@@ -65,33 +66,10 @@ fn header(x: Abscissa, columns: &[&str]) -> Vec<String> {
     h
 }
 
-/// A CSV table in memory (the `csv` crate: quoting where a field needs it).
-struct Table(csv::Writer<Vec<u8>>);
-
-impl Table {
-    fn new(header: Vec<String>) -> Table {
-        let mut t = Table(csv::Writer::from_writer(Vec::new()));
-        t.row(header);
-        t
-    }
-    fn row(&mut self, fields: Vec<String>) {
-        self.0.write_record(fields).expect("writing to memory");
-    }
-    fn text(self) -> String {
-        let bytes = self.0.into_inner().expect("writing to memory");
-        String::from_utf8(bytes).expect("fields are UTF-8")
-    }
-}
-
-/// A number, or an empty field for none (NaN: no record, or no exponent computed).
-fn num(v: f64) -> String {
-    if v.is_finite() { v.to_string() } else { String::new() }
-}
-
 /// points.csv and summary.csv of `points` (in the order given).
 pub fn write(p: &Params, points: &[SweepPoint], x: Abscissa) -> (String, String) {
-    let mut pts = Table::new(header(x, POINTS));
-    let mut sum = Table::new(header(x, SUMMARY));
+    let mut pts = CsvTable::new(header(x, POINTS));
+    let mut sum = CsvTable::new(header(x, SUMMARY));
     for q in points {
         let omega = match x {
             Abscissa::Omega => q.omega(),

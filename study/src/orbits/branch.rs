@@ -33,7 +33,7 @@ impl Default for ContinuationOptions {
             corrector: CorrectorOptions::default(),
             ds_initial: 0.01,
             ds_min: 1e-6,
-            ds_max: 0.05,
+            ds_max: 0.03,
             max_points: 4000,
             refine_tolerance: 1e-7,
             max_period: 8,
@@ -103,6 +103,8 @@ struct Follower<'a> {
     special: Vec<(usize, SpecialPoint)>,
     ds: f64,
     parent_doublings: Vec<SpecialPoint>,
+    /// The point (by count) the last leap was tried from.
+    leapt_from: Option<usize>,
 }
 
 /// Where a branch starts.
@@ -149,6 +151,7 @@ pub fn follow(
         special: Vec::new(),
         ds: o.ds_initial,
         parent_doublings: start.parent_doublings,
+        leapt_from: None,
     };
     if let Some(birth) = &start.birth {
         // At the birth the tangent has no parameter component and the half-period shift
@@ -161,9 +164,11 @@ pub fn follow(
         if f.points.len() >= o.max_points {
             break Ending::MaxPoints;
         }
+        let before = f.points.len();
         match f.advance()? {
             Some(ending) => break ending,
-            None if !on_point(f.points.last().expect("a branch has its start")) => break Ending::Interrupted,
+            // Once per new orbit (a failed step adds none).
+            None if f.points.len() > before && !on_point(f.last()) => break Ending::Interrupted,
             None => {}
         }
     };
@@ -191,6 +196,11 @@ impl Follower<'_> {
             return Ok(self.shrink("the step left the branch"));
         }
         let p = branch_point(self.problem, u, ev, t, it)?;
+        // Multipliers that moved far may have crossed the unit circle twice (a narrow
+        // window between two period doublings), which no sign change shows: shorter.
+        if multiplier_change(&a, &p) > MAX_MULTIPLIER_CHANGE && self.ds > 16.0 * self.o.ds_min {
+            return Ok(self.shrink("the multipliers moved too far"));
+        }
         let (lo, hi) = self.bounds;
         if !(lo..=hi).contains(&p.lambda) {
             let bound = if p.lambda > hi { hi } else { lo };
@@ -217,9 +227,22 @@ impl Follower<'_> {
         Ok(None)
     }
 
+    /// A failed step: the next is half as long. Below the smallest step, one leap from
+    /// each point: the first step again, with the checks of a jump to another branch. The
+    /// corrector can stall for the smallest steps at a point where the period map is not
+    /// smooth (an orbit that touches a contact surface at an extreme inside the period,
+    /// where the multipliers jump), and a longer step lands beyond it.
     fn shrink(&mut self, why: &str) -> Option<Ending> {
         self.ds /= 2.0;
-        (self.ds < self.o.ds_min).then(|| Ending::Lost(format!("{why} (step {:.1e})", self.ds)))
+        if self.ds >= self.o.ds_min {
+            return None;
+        }
+        if self.leapt_from != Some(self.points.len()) {
+            self.leapt_from = Some(self.points.len());
+            self.ds = self.o.ds_initial;
+            return None;
+        }
+        Some(Ending::Lost(format!("{why} (step {:.1e})", self.ds)))
     }
 
     /// A collapse is the period doubling of the branch of half the period, which that
@@ -289,6 +312,23 @@ impl Follower<'_> {
         self.tests = tp;
         Ok(None)
     }
+}
+
+/// The largest distance a multiplier may move in one step.
+const MAX_MULTIPLIER_CHANGE: f64 = 0.1;
+
+/// How far the multipliers moved from `a` to `b`: the largest distance from one of `b`'s to
+/// the nearest of `a`'s.
+fn multiplier_change(a: &BranchPoint, b: &BranchPoint) -> f64 {
+    b.multipliers
+        .iter()
+        .map(|m| {
+            a.multipliers
+                .iter()
+                .map(|n| (m - n).norm())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The error of a start that is not a periodic orbit.

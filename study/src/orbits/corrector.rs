@@ -127,7 +127,7 @@ pub fn branch_point(
     let lambda = problem.lambda(u[STATE_DIM]);
     let (model, duration) = problem.model(lambda)?;
     let y: State = u.fixed_rows::<STATE_DIM>(0).into_owned();
-    let profile = profile(&model, &y, duration, &problem.flow)?;
+    let profile = profile(&model, &y, duration, problem.period, &problem.flow)?;
     let multipliers = ev.multipliers();
     // The neutral multiplier is exactly 1, so the product of the other 15 is det M.
     let log_product: f64 = multipliers.iter().map(|m| wormgear::trig::ln(m.norm())).sum();

@@ -13,6 +13,9 @@ use super::corrector::{BranchPoint, branch_point, correct, tangent};
 use super::problem::{Parameter, Problem, Unknowns};
 use super::special::{Kind, SpecialPoint};
 use super::variational::{FlowOptions, flow_state};
+use crate::bifurcation::{Branch as SweepBranch, SweepPoint, parameter_continuation_until};
+use crate::settings::SweepOptions;
+use std::sync::atomic::AtomicBool;
 use wormgear::dof::{STATE_DIM, State};
 use wormgear::error::{Error, Result};
 use wormgear::params::Params;
@@ -59,6 +62,18 @@ impl Spec {
         }
         self.settle.validate()
     }
+
+    /// [`Spec::validate`], and the parameters valid at both ends of the interval (ω > 0).
+    pub fn validate_for(&self, params: &Params) -> Result<()> {
+        self.validate()?;
+        for end in [self.range.0, self.range.1] {
+            self.parameter.apply(params, end).map_err(|e| Error::InvalidOption {
+                field: "range",
+                reason: format!("{} = {end}: {e}", self.parameter.name()),
+            })?;
+        }
+        Ok(())
+    }
 }
 
 /// Every branch, in the order they were found.
@@ -77,13 +92,22 @@ impl Diagram {
             .flat_map(|b| b.special.iter().map(move |(_, sp)| (b, sp)))
     }
 
-    /// Orbits computed (branch points and refinement trials are counted in the points).
+    /// Whether the progress callback stopped a branch (the diagram holds what was done).
+    pub fn interrupted(&self) -> bool {
+        self.branches
+            .iter()
+            .any(|b| b.ending == Ending::Interrupted || b.start_ending == Some(Ending::Interrupted))
+    }
+
+    /// The orbits on the branches.
     pub fn orbit_count(&self) -> usize {
         self.branches.iter().map(|b| b.points.len()).sum()
     }
 }
 
-/// Progress as it goes: (branch id, period, the point just added).
+/// Progress as it goes: (branch id, period, the point just added); returning false stops
+/// the continuation (the diagram then holds what was done, the branch ending
+/// `Interrupted`).
 pub type Progress<'a> = dyn FnMut(usize, u32, &BranchPoint) -> bool + 'a;
 
 fn unit(i: usize) -> Unknowns {
@@ -95,7 +119,7 @@ fn unit(i: usize) -> Unknowns {
 /// Continues the branch through the settled motion at the start, and the cascade of
 /// period doublings from it.
 pub fn run(params: &Params, spec: &Spec, progress: &mut Progress) -> Result<Diagram> {
-    spec.validate()?;
+    spec.validate_for(params)?;
     let (lo, hi) = spec.range;
     let start = spec.start.unwrap_or(lo);
     let (p, omega) = spec.parameter.apply(params, start)?;
@@ -122,7 +146,7 @@ pub fn run(params: &Params, spec: &Spec, progress: &mut Progress) -> Result<Diag
     let branch = two_way(&problem, first, spec, 0, progress)?;
     diagram.branches.push(branch);
     let mut next = 0;
-    while next < diagram.branches.len() {
+    while next < diagram.branches.len() && !diagram.interrupted() {
         let parent = &diagram.branches[next];
         let doublings: Vec<SpecialPoint> = parent
             .special
@@ -136,6 +160,9 @@ pub fn run(params: &Params, spec: &Spec, progress: &mut Progress) -> Result<Diag
             // A branch followed from one doubling often ends at another.
             if known(&diagram, parent_problem.period * 2, sp) {
                 continue;
+            }
+            if diagram.interrupted() {
+                break;
             }
             let id = diagram.branches.len();
             match switch(&parent_problem, sp, &doublings, spec, (id, next), progress) {
@@ -301,4 +328,55 @@ fn is_period(doubled: &Problem, u: &Unknowns, k: u32) -> Result<bool> {
     let mut d = half - y;
     model.remove_neutral_rotation(&mut d);
     Ok(d.amax() < 1e-6 * y.amax().max(1.0))
+}
+
+/// The brute-force two-way sweep of `spec`'s interval with `points` points: up and down
+/// (along ω, or along the SI parameter at its fixed ω, each point's `omega()` then holding
+/// the parameter's value), each a continuation from its neighbour, every branch's points
+/// in ascending order. Stops before the next point once `stop` is set.
+pub fn two_way_sweep(
+    params: &Params,
+    spec: &Spec,
+    points: usize,
+    opts: &PointOptions,
+    progress: &(dyn Fn(&SweepPoint) + Sync),
+    stop: &AtomicBool,
+) -> Result<Vec<SweepPoint>> {
+    let (lo, hi) = spec.range;
+    let grid = crate::bifurcation::linear_grid(lo, hi, points.max(2));
+    match &spec.parameter {
+        Parameter::Omega => {
+            let sweep = SweepOptions {
+                point: opts.clone(),
+                chunks: 1,
+            };
+            crate::bifurcation::sweep_until(
+                params,
+                &grid,
+                &[SweepBranch::Up, SweepBranch::Down],
+                &sweep,
+                progress,
+                stop,
+            )
+        }
+        Parameter::Si { name, omega, .. } => {
+            let down: Vec<f64> = grid.iter().rev().copied().collect();
+            let run = |branch, values: &[f64]| {
+                parameter_continuation_until(params, name, *omega, branch, values, opts, progress, stop)
+            };
+            let (up_points, down_points) =
+                rayon::join(|| run(SweepBranch::Up, &grid), || run(SweepBranch::Down, &down));
+            // The points' abscissa: the parameter's value (each branch's points are a
+            // prefix of its values, in sweep order).
+            let along = |mut pts: Vec<SweepPoint>, values: &[f64]| {
+                for (p, v) in pts.iter_mut().zip(values) {
+                    p.result.omega = *v;
+                }
+                pts
+            };
+            let mut all = along(up_points?, &grid);
+            all.extend(along(down_points?, &down).into_iter().rev());
+            Ok(all)
+        }
+    }
 }

@@ -12,12 +12,14 @@
 //!   grazings, and their refinement.
 //! - [`branch`]: pseudo-arclength continuation of one branch with step control.
 //! - [`diagram`]: the branch from a settled start and the cascade of period doublings.
+//! - [`settings`]: the settings, declared once for the CLI, Python and run.toml.
 
 pub mod branch;
 pub mod corrector;
 pub mod diagram;
 pub mod problem;
 pub mod profile;
+pub mod settings;
 pub mod shooting;
 pub mod special;
 pub mod variational;

@@ -32,6 +32,9 @@ pub struct Profile {
     pub impacts: [u32; 2],
     /// Crossings of every surface over the orbit.
     pub crossings: u32,
+    /// xn at the orbit's k section points τ = jT, j = 0..k (its points on the Poincaré
+    /// section, as a sweep's points.csv has them).
+    pub section_xn: Vec<f64>,
 }
 
 /// The best sample of one function so far, with the step it lies in.
@@ -96,13 +99,20 @@ fn sample(model: &WormGearModel, dense: &DenseStep<STATE_DIM>, best: &mut [Best]
     }
 }
 
-/// The profile of the orbit through `y0` at τ = 0 over `duration` (k forcing periods).
-pub fn profile(model: &WormGearModel, y0: &State, duration: f64, o: &FlowOptions) -> Result<Profile> {
+/// The profile of the orbit through `y0` at τ = 0 over `duration`, `sections` forcing
+/// periods.
+pub fn profile(model: &WormGearModel, y0: &State, duration: f64, sections: u32, o: &FlowOptions) -> Result<Profile> {
     let opts = SolverOptions::uniform(o.rtol, o.atol).with_method(o.method);
     let mut solver = Solver::new(model, 0.0, *y0, opts)?;
     // Function 2k is g_k, 2k + 1 is −g_k: one minimum search finds both extremes.
     let mut best: Vec<Best> = (0..2 * EVENT_COUNT).map(|_| Best::new()).collect();
     let (mut impacts, mut crossings) = ([0u32; 2], 0u32);
+    let times: Vec<f64> = (1..sections)
+        .map(|j| duration * f64::from(j) / f64::from(sections))
+        .collect();
+    let xn_at = |t: f64, y: &State| wormgear::analysis::features(model, t, y)[0];
+    let mut section_xn = vec![xn_at(0.0, y0)];
+    let mut next = 0;
     integrate_observed(model, &mut solver, duration, o.max_steps, |solver, outcome| {
         if let Some(set) = outcome.events {
             for hit in set.hits() {
@@ -116,6 +126,7 @@ pub fn profile(model: &WormGearModel, y0: &State, duration: f64, o: &FlowOptions
             }
         }
         sample(model, solver.dense(model), &mut best);
+        solver.emit_samples(model, &times, &mut next, |t, y| section_xn.push(xn_at(t, y)));
         Ok(())
     })?;
     let mut scratch = [0.0; EVENT_COUNT];
@@ -143,5 +154,6 @@ pub fn profile(model: &WormGearModel, y0: &State, duration: f64, o: &FlowOptions
         g_max: std::array::from_fn(|k| refined[2 * k + 1]),
         impacts,
         crossings,
+        section_xn,
     })
 }

@@ -106,13 +106,7 @@ pub struct Tests {
 
 /// The test functions at `p`, a point of a branch of `problem`.
 pub fn tests(problem: &Problem, p: &BranchPoint) -> Result<Tests> {
-    let doubling = p
-        .multipliers
-        .iter()
-        .fold(Complex::new(1.0, 0.0), |acc, m| acc * (m + 1.0))
-        .re;
-    let upper: Vec<&Complex<f64>> = p.multipliers.iter().filter(|m| m.im > 1e-12).collect();
-    let torus = (upper.iter().map(|m| m.norm_sqr() - 1.0).product(), upper.len());
+    let (doubling, torus) = multiplier_tests(&p.multipliers);
     let grazing = std::array::from_fn(|k| [p.profile.g_min[k].value, p.profile.g_max[k].value]);
     let half_shift = if problem.period.is_multiple_of(2) {
         let (model, duration) = problem.model(p.lambda)?;
@@ -130,6 +124,18 @@ pub fn tests(problem: &Problem, p: &BranchPoint) -> Result<Tests> {
         grazing,
         half_shift,
     })
+}
+
+/// The period doubling's test function, Π (1 + μ), and the Neimark–Sacker one, Π (|μ|² − 1)
+/// over the complex pairs (one of each), with the number of pairs.
+fn multiplier_tests(multipliers: &[Complex<f64>]) -> (f64, (f64, usize)) {
+    let doubling = multipliers
+        .iter()
+        .fold(Complex::new(1.0, 0.0), |acc, m| acc * (m + 1.0))
+        .re;
+    let upper: Vec<&Complex<f64>> = multipliers.iter().filter(|m| m.im > 1e-12).collect();
+    let torus = (upper.iter().map(|m| m.norm_sqr() - 1.0).product(), upper.len());
+    (doubling, torus)
 }
 
 /// The test function of `kind` at `t`; the collapse's is measured against the shift at
@@ -269,5 +275,53 @@ fn crossing_multiplier(kind: Kind, p: &BranchPoint) -> Option<Complex<f64>> {
             }
         }),
         Kind::Grazing { .. } => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(multipliers: &[Complex<f64>]) -> Tests {
+        let (doubling, torus) = multiplier_tests(multipliers);
+        Tests {
+            fold: 1.0,
+            doubling,
+            torus,
+            grazing: [[-1.0, 1.0]; EVENT_COUNT],
+            half_shift: None,
+        }
+    }
+
+    fn pair(r: f64, arg: f64) -> [Complex<f64>; 2] {
+        let m = Complex::from_polar(r, arg);
+        [m, m.conj()]
+    }
+
+    #[test]
+    fn a_complex_pair_leaving_the_unit_circle_is_a_neimark_sacker_point_and_nothing_else() {
+        let inside = [pair(0.99, 1.2), pair(0.5, 2.0)].concat();
+        let outside = [pair(1.01, 1.25), pair(0.5, 2.0)].concat();
+        assert_eq!(crossed(&at(&inside), &at(&outside)), vec![Kind::NeimarkSacker]);
+        // Both pairs leave: the product's sign is back, nothing shows (the step control
+        // keeps steps short enough for one crossing).
+        let both = [pair(1.01, 1.25), pair(1.02, 2.0)].concat();
+        assert!(crossed(&at(&inside), &at(&both)).is_empty());
+        // A pair that becomes two real multipliers is not compared.
+        let real = [
+            vec![Complex::new(0.995, 0.0), Complex::new(1.005, 0.0)],
+            pair(0.5, 2.0).to_vec(),
+        ]
+        .concat();
+        assert!(!crossed(&at(&inside), &at(&real)).contains(&Kind::NeimarkSacker));
+    }
+
+    #[test]
+    fn a_real_multiplier_passing_minus_one_is_a_period_doubling() {
+        let before = [vec![Complex::new(-0.98, 0.0)], pair(0.5, 2.0).to_vec()].concat();
+        let after = [vec![Complex::new(-1.03, 0.0)], pair(0.5, 2.0).to_vec()].concat();
+        assert_eq!(crossed(&at(&before), &at(&after)), vec![Kind::PeriodDoubling]);
+        // A pair passing through −1 as a pair changes no sign (|1 + μ|² stays positive).
+        assert!(crossed(&at(&pair(0.9, 3.0)), &at(&pair(0.9, -3.0 + std::f64::consts::TAU))).is_empty());
     }
 }

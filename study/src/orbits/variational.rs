@@ -27,6 +27,12 @@ pub type Matrix = SMatrix<f64, STATE_DIM, STATE_DIM>;
 /// tests that check that a wrong one is caught) a modified one.
 pub trait JacobianSource {
     fn jacobian(&self, model: &WormGearModel, tau: f64, sides: Sides) -> Jacobian;
+
+    /// `out = J Φ` (column-major 16 × 16 slices): by default the full product.
+    fn product(&self, model: &WormGearModel, tau: f64, sides: Sides, phi: &[f64], out: &mut [f64]) {
+        let p = self.jacobian(model, tau, sides) * Matrix::from_column_slice(phi);
+        out.copy_from_slice(p.as_slice());
+    }
 }
 
 /// The model's Jacobian.
@@ -37,6 +43,12 @@ impl JacobianSource for ModelJacobian {
         model
             .jacobian(tau, sides)
             .expect("checked by flow(): the prescribed-frequency mode")
+    }
+
+    fn product(&self, model: &WormGearModel, tau: f64, sides: Sides, phi: &[f64], out: &mut [f64]) {
+        model
+            .jacobian_product(tau, sides, phi, out)
+            .expect("checked by flow(): the prescribed-frequency mode");
     }
 }
 
@@ -61,11 +73,10 @@ impl<J: JacobianSource> OdeSystem<AUGMENTED> for Variational<'_, J> {
         let mut f = State::zeros();
         self.model.rhs(t, &y, &mut f);
         dx.fixed_rows_mut::<STATE_DIM>(0).copy_from(&f);
-        let d_phi = self.jacobian.jacobian(self.model, t, self.sides.get()) * phi_of(x);
-        for c in 0..STATE_DIM {
-            dx.fixed_rows_mut::<STATE_DIM>(STATE_DIM * (c + 1))
-                .copy_from(&d_phi.column(c));
-        }
+        // Φ is stored column by column after the state: the slices are the matrices.
+        let (_, phi) = x.as_slice().split_at(STATE_DIM);
+        let (_, d_phi) = dx.as_mut_slice().split_at_mut(STATE_DIM);
+        self.jacobian.product(self.model, t, self.sides.get(), phi, d_phi);
     }
 
     fn event_count(&self) -> usize {

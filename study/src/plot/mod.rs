@@ -303,15 +303,13 @@ struct PanelAxes<'a> {
     font: u32,
 }
 
-/// A panel on the sweep's abscissa (the points' `omega()`), without a mesh, with the
-/// classification's bands of the base branch drawn; returns it and that branch's points.
-fn sweep_panel<'a, 'p, DB: DrawingBackend + 'a>(
+/// A panel without a mesh on `(x0, x1)` × `(y0, y1)`.
+fn panel<'a, DB: DrawingBackend + 'a>(
     area: &'a DrawingArea<DB, Shift>,
-    points: &'p [SweepPoint],
     axes: &PanelAxes,
+    (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-) -> Result<(Chart<'a, DB>, Vec<&'p SweepPoint>), String> {
-    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+) -> Result<Chart<'a, DB>, String> {
     let mut builder = ChartBuilder::on(area);
     if let Some(title) = axes.caption {
         let size = caption_size(title, area.dim_in_pixel().0, 20);
@@ -334,6 +332,18 @@ fn sweep_panel<'a, 'p, DB: DrawingBackend + 'a>(
         .label_style(("sans-serif", axes.font))
         .draw()
         .map_err(err)?;
+    Ok(chart)
+}
+
+/// A panel on the sweep's abscissa (the points' `omega()`), without a mesh, with the
+/// classification's bands of the base branch drawn; returns it and that branch's points.
+fn sweep_panel<'a, 'p, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    points: &'p [SweepPoint],
+    axes: &PanelAxes,
+    (y0, y1): (f64, f64),
+) -> Result<(Chart<'a, DB>, Vec<&'p SweepPoint>), String> {
+    let mut chart = panel(area, axes, bounds(points.iter().map(|p| p.omega())), (y0, y1))?;
     let base = base_branch(points);
     let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
     draw_regions(&mut chart, &bp, (y0, y1))?;
@@ -861,3 +871,6 @@ mod tests {
         assert_eq!(tick(&-0.0004), "-4.00e-4");
     }
 }
+
+// After the macros it uses.
+pub mod continuation;
