@@ -163,13 +163,15 @@ def continuation():
         sh(W, "continue", "--preset", "seed", "--omega", CONTINUATION, "--out", out)
     shutil.copy(out / "continuation.png", IMG / "seed_continuation.png")
     special = list(csv.DictReader(open(out / "special_points.csv")))
-    rows = [r for r in csv.DictReader(open(out / "branch.csv")) if r["kind"] == ""]
-    return special, rows
+    return special, list(csv.DictReader(open(out / "branch.csv")))
 
 
 def stable_spans(rows, branch):
-    """The omega spans (in the branch's order) over which its orbits are stable."""
-    return spans([r for r in rows if r["branch"] == branch], lambda r: r["stable"] == "true")
+    """The omega spans (in the branch's order) over which its orbits are stable, from
+    special point to special point (the rows of branch.csv with a kind, where stability
+    changes, bound the spans)."""
+    found = spans([r for r in rows if r["branch"] == branch], lambda r: r["stable"] == "true" or r["kind"] != "")
+    return [(a, b) for a, b in found if a != b]
 
 
 def continuation_section(special, rows, fs):

@@ -256,21 +256,11 @@ pub struct MapArgs {
     pub python: Option<String>,
 }
 
-/// The defaults of the continuation settings, as flag defaults.
+/// The defaults of the continuation settings, as flag defaults (from the one table).
 fn continuation_default(name: &str) -> String {
-    let d = wormgear_study::orbits::settings::ContinuationSettings::default();
-    match name {
-        "max_period" => d.max_period.to_string(),
-        "orbit_rtol" => d.orbit_rtol.to_string(),
-        "orbit_atol" => d.orbit_atol.to_string(),
-        "newton_tolerance" => d.newton_tolerance.to_string(),
-        "step" => d.step.to_string(),
-        "min_step" => d.min_step.to_string(),
-        "max_step" => d.max_step.to_string(),
-        "max_points" => d.max_points.to_string(),
-        "refine_tolerance" => d.refine_tolerance.to_string(),
-        _ => unreachable!("a continuation setting"),
-    }
+    wormgear_study::orbits::settings::ContinuationSettings::default()
+        .value(name)
+        .expect("a continuation setting")
 }
 
 #[derive(Args, Debug)]

@@ -12,9 +12,11 @@
 //! - [`bifurcation`]: sweeps along ω or a parameter with continuation, and the detection of
 //!   grazing, jumps, period doubling and chaos.
 //! - [`regime`]: regime maps, ω against one more parameter, a column at a time.
+//! - [`orbits`]: periodic orbits by shooting, their Floquet multipliers, and their
+//!   continuation with folds, period doublings, Neimark–Sacker points and grazings.
 //! - [`plot`]: every figure, PNG and SVG from one drawing function.
 //! - [`files`]: the saved files, one type each: run.toml, resume.toml, the sweep CSVs, the
-//!   map's files.
+//!   map's files, a continuation's branch.csv and special_points.csv.
 
 pub use wormgear::{analysis, settle};
 

@@ -4,7 +4,7 @@
 //! arclength, not the parameter, moves on). Between every two points the test functions of
 //! [`super::special`] are compared, and each sign change is refined.
 
-use super::corrector::{BranchPoint, CorrectorOptions, branch_point, correct, tangent};
+use super::corrector::{BranchPoint, CorrectorOptions, branch_point, correct, correct_near, tangent};
 use super::problem::{Problem, Unknowns};
 use super::special::{Kind, SpecialPoint, Tests, crossed, refine, tests};
 use wormgear::dof::STATE_DIM;
@@ -103,8 +103,11 @@ struct Follower<'a> {
     special: Vec<(usize, SpecialPoint)>,
     ds: f64,
     parent_doublings: Vec<SpecialPoint>,
-    /// The point (by count) the last leap was tried from.
+    /// The point (by count) the last leap was tried from, and the leap being tried.
     leapt_from: Option<usize>,
+    leaping: Option<usize>,
+    /// A step failed: Newton's method, not the chord, until one succeeds.
+    retrying: bool,
 }
 
 /// Where a branch starts.
@@ -152,6 +155,8 @@ pub fn follow(
         ds: o.ds_initial,
         parent_doublings: start.parent_doublings,
         leapt_from: None,
+        leaping: None,
+        retrying: false,
     };
     if let Some(birth) = &start.birth {
         // At the birth the tangent has no parameter component and the half-period shift
@@ -184,8 +189,14 @@ impl Follower<'_> {
     fn advance(&mut self) -> Result<Option<Ending>> {
         let a = self.last().clone();
         let pred = a.u + a.tangent * self.ds;
-        let attempt = correct(self.problem, &pred, &a.tangent, &self.o.corrector)
-            .and_then(|(u, ev, it)| Ok((u, tangent(&ev, &a.tangent)?, ev, it)));
+        // After a failed step, Newton's method until a step succeeds: the chord's held
+        // Jacobian is the first to fail where the branch is not smooth.
+        let attempt = if self.retrying {
+            correct(self.problem, &pred, &a.tangent, &self.o.corrector)
+        } else {
+            correct_near(self.problem, &pred, &a.tangent, &a, &self.o.corrector)
+        }
+        .and_then(|(u, ev, it)| Ok((u, tangent(&ev, &a.tangent)?, ev, it)));
         let (u, t, ev, it) = match attempt {
             Ok(found) => found,
             Err(e) => return Ok(self.shrink(&e.to_string())),
@@ -196,9 +207,18 @@ impl Follower<'_> {
             return Ok(self.shrink("the step left the branch"));
         }
         let p = branch_point(self.problem, u, ev, t, it)?;
+        // On a branch of doubled period the same orbit shifted by half its period is
+        // another solution; a long step (a leap) can land on it.
+        if let Some(d) = self.tests.half_shift() {
+            let (ya, yp) = (a.y(), p.y());
+            if (yp - ya - d).amax() < (yp - ya).amax() {
+                return Ok(self.shrink("the step landed on the orbit shifted by half its period"));
+            }
+        }
         // Multipliers that moved far may have crossed the unit circle twice (a narrow
         // window between two period doublings), which no sign change shows: shorter.
-        if multiplier_change(&a, &p) > MAX_MULTIPLIER_CHANGE && self.ds > 16.0 * self.o.ds_min {
+        if multiplier_change(&a, &p) > MAX_MULTIPLIER_CHANGE && self.ds > 16.0 * self.o.ds_min && self.leaping.is_none()
+        {
             return Ok(self.shrink("the multipliers moved too far"));
         }
         let (lo, hi) = self.bounds;
@@ -210,12 +230,16 @@ impl Follower<'_> {
             }
             return Ok(Some(Ending::Bound(bound)));
         }
+        self.leaping = None;
+        self.retrying = false;
         if let Some(ending) = self.accept(&a, p, &[])? {
             return Ok(Some(ending));
         }
-        self.ds = if it <= 2 {
+        // The chord corrector's iterations: three for a predictor close to the branch (it
+        // contracts linearly), more where the Jacobian changes fast.
+        self.ds = if it <= 3 {
             (self.ds * 1.5).min(self.o.ds_max)
-        } else if it >= 5 {
+        } else if it >= 7 {
             self.ds * 0.7
         } else {
             self.ds
@@ -228,21 +252,35 @@ impl Follower<'_> {
     }
 
     /// A failed step: the next is half as long. Below the smallest step, one leap from
-    /// each point: the first step again, with the checks of a jump to another branch. The
-    /// corrector can stall for the smallest steps at a point where the period map is not
-    /// smooth (an orbit that touches a contact surface at an extreme inside the period,
-    /// where the multipliers jump), and a longer step lands beyond it.
+    /// each point: steps of the sizes of [`LEAPS`] (in first steps), each with the checks of
+    /// a jump to another branch. The corrector can stall for the smallest steps at a point
+    /// where the period map is not smooth (an orbit that touches a contact surface at an
+    /// extreme inside the period, where the multipliers jump, or where a contact too short
+    /// for the event locator to resolve every time comes or goes), and a longer step lands
+    /// beyond it.
     fn shrink(&mut self, why: &str) -> Option<Ending> {
+        self.retrying = true;
+        let lost = |ds: f64| Some(Ending::Lost(format!("{why} (step {ds:.1e})")));
+        if let Some(k) = self.leaping {
+            let Some(next) = LEAPS.get(k + 1) else {
+                self.leaping = None;
+                return lost(self.ds);
+            };
+            self.leaping = Some(k + 1);
+            self.ds = next * self.o.ds_initial;
+            return None;
+        }
         self.ds /= 2.0;
         if self.ds >= self.o.ds_min {
             return None;
         }
-        if self.leapt_from != Some(self.points.len()) {
-            self.leapt_from = Some(self.points.len());
-            self.ds = self.o.ds_initial;
-            return None;
+        if self.leapt_from == Some(self.points.len()) {
+            return lost(self.ds);
         }
-        Some(Ending::Lost(format!("{why} (step {:.1e})", self.ds)))
+        self.leapt_from = Some(self.points.len());
+        self.leaping = Some(0);
+        self.ds = LEAPS[0] * self.o.ds_initial;
+        None
     }
 
     /// A collapse is the period doubling of the branch of half the period, which that
@@ -273,7 +311,7 @@ impl Follower<'_> {
         pred[STATE_DIM] = self.problem.mu(bound);
         let mut c = Unknowns::zeros();
         c[STATE_DIM] = 1.0;
-        let (u, ev, it) = correct(self.problem, &pred, &c, &self.o.corrector)?;
+        let (u, ev, it) = correct_near(self.problem, &pred, &c, a, &self.o.corrector)?;
         let t = tangent(&ev, &a.tangent)?;
         branch_point(self.problem, u, ev, t, it)
     }
@@ -302,6 +340,13 @@ impl Follower<'_> {
         for (_, sp) in found {
             if sp.kind == Kind::Collapse {
                 let sp = self.snap_to_parent(sp)?;
+                // The parameter turns where the branch meets the branch of half its period
+                // (the orbits come in pairs on either side of it), and the fold test shows
+                // that turn, a step before the collapse's own test when the step is short:
+                // it is not a fold.
+                let near = 1e-4 * self.problem.scale.abs();
+                self.special
+                    .retain(|(_, s)| !(s.kind == Kind::Fold && (s.point.lambda - sp.point.lambda).abs() <= near));
                 self.points.push(sp.point.clone());
                 self.special.push((at, sp));
                 return Ok(Some(Ending::Collapsed));
@@ -313,6 +358,9 @@ impl Follower<'_> {
         Ok(None)
     }
 }
+
+/// The sizes of a leap past a point where the corrector stalls, in first steps.
+const LEAPS: [f64; 4] = [1.0, 3.0, 0.3, 10.0];
 
 /// The largest distance a multiplier may move in one step.
 const MAX_MULTIPLIER_CHANGE: f64 = 0.1;

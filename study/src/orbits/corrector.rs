@@ -2,7 +2,7 @@
 //! more equation that fixes where along the branch the point lies), the tangent there, and
 //! everything the branch files report about the orbit.
 
-use super::problem::{Evaluation, Problem, UNKNOWNS, Unknowns};
+use super::problem::{Evaluation, Extended, Problem, UNKNOWNS, Unknowns};
 use super::profile::{Profile, profile};
 use super::variational::Matrix;
 use nalgebra::{Complex, SMatrix};
@@ -38,6 +38,8 @@ pub struct BranchPoint {
     /// The unit tangent of the branch here, oriented along the continuation.
     pub tangent: Unknowns,
     pub monodromy: Matrix,
+    /// ∂G/∂(y, μ) here: the chord corrector of the next points holds it.
+    pub jacobian: Extended,
     /// The 15 multipliers across the neutral direction, by decreasing modulus.
     pub multipliers: Vec<Complex<f64>>,
     pub profile: Profile,
@@ -78,7 +80,74 @@ pub fn tangent(ev: &Evaluation, previous: &Unknowns) -> Result<Unknowns> {
 
 /// [J; cᵀ]: the Jacobian with one more row.
 fn bordered(ev: &Evaluation, c: &Unknowns) -> Square {
-    Square::from_fn(|i, j| if i < STATE_DIM { ev.jacobian[(i, j)] } else { c[j] })
+    with_row(&ev.jacobian, c)
+}
+
+fn with_row(jacobian: &Extended, c: &Unknowns) -> Square {
+    Square::from_fn(|i, j| if i < STATE_DIM { jacobian[(i, j)] } else { c[j] })
+}
+
+/// Chord iterations at the most before Newton's method takes over.
+const CHORD_ITERATIONS: u32 = 12;
+
+/// The corrector from a predictor near the branch point `near`: a chord method first, with
+/// `near`'s Jacobian held (each iteration one flow of the state alone, without the
+/// variational equations, which cost about ten times as much), then one full evaluation
+/// at its solution, which must be converged as well. Where the chord does not contract
+/// (the Jacobian changed too much: a kink of the branch), or that evaluation is not
+/// converged, Newton's method takes over on the same hyperplane. Returns the chord's
+/// iterations plus Newton's.
+pub fn correct_near(
+    problem: &Problem,
+    u_pred: &Unknowns,
+    c: &Unknowns,
+    near: &BranchPoint,
+    o: &CorrectorOptions,
+) -> Result<(Unknowns, Evaluation, u32)> {
+    let (u, chord_iterations, ev) = chord(problem, u_pred, c, &near.jacobian, o);
+    if let Some(ev) = ev {
+        return Ok((u, ev, chord_iterations));
+    }
+    // The chord keeps cᵀ(u − u_pred) = 0 exactly (a linear row): the same hyperplane.
+    let (u, ev, it) = correct(problem, &u, c, o)?;
+    Ok((u, ev, chord_iterations + it))
+}
+
+/// The chord iterations from `u_pred`: where they ended, how many, and the full evaluation
+/// there when it is converged.
+fn chord(
+    problem: &Problem,
+    u_pred: &Unknowns,
+    c: &Unknowns,
+    jacobian: &Extended,
+    o: &CorrectorOptions,
+) -> (Unknowns, u32, Option<Evaluation>) {
+    let lu = with_row(jacobian, c).lu();
+    let mut u = *u_pred;
+    let mut last = f64::INFINITY;
+    for it in 0..=CHORD_ITERATIONS {
+        let converged = |r: f64, u: &Unknowns| r <= o.tolerance * u.fixed_rows::<STATE_DIM>(0).amax().max(1.0);
+        let Ok(g) = problem.residual(&u) else {
+            return (*u_pred, it, None);
+        };
+        let r = g.amax();
+        if converged(r, &u) {
+            let ev = problem.evaluate(&u).ok().filter(|ev| converged(ev.residual_norm(), &u));
+            return (u, it, ev);
+        }
+        if !r.is_finite() || r > 0.5 * last || it == CHORD_ITERATIONS {
+            return (if r.is_finite() && r <= last { u } else { *u_pred }, it, None);
+        }
+        last = r;
+        let mut rhs = Unknowns::zeros();
+        rhs.fixed_rows_mut::<STATE_DIM>(0).copy_from(&g);
+        rhs[STATE_DIM] = c.dot(&(u - u_pred));
+        let Some(delta) = lu.solve(&rhs) else {
+            return (*u_pred, it, None);
+        };
+        u -= delta;
+    }
+    (*u_pred, CHORD_ITERATIONS, None)
 }
 
 /// Newton's method on [G(u); cᵀ (u − u_pred)] = 0 from `u_pred`. Returns the solution, its
@@ -137,6 +206,7 @@ pub fn branch_point(
         u,
         tangent,
         monodromy: ev.flow.jacobian,
+        jacobian: ev.jacobian,
         multipliers,
         profile,
         residual: ev.residual_norm(),

@@ -141,6 +141,12 @@ impl Problem {
         Ok((model, f64::from(self.period) * std::f64::consts::TAU / omega))
     }
 
+    /// G at `u` from the state's flow alone (no Jacobian).
+    pub fn residual(&self, u: &Unknowns) -> Result<State> {
+        let y: State = u.fixed_rows::<STATE_DIM>(0).into_owned();
+        self.residual_only(&y, self.lambda(u[STATE_DIM]))
+    }
+
     /// G at (y, λ) from the state's flow alone.
     fn residual_only(&self, y: &State, lambda: f64) -> Result<State> {
         let (model, duration) = self.model(lambda)?;

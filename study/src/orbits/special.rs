@@ -22,7 +22,7 @@
 //!   period. The parameter turns there too, so the fold test's sign
 //!   change that comes with it is not a fold.
 
-use super::corrector::{BranchPoint, CorrectorOptions, branch_point, correct, tangent};
+use super::corrector::{BranchPoint, CorrectorOptions, branch_point, correct_near, tangent};
 use super::problem::Problem;
 use super::variational::flow_state;
 use nalgebra::Complex;
@@ -104,6 +104,14 @@ pub struct Tests {
     half_shift: Option<(State, f64)>,
 }
 
+impl Tests {
+    /// On a branch of doubled period, y(kT) − y(0) across the neutral direction: the other
+    /// copy of the orbit is at y(0) plus it.
+    pub fn half_shift(&self) -> Option<&State> {
+        self.half_shift.as_ref().map(|(d, _)| d)
+    }
+}
+
 /// The test functions at `p`, a point of a branch of `problem`.
 pub fn tests(problem: &Problem, p: &BranchPoint) -> Result<Tests> {
     let (doubling, torus) = multiplier_tests(&p.multipliers);
@@ -177,7 +185,7 @@ pub fn crossed(a: &Tests, b: &Tests) -> Vec<Kind> {
 /// The orbit at arclength `s` from `a` along its tangent.
 fn point_at(problem: &Problem, a: &BranchPoint, s: f64, o: &CorrectorOptions) -> Result<BranchPoint> {
     let pred = a.u + a.tangent * s;
-    let (u, ev, it) = correct(problem, &pred, &a.tangent, o)?;
+    let (u, ev, it) = correct_near(problem, &pred, &a.tangent, a, o)?;
     let t = tangent(&ev, &a.tangent)?;
     branch_point(problem, u, ev, t, it)
 }
