@@ -467,3 +467,35 @@ fn the_cascade_is_followed_to_period_8_each_branch_between_its_parents_doublings
         assert_eq!(r.motion, Motion::Periodic(k), "omega {w}");
     }
 }
+
+#[test]
+fn a_period_doubling_found_along_an_si_parameter_is_where_the_omega_continuation_at_that_value_finds_it() {
+    // At ω = 0.85 the seed preset is period 1 (its doubling in ω is at 0.865); less mesh
+    // damping moves that doubling down to 0.85.
+    let omega = 0.85;
+    let spec = |parameter: Parameter, range: (f64, f64), start: Option<f64>| Spec {
+        parameter,
+        range,
+        start,
+        flow: FlowOptions::default(),
+        options: Default::default(),
+        settle: SweepOptions::default().point,
+    };
+    let along = spec(
+        Parameter::si("mesh_damping_ratio", omega).unwrap(),
+        (0.03, 0.12),
+        Some(0.12),
+    );
+    let d = run(&seed(), &along, &mut |_, _, _| true).unwrap();
+    let pd = special(&d, 0, Kind::PeriodDoubling);
+    assert_eq!(pd.len(), 1, "{pd:?}");
+    let xi = pd[0];
+    assert!(0.03 < xi && xi < 0.08, "{xi}");
+    // The same orbits, continued in ω at that damping.
+    let mut p = seed();
+    p.set("mesh_damping_ratio", xi).unwrap();
+    let d = run(&p, &spec(Parameter::Omega, (0.8, 0.9), None), &mut |_, _, _| true).unwrap();
+    let pd_omega = special(&d, 0, Kind::PeriodDoubling);
+    assert_eq!(pd_omega.len(), 1, "{pd_omega:?}");
+    assert!((pd_omega[0] - omega).abs() < 1e-5, "{} vs {omega}", pd_omega[0]);
+}
