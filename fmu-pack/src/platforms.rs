@@ -97,7 +97,8 @@ fn linux64(root: &Path, target: &Path) -> Result<Binaries> {
 
 /// win64 with a toolchain that builds its standard library for x86_64-pc-windows-gnu
 /// (WORMGEAR_WINDOWS_CARGO and WORMGEAR_WINDOWS_RUSTC, default Debian's /usr/bin/cargo and
-/// /usr/bin/rustc), in a target directory of its own (another compiler's artifacts).
+/// /usr/bin/rustc), in a target directory of its own (another compiler's artifacts),
+/// stripped and without time stamps (its RUSTFLAGS are set here).
 fn win64(root: &Path, target: &Path) -> Result<Binaries> {
     let cargo = std::env::var("WORMGEAR_WINDOWS_CARGO").unwrap_or_else(|_| "/usr/bin/cargo".into());
     let rustc = std::env::var("WORMGEAR_WINDOWS_RUSTC").unwrap_or_else(|_| "/usr/bin/rustc".into());
@@ -116,6 +117,13 @@ fn win64(root: &Path, target: &Path) -> Result<Binaries> {
         .env("RUSTC_BOOTSTRAP", "1")
         .env_remove("RUSTDOC")
         .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", "x86_64-w64-mingw32-gcc")
+        // The same bytes from every build: GNU ld stamps a PE's header and export table
+        // with the time, and its symbol table names the linker's temporary files (the
+        // exports are in the export table, which stays).
+        .env(
+            "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS",
+            "-C strip=symbols -C link-arg=-Wl,--no-insert-timestamp",
+        )
         .current_dir(root);
     run(
         c,
