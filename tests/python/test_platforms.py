@@ -146,6 +146,23 @@ def test_the_dlls_import_only_system_dlls_and_export_what_the_linux_libraries_do
         assert exported(dll) == exported(linux / f"lib{stem}.so") and len(exported(dll)) >= 34, stem
 
 
+def test_the_dlls_carry_no_time_stamp_and_no_symbol_table_so_that_builds_repeat_their_bytes():
+    """The two things that made two clean win64 builds differ (GNU ld's time stamps, and a
+    symbol table naming the linker's temporary files) stay out: the COFF header, read here
+    by hand, and the export table's stamp."""
+    import struct
+
+    for stem in ["wormgear", "motor", "load"]:
+        data = (WIN / f"{stem}.dll").read_bytes()
+        pe = struct.unpack_from("<I", data, 0x3C)[0]
+        assert data[pe:pe + 4] == b"PE\0\0", stem
+        stamp, symbols_at, symbols = struct.unpack_from("<III", data, pe + 8)
+        assert (stamp, symbols_at, symbols) == (0, 0, 0), f"{stem}.dll: {stamp=} {symbols_at=} {symbols=}"
+        dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", WIN / f"{stem}.dll"], capture_output=True,
+                              text=True, check=True).stdout
+        assert re.search(r"Time/Date stamp\s+0\b", dump), f"{stem}.dll: the export table has a time stamp"
+
+
 def test_fmpy_runs_the_multi_platform_fmu_to_the_bits_of_the_host_only_one(tmp_path):
     host_only = tmp_path / "host.fmu"
     packed = subprocess.run([TARGET / "release" / "fmu-pack", "--no-build", "--out", host_only], capture_output=True,
