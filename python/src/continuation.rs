@@ -2,7 +2,7 @@
 //! `wormgear continue`. The same spec, the same run and the same files
 //! (`wormgear_study::files::continuation_files`), so the tables are the CLI's bytes.
 
-use crate::detach::run_detached;
+use crate::detach::run_detached_keeping;
 use crate::errors::{check, py_err};
 use crate::options::{U32, count, sweep_settings};
 use crate::params::params_of;
@@ -78,14 +78,15 @@ fn parameter_of(name: &str, omega: Option<f64>) -> PyResult<Parameter> {
 }
 
 /// The run and the sweep, on a worker thread; progress (branch, period, parameter) per orbit.
+/// Returns them, and whether Ctrl-C stopped them (they then hold what was done).
 fn compute(
     py: Python<'_>,
     p: &Params,
     spec: &Spec,
     sweep_points: usize,
     progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<(Diagram, Vec<SweepPoint>)> {
-    let out = run_detached(
+) -> PyResult<(Diagram, Vec<SweepPoint>, bool)> {
+    let (out, pending) = run_detached_keeping(
         py,
         |stop, tx: &std::sync::mpsc::Sender<(usize, u32, f64)>| {
             let d = run(p, spec, &mut |b, k, pt| {
@@ -103,8 +104,17 @@ fn compute(
             Some(f) => f.call1((b, k, lambda)).map(|_| ()),
             None => Ok(()),
         },
-    )?;
-    check(out)
+    );
+    match pending {
+        None => check(out?).map(|(d, sweep)| (d, sweep, false)),
+        // Ctrl-C: the branches so far are a result (the Python side raises
+        // ContinuationInterrupted with them); any other error is raised as it is.
+        Some(e) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => match out {
+            Ok(Ok((d, sweep))) => Ok((d, sweep, true)),
+            _ => Err(e),
+        },
+        Some(e) => Err(e),
+    }
 }
 
 /// One dict per branch: id, period, parent, orbits, first and last parameter, ending.
@@ -125,20 +135,19 @@ fn branches<'py>(py: Python<'py>, d: &Diagram) -> PyResult<Vec<Bound<'py, PyDict
         .collect()
 }
 
-/// Writes the files and run.toml into `dir`; returns the paths.
+/// Writes the files and run.toml (with `status`) into `dir`; returns the paths.
 fn write_out(
     dir: &PathBuf,
-    p: &Params,
-    spec: &Spec,
-    job: Job,
+    (p, spec, job): (&Params, &Spec, Job),
     d: &Diagram,
     sweep: &[SweepPoint],
+    status: RunStatus,
 ) -> PyResult<Vec<String>> {
     let os = |e: &dyn std::fmt::Display| PyOSError::new_err(format!("{}: {e}", dir.display()));
     std::fs::create_dir_all(dir).map_err(|e| os(&e))?;
     let record = RunRecord::start(dir, p, job).map_err(|e| os(&e))?;
     let mut paths = write_files(dir, p, spec, d, sweep).map_err(|e| PyOSError::new_err(e.to_string()))?;
-    record.write(RunStatus::Complete).map_err(|e| os(&e))?;
+    record.write(status).map_err(|e| os(&e))?;
     paths.push(record.path().to_path_buf());
     Ok(paths.iter().map(|q| q.display().to_string()).collect())
 }
@@ -147,7 +156,8 @@ fn write_out(
 /// parameter at the fixed `omega`. Returns a dict of branch.csv's and special_points.csv's
 /// text (`branch`, `special_points`), the sweep's (`sweep_summary`, `sweep_points`, None
 /// without a sweep), `branches` (one dict per branch), `table` (the CLI's printed table),
-/// `notes`, `orbits` and `files` (what `out` got).
+/// `notes`, `orbits`, `files` (what `out` got) and `interrupted` (Ctrl-C stopped it: the
+/// rest holds the branches so far, and run.toml says so).
 #[pyfunction]
 #[pyo3(signature = (params, range, parameter="omega", omega=None, start=None, sweep_points=None, out=None, *, progress=None, **settings))]
 #[allow(clippy::too_many_arguments)] // the Python signature, keyword by keyword
@@ -185,7 +195,7 @@ pub fn continuation<'py>(
         ..ss
     };
     let mut job = ContinueJob::new(&spec, cs, sweep_points, ran);
-    let (d, sweep) = compute(py, &p, &spec, sweep_points, progress)?;
+    let (d, sweep, interrupted) = compute(py, &p, &spec, sweep_points, progress)?;
     job.found(&d);
     let result = PyDict::new(py);
     let name = spec.parameter.name();
@@ -207,11 +217,17 @@ pub fn continuation<'py>(
     result.set_item("table", special_table(&d, name))?;
     result.set_item("notes", d.notes.clone())?;
     result.set_item("orbits", d.orbit_count())?;
+    let status = if interrupted || d.interrupted() {
+        RunStatus::Interrupted
+    } else {
+        RunStatus::Complete
+    };
     let files = match &out {
-        Some(dir) => write_out(dir, &p, &spec, Job::Continue(job), &d, &sweep)?,
+        Some(dir) => write_out(dir, (&p, &spec, Job::Continue(job)), &d, &sweep, status)?,
         None => Vec::new(),
     };
     result.set_item("files", files)?;
+    result.set_item("interrupted", status == RunStatus::Interrupted)?;
     Ok(result)
 }
 

@@ -16,8 +16,22 @@ use std::time::Duration;
 pub fn run_detached<T: Send, P: Send>(
     py: Python<'_>,
     work: impl FnOnce(&AtomicBool, &mpsc::Sender<P>) -> T + Send,
-    mut on_progress: impl FnMut(Python<'_>, P) -> PyResult<()>,
+    on_progress: impl FnMut(Python<'_>, P) -> PyResult<()>,
 ) -> PyResult<T> {
+    let (result, pending) = run_detached_keeping(py, work, on_progress);
+    match pending {
+        Some(e) => Err(e),
+        None => result,
+    }
+}
+
+/// [`run_detached`], with what the work returned kept beside the error that stopped it (a
+/// Ctrl-C): the work wound down between points and its result holds what was done.
+pub fn run_detached_keeping<T: Send, P: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&AtomicBool, &mpsc::Sender<P>) -> T + Send,
+    mut on_progress: impl FnMut(Python<'_>, P) -> PyResult<()>,
+) -> (PyResult<T>, Option<PyErr>) {
     const SLICE: Duration = Duration::from_millis(100);
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<P>();
@@ -64,8 +78,6 @@ pub fn run_detached<T: Send, P: Send>(
     if let Err(e) = py.check_signals() {
         fail(e, &mut pending);
     }
-    if let Some(e) = pending {
-        return Err(e);
-    }
-    result.map_err(|_| PyRuntimeError::new_err("wormgear: internal error (a panic in the native code)"))
+    let result = result.map_err(|_| PyRuntimeError::new_err("wormgear: internal error (a panic in the native code)"));
+    (result, pending)
 }

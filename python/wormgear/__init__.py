@@ -31,6 +31,7 @@ import numpy as np
 
 from . import _native
 from ._errors import (
+    ContinuationInterrupted,
     DivergenceError,
     MapInterrupted,
     InvalidOptionError,
@@ -62,6 +63,7 @@ __all__ = [
     "DivergenceError",
     "StepBudgetError",
     "MapInterrupted",
+    "ContinuationInterrupted",
     "__version__",
 ]
 
@@ -417,7 +419,8 @@ class Continuation:
     without `sweep_points`). DataFrames with pandas, else dicts of numpy arrays.
     `branches`: one dict per branch (id, period, parent, orbits, first, last, ending);
     `table`: the special points as the CLI prints them; `notes`: what could not be done;
-    `files`: what `out=` wrote."""
+    `files`: what `out=` wrote; `complete`: False for the branches so far of an interrupted
+    call (`ContinuationInterrupted.partial`)."""
 
     branch: Any
     special_points: Any
@@ -428,6 +431,7 @@ class Continuation:
     notes: list
     orbits: int
     files: list
+    complete: bool = True
 
 
 @_with_continuation_settings
@@ -455,7 +459,8 @@ def continuation(
     out: a directory for branch.csv, special_points.csv, the sweep's files, continuation.png
     and .svg, and run.toml. progress(branch, period, value) is called after every orbit.
 
-    Ctrl-C stops the work between orbits and raises KeyboardInterrupt."""
+    Ctrl-C stops the work between orbits and raises ContinuationInterrupted (a
+    KeyboardInterrupt) whose `partial` holds the orbits so far, also written to `out`."""
     p = params if isinstance(params, Params) else Params.from_dict(dict(params))
     lo, hi = (float(v) for v in range)
     d = _native.continuation(
@@ -466,7 +471,7 @@ def continuation(
         "params": p.to_dict(),
         "options": dict(range=(lo, hi), parameter=parameter, omega=omega, start=start, sweep_points=sweep_points, **settings),
     }
-    return Continuation(
+    result = Continuation(
         branch=_csv_frame(d["branch"], as_frame, provenance),
         special_points=_csv_frame(d["special_points"], as_frame, provenance),
         sweep_summary=_csv_frame(d["sweep_summary"], as_frame, provenance),
@@ -476,4 +481,8 @@ def continuation(
         notes=d["notes"],
         orbits=d["orbits"],
         files=d["files"],
+        complete=not d["interrupted"],
     )
+    if d["interrupted"]:
+        raise ContinuationInterrupted(result) from None
+    return result

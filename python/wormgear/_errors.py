@@ -25,7 +25,19 @@ class MapInterrupted(KeyboardInterrupt):
         self.partial = partial
 
 
+class ContinuationInterrupted(KeyboardInterrupt):
+    """Ctrl-C during `continuation`: `partial` is the Continuation of the orbits found so far
+    (written to `out` if one was given, its run.toml saying `interrupted`)."""
+
+    def __init__(self, partial):
+        super().__init__(
+            f"continuation interrupted: {partial.orbits} orbits on {len(partial.branches)} branches so far"
+        )
+        self.partial = partial
+
+
 __all__ = [
+    "ContinuationInterrupted",
     "MapInterrupted",
     "WormgearError",
     "InvalidParameterError",

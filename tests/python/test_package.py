@@ -622,3 +622,31 @@ def test_continuation_refuses_bad_input_before_any_work():
         wormgear.continuation(p, (0.45, 0.7), no_such_setting=1)
     names = [s["name"] for s in wormgear._native.CONTINUATION_SETTINGS]
     assert "max_period" in names and all(f"    {n}, default" in wormgear.continuation.__doc__ for n in names)
+
+
+def test_ctrl_c_stops_a_continuation_between_orbits_and_keeps_the_branches_so_far(tmp_path, sigint_raises):
+    """Interrupted from its progress callback after the 30th orbit (observed, not guessed),
+    a continuation raises ContinuationInterrupted, a KeyboardInterrupt whose `partial` holds
+    the orbits so far, and writes them with run.toml marked interrupted."""
+    import _thread
+
+    seen = []
+
+    def progress(branch, period, value):
+        seen.append(value)
+        if len(seen) == 30:
+            _thread.interrupt_main()
+
+    with pytest.raises(wormgear.ContinuationInterrupted) as e:
+        wormgear.continuation(wormgear.Params.preset("seed"), (0.3, 1.9), out=tmp_path, progress=progress,
+                              as_frame=False)
+    assert isinstance(e.value, KeyboardInterrupt)
+    partial = e.value.partial
+    # Stopped within the 100 ms the native code waits between its checks: far fewer orbits
+    # than the whole continuation's (several hundred).
+    assert not partial.complete and 30 <= len(seen) <= partial.orbits < 200, (len(seen), partial.orbits)
+    assert len(partial.branch["omega"]) == partial.orbits + len(partial.special_points["kind"])
+    assert 'status = "interrupted"' in (tmp_path / "run.toml").read_text()
+    rows = read_csv(tmp_path / "branch.csv")
+    assert len(rows) == len(partial.branch["omega"])
+    assert max(float(r["omega"]) for r in rows) < 1.9
