@@ -20,20 +20,13 @@ import subprocess
 import time
 from pathlib import Path
 
+from worktree import build_cli
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def build(rev):
-    """The wormgear binary of `rev`, built in a worktree under target/bench-platform-math."""
-    src = ROOT / "target" / "bench-platform-math" / "src"
-    if not (src / "Cargo.toml").exists():
-        src.parent.mkdir(parents=True, exist_ok=True)
-        subprocess.run(["git", "worktree", "add", "--detach", "--force", str(src), rev], cwd=ROOT, check=True,
-                       capture_output=True)
-    subprocess.run(["git", "checkout", "--detach", "--quiet", rev], cwd=src, check=True)
-    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "wormgear-cli", "--target-dir",
-                    str(src.parent / "target")], cwd=src, check=True)
-    return src.parent / "target" / "release" / "wormgear"
+    return build_cli(rev, "bench-platform-math")
 
 
 def sweep(points):

@@ -35,6 +35,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from gear_model import equilibrium, groups, rhs
+from worktree import build_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 BASELINE_REV = "6c41b3f"
@@ -49,17 +50,7 @@ def run(cmd, **kw):
 
 
 def build_baseline(rev):
-    src = ROOT / "target" / "bench-baseline" / "src"
-    if not (src / "Cargo.toml").exists():
-        src.parent.mkdir(parents=True, exist_ok=True)
-        subprocess.run(["git", "worktree", "add", "--detach", "--force", str(src), rev], cwd=ROOT, check=True,
-                       capture_output=True)
-    subprocess.run(["git", "checkout", "--detach", "--quiet", rev], cwd=src, check=True)
-    # Before the workspace split the CLI was the root package's binary; after it, wormgear-cli's.
-    package = ["-p", "wormgear-cli"] if (src / "cli" / "Cargo.toml").exists() else []
-    subprocess.run(["cargo", "build", "--release", "--quiet", *package, "--bin", "wormgear", "--target-dir",
-                    str(src.parent / "target")], cwd=src, check=True)
-    return src.parent / "target" / "release" / "wormgear"
+    return build_cli(rev, "bench-baseline")
 
 
 def sweep_seconds(exe, args, out):

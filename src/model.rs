@@ -589,13 +589,8 @@ impl WormGearModel {
     /// cannot say which slope the step ahead needs. Prescribed-frequency mode only (in
     /// shaft-angle mode the phase depends on the state): `None` there.
     pub fn jacobian(&self, tau: f64, sides: Sides) -> Option<Jacobian> {
-        if self.shaft {
-            return None;
-        }
+        let mesh_slope = self.mesh_slope(tau, sides)?;
         let gr = &self.groups;
-        // With a prescribed frequency the phase is τ's alone (the state is not read).
-        let cs = self.cos_sin_k::<false>(tau, &State::zeros());
-        let mesh_slope = if sides.mesh { self.stiffness_factor(cs) } else { 0.0 };
         let mut j = Jacobian::zeros();
         for i in 0..DOF {
             j[(i, DOF + i)] = 1.0;
@@ -613,17 +608,27 @@ impl WormGearModel {
         Some(j)
     }
 
+    /// The mesh spring's slope kp(τ) on the contact side, 0 in the backlash; `None` in
+    /// shaft-angle mode (there the phase, and so the slope, depends on the state).
+    fn mesh_slope(&self, tau: f64, sides: Sides) -> Option<f64> {
+        if self.shaft {
+            return None;
+        }
+        // With a prescribed frequency the phase is τ's alone (the state is not read).
+        let cs = self.cos_sin_k::<false>(tau, &State::zeros());
+        Some(if sides.mesh { self.stiffness_factor(cs) } else { 0.0 })
+    }
+
     /// `out = J Φ` for `J = jacobian(tau, sides)` and a 16 × 16 `phi`, both column-major
     /// slices of 256, from J's structure: [[0, I], [K, C]] with K and C diagonal plus the
     /// mesh's rank one (coupling ⊗ g). 8× fewer operations than the product of the full
     /// matrices, which the variational equations would take at every stage. None in
     /// shaft-angle mode, as [`WormGearModel::jacobian`].
     pub fn jacobian_product(&self, tau: f64, sides: Sides, phi: &[f64], out: &mut [f64]) -> Option<()> {
-        if self.shaft || phi.len() != STATE_DIM * STATE_DIM || out.len() != phi.len() {
+        if phi.len() != STATE_DIM * STATE_DIM || out.len() != phi.len() {
             return None;
         }
-        let cs = self.cos_sin_k::<false>(tau, &State::zeros());
-        let mesh_slope = if sides.mesh { self.stiffness_factor(cs) } else { 0.0 };
+        let mesh_slope = self.mesh_slope(tau, sides)?;
         let k = &self.groups.k;
         for (col, o) in phi.chunks_exact(STATE_DIM).zip(out.chunks_exact_mut(STATE_DIM)) {
             let (q, v) = col.split_at(DOF);
@@ -653,9 +658,8 @@ impl WormGearModel {
     /// (the rotations have no stiffness). That symmetry has exponent zero and would hide a
     /// negative largest exponent; its velocity counterpart is kept (it is measured).
     pub fn remove_neutral_rotation(&self, d: &mut State) {
-        let (g7, g8) = (self.g[6], self.g[7]);
-        let norm = (g7 * g7 + g8 * g8).sqrt();
-        let (m7, m8) = (g8 / norm, -g7 / norm);
+        let n = self.neutral_rotation();
+        let (m7, m8) = (n[6], n[7]);
         let along = d[6] * m7 + d[7] * m8;
         d[6] -= along * m7;
         d[7] -= along * m8;

@@ -41,12 +41,36 @@ impl Binaries {
 
 /// The host's binaries: the workspace's release build.
 pub fn host(release: &Path) -> Binaries {
+    linux64_in(release.to_path_buf())
+}
+
+/// linux64 shared libraries in `dir`.
+fn linux64_in(dir: PathBuf) -> Binaries {
     Binaries {
         platform: "linux64",
-        dir: release.to_path_buf(),
+        dir,
         prefix: "lib",
         suffix: "so",
     }
+}
+
+/// win64 DLLs in `dir`.
+fn win64_in(dir: PathBuf) -> Binaries {
+    Binaries {
+        platform: "win64",
+        dir,
+        prefix: "",
+        suffix: "dll",
+    }
+}
+
+/// Where the linux64 (zigbuild) and win64 builds put their libraries.
+fn linux64_dir(target: &Path) -> PathBuf {
+    target.join("x86_64-unknown-linux-gnu").join("release")
+}
+
+fn win64_dir(target: &Path) -> PathBuf {
+    target.join("win").join("x86_64-pc-windows-gnu").join("release")
 }
 
 /// The crates with an FMU binary: the worm gear, and the drivetrain's motor and load.
@@ -87,12 +111,7 @@ fn linux64(root: &Path, target: &Path) -> Result<Binaries> {
         "linux64 (glibc 2.17, cargo zigbuild)",
         "it needs `pip install cargo-zigbuild ziglang`",
     )?;
-    Ok(Binaries {
-        platform: "linux64",
-        dir: target.join("x86_64-unknown-linux-gnu").join("release"),
-        prefix: "lib",
-        suffix: "so",
-    })
+    Ok(linux64_in(linux64_dir(target)))
 }
 
 /// win64 with a toolchain that builds its standard library for x86_64-pc-windows-gnu
@@ -130,12 +149,7 @@ fn win64(root: &Path, target: &Path) -> Result<Binaries> {
         "win64 (x86_64-pc-windows-gnu, -Z build-std)",
         "it needs Debian's rustc-web, cargo-web, rust-web-src and gcc-mingw-w64-x86-64",
     )?;
-    Ok(Binaries {
-        platform: "win64",
-        dir: dir.join("x86_64-pc-windows-gnu").join("release"),
-        prefix: "",
-        suffix: "dll",
-    })
+    Ok(win64_in(win64_dir(target)))
 }
 
 /// Builds every platform's binaries of the FMU crates.
@@ -145,20 +159,7 @@ pub fn build_all(root: &Path, target: &Path) -> Result<Vec<Binaries>> {
 
 /// The binaries already built for every platform (`--all-platforms --no-build`).
 pub fn built(target: &Path) -> Vec<Binaries> {
-    vec![
-        Binaries {
-            platform: "linux64",
-            dir: target.join("x86_64-unknown-linux-gnu").join("release"),
-            prefix: "lib",
-            suffix: "so",
-        },
-        Binaries {
-            platform: "win64",
-            dir: target.join("win").join("x86_64-pc-windows-gnu").join("release"),
-            prefix: "",
-            suffix: "dll",
-        },
-    ]
+    vec![linux64_in(linux64_dir(target)), win64_in(win64_dir(target))]
 }
 
 /// Reads a platform's library of `stem`, saying which build makes it when it is missing.

@@ -14,10 +14,8 @@ use std::sync::atomic::Ordering;
 use wormgear::error::Error;
 use wormgear::params::Params;
 use wormgear_study::bifurcation::SweepPoint;
-use wormgear_study::files::branch_csv::{branch_csv, special_points_csv};
-use wormgear_study::files::continuation_files::{special_table, write_files};
+use wormgear_study::files::continuation_files::{Tables, special_table, write_files};
 use wormgear_study::files::run_record::{ContinueJob, Job, RunRecord, RunStatus};
-use wormgear_study::files::sweep_csv::{self, Abscissa};
 use wormgear_study::orbits::diagram::{Diagram, Spec, run, two_way_sweep};
 use wormgear_study::orbits::problem::Parameter;
 use wormgear_study::orbits::settings::{self, ContinuationSettings};
@@ -139,14 +137,13 @@ fn branches<'py>(py: Python<'py>, d: &Diagram) -> PyResult<Vec<Bound<'py, PyDict
 fn write_out(
     dir: &PathBuf,
     (p, spec, job): (&Params, &Spec, Job),
-    d: &Diagram,
-    sweep: &[SweepPoint],
+    found: (&Diagram, &[SweepPoint], &Tables),
     status: RunStatus,
 ) -> PyResult<Vec<String>> {
     let os = |e: &dyn std::fmt::Display| PyOSError::new_err(format!("{}: {e}", dir.display()));
     std::fs::create_dir_all(dir).map_err(|e| os(&e))?;
     let record = RunRecord::start(dir, p, job).map_err(|e| os(&e))?;
-    let mut paths = write_files(dir, p, spec, d, sweep).map_err(|e| PyOSError::new_err(e.to_string()))?;
+    let mut paths = write_files(dir, p, spec, found).map_err(|e| PyOSError::new_err(e.to_string()))?;
     record.write(status).map_err(|e| os(&e))?;
     paths.push(record.path().to_path_buf());
     Ok(paths.iter().map(|q| q.display().to_string()).collect())
@@ -199,20 +196,11 @@ pub fn continuation<'py>(
     job.found(&d);
     let result = PyDict::new(py);
     let name = spec.parameter.name();
-    result.set_item("branch", branch_csv(&p, &spec.parameter, &d))?;
-    result.set_item("special_points", special_points_csv(&p, &spec.parameter, &d))?;
-    let (points_csv, summary_csv) = if sweep.is_empty() {
-        (None, None)
-    } else {
-        let x = match &spec.parameter {
-            Parameter::Omega => Abscissa::Omega,
-            Parameter::Si { name, omega, .. } => Abscissa::Parameter { name, omega: *omega },
-        };
-        let (a, b) = sweep_csv::write(&p, &sweep, x);
-        (Some(a), Some(b))
-    };
-    result.set_item("sweep_points", points_csv)?;
-    result.set_item("sweep_summary", summary_csv)?;
+    let tables = Tables::of(&p, &spec.parameter, &d, &sweep);
+    result.set_item("branch", &tables.branch)?;
+    result.set_item("special_points", &tables.special_points)?;
+    result.set_item("sweep_points", tables.sweep.as_ref().map(|s| &s.0))?;
+    result.set_item("sweep_summary", tables.sweep.as_ref().map(|s| &s.1))?;
     result.set_item("branches", branches(py, &d)?)?;
     result.set_item("table", special_table(&d, name))?;
     result.set_item("notes", d.notes.clone())?;
@@ -223,7 +211,7 @@ pub fn continuation<'py>(
         RunStatus::Complete
     };
     let files = match &out {
-        Some(dir) => write_out(dir, (&p, &spec, Job::Continue(job)), &d, &sweep, status)?,
+        Some(dir) => write_out(dir, (&p, &spec, Job::Continue(job)), (&d, &sweep, &tables), status)?,
         None => Vec::new(),
     };
     result.set_item("files", files)?;

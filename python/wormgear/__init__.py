@@ -81,16 +81,20 @@ def _pandas(as_frame: Optional[bool]):
     return pd
 
 
+def _stamped(frame, provenance: Optional[dict]):
+    """`frame` carrying what produced it in `.attrs`: the wormgear version and `provenance`."""
+    if provenance:
+        frame.attrs.update({"wormgear": __version__, **provenance})
+    return frame
+
+
 def _frame(columns: dict, as_frame: Optional[bool], provenance: Optional[dict] = None):
     """A pandas DataFrame when pandas is installed (or `as_frame` is True), else the dict of
     numpy arrays itself (strings as object arrays). A DataFrame carries what produced it in
     `.attrs` (the wormgear version, the parameters and the options)."""
     pd = _pandas(as_frame)
     if pd is not None:
-        frame = pd.DataFrame(columns)
-        if provenance:
-            frame.attrs.update({"wormgear": __version__, **provenance})
-        return frame
+        return _stamped(pd.DataFrame(columns), provenance)
     return {k: (v if isinstance(v, np.ndarray) else np.asarray(v, dtype=object)) for k, v in columns.items()}
 
 
@@ -185,22 +189,32 @@ class Bifurcation(NamedTuple):
     points: Any
 
 
-def _with_sweep_settings(fn):
-    """Gives `fn`, which takes the sweep settings as `**settings`, those settings as
-    keyword-only parameters of its signature and a section of its docstring, from the one
-    table the CLI's flags and the files use too (`_native.SWEEP_SETTINGS`)."""
+def _with_settings(*sections):
+    """A decorator giving `fn`, which takes settings as `**settings`, the settings of each
+    (title, table) section as keyword-only parameters of its signature and a section of its
+    docstring, from the one table the CLI's flags and the files use too."""
     import inspect
 
-    sig = inspect.signature(fn)
-    params = [p for p in sig.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
-    lines = []
-    for s in _native.SWEEP_SETTINGS:
-        params.append(inspect.Parameter(s["name"], inspect.Parameter.KEYWORD_ONLY, default=None))
-        choices = f" ({', '.join(repr(c) for c in s['choices'])})" if s["choices"] else ""
-        lines.append(f"    {s['name']}{choices}, default {s['default']}: {s['help']}.")
-    fn.__signature__ = sig.replace(parameters=params)
-    fn.__doc__ = (fn.__doc__ or "") + "\n\n    Sweep settings (None or absent: the default):\n" + "\n".join(lines)
-    return fn
+    def decorate(fn):
+        sig = inspect.signature(fn)
+        params = [p for p in sig.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+        doc = fn.__doc__ or ""
+        for title, table in sections:
+            lines = []
+            for s in table:
+                params.append(inspect.Parameter(s["name"], inspect.Parameter.KEYWORD_ONLY, default=None))
+                choices = f" ({', '.join(repr(c) for c in s['choices'])})" if s.get("choices") else ""
+                lines.append(f"    {s['name']}{choices}, default {s['default']}: {s['help']}.")
+            doc += f"\n\n    {title} (None or absent: the default):\n" + "\n".join(lines)
+        fn.__signature__ = sig.replace(parameters=params)
+        fn.__doc__ = doc
+        return fn
+
+    return decorate
+
+
+# The sweep settings (`_native.SWEEP_SETTINGS`) as keywords.
+_with_sweep_settings = _with_settings(("Sweep settings", _native.SWEEP_SETTINGS))
 
 
 @_with_sweep_settings
@@ -362,9 +376,7 @@ def _csv_frame(text: Optional[str], as_frame: Optional[bool], provenance: dict):
 
     pd = _pandas(as_frame)
     if pd is not None:
-        frame = pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""])
-        frame.attrs.update({"wormgear": __version__, **provenance})
-        return frame
+        return _stamped(pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""]), provenance)
     import csv
 
     rows = list(csv.reader(io.StringIO(text)))
@@ -380,30 +392,6 @@ def _csv_frame(text: Optional[str], as_frame: Optional[bool], provenance: dict):
         except ValueError:
             columns[name] = np.asarray(cells, dtype=object)
     return columns
-
-
-def _with_continuation_settings(fn):
-    """The continuation settings (`_native.CONTINUATION_SETTINGS`), then the sweep settings,
-    as keyword-only parameters and sections of the docstring, as `_with_sweep_settings`."""
-    import inspect
-
-    fn = _with_sweep_settings(fn)
-    sig = fn.__signature__
-    params = list(sig.parameters.values())
-    lines = []
-    for s in _native.CONTINUATION_SETTINGS:
-        params.append(inspect.Parameter(s["name"], inspect.Parameter.KEYWORD_ONLY, default=None))
-        lines.append(f"    {s['name']}, default {s['default']}: {s['help']}.")
-    fn.__signature__ = sig.replace(parameters=params)
-    head, sweep = fn.__doc__.split("\n\n    Sweep settings", 1)
-    fn.__doc__ = (
-        head
-        + "\n\n    Continuation settings (None or absent: the default):\n"
-        + "\n".join(lines)
-        + "\n\n    Sweep settings, for the starting simulation and the sweep"
-        + sweep
-    )
-    return fn
 
 
 @dataclass
@@ -434,7 +422,10 @@ class Continuation:
     complete: bool = True
 
 
-@_with_continuation_settings
+@_with_settings(
+    ("Continuation settings", _native.CONTINUATION_SETTINGS),
+    ("Sweep settings, for the starting simulation and the sweep", _native.SWEEP_SETTINGS),
+)
 def continuation(
     params: ParamsLike,
     range: Sequence[float],

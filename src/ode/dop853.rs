@@ -307,7 +307,6 @@ pub(crate) fn step_into<S: OdeSystem<N> + ?Sized, const N: usize>(
     let mut yi = Vector::<N>::zeros();
     for i in 1..12 {
         stage_state(y, h, &s.k[..i], A[i], &mut yi);
-        s.k[i].as_mut_slice().fill(0.0);
         sys.rhs(t + C[i] * h, &yi, &mut s.k[i]);
     }
     // bk in y1 until the end: y1 = y + h bk.
@@ -326,7 +325,6 @@ pub(crate) fn step_into<S: OdeSystem<N> + ?Sized, const N: usize>(
         s.err3.axpy(-w, &s.k[j], 1.0);
     }
     s.y1.axpy(1.0, y, h);
-    s.k[12].as_mut_slice().fill(0.0);
     sys.rhs(t + h, &s.y1, &mut s.k[12]);
 }
 
@@ -376,7 +374,6 @@ impl<const N: usize> Dop853Step<N> {
         let mut yi = Vector::<N>::zeros();
         for i in STEP_STAGES..ALL_STAGES {
             stage_state(y0, h, &self.k[..i], A[i], &mut yi);
-            self.k[i].as_mut_slice().fill(0.0);
             sys.rhs(t0 + C[i] * h, &yi, &mut self.k[i]);
         }
         let extra: [Vector<N>; 4] = std::array::from_fn(|r| {

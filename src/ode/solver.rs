@@ -333,8 +333,11 @@ impl<const N: usize> Solver<N> {
         };
     }
 
-    /// f at the current point; the interpolant shrinks to the point.
-    fn evaluate_point<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
+    /// f at the current point; the interpolant shrinks to the point (the sides, the step
+    /// size and the controller stay). Public for a system whose field depends on the sides
+    /// of the surfaces as well as on the state (the variational equations), after those
+    /// sides changed at a located crossing.
+    pub fn evaluate_point<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
         sys.rhs(self.t, &self.y, &mut self.k1);
         self.stats.rhs_evals += 1;
         self.dense.set_point(self.t, &self.y);
@@ -346,14 +349,6 @@ impl<const N: usize> Solver<N> {
     /// where the state sits on the surface itself.
     pub fn event_signs(&self) -> &[f64] {
         self.events.signs()
-    }
-
-    /// Recomputes f at the current point and keeps everything else (the sides, the step
-    /// size, the controller): for a system whose field depends on the sides of the surfaces
-    /// as well as on the state (the variational equations), after those sides changed at a
-    /// located crossing. f of a continuous field comes out the same.
-    pub fn refresh_slope<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S) {
-        self.evaluate_point(sys);
     }
 
     /// Moves to a nearby point without forgetting the step size and controller state (a

@@ -155,7 +155,13 @@ pub fn run_cmd(a: &ContinueArgs) -> Result<RunEnd, CliError> {
     let seconds = started.elapsed().as_secs_f64();
     job.found(&diagram);
     record.info.job = Job::Continue(job);
-    let mut w = Written(continuation_files::write_files(&c.out, &p, &spec, &diagram, &sweep)?);
+    let tables = continuation_files::Tables::of(&p, &spec.parameter, &diagram, &sweep);
+    let mut w = Written(continuation_files::write_files(
+        &c.out,
+        &p,
+        &spec,
+        (&diagram, &sweep, &tables),
+    )?);
     if interrupted() || diagram.interrupted() {
         write_record(&record, RunStatus::Interrupted)?;
         w.report();

@@ -13,7 +13,7 @@ use crate::orbits::branch::{Branch, Ending};
 use crate::orbits::corrector::BranchPoint;
 use crate::orbits::diagram::Diagram;
 use crate::orbits::problem::Parameter;
-use crate::orbits::special::{Kind, SpecialPoint};
+use crate::orbits::special::SpecialPoint;
 use nalgebra::Complex;
 use wormgear::dof::{COORDINATES, STATE_DIM};
 use wormgear::params::Params;
@@ -123,7 +123,7 @@ pub fn branch_csv(params: &Params, parameter: &Parameter, d: &Diagram) -> String
     for b in &d.branches {
         for (i, p) in b.points.iter().enumerate() {
             t.row(point_row(params, parameter, b, p, end_label(b, i)));
-            for (_, sp) in b.special.iter().filter(|(at, s)| *at == i && s.kind != Kind::Collapse) {
+            for sp in b.special_after(i) {
                 t.row(point_row(params, parameter, b, &sp.point, sp.kind.label()));
             }
         }
@@ -183,7 +183,7 @@ fn special_row(params: &Params, parameter: &Parameter, b: &Branch, sp: &SpecialP
 /// branch of half the period, listed there).
 pub fn special_points_csv(params: &Params, parameter: &Parameter, d: &Diagram) -> String {
     let mut t = CsvTable::new(special_header(parameter));
-    for (b, sp) in d.special_points().filter(|(_, s)| s.kind != Kind::Collapse) {
+    for (b, sp) in d.special_points() {
         t.row(special_row(params, parameter, b, sp));
     }
     t.text()

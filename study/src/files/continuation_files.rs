@@ -8,37 +8,49 @@ use super::{FileError, branch_csv, write};
 use crate::bifurcation::SweepPoint;
 use crate::orbits::diagram::{Diagram, Spec};
 use crate::orbits::problem::Parameter;
-use crate::orbits::special::Kind;
 use crate::plot;
 use crate::plot::continuation::{ContinuationFigure, continuation};
 use std::path::{Path, PathBuf};
 use wormgear::params::Params;
 
-/// Writes the files into `dir` (which must exist); returns the paths written. The sweep's
-/// files are written only when there is a sweep.
-pub fn write_files(
-    dir: &Path,
-    p: &Params,
-    spec: &Spec,
-    d: &Diagram,
-    sweep: &[SweepPoint],
-) -> std::result::Result<Vec<PathBuf>, FileError> {
-    let parameter = &spec.parameter;
-    let mut written = vec![
-        write(dir.join("branch.csv"), &branch_csv::branch_csv(p, parameter, d))?,
-        write(
-            dir.join("special_points.csv"),
-            &branch_csv::special_points_csv(p, parameter, d),
-        )?,
-    ];
-    if !sweep.is_empty() {
+/// A continuation's tables as text: branch.csv, special_points.csv, and the sweep's
+/// points.csv and summary.csv (None without a sweep).
+pub struct Tables {
+    pub branch: String,
+    pub special_points: String,
+    pub sweep: Option<(String, String)>,
+}
+
+impl Tables {
+    pub fn of(p: &Params, parameter: &Parameter, d: &Diagram, sweep: &[SweepPoint]) -> Self {
         let x = match parameter {
             Parameter::Omega => Abscissa::Omega,
             Parameter::Si { name, omega, .. } => Abscissa::Parameter { name, omega: *omega },
         };
-        let (points_csv, summary_csv) = sweep_csv::write(p, sweep, x);
-        written.push(write(dir.join("sweep_points.csv"), &points_csv)?);
-        written.push(write(dir.join("sweep_summary.csv"), &summary_csv)?);
+        Tables {
+            branch: branch_csv::branch_csv(p, parameter, d),
+            special_points: branch_csv::special_points_csv(p, parameter, d),
+            sweep: (!sweep.is_empty()).then(|| sweep_csv::write(p, sweep, x)),
+        }
+    }
+}
+
+/// Writes the files into `dir` (which must exist): the tables `t` of `d` (and of the sweep,
+/// when there is one) and the figure. Returns the paths written.
+pub fn write_files(
+    dir: &Path,
+    p: &Params,
+    spec: &Spec,
+    (d, sweep, t): (&Diagram, &[SweepPoint], &Tables),
+) -> std::result::Result<Vec<PathBuf>, FileError> {
+    let parameter = &spec.parameter;
+    let mut written = vec![
+        write(dir.join("branch.csv"), &t.branch)?,
+        write(dir.join("special_points.csv"), &t.special_points)?,
+    ];
+    if let Some((points_csv, summary_csv)) = &t.sweep {
+        written.push(write(dir.join("sweep_points.csv"), points_csv)?);
+        written.push(write(dir.join("sweep_summary.csv"), summary_csv)?);
     }
     let title = format!(
         "Periodic orbits continued in {}, {}",
@@ -59,7 +71,6 @@ pub fn write_files(
         title: &title,
         x_desc: &x_desc,
         b: b.b,
-        markers: &[],
         range: spec.range,
     };
     continuation(&png, d, sweep, &figure)?;
@@ -70,7 +81,7 @@ pub fn write_files(
 
 /// The special points listed (a collapse is its parent's period doubling, listed there).
 pub fn special_count(d: &Diagram) -> usize {
-    d.special_points().filter(|(_, s)| s.kind != Kind::Collapse).count()
+    d.special_points().count()
 }
 
 /// The special points as a text table (the CLI prints it): kind, parameter, branch, period,
@@ -80,7 +91,7 @@ pub fn special_table(d: &Diagram, name: &str) -> String {
         "{:<4} {:>14} {:>7} {:>7} {:>22} {}\n",
         "kind", name, "branch", "period", "multiplier (|mu|, arg)", "surface"
     );
-    for (b, sp) in d.special_points().filter(|(_, s)| s.kind != Kind::Collapse) {
+    for (b, sp) in d.special_points() {
         let mu = sp
             .multiplier
             .map_or(String::new(), |m| format!("{:.6}, {:.4}", m.norm(), m.arg().abs()));

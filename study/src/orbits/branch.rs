@@ -86,6 +86,17 @@ pub struct Branch {
     pub parent: Option<usize>,
 }
 
+impl Branch {
+    /// The special points found after point `i` (in the files and figures they follow it);
+    /// a collapse is left out: it is the branch's last point.
+    pub fn special_after(&self, i: usize) -> impl Iterator<Item = &SpecialPoint> {
+        self.special
+            .iter()
+            .filter(move |(at, s)| *at == i && s.kind != Kind::Collapse)
+            .map(|(_, s)| s)
+    }
+}
+
 /// A followed branch: its points, its special points (each after the point it was found
 /// after) and how it ended.
 pub type Followed = (Vec<BranchPoint>, Vec<(usize, SpecialPoint)>, Ending);

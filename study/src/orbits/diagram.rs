@@ -85,11 +85,15 @@ pub struct Diagram {
 }
 
 impl Diagram {
-    /// Every special point with its branch, in branch order, then along the branch.
+    /// Every special point with its branch, in branch order, then along the branch; a
+    /// collapse is left out (it is its parent's period doubling, listed there).
     pub fn special_points(&self) -> impl Iterator<Item = (&Branch, &SpecialPoint)> {
-        self.branches
-            .iter()
-            .flat_map(|b| b.special.iter().map(move |(_, sp)| (b, sp)))
+        self.branches.iter().flat_map(|b| {
+            b.special
+                .iter()
+                .filter(|(_, sp)| sp.kind != Kind::Collapse)
+                .map(move |(_, sp)| (b, sp))
+        })
     }
 
     /// Whether the progress callback stopped a branch (the diagram holds what was done).
@@ -243,13 +247,13 @@ fn known(d: &Diagram, period: u32, sp: &SpecialPoint) -> bool {
 
 /// The eigenvector of M for its multiplier nearest −1, across the neutral direction.
 fn doubling_direction(sp: &SpecialPoint, problem: &Problem) -> Result<State> {
-    let n = problem.model(sp.point.lambda)?.0.neutral_rotation();
+    let (model, _) = problem.model(sp.point.lambda)?;
     let m = sp.point.monodromy + super::variational::Matrix::identity();
     let svd = m.svd(false, true);
     let v_t = svd.v_t.expect("asked for");
     let i = svd.singular_values.imin();
-    let v: State = v_t.row(i).transpose();
-    let v = v - n * n.dot(&v);
+    let mut v: State = v_t.row(i).transpose();
+    model.remove_neutral_rotation(&mut v);
     Ok(v.normalize())
 }
 

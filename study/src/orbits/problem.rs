@@ -97,7 +97,6 @@ pub struct Evaluation {
     pub jacobian: Extended,
     pub flow: Flow,
     pub neutral: State,
-    pub basis: Basis,
 }
 
 impl Evaluation {
@@ -190,7 +189,6 @@ impl Problem {
             jacobian,
             flow: f,
             neutral: n,
-            basis: q,
         })
     }
 }

@@ -15,7 +15,8 @@ use wormgear::analysis::{integrate_observed, integrate_to};
 use wormgear::dof::{STATE_DIM, State};
 use wormgear::error::{Error, Result};
 use wormgear::model::{Jacobian, Sides, WormGearModel};
-use wormgear::ode::{Method, OdeSystem, Solver, SolverOptions, SolverStats, Vector};
+use wormgear::ode::{Method, OdeSystem, Solver, SolverOptions, Vector};
+use wormgear::params::Excitation;
 
 /// The state and the 16 columns of Φ.
 pub const AUGMENTED: usize = STATE_DIM + STATE_DIM * STATE_DIM;
@@ -98,7 +99,6 @@ pub struct Flow {
     pub end: State,
     /// ∂y(t0 + duration)/∂y(t0).
     pub jacobian: Matrix,
-    pub stats: SolverStats,
 }
 
 /// Tolerances of the flow (Φ's with the state's, so that Φ is as accurate as the
@@ -140,12 +140,12 @@ pub fn flow_with<J: JacobianSource>(
     duration: f64,
     o: &FlowOptions,
 ) -> Result<Flow> {
-    let Some(_) = model.jacobian(t0, Sides::default()) else {
+    if model.excitation() != Excitation::PrescribedFrequency {
         return Err(Error::InvalidOption {
             field: "excitation",
             reason: "periodic orbits are computed in the prescribed-frequency mode".into(),
         });
-    };
+    }
     let mut x0 = Vector::<AUGMENTED>::zeros();
     x0.fixed_rows_mut::<STATE_DIM>(0).copy_from(y0);
     for c in 0..STATE_DIM {
@@ -159,11 +159,11 @@ pub fn flow_with<J: JacobianSource>(
     let mut solver = Solver::new(&sys, t0, x0, options(o))?;
     // The sides the locator read at the start, and from then on the ones it switched to.
     sys.sides.set(Sides::from_signs(solver.event_signs()));
-    solver.refresh_slope(&sys);
+    solver.evaluate_point(&sys);
     integrate_observed(&sys, &mut solver, t0 + duration, o.max_steps, |solver, outcome| {
         if outcome.events.is_some() {
             sys.sides.set(Sides::from_signs(solver.event_signs()));
-            solver.refresh_slope(&sys);
+            solver.evaluate_point(&sys);
         }
         Ok(())
     })?;
@@ -171,7 +171,6 @@ pub fn flow_with<J: JacobianSource>(
     Ok(Flow {
         end: state_of(x),
         jacobian: phi_of(x),
-        stats: solver.stats(),
     })
 }
 

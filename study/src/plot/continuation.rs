@@ -4,8 +4,8 @@
 //! largest multiplier's modulus along each branch, with the unit circle's |μ| = 1.
 
 use super::{
-    Chart, PanelAxes, PlotError, base_branch, bounds, draw_branch, draw_markers, draw_regions, err, init_font, legend,
-    panel, svg_path, with_legend_band,
+    Chart, PanelAxes, PlotError, base_branch, bounds, draw_branch, draw_contact_line, draw_regions, err, init_font,
+    legend, panel, svg_path, with_legend_band,
 };
 use crate::bifurcation::SweepPoint;
 use crate::orbits::branch::Branch;
@@ -23,7 +23,6 @@ pub struct ContinuationFigure<'a> {
     /// The dimensionless backlash: the xn = +b contact line.
     pub b: f64,
     /// Reference values drawn as dashed vertical lines.
-    pub markers: &'a [(String, f64)],
     /// The continuation interval.
     pub range: (f64, f64),
 }
@@ -47,7 +46,7 @@ fn drawing_sequence(b: &Branch) -> Vec<(&BranchPoint, Option<bool>)> {
     let mut seq = Vec::new();
     for (i, p) in b.points.iter().enumerate() {
         seq.push((p, Some(p.stable())));
-        for (_, sp) in b.special.iter().filter(|(at, s)| *at == i && s.kind != Kind::Collapse) {
+        for sp in b.special_after(i) {
             seq.push((&sp.point, None));
         }
     }
@@ -131,29 +130,63 @@ fn draw_branches<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, d: &Diagram) -> 
 
 /// The special points with their labels (a collapse is its parent's period doubling,
 /// marked there).
+/// The label offsets, as fractions of the y range: above, below, then further out.
+const LABEL_LEVELS: [f64; 4] = [0.035, -0.05, 0.075, -0.09];
+
+/// A label's level for each point `(x, y)`, with the plot's ranges as units: in x order,
+/// the first level whose label keeps clear of every label placed so far (a label is
+/// `width` wide and `height` high), so that neighbours in a cascade stay legible.
+fn label_levels(points: &[(f64, f64)], width: f64, height: f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
+    let mut level = vec![0; points.len()];
+    let mut placed: Vec<(f64, f64)> = Vec::new();
+    for (n, &i) in order.iter().enumerate() {
+        let (x, y) = points[i];
+        let clear = |l: &usize| {
+            let ly = y + LABEL_LEVELS[*l];
+            placed
+                .iter()
+                .all(|&(px, py)| x - px >= width || (ly - py).abs() >= height)
+        };
+        level[i] = (0..LABEL_LEVELS.len()).find(clear).unwrap_or(n % LABEL_LEVELS.len());
+        placed.push((x, y + LABEL_LEVELS[level[i]]));
+    }
+    level
+}
+
+/// The special points: a ring each, filled except for folds, and a label with the kind and
+/// the parameter.
 fn draw_special<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     d: &Diagram,
+    (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
 ) -> Result<(), String> {
     let font = ("sans-serif", 12).into_font();
-    for (i, (_, sp)) in d.special_points().filter(|(_, s)| s.kind != Kind::Collapse).enumerate() {
-        let (x, y) = (sp.point.lambda, sp.point.profile.section_xn[0]);
-        let style = ShapeStyle::from(&RED).filled();
-        match sp.kind {
-            Kind::Fold => chart
-                .draw_series([Rectangle::new([(x, y), (x, y)], style)])
-                .map_err(err)?,
-            _ => chart.draw_series([Circle::new((x, y), 4, style)]).map_err(err)?,
-        };
+    let points: Vec<(f64, f64, Kind)> = d
+        .special_points()
+        .map(|(_, s)| (s.point.lambda, s.point.profile.section_xn[0], s.kind))
+        .collect();
+    // In units of the ranges; a label is about a twelfth of the plot wide and 3 % high.
+    let scaled: Vec<(f64, f64)> = points
+        .iter()
+        .map(|p| ((p.0 - x0) / (x1 - x0), (p.1 - y0) / (y1 - y0)))
+        .collect();
+    let levels = label_levels(&scaled, 1.0 / 12.0, 0.03);
+    for (&(x, y, kind), level) in points.iter().zip(levels) {
+        if kind != Kind::Fold {
+            chart
+                .draw_series([Circle::new((x, y), 4, ShapeStyle::from(&RED).filled())])
+                .map_err(err)?;
+        }
         chart
             .draw_series([Circle::new((x, y), 5, RED.stroke_width(1))])
             .map_err(err)?;
-        // Alternate above and below, so that neighbours in a cascade stay legible.
-        let dy = if i % 2 == 0 { 0.035 } else { -0.05 } * (y1 - y0);
+        let dy = LABEL_LEVELS[level] * (y1 - y0);
         chart
             .draw_series([Text::new(
-                format!("{} {:.4}", sp.kind.label(), x),
+                format!("{} {:.4}", kind.label(), x),
                 (x, y + dy),
                 font.clone(),
             )])
@@ -162,7 +195,7 @@ fn draw_special<DB: DrawingBackend>(
     chart
         .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
         .map_err(err)?
-        .label("special points: LP fold, PD period doubling, NS torus, GR grazing")
+        .label("special points: LP fold (ring), PD period doubling, NS torus, GR grazing")
         .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
     Ok(())
 }
@@ -204,15 +237,9 @@ fn diagram_panel<DB: DrawingBackend>(
             draw_branch(&mut chart, sweep, branch, color)?;
         }
     }
-    let gray = RGBColor(90, 90, 90);
-    chart
-        .draw_series(LineSeries::new([(x0, f.b), (x1, f.b)], gray.stroke_width(1)))
-        .map_err(err)?
-        .label("xn = +b (contact)")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], gray));
+    draw_contact_line(&mut chart, (x0, x1), f.b)?;
     draw_branches(&mut chart, d)?;
-    draw_special(&mut chart, d, (y0, y1))?;
-    draw_markers(&mut chart, f.markers, (x0, x1), (y0, y1))?;
+    draw_special(&mut chart, d, (x0, x1), (y0, y1))?;
     legend(&mut chart, 13, SeriesLabelPosition::UpperRight)
 }
 

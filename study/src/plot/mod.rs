@@ -76,6 +76,21 @@ pub struct PlotError {
     pub reason: String,
 }
 
+/// The contact line xn = +b across the x range, with its legend entry.
+fn draw_contact_line<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    (x0, x1): (f64, f64),
+    b: f64,
+) -> Result<(), String> {
+    let gray = RGBColor(90, 90, 90);
+    chart
+        .draw_series(LineSeries::new([(x0, b), (x1, b)], gray.stroke_width(1)))
+        .map_err(err)?
+        .label("xn = +b (contact)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], gray));
+    Ok(())
+}
+
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
@@ -382,12 +397,7 @@ fn bifurcation_panel<DB: DrawingBackend>(
     };
     let (mut chart, bp) = sweep_panel(area, points, &axes, (y0, y1))?;
     if (y0..=y1).contains(&d.b) {
-        let gray = RGBColor(90, 90, 90);
-        chart
-            .draw_series(LineSeries::new([(x0, d.b), (x1, d.b)], gray.stroke_width(1)))
-            .map_err(err)?
-            .label("xn = +b (contact)")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], gray));
+        draw_contact_line(&mut chart, (x0, x1), d.b)?;
     }
     for (branch, color) in [(Branch::Up, UP), (Branch::Down, DOWN)] {
         draw_branch(&mut chart, points, branch, color)?;
