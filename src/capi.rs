@@ -2,7 +2,7 @@
 //! read its outputs, run one bifurcation point, free it. Errors are status codes; the
 //! message of the last failure on the calling thread comes from `wg_last_error()`.
 //!
-//! Like the fmi2 crate's `ffi.rs`, this is FFI layer: every function runs in the panic boundary of
+//! Like the fmi crate's `ffi.rs`, this is FFI layer: every function runs in the panic boundary of
 //! `ffi_toolkit` (a panic is `WG_STATUS_INTERNAL_ERROR`, its message in `wg_last_error`).
 
 #![allow(unsafe_code)]
@@ -13,7 +13,7 @@ use crate::params::{Excitation, Formulation, Params};
 use crate::settle::{PointOptions, Status, run_point};
 use crate::sim::SimOptions;
 use crate::stepper::Stepper;
-use fmi2::ffi_toolkit::{catch, inject_fault};
+use fmi::ffi_toolkit::{catch, inject_fault};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};
 

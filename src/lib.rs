@@ -25,9 +25,9 @@
 //! - [`outputs`]: every output declared once (the record, and the FMU's rows);
 //!   [`stepper`]: the simulation in SI time, what the C interfaces drive.
 //! - [`fmi`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
-//!   `fmi2` crate (state machine, states, the `fmi2*` exports, the FFI toolkit);
+//!   `fmi` crate (state machine, states, the `fmi2*` exports, the FFI toolkit);
 //!   [`capi`]: the native `wg_*` API on the same toolkit. `unsafe` is allowed only in `capi`
-//!   here (and in `fmi2`'s `ffi` and `ffi_toolkit`).
+//!   here (and in `fmi`'s `ffi` and `ffi_toolkit`).
 
 #![deny(unsafe_code)]
 #![deny(clippy::undocumented_unsafe_blocks)]

@@ -2,7 +2,7 @@
 //!
 //! The deserializer is tested as an attacker would use it: a field of a real serialized state
 //! is changed and the checksum recomputed, so that only the checks of the values themselves
-//! stand in the way. The byte format is documented at the top of fmi2/src/state.rs; the fields
+//! stand in the way. The byte format is documented at the top of fmi/src/state.rs; the fields
 //! changed here are found from the end of the payload, where the running model's state lies.
 
 use std::sync::{Arc, Mutex};

@@ -1,11 +1,11 @@
-//! The drivetrain example: packs Motor.fmu and Load.fmu (built on the same `fmi2` layer as
+//! The drivetrain example: packs Motor.fmu and Load.fmu (built on the same `fmi` layer as
 //! WormGear) and the SSP that connects the three, examples/drivetrain/Drivetrain.ssp.
 //!
 //! ```text
 //! Drivetrain.ssp: SystemStructure.ssd   (examples/drivetrain/SystemStructure.ssd)
 //!                 resources/Motor.fmu, resources/WormGear.fmu, resources/Load.fmu
 //! Motor.fmu, Load.fmu: binaries/linux64/<id>.so, modelDescription.xml (generated from the
-//!                 model's variable table by fmi2::simple::model_description, printed by the
+//!                 model's variable table by fmi::simple::model_description, printed by the
 //!                 crate's `<name>-model-description` binary: linking two FMU crates into one
 //!                 program would clash, as each registers its model for the fmi2 exports)
 //! ```

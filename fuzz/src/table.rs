@@ -28,7 +28,7 @@ impl State {
         })
     }
 
-    /// The bit fmi2/src/state.rs writes into a serialized state's header (bytes 10-11).
+    /// The bit fmi/src/state.rs writes into a serialized state's header (bytes 10-11).
     pub fn from_bit(bit: u16) -> Option<State> {
         Some(match bit {
             0x001 => State::Instantiated,

@@ -3,7 +3,7 @@
 //! ([`super::variables`]), the model description ([`super::xml`]) and the slave
 //! ([`super::slave`]) read it from here.
 
-use fmi2::description::{DefaultExperiment, Enumeration, Unit};
+use fmi::description::{DefaultExperiment, Enumeration, Unit};
 
 pub const MODEL_NAME: &str = "WormGear";
 pub const MODEL_IDENTIFIER: &str = "WormGear";
@@ -21,7 +21,7 @@ pub const MODEL_LOG_CATEGORIES: &[(&str, &str)] = &[
 
 /// Every log category, in modelDescription.xml's order: the model's, then the layer's.
 pub fn log_categories() -> impl Iterator<Item = &'static (&'static str, &'static str)> {
-    fmi2::logger::categories(MODEL_LOG_CATEGORIES)
+    fmi::logger::categories(MODEL_LOG_CATEGORIES)
 }
 
 /// DefaultExperiment: about 390 forcing periods at the default ω = 1.2.

@@ -11,7 +11,7 @@ use crate::outputs::{OUTPUTS, OutputValue, SiOutputs};
 use crate::params::{Excitation, Formulation, PARAMETERS, Params};
 use crate::sim::{ContactEvent, SimOptions};
 use crate::stepper::Stepper;
-use fmi2::model::{FmuModel, SavedIn, StepLog, StepOutcome};
+use fmi::model::{FmuModel, SavedIn, StepLog, StepOutcome};
 
 /// Solver settings as the FMU exposes them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -552,7 +552,7 @@ impl FmuModel for Slave {
         out
     }
 
-    /// The slave's state as bytes (the payload of a serialized FMU state, fmi2/src/state.rs):
+    /// The slave's state as bytes (the payload of a serialized FMU state, fmi/src/state.rs):
     /// parameters, solver settings, start time, terminated, last successful time, pending,
     /// and the running model if there is one.
     fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<SlaveError> {

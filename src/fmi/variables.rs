@@ -3,7 +3,7 @@
 
 use crate::outputs::{OUTPUTS, OutputType};
 use crate::params::{PARAMETERS, ParamSpec};
-pub use fmi2::description::{Causality, Kind, Variability};
+pub use fmi::description::{Causality, Kind, Variability};
 use std::collections::HashMap;
 use std::sync::OnceLock;
 

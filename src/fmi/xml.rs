@@ -6,10 +6,10 @@
 
 use super::config::{self, ENUMERATIONS, MODEL_IDENTIFIER, MODEL_NAME, UNITS};
 use super::variables::variables;
-use fmi2::description::{ModelDescription, ScalarVariable};
+use fmi::description::{ModelDescription, ScalarVariable};
 use std::sync::OnceLock;
 
-pub use fmi2::check::{Declared, declared_variables};
+pub use fmi::check::{Declared, declared_variables};
 
 /// The model description of the table.
 pub fn description() -> ModelDescription<'static> {
@@ -48,7 +48,7 @@ pub fn description() -> ModelDescription<'static> {
 /// table gives a new GUID and stale binaries refuse a newer description.
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| fmi2::guid_of(&description().xml("{GUID}")))
+    GUID.get_or_init(|| fmi::guid_of(&description().xml("{GUID}")))
 }
 
 /// The complete modelDescription.xml.
@@ -58,5 +58,5 @@ pub fn model_description() -> String {
 
 /// Parses `xml` and lists every way it differs from the variable table (empty: identical).
 pub fn check_model_description(xml: &str) -> Vec<String> {
-    fmi2::check::differences(xml, &description(), guid())
+    fmi::check::differences(xml, &description(), guid())
 }

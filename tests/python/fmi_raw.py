@@ -8,7 +8,7 @@ from pathlib import Path
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED = 0, 1, 2, 3
 
-# The FMI states as this FMU's serialized states record them (fmi2/src/state.rs, the header's
+# The FMI states as this FMU's serialized states record them (fmi/src/state.rs, the header's
 # "fmi state" field): one bit each.
 STATE_BITS = {
     1 << 0: "Instantiated",

@@ -191,7 +191,7 @@ print(s, [m for m in i.messages if m[1] == "logStatusFatal"])
                        env={**os.environ, "RUST_BACKTRACE": "1"})
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("4 "), r.stdout
-    assert "fault injected into fmi2DoStep" in r.stdout and "fmi2/src/ffi_toolkit.rs" in r.stdout, r.stdout
+    assert "fault injected into fmi2DoStep" in r.stdout and "fmi/src/ffi_toolkit.rs" in r.stdout, r.stdout
     assert r.stderr == "", r.stderr
 
 

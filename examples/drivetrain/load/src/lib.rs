@@ -15,7 +15,7 @@
 //! quadratic), a 100 N·m step at 1.2 s, and a coupling of 20 kN·m/rad (a flexible jaw
 //! coupling) with 40 N·m·s/rad of damping.
 
-use fmi2::simple::{Causality::*, RealModel, RealVar, Simple};
+use fmi::simple::{Causality::*, RealModel, RealVar, Simple};
 
 pub const SPEED: usize = 0;
 pub const TORQUE: usize = 1;
@@ -180,20 +180,20 @@ fn coupling_torque(v: &[f64], x: &[f64]) -> f64 {
 
 pub type LoadFmu = Simple<Load>;
 
-fmi2::register_fmu!(LoadFmu);
+fmi::register_fmu!(LoadFmu);
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::FmuModel;
+    use fmi::FmuModel;
 
     #[test]
     fn the_model_description_passes_the_layers_check_and_declares_every_log_category() {
-        let xml = fmi2::simple::model_description::<Load>();
-        let diffs = fmi2::simple::check_description::<Load>(&xml);
+        let xml = fmi::simple::model_description::<Load>();
+        let diffs = fmi::simple::check_description::<Load>(&xml);
         assert!(diffs.is_empty(), "{}", diffs.join("\n"));
         let changed = xml.replacen("unit=\"rad/s\"", "unit=\"rad\"", 1);
-        assert!(!fmi2::simple::check_description::<Load>(&changed).is_empty());
+        assert!(!fmi::simple::check_description::<Load>(&changed).is_empty());
     }
 
     #[test]
@@ -202,13 +202,13 @@ mod tests {
         m.set_real(&[STEP_TIME as u32], &[0.0]).unwrap();
         m.enter_initialization().unwrap();
         m.exit_initialization().unwrap();
-        let log = fmi2::StepLog {
+        let log = fmi::StepLog {
             enabled: &|_| false,
             log: &|_, _| {},
         };
         let mut t = 0.0;
         for _ in 0..3000 {
-            assert!(matches!(m.do_step(t, 1e-3, &log), fmi2::StepOutcome::Ok));
+            assert!(matches!(m.do_step(t, 1e-3, &log), fmi::StepOutcome::Ok));
             t += 1e-3;
         }
         // The shaft holds 12.74 rad/s: the load follows it and the coupling carries the

@@ -21,7 +21,7 @@
 //! rated 17 A, so the rated torque is k Ia = 41 N·m, which fits the worm's torque range
 //! (the gear's default 300 N·m is a test load; the drivetrain runs it at 26-35 N·m).
 
-use fmi2::simple::{Causality::*, RealModel, RealVar, Simple};
+use fmi::simple::{Causality::*, RealModel, RealVar, Simple};
 
 pub const SPEED: usize = 0;
 pub const SETPOINT: usize = 1;
@@ -214,20 +214,20 @@ fn voltage(v: &[f64], x: &[f64]) -> (f64, bool) {
 
 pub type MotorFmu = Simple<Motor>;
 
-fmi2::register_fmu!(MotorFmu);
+fmi::register_fmu!(MotorFmu);
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::FmuModel;
+    use fmi::FmuModel;
 
     #[test]
     fn the_model_description_passes_the_layers_check_and_declares_every_log_category() {
-        let xml = fmi2::simple::model_description::<Motor>();
-        let diffs = fmi2::simple::check_description::<Motor>(&xml);
+        let xml = fmi::simple::model_description::<Motor>();
+        let diffs = fmi::simple::check_description::<Motor>(&xml);
         assert!(diffs.is_empty(), "{}", diffs.join("\n"));
         let changed = xml.replacen("unit=\"rad/s\"", "unit=\"rad\"", 1);
-        assert!(!fmi2::simple::check_description::<Motor>(&changed).is_empty());
+        assert!(!fmi::simple::check_description::<Motor>(&changed).is_empty());
     }
 
     #[test]
@@ -249,14 +249,14 @@ mod tests {
         m.set_real(&[TORQUE0 as u32], &[20.0]).unwrap();
         m.enter_initialization().unwrap();
         m.exit_initialization().unwrap();
-        let log = fmi2::StepLog {
+        let log = fmi::StepLog {
             enabled: &|_| false,
             log: &|_, _| {},
         };
         let i0 = 20.0 / m.values()[K];
         let mut t = 0.0;
         for _ in 0..100 {
-            assert!(matches!(m.do_step(t, 1e-3, &log), fmi2::StepOutcome::Ok));
+            assert!(matches!(m.do_step(t, 1e-3, &log), fmi::StepOutcome::Ok));
             t += 1e-3;
         }
         assert!((m.values()[CURRENT] - i0).abs() < 1e-9 * i0, "{}", m.values()[CURRENT]);
@@ -266,7 +266,7 @@ mod tests {
         let setpoint = m.values()[SETPOINT] + 10.0;
         m.set_real(&[SETPOINT as u32], &[setpoint]).unwrap();
         for _ in 0..50 {
-            assert!(matches!(m.do_step(t, 1e-3, &log), fmi2::StepOutcome::Ok));
+            assert!(matches!(m.do_step(t, 1e-3, &log), fmi::StepOutcome::Ok));
             t += 1e-3;
         }
         let rise = m.values()[CURRENT] - i0;

@@ -1,4 +1,4 @@
 //! Prints Load.fmu's modelDescription.xml (fmu-pack packs it with the library).
 fn main() {
-    print!("{}", fmi2::simple::model_description::<load::Load>());
+    print!("{}", fmi::simple::model_description::<load::Load>());
 }

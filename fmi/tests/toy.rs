@@ -6,8 +6,8 @@
 // not the one implementation the model computes with (clippy.toml).
 #![allow(clippy::disallowed_methods)]
 
-use fmi2::ffi::*;
-use fmi2::{FmuModel, SavedIn, StepLog, StepOutcome};
+use fmi::ffi::*;
+use fmi::{FmuModel, SavedIn, StepLog, StepOutcome};
 use std::ffi::CString;
 
 const VR_X: u32 = 0;
@@ -141,7 +141,7 @@ impl FmuModel for Lag {
     }
 }
 
-fmi2::register_fmu!(Lag);
+fmi::register_fmu!(Lag);
 
 fn instantiate() -> fmi2Component {
     let guid = CString::new(Lag::guid()).unwrap();

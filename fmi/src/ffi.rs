@@ -117,7 +117,7 @@ unsafe extern "Rust" {
 #[macro_export]
 macro_rules! register_fmu {
     ($model:ty) => {
-        /// The model behind the fmi2* exports of this binary (see the `fmi2` crate).
+        /// The model behind the fmi2* exports of this binary (see the `fmi` crate).
         #[unsafe(no_mangle)]
         pub fn fmi2_registered_fmu() -> &'static $crate::ffi::Fmu {
             static FMU: $crate::ffi::Fmu = $crate::ffi::Fmu {

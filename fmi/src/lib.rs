@@ -17,7 +17,7 @@
 //! - [`simple`]: small FMUs of real variables, one table each.
 //!
 //! An FMU crate (a `cdylib`) implements [`FmuModel`] for its model and writes
-//! `fmi2::register_fmu!(MyModel);` once: the exports come with this crate.
+//! `fmi::register_fmu!(MyModel);` once: the exports come with this crate.
 
 #![deny(unsafe_code)]
 #![deny(clippy::undocumented_unsafe_blocks)]
