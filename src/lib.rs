@@ -17,7 +17,10 @@
 //!   event location), generic over the right-hand side; nothing of the gear.
 //! - [`dof`]: the coordinates and the state's layout.
 //! - [`params`]: the SI parameter table, validation, the dimensionless groups and their
-//!   ranges; [`model`]: the right-hand side of both formulations, outputs, energy.
+//!   ranges; [`modes`]: the dead zones, their regions and branches (latched for Model
+//!   Exchange); [`model`]: the right-hand side of both formulations, outputs, energy;
+//!   [`exchange`]: the model as FMI Model Exchange integrates it (SI states, derivatives,
+//!   event indicators, nominals, latched contact modes).
 //! - [`sim`]: the simulation API in dimensionless time (advance, sample, events, snapshots).
 //! - [`analysis`]: sections, period and chaos classification; [`settle`]: one point of a
 //!   bifurcation diagram run until its answer is known (the C API's `wg_bifurcation_point`,
@@ -25,9 +28,9 @@
 //! - [`outputs`]: every output declared once (the record, and the FMU's rows);
 //!   [`stepper`]: the simulation in SI time, what the C interfaces drive.
 //! - [`fmi`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
-//!   `fmi` crate (state machine, states, the `fmi2*` exports, the FFI toolkit);
-//!   [`capi`]: the native `wg_*` API on the same toolkit. `unsafe` is allowed only in `capi`
-//!   here (and in `fmi`'s `ffi` and `ffi_toolkit`).
+//!   `fmi` crate (state machines, states, the `fmi2*` and `fmi3*` exports, the FFI
+//!   toolkit); [`capi`]: the native `wg_*` API on the same toolkit. `unsafe` is allowed only
+//!   in `capi` here (and in `fmi`'s FFI modules).
 
 #![deny(unsafe_code)]
 #![deny(clippy::undocumented_unsafe_blocks)]
@@ -37,8 +40,10 @@ pub mod capi;
 pub mod codec;
 pub mod dof;
 pub mod error;
+pub mod exchange;
 pub mod fmi;
 pub mod model;
+pub mod modes;
 pub mod ode;
 pub mod outputs;
 pub mod params;

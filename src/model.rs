@@ -17,56 +17,14 @@
 //! rotation rows carry ±(a1 + a3) kp f(xn) with no mesh damping at all.
 
 use crate::error::Result;
+use crate::modes::{Actual, Branches, Modes, ZONES};
 use crate::ode::OdeSystem;
 use crate::params::{Excitation, Formulation, Groups, Params};
 use std::cell::Cell;
 
 pub use crate::dof::{COORDINATES, DOF, STATE_DIM, State};
 
-/// Dead zone f(X; B) (docs/model.md §2): the spring force of a clearance of half-width B.
-#[inline]
-pub fn dead_zone(x: f64, b: f64) -> f64 {
-    if x > b {
-        x - b
-    } else if x < -b {
-        x + b
-    } else {
-        0.0
-    }
-}
-
-/// Potential of the dead-zone spring, V(X; B) = (|X| - B)² / 2 outside the clearance.
-#[inline]
-pub fn dead_zone_potential(x: f64, b: f64) -> f64 {
-    let d = x.abs() - b;
-    if d > 0.0 { 0.5 * d * d } else { 0.0 }
-}
-
-/// Which side of the backlash the teeth are on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Contact {
-    /// xn < -b: back-side flank contact.
-    BackSide = -1,
-    /// |xn| <= b: teeth separated.
-    Separated = 0,
-    /// xn > b: drive-side flank contact.
-    DriveSide = 1,
-}
-
-impl Contact {
-    pub fn of(xn: f64, b: f64) -> Self {
-        if xn > b {
-            Contact::DriveSide
-        } else if xn < -b {
-            Contact::BackSide
-        } else {
-            Contact::Separated
-        }
-    }
-    pub fn code(self) -> i32 {
-        self as i32
-    }
-}
+pub use crate::modes::{Contact, dead_zone, dead_zone_potential};
 
 /// A switching surface: a kink of a dead zone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -421,9 +379,9 @@ impl WormGearModel {
     /// for the mesh potential W = kp(φ) V(xn) and dissipation D = ξp xn'², so the motor
     /// pays for the parametric excitation and energy balances (docs/model.md §8).
     #[inline]
-    fn phase_reaction(&self, cs: (f64, f64), p: f64, xn: f64) -> f64 {
+    fn phase_reaction(&self, cs: (f64, f64), p: f64, xn: f64, zones: &impl Branches) -> f64 {
         let sp = cs.1 * self.cos_psi1 + cs.0 * self.sin_psi1;
-        -self.kappa * (self.groups.em * sp * p + self.stiffness_slope(cs) * dead_zone_potential(xn, self.groups.b))
+        -self.kappa * (self.groups.em * sp * p + self.stiffness_slope(cs) * zones.potential(0, xn, self.groups.b))
     }
 
     /// The mesh's generalized forces on u1 and u2 (dimensionless, before the μ factor):
@@ -433,7 +391,7 @@ impl WormGearModel {
         let (p, xn, _) = self.mesh_force(tau, y);
         let mut f1 = -self.g[6] * p;
         if self.shaft {
-            f1 += self.phase_reaction(cs, p, xn);
+            f1 += self.phase_reaction(cs, p, xn, &Actual);
         }
         (f1, -self.g[7] * p)
     }
@@ -698,21 +656,21 @@ impl WormGearModel {
 impl WormGearModel {
     /// The right-hand side for one excitation mode (`SHAFT`), resolved at compile time.
     #[inline(always)]
-    fn rhs_k<const SHAFT: bool>(&self, tau: f64, y: &State, dy: &mut State) {
+    fn rhs_k<const SHAFT: bool>(&self, tau: f64, y: &State, dy: &mut State, zones: &impl Branches) {
         let gr = &self.groups;
         let cs = self.cos_sin_k::<SHAFT>(tau, y);
         let (xn, xn_dot) = self.mesh_k::<SHAFT>(y, cs);
-        let spring = self.stiffness_factor(cs) * dead_zone(xn, gr.b);
+        let spring = self.stiffness_factor(cs) * zones.force(0, xn, gr.b);
         for i in 0..DOF {
             dy[i] = y[DOF + i];
             dy[DOF + i] = -self.damping[i] * y[DOF + i] - self.coupling_k[i] * spring - self.coupling_c[i] * xn_dot;
         }
         if SHAFT {
             let p = spring + self.mesh_damping * xn_dot;
-            dy[DOF + 6] += gr.mu[6] * self.phase_reaction(cs, p, xn);
+            dy[DOF + 6] += gr.mu[6] * self.phase_reaction(cs, p, xn, zones);
         }
         for i in 0..6 {
-            dy[DOF + i] -= gr.k[i] * dead_zone(y[i], gr.bj);
+            dy[DOF + i] -= gr.k[i] * zones.force(1 + i, y[i], gr.bj);
         }
         for r in 0..2 {
             dy[DOF + 6 + r] += self.force_const[r] + self.force_cos[r] * cs.0;
@@ -720,13 +678,37 @@ impl WormGearModel {
     }
 }
 
+impl WormGearModel {
+    /// The right-hand side with latched dead-zone branches (Model Exchange, between events:
+    /// src/modes.rs); on the branches of the state's own regions it is [`OdeSystem::rhs`] to
+    /// the bit.
+    pub fn rhs_in_modes(&self, tau: f64, y: &State, modes: &Modes, dy: &mut State) {
+        if self.shaft {
+            self.rhs_k::<true>(tau, y, dy, modes)
+        } else {
+            self.rhs_k::<false>(tau, y, dy, modes)
+        }
+    }
+
+    /// The arguments of the seven dead zones at (τ, y), their rates and half-widths: xn, ẋn,
+    /// b for the mesh, then q_j, q̇_j, bj for each support (the order of src/modes.rs).
+    pub fn zones(&self, tau: f64, y: &State) -> ([f64; ZONES], [f64; ZONES], [f64; ZONES]) {
+        let (xn, xn_dot) = self.mesh(y, self.cos_sin(tau, y));
+        let gr = &self.groups;
+        let x = std::array::from_fn(|k| if k == 0 { xn } else { y[k - 1] });
+        let v = std::array::from_fn(|k| if k == 0 { xn_dot } else { y[DOF + k - 1] });
+        let b = std::array::from_fn(|k| if k == 0 { gr.b } else { gr.bj });
+        (x, v, b)
+    }
+}
+
 impl OdeSystem<STATE_DIM> for WormGearModel {
     #[inline]
     fn rhs(&self, tau: f64, y: &State, dy: &mut State) {
         if self.shaft {
-            self.rhs_k::<true>(tau, y, dy)
+            self.rhs_k::<true>(tau, y, dy, &Actual)
         } else {
-            self.rhs_k::<false>(tau, y, dy)
+            self.rhs_k::<false>(tau, y, dy, &Actual)
         }
     }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# valgrind memcheck on the C and C++ examples, the bad-calls test (which frees an instance
-# still holding FMU states) and a fixed fuzz seed: any memory error or definite leak fails.
+# valgrind memcheck on the C and C++ examples (FMI 2.0, FMI 3.0 and native), the bad-calls test (which frees an instance
+# still holding FMU states) and a fixed fuzz seed of each API: any memory error or definite leak fails.
 # Needs the release library and fmi-fuzz (.ci/test.sh builds both before calling this).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,6 +16,11 @@ cc -std=c11 -g -Iinclude examples/c/cosim.c "${LINK[@]}" -o "$OUT/cosim"
 c++ -std=c++17 -g -Iinclude examples/cpp/native.cpp "${LINK[@]}" -o "$OUT/native"
 c++ -std=c++17 -g -Iinclude examples/cpp/drivetrain.cpp "${LINK[@]}" -o "$OUT/drivetrain"
 cc -std=c11 -g -Iinclude tests/c/bad_calls.c "${LINK[@]}" -o "$OUT/bad_calls"
+# FMI 3.0, declared by the standard's header (fmpy's copy) and described by the FMI 3.0 archive.
+FMI3_HEADERS="$(.venv/bin/python -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
+cc -std=c11 -g -I"$FMI3_HEADERS" examples/c/cosim3.c "${LINK[@]}" -o "$OUT/cosim3"
+.venv/bin/python -c 'import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extract("modelDescription.xml", sys.argv[2])' \
+    WormGear-fmi3.fmu "$OUT/fmi3"
 
 run() {
     local name="$1"
@@ -31,5 +36,7 @@ run cosim "$OUT/cosim" modelDescription.xml
 run native "$OUT/native"
 run drivetrain "$OUT/drivetrain"
 run bad_calls "$OUT/bad_calls" "$GUID"
+run cosim3 "$OUT/cosim3" "$OUT/fmi3/modelDescription.xml"
 # Under valgrind a call runs ~50 times slower: the per-call CPU budget is widened to match.
 run fuzz "$TARGET/fmi-fuzz" --seed 1 --sequences 60 --budget-ms 120000
+run fuzz3 "$TARGET/fmi-fuzz" --api 3 --seed 1 --sequences 60 --budget-ms 120000

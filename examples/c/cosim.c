@@ -15,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model_description.h"
+
 #include "wormgear.h"
 
 static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
@@ -26,44 +28,6 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
     vfprintf(stderr, message, args);
     fputc('\n', stderr);
     va_end(args);
-}
-
-static char *read_file(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) { free(s); s = NULL; }
-    if (s) s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
-/* The value of attribute `attr` in the element starting at `from`. */
-static int attribute(const char *from, const char *attr, char *out, size_t cap) {
-    char key[64];
-    snprintf(key, sizeof key, " %s=\"", attr);
-    const char *p = strstr(from, key);
-    if (!p) return 0;
-    p += strlen(key);
-    const char *q = strchr(p, '"');
-    if (!q || (size_t)(q - p) >= cap) return 0;
-    memcpy(out, p, (size_t)(q - p));
-    out[q - p] = '\0';
-    return 1;
-}
-
-static fmi2ValueReference value_reference(const char *xml, const char *name) {
-    char key[128], vr[32];
-    snprintf(key, sizeof key, "name=\"%s\"", name);
-    const char *p = strstr(xml, key);
-    if (!p || !attribute(p, "valueReference", vr, sizeof vr)) {
-        fprintf(stderr, "variable %s not found\n", name);
-        exit(2);
-    }
-    return (fmi2ValueReference)strtoul(vr, NULL, 10);
 }
 
 #define OK(call) do { fmi2Status s_ = (call); if (s_ != fmi2OK) { \

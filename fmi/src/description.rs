@@ -147,7 +147,7 @@ pub fn esc(s: &str) -> String {
 }
 
 /// A number in its shortest round-trip form (what a reader parses back to the same bits).
-fn num(v: f64) -> String {
+pub(crate) fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
@@ -160,18 +160,7 @@ impl ModelDescription<'_> {
         self.unit_definitions(&mut x);
         self.type_definitions(&mut x);
         self.log_categories(&mut x);
-        let d = self.default_experiment;
-        let tolerance = d
-            .tolerance
-            .map(|t| format!(" tolerance=\"{}\"", num(t)))
-            .unwrap_or_default();
-        let _ = writeln!(
-            x,
-            "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\"{tolerance} stepSize=\"{}\"/>",
-            num(d.start),
-            num(d.stop),
-            num(d.step)
-        );
+        self.default_experiment(&mut x);
         x.push_str("  <ModelVariables>\n");
         for v in &self.variables {
             scalar_variable(&mut x, v);
@@ -203,7 +192,22 @@ impl ModelDescription<'_> {
         );
     }
 
-    fn unit_definitions(&self, x: &mut String) {
+    pub(crate) fn default_experiment(&self, x: &mut String) {
+        let d = self.default_experiment;
+        let tolerance = d
+            .tolerance
+            .map(|t| format!(" tolerance=\"{}\"", num(t)))
+            .unwrap_or_default();
+        let _ = writeln!(
+            x,
+            "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\"{tolerance} stepSize=\"{}\"/>",
+            num(d.start),
+            num(d.stop),
+            num(d.step)
+        );
+    }
+
+    pub(crate) fn unit_definitions(&self, x: &mut String) {
         x.push_str("  <UnitDefinitions>\n");
         for u in &self.units {
             let mut base = String::new();
@@ -244,7 +248,7 @@ impl ModelDescription<'_> {
         x.push_str("  </TypeDefinitions>\n");
     }
 
-    fn log_categories(&self, x: &mut String) {
+    pub(crate) fn log_categories(&self, x: &mut String) {
         if self.log_categories.is_empty() {
             return;
         }

@@ -16,10 +16,9 @@
 #![allow(non_camel_case_types, non_snake_case)]
 
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
-use crate::instance::{Component, Func, LogSink, SavedState, Status, StatusValue};
-use std::collections::{HashMap, HashSet};
+use crate::instance::{Component, Fmi2, Func, LogSink, Standard, Status, StatusValue};
+use crate::registry::{Boxed, Registry, State};
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
-use std::sync::{Mutex, MutexGuard};
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
@@ -53,7 +52,6 @@ pub struct fmi2CallbackFunctions {
 const FMI2_TRUE: fmi2Boolean = 1;
 const FMI2_FALSE: fmi2Boolean = 0;
 const FMI2_CO_SIMULATION: fmi2Type = 1;
-const ERROR: fmi2Status = Status::Error as fmi2Status;
 
 /// The importer's logger. Messages are passed as the format with every '%' doubled, so
 /// that no part of a message can be read as a conversion.
@@ -68,7 +66,7 @@ struct CLogger {
 // logger is only called from the thread making the current call.
 unsafe impl Send for CLogger {}
 
-fn c_text(s: &str) -> CString {
+pub(crate) fn c_text(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
@@ -103,27 +101,34 @@ impl CLogger {
 pub struct Fmu {
     /// The GUID of its model description.
     pub guid: fn() -> &'static str,
-    /// A new instance: (instance name, logger, loggingOn).
+    /// A new FMI 2.0 instance: (instance name, logger, loggingOn).
     pub instantiate: fn(&str, Option<LogSink>, bool) -> Box<dyn Component>,
+    /// A new FMI 3.0 Co-Simulation instance, likewise.
+    pub instantiate3: fn(&str, Option<LogSink>, bool) -> Box<dyn Component>,
 }
 
 unsafe extern "Rust" {
     /// Defined once per binary by `register_fmu!` in the FMU's crate.
-    safe fn fmi2_registered_fmu() -> &'static Fmu;
+    safe fn fmi_registered_fmu() -> &'static Fmu;
 }
 
 /// Registers `$model` (an [`FmuModel`](crate::FmuModel)) as the model behind this binary's
-/// fmi2* exports. Write it once, in the crate that builds the FMU.
+/// fmi2* and fmi3* exports. Write it once, in the crate that builds the FMU.
 #[macro_export]
 macro_rules! register_fmu {
     ($model:ty) => {
-        /// The model behind the fmi2* exports of this binary (see the `fmi` crate).
+        /// The model behind the fmi2* and fmi3* exports of this binary (see the `fmi` crate).
         #[unsafe(no_mangle)]
-        pub fn fmi2_registered_fmu() -> &'static $crate::ffi::Fmu {
+        pub fn fmi_registered_fmu() -> &'static $crate::ffi::Fmu {
             static FMU: $crate::ffi::Fmu = $crate::ffi::Fmu {
                 guid: <$model as $crate::model::FmuModel>::guid,
                 instantiate: |name, sink, logging_on| {
                     ::std::boxed::Box::new($crate::instance::Instance::<$model>::new(name, sink, logging_on))
+                },
+                instantiate3: |name, sink, logging_on| {
+                    ::std::boxed::Box::new($crate::instance::Instance::<$model, $crate::fmi3::Fmi3>::new(
+                        name, sink, logging_on,
+                    ))
                 },
             };
             &FMU
@@ -131,115 +136,52 @@ macro_rules! register_fmu {
     };
 }
 
-fn guid() -> &'static str {
-    (fmi2_registered_fmu().guid)()
+/// The GUID of the registered model's description (FMI 3.0's instantiationToken too).
+pub(crate) fn guid() -> &'static str {
+    (fmi_registered_fmu().guid)()
 }
 
-/// An instance behind a component pointer.
-type Boxed = Box<dyn Component>;
-/// A saved state behind an FMU-state pointer.
-type State = Box<dyn SavedState>;
-
-// ---------------------------------------------------------------- registries
-
-/// The live instances (their addresses).
-static INSTANCES: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
-/// The live FMU states, each with the instance that made it.
-static STATES: Mutex<Option<HashMap<usize, usize>>> = Mutex::new(None);
-
-/// A registry, even if a panic poisoned its lock (the sets stay consistent: every change is
-/// one insert or remove).
-fn lock<T: Default>(m: &Mutex<Option<T>>) -> MutexGuard<'_, Option<T>> {
-    let mut g = m.lock().unwrap_or_else(|e| e.into_inner());
-    g.get_or_insert_with(T::default);
-    g
+/// The model this binary registered.
+pub(crate) fn registered() -> &'static Fmu {
+    fmi_registered_fmu()
 }
 
-fn is_instance(c: fmi2Component) -> bool {
-    lock(&INSTANCES).as_ref().is_some_and(|s| s.contains(&(c as usize)))
-}
+/// The FMI 2.0 instances and FMU states.
+static REGISTRY: Registry = Registry::new();
 
 /// How many FMU states made by `c` are alive (none once `c` is freed): for diagnostics and
 /// the test that fmi2FreeInstance frees the states an instance still holds.
 pub fn fmu_states_of(c: fmi2Component) -> usize {
-    lock(&STATES)
-        .as_ref()
-        .map_or(0, |m| m.values().filter(|o| **o == c as usize).count())
+    REGISTRY.states_of(c)
 }
 
 fn new_state(owner: fmi2Component, snap: State) -> fmi2FMUstate {
-    let p = Box::into_raw(Box::new(snap)).cast::<c_void>();
-    lock(&STATES)
-        .as_mut()
-        .expect("initialised")
-        .insert(p as usize, owner as usize);
-    p
+    REGISTRY.new_state(owner, snap)
 }
 
 /// The snapshot behind a state pointer this FMU made and has not freed; `None` otherwise.
 ///
 /// # Safety
-/// The caller must not hold another reference to the same state (FMI serializes the calls
-/// on one instance; a state belongs to one instance).
+/// As [`Registry::state`].
 unsafe fn state<'a>(s: fmi2FMUstate) -> Option<&'a mut State> {
-    if !lock(&STATES).as_ref().is_some_and(|m| m.contains_key(&(s as usize))) {
-        return None;
-    }
-    // SAFETY: registered pointers come from Box::into_raw in `new_state` and are removed
-    // from the registry before they are freed.
-    Some(unsafe { &mut *s.cast::<State>() })
+    // SAFETY: passed on.
+    unsafe { REGISTRY.state(s) }
 }
 
-/// Frees a registered state.
 fn free_state(s: fmi2FMUstate) {
-    if lock(&STATES)
-        .as_mut()
-        .expect("initialised")
-        .remove(&(s as usize))
-        .is_some()
-    {
-        // SAFETY: it was registered, so it came from Box::into_raw in `new_state`, and it was
-        // just removed from the registry, so this is the only free.
-        drop(unsafe { Box::from_raw(s.cast::<State>()) });
-    }
+    REGISTRY.free_state(s)
 }
 
-/// Runs `f` on the instance behind `c`: the component must be a live instance, `func` must be
-/// allowed in its state (checked first, before `f` looks at any argument), and a panic inside
-/// becomes fmi2Fatal with the message logged. A null or unknown component is refused with
-/// fmi2Error (there is no instance to log to).
+/// [`Registry::guarded`] for the FMI 2.0 API.
 fn guarded(c: fmi2Component, func: Func, f: impl FnOnce(&mut dyn Component) -> Status) -> fmi2Status {
-    if !is_instance(c) {
-        return ERROR;
-    }
-    let ptr = c.cast::<Boxed>();
-    let result = catch(|| {
-        // SAFETY: a registered component is a pointer from Box::into_raw in fmi2Instantiate
-        // that fmi2FreeInstance has not freed; FMI forbids concurrent calls on one instance,
-        // so this is the only live reference.
-        let inst: &mut dyn Component = unsafe { &mut **ptr };
-        if let Err(s) = inst.enter(func) {
-            return s;
-        }
-        inject_fault(func.name());
-        f(inst)
-    });
-    match result {
-        Ok(s) => s as fmi2Status,
-        Err(msg) => catch(|| {
-            // SAFETY: as above; the borrow taken inside the unwound closure has ended.
-            let inst: &mut dyn Component = unsafe { &mut **ptr };
-            inst.fatal(func.name(), &msg)
-        })
-        .unwrap_or(Status::Fatal) as fmi2Status,
-    }
+    REGISTRY.guarded::<Fmi2>(c, func, f) as fmi2Status
 }
 
 macro_rules! need {
     ($inst:ident, $func:expr, $opt:expr, $what:literal) => {
         match $opt {
             Some(v) => v,
-            None => return $inst.bad_argument($func.name(), concat!($what, " is a null pointer")),
+            None => return $inst.bad_argument(Fmi2::name($func), concat!($what, " is a null pointer")),
         }
     };
 }
@@ -316,10 +258,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 return None;
             }
         }
-        let inst: Boxed = (fmi2_registered_fmu().instantiate)(name, sink, loggingOn != FMI2_FALSE);
-        let p = Box::into_raw(Box::new(inst)).cast::<c_void>();
-        lock(&INSTANCES).as_mut().expect("initialised").insert(p as usize);
-        Some(p)
+        let inst: Boxed = (fmi_registered_fmu().instantiate)(name, sink, loggingOn != FMI2_FALSE);
+        Some(REGISTRY.insert(inst))
     });
     made.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -331,21 +271,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` must be NULL or a component from fmi2Instantiate; no other call may run on it.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    let _ = catch(|| {
-        if !lock(&INSTANCES).as_mut().expect("initialised").remove(&(c as usize)) {
-            return;
-        }
-        let held: Vec<usize> = lock(&STATES)
-            .as_ref()
-            .map(|m| m.iter().filter(|(_, o)| **o == c as usize).map(|(s, _)| *s).collect())
-            .unwrap_or_default();
-        for s in held {
-            free_state(s as fmi2FMUstate);
-        }
-        // SAFETY: `c` was registered, so it came from Box::into_raw in fmi2Instantiate; it was
-        // just removed from the registry, so this is the only free.
-        drop(unsafe { Box::from_raw(c.cast::<Boxed>()) });
-    });
+    let _ = catch(|| REGISTRY.free(c));
 }
 
 /// # Safety
@@ -597,7 +523,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
             // SAFETY: followed only if registered (this FMU made it and has not freed it).
             match unsafe { state(*slot) } {
                 Some(b) => *b = snap,
-                None => return inst.bad_argument(F.name(), "*FMUstate is not an FMU state of this FMU"),
+                None => return inst.bad_argument(Fmi2::name(F), "*FMUstate is not an FMU state of this FMU"),
             }
         }
         Status::Ok
@@ -613,7 +539,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
         // SAFETY: followed only if registered.
         match unsafe { state(FMUstate) } {
             Some(b) => inst.set_fmu_state(&**b),
-            None => inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU"),
+            None => inst.bad_argument(Fmi2::name(F), "FMUstate is null or not an FMU state of this FMU"),
         }
     })
 }
@@ -633,7 +559,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
         }
         // SAFETY: only checks the registry.
         if unsafe { state(*slot) }.is_none() {
-            return inst.bad_argument(F.name(), "*FMUstate is not an FMU state of this FMU");
+            return inst.bad_argument(Fmi2::name(F), "*FMUstate is not an FMU state of this FMU");
         }
         free_state(*slot);
         *slot = std::ptr::null_mut();
@@ -655,7 +581,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         let size = need!(inst, F, unsafe { size.as_mut() }, "size");
         // SAFETY: followed only if registered.
         let Some(b) = (unsafe { state(FMUstate) }) else {
-            return inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU");
+            return inst.bad_argument(Fmi2::name(F), "FMUstate is null or not an FMU state of this FMU");
         };
         *size = b.serialize().len();
         Status::Ok
@@ -676,12 +602,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     guarded(c, F, |inst| {
         // SAFETY: followed only if registered.
         let Some(b) = (unsafe { state(FMUstate) }) else {
-            return inst.bad_argument(F.name(), "FMUstate is null or not an FMU state of this FMU");
+            return inst.bad_argument(Fmi2::name(F), "FMUstate is null or not an FMU state of this FMU");
         };
         let bytes = b.serialize();
         if size != bytes.len() {
             let msg = format!("size {size} differs from fmi2SerializedFMUstateSize's {}", bytes.len());
-            return inst.bad_argument(F.name(), &msg);
+            return inst.bad_argument(Fmi2::name(F), &msg);
         }
         // SAFETY: the importer provides `size` writable bytes.
         let out = need!(

@@ -16,9 +16,10 @@
 
 pub use crate::logger::{LogSink, STATUS_LOG_CATEGORIES};
 use crate::logger::{Logger, log_categories};
-use crate::model::{FmuModel, StepLog, StepOutcome};
+use crate::model::{FmuModel, Kind, StepLog, StepOutcome};
 use crate::state::{Snapshot, deserialize, serialize};
-pub use crate::states::{Func, Status, StatusKind, saved_in, st, valid_saved_state};
+pub use crate::states::{Fmi2, Func, Standard, Status, StatusKind, saved_in, st, valid_saved_state};
+use std::marker::PhantomData;
 
 /// The first line of every call on an instance: checks the call sequence for `func` and
 /// returns the refusal (fmi2Error, the Error state, a logged "illegal call sequence") from
@@ -31,16 +32,18 @@ macro_rules! enter {
     };
 }
 
-pub struct Instance<M: FmuModel> {
+/// An instance of model `M` behind the API of standard `S` (FMI 2.0 unless said).
+pub struct Instance<M: FmuModel, S: Standard = Fmi2> {
     name: String,
     logger: Logger,
     logging_on_at_instantiation: bool,
     state: u16,
     last_step_status: Status,
     model: M,
+    standard: PhantomData<S>,
 }
 
-impl<M: FmuModel> Instance<M> {
+impl<M: FmuModel, S: Standard> Instance<M, S> {
     pub fn new(name: &str, sink: Option<LogSink>, logging_on: bool) -> Self {
         let names: Vec<&'static str> = log_categories::<M>().map(|c| c.0).collect();
         Self {
@@ -50,6 +53,7 @@ impl<M: FmuModel> Instance<M> {
             state: st::INSTANTIATED,
             last_step_status: Status::Ok,
             model: M::new(),
+            standard: PhantomData,
         }
     }
 
@@ -83,7 +87,7 @@ impl<M: FmuModel> Instance<M> {
     /// state: the standard allows no further call but the recovery ones after an error).
     pub fn unsupported(&mut self, func: Func, why: &str) -> Status {
         enter!(self, func);
-        self.fail(func.name(), why)
+        self.fail(S::name(func), why)
     }
 
     /// The panic boundary reports here.
@@ -101,14 +105,17 @@ impl<M: FmuModel> Instance<M> {
     /// before it even looks at the call's arrays); on a violation logs "illegal call
     /// sequence" and fails.
     pub fn enter(&mut self, func: Func) -> Result<(), Status> {
-        if self.state & func.allowed() != 0 {
+        if self.state & S::allowed(func) != 0 {
             Ok(())
         } else {
-            let mut msg = format!("illegal call sequence: not allowed in state {}", st::name(self.state));
+            let mut msg = format!(
+                "illegal call sequence: not allowed in state {}",
+                S::state_name(self.state)
+            );
             if func == Func::CancelStep {
                 msg.push_str(" (fmi2DoStep is synchronous, so no step is ever in progress)");
             }
-            Err(self.fail(func.name(), &msg))
+            Err(self.fail(S::name(func), &msg))
         }
     }
 
@@ -140,10 +147,10 @@ impl<M: FmuModel> Instance<M> {
         for c in categories.clone() {
             any = true;
             match c {
-                None => return self.fail(F.name(), "a category name is a null pointer or not UTF-8"),
+                None => return self.fail(S::name(F), "a category name is a null pointer or not UTF-8"),
                 Some(c) if !self.logger.names.contains(&c) => {
                     let valid = self.logger.names.join(", ");
-                    return self.fail(F.name(), &format!("unknown log category `{c}`; valid: {valid}"));
+                    return self.fail(S::name(F), &format!("unknown log category `{c}`; valid: {valid}"));
                 }
                 Some(_) => {}
             }
@@ -166,23 +173,46 @@ impl<M: FmuModel> Instance<M> {
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
         const F: Func = Func::SetupExperiment;
         enter!(self, F);
+        match self.setup(F, tolerance, start, stop) {
+            Ok(()) => Status::Ok,
+            Err(s) => s,
+        }
+    }
+
+    fn setup(&mut self, func: Func, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), Status> {
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
         {
-            return self.fail(
-                F.name(),
-                &format!("stop time {stop} must be finite and >= the start time {start}"),
-            );
+            let msg = format!("stop time {stop} must be finite and >= the start time {start}");
+            return Err(self.fail(S::name(func), &msg));
         }
         let r = self.model.setup_experiment(tolerance, start);
-        self.finish(F.name(), r)
+        match self.finish(S::name(func), r) {
+            Status::Ok => Ok(()),
+            s => Err(s),
+        }
+    }
+
+    /// fmi3EnterInitializationMode: FMI 2.0's fmi2SetupExperiment and
+    /// fmi2EnterInitializationMode in one call.
+    pub fn enter_initialization_mode_with(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        const F: Func = Func::EnterInitializationMode;
+        enter!(self, F);
+        if let Err(s) = self.setup(F, tolerance, start, stop) {
+            return s;
+        }
+        self.initialize()
     }
 
     pub fn enter_initialization_mode(&mut self) -> Status {
+        enter!(self, Func::EnterInitializationMode);
+        self.initialize()
+    }
+
+    fn initialize(&mut self) -> Status {
         const F: Func = Func::EnterInitializationMode;
-        enter!(self, F);
         let r = self.model.enter_initialization();
-        let s = self.finish(F.name(), r);
+        let s = self.finish(S::name(F), r);
         if s == Status::Ok {
             self.state = st::INITIALIZATION_MODE;
         }
@@ -193,7 +223,7 @@ impl<M: FmuModel> Instance<M> {
         const F: Func = Func::ExitInitializationMode;
         enter!(self, F);
         let r = self.model.exit_initialization();
-        let s = self.finish(F.name(), r);
+        let s = self.finish(S::name(F), r);
         if s == Status::Ok {
             self.state = st::STEP_COMPLETE;
         }
@@ -216,51 +246,123 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// fmi2GetReal. Never passes on a non-finite value with fmi2OK: one would mean the model
-    /// left its range, which the parameter checks are there to prevent.
+    /// Under an API with one getter per type (FMI 3.0), every value reference must be a
+    /// variable of `kind` (the time, for Float64, too); FMI 2.0's Integer family serves
+    /// Integers and Enumerations alike and the model checks its own value references.
+    fn check_kinds(&mut self, func: Func, kind: Kind, vrs: &[u32]) -> Result<(), Status> {
+        if !S::TYPED {
+            return Ok(());
+        }
+        for &vr in vrs {
+            let found = if S::DECLARES_TIME && vr == M::TIME_VALUE_REFERENCE {
+                Some(Kind::Real)
+            } else {
+                M::kind_of(vr)
+            };
+            match found {
+                Some(k) if k == kind => {}
+                Some(k) => {
+                    let msg = format!(
+                        "value reference {vr} is a variable of type {}, not {}",
+                        S::type_name(k),
+                        S::type_name(kind)
+                    );
+                    return Err(self.fail(S::name(func), &msg));
+                }
+                None => return Err(self.fail(S::name(func), &format!("unknown value reference {vr}"))),
+            }
+        }
+        Ok(())
+    }
+
+    /// Where `vrs` holds the independent variable (FMI 3.0's time): `Some(k)`, its index.
+    fn time_index(vrs: &[u32]) -> Option<usize> {
+        if S::DECLARES_TIME {
+            vrs.iter().position(|&vr| vr == M::TIME_VALUE_REFERENCE)
+        } else {
+            None
+        }
+    }
+
+    /// fmi2GetReal, fmi3GetFloat64. Never passes on a non-finite value with OK: one would
+    /// mean the model left its range, which the parameter checks are there to prevent.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         const F: Func = Func::GetReal;
         enter!(self, F);
-        if let Err(e) = self.model.get_real(vrs, out) {
-            return self.fail(F.name(), &e.to_string());
+        if let Err(s) = self.check_kinds(F, Kind::Real, vrs) {
+            return s;
+        }
+        let read = match Self::time_index(vrs) {
+            None => self.model.get_real(vrs, out),
+            // The time is the layer's: the model reads the others one by one (rare: an
+            // importer reads the time from its own clock).
+            Some(_) => vrs.iter().zip(out.iter_mut()).try_for_each(|(&vr, o)| {
+                if vr == M::TIME_VALUE_REFERENCE {
+                    *o = self.model.last_successful_time();
+                    Ok(())
+                } else {
+                    self.model.get_real(&[vr], std::slice::from_mut(o))
+                }
+            }),
+        };
+        if let Err(e) = read {
+            return self.fail(S::name(F), &e.to_string());
         }
         match vrs.iter().zip(out.iter()).find(|(_, v)| !v.is_finite()) {
             Some((vr, v)) => {
                 let msg = format!("value reference {vr} is {v}: the model left its valid range");
-                self.fail(F.name(), &msg)
+                self.fail(S::name(F), &msg)
             }
             None => Status::Ok,
         }
     }
 
+    /// fmi2GetInteger (Integers and Enumerations), fmi3GetInt32 (Integers).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        const F: Func = Func::GetInteger;
-        enter!(self, F);
-        let r = self.model.get_integer(vrs, out);
-        self.finish(F.name(), r)
+        self.get_integer_as(Func::GetInteger, Kind::Integer, vrs, out)
     }
 
-    /// fmi2GetBoolean: `write(k, value)` stores the k-th value (the C layer converts it).
+    /// fmi3GetInt64: Enumerations, read as the model's integers.
+    pub fn get_enumeration(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_integer_as(Func::GetInt64, Kind::Enumeration, vrs, out)
+    }
+
+    fn get_integer_as(&mut self, func: Func, kind: Kind, vrs: &[u32], out: &mut [i32]) -> Status {
+        enter!(self, func);
+        if let Err(s) = self.check_kinds(func, kind, vrs) {
+            return s;
+        }
+        let r = self.model.get_integer(vrs, out);
+        self.finish(S::name(func), r)
+    }
+
+    /// fmi2GetBoolean, fmi3GetBoolean: `write(k, value)` stores the k-th value (the C layer
+    /// converts it).
     pub fn get_boolean(&mut self, vrs: &[u32], mut write: impl FnMut(usize, bool)) -> Status {
         const F: Func = Func::GetBoolean;
         enter!(self, F);
+        if let Err(s) = self.check_kinds(F, Kind::Boolean, vrs) {
+            return s;
+        }
         let r = self.model.get_boolean(vrs, &mut write);
-        self.finish(F.name(), r)
+        self.finish(S::name(F), r)
     }
 
-    /// This FMU has no String variables: every value reference is unknown.
+    /// This layer has no String variables: every value reference is unknown.
     pub fn get_string(&mut self, vrs: &[u32]) -> Status {
-        const F: Func = Func::GetString;
-        enter!(self, F);
-        self.no_strings(F, vrs)
+        self.no_variables(Func::GetString, "String", vrs)
     }
 
-    fn no_strings(&mut self, f: Func, vrs: &[u32]) -> Status {
+    /// A getter or setter of a type no variable of this layer has (Strings; FMI 3.0's
+    /// Float32, the small integers, Binary, Clock): an empty list succeeds, any value
+    /// reference is unknown.
+    pub fn no_variables(&mut self, func: Func, type_name: &str, vrs: &[u32]) -> Status {
+        enter!(self, func);
         match vrs.first() {
             None => Status::Ok,
             Some(vr) => self.fail(
-                f.name(),
-                &format!("unknown String value reference {vr} (this FMU has no String variables)"),
+                S::name(func),
+                &format!("unknown {type_name} value reference {vr} (this FMU has no {type_name} variables)"),
             ),
         }
     }
@@ -268,29 +370,49 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: Func = Func::SetReal;
         enter!(self, F);
+        if let Err(s) = self.check_kinds(F, Kind::Real, vrs) {
+            return s;
+        }
+        if Self::time_index(vrs).is_some() {
+            let why = "the time is the independent variable: it is set by stepping, not by a setter";
+            return self.fail(S::name(F), why);
+        }
         let r = self.model.set_real(vrs, values);
-        self.finish(F.name(), r)
+        self.finish(S::name(F), r)
     }
 
+    /// fmi2SetInteger (Integers and Enumerations), fmi3SetInt32 (Integers).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
-        const F: Func = Func::SetInteger;
-        enter!(self, F);
-        let r = self.model.set_integer(vrs, values);
-        self.finish(F.name(), r)
+        self.set_integer_as(Func::SetInteger, Kind::Integer, vrs, values)
     }
 
-    /// fmi2SetBoolean: `value(k)` is the k-th value (the C layer converts it).
+    /// fmi3SetInt64: Enumerations (the C layer has checked that each value fits an i32).
+    pub fn set_enumeration(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_integer_as(Func::SetInt64, Kind::Enumeration, vrs, values)
+    }
+
+    fn set_integer_as(&mut self, func: Func, kind: Kind, vrs: &[u32], values: &[i32]) -> Status {
+        enter!(self, func);
+        if let Err(s) = self.check_kinds(func, kind, vrs) {
+            return s;
+        }
+        let r = self.model.set_integer(vrs, values);
+        self.finish(S::name(func), r)
+    }
+
+    /// fmi2SetBoolean, fmi3SetBoolean: `value(k)` is the k-th value (the C layer converts it).
     pub fn set_boolean(&mut self, vrs: &[u32], value: impl Fn(usize) -> bool) -> Status {
         const F: Func = Func::SetBoolean;
         enter!(self, F);
+        if let Err(s) = self.check_kinds(F, Kind::Boolean, vrs) {
+            return s;
+        }
         let r = self.model.set_boolean(vrs, &value);
-        self.finish(F.name(), r)
+        self.finish(S::name(F), r)
     }
 
     pub fn set_string(&mut self, vrs: &[u32]) -> Status {
-        const F: Func = Func::SetString;
-        enter!(self, F);
-        self.no_strings(F, vrs)
+        self.no_variables(Func::SetString, "String", vrs)
     }
 
     pub fn do_step(&mut self, t_c: f64, h: f64) -> Status {
@@ -309,11 +431,11 @@ impl<M: FmuModel> Instance<M> {
         ) {
             StepOutcome::Ok => Status::Ok,
             StepOutcome::Discard(m) => {
-                self.log(Status::Discard, "logStatusDiscard", &format!("{}: {m}", F.name()));
+                self.log(Status::Discard, "logStatusDiscard", &format!("{}: {m}", S::name(F)));
                 self.state = st::STEP_FAILED;
                 Status::Discard
             }
-            StepOutcome::Error(e) => self.fail(F.name(), &e.to_string()),
+            StepOutcome::Error(e) => self.fail(S::name(F), &e.to_string()),
         };
         self.last_step_status = status;
         status
@@ -325,7 +447,7 @@ impl<M: FmuModel> Instance<M> {
     pub fn get_status(&mut self, func: Func, kind: i32) -> Result<StatusValue, Status> {
         self.enter(func)?;
         let Some(kind) = StatusKind::from_code(kind) else {
-            return Err(self.fail(func.name(), &format!("unknown fmi2StatusKind {kind}")));
+            return Err(self.fail(S::name(func), &format!("unknown fmi2StatusKind {kind}")));
         };
         let value = match kind {
             StatusKind::DoStepStatus => StatusValue::Status(self.last_step_status),
@@ -342,30 +464,34 @@ impl<M: FmuModel> Instance<M> {
         if providable {
             Ok(value)
         } else {
-            let msg = format!("{}: {kind:?} is not provided by this getter", func.name());
+            let msg = format!("{}: {kind:?} is not provided by this getter", S::name(func));
             self.log(Status::Discard, "logStatusDiscard", &msg);
             Err(Status::Discard)
         }
     }
 
-    pub fn get_fmu_state(&mut self) -> Result<Snapshot<M>, Status> {
+    pub fn get_fmu_state(&mut self) -> Result<Snapshot<M, S>, Status> {
         self.enter(Func::GetFmuState)?;
         Ok(Snapshot {
             fmi_state: self.state,
             model: self.model.clone(),
+            standard: PhantomData,
         })
     }
 
     /// fmi2SetFMUstate. The state carries every parameter; if its fixed parameters differ
     /// from the instance's, they are restored with it and the call returns fmi2Warning with
     /// the list.
-    pub fn set_fmu_state(&mut self, s: &Snapshot<M>) -> Status {
+    pub fn set_fmu_state(&mut self, s: &Snapshot<M, S>) -> Status {
         enter!(self, Func::SetFmuState);
         if !valid_saved_state(s.fmi_state) {
             // Saved in Error: restoring it would only return to Error (and deserialization
             // refuses such a state too). A state saved before the error is the way back.
-            let msg = "the FMU state was saved in the Error state and cannot be restored; restore one saved before the error, or call fmi2Reset";
-            return self.fail(Func::SetFmuState.name(), msg);
+            let msg = format!(
+                "the FMU state was saved in the Error state and cannot be restored; restore one saved before the error, or call {}",
+                S::name(Func::Reset)
+            );
+            return self.fail(S::name(Func::SetFmuState), &msg);
         }
         let changed = self.model.fixed_parameter_changes(&s.model);
         self.model = s.model.clone();
@@ -374,7 +500,8 @@ impl<M: FmuModel> Instance<M> {
             Status::Ok
         } else {
             let msg = format!(
-                "fmi2SetFMUstate: the state's fixed parameters differ from the instance's and are restored with it: {}",
+                "{}: the state's fixed parameters differ from the instance's and are restored with it: {}",
+                S::name(Func::SetFmuState),
                 changed.join(", ")
             );
             self.log(Status::Warning, "logStatusWarning", &msg);
@@ -382,14 +509,14 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub fn serialize(s: &Snapshot<M>) -> Vec<u8> {
+    pub fn serialize(s: &Snapshot<M, S>) -> Vec<u8> {
         serialize(s)
     }
 
-    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M, S>, Status> {
         const F: Func = Func::DeSerializeFmuState;
         self.enter(F)?;
-        deserialize(bytes).map_err(|e| self.fail(F.name(), &e.to_string()))
+        deserialize(bytes).map_err(|e| self.fail(S::name(F), &e.to_string()))
     }
 }
 
@@ -409,7 +536,7 @@ pub trait SavedState: std::any::Any + Send {
     fn serialize(&self) -> Vec<u8>;
 }
 
-impl<M: FmuModel> SavedState for Snapshot<M> {
+impl<M: FmuModel, S: Standard> SavedState for Snapshot<M, S> {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
@@ -429,6 +556,7 @@ pub trait Component: Send {
     fn set_debug_logging<'a>(&mut self, on: bool, n: usize, name: &'a dyn Fn(usize) -> Option<&'a str>) -> Status;
     fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status;
     fn enter_initialization_mode(&mut self) -> Status;
+    fn enter_initialization_mode_with(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status;
     fn exit_initialization_mode(&mut self) -> Status;
     fn terminate(&mut self) -> Status;
     fn reset(&mut self) -> Status;
@@ -436,6 +564,13 @@ pub trait Component: Send {
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status;
     fn get_boolean(&mut self, vrs: &[u32], write: &mut dyn FnMut(usize, bool)) -> Status;
     fn get_string(&mut self, vrs: &[u32]) -> Status;
+    fn get_enumeration(&mut self, vrs: &[u32], out: &mut [i32]) -> Status;
+    fn set_enumeration(&mut self, vrs: &[u32], values: &[i32]) -> Status;
+    fn no_variables(&mut self, func: Func, type_name: &str, vrs: &[u32]) -> Status;
+    /// The model's time after the last step (FMI 3.0's fmi3DoStep reports it).
+    fn last_successful_time(&self) -> f64;
+    /// The model cannot continue (FMI 3.0's terminateSimulation).
+    fn terminated(&self) -> bool;
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status;
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status;
     fn set_boolean(&mut self, vrs: &[u32], value: &dyn Fn(usize) -> bool) -> Status;
@@ -447,7 +582,7 @@ pub trait Component: Send {
     fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn SavedState>, Status>;
 }
 
-impl<M: FmuModel> Component for Instance<M> {
+impl<M: FmuModel, S: Standard> Component for Instance<M, S> {
     fn enter(&mut self, func: Func) -> Result<(), Status> {
         Instance::enter(self, func)
     }
@@ -469,6 +604,9 @@ impl<M: FmuModel> Component for Instance<M> {
     fn enter_initialization_mode(&mut self) -> Status {
         Instance::enter_initialization_mode(self)
     }
+    fn enter_initialization_mode_with(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        Instance::enter_initialization_mode_with(self, tolerance, start, stop)
+    }
     fn exit_initialization_mode(&mut self) -> Status {
         Instance::exit_initialization_mode(self)
     }
@@ -489,6 +627,21 @@ impl<M: FmuModel> Component for Instance<M> {
     }
     fn get_string(&mut self, vrs: &[u32]) -> Status {
         Instance::get_string(self, vrs)
+    }
+    fn get_enumeration(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        Instance::get_enumeration(self, vrs, out)
+    }
+    fn set_enumeration(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        Instance::set_enumeration(self, vrs, values)
+    }
+    fn no_variables(&mut self, func: Func, type_name: &str, vrs: &[u32]) -> Status {
+        Instance::no_variables(self, func, type_name, vrs)
+    }
+    fn last_successful_time(&self) -> f64 {
+        self.model.last_successful_time()
+    }
+    fn terminated(&self) -> bool {
+        self.state == st::STEP_FAILED || self.model.terminated()
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         Instance::set_real(self, vrs, values)
@@ -512,11 +665,11 @@ impl<M: FmuModel> Component for Instance<M> {
         Instance::get_fmu_state(self).map(|s| Box::new(s) as Box<dyn SavedState>)
     }
     fn set_fmu_state(&mut self, state: &dyn SavedState) -> Status {
-        match state.as_any().downcast_ref::<Snapshot<M>>() {
+        match state.as_any().downcast_ref::<Snapshot<M, S>>() {
             Some(s) => Instance::set_fmu_state(self, s),
             None => {
                 let why = "the FMU state belongs to another model";
-                Instance::bad_argument(self, Func::SetFmuState.name(), why)
+                Instance::bad_argument(self, S::name(Func::SetFmuState), why)
             }
         }
     }

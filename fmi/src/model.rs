@@ -3,6 +3,7 @@
 //! knows nothing of the state machine, the statuses, the logging rules or the C types; it
 //! is to this layer what `model.h` is to Reference-FMUs' `fmi2Functions.c`.
 
+pub use crate::description::Kind;
 pub use crate::states::SavedIn;
 
 /// How a communication step ended.
@@ -35,9 +36,17 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     const STATE_MAGIC: [u8; 8];
     const STATE_VERSION: u16;
 
+    /// The value reference of the independent variable (time, in s) that an FMI 3.0 model
+    /// description declares; no other variable may have it. The layer answers for it.
+    const TIME_VALUE_REFERENCE: u32;
+
     /// The GUID of the model description this model implements (fmi2Instantiate refuses
-    /// any other).
+    /// any other). It is FMI 3.0's instantiationToken too: both descriptions are written from
+    /// the one variable table by the build that makes the binary.
     fn guid() -> &'static str;
+    /// The type of the variable with value reference `vr` (`None`: no such variable). FMI 3.0
+    /// has a getter per type and refuses a value reference of another type.
+    fn kind_of(vr: u32) -> Option<Kind>;
     /// The model as fmi2Instantiate (and fmi2Reset) leave it.
     fn new() -> Self;
     fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Result<(), Self::Error>;

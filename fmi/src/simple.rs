@@ -166,9 +166,15 @@ impl<M: RealModel> FmuModel for Simple<M> {
     const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = &[];
     const STATE_MAGIC: [u8; 8] = M::STATE_MAGIC;
     const STATE_VERSION: u16 = 1;
+    /// After the variables' value references 0..n.
+    const TIME_VALUE_REFERENCE: u32 = M::VARIABLES.len() as u32;
 
     fn guid() -> &'static str {
         guid::<M>()
+    }
+
+    fn kind_of(vr: u32) -> Option<Kind> {
+        ((vr as usize) < M::VARIABLES.len()).then_some(Kind::Real)
     }
 
     fn new() -> Self {

@@ -4,7 +4,9 @@
 //!
 //! ```text
 //! magic      8 bytes  the model's (`FmuModel::STATE_MAGIC`)
-//! version    u16      the model's payload format (`FmuModel::STATE_VERSION`)
+//! version    u16      the model's payload format (`FmuModel::STATE_VERSION`) in the low
+//!                     byte, the API's tag (`Standard::STATE_TAG`: 0 for FMI 2.0, 3 for
+//!                     FMI 3.0) in the high byte
 //! fmi state  u16      bit of the FMI state machine
 //! length     u64      payload length in bytes
 //! payload    ...      the model's `FmuModel::write_state`
@@ -15,15 +17,23 @@
 //! model reads and checks its payload itself, each layer its own part.
 
 use crate::model::FmuModel;
-use crate::states::saved_in;
+use crate::states::{Standard, saved_in};
+use std::marker::PhantomData;
 
 const HEADER: usize = 8 + 2 + 2 + 8;
 
-/// A saved instance: the FMI state-machine state and the model.
+/// A saved instance of API `S`: the FMI state-machine state and the model.
 #[derive(Clone, Debug)]
-pub struct Snapshot<M> {
+pub struct Snapshot<M, S> {
     pub fmi_state: u16,
     pub model: M,
+    pub standard: PhantomData<S>,
+}
+
+/// The header's version field: the payload's version, and the API's tag above it.
+fn version_field<M: FmuModel, S: Standard>() -> u16 {
+    assert!(M::STATE_VERSION < 0x100, "a payload version must fit in one byte");
+    (u16::from(S::STATE_TAG) << 8) | M::STATE_VERSION
 }
 
 /// The checksum of a serialized state: FNV-1a 64 of every byte before it.
@@ -31,12 +41,12 @@ pub fn checksum(body: &[u8]) -> u64 {
     crate::hash::fnv1a(crate::hash::FNV_OFFSET, body)
 }
 
-pub fn serialize<M: FmuModel>(s: &Snapshot<M>) -> Vec<u8> {
+pub fn serialize<M: FmuModel, S: Standard>(s: &Snapshot<M, S>) -> Vec<u8> {
     let mut payload = Vec::new();
     s.model.write_state(&mut payload);
     let mut w = Vec::with_capacity(HEADER + payload.len() + 8);
     w.extend_from_slice(&M::STATE_MAGIC);
-    w.extend_from_slice(&M::STATE_VERSION.to_le_bytes());
+    w.extend_from_slice(&version_field::<M, S>().to_le_bytes());
     w.extend_from_slice(&s.fmi_state.to_le_bytes());
     w.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     w.extend_from_slice(&payload);
@@ -55,6 +65,11 @@ pub enum StateError {
     Version {
         found: u16,
         expected: u16,
+    },
+    /// Written through another FMI version's API (its tag).
+    Api {
+        found: u8,
+        expected: u8,
     },
     Length {
         declared: u64,
@@ -76,6 +91,12 @@ impl std::fmt::Display for StateError {
                     "unsupported state format version {found} (this FMU reads version {expected})"
                 )
             }
+            StateError::Api { found, expected } => write!(
+                f,
+                "the state was serialized through the FMI {} API and this instance is FMI {}: a state is restored through the API that saved it",
+                api_name(*found),
+                api_name(*expected)
+            ),
             StateError::Length { declared } => {
                 write!(
                     f,
@@ -91,8 +112,16 @@ impl std::fmt::Display for StateError {
 
 impl std::error::Error for StateError {}
 
+fn api_name(tag: u8) -> String {
+    match tag {
+        0 => "2.0".to_string(),
+        3 => "3.0".to_string(),
+        t => format!("(unknown tag {t})"),
+    }
+}
+
 /// Parses bytes from [`serialize`].
-pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, StateError> {
+pub fn deserialize<M: FmuModel, S: Standard>(bytes: &[u8]) -> Result<Snapshot<M, S>, StateError> {
     if bytes.len() < HEADER + 8 {
         return Err(StateError::Truncated { len: bytes.len() });
     }
@@ -101,7 +130,13 @@ pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, StateError>
     if header[..8] != M::STATE_MAGIC {
         return Err(StateError::BadMagic);
     }
-    let version = u16::from_le_bytes([header[8], header[9]]);
+    let (version, tag) = (u16::from(header[8]), header[9]);
+    if tag != S::STATE_TAG {
+        return Err(StateError::Api {
+            found: tag,
+            expected: S::STATE_TAG,
+        });
+    }
     if version != M::STATE_VERSION {
         return Err(StateError::Version {
             found: version,
@@ -120,5 +155,9 @@ pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, StateError>
         return Err(StateError::FmiState(fmi_state));
     };
     let model = M::read_state(payload, saved).map_err(StateError::Payload)?;
-    Ok(Snapshot { fmi_state, model })
+    Ok(Snapshot {
+        fmi_state,
+        model,
+        standard: PhantomData,
+    })
 }

@@ -1,6 +1,14 @@
-//! The FMI 2.0 Co-Simulation state machine as data: the statuses, the states as bits (so
-//! that a set of states is a mask), every function with the states it may be called in
-//! (FMI 2.0.4, section 4.2.4), and which states a saved FMU state may restore.
+//! The Co-Simulation state machine as data: the statuses, the states as bits (so that a set
+//! of states is a mask), every function of an API with the states it may be called in, and
+//! which states a saved FMU state may restore.
+//!
+//! One [`Func`] per operation, shared by the FMI versions (fmi2GetReal and fmi3GetFloat64 are
+//! both [`Func::GetReal`]); a [`Standard`] names each and gives its mask: [`Fmi2`] here, FMI
+//! 3.0 in `fmi3/states.rs`. The reachable states of FMI 3.0 Co-Simulation without Event Mode
+//! map one to one onto FMI 2.0's (Step Mode is StepComplete's bit, Step Discarded
+//! StepFailed's), so one instance type serves both.
+
+use crate::description::Kind;
 
 /// Where in the FMI state machine a saved state was taken, as far as a model cares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,6 +51,7 @@ pub mod st {
     pub const ERROR: u16 = 1 << 7;
     pub const FATAL: u16 = 1 << 8;
 
+    /// The FMI 2.0 name of a state.
     pub fn name(s: u16) -> &'static str {
         match s {
             INSTANTIATED => "Instantiated",
@@ -98,9 +107,113 @@ pub enum Func {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    // FMI 3.0 only: the types this layer has no variables of, Enumerations (Int64), and the
+    // capabilities an FMU on it does not have.
+    GetInt64,
+    SetInt64,
+    GetOtherType(OtherType),
+    SetOtherType(OtherType),
+    GetVariableDependencies,
+    GetNumberOfVariableDependencies,
+    GetAdjointDerivative,
+    EnterConfigurationMode,
+    ExitConfigurationMode,
+    Clock(ClockFunc),
+    EvaluateDiscreteStates,
+    UpdateDiscreteStates,
+    EnterEventMode,
+    EnterStepMode,
+    ActivateModelPartition,
+    ModelExchange(MeFunc),
+}
+
+/// The FMI 3.0 variable types this layer has no variables of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum OtherType {
+    Float32,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    UInt32,
+    UInt64,
+    Binary,
+    Clock,
+}
+
+/// FMI 3.0's clock functions (Scheduled Execution and event-mode Co-Simulation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ClockFunc {
+    GetIntervalDecimal,
+    GetIntervalFraction,
+    GetShiftDecimal,
+    GetShiftFraction,
+    SetIntervalDecimal,
+    SetIntervalFraction,
+    SetShiftDecimal,
+    SetShiftFraction,
+}
+
+/// FMI 3.0's Model Exchange functions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MeFunc {
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStateDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+    GetNumberOfEventIndicators,
+    GetNumberOfContinuousStates,
+}
+
+/// An FMI version's API: the C name of each function and the states it may be called in.
+pub trait Standard: Send + 'static {
+    /// The version as fmiXGetVersion returns it.
+    const VERSION: &'static str;
+    /// The tag of this API's serialized FMU states (the high byte of the header's version
+    /// field, state.rs): a state one API wrote is refused by the other with a clear message.
+    const STATE_TAG: u8;
+    /// The C name of `func`.
+    fn name(func: Func) -> &'static str;
+    /// The states `func` may be called in.
+    fn allowed(func: Func) -> u16;
+    /// The name of a state, in this version's words.
+    fn state_name(s: u16) -> &'static str;
+    /// One getter and setter per type, each refusing another type's value references.
+    const TYPED: bool;
+    /// The description declares the time as a variable, which the layer answers for.
+    const DECLARES_TIME: bool;
+    /// The name of a variable type in this version's words.
+    fn type_name(kind: Kind) -> &'static str;
+}
+
+/// FMI 2.0 Co-Simulation.
+pub struct Fmi2;
+
+impl Standard for Fmi2 {
+    const VERSION: &'static str = "2.0";
+    const STATE_TAG: u8 = 0;
+    fn name(func: Func) -> &'static str {
+        func.name()
+    }
+    fn allowed(func: Func) -> u16 {
+        func.allowed()
+    }
+    fn state_name(s: u16) -> &'static str {
+        st::name(s)
+    }
+    const TYPED: bool = false;
+    const DECLARES_TIME: bool = false;
+    fn type_name(kind: Kind) -> &'static str {
+        kind.xml_element()
+    }
 }
 
 impl Func {
+    /// The FMI 2.0 functions that act on an instance.
     pub const ALL: [Func; 30] = [
         Func::SetDebugLogging,
         Func::SetupExperiment,
@@ -134,8 +247,8 @@ impl Func {
         Func::GetStringStatus,
     ];
 
-    /// The C name.
-    pub fn name(self) -> &'static str {
+    /// The FMI 2.0 C name ("" for a function FMI 2.0 does not have).
+    fn name(self) -> &'static str {
         match self {
             Func::SetDebugLogging => "fmi2SetDebugLogging",
             Func::SetupExperiment => "fmi2SetupExperiment",
@@ -167,11 +280,13 @@ impl Func {
             Func::GetIntegerStatus => "fmi2GetIntegerStatus",
             Func::GetBooleanStatus => "fmi2GetBooleanStatus",
             Func::GetStringStatus => "fmi2GetStringStatus",
+            _ => "",
         }
     }
 
-    /// The states the function may be called in.
-    pub fn allowed(self) -> u16 {
+    /// The states the FMI 2.0 function may be called in (none for a function FMI 2.0 does not
+    /// have).
+    fn allowed(self) -> u16 {
         use st::*;
         // Every state of a live instance (not Fatal).
         const LIVE: u16 = INSTANTIATED
@@ -209,6 +324,7 @@ impl Func {
             | Func::GetIntegerStatus
             | Func::GetBooleanStatus
             | Func::GetStringStatus => STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
+            _ => 0,
         }
     }
 }

@@ -29,8 +29,13 @@ impl FmuModel for Lag {
     const STATE_MAGIC: [u8; 8] = *b"LAGTEST\0";
     const STATE_VERSION: u16 = 1;
 
+    const TIME_VALUE_REFERENCE: u32 = 99;
+
     fn guid() -> &'static str {
         "{lag-test}"
+    }
+    fn kind_of(vr: u32) -> Option<fmi::model::Kind> {
+        [VR_X, VR_U, VR_TAU].contains(&vr).then_some(fmi::model::Kind::Real)
     }
     fn new() -> Self {
         Lag {

@@ -1,10 +1,15 @@
-//! `fmu-pack`: builds the release cdylib and packs `WormGear.fmu`:
+//! `fmu-pack`: builds the release cdylib and packs `WormGear.fmu` (FMI 2.0):
 //!
 //! ```text
 //! binaries/linux64/WormGear.so   the cdylib, renamed to the model identifier
 //! modelDescription.xml           the repository's file, checked against the variable table
 //! documentation/index.html       the README's user guide and the variable table
 //! ```
+//!
+//! and `WormGear-fmi3.fmu` (FMI 3.0) beside it: the same binary (it exports the fmi2* and
+//! the fmi3* functions) under `binaries/x86_64-linux/`, and the FMI 3.0 description written
+//! from the same table. One archive cannot hold both versions: each has one
+//! `modelDescription.xml`, with one `fmiVersion`.
 //!
 //! The archive is deterministic (fixed entry order, timestamps and permissions). After
 //! writing, it is reopened and checked. `--run` then runs the default experiment through
@@ -22,14 +27,20 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use wormgear::fmi::config::MODEL_IDENTIFIER;
-use wormgear::fmi::xml::check_model_description;
+use wormgear::fmi::xml::{check_model_description, model_description3};
 
 #[derive(Parser, Debug)]
-#[command(version, about = "Build and pack the wormgear FMI 2.0 Co-Simulation FMU")]
+#[command(
+    version,
+    about = "Build and pack the wormgear FMUs: FMI 2.0 and FMI 3.0 Co-Simulation"
+)]
 struct Args {
-    /// Where to write the FMU.
+    /// Where to write the FMI 2.0 FMU.
     #[arg(long, default_value = "WormGear.fmu")]
     out: PathBuf,
+    /// Where to write the FMI 3.0 FMU (default: `--out` with `-fmi3` before `.fmu`).
+    #[arg(long)]
+    out3: Option<PathBuf>,
     /// Do not run `cargo build --release`; use the library as it is.
     #[arg(long)]
     no_build: bool,
@@ -138,7 +149,7 @@ pub(crate) fn write_fmu(out: &Path, entries: &[(&str, &[u8], u32)]) -> Result<()
 }
 
 /// Reopens the FMU and checks its layout, its model description and its binaries.
-fn verify(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
+fn verify(out: &Path, entries: &[(String, Vec<u8>)], check: impl Fn(&str) -> Vec<String>) -> Result<()> {
     let file = std::fs::File::open(out).map_err(io("reopen", out))?;
     let mut zip = zip::ZipArchive::new(file)?;
     let names: Vec<String> = zip
@@ -154,7 +165,7 @@ fn verify(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
     zip.by_name(MD_ENTRY)?
         .read_to_string(&mut md)
         .map_err(io("read the model description in", out))?;
-    let diffs = check_model_description(&md);
+    let diffs = check(&md);
     if !diffs.is_empty() {
         return Err(PackError::ModelDescription {
             path: out.join(MD_ENTRY),
@@ -216,16 +227,9 @@ fn run(args: &Args) -> Result<()> {
     let mut files: Vec<(&str, &[u8], u32)> = entries.iter().map(|(e, b)| (e.as_str(), b.as_slice(), 0o755)).collect();
     files.extend([(MD_ENTRY, md.as_bytes(), 0o644), (DOC_ENTRY, html.as_bytes(), 0o644)]);
     write_fmu(&args.out, &files)?;
-    verify(&args.out, &entries)?;
-    let fmu = std::fs::canonicalize(&args.out).unwrap_or_else(|_| args.out.clone());
-    println!("{}", fmu.display());
-    let platforms: Vec<&str> = bins.iter().map(|b| b.platform).collect();
-    eprintln!(
-        "fmu-pack: wrote {} ({MODEL_IDENTIFIER}, {} bytes, {}), layout and model description verified",
-        fmu.display(),
-        std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0),
-        platforms.join(" and ")
-    );
+    verify(&args.out, &entries, check_model_description)?;
+    let fmu = report(&args.out, "FMI 2.0", bins.iter().map(|b| b.platform));
+    pack_fmi3(args, &bins, &entries, &html)?;
     if args.run {
         let csv = runner::run_default_experiment(&fmu, &args.results)?;
         println!("{}", csv.display());
@@ -237,6 +241,54 @@ fn run(args: &Args) -> Result<()> {
         println!("{}", ssp.display());
     }
     Ok(())
+}
+
+/// Prints the FMU's path (stdout) and what it holds (stderr); returns the path.
+fn report<'a>(out: &Path, version: &str, platforms: impl Iterator<Item = &'a str>) -> PathBuf {
+    let fmu = std::fs::canonicalize(out).unwrap_or_else(|_| out.to_path_buf());
+    println!("{}", fmu.display());
+    eprintln!(
+        "fmu-pack: wrote {} ({MODEL_IDENTIFIER}, {version}, {} bytes, {}), layout and model description verified",
+        fmu.display(),
+        std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0),
+        platforms.collect::<Vec<_>>().join(" and ")
+    );
+    fmu
+}
+
+/// WormGear-fmi3.fmu: the FMI 2.0 archive's binaries under FMI 3.0's platform names, the
+/// FMI 3.0 description of the same table, the same documentation.
+fn pack_fmi3(args: &Args, bins: &[platforms::Binaries], entries2: &[(String, Vec<u8>)], html: &str) -> Result<()> {
+    // The same bytes in the same order: entries2[k] is bins[k]'s binary.
+    let entries: Vec<(String, Vec<u8>)> = bins
+        .iter()
+        .zip(entries2)
+        .map(|(b, (_, bytes))| (b.entry3(MODEL_IDENTIFIER), bytes.clone()))
+        .collect();
+    let md = model_description3();
+    let mut files: Vec<(&str, &[u8], u32)> = entries.iter().map(|(e, b)| (e.as_str(), b.as_slice(), 0o755)).collect();
+    files.extend([(MD_ENTRY, md.as_bytes(), 0o644), (DOC_ENTRY, html.as_bytes(), 0o644)]);
+    let out = args.out3.clone().unwrap_or_else(|| beside(&args.out));
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(io("create", dir))?;
+    }
+    write_fmu(&out, &files)?;
+    let same = |found: &str| {
+        if found == md {
+            vec![]
+        } else {
+            vec!["the packed FMI 3.0 description differs from the table's".to_string()]
+        }
+    };
+    verify(&out, &entries, same)?;
+    report(&out, "FMI 3.0", bins.iter().map(|b| b.platform3));
+    Ok(())
+}
+
+/// The FMI 3.0 archive's default path: `dir/WormGear.fmu` -> `dir/WormGear-fmi3.fmu`.
+fn beside(out: &Path) -> PathBuf {
+    let stem = out.file_stem().map(|s| s.to_string_lossy()).unwrap_or_default();
+    out.with_file_name(format!("{stem}-fmi3.fmu"))
 }
 
 fn main() -> ExitCode {

@@ -22,6 +22,8 @@ use std::process::Command;
 pub struct Binaries {
     /// The FMU's `binaries/` folder: `linux64`, `win64`.
     pub platform: &'static str,
+    /// FMI 3.0's name of the same platform: `x86_64-linux`, `x86_64-windows`.
+    pub platform3: &'static str,
     pub dir: PathBuf,
     /// The file a crate's library `stem` (`wormgear`, `motor`) is built as.
     prefix: &'static str,
@@ -37,6 +39,11 @@ impl Binaries {
     pub fn entry(&self, identifier: &str) -> String {
         format!("binaries/{}/{identifier}.{}", self.platform, self.suffix)
     }
+
+    /// The entry of the same binary in an FMI 3.0 archive.
+    pub fn entry3(&self, identifier: &str) -> String {
+        format!("binaries/{}/{identifier}.{}", self.platform3, self.suffix)
+    }
 }
 
 /// The host's binaries: the workspace's release build.
@@ -48,6 +55,7 @@ pub fn host(release: &Path) -> Binaries {
 fn linux64_in(dir: PathBuf) -> Binaries {
     Binaries {
         platform: "linux64",
+        platform3: "x86_64-linux",
         dir,
         prefix: "lib",
         suffix: "so",
@@ -58,6 +66,7 @@ fn linux64_in(dir: PathBuf) -> Binaries {
 fn win64_in(dir: PathBuf) -> Binaries {
     Binaries {
         platform: "win64",
+        platform3: "x86_64-windows",
         dir,
         prefix: "",
         suffix: "dll",

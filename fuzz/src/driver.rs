@@ -32,9 +32,9 @@ const FATAL: i32 = 4;
 const STATUS_NAMES: [&str; 5] = ["OK", "Warning", "Discard", "Error", "Fatal"];
 
 /// An n no caller could back with an array: must be refused before anything is read.
-const HUGE_N: usize = 1 << 40;
+pub(crate) const HUGE_N: usize = 1 << 40;
 /// At most this many FMU states held at once by a sequence.
-const MAX_HELD: usize = 8;
+pub(crate) const MAX_HELD: usize = 8;
 
 /// The 34 functions of the FMI 2.0 Co-Simulation API, without the `fmi2` prefix.
 pub const FUNCTIONS: [&str; 34] = [
@@ -147,45 +147,45 @@ impl<'a> Input<'a> {
         Input { data, at: 0 }
     }
 
-    fn exhausted(&self) -> bool {
+    pub(crate) fn exhausted(&self) -> bool {
         self.at >= self.data.len()
     }
 
-    fn byte(&mut self) -> u8 {
+    pub(crate) fn byte(&mut self) -> u8 {
         let b = self.data.get(self.at).copied().unwrap_or(0);
         self.at += 1;
         b
     }
 
-    fn u32(&mut self) -> u32 {
+    pub(crate) fn u32(&mut self) -> u32 {
         u32::from_le_bytes([self.byte(), self.byte(), self.byte(), self.byte()])
     }
 
-    fn below(&mut self, n: usize) -> usize {
+    pub(crate) fn below(&mut self, n: usize) -> usize {
         if n <= 1 { 0 } else { self.u32() as usize % n }
     }
 
     /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
+    pub(crate) fn unit(&mut self) -> f64 {
         f64::from(self.u32()) / 4_294_967_296.0
     }
 
-    fn percent(&mut self, p: u8) -> bool {
+    pub(crate) fn percent(&mut self, p: u8) -> bool {
         self.byte() % 100 < p
     }
 
-    fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
+    pub(crate) fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
         xs[self.below(xs.len())]
     }
 
     /// Log-uniform in [lo, hi].
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
         let ln = wormgear::trig::ln;
         wormgear::trig::exp(ln(lo) + self.unit() * (ln(hi) - ln(lo)))
     }
 }
 
-const SPECIAL_REALS: [f64; 12] = [
+pub(crate) const SPECIAL_REALS: [f64; 12] = [
     f64::NAN,
     f64::INFINITY,
     f64::NEG_INFINITY,
@@ -200,7 +200,7 @@ const SPECIAL_REALS: [f64; 12] = [
     1e-300,
 ];
 
-fn thread_cpu_time() -> Duration {
+pub(crate) fn thread_cpu_time() -> Duration {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
     // SAFETY: clock_gettime writes one timespec to the pointer given.
     let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
@@ -209,11 +209,11 @@ fn thread_cpu_time() -> Duration {
 }
 
 /// A serialized state without its FMI-state field (bytes 10-11) and checksum (last 8).
-fn model_bytes(raw: &[u8]) -> &[u8] {
+pub(crate) fn model_bytes(raw: &[u8]) -> &[u8] {
     if raw.len() < 20 { raw } else { &raw[12..raw.len() - 8] }
 }
 
-fn header_state(raw: &[u8]) -> Option<State> {
+pub(crate) fn header_state(raw: &[u8]) -> Option<State> {
     let bits = u16::from_le_bytes([*raw.get(10)?, *raw.get(11)?]);
     State::from_bit(bits)
 }

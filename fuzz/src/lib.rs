@@ -4,10 +4,12 @@
 //! coverage-guided cargo-fuzz target `fmi_sequence` (nightly).
 
 pub mod driver;
+pub mod driver3;
 pub mod logger;
 pub mod table;
 
 pub use driver::{Config, FUNCTIONS, Report, run};
+pub use driver3::{function_names3, run3};
 pub use table::Table;
 
 /// SplitMix64: the stable runner's bytes for sequence `index` of `seed` (the same bytes on

@@ -79,14 +79,38 @@ pub unsafe extern "C" fn fuzz_log_record(
     format_ok: c_int,
 ) {
     let name = c_text(instance_name);
+    let seen = record(env, Some(name.clone()), status, category, text, format_ok != 0);
+    debug_assert!(seen || name.is_some(), "a message with no instance being fuzzed");
+}
+
+/// FMI 3.0's logMessage callback (no instance name; the message is text, not a format).
+///
+/// # Safety
+/// The string pointers must be NULL or NUL-terminated (the FMI logger contract).
+pub unsafe extern "C" fn fuzz_log3(env: *mut c_void, status: c_int, category: *const c_char, text: *const c_char) {
+    let _ = record(env, None, status, category, text, !text.is_null());
+}
+
+/// Checks one message against the current log's expectations; false if no instance is being
+/// fuzzed. `name`: FMI 2.0's instance name (None: FMI 3.0 passes none).
+fn record(
+    env: *mut c_void,
+    name: Option<Option<String>>,
+    status: c_int,
+    category: *const c_char,
+    text: *const c_char,
+    format_ok: bool,
+) -> bool {
     let category = c_text(category);
     let text = c_text(text);
-    let seen = with(|log| {
+    with(|log| {
         let mut bad = Vec::new();
         if env as usize != log.env {
             bad.push(format!("componentEnvironment {env:p}, expected {:#x}", log.env));
         }
-        if name.as_deref() != Some(log.instance_name.as_str()) {
+        if let Some(name) = name
+            && name.as_deref() != Some(log.instance_name.as_str())
+        {
             bad.push(format!("instance name {name:?}, expected {:?}", log.instance_name));
         }
         if !(0..=4).contains(&status) {
@@ -102,7 +126,7 @@ pub unsafe extern "C" fn fuzz_log_record(
             )),
             Some(_) => {}
         }
-        if format_ok == 0 {
+        if !format_ok {
             bad.push("message is null or has a '%' conversion (a variadic argument would be read)".into());
         }
         match &text {
@@ -117,9 +141,6 @@ pub unsafe extern "C" fn fuzz_log_record(
         for b in bad {
             log.violations.push(format!("logger: {b} (message: {text:?})"));
         }
-    });
-    debug_assert!(
-        seen.is_some() || name.is_some(),
-        "a message with no instance being fuzzed"
-    );
+    })
+    .is_some()
 }

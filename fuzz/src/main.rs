@@ -6,11 +6,17 @@
 use clap::Parser;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
-use wormgear_fuzz::{Config, FUNCTIONS, Table, run, sequence_bytes};
+use wormgear_fuzz::{Config, FUNCTIONS, Table, function_names3, run, run3, sequence_bytes};
 
 #[derive(Parser)]
-#[command(version, about = "Random FMI 2.0 call sequences through wormgear's C entry points")]
+#[command(
+    version,
+    about = "Random FMI 2.0 or 3.0 call sequences through wormgear's C entry points"
+)]
 struct Args {
+    /// The API to fuzz: 2 (FMI 2.0, the 34 fmi2* functions) or 3 (FMI 3.0, the 75 fmi3*).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    api: u8,
     /// Seed of the sequences (the same seed gives the same calls on every machine).
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -37,7 +43,12 @@ struct Args {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let table = Table::load();
+    let table = if args.api == 3 { Table::fmi3() } else { Table::load() };
+    let names: Vec<String> = if args.api == 3 {
+        function_names3(&table)
+    } else {
+        FUNCTIONS.iter().map(|s| s.to_string()).collect()
+    };
     let config = Config {
         max_calls: args.calls,
         call_budget: Duration::from_millis(args.budget_ms),
@@ -47,9 +58,10 @@ fn main() -> ExitCode {
         trace: args.replay.is_some(),
     };
     println!(
-        "fmi-fuzz {} on wormgear {}: seed {}, at most {} calls per sequence, {} ms CPU per call",
+        "fmi-fuzz {} on wormgear {} (FMI {}.0): seed {}, at most {} calls per sequence, {} ms CPU per call",
         env!("CARGO_PKG_VERSION"),
         wormgear::fmi::xml::guid(),
+        args.api,
         args.seed,
         args.calls,
         args.budget_ms
@@ -61,14 +73,19 @@ fn main() -> ExitCode {
         None => Box::new(0..args.sequences),
     };
     let (mut sequences, mut calls, mut probes) = (0u64, 0u64, 0u64);
-    let mut statuses = vec![[0u64; 5]; FUNCTIONS.len()];
+    let mut statuses = vec![[0u64; 5]; names.len()];
     let mut slowest = (Duration::ZERO, String::new());
     let mut last_progress = Instant::now();
     for k in range {
         if args.seconds > 0.0 && started.elapsed().as_secs_f64() >= args.seconds {
             break;
         }
-        let report = run(&sequence_bytes(args.seed, k, args.bytes), &config, &table);
+        let bytes = sequence_bytes(args.seed, k, args.bytes);
+        let report = if args.api == 3 {
+            run3(&bytes, &config, &table)
+        } else {
+            run(&bytes, &config, &table)
+        };
         sequences += 1;
         calls += report.calls;
         probes += report.probe_calls;
@@ -84,8 +101,8 @@ fn main() -> ExitCode {
                 eprintln!("  {line}");
             }
             eprintln!(
-                "replay: cargo run --release -p wormgear-fuzz -- --seed {} --replay {k}",
-                args.seed
+                "replay: cargo run --release -p wormgear-fuzz -- --api {} --seed {} --replay {k}",
+                args.api, args.seed
             );
             return ExitCode::FAILURE;
         }
@@ -101,7 +118,7 @@ fn main() -> ExitCode {
         "{:<28} {:>9} {:>9} {:>9} {:>9}",
         "function", "OK", "Warning", "Discard", "Error"
     );
-    for (name, s) in FUNCTIONS.iter().zip(&statuses) {
+    for (name, s) in names.iter().zip(&statuses) {
         println!("{name:<28} {:>9} {:>9} {:>9} {:>9}", s[0], s[1], s[2], s[3]);
     }
     println!("slowest call: {:.3} s CPU, {}", slowest.0.as_secs_f64(), slowest.1);

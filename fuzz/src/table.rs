@@ -1,5 +1,7 @@
-//! The FMI 2.0 Co-Simulation state table, tests/data/fmi2_cs_state_table.toml (written from
-//! the standard, cited there; tests/python/test_state_table.py reads the same file).
+//! The Co-Simulation state tables, tests/data/fmi2_cs_state_table.toml and
+//! fmi3_cs_state_table.toml (written from the standards, cited there; the Python state-table
+//! tests read the same files). FMI 3.0's Step Mode and Step Discarded are FMI 2.0's
+//! StepComplete and StepFailed, as in the FMU (fmi/src/fmi3/states.rs).
 
 use std::collections::HashMap;
 
@@ -19,8 +21,8 @@ impl State {
         Some(match s {
             "Instantiated" => State::Instantiated,
             "InitializationMode" => State::InitializationMode,
-            "StepComplete" => State::StepComplete,
-            "StepFailed" => State::StepFailed,
+            "StepComplete" | "StepMode" => State::StepComplete,
+            "StepFailed" | "StepDiscarded" => State::StepFailed,
             "Terminated" => State::Terminated,
             "Error" => State::Error,
             "Fatal" => State::Fatal,
@@ -63,9 +65,18 @@ pub struct Row {
 pub struct Table(HashMap<String, Row>);
 
 impl Table {
+    /// FMI 2.0's table.
     pub fn load() -> Table {
-        const TEXT: &str = include_str!("../../tests/data/fmi2_cs_state_table.toml");
-        let raw: toml::Table = TEXT.parse().expect("tests/data/fmi2_cs_state_table.toml parses");
+        Self::parse(include_str!("../../tests/data/fmi2_cs_state_table.toml"))
+    }
+
+    /// FMI 3.0's table.
+    pub fn fmi3() -> Table {
+        Self::parse(include_str!("../../tests/data/fmi3_cs_state_table.toml"))
+    }
+
+    fn parse(text: &str) -> Table {
+        let raw: toml::Table = text.parse().expect("the state table parses");
         let states = |v: &toml::Value| -> Vec<State> {
             let list = match v {
                 toml::Value::String(set) => &raw["sets"][set.as_str()],
@@ -111,7 +122,7 @@ impl Table {
         Table(rows)
     }
 
-    /// The row of a function, by its name without the `fmi2` prefix.
+    /// The row of a function, by its name without the `fmi2` or `fmi3` prefix.
     pub fn row(&self, function: &str) -> &Row {
         self.0
             .get(function)

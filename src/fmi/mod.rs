@@ -12,7 +12,7 @@
 //!   serialized FMU states, and the 34 `fmi2*` exports (this crate registers the slave
 //!   below, so they drive it).
 
-pub use fmi::{ffi, instance, model, state};
+pub use fmi::{ffi, fmi3, instance, model, state};
 
 pub mod config;
 pub mod slave;

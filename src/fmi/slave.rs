@@ -354,9 +354,14 @@ impl FmuModel for Slave {
     const STATE_MAGIC: [u8; 8] = *b"WRMGEAR\0";
     // 2: the excitation mode, the nominal mesh frequency and the shaft rotation.
     const STATE_VERSION: u16 = 2;
+    const TIME_VALUE_REFERENCE: u32 = super::variables::VR_TIME;
 
     fn guid() -> &'static str {
         super::xml::guid()
+    }
+
+    fn kind_of(vr: u32) -> Option<Kind> {
+        super::variables::by_value_reference(vr).map(|v| v.kind)
     }
 
     fn new() -> Self {

@@ -59,6 +59,9 @@ const TUNABLE: &[&str] = &[
 /// The FMU's inputs, held constant over a communication step.
 pub const INPUTS: &[&str] = &["input_torque", "load_torque", "worm_speed"];
 
+/// The independent variable (time) of the FMI 3.0 description: no row of the table, the
+/// layer answers for it.
+pub const VR_TIME: u32 = 0;
 pub const VR_FORMULATION: u32 = 40;
 pub const VR_EXCITATION: u32 = 44;
 pub const VR_RELATIVE_TOLERANCE: u32 = 41;
@@ -242,6 +245,22 @@ pub fn find(api: Kind, vr: u32) -> Option<&'static Variable> {
         index
     });
     index.get(&(api, vr)).map(|&i| &variables()[i])
+}
+
+/// Looks a variable up by value reference alone (FMI 3.0: unique across the types).
+pub fn by_value_reference(vr: u32) -> Option<&'static Variable> {
+    static INDEX: OnceLock<HashMap<u32, usize>> = OnceLock::new();
+    let index = INDEX.get_or_init(|| {
+        let all = variables();
+        let index: HashMap<_, _> = all.iter().enumerate().map(|(i, v)| (v.value_reference, i)).collect();
+        assert_eq!(index.len(), all.len(), "a value reference is used twice");
+        assert!(
+            !index.contains_key(&VR_TIME),
+            "the time's value reference is a variable's"
+        );
+        index
+    });
+    index.get(&vr).map(|&i| &variables()[i])
 }
 
 /// The 1-based index of a variable in ModelVariables.

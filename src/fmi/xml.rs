@@ -56,6 +56,12 @@ pub fn model_description() -> String {
     description().xml(guid())
 }
 
+/// The complete FMI 3.0 modelDescription.xml (of WormGear-fmi3.fmu): the same table, the
+/// same GUID as its instantiationToken.
+pub fn model_description3() -> String {
+    description().xml3(guid(), super::variables::VR_TIME)
+}
+
 /// Parses `xml` and lists every way it differs from the variable table (empty: identical).
 pub fn check_model_description(xml: &str) -> Vec<String> {
     fmi::check::differences(xml, &description(), guid())

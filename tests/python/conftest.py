@@ -23,6 +23,15 @@ def fmu() -> str:
 
 
 @pytest.fixture(scope="session")
+def fmu3() -> str:
+    """WormGear-fmi3.fmu, the FMI 3.0 archive fmu-pack writes beside WormGear.fmu."""
+    path = Path(os.environ.get("WORMGEAR_FMU3", ROOT / "WormGear-fmi3.fmu"))
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} is missing: run `cargo run --release -p fmu-pack` first")
+    return str(path)
+
+
+@pytest.fixture(scope="session")
 def model_description(fmu):
     from fmpy import read_model_description
 

@@ -61,6 +61,24 @@ def test_c_cosimulation_example(tmp_path):
     assert "reproduces the saved output: yes" in r.stdout
 
 
+def test_c_cosimulation_through_fmi3_prints_what_fmi2_prints(tmp_path, fmu3):
+    """examples/c/cosim3.c, declared by the standard's fmi3Functions.h (fmpy's copy): the same
+    run through FMI 3.0 gives cosim.c's lines, to the last printed digit."""
+    import zipfile
+
+    zipfile.ZipFile(fmu3).extract("modelDescription.xml", tmp_path)
+    outputs = []
+    for src, md, flags in (("cosim.c", ROOT / "modelDescription.xml", ["-Iinclude"]),
+                           ("cosim3.c", tmp_path / "modelDescription.xml", [f"-I{FMI_HEADERS}"])):
+        exe = tmp_path / src.removesuffix(".c")
+        build(["cc", "-std=c11", *WARN, *flags, f"examples/c/{src}", *link_flags(), "-o", exe])
+        r = subprocess.run([exe, md], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stdout + r.stderr
+        outputs.append(r.stdout)
+    assert outputs[1] == outputs[0]
+    assert "reproduces the saved output: yes" in outputs[1]
+
+
 def test_cpp_native_api_example(tmp_path):
     exe = tmp_path / "native"
     build(["c++", "-std=c++17", *WARN, "-Iinclude", "examples/cpp/native.cpp", *link_flags(), "-o", exe])

@@ -22,8 +22,10 @@ def test_same_input_gives_the_same_bytes(tmp_path):
     for out in (a, b):
         r = pack("--out", str(out))
         assert r.returncode == 0, r.stderr
-        assert r.stdout.strip() == str(out.resolve()), "prints the path of the FMU"
-    assert hashlib.sha256(a.read_bytes()).digest() == hashlib.sha256(b.read_bytes()).digest()
+        fmi3 = out.with_name(out.stem + "-fmi3.fmu")
+        assert r.stdout.split() == [str(out.resolve()), str(fmi3.resolve())], "prints the paths of both FMUs"
+    for x, y in ((a, b), (tmp_path / "a-fmi3.fmu", tmp_path / "b-fmi3.fmu")):
+        assert hashlib.sha256(x.read_bytes()).digest() == hashlib.sha256(y.read_bytes()).digest()
 
 
 def test_layout_and_contents(tmp_path):
@@ -36,6 +38,12 @@ def test_layout_and_contents(tmp_path):
         doc = z.read("documentation/index.html").decode()
         assert "<h2>User guide</h2>" in doc and "mesh_damping_ratio" in doc and "<table>" in doc
         assert {i.date_time for i in z.infolist()} == {(1980, 1, 1, 0, 0, 0)}
+    # The FMI 3.0 archive: the same binary under FMI 3.0's platform name, the same documentation.
+    with zipfile.ZipFile(tmp_path / "w-fmi3.fmu") as z, zipfile.ZipFile(out) as z2:
+        assert z.namelist() == ["binaries/x86_64-linux/WormGear.so", "modelDescription.xml", "documentation/index.html"]
+        assert z.read("binaries/x86_64-linux/WormGear.so") == LIB.read_bytes()
+        assert b'fmiVersion="3.0"' in z.read("modelDescription.xml")
+        assert z.read("documentation/index.html") == z2.read("documentation/index.html")
 
 
 def test_missing_library_is_a_clear_error(tmp_path):

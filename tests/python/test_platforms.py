@@ -125,14 +125,14 @@ def test_the_glibc_2_17_build_is_the_hosts_bit_for_bit_and_needs_no_newer_glibc(
 
 
 def exported(path):
-    """The fmi2* and wg_* functions a library exports."""
+    """The fmi2*, fmi3* and wg_* functions a library exports."""
     if path.suffix == ".dll":
         dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", path], capture_output=True, text=True).stdout
-        names = re.findall(r"\]\s+((?:fmi2|wg_)\w+)", dump)
+        names = re.findall(r"\]\s+((?:fmi2|fmi3|wg_)\w+)", dump)
     else:
         dump = subprocess.run(["objdump", "-T", path], capture_output=True, text=True).stdout
-        names = re.findall(r"\.text\s+\S+\s+(?:Base\s+)?((?:fmi2|wg_)\w+)", dump)
-    return set(names) - {"fmi2_registered_fmu"}
+        names = re.findall(r"\.text\s+\S+\s+(?:Base\s+)?((?:fmi2|fmi3|wg_)\w+)", dump)
+    return set(names)
 
 
 def test_the_dlls_import_only_system_dlls_and_export_what_the_linux_libraries_do():
@@ -143,7 +143,11 @@ def test_the_dlls_import_only_system_dlls_and_export_what_the_linux_libraries_do
                               check=True).stdout
         imports = {n.lower() for n in re.findall(r"DLL Name: (\S+)", dump)}
         assert imports and imports <= SYSTEM_DLLS, f"{dll.name} imports {imports - SYSTEM_DLLS}"
-        assert exported(dll) == exported(linux / f"lib{stem}.so") and len(exported(dll)) >= 34, stem
+        names = exported(dll)
+        assert names == exported(linux / f"lib{stem}.so"), stem
+        # FMI 2.0's 34 functions and FMI 3.0's 75 (and the native API's, in wormgear's).
+        assert sum(n.startswith("fmi2") for n in names) == 34, stem
+        assert sum(n.startswith("fmi3") for n in names) == 75, stem
 
 
 def test_the_dlls_carry_no_time_stamp_and_no_symbol_table_so_that_builds_repeat_their_bytes():

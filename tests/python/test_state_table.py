@@ -14,31 +14,15 @@ from pathlib import Path
 
 import pytest
 
+import state_tables
+
 from fmi_raw import (DISCARD, DO_STEP_STATUS, ERROR, LAST_SUCCESSFUL_TIME, OK, PENDING_STATUS, TERMINATED, D, I,
                      P, SZ)
 
 ALL = {"Instantiated", "InitializationMode", "StepComplete", "StepFailed", "Terminated", "Error", "Fatal"}
 
 
-def load_table():
-    """tests/data/fmi2_cs_state_table.toml: function -> (the states it may be called in, its status
-    there with valid arguments, the state after it; None: unchanged)."""
-    import tomllib
-
-    from conftest import ROOT
-
-    raw = tomllib.loads((ROOT / "tests" / "data" / "fmi2_cs_state_table.toml").read_text())
-    codes = {"OK": OK, "Discard": DISCARD, "Error": ERROR}
-    table = {}
-    for name, row in raw["functions"].items():
-        states = row["states"]
-        states = set(raw["sets"][states] if isinstance(states, str) else states)
-        after = {"unchanged": None, "saved": "StepComplete"}.get(row["after"], row["after"])  # `saved` is StepComplete
-        table[name] = (states, codes[row["status"]], after)
-    return table
-
-
-TABLE = load_table()
+TABLE = state_tables.load("fmi2_cs_state_table.toml", saved_in="StepComplete")
 KINDS = {"GetStatus": DO_STEP_STATUS, "GetRealStatus": LAST_SUCCESSFUL_TIME, "GetIntegerStatus": DO_STEP_STATUS,
          "GetBooleanStatus": TERMINATED, "GetStringStatus": PENDING_STATUS}
 
@@ -149,21 +133,8 @@ def reach(b, state):
 
 @pytest.mark.parametrize("state", sorted(ALL))
 def test_every_function_in_every_reachable_state(fault_binary, saved, state):
-    failures = []
-    for name, (allowed, status, after) in TABLE.items():
-        i = reach(fault_binary, state)
-        got = call(i, name, saved)
-        if state in allowed:
-            want, want_state = status, after or state
-        else:
-            want, want_state = ERROR, ("Fatal" if state == "Fatal" else "Error")
-        got_state = i.fmi_state() or "Fatal"
-        if (got, got_state) != (want, want_state):
-            last = i.messages[-1][2] if i.messages else ""
-            failures.append(f"{name} in {state}: status {got}, now {got_state}; expected {want}, {want_state} ({last})")
-        if state not in allowed and got == ERROR and state != "Fatal":
-            assert "illegal call sequence" in i.messages[-1][2], (name, state, i.messages[-1])
-        i.free()
+    failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault_binary, s),
+                                        lambda i, n: call(i, n, saved), "fmi2")
     assert not failures, "\n".join(failures)
 
 

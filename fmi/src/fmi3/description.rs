@@ -1,0 +1,148 @@
+//! The FMI 3.0 `modelDescription.xml`, written from the same [`ModelDescription`] as FMI
+//! 2.0's (so both come from an FMU's one variable table): typed variables (Float64, Int32,
+//! Boolean, Enumeration), the time as the one independent variable, and a ModelStructure by
+//! value reference. The `CoSimulation` capabilities are this layer's, as in FMI 2.0: FMU
+//! states and their serialization, variable communication steps, nothing else.
+
+use crate::description::{Causality, Kind, ModelDescription, ScalarVariable, esc, num};
+use std::fmt::Write;
+
+impl ModelDescription<'_> {
+    /// The complete FMI 3.0 file, with `token` as its instantiationToken and the time's value
+    /// reference `time_vr`.
+    pub fn xml3(&self, token: &str, time_vr: u32) -> String {
+        let mut x = String::new();
+        self.header3(&mut x, token);
+        self.unit_definitions(&mut x);
+        self.type_definitions3(&mut x);
+        self.log_categories(&mut x);
+        self.default_experiment(&mut x);
+        x.push_str("  <ModelVariables>\n");
+        let _ = writeln!(
+            x,
+            r#"    <Float64 name="time" valueReference="{time_vr}" causality="independent" variability="continuous" unit="s" description="Simulation time"/>"#
+        );
+        for v in &self.variables {
+            variable3(&mut x, v);
+        }
+        x.push_str("  </ModelVariables>\n");
+        self.model_structure3(&mut x);
+        x.push_str("</fmiModelDescription>\n");
+        x
+    }
+
+    fn header3(&self, x: &mut String, token: &str) {
+        let author = self
+            .author
+            .map(|a| format!(" author=\"{}\"", esc(a)))
+            .unwrap_or_default();
+        let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let _ = writeln!(
+            x,
+            r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{token}" description="{}"{author} version="{}" generationTool="{}" variableNamingConvention="flat">"#,
+            esc(self.model_name),
+            esc(self.description),
+            esc(self.version),
+            esc(&self.generation_tool)
+        );
+        let _ = writeln!(
+            x,
+            r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
+            esc(self.model_identifier)
+        );
+    }
+
+    fn type_definitions3(&self, x: &mut String) {
+        if self.enumerations.is_empty() {
+            return;
+        }
+        x.push_str("  <TypeDefinitions>\n");
+        for t in self.enumerations {
+            let _ = writeln!(x, "    <EnumerationType name=\"{}\">", esc(t.name));
+            for (name, value, desc) in t.items {
+                let _ = writeln!(
+                    x,
+                    "      <Item name=\"{}\" value=\"{value}\" description=\"{}\"/>",
+                    esc(name),
+                    esc(desc)
+                );
+            }
+            x.push_str("    </EnumerationType>\n");
+        }
+        x.push_str("  </TypeDefinitions>\n");
+    }
+
+    /// Every output with the inputs it depends on directly (by value reference; empty: none,
+    /// the states alone), and every output as an initial unknown (depending on every known,
+    /// the standard's default, as the outputs depend on the parameters at initialization).
+    fn model_structure3(&self, x: &mut String) {
+        x.push_str("  <ModelStructure>\n");
+        let outputs = || self.variables.iter().filter(|v| v.causality == Causality::Output);
+        for v in outputs() {
+            let deps: Vec<String> = v
+                .depends_on
+                .iter()
+                .map(|name| {
+                    let input = self
+                        .variables
+                        .iter()
+                        .find(|i| i.name == *name && i.causality == Causality::Input)
+                        .unwrap_or_else(|| panic!("output {} depends on {name}, which is not an input", v.name));
+                    input.value_reference.to_string()
+                })
+                .collect();
+            let _ = writeln!(
+                x,
+                "    <Output valueReference=\"{}\" dependencies=\"{}\"/>",
+                v.value_reference,
+                deps.join(" ")
+            );
+        }
+        for v in outputs() {
+            let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\"/>", v.value_reference);
+        }
+        x.push_str("  </ModelStructure>\n");
+    }
+}
+
+/// The FMI 3.0 element of a variable's type.
+fn element3(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Real => "Float64",
+        Kind::Integer => "Int32",
+        Kind::Boolean => "Boolean",
+        Kind::Enumeration => "Enumeration",
+    }
+}
+
+fn variable3(x: &mut String, v: &ScalarVariable) {
+    let mut attrs = format!(
+        " name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
+        esc(v.name),
+        v.value_reference,
+        esc(v.description),
+        v.causality.as_str(),
+        v.variability.as_str()
+    );
+    if v.causality == Causality::Parameter {
+        attrs.push_str(" initial=\"exact\"");
+    }
+    if let Some(t) = v.declared_type {
+        let _ = write!(attrs, " declaredType=\"{}\"", esc(t));
+    }
+    if let Some(u) = v.unit {
+        let _ = write!(attrs, " unit=\"{}\"", esc(u));
+    }
+    if let Some(d) = v.display_unit {
+        let _ = write!(attrs, " displayUnit=\"{}\"", esc(d));
+    }
+    if let Some(s) = v.start {
+        let s = match v.kind {
+            Kind::Real => num(s),
+            Kind::Boolean => (s != 0.0).to_string(),
+            Kind::Integer | Kind::Enumeration => format!("{}", s as i64),
+        };
+        let _ = write!(attrs, " start=\"{s}\"");
+    }
+    let _ = writeln!(x, "    <{}{attrs}/>", element3(v.kind));
+}

@@ -1,0 +1,220 @@
+"""Every function of FMI 3.0 (fmi3Functions.h) that acts on an instance, in every state this
+Co-Simulation FMU can reach, against the standard's table.
+
+The expectations are one table, tests/data/fmi3_cs_state_table.toml, written from the standard
+(FMI 3.0.2 sections 2.3.1 and 4.2, cited there with what this FMU adds where the standard leaves
+a choice). Which functions exist comes from the standard's own header as fmpy installs it
+(fmpy/c-code/fmi3FunctionTypes.h), not from this repository.
+"""
+
+import ctypes
+import os
+import re
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from fmi3_raw import LOG, SIGNATURES, STATE_BITS, TYPES, Binary3, B, D, P, S, SZ
+import state_tables
+from fmi_raw import DISCARD, ERROR, OK
+
+ALL = set(STATE_BITS.values()) | {"Fatal"}
+INSTANCE_FREE = {"GetVersion", "InstantiateModelExchange", "InstantiateCoSimulation",
+                 "InstantiateScheduledExecution", "FreeInstance"}
+
+
+TABLE = state_tables.load("fmi3_cs_state_table.toml", saved_in="StepMode")
+
+
+def standard_functions():
+    """The function names of FMI 3.0, from the standard's header (one `fmi3<Name>TYPE` each)."""
+    import fmpy
+
+    header = Path(fmpy.__file__).parent / "c-code" / "fmi3FunctionTypes.h"
+    return set(re.findall(r"\bfmi3(\w+)TYPE\b", header.read_text()))
+
+
+def test_the_table_covers_every_function_of_the_standard():
+    names = standard_functions()
+    assert len(names) == 75, sorted(names)
+    assert set(TABLE) == names - INSTANCE_FREE
+    assert {n[len("fmi3"):] for n in SIGNATURES} == names
+
+
+@pytest.fixture(scope="module")
+def fmu3_description(fmu3, tmp_path_factory):
+    d = tmp_path_factory.mktemp("fmu3")
+    zipfile.ZipFile(fmu3).extractall(d)
+    return d / "modelDescription.xml"
+
+
+@pytest.fixture(scope="module")
+def fault3(fault_binary, fmu3_description):
+    """The fault-injection library's FMI 3.0 functions (every export is in the binary)."""
+    return Binary3(Path(fault_binary.lib._name), fmu3_description)
+
+
+def test_the_binary_exports_every_function_of_the_standard(fault3):
+    missing = [n for n in standard_functions() if not hasattr(fault3.lib, "fmi3" + n)]
+    assert not missing, missing
+
+
+@pytest.fixture(scope="module")
+def saved(fault3):
+    """A state saved in Step Mode, and its serialized bytes."""
+    i = fault3.instance()
+    i.initialize()
+    assert i.step(0.0, 1e-5)[0] == OK
+    raw = i.serialized()
+    s = P()
+    assert i.GetFMUState(ctypes.byref(s)) == OK
+    yield s, raw
+    i.FreeFMUState(ctypes.byref(s))
+    i.free()
+
+
+def default_args(name):
+    """Valid arguments for a function whose list may be empty: NULL instance-free pointers are
+    1-element buffers, counts 0, flags false."""
+    args = []
+    for t in SIGNATURES["fmi3" + name][0][1:]:
+        if t in (P, S):
+            args.append(None)
+        elif issubclass(t, ctypes._Pointer):
+            args.append((t._type_ * 1)())
+        elif t is B:
+            args.append(False)
+        elif t is D:
+            args.append(0.0)
+        else:
+            args.append(0)
+    return args
+
+
+def call(i, name, saved):
+    """`name` with valid arguments for every state in which it may be called."""
+    state, raw = saved
+    vr = i.vrs(i.b.vr["mesh_damping_ratio"])
+    if name == "SetDebugLogging":
+        return i.SetDebugLogging(True, 0, None)
+    if name == "EnterInitializationMode":
+        return i.EnterInitializationMode(False, 0.0, 0.0, False, 0.0)
+    if name == "GetFloat64":
+        return i.GetFloat64(vr, 1, (D * 1)(), 1)
+    if name == "SetFloat64":
+        return i.SetFloat64(vr, 1, (D * 1)(0.1), 1)
+    if name == "GetFMUState":
+        s = P()
+        status = i.GetFMUState(ctypes.byref(s))
+        if s:
+            i.FreeFMUState(ctypes.byref(s))
+        return status
+    if name == "SetFMUState":
+        return i.SetFMUState(state)
+    if name == "SerializedFMUStateSize":
+        return i.SerializedFMUStateSize(state, ctypes.byref(SZ()))
+    if name == "SerializeFMUState":
+        return i.SerializeFMUState(state, ctypes.create_string_buffer(len(raw)), len(raw))
+    if name == "DeserializeFMUState":
+        s = P()
+        status = i.DeserializeFMUState(raw, len(raw), ctypes.byref(s))
+        if s:
+            i.FreeFMUState(ctypes.byref(s))
+        return status
+    if name == "FreeFMUState":
+        return i.FreeFMUState(ctypes.byref(P()))
+    if name == "DoStep":
+        return i.step(0.0, 1e-5)[0]
+    if name in ("GetNumberOfVariableDependencies", "GetVariableDependencies"):
+        return getattr(i, name)(i.b.vr["mesh_force"], *default_args(name)[1:])
+    return getattr(i, name)(*default_args(name))
+
+
+def reach(b, state):
+    """A new instance in `state`."""
+    i = b.instance()
+    assert i.c, i.messages
+    if state == "InitializationMode":
+        assert i.EnterInitializationMode(False, 0.0, 0.0, False, 0.0) == OK
+    elif state in ("StepMode", "Terminated"):
+        i.initialize()
+        if state == "Terminated":
+            assert i.Terminate() == OK
+    elif state == "StepDiscarded":
+        # A largest internal step of 1e-15 s needs more steps than the budget per forcing
+        # period allows: fmi3Discard, with terminateSimulation.
+        i.initialize()
+        assert i.set("Float64", solver_max_step=1e-15) == OK
+        s, event, terminate, early, last = i.step(0.0, 1e-5)
+        assert (s, event, terminate, early) == (DISCARD, False, True, False), i.messages[-1:]
+        assert 0.0 <= last < 1e-5  # where the model stays
+    elif state == "Error":
+        assert i.step(0.0, 1e-5)[0] == ERROR  # illegal in Instantiated
+    elif state == "Fatal":
+        i.initialize()
+        os.environ["FFI_FAULT_INJECT"] = "fmi3Terminate"
+        try:
+            assert i.Terminate() == 4
+        finally:
+            del os.environ["FFI_FAULT_INJECT"]
+    observed = i.fmi_state()
+    assert observed == (None if state == "Fatal" else state), (state, observed, i.messages[-2:])
+    return i
+
+
+@pytest.mark.parametrize("state", sorted(ALL))
+def test_every_function_in_every_reachable_state(fault3, saved, state):
+    failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault3, s), lambda i, n: call(i, n, saved),
+                                        "fmi3")
+    assert not failures, "\n".join(failures)
+
+
+def test_typed_getters_refuse_another_types_value_references(fault3):
+    """FMI 3.0 has a getter per type: an Enumeration is read with fmi3GetInt64 only, a Float64
+    with fmi3GetFloat64 only; the time is a Float64 the layer answers for."""
+    i = fault3.instance()
+    i.initialize()
+    assert fault3.type["formulation"] == "Enumeration" and fault3.type["time"] == "Float64"
+    assert i.get("Int64", "formulation", "excitation_mode") == (OK, [1, 1])
+    assert i.get("Int32", "formulation")[0] == ERROR
+    assert "is a variable of type Enumeration, not Int32" in i.messages[-1][2], i.messages[-1]
+    i.free()
+    i = fault3.instance()
+    i.initialize()
+    assert i.get("Float64", "time", "mesh_damping_ratio") == (OK, [0.0, fault3.start["mesh_damping_ratio"]])
+    assert i.step(0.0, 2.5e-4)[0] == OK
+    status, (t, force) = i.get("Float64", "time", "mesh_force")
+    assert status == OK and t == 2.5e-4
+    # The same force as a read without the time (the slow path reads one by one).
+    assert i.get("Float64", "mesh_force") == (OK, [force])
+    assert i.set("Float64", time=1.0) == ERROR
+    assert "independent variable" in i.messages[-1][2]
+    i.free()
+
+
+def test_scalars_only_and_out_of_range_enumerations(fault3):
+    i = fault3.instance()
+    i.initialize()
+    out = (D * 2)()
+    assert i.GetFloat64(i.vrs(i.b.vr["mesh_force"]), 1, out, 2) == ERROR
+    assert "every variable of this FMU is a scalar" in i.messages[-1][2]
+    i.free()
+    i = fault3.instance()
+    vals = (TYPES["Int64"] * 1)(1 << 40)
+    assert i.SetInt64(i.vrs(i.b.vr["formulation"]), 1, vals, 1) == ERROR
+    assert "no item of its enumeration" in i.messages[-1][2]
+    i.free()
+    i = fault3.instance()
+    assert i.set("Int64", formulation=2) == OK and i.get("Int64", "formulation")[0] == ERROR  # Instantiated
+    i.free()
+
+
+def test_instantiation_refuses_event_mode_and_a_wrong_token(fault3):
+    assert not fault3.instance(event_mode=True).c
+    i = fault3.instance(token=b"{00000000-0000-0000-0000-000000000000}")
+    assert not i.c and "does not match" in i.messages[-1][2], i.messages
+    messages = []
+    log = LOG(lambda env, status, category, message: messages.append(message.decode()))
+    assert not fault3.lib.fmi3InstantiateModelExchange(b"me", fault3.token, b"", False, False, None, log)
+    assert "Co-Simulation only" in messages[-1], messages
