@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{4e1f1670-0f15-03d4-28b6-1c9ac74c5a57}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{5b0ceb72-671e-7d58-3bc0-9b69c08873b1}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="14">
+  <ModelExchange modelIdentifier="WormGear" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="WormGear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -7,6 +8,9 @@
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -39,6 +43,9 @@
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -204,7 +211,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_worm_x" valueReference="130" description="Translational velocity of the worm x" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real derivative="46" unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="support_force_worm_y" valueReference="111" description="Support force on the worm y (spring with clearance plus damper)" causality="output" variability="continuous">
       <Real unit="N"/>
@@ -213,7 +220,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_worm_y" valueReference="131" description="Translational velocity of the worm y" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real derivative="49" unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="support_force_worm_z" valueReference="112" description="Support force on the worm z (spring with clearance plus damper)" causality="output" variability="continuous">
       <Real unit="N"/>
@@ -222,7 +229,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_worm_z" valueReference="132" description="Translational velocity of the worm z" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real derivative="52" unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="support_force_wheel_x" valueReference="113" description="Support force on the wheel x (spring with clearance plus damper)" causality="output" variability="continuous">
       <Real unit="N"/>
@@ -231,7 +238,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_wheel_x" valueReference="133" description="Translational velocity of the wheel x" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real derivative="55" unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="support_force_wheel_y" valueReference="114" description="Support force on the wheel y (spring with clearance plus damper)" causality="output" variability="continuous">
       <Real unit="N"/>
@@ -240,7 +247,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_wheel_y" valueReference="134" description="Translational velocity of the wheel y" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real derivative="58" unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="support_force_wheel_z" valueReference="115" description="Support force on the wheel z (spring with clearance plus damper)" causality="output" variability="continuous">
       <Real unit="N"/>
@@ -249,19 +256,19 @@
       <Real unit="m"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_wheel_z" valueReference="135" description="Translational velocity of the wheel z" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real derivative="61" unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="rotation_worm" valueReference="140" description="Vibratory rotation of the worm about its nominal rotation" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="rotation_rate_worm" valueReference="142" description="Vibratory rotation rate of the worm" causality="output" variability="continuous">
-      <Real unit="rad/s" displayUnit="rpm"/>
+      <Real derivative="63" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
     <ScalarVariable name="rotation_wheel" valueReference="141" description="Vibratory rotation of the wheel about its nominal rotation" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="rotation_rate_wheel" valueReference="143" description="Vibratory rotation rate of the wheel" causality="output" variability="continuous">
-      <Real unit="rad/s" displayUnit="rpm"/>
+      <Real derivative="65" unit="rad/s" displayUnit="rpm"/>
     </ScalarVariable>
     <ScalarVariable name="omega" valueReference="150" description="Dimensionless mesh frequency omega = z1 speed / omega_n" causality="output" variability="continuous">
       <Real/>
@@ -311,6 +318,30 @@
     <ScalarVariable name="mesh_phase" valueReference="181" description="Mesh phase of the excitation, reduced to [0, 2 pi)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
+    <ScalarVariable name="acceleration_worm_x" valueReference="190" description="Time derivative of velocity_worm_x (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="47" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acceleration_worm_y" valueReference="191" description="Time derivative of velocity_worm_y (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="50" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acceleration_worm_z" valueReference="192" description="Time derivative of velocity_worm_z (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="53" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acceleration_wheel_x" valueReference="193" description="Time derivative of velocity_wheel_x (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="56" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acceleration_wheel_y" valueReference="194" description="Time derivative of velocity_wheel_y (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="59" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="acceleration_wheel_z" valueReference="195" description="Time derivative of velocity_wheel_z (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="62" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rotation_acceleration_worm" valueReference="196" description="Time derivative of rotation_rate_worm (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="64" unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rotation_acceleration_wheel" valueReference="197" description="Time derivative of rotation_rate_wheel (the state derivative of Model Exchange)" causality="local" variability="continuous">
+      <Real derivative="66" unit="rad/s2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -359,6 +390,24 @@
       <Unknown index="81" dependencies="32"/>
       <Unknown index="82" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="47"/>
+      <Unknown index="50"/>
+      <Unknown index="53"/>
+      <Unknown index="56"/>
+      <Unknown index="59"/>
+      <Unknown index="62"/>
+      <Unknown index="64"/>
+      <Unknown index="66"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="39"/>
       <Unknown index="40"/>
@@ -404,6 +453,14 @@
       <Unknown index="80"/>
       <Unknown index="81"/>
       <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -152,6 +152,12 @@ impl Exchange {
         changed
     }
 
+    /// New operating point (torques, speed, tunables) at `t`, the mesh phase continuous; the
+    /// modes stay latched.
+    pub fn set_params(&mut self, params: &Params, t: f64) -> Result<()> {
+        self.model.set_operating_point(params, self.tau(t))
+    }
+
     /// The outputs' source: the dimensionless (τ, y) of (t, x).
     pub fn point(&self, t: f64, x: &[f64; STATES]) -> (f64, State) {
         (self.tau(t), self.scaled(x))

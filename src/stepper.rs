@@ -260,63 +260,32 @@ impl Stepper {
     }
 
     pub fn outputs(&self) -> SiOutputs {
-        let model = self.sim.model();
-        let g = model.groups();
-        let tau = self.sim.tau();
-        let y = self.sim.state();
-        let o = model.outputs(tau, y);
-        let si = model.si_state(y);
-        let static_force = g.mean_mesh_force() * g.force_scale;
-        let z1 = self.params.worm_threads;
         // The nominal motion: the prescribed speed, or the shaft's rigid-body rotation.
-        let (speed, nominal_phase) = match &self.rotation {
-            Some(rot) => (rot.speed, rot.total_phase()),
-            None => (self.params.worm_speed, model.phase(tau)),
+        let tau = self.sim.tau();
+        let nominal = match &self.rotation {
+            Some(rot) => Nominal::Shaft {
+                speed: rot.speed,
+                phase: rot.total_phase(),
+            },
+            None => Nominal::Prescribed,
         };
-        let ratio = g.a1 * g.r1 / (g.a3 * g.r2);
-        let worm_shaft_speed = speed + si.rotation_rates[0];
-        let wheel_shaft_speed = ratio * speed - si.rotation_rates[1];
-        let (f1, f2) = model.mesh_rotation_forces(tau, y);
-        let mesh_phase = model.mesh_phase(tau, y);
-        let energy_scale = g.force_scale * g.bc;
-        let load = self.params.load_torque * (1.0 + g.eps_e * crate::trig::cos(mesh_phase));
-        let mesh_frequency = match &self.rotation {
-            Some(_) => z1 * worm_shaft_speed,
-            None => z1 * speed,
-        };
-        SiOutputs {
-            time: self.reached_time(),
-            mesh_deflection: o.xn * g.bc,
-            xn: o.xn,
-            xn_dot: o.xn_dot,
-            mesh_force: o.mesh_force,
-            // 0 where the static force is 0 or too small to divide by (the ratio would not be
-            // a finite number: found by the fuzzer with a denormal input torque).
-            dynamic_factor: Some(o.mesh_force / static_force)
-                .filter(|f| f.is_finite())
-                .unwrap_or(0.0),
-            static_mesh_force: static_force,
-            support_forces: o.support_forces,
-            displacements: si.displacements,
-            velocities: si.velocities,
-            rotations: si.rotations,
-            rotation_rates: si.rotation_rates,
-            omega: mesh_frequency / g.omega_n,
-            contact_state: o.contact.code(),
-            impact_count: self.sim.impacts().total(),
-            worm_shaft_speed,
-            worm_shaft_angle: nominal_phase / z1 + si.rotations[0],
-            wheel_shaft_speed,
-            wheel_shaft_angle: ratio * nominal_phase / z1 - si.rotations[1],
-            worm_mesh_torque: f1 * g.force_scale * g.r1,
-            wheel_mesh_torque: -f2 * g.force_scale * g.r2,
-            input_power: self.params.input_torque * worm_shaft_speed,
-            output_power: load * wheel_shaft_speed,
-            dissipated_power: model.dissipated_power(tau, y) * energy_scale * g.omega_n,
-            stored_energy: model.stored_energy(tau, y) * energy_scale,
-            mesh_frequency,
-            mesh_phase: mesh_phase.rem_euclid(TAU),
-        }
+        si_outputs(
+            self.sim.model(),
+            &self.params,
+            (tau, self.sim.state()),
+            self.reached_time(),
+            self.sim.impacts().total(),
+            nominal,
+        )
+    }
+
+    /// The time derivative of the SI state (the accelerations among them) at the current
+    /// point, on the branches of its regions.
+    pub fn si_derivatives(&self) -> crate::model::SiState {
+        let model = self.sim.model();
+        let mut dy = State::zeros();
+        crate::ode::OdeSystem::rhs(model, self.sim.tau(), self.sim.state(), &mut dy);
+        model.si_state(&(dy * model.groups().omega_n))
     }
 
     /// Everything to continue this stepper: its parameters (they may lag the FMU's while a
@@ -417,5 +386,76 @@ impl Stepper {
         self.t = snap.t;
         self.rotation = snap.rotation.clone();
         Ok(())
+    }
+}
+
+/// The nominal motion the outputs are measured from.
+#[derive(Clone, Copy, Debug)]
+pub enum Nominal {
+    /// The prescribed worm speed, and the model's nominal phase.
+    Prescribed,
+    /// Shaft-angle mode: the nominal speed and the total nominal mesh phase.
+    Shaft { speed: f64, phase: f64 },
+}
+
+/// Every output at the point (τ, y) of `model` (built from `params`), at SI `time`, with
+/// `impacts` so far: what Co-Simulation's stepper and Model Exchange both report.
+pub fn si_outputs(
+    model: &crate::model::WormGearModel,
+    params: &Params,
+    (tau, y): (f64, &State),
+    time: f64,
+    impacts: u64,
+    nominal: Nominal,
+) -> SiOutputs {
+    let g = model.groups();
+    let o = model.outputs(tau, y);
+    let si = model.si_state(y);
+    let static_force = g.mean_mesh_force() * g.force_scale;
+    let z1 = params.worm_threads;
+    let (speed, nominal_phase, shaft) = match nominal {
+        Nominal::Shaft { speed, phase } => (speed, phase, true),
+        Nominal::Prescribed => (params.worm_speed, model.phase(tau), false),
+    };
+    let ratio = g.a1 * g.r1 / (g.a3 * g.r2);
+    let worm_shaft_speed = speed + si.rotation_rates[0];
+    let wheel_shaft_speed = ratio * speed - si.rotation_rates[1];
+    let (f1, f2) = model.mesh_rotation_forces(tau, y);
+    let mesh_phase = model.mesh_phase(tau, y);
+    let energy_scale = g.force_scale * g.bc;
+    let load = params.load_torque * (1.0 + g.eps_e * crate::trig::cos(mesh_phase));
+    let mesh_frequency = if shaft { z1 * worm_shaft_speed } else { z1 * speed };
+    SiOutputs {
+        time,
+        mesh_deflection: o.xn * g.bc,
+        xn: o.xn,
+        xn_dot: o.xn_dot,
+        mesh_force: o.mesh_force,
+        // 0 where the static force is 0 or too small to divide by (the ratio would not be
+        // a finite number: found by the fuzzer with a denormal input torque).
+        dynamic_factor: Some(o.mesh_force / static_force)
+            .filter(|f| f.is_finite())
+            .unwrap_or(0.0),
+        static_mesh_force: static_force,
+        support_forces: o.support_forces,
+        displacements: si.displacements,
+        velocities: si.velocities,
+        rotations: si.rotations,
+        rotation_rates: si.rotation_rates,
+        omega: mesh_frequency / g.omega_n,
+        contact_state: o.contact.code(),
+        impact_count: impacts,
+        worm_shaft_speed,
+        worm_shaft_angle: nominal_phase / z1 + si.rotations[0],
+        wheel_shaft_speed,
+        wheel_shaft_angle: ratio * nominal_phase / z1 - si.rotations[1],
+        worm_mesh_torque: f1 * g.force_scale * g.r1,
+        wheel_mesh_torque: -f2 * g.force_scale * g.r2,
+        input_power: params.input_torque * worm_shaft_speed,
+        output_power: load * wheel_shaft_speed,
+        dissipated_power: model.dissipated_power(tau, y) * energy_scale * g.omega_n,
+        stored_energy: model.stored_energy(tau, y) * energy_scale,
+        mesh_frequency,
+        mesh_phase: mesh_phase.rem_euclid(TAU),
     }
 }

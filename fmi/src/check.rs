@@ -116,6 +116,8 @@ struct TypeAttrs {
 struct ModelStructure {
     #[serde(rename = "Outputs")]
     outputs: Option<Unknowns>,
+    #[serde(rename = "Derivatives")]
+    derivatives: Option<Unknowns>,
     #[serde(rename = "InitialUnknowns")]
     initial_unknowns: Option<Unknowns>,
 }
@@ -255,8 +257,13 @@ fn structure(ms: &ModelStructure, want: &ModelDescription, expect: &mut impl FnM
             );
         }
     }
+    let _ = indices;
+    expect(
+        "ModelStructure/Derivatives differ".into(),
+        listed(&ms.derivatives).unwrap_or_default() == want.derivative_indices(),
+    );
     expect(
         "ModelStructure/InitialUnknowns differ".into(),
-        listed(&ms.initial_unknowns) == Some(indices),
+        listed(&ms.initial_unknowns) == Some(want.initial_unknown_indices()),
     );
 }

@@ -11,6 +11,8 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// Neither set nor connected: here, the state derivatives no output is.
+    Local,
 }
 
 impl Causality {
@@ -19,6 +21,7 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -109,6 +112,8 @@ pub struct ScalarVariable<'a> {
     /// Outputs: the inputs they depend on directly, by name (ModelStructure's
     /// `dependencies`; none: the states alone).
     pub depends_on: &'a [&'a str],
+    /// A state derivative: the state it is the derivative of, by name.
+    pub derivative_of: Option<&'a str>,
 }
 
 /// `DefaultExperiment`.
@@ -136,6 +141,10 @@ pub struct ModelDescription<'a> {
     pub log_categories: Vec<(&'a str, &'a str)>,
     pub default_experiment: DefaultExperiment,
     pub variables: Vec<ScalarVariable<'a>>,
+    /// Model Exchange: the continuous states by name, in the order of the state vector
+    /// (empty: Co-Simulation only), and the number of event indicators.
+    pub states: Vec<&'a str>,
+    pub event_indicators: usize,
 }
 
 /// Escapes text for an XML attribute.
@@ -163,7 +172,8 @@ impl ModelDescription<'_> {
         self.default_experiment(&mut x);
         x.push_str("  <ModelVariables>\n");
         for v in &self.variables {
-            scalar_variable(&mut x, v);
+            let derivative = v.derivative_of.map(|state| self.index_of(state));
+            scalar_variable(&mut x, v, derivative);
         }
         x.push_str("  </ModelVariables>\n");
         self.model_structure(&mut x);
@@ -179,12 +189,21 @@ impl ModelDescription<'_> {
         let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
         let _ = writeln!(
             x,
-            r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}"{author} version="{}" generationTool="{}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{guid}" description="{}"{author} version="{}" generationTool="{}" variableNamingConvention="flat" numberOfEventIndicators="{}">"#,
             esc(self.model_name),
             esc(self.description),
             esc(self.version),
-            esc(&self.generation_tool)
+            esc(&self.generation_tool),
+            self.event_indicators
         );
+        if !self.states.is_empty() {
+            // FMU states are the Co-Simulation interface's only, for now.
+            let _ = writeln!(
+                x,
+                r#"  <ModelExchange modelIdentifier="{}" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#,
+                esc(self.model_identifier)
+            );
+        }
         let _ = writeln!(
             x,
             r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
@@ -265,27 +284,74 @@ impl ModelDescription<'_> {
     }
 
     /// Every output with the inputs it depends on directly (none: the states alone, so that a
-    /// feedback connection is no algebraic loop). Every output is initial="calculated", so
-    /// every output is an initial unknown; in Initialization Mode they depend on the
-    /// parameters too, so no dependencies are listed (the standard's default: all knowns).
+    /// feedback connection is no algebraic loop); the state derivatives in the order of the
+    /// state vector (depending on every known, the default); and the initial unknowns: every
+    /// output and every local derivative (all initial="calculated"), in index order, with
+    /// no dependencies listed (in Initialization Mode they depend on the parameters too: the
+    /// standard's default, all knowns).
     fn model_structure(&self, x: &mut String) {
         x.push_str("  <ModelStructure>\n    <Outputs>\n");
-        let outputs: Vec<usize> = (0..self.variables.len())
-            .filter(|&k| self.variables[k].causality == Causality::Output)
-            .collect();
-        for &k in &outputs {
+        for k in self.indices_of(Causality::Output) {
             let _ = writeln!(
                 x,
-                "      <Unknown index=\"{}\" dependencies=\"{}\"/>",
-                k + 1,
-                self.dependency_indices(&self.variables[k])
+                "      <Unknown index=\"{k}\" dependencies=\"{}\"/>",
+                self.dependency_indices(&self.variables[k - 1])
             );
         }
-        x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-        for k in &outputs {
-            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", k + 1);
+        x.push_str("    </Outputs>\n");
+        if !self.states.is_empty() {
+            x.push_str("    <Derivatives>\n");
+            for k in self.derivative_indices() {
+                let _ = writeln!(x, "      <Unknown index=\"{k}\"/>");
+            }
+            x.push_str("    </Derivatives>\n");
+        }
+        x.push_str("    <InitialUnknowns>\n");
+        for k in self.initial_unknown_indices() {
+            let _ = writeln!(x, "      <Unknown index=\"{k}\"/>");
         }
         x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n");
+    }
+
+    /// The 1-based index of the variable `name`.
+    pub fn index_of(&self, name: &str) -> usize {
+        self.variables
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable `{name}`"))
+            + 1
+    }
+
+    /// The 1-based indices of the variables of `causality`, in order.
+    pub fn indices_of(&self, causality: Causality) -> Vec<usize> {
+        (1..=self.variables.len())
+            .filter(|&k| self.variables[k - 1].causality == causality)
+            .collect()
+    }
+
+    /// The 1-based indices of the state derivatives, in the order of the state vector.
+    pub fn derivative_indices(&self) -> Vec<usize> {
+        self.states
+            .iter()
+            .map(|state| {
+                let k = self
+                    .variables
+                    .iter()
+                    .position(|v| v.derivative_of == Some(*state))
+                    .unwrap_or_else(|| panic!("the state `{state}` has no derivative"));
+                k + 1
+            })
+            .collect()
+    }
+
+    /// ModelStructure's InitialUnknowns: the outputs and the local derivatives, in order.
+    pub fn initial_unknown_indices(&self) -> Vec<usize> {
+        (1..=self.variables.len())
+            .filter(|&k| {
+                let v = &self.variables[k - 1];
+                v.causality == Causality::Output || (v.causality == Causality::Local && v.derivative_of.is_some())
+            })
+            .collect()
     }
 
     /// The 1-based ModelVariables indices of the inputs `v` depends on, space-separated.
@@ -305,7 +371,7 @@ impl ModelDescription<'_> {
     }
 }
 
-fn scalar_variable(x: &mut String, v: &ScalarVariable) {
+fn scalar_variable(x: &mut String, v: &ScalarVariable, derivative: Option<usize>) {
     let initial = if v.causality == Causality::Parameter {
         " initial=\"exact\""
     } else {
@@ -321,6 +387,9 @@ fn scalar_variable(x: &mut String, v: &ScalarVariable) {
         v.variability.as_str()
     );
     let mut attrs = String::new();
+    if let Some(k) = derivative {
+        let _ = write!(attrs, " derivative=\"{k}\"");
+    }
     if let Some(t) = v.declared_type {
         let _ = write!(attrs, " declaredType=\"{}\"", esc(t));
     }

@@ -18,6 +18,7 @@
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
 use crate::instance::{Component, Fmi2, Func, LogSink, Standard, Status, StatusValue};
 use crate::registry::{Boxed, Registry, State};
+use crate::states::MeFunc;
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 
 pub type fmi2Component = *mut c_void;
@@ -40,6 +41,17 @@ pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) 
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
 pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>;
 
+/// What fmi2NewDiscreteStates reports.
+#[repr(C)]
+pub struct fmi2EventInfo {
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
+}
+
 #[repr(C)]
 pub struct fmi2CallbackFunctions {
     pub logger: fmi2CallbackLogger,
@@ -51,6 +63,7 @@ pub struct fmi2CallbackFunctions {
 
 const FMI2_TRUE: fmi2Boolean = 1;
 const FMI2_FALSE: fmi2Boolean = 0;
+const FMI2_MODEL_EXCHANGE: fmi2Type = 0;
 const FMI2_CO_SIMULATION: fmi2Type = 1;
 
 /// The importer's logger. Messages are passed as the format with every '%' doubled, so
@@ -97,14 +110,21 @@ impl CLogger {
 
 // ---------------------------------------------------------------- the registered model
 
+/// Makes an instance: (instance name, logger, loggingOn).
+pub type Instantiate = fn(&str, Option<LogSink>, bool) -> Box<dyn Component>;
+/// Makes a Model Exchange instance, or says why the model has none.
+pub type InstantiateExchange = fn(&str, Option<LogSink>, bool) -> Result<Box<dyn Component>, String>;
+
 /// The FMU a binary implements: what [`register_fmu!`](crate::register_fmu) defines.
 pub struct Fmu {
     /// The GUID of its model description.
     pub guid: fn() -> &'static str,
-    /// A new FMI 2.0 instance: (instance name, logger, loggingOn).
-    pub instantiate: fn(&str, Option<LogSink>, bool) -> Box<dyn Component>,
-    /// A new FMI 3.0 Co-Simulation instance, likewise.
-    pub instantiate3: fn(&str, Option<LogSink>, bool) -> Box<dyn Component>,
+    /// A new FMI 2.0 Co-Simulation instance.
+    pub instantiate: Instantiate,
+    /// A new FMI 3.0 Co-Simulation instance.
+    pub instantiate3: Instantiate,
+    /// A new FMI 2.0 Model Exchange instance (`Err`: the model has none, and why).
+    pub instantiate_me: InstantiateExchange,
 }
 
 unsafe extern "Rust" {
@@ -129,6 +149,20 @@ macro_rules! register_fmu {
                     ::std::boxed::Box::new($crate::instance::Instance::<$model, $crate::fmi3::Fmi3>::new(
                         name, sink, logging_on,
                     ))
+                },
+                instantiate_me: |name, sink, logging_on| {
+                    type Me = $crate::instance::Instance<$model, $crate::states::Fmi2Me>;
+                    match Me::new_exchange(name, sink, logging_on) {
+                        Ok(i) => Ok(::std::boxed::Box::new(i)),
+                        Err((why, i)) => {
+                            i.log(
+                                $crate::Status::Error,
+                                "logStatusError",
+                                &::std::format!("fmi2Instantiate: {why}"),
+                            );
+                            Err(why)
+                        }
+                    }
                 },
             };
             &FMU
@@ -242,8 +276,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             early_error("instanceName is null or not UTF-8");
             return None;
         };
-        if fmuType != FMI2_CO_SIMULATION {
-            early_error(&format!("fmuType {fmuType}: this FMU supports Co-Simulation (1) only"));
+        if fmuType != FMI2_CO_SIMULATION && fmuType != FMI2_MODEL_EXCHANGE {
+            early_error(&format!(
+                "fmuType {fmuType}: neither Model Exchange (0) nor Co-Simulation (1)"
+            ));
             return None;
         }
         // SAFETY: as above.
@@ -258,7 +294,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 return None;
             }
         }
-        let inst: Boxed = (fmi_registered_fmu().instantiate)(name, sink, loggingOn != FMI2_FALSE);
+        let on = loggingOn != FMI2_FALSE;
+        let inst: Boxed = if fmuType == FMI2_MODEL_EXCHANGE {
+            (fmi_registered_fmu().instantiate_me)(name, sink, on).ok()?
+        } else {
+            (fmi_registered_fmu().instantiate)(name, sink, on)
+        };
         Some(REGISTRY.insert(inst))
     });
     made.ok().flatten().unwrap_or(std::ptr::null_mut())
@@ -841,4 +882,151 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> fmi2Status {
     let _ = value;
     status_query(c, Func::GetStringStatus, s, |_, _| Status::Ok)
+}
+
+// ---------------------------------------------------------------- Model Exchange
+
+fn flag(b: bool) -> fmi2Boolean {
+    if b { FMI2_TRUE } else { FMI2_FALSE }
+}
+
+/// Event Mode, from Continuous-Time Mode (a state, time or step event).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    guarded(c, Func::EnterEventMode, |inst| inst.enter_event_mode())
+}
+
+/// The discrete update of Event Mode: the contact modes switch here, and nowhere else.
+///
+/// # Safety
+/// `fmi2eventInfo` must point to a writable fmi2EventInfo.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+    const F: Func = Func::UpdateDiscreteStates;
+    guarded(c, F, |inst| {
+        // SAFETY: the importer passes a valid fmi2EventInfo*.
+        let info = need!(inst, F, unsafe { fmi2eventInfo.as_mut() }, "fmi2eventInfo");
+        match inst.new_discrete_states() {
+            Ok(u) => {
+                *info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: FMI2_FALSE,
+                    terminateSimulation: flag(u.terminate),
+                    nominalsOfContinuousStatesChanged: flag(u.nominals_changed),
+                    valuesOfContinuousStatesChanged: flag(u.values_changed),
+                    nextEventTimeDefined: flag(u.next_time.is_some()),
+                    nextEventTime: u.next_time.unwrap_or(0.0),
+                };
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    guarded(c, Func::ModelExchange(MeFunc::EnterContinuousTimeMode), |inst| {
+        inst.enter_continuous_time_mode()
+    })
+}
+
+/// # Safety
+/// `enterEventMode` and `terminateSimulation` must point to writable fmi2Booleans.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    const F: Func = Func::ModelExchange(MeFunc::CompletedIntegratorStep);
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    guarded(c, F, |inst| {
+        // SAFETY: the importer passes valid pointers.
+        let enter = need!(inst, F, unsafe { enterEventMode.as_mut() }, "enterEventMode");
+        // SAFETY: as above.
+        let terminate = need!(inst, F, unsafe { terminateSimulation.as_mut() }, "terminateSimulation");
+        match inst.completed_integrator_step() {
+            Ok(e) => {
+                *enter = flag(e);
+                *terminate = FMI2_FALSE;
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    guarded(c, Func::ModelExchange(MeFunc::SetTime), |inst| inst.set_time(time))
+}
+
+/// # Safety
+/// `x` must point to `nx` readable reals.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    const F: Func = Func::ModelExchange(MeFunc::SetContinuousStates);
+    guarded(c, F, |inst| {
+        // SAFETY: an FMI array of nx elements.
+        let x = need!(inst, F, unsafe { slice_in(x, nx) }, "x");
+        inst.set_continuous_states(x)
+    })
+}
+
+/// The four getters of the continuous part, one body.
+///
+/// # Safety
+/// `out` must point to `n` writable reals.
+unsafe fn continuous(c: fmi2Component, which: MeFunc, out: *mut fmi2Real, n: usize) -> fmi2Status {
+    let f = Func::ModelExchange(which);
+    guarded(c, f, |inst| {
+        // SAFETY: an FMI array of n elements.
+        match unsafe { slice_out(out, n) } {
+            Some(out) => inst.get_continuous(which, out),
+            None => inst.bad_argument(Fmi2::name(f), "the array is a null pointer"),
+        }
+    })
+}
+
+/// # Safety
+/// `derivatives` must point to `nx` writable reals.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+    // SAFETY: passed on.
+    unsafe { continuous(c, MeFunc::GetContinuousStateDerivatives, derivatives, nx) }
+}
+
+/// The switching functions as continuous residuals (never exactly 0).
+///
+/// # Safety
+/// `eventIndicators` must point to `ni` writable reals.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    // SAFETY: passed on.
+    unsafe { continuous(c, MeFunc::GetEventIndicators, eventIndicators, ni) }
+}
+
+/// # Safety
+/// `x` must point to `nx` writable reals.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    // SAFETY: passed on.
+    unsafe { continuous(c, MeFunc::GetContinuousStates, x, nx) }
+}
+
+/// # Safety
+/// `x_nominal` must point to `nx` writable reals.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: passed on.
+    unsafe { continuous(c, MeFunc::GetNominalsOfContinuousStates, x_nominal, nx) }
 }

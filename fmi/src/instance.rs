@@ -16,8 +16,9 @@
 
 pub use crate::logger::{LogSink, STATUS_LOG_CATEGORIES};
 use crate::logger::{Logger, log_categories};
-use crate::model::{FmuModel, Kind, StepLog, StepOutcome};
+use crate::model::{EventUpdate, FmuModel, Kind, StepLog, StepOutcome};
 use crate::state::{Snapshot, deserialize, serialize};
+use crate::states::MeFunc;
 pub use crate::states::{Fmi2, Func, Standard, Status, StatusKind, saved_in, st, valid_saved_state};
 use std::marker::PhantomData;
 
@@ -225,7 +226,7 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
         let r = self.model.exit_initialization();
         let s = self.finish(S::name(F), r);
         if s == Status::Ok {
-            self.state = st::STEP_COMPLETE;
+            self.state = S::INITIALIZED;
         }
         s
     }
@@ -239,6 +240,10 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     pub fn reset(&mut self) -> Status {
         enter!(self, Func::Reset);
         self.model = M::new();
+        if S::MODEL_EXCHANGE {
+            // It was possible at instantiation, so it is now.
+            let _ = self.model.model_exchange();
+        }
         self.state = st::INSTANTIATED;
         let on = self.logging_on_at_instantiation;
         self.logger.enabled.iter_mut().for_each(|c| *c = on);
@@ -441,6 +446,130 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
         status
     }
 
+    /// A new Model Exchange instance (`Err`: the model has no Model Exchange interface).
+    pub fn new_exchange(name: &str, sink: Option<LogSink>, logging_on: bool) -> Result<Self, (String, Self)> {
+        let mut me = Self::new(name, sink, logging_on);
+        match me.model.model_exchange() {
+            Ok(()) => Ok(me),
+            Err(e) => Err((e, me)),
+        }
+    }
+
+    /// The checks every Model Exchange call makes after the state check: a Model Exchange
+    /// instance, and an array of the model's length.
+    fn exchange_call(&mut self, func: Func, len: usize, want: usize, what: &str) -> Result<(), Status> {
+        self.enter(func)?;
+        if !S::MODEL_EXCHANGE {
+            let why = "not provided: this is a Co-Simulation instance (instantiate it for Model Exchange)";
+            return Err(self.fail(S::name(func), why));
+        }
+        if len != want {
+            let msg = format!("{len} {what} given; this model has {want}");
+            return Err(self.fail(S::name(func), &msg));
+        }
+        Ok(())
+    }
+
+    fn model_result(&mut self, func: Func, r: Result<(), String>) -> Status {
+        match r {
+            Ok(()) => Status::Ok,
+            Err(e) => self.fail(S::name(func), &e),
+        }
+    }
+
+    /// Fails if any of `values` is not finite (one would mean the model left its range).
+    fn all_finite(&mut self, func: Func, what: &str, values: &[f64]) -> Status {
+        match values.iter().position(|v| !v.is_finite()) {
+            Some(k) => {
+                let msg = format!("{what}[{k}] is {}: the model left its valid range", values[k]);
+                self.fail(S::name(func), &msg)
+            }
+            None => Status::Ok,
+        }
+    }
+
+    pub fn set_time(&mut self, t: f64) -> Status {
+        const F: Func = Func::ModelExchange(MeFunc::SetTime);
+        if let Err(s) = self.exchange_call(F, 0, 0, "") {
+            return s;
+        }
+        if !t.is_finite() {
+            return self.fail(S::name(F), &format!("time {t} must be finite"));
+        }
+        let r = self.model.set_time(t);
+        self.model_result(F, r)
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        const F: Func = Func::ModelExchange(MeFunc::SetContinuousStates);
+        if let Err(s) = self.exchange_call(F, x.len(), M::CONTINUOUS_STATES, "states") {
+            return s;
+        }
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return self.fail(S::name(F), &format!("state {k} is {}: the states must be finite", x[k]));
+        }
+        let r = self.model.set_continuous_states(x);
+        self.model_result(F, r)
+    }
+
+    /// fmi2GetDerivatives and the other getters of the continuous part: `which` names it.
+    pub fn get_continuous(&mut self, which: MeFunc, out: &mut [f64]) -> Status {
+        let func = Func::ModelExchange(which);
+        let (want, what) = match which {
+            MeFunc::GetEventIndicators => (M::EVENT_INDICATORS, "event indicators"),
+            _ => (M::CONTINUOUS_STATES, "states"),
+        };
+        if let Err(s) = self.exchange_call(func, out.len(), want, what) {
+            return s;
+        }
+        let r = match which {
+            MeFunc::GetContinuousStateDerivatives => self.model.derivatives(out),
+            MeFunc::GetEventIndicators => self.model.event_indicators(out),
+            MeFunc::GetContinuousStates => self.model.continuous_states(out),
+            MeFunc::GetNominalsOfContinuousStates => self.model.nominals(out),
+            other => unreachable!("{other:?} is no getter"),
+        };
+        match self.model_result(func, r) {
+            Status::Ok => self.all_finite(func, what, out),
+            s => s,
+        }
+    }
+
+    pub fn enter_event_mode(&mut self) -> Status {
+        const F: Func = Func::EnterEventMode;
+        if let Err(s) = self.exchange_call(F, 0, 0, "") {
+            return s;
+        }
+        self.state = st::EVENT_MODE;
+        Status::Ok
+    }
+
+    pub fn new_discrete_states(&mut self) -> Result<EventUpdate, Status> {
+        const F: Func = Func::UpdateDiscreteStates;
+        self.exchange_call(F, 0, 0, "")?;
+        self.model
+            .update_discrete_states()
+            .map_err(|e| self.fail(S::name(F), &e))
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        const F: Func = Func::ModelExchange(MeFunc::EnterContinuousTimeMode);
+        if let Err(s) = self.exchange_call(F, 0, 0, "") {
+            return s;
+        }
+        self.state = st::CONTINUOUS_TIME_MODE;
+        Status::Ok
+    }
+
+    /// `Ok(enter event mode)`.
+    pub fn completed_integrator_step(&mut self) -> Result<bool, Status> {
+        const F: Func = Func::ModelExchange(MeFunc::CompletedIntegratorStep);
+        self.exchange_call(F, 0, 0, "")?;
+        self.model
+            .completed_integrator_step()
+            .map_err(|e| self.fail(S::name(F), &e))
+    }
+
     /// An fmi2Get*Status query. A kind the getter cannot provide (no step is ever pending,
     /// there are no Integer statuses, a kind of another type) is fmi2Discard, with the
     /// instance unchanged, as the standard asks; an unknown kind code is an error.
@@ -470,8 +599,18 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
         }
     }
 
+    /// A Model Exchange instance provides no FMU states (its description says so).
+    fn no_states_for_exchange(&mut self, func: Func) -> Result<(), Status> {
+        if S::MODEL_EXCHANGE {
+            let why = "not provided for Model Exchange instances (canGetAndSetFMUstate=\"false\" in the ModelExchange element)";
+            return Err(self.fail(S::name(func), why));
+        }
+        Ok(())
+    }
+
     pub fn get_fmu_state(&mut self) -> Result<Snapshot<M, S>, Status> {
         self.enter(Func::GetFmuState)?;
+        self.no_states_for_exchange(Func::GetFmuState)?;
         Ok(Snapshot {
             fmi_state: self.state,
             model: self.model.clone(),
@@ -484,6 +623,9 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     /// the list.
     pub fn set_fmu_state(&mut self, s: &Snapshot<M, S>) -> Status {
         enter!(self, Func::SetFmuState);
+        if let Err(status) = self.no_states_for_exchange(Func::SetFmuState) {
+            return status;
+        }
         if !valid_saved_state(s.fmi_state) {
             // Saved in Error: restoring it would only return to Error (and deserialization
             // refuses such a state too). A state saved before the error is the way back.
@@ -516,6 +658,7 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M, S>, Status> {
         const F: Func = Func::DeSerializeFmuState;
         self.enter(F)?;
+        self.no_states_for_exchange(F)?;
         deserialize(bytes).map_err(|e| self.fail(S::name(F), &e.to_string()))
     }
 }
@@ -578,6 +721,13 @@ pub trait Component: Send {
     fn do_step(&mut self, t: f64, h: f64) -> Status;
     fn get_status(&mut self, func: Func, kind: i32) -> Result<StatusValue, Status>;
     fn get_fmu_state(&mut self) -> Result<Box<dyn SavedState>, Status>;
+    fn set_time(&mut self, t: f64) -> Status;
+    fn set_continuous_states(&mut self, x: &[f64]) -> Status;
+    fn get_continuous(&mut self, which: MeFunc, out: &mut [f64]) -> Status;
+    fn enter_event_mode(&mut self) -> Status;
+    fn new_discrete_states(&mut self) -> Result<EventUpdate, Status>;
+    fn enter_continuous_time_mode(&mut self) -> Status;
+    fn completed_integrator_step(&mut self) -> Result<bool, Status>;
     fn set_fmu_state(&mut self, state: &dyn SavedState) -> Status;
     fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn SavedState>, Status>;
 }
@@ -663,6 +813,27 @@ impl<M: FmuModel, S: Standard> Component for Instance<M, S> {
     }
     fn get_fmu_state(&mut self) -> Result<Box<dyn SavedState>, Status> {
         Instance::get_fmu_state(self).map(|s| Box::new(s) as Box<dyn SavedState>)
+    }
+    fn set_time(&mut self, t: f64) -> Status {
+        Instance::set_time(self, t)
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        Instance::set_continuous_states(self, x)
+    }
+    fn get_continuous(&mut self, which: MeFunc, out: &mut [f64]) -> Status {
+        Instance::get_continuous(self, which, out)
+    }
+    fn enter_event_mode(&mut self) -> Status {
+        Instance::enter_event_mode(self)
+    }
+    fn new_discrete_states(&mut self) -> Result<EventUpdate, Status> {
+        Instance::new_discrete_states(self)
+    }
+    fn enter_continuous_time_mode(&mut self) -> Status {
+        Instance::enter_continuous_time_mode(self)
+    }
+    fn completed_integrator_step(&mut self) -> Result<bool, Status> {
+        Instance::completed_integrator_step(self)
     }
     fn set_fmu_state(&mut self, state: &dyn SavedState) -> Status {
         match state.as_any().downcast_ref::<Snapshot<M, S>>() {

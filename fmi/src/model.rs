@@ -24,6 +24,19 @@ pub struct StepLog<'a> {
     pub log: &'a dyn Fn(&str, &str),
 }
 
+/// What an event update (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates) changed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventUpdate {
+    /// The continuous states jumped (the importer must read them again and restart).
+    pub values_changed: bool,
+    pub nominals_changed: bool,
+    pub terminate: bool,
+    /// The next time event, if there is one.
+    pub next_time: Option<f64>,
+}
+
+const NO_MODEL_EXCHANGE: &str = "this FMU has no Model Exchange interface";
+
 /// A model the FMI layer can wrap.
 pub trait FmuModel: Clone + Send + Sized + 'static {
     /// Why a call was refused (the layer logs its message with fmi2Error).
@@ -81,4 +94,43 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     /// Reads a payload [`write_state`](Self::write_state) wrote (all of `payload`), checking
     /// every value as strictly as the setters would; the error says what is wrong.
     fn read_state(payload: &[u8], saved_in: SavedIn) -> Result<Self, String>;
+
+    // Model Exchange: optional. The defaults say the model has none (instantiation for
+    // Model Exchange is then refused with the reason).
+
+    /// The number of continuous states and of event indicators.
+    const CONTINUOUS_STATES: usize = 0;
+    const EVENT_INDICATORS: usize = 0;
+    /// Turns a new model into one the importer integrates (instantiation for Model
+    /// Exchange, and reset).
+    fn model_exchange(&mut self) -> Result<(), String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    fn set_time(&mut self, _t: f64) -> Result<(), String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    /// `x` has [`CONTINUOUS_STATES`](Self::CONTINUOUS_STATES) finite values.
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    fn continuous_states(&mut self, _x: &mut [f64]) -> Result<(), String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    fn derivatives(&mut self, _dx: &mut [f64]) -> Result<(), String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    fn event_indicators(&mut self, _z: &mut [f64]) -> Result<(), String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    fn nominals(&mut self, _n: &mut [f64]) -> Result<(), String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    /// Event mode: updates the discrete state (the model's modes) at the current point.
+    fn update_discrete_states(&mut self) -> Result<EventUpdate, String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
+    /// An accepted integrator step ended at the current point: `Ok(true)` asks for event mode.
+    fn completed_integrator_step(&mut self) -> Result<bool, String> {
+        Err(NO_MODEL_EXCHANGE.into())
+    }
 }

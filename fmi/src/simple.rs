@@ -405,8 +405,11 @@ pub fn description<M: RealModel>(version: &'static str) -> ModelDescription<'sta
                 display_unit: None,
                 start: (v.causality != Causality::Output).then_some(v.start),
                 depends_on: v.depends_on,
+                derivative_of: None,
             })
             .collect(),
+        states: Vec::new(),
+        event_indicators: 0,
     }
 }
 

@@ -50,6 +50,9 @@ pub mod st {
     pub const TERMINATED: u16 = 1 << 6;
     pub const ERROR: u16 = 1 << 7;
     pub const FATAL: u16 = 1 << 8;
+    /// Model Exchange's modes (FMI 2.0.4 §3.2.3): discrete changes, and integration.
+    pub const EVENT_MODE: u16 = 1 << 9;
+    pub const CONTINUOUS_TIME_MODE: u16 = 1 << 10;
 
     /// The FMI 2.0 name of a state.
     pub fn name(s: u16) -> &'static str {
@@ -63,13 +66,15 @@ pub mod st {
             TERMINATED => "Terminated",
             ERROR => "Error",
             FATAL => "Fatal",
+            EVENT_MODE => "EventMode",
+            CONTINUOUS_TIME_MODE => "ContinuousTimeMode",
             _ => "invalid",
         }
     }
 
     /// True for exactly one state bit.
     pub fn is_state(s: u16) -> bool {
-        s.count_ones() == 1 && s <= FATAL
+        s.count_ones() == 1 && s <= CONTINUOUS_TIME_MODE
     }
 }
 
@@ -188,6 +193,10 @@ pub trait Standard: Send + 'static {
     const DECLARES_TIME: bool;
     /// The name of a variable type in this version's words.
     fn type_name(kind: Kind) -> &'static str;
+    /// The interface is Model Exchange (the importer integrates the states).
+    const MODEL_EXCHANGE: bool = false;
+    /// The state ExitInitializationMode enters: Step Mode, or Event Mode for Model Exchange.
+    const INITIALIZED: u16 = st::STEP_COMPLETE;
 }
 
 /// FMI 2.0 Co-Simulation.
@@ -247,6 +256,19 @@ impl Func {
         Func::GetStringStatus,
     ];
 
+    /// The six functions of FMU states (get, set, free, size, serialize, deserialize).
+    pub fn is_fmu_state(self) -> bool {
+        matches!(
+            self,
+            Func::GetFmuState
+                | Func::SetFmuState
+                | Func::FreeFmuState
+                | Func::SerializedFmuStateSize
+                | Func::SerializeFmuState
+                | Func::DeSerializeFmuState
+        )
+    }
+
     /// The FMI 2.0 C name ("" for a function FMI 2.0 does not have).
     fn name(self) -> &'static str {
         match self {
@@ -280,6 +302,9 @@ impl Func {
             Func::GetIntegerStatus => "fmi2GetIntegerStatus",
             Func::GetBooleanStatus => "fmi2GetBooleanStatus",
             Func::GetStringStatus => "fmi2GetStringStatus",
+            Func::EnterEventMode => "fmi2EnterEventMode",
+            Func::UpdateDiscreteStates => "fmi2NewDiscreteStates",
+            Func::ModelExchange(m) => me_name2(m),
             _ => "",
         }
     }
@@ -324,8 +349,79 @@ impl Func {
             | Func::GetIntegerStatus
             | Func::GetBooleanStatus
             | Func::GetStringStatus => STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED,
+            // Model Exchange's functions, on a Co-Simulation instance: refused as not provided.
+            Func::EnterEventMode | Func::UpdateDiscreteStates | Func::ModelExchange(_) => LIVE,
             _ => 0,
         }
+    }
+}
+
+/// FMI 2.0's name of a Model Exchange function.
+fn me_name2(m: MeFunc) -> &'static str {
+    match m {
+        MeFunc::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+        MeFunc::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+        MeFunc::SetTime => "fmi2SetTime",
+        MeFunc::SetContinuousStates => "fmi2SetContinuousStates",
+        MeFunc::GetContinuousStateDerivatives => "fmi2GetDerivatives",
+        MeFunc::GetEventIndicators => "fmi2GetEventIndicators",
+        MeFunc::GetContinuousStates => "fmi2GetContinuousStates",
+        MeFunc::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
+        MeFunc::GetNumberOfEventIndicators | MeFunc::GetNumberOfContinuousStates => "",
+    }
+}
+
+/// FMI 2.0 Model Exchange (FMI 2.0.4 §3.2.3, the table of the Model Exchange state machine):
+/// FMI 2.0's names, and Model Exchange's states and masks. FMU states are not provided
+/// (`canGetAndSetFMUstate="false"` in the ModelExchange element): those functions are
+/// refused with the reason where they may be called.
+pub struct Fmi2Me;
+
+impl Standard for Fmi2Me {
+    const VERSION: &'static str = "2.0";
+    const STATE_TAG: u8 = 0;
+    const TYPED: bool = false;
+    const DECLARES_TIME: bool = false;
+    const MODEL_EXCHANGE: bool = true;
+    const INITIALIZED: u16 = st::EVENT_MODE;
+
+    fn name(func: Func) -> &'static str {
+        func.name()
+    }
+
+    fn allowed(func: Func) -> u16 {
+        use st::*;
+        const LIVE: u16 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED | ERROR;
+        const READABLE: u16 = LIVE & !INSTANTIATED;
+        const SETTABLE: u16 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE;
+        match func {
+            Func::SetDebugLogging | Func::Reset => LIVE,
+            Func::SetupExperiment | Func::EnterInitializationMode => INSTANTIATED,
+            Func::ExitInitializationMode => INITIALIZATION_MODE,
+            Func::Terminate => EVENT_MODE | CONTINUOUS_TIME_MODE,
+            Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => READABLE,
+            Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETTABLE,
+            f if f.is_fmu_state() => LIVE,
+            Func::GetDirectionalDerivative => READABLE,
+            Func::EnterEventMode => EVENT_MODE | CONTINUOUS_TIME_MODE,
+            Func::UpdateDiscreteStates => EVENT_MODE,
+            Func::ModelExchange(m) => match m {
+                MeFunc::EnterContinuousTimeMode => EVENT_MODE,
+                MeFunc::CompletedIntegratorStep | MeFunc::SetContinuousStates => CONTINUOUS_TIME_MODE,
+                MeFunc::SetTime => EVENT_MODE | CONTINUOUS_TIME_MODE,
+                _ => READABLE,
+            },
+            // Co-Simulation's and FMI 3.0's functions.
+            _ => 0,
+        }
+    }
+
+    fn state_name(s: u16) -> &'static str {
+        st::name(s)
+    }
+
+    fn type_name(kind: Kind) -> &'static str {
+        kind.xml_element()
     }
 }
 

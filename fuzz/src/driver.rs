@@ -388,7 +388,8 @@ impl<'a> Sequence<'a> {
         let (name_ptr, fmu_type, guid_ptr, functions): (*const c_char, c_int, *const c_char, *const _) = match variant {
             0 => (std::ptr::null(), 1, guid.as_ptr(), &*callbacks),
             1 => (name.as_ptr(), 1, c"{not-this-fmu}".as_ptr(), &*callbacks),
-            2 => (name.as_ptr(), 0, guid.as_ptr(), &*callbacks),
+            // An fmuType that is neither Model Exchange (0) nor Co-Simulation (1).
+            2 => (name.as_ptr(), 7, guid.as_ptr(), &*callbacks),
             3 => (name.as_ptr(), 1, guid.as_ptr(), std::ptr::null()),
             _ => (name.as_ptr(), 1, guid.as_ptr(), &*callbacks),
         };

@@ -42,6 +42,7 @@ pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
 pub const UNITS: &[Unit] = &[
     unit("m", &[("m", 1)], None),
     unit("m/s", &[("m", 1), ("s", -1)], None),
+    unit("m/s2", &[("m", 1), ("s", -2)], None),
     unit("s", &[("s", 1)], None),
     unit("kg", &[("kg", 1)], None),
     unit("kg.m2", &[("kg", 1), ("m", 2)], None),
@@ -52,6 +53,7 @@ pub const UNITS: &[Unit] = &[
     unit("J", &[("kg", 1), ("m", 2), ("s", -2)], None),
     unit("rad", &[("rad", 1)], Some(("deg", 57.29577951308232))),
     unit("rad/s", &[("s", -1), ("rad", 1)], Some(("rpm", 9.549296585513721))),
+    unit("rad/s2", &[("s", -2), ("rad", 1)], None),
 ];
 
 const fn unit(name: &'static str, base: &'static [(&'static str, i32)], display: Option<(&'static str, f64)>) -> Unit {

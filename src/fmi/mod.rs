@@ -15,6 +15,7 @@
 pub use fmi::{ffi, fmi3, instance, model, state};
 
 pub mod config;
+pub mod exchange;
 pub mod slave;
 pub mod variables;
 pub mod xml;

@@ -99,6 +99,9 @@ pub struct Slave {
     pub(super) last_successful_time: f64,
     /// fmi2ExitInitializationMode has succeeded (fixed parameters are frozen from then on).
     pub(super) initialized: bool,
+    /// Instantiated for Model Exchange: the importer integrates `exchange`'s states.
+    pub(super) model_exchange: bool,
+    pub(super) exchange: Option<super::exchange::ExchangeRun>,
 }
 
 /// Most contact events logged per communication step; more are counted, not listed (a long
@@ -127,7 +130,7 @@ pub const MIN_TOLERANCE: f64 = 1e-14;
 pub enum SlaveError {
     #[error("unknown {kind} value reference {vr}")]
     UnknownValueReference { kind: &'static str, vr: u32 },
-    #[error("`{name}` is an output and cannot be set")]
+    #[error("`{name}` is calculated (an output or a state derivative) and cannot be set")]
     Output { name: String },
     #[error("`{name}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode")]
     Fixed { name: String },
@@ -175,6 +178,8 @@ impl Slave {
             terminated: false,
             last_successful_time: 0.0,
             initialized: false,
+            model_exchange: false,
+            exchange: None,
         }
     }
 
@@ -188,6 +193,9 @@ impl Slave {
     }
 
     pub fn time(&self) -> f64 {
+        if let Some(run) = &self.exchange {
+            return run.t;
+        }
         self.stepper.as_ref().map_or(self.start_time, |s| s.time())
     }
 
@@ -208,6 +216,9 @@ impl Slave {
     /// fresh stepper, after it on a copy that has taken up the pending values, neither of
     /// them kept: a getter changes nothing.
     fn outputs(&self, phase: Phase) -> R<SiOutputs> {
+        if let Some(o) = self.exchange_outputs() {
+            return Ok(o);
+        }
         match (&self.stepper, phase) {
             (Some(s), _) if !self.pending => Ok(s.outputs()),
             (Some(s), Phase::Running) => {
@@ -218,6 +229,29 @@ impl Slave {
             (_, Phase::Configuring) => Ok(self.fresh_stepper()?.outputs()),
             (None, Phase::Running) => Err(SlaveError::NotInitialized),
         }
+    }
+
+    /// The accelerations (the derivatives of the rates) at the current point: of the
+    /// importer's point under Model Exchange, else of the stepper (with the pending values).
+    fn accelerations(&self, phase: Phase) -> R<[f64; 8]> {
+        if let Some(a) = self.exchange_accelerations() {
+            return Ok(a);
+        }
+        let stepper = match (&self.stepper, phase) {
+            (Some(s), _) if !self.pending => s.clone(),
+            (Some(s), Phase::Running) => {
+                let mut next = s.clone();
+                next.set_params(&self.params)?;
+                next
+            }
+            (_, Phase::Configuring) => self.fresh_stepper()?,
+            (None, Phase::Running) => return Err(SlaveError::NotInitialized),
+        };
+        let d = stepper.si_derivatives();
+        let mut a = [0.0; 8];
+        a[..6].copy_from_slice(&d.velocities);
+        a[6..].copy_from_slice(&d.rotation_rates);
+        Ok(a)
     }
 
     fn lookup(api: Kind, vr: u32) -> R<&'static Variable> {
@@ -247,7 +281,7 @@ impl Slave {
 
     fn check_settable(v: &Variable, phase: Phase) -> R<()> {
         match (v.causality, v.variability, phase) {
-            (Causality::Output, _, _) => Err(SlaveError::Output { name: v.name.clone() }),
+            (Causality::Output | Causality::Local, _, _) => Err(SlaveError::Output { name: v.name.clone() }),
             (Causality::Parameter, Variability::Fixed, Phase::Running) => {
                 Err(SlaveError::Fixed { name: v.name.clone() })
             }
@@ -385,13 +419,15 @@ impl FmuModel for Slave {
     }
 
     fn enter_initialization(&mut self) -> R<()> {
-        self.build()
+        self.build()?;
+        self.build_exchange()
     }
 
     fn exit_initialization(&mut self) -> R<()> {
         if self.pending || self.stepper.is_none() {
             self.build()?;
         }
+        self.build_exchange()?;
         self.last_successful_time = self.time();
         self.initialized = true;
         Ok(())
@@ -401,6 +437,14 @@ impl FmuModel for Slave {
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> R<()> {
         let phase = self.phase();
         let o = self.resolve(phase, Kind::Real, vrs)?;
+        let wants_acceleration = vrs
+            .iter()
+            .any(|&vr| matches!(Self::variable(Kind::Real, vr).binding, Binding::Acceleration(_)));
+        let acc = if wants_acceleration {
+            Some(self.accelerations(phase)?)
+        } else {
+            None
+        };
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = match Self::variable(Kind::Real, vr).binding {
                 Binding::Param(i) => (PARAMETERS[i].get)(&self.params),
@@ -411,6 +455,7 @@ impl FmuModel for Slave {
                     OutputValue::Real(v) => v,
                     other => unreachable!("a Real variable reads {other:?}"),
                 },
+                Binding::Acceleration(k) => acc.expect("computed")[k],
                 Binding::Formulation | Binding::Excitation => unreachable!("enumerations are Integers"),
             };
         }
@@ -470,10 +515,15 @@ impl FmuModel for Slave {
                 }
                 Binding::AbsoluteTolerance => return Err(bad_value(&v.name, value, "must be >= 1e-300")),
                 Binding::MaxStep => return Err(bad_value(&v.name, value, "must be >= 0")),
-                Binding::Formulation | Binding::Excitation | Binding::Output(_) => unreachable!("not Real parameters"),
+                Binding::Formulation | Binding::Excitation | Binding::Output(_) | Binding::Acceleration(_) => {
+                    unreachable!("not Real parameters")
+                }
             }
         }
         self.check_usable(phase, &params, &solver)?;
+        if phase == Phase::Running {
+            self.exchange_params(&params)?;
+        }
         self.params = params;
         self.solver = solver;
         self.pending = true;
@@ -523,7 +573,42 @@ impl FmuModel for Slave {
     }
 
     fn last_successful_time(&self) -> f64 {
-        self.last_successful_time
+        match &self.exchange {
+            Some(run) => run.t,
+            None => self.last_successful_time,
+        }
+    }
+
+    const CONTINUOUS_STATES: usize = crate::exchange::STATES;
+    const EVENT_INDICATORS: usize = crate::exchange::INDICATORS;
+
+    fn model_exchange(&mut self) -> Result<(), String> {
+        self.model_exchange = true;
+        Ok(())
+    }
+    fn set_time(&mut self, t: f64) -> Result<(), String> {
+        self.me_set_time(t)
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        self.me_set_states(x)
+    }
+    fn continuous_states(&mut self, x: &mut [f64]) -> Result<(), String> {
+        self.me_states(x)
+    }
+    fn derivatives(&mut self, dx: &mut [f64]) -> Result<(), String> {
+        self.me_derivatives(dx)
+    }
+    fn event_indicators(&mut self, z: &mut [f64]) -> Result<(), String> {
+        self.me_indicators(z)
+    }
+    fn nominals(&mut self, n: &mut [f64]) -> Result<(), String> {
+        self.me_nominals(n)
+    }
+    fn update_discrete_states(&mut self) -> Result<fmi::model::EventUpdate, String> {
+        self.me_update()
+    }
+    fn completed_integrator_step(&mut self) -> Result<bool, String> {
+        Ok(false)
     }
 
     /// The fixed parameters (and the formulation) whose values differ in `other`, as
@@ -665,6 +750,9 @@ impl Slave {
             terminated,
             last_successful_time,
             initialized,
+            // Saved states are Co-Simulation's only (Model Exchange instances provide none).
+            model_exchange: false,
+            exchange: None,
         })
     }
 }

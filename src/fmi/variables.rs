@@ -20,6 +20,8 @@ pub enum Binding {
     MaxStep,
     /// Row of [`OUTPUTS`].
     Output(usize),
+    /// The time derivative of the k-th velocity of the state vector (an acceleration).
+    Acceleration(usize),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -40,7 +42,43 @@ pub struct Variable {
     pub declared_type: Option<&'static str>,
     /// Outputs: the inputs it depends on directly (ModelStructure's `dependencies`).
     pub depends_on: &'static [&'static str],
+    /// A state derivative (Model Exchange): the state it is the derivative of.
+    pub derivative_of: Option<&'static str>,
 }
+
+/// The continuous states of Model Exchange, in the order of the model's state vector
+/// (src/exchange.rs): the displacements and rotations, then their rates. Each is an output,
+/// and each rate is the derivative of the state before it.
+pub const STATES: [&str; 16] = [
+    "displacement_worm_x",
+    "displacement_worm_y",
+    "displacement_worm_z",
+    "displacement_wheel_x",
+    "displacement_wheel_y",
+    "displacement_wheel_z",
+    "rotation_worm",
+    "rotation_wheel",
+    "velocity_worm_x",
+    "velocity_worm_y",
+    "velocity_worm_z",
+    "velocity_wheel_x",
+    "velocity_wheel_y",
+    "velocity_wheel_z",
+    "rotation_rate_worm",
+    "rotation_rate_wheel",
+];
+
+/// The derivatives of the rates: local variables (name, value reference, unit).
+const ACCELERATIONS: [(&str, u32, &str); 8] = [
+    ("acceleration_worm_x", 190, "m/s2"),
+    ("acceleration_worm_y", 191, "m/s2"),
+    ("acceleration_worm_z", 192, "m/s2"),
+    ("acceleration_wheel_x", 193, "m/s2"),
+    ("acceleration_wheel_y", 194, "m/s2"),
+    ("acceleration_wheel_z", 195, "m/s2"),
+    ("rotation_acceleration_worm", 196, "rad/s2"),
+    ("rotation_acceleration_wheel", 197, "rad/s2"),
+];
 
 /// Parameters that may change between communication steps: they leave the time and length
 /// scales (ω_n, b_c, geometry) alone, so the running state keeps its meaning.
@@ -88,7 +126,34 @@ fn build() -> Vec<Variable> {
     let mut v = parameter_variables();
     v.extend(setting_variables());
     v.extend(output_variables());
+    v.extend(acceleration_variables());
     v
+}
+
+/// The state derivatives no output is: the accelerations.
+fn acceleration_variables() -> Vec<Variable> {
+    ACCELERATIONS
+        .iter()
+        .enumerate()
+        .map(|(k, (name, vr, unit))| Variable {
+            name: name.to_string(),
+            value_reference: *vr,
+            kind: Kind::Real,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            unit: Some(unit),
+            display_unit: None,
+            start: None,
+            description: format!(
+                "Time derivative of {} (the state derivative of Model Exchange)",
+                STATES[8 + k]
+            ),
+            binding: Binding::Acceleration(k),
+            declared_type: None,
+            depends_on: &[],
+            derivative_of: Some(STATES[8 + k]),
+        })
+        .collect()
 }
 
 /// Every model parameter: an input if it is one of [`INPUTS`], else a fixed or tunable
@@ -117,6 +182,7 @@ fn parameter_variables() -> Vec<Variable> {
             binding: Binding::Param(i),
             declared_type: None,
             depends_on: &[],
+            derivative_of: None,
         });
     }
     v
@@ -138,6 +204,7 @@ fn setting_variables() -> Vec<Variable> {
         binding,
         declared_type: None,
         depends_on: &[],
+        derivative_of: None,
     };
     v.push(Variable {
         declared_type: Some("Formulation"),
@@ -220,6 +287,12 @@ fn output_variables() -> Vec<Variable> {
             binding: Binding::Output(i),
             declared_type: None,
             depends_on: o.depends_on,
+            // A rate is the derivative of the state eight places before it.
+            derivative_of: STATES
+                .iter()
+                .position(|s| *s == o.name)
+                .filter(|&k| k >= 8)
+                .map(|k| STATES[k - 8]),
         });
     }
     v

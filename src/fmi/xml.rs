@@ -39,8 +39,11 @@ pub fn description() -> ModelDescription<'static> {
                 display_unit: v.display_unit,
                 start: v.start,
                 depends_on: v.depends_on,
+                derivative_of: v.derivative_of,
             })
             .collect(),
+        states: super::variables::STATES.to_vec(),
+        event_indicators: crate::exchange::INDICATORS,
     }
 }
 

@@ -48,8 +48,13 @@ int main(int argc, char **argv) {
     expect(fmi2Instantiate("x", fmi2CoSimulation, "{wrong}", NULL, &cb, fmi2False, fmi2False) == NULL,
            "a wrong GUID gives NULL");
     expect(strstr(last, "GUID") != NULL, "... with a message naming the GUID");
-    expect(fmi2Instantiate("x", fmi2ModelExchange, argv[1], NULL, &cb, fmi2False, fmi2False) == NULL,
-           "Model Exchange is refused");
+    fmi2Component me = fmi2Instantiate("x", fmi2ModelExchange, argv[1], NULL, &cb, fmi2False, fmi2False);
+    expect(me != NULL, "Model Exchange instantiates");
+    expect(fmi2DoStep(me, 0.0, 1e-5, fmi2True) == fmi2Error, "... and refuses a Co-Simulation step");
+    expect(strstr(last, "illegal call sequence") != NULL, "... as an illegal call sequence");
+    fmi2FreeInstance(me);
+    expect(fmi2Instantiate("x", (fmi2Type)7, argv[1], NULL, &cb, fmi2False, fmi2False) == NULL,
+           "an unknown fmuType is refused");
 
     fmi2Component c = fmi2Instantiate("bad", fmi2CoSimulation, argv[1], NULL, &cb, fmi2False, fmi2False);
     expect(c != NULL, "instantiate");

@@ -349,7 +349,13 @@ def test_model_description_declares_units_and_structure(model_description):
     assert variables["worm_mass"].variability == "fixed"
     outputs = [v for v in model_description.modelVariables if v.causality == "output"]
     assert len(model_description.outputs) == len(outputs)
-    assert len(model_description.initialUnknowns) == len(outputs)
+    # The initial unknowns: the outputs, and Model Exchange's state derivatives that are no
+    # output (the accelerations), as FMI 2.0 §3.2.2 asks.
+    locals_ = [v for v in model_description.modelVariables if v.causality == "local"]
+    assert [u.variable for u in model_description.initialUnknowns] == [
+        v for v in model_description.modelVariables if v in outputs or v in locals_]
+    assert len(locals_) == 8 and all(v.derivative is not None for v in locals_)
+    assert len(model_description.derivatives) == 16
     categories = {c if isinstance(c, str) else c.name for c in model_description.logCategories}
     assert categories == {"logEvents", "logSolver", "logStatusWarning", "logStatusDiscard", "logStatusError",
                           "logStatusFatal"}, categories

@@ -1,0 +1,154 @@
+//! The worm-gear FMU as a Model Exchange model: the slave's values and outputs read from the
+//! point the importer's solver is at, its derivatives and event indicators from
+//! [`crate::exchange::Exchange`], and the contact modes switched in event mode (counting
+//! impacts as Co-Simulation does: an entry into flank contact).
+
+use super::slave::{Slave, SlaveError};
+use crate::exchange::{Exchange, INDICATORS, STATES};
+use crate::modes::Contact;
+use crate::outputs::SiOutputs;
+use crate::params::{Excitation, Params};
+use crate::stepper::{Nominal, si_outputs};
+use fmi::model::EventUpdate;
+
+/// The point the importer's solver is at, and the model there.
+#[derive(Clone, Debug)]
+pub struct ExchangeRun {
+    pub me: Exchange,
+    pub t: f64,
+    pub x: [f64; STATES],
+    pub impacts: u64,
+}
+
+impl ExchangeRun {
+    /// At the static equilibrium of `params` at `t_start`.
+    pub fn new(params: &Params, t_start: f64) -> Result<Self, SlaveError> {
+        let me = Exchange::new(params, t_start)?;
+        let x = me.initial_states();
+        Ok(ExchangeRun {
+            me,
+            t: t_start,
+            x,
+            impacts: 0,
+        })
+    }
+
+    pub fn outputs(&self, params: &Params) -> SiOutputs {
+        let (tau, y) = self.me.point(self.t, &self.x);
+        let nominal = match params.excitation {
+            // The anchor's nominal rotation: φ0 = ω0 τ at the start speed.
+            Excitation::ShaftAngle => Nominal::Shaft {
+                speed: params.initial_worm_speed,
+                phase: self.me.model().phase(tau),
+            },
+            Excitation::PrescribedFrequency => Nominal::Prescribed,
+        };
+        si_outputs(self.me.model(), params, (tau, &y), self.t, self.impacts, nominal)
+    }
+
+    pub fn derivatives(&self) -> [f64; STATES] {
+        let mut dx = [0.0; STATES];
+        self.me.derivatives(self.t, &self.x, &mut dx);
+        dx
+    }
+
+    /// Event mode: switches the contact modes; an entry into flank contact is an impact.
+    pub fn update(&mut self) -> EventUpdate {
+        let before = self.me.modes().0[0];
+        self.me.update_modes(self.t, &self.x);
+        let after = self.me.modes().0[0];
+        if after != before && matches!(after, Contact::DriveSide | Contact::BackSide) {
+            self.impacts += 1;
+        }
+        EventUpdate::default()
+    }
+}
+
+const NOT_INITIALIZED: &str = "the model is built on entering initialization mode";
+
+impl Slave {
+    fn run(&self) -> Result<&ExchangeRun, String> {
+        self.exchange.as_ref().ok_or_else(|| NOT_INITIALIZED.to_string())
+    }
+
+    fn run_mut(&mut self) -> Result<&mut ExchangeRun, String> {
+        self.exchange.as_mut().ok_or_else(|| NOT_INITIALIZED.to_string())
+    }
+
+    /// Builds the Model Exchange point from the current values (entering and leaving
+    /// initialization: the equilibrium of the parameters set by then).
+    pub(super) fn build_exchange(&mut self) -> Result<(), SlaveError> {
+        if self.model_exchange {
+            self.exchange = Some(ExchangeRun::new(&self.params, self.start_time)?);
+        }
+        Ok(())
+    }
+
+    /// New parameters (inputs, tunables) while running: the model takes them at the current
+    /// point, keeping the mesh phase continuous (all or nothing).
+    pub(super) fn exchange_params(&mut self, params: &Params) -> Result<(), SlaveError> {
+        if let Some(run) = &self.exchange {
+            if run.me.model().excitation() == Excitation::ShaftAngle
+                && params.worm_speed.to_bits() != self.params.worm_speed.to_bits()
+            {
+                return Err(crate::error::Error::InvalidArgument(
+                    "in shaft-angle mode the worm's speed is a state: worm_speed is the prescribed-frequency mode's input"
+                        .into(),
+                )
+                .into());
+            }
+            let mut next = run.clone();
+            next.me.set_params(params, next.t)?;
+            self.exchange = Some(next);
+        }
+        Ok(())
+    }
+
+    pub(super) fn exchange_outputs(&self) -> Option<SiOutputs> {
+        self.exchange.as_ref().map(|r| r.outputs(&self.params))
+    }
+
+    pub(super) fn exchange_accelerations(&self) -> Option<[f64; 8]> {
+        self.exchange.as_ref().map(|r| {
+            let dx = r.derivatives();
+            std::array::from_fn(|k| dx[8 + k])
+        })
+    }
+
+    pub(super) fn me_set_time(&mut self, t: f64) -> Result<(), String> {
+        self.run_mut()?.t = t;
+        Ok(())
+    }
+
+    pub(super) fn me_set_states(&mut self, x: &[f64]) -> Result<(), String> {
+        self.run_mut()?.x.copy_from_slice(x);
+        Ok(())
+    }
+
+    pub(super) fn me_states(&self, out: &mut [f64]) -> Result<(), String> {
+        out.copy_from_slice(&self.run()?.x);
+        Ok(())
+    }
+
+    pub(super) fn me_derivatives(&self, out: &mut [f64]) -> Result<(), String> {
+        out.copy_from_slice(&self.run()?.derivatives());
+        Ok(())
+    }
+
+    pub(super) fn me_indicators(&self, out: &mut [f64]) -> Result<(), String> {
+        let run = self.run()?;
+        let mut z = [0.0; INDICATORS];
+        run.me.event_indicators(run.t, &run.x, &mut z);
+        out.copy_from_slice(&z);
+        Ok(())
+    }
+
+    pub(super) fn me_nominals(&self, out: &mut [f64]) -> Result<(), String> {
+        out.copy_from_slice(&self.run()?.me.nominals());
+        Ok(())
+    }
+
+    pub(super) fn me_update(&mut self) -> Result<EventUpdate, String> {
+        Ok(self.run_mut()?.update())
+    }
+}
