@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{5b0ceb72-671e-7d58-3bc0-9b69c08873b1}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="14">
+<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{cf6f8e81-4cde-5dac-d03e-ab43e85afbc9}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="14">
   <ModelExchange modelIdentifier="WormGear" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="WormGear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -341,6 +341,48 @@
     </ScalarVariable>
     <ScalarVariable name="rotation_acceleration_wheel" valueReference="197" description="Time derivative of rotation_rate_wheel (the state derivative of Model Exchange)" causality="local" variability="continuous">
       <Real derivative="66" unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_mesh_drive" valueReference="200" description="Event indicator 0, in units of b_c: xn - b: positive in drive-side flank contact (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_mesh_back" valueReference="201" description="Event indicator 1, in units of b_c: xn + b: negative in back-side flank contact (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_worm_x_upper" valueReference="202" description="Event indicator 2, in units of b_c: q - bj: positive beyond the upper clearance of the worm_x support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_worm_x_lower" valueReference="203" description="Event indicator 3, in units of b_c: q + bj: negative beyond the lower clearance of the worm_x support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_worm_y_upper" valueReference="204" description="Event indicator 4, in units of b_c: q - bj: positive beyond the upper clearance of the worm_y support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_worm_y_lower" valueReference="205" description="Event indicator 5, in units of b_c: q + bj: negative beyond the lower clearance of the worm_y support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_worm_z_upper" valueReference="206" description="Event indicator 6, in units of b_c: q - bj: positive beyond the upper clearance of the worm_z support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_worm_z_lower" valueReference="207" description="Event indicator 7, in units of b_c: q + bj: negative beyond the lower clearance of the worm_z support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_wheel_x_upper" valueReference="208" description="Event indicator 8, in units of b_c: q - bj: positive beyond the upper clearance of the wheel_x support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_wheel_x_lower" valueReference="209" description="Event indicator 9, in units of b_c: q + bj: negative beyond the lower clearance of the wheel_x support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_wheel_y_upper" valueReference="210" description="Event indicator 10, in units of b_c: q - bj: positive beyond the upper clearance of the wheel_y support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_wheel_y_lower" valueReference="211" description="Event indicator 11, in units of b_c: q + bj: negative beyond the lower clearance of the wheel_y support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_wheel_z_upper" valueReference="212" description="Event indicator 12, in units of b_c: q - bj: positive beyond the upper clearance of the wheel_z support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="indicator_wheel_z_lower" valueReference="213" description="Event indicator 13, in units of b_c: q + bj: negative beyond the lower clearance of the wheel_z support (a continuous residual, never exactly 0 under Model Exchange)" causality="local" variability="continuous">
+      <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -142,9 +142,9 @@ pub struct ModelDescription<'a> {
     pub default_experiment: DefaultExperiment,
     pub variables: Vec<ScalarVariable<'a>>,
     /// Model Exchange: the continuous states by name, in the order of the state vector
-    /// (empty: Co-Simulation only), and the number of event indicators.
+    /// (empty: Co-Simulation only), and the event indicators' variables, in their order.
     pub states: Vec<&'a str>,
-    pub event_indicators: usize,
+    pub indicators: Vec<&'a str>,
 }
 
 /// Escapes text for an XML attribute.
@@ -194,7 +194,7 @@ impl ModelDescription<'_> {
             esc(self.description),
             esc(self.version),
             esc(&self.generation_tool),
-            self.event_indicators
+            self.indicators.len()
         );
         if !self.states.is_empty() {
             // FMU states are the Co-Simulation interface's only, for now.

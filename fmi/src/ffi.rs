@@ -125,6 +125,8 @@ pub struct Fmu {
     pub instantiate3: Instantiate,
     /// A new FMI 2.0 Model Exchange instance (`Err`: the model has none, and why).
     pub instantiate_me: InstantiateExchange,
+    /// A new FMI 3.0 Model Exchange instance, likewise.
+    pub instantiate3_me: InstantiateExchange,
 }
 
 unsafe extern "Rust" {
@@ -151,23 +153,36 @@ macro_rules! register_fmu {
                     ))
                 },
                 instantiate_me: |name, sink, logging_on| {
-                    type Me = $crate::instance::Instance<$model, $crate::states::Fmi2Me>;
-                    match Me::new_exchange(name, sink, logging_on) {
-                        Ok(i) => Ok(::std::boxed::Box::new(i)),
-                        Err((why, i)) => {
-                            i.log(
-                                $crate::Status::Error,
-                                "logStatusError",
-                                &::std::format!("fmi2Instantiate: {why}"),
-                            );
-                            Err(why)
-                        }
-                    }
+                    $crate::ffi::exchange::<$model, $crate::states::Fmi2Me>(name, sink, logging_on, "fmi2Instantiate")
+                },
+                instantiate3_me: |name, sink, logging_on| {
+                    $crate::ffi::exchange::<$model, $crate::fmi3::Fmi3Me>(
+                        name,
+                        sink,
+                        logging_on,
+                        "fmi3InstantiateModelExchange",
+                    )
                 },
             };
             &FMU
         }
     };
+}
+
+/// A Model Exchange instance of `M` under standard `S`, or the reason (logged) it has none.
+pub fn exchange<M: crate::FmuModel, S: Standard>(
+    name: &str,
+    sink: Option<LogSink>,
+    logging_on: bool,
+    func: &str,
+) -> Result<Box<dyn Component>, String> {
+    match crate::Instance::<M, S>::new_exchange(name, sink, logging_on) {
+        Ok(i) => Ok(Box::new(i)),
+        Err((why, i)) => {
+            i.log(Status::Error, "logStatusError", &format!("{func}: {why}"));
+            Err(why)
+        }
+    }
 }
 
 /// The GUID of the registered model's description (FMI 3.0's instantiationToken too).

@@ -535,6 +535,15 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
         }
     }
 
+    /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
+    pub fn number_of(&mut self, which: MeFunc) -> Result<usize, Status> {
+        self.exchange_call(Func::ModelExchange(which), 0, 0, "")?;
+        Ok(match which {
+            MeFunc::GetNumberOfEventIndicators => M::EVENT_INDICATORS,
+            _ => M::CONTINUOUS_STATES,
+        })
+    }
+
     pub fn enter_event_mode(&mut self) -> Status {
         const F: Func = Func::EnterEventMode;
         if let Err(s) = self.exchange_call(F, 0, 0, "") {
@@ -725,6 +734,7 @@ pub trait Component: Send {
     fn set_continuous_states(&mut self, x: &[f64]) -> Status;
     fn get_continuous(&mut self, which: MeFunc, out: &mut [f64]) -> Status;
     fn enter_event_mode(&mut self) -> Status;
+    fn number_of(&mut self, which: MeFunc) -> Result<usize, Status>;
     fn new_discrete_states(&mut self) -> Result<EventUpdate, Status>;
     fn enter_continuous_time_mode(&mut self) -> Status;
     fn completed_integrator_step(&mut self) -> Result<bool, Status>;
@@ -825,6 +835,9 @@ impl<M: FmuModel, S: Standard> Component for Instance<M, S> {
     }
     fn enter_event_mode(&mut self) -> Status {
         Instance::enter_event_mode(self)
+    }
+    fn number_of(&mut self, which: MeFunc) -> Result<usize, Status> {
+        Instance::number_of(self, which)
     }
     fn new_discrete_states(&mut self) -> Result<EventUpdate, Status> {
         Instance::new_discrete_states(self)

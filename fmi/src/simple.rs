@@ -409,7 +409,7 @@ pub fn description<M: RealModel>(version: &'static str) -> ModelDescription<'sta
             })
             .collect(),
         states: Vec::new(),
-        event_indicators: 0,
+        indicators: Vec::new(),
     }
 }
 

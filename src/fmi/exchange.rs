@@ -115,6 +115,14 @@ impl Slave {
         })
     }
 
+    pub(super) fn exchange_indicators(&self) -> Option<[f64; INDICATORS]> {
+        self.exchange.as_ref().map(|r| {
+            let mut z = [0.0; INDICATORS];
+            r.me.event_indicators(r.t, &r.x, &mut z);
+            z
+        })
+    }
+
     pub(super) fn me_set_time(&mut self, t: f64) -> Result<(), String> {
         self.run_mut()?.t = t;
         Ok(())

@@ -231,13 +231,23 @@ impl Slave {
         }
     }
 
-    /// The accelerations (the derivatives of the rates) at the current point: of the
-    /// importer's point under Model Exchange, else of the stepper (with the pending values).
-    fn accelerations(&self, phase: Phase) -> R<[f64; 8]> {
-        if let Some(a) = self.exchange_accelerations() {
-            return Ok(a);
+    /// The event indicators at the current point: the importer's under Model Exchange (with
+    /// the latched modes' signs on a surface), else the switching functions of the stepper's.
+    fn indicators(&self, phase: Phase) -> R<[f64; crate::exchange::INDICATORS]> {
+        if let Some(z) = self.exchange_indicators() {
+            return Ok(z);
         }
-        let stepper = match (&self.stepper, phase) {
+        let stepper = self.current_stepper(phase)?;
+        let sim = stepper.simulation();
+        let mut z = [0.0; crate::exchange::INDICATORS];
+        crate::ode::OdeSystem::event_functions(sim.model(), sim.tau(), sim.state(), &mut z);
+        Ok(z)
+    }
+
+    /// The stepper the getters read: the running one, with the pending values taken up (a
+    /// copy), or before initialization a fresh one.
+    fn current_stepper(&self, phase: Phase) -> R<Stepper> {
+        Ok(match (&self.stepper, phase) {
             (Some(s), _) if !self.pending => s.clone(),
             (Some(s), Phase::Running) => {
                 let mut next = s.clone();
@@ -246,8 +256,16 @@ impl Slave {
             }
             (_, Phase::Configuring) => self.fresh_stepper()?,
             (None, Phase::Running) => return Err(SlaveError::NotInitialized),
-        };
-        let d = stepper.si_derivatives();
+        })
+    }
+
+    /// The accelerations (the derivatives of the rates) at the current point: of the
+    /// importer's point under Model Exchange, else of the stepper (with the pending values).
+    fn accelerations(&self, phase: Phase) -> R<[f64; 8]> {
+        if let Some(a) = self.exchange_accelerations() {
+            return Ok(a);
+        }
+        let d = self.current_stepper(phase)?.si_derivatives();
         let mut a = [0.0; 8];
         a[..6].copy_from_slice(&d.velocities);
         a[6..].copy_from_slice(&d.rotation_rates);
@@ -437,13 +455,14 @@ impl FmuModel for Slave {
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> R<()> {
         let phase = self.phase();
         let o = self.resolve(phase, Kind::Real, vrs)?;
-        let wants_acceleration = vrs
-            .iter()
-            .any(|&vr| matches!(Self::variable(Kind::Real, vr).binding, Binding::Acceleration(_)));
-        let acc = if wants_acceleration {
-            Some(self.accelerations(phase)?)
-        } else {
-            None
+        let wants = |f: fn(Binding) -> bool| vrs.iter().any(|&vr| f(Self::variable(Kind::Real, vr).binding));
+        let acc = match wants(|b| matches!(b, Binding::Acceleration(_))) {
+            true => Some(self.accelerations(phase)?),
+            false => None,
+        };
+        let ind = match wants(|b| matches!(b, Binding::Indicator(_))) {
+            true => Some(self.indicators(phase)?),
+            false => None,
         };
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = match Self::variable(Kind::Real, vr).binding {
@@ -456,6 +475,7 @@ impl FmuModel for Slave {
                     other => unreachable!("a Real variable reads {other:?}"),
                 },
                 Binding::Acceleration(k) => acc.expect("computed")[k],
+                Binding::Indicator(k) => ind.expect("computed")[k],
                 Binding::Formulation | Binding::Excitation => unreachable!("enumerations are Integers"),
             };
         }
@@ -515,9 +535,11 @@ impl FmuModel for Slave {
                 }
                 Binding::AbsoluteTolerance => return Err(bad_value(&v.name, value, "must be >= 1e-300")),
                 Binding::MaxStep => return Err(bad_value(&v.name, value, "must be >= 0")),
-                Binding::Formulation | Binding::Excitation | Binding::Output(_) | Binding::Acceleration(_) => {
-                    unreachable!("not Real parameters")
-                }
+                Binding::Formulation
+                | Binding::Excitation
+                | Binding::Output(_)
+                | Binding::Acceleration(_)
+                | Binding::Indicator(_) => unreachable!("not Real parameters"),
             }
         }
         self.check_usable(phase, &params, &solver)?;

@@ -22,6 +22,8 @@ pub enum Binding {
     Output(usize),
     /// The time derivative of the k-th velocity of the state vector (an acceleration).
     Acceleration(usize),
+    /// The k-th event indicator (src/exchange.rs's order).
+    Indicator(usize),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -127,7 +129,46 @@ fn build() -> Vec<Variable> {
     v.extend(setting_variables());
     v.extend(output_variables());
     v.extend(acceleration_variables());
+    v.extend(indicator_variables());
     v
+}
+
+/// The first value reference of the event indicators.
+pub const VR_INDICATORS: u32 = 200;
+
+/// The event indicators as variables (FMI 3.0 declares each in ModelStructure): the mesh's
+/// xn ∓ b, then each support's q ∓ bj, in units of b_c.
+fn indicator_variables() -> Vec<Variable> {
+    const SUPPORTS: [&str; 6] = ["worm_x", "worm_y", "worm_z", "wheel_x", "wheel_y", "wheel_z"];
+    (0..crate::exchange::INDICATORS)
+        .map(|k| {
+            let (name, what) = match k {
+                0 => ("indicator_mesh_drive".to_string(), "xn - b: positive in drive-side flank contact".to_string()),
+                1 => ("indicator_mesh_back".to_string(), "xn + b: negative in back-side flank contact".to_string()),
+                _ => {
+                    let (support, upper) = (SUPPORTS[(k - 2) / 2], k % 2 == 0);
+                    let name = format!("indicator_{support}_{}", if upper { "upper" } else { "lower" });
+                    let what = if upper { "q - bj: positive beyond the upper clearance" } else { "q + bj: negative beyond the lower clearance" };
+                    (name, format!("{what} of the {support} support"))
+                }
+            };
+            Variable {
+                name,
+                value_reference: VR_INDICATORS + k as u32,
+                kind: Kind::Real,
+                causality: Causality::Local,
+                variability: Variability::Continuous,
+                unit: None,
+                display_unit: None,
+                start: None,
+                description: format!("Event indicator {k}, in units of b_c: {what} (a continuous residual, never exactly 0 under Model Exchange)"),
+                binding: Binding::Indicator(k),
+                declared_type: None,
+                depends_on: &[],
+                derivative_of: None,
+            }
+        })
+        .collect()
 }
 
 /// The state derivatives no output is: the accelerations.

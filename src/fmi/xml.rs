@@ -43,7 +43,11 @@ pub fn description() -> ModelDescription<'static> {
             })
             .collect(),
         states: super::variables::STATES.to_vec(),
-        event_indicators: crate::exchange::INDICATORS,
+        indicators: variables()
+            .iter()
+            .filter(|v| matches!(v.binding, super::variables::Binding::Indicator(_)))
+            .map(|v| v.name.as_str())
+            .collect(),
     }
 }
 

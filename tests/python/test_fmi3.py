@@ -47,10 +47,11 @@ def test_the_description_is_the_fmi2_description_in_fmi3_terms(md3, model_descri
     outputs2 = [(u.variable.name, sorted(d.name for d in u.dependencies)) for u in md2.outputs]
     outputs3 = [(u.variable.name, sorted(d.name for d in u.dependencies)) for u in md3.outputs]
     assert outputs3 == outputs2
-    # The outputs; FMI 2.0 lists Model Exchange's local state derivatives too (the FMI 3.0
-    # archive is Co-Simulation only).
-    assert [u.variable.name for u in md3.initialUnknowns] == [
-        u.variable.name for u in md2.initialUnknowns if u.variable.causality == "output"]
+    assert [u.variable.name for u in md3.initialUnknowns] == [u.variable.name for u in md2.initialUnknowns]
+    # Model Exchange: the same states in the same order, the same event indicators.
+    assert [d.variable.name for d in md3.derivatives] == [d.variable.name for d in md2.derivatives]
+    assert [d.variable.derivative.name for d in md3.derivatives] == [d.variable.derivative.name for d in md2.derivatives]
+    assert len(md3.eventIndicators) == md2.numberOfEventIndicators == 14
     units2 = {u.name: [(d.name, d.factor) for d in u.displayUnits] for u in md2.unitDefinitions}
     units3 = {u.name: [(d.name, d.factor) for d in u.displayUnits] for u in md3.unitDefinitions}
     assert units3 == units2

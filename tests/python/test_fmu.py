@@ -351,11 +351,13 @@ def test_model_description_declares_units_and_structure(model_description):
     assert len(model_description.outputs) == len(outputs)
     # The initial unknowns: the outputs, and Model Exchange's state derivatives that are no
     # output (the accelerations), as FMI 2.0 §3.2.2 asks.
-    locals_ = [v for v in model_description.modelVariables if v.causality == "local"]
+    accelerations = [v for v in model_description.modelVariables if v.causality == "local" and v.derivative]
     assert [u.variable for u in model_description.initialUnknowns] == [
-        v for v in model_description.modelVariables if v in outputs or v in locals_]
-    assert len(locals_) == 8 and all(v.derivative is not None for v in locals_)
-    assert len(model_description.derivatives) == 16
+        v for v in model_description.modelVariables if v in outputs or v in accelerations]
+    assert len(accelerations) == 8 and len(model_description.derivatives) == 16
+    # The event indicators are readable locals too (FMI 3.0 declares them in ModelStructure).
+    indicators = [v for v in model_description.modelVariables if v.name.startswith("indicator_")]
+    assert len(indicators) == model_description.numberOfEventIndicators == 14
     categories = {c if isinstance(c, str) else c.name for c in model_description.logCategories}
     assert categories == {"logEvents", "logSolver", "logStatusWarning", "logStatusDiscard", "logStatusError",
                           "logStatusFatal"}, categories

@@ -1,6 +1,7 @@
-"""WormGear.fmu as FMI 2.0 Model Exchange, integrated by fmpy's CVode (an integrator nobody here
-wrote): its outputs against the Co-Simulation FMU, its contact events against Co-Simulation's
-event log, its impact count, and the calls an importer makes."""
+"""WormGear.fmu (FMI 2.0) and WormGear-fmi3.fmu (FMI 3.0) as Model Exchange, integrated by fmpy's
+CVode (an integrator nobody here wrote): their outputs against the Co-Simulation FMU, their
+contact events against Co-Simulation's event log, their impact counts, and the calls an importer
+makes."""
 
 import re
 
@@ -48,7 +49,14 @@ def cs_run(fmu):
     return co_simulation(fmu)
 
 
-def test_cvode_follows_co_simulation_ever_closer_as_its_tolerance_tightens(fmu, cs_run):
+@pytest.fixture(params=["fmu", "fmu3"])
+def me_fmu(request):
+    """Each archive's Model Exchange interface."""
+    return request.getfixturevalue(request.param)
+
+
+def test_cvode_follows_co_simulation_ever_closer_as_its_tolerance_tightens(me_fmu, cs_run):
+    fmu = me_fmu
     cs, _ = cs_run
     reals = [n for n in OUTPUTS if n not in ("contact_state", "impact_count")]
     errors = {}
@@ -64,7 +72,8 @@ def test_cvode_follows_co_simulation_ever_closer_as_its_tolerance_tightens(fmu, 
     assert errors[1e-10] < errors[1e-7] / 30, errors
 
 
-def test_every_contact_event_is_located_where_co_simulation_locates_it(fmu, cs_run):
+def test_every_contact_event_is_located_where_co_simulation_locates_it(me_fmu, cs_run):
+    fmu = me_fmu
     cs, cs_events = cs_run
     _, me_events = model_exchange(fmu, 1e-10, cs["time"])
     assert len(cs_events) > 100
@@ -74,11 +83,11 @@ def test_every_contact_event_is_located_where_co_simulation_locates_it(fmu, cs_r
     assert gap < 1e-10, gap  # measured 1.8e-12 s (the natural period is 150 µs)
 
 
-def test_shaft_angle_mode_under_model_exchange(fmu):
+def test_shaft_angle_mode_under_model_exchange(fmu, me_fmu):
     """The phase is a state: with the shaft angle driving the mesh, ME still follows CS."""
     start = {"excitation_mode": 2}
     cs, _ = co_simulation(fmu, start_values=start)
-    me, _ = model_exchange(fmu, 1e-10, cs["time"], start_values=start)
+    me, _ = model_exchange(me_fmu, 1e-10, cs["time"], start_values=start)
     assert np.array_equal(me["impact_count"], cs["impact_count"])
     assert worst(cs, me, ["mesh_force", "worm_shaft_speed", "xn"]) < 1e-6
 
@@ -125,6 +134,9 @@ def test_the_importers_calls(me_instance, model_description):
     assert all(n > 0 for n in nominals) and all(abs(a) < 1e3 * n for a, n in zip(x, nominals))
     m.getEventIndicators(z, nz)
     assert all(v != 0 for v in z)
+    # ... and they are the indicator variables.
+    indicators = [v.valueReference for v in model_description.modelVariables if v.name.startswith("indicator_")]
+    assert m.getReal(indicators) == list(z)
     # The derivatives of the displacements and rotations are their rates (the next states),
     # and the rates' are the accelerations, which are variables too.
     m.getDerivatives(dx, nx)

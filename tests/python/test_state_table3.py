@@ -216,5 +216,9 @@ def test_instantiation_refuses_event_mode_and_a_wrong_token(fault3):
     assert not i.c and "does not match" in i.messages[-1][2], i.messages
     messages = []
     log = LOG(lambda env, status, category, message: messages.append(message.decode()))
-    assert not fault3.lib.fmi3InstantiateModelExchange(b"me", fault3.token, b"", False, False, None, log)
-    assert "Co-Simulation only" in messages[-1], messages
+    args = (b"se", fault3.token, b"", False, False, None, log, None, None, None)
+    assert not fault3.lib.fmi3InstantiateScheduledExecution(*args)
+    assert "no Scheduled Execution interface" in messages[-1], messages
+    me = fault3.lib.fmi3InstantiateModelExchange(b"me", fault3.token, b"", False, False, None, log)
+    assert me
+    fault3.lib.fmi3FreeInstance(me)

@@ -23,7 +23,10 @@ impl ModelDescription<'_> {
             r#"    <Float64 name="time" valueReference="{time_vr}" causality="independent" variability="continuous" unit="s" description="Simulation time"/>"#
         );
         for v in &self.variables {
-            variable3(&mut x, v);
+            let derivative = v
+                .derivative_of
+                .map(|state| self.variables[self.index_of(state) - 1].value_reference);
+            variable3(&mut x, v, derivative);
         }
         x.push_str("  </ModelVariables>\n");
         self.model_structure3(&mut x);
@@ -45,6 +48,14 @@ impl ModelDescription<'_> {
             esc(self.version),
             esc(&self.generation_tool)
         );
+        if !self.states.is_empty() {
+            // FMU states are the Co-Simulation interface's only, for now.
+            let _ = writeln!(
+                x,
+                r#"  <ModelExchange modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="false" canSerializeFMUState="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>"#,
+                esc(self.model_identifier)
+            );
+        }
         let _ = writeln!(
             x,
             r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
@@ -98,8 +109,19 @@ impl ModelDescription<'_> {
                 deps.join(" ")
             );
         }
-        for v in outputs() {
-            let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\"/>", v.value_reference);
+        let vr = |k: usize| self.variables[k - 1].value_reference;
+        for k in self.derivative_indices() {
+            let _ = writeln!(x, "    <ContinuousStateDerivative valueReference=\"{}\"/>", vr(k));
+        }
+        for k in self.initial_unknown_indices() {
+            let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\"/>", vr(k));
+        }
+        for name in &self.indicators {
+            let _ = writeln!(
+                x,
+                "    <EventIndicator valueReference=\"{}\"/>",
+                vr(self.index_of(name))
+            );
         }
         x.push_str("  </ModelStructure>\n");
     }
@@ -115,7 +137,7 @@ fn element3(kind: Kind) -> &'static str {
     }
 }
 
-fn variable3(x: &mut String, v: &ScalarVariable) {
+fn variable3(x: &mut String, v: &ScalarVariable, derivative: Option<u32>) {
     let mut attrs = format!(
         " name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
         esc(v.name),
@@ -126,6 +148,9 @@ fn variable3(x: &mut String, v: &ScalarVariable) {
     );
     if v.causality == Causality::Parameter {
         attrs.push_str(" initial=\"exact\"");
+    }
+    if let Some(vr) = derivative {
+        let _ = write!(attrs, " derivative=\"{vr}\"");
     }
     if let Some(t) = v.declared_type {
         let _ = write!(attrs, " declaredType=\"{}\"", esc(t));

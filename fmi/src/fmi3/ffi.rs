@@ -1,13 +1,14 @@
 //! The exports of `fmi3Functions.h` (FMI 3.0), all of them, for the model the FMU's crate
-//! registers with [`register_fmu!`](crate::register_fmu): FMI 3.0 Co-Simulation over the
-//! same instances as FMI 2.0 (`Instance<M, Fmi3>`), behind a registry of their own.
+//! registers with [`register_fmu!`](crate::register_fmu): FMI 3.0 Co-Simulation and Model
+//! Exchange over the same instances as FMI 2.0 (`Instance<M, Fmi3>`, `Instance<M, Fmi3Me>`),
+//! behind a registry of their own.
 //!
 //! As in FMI 2.0's `ffi.rs`: every call on an instance goes through [`guarded`] (a live
 //! instance of this API, the call sequence checked before any argument, the panic
 //! boundary); null pointers and bad sizes are refused with fmi3Error and a logged message;
-//! a function for a capability this FMU lacks (Model Exchange and Scheduled Execution
-//! through this API, clocks, event mode, configuration mode, derivatives) returns fmi3Error
-//! with the reason. Every variable is a scalar, so each getter and setter needs `nValues`
+//! a function for a capability this FMU lacks (Scheduled Execution, clocks, Co-Simulation's
+//! event mode, configuration mode, derivatives; Model Exchange's functions on a
+//! Co-Simulation instance) returns fmi3Error with the reason. Every variable is a scalar, so each getter and setter needs `nValues`
 //! equal to `nValueReferences`.
 //!
 //! The C type names mirror the FMI 3.0 typedefs. cbindgen:ignore (the generated header
@@ -192,7 +193,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     made.unwrap_or(std::ptr::null_mut())
 }
 
-/// Not provided through FMI 3.0 yet: NULL, with the reason logged.
+/// A Model Exchange instance, or NULL with a logged reason.
 ///
 /// # Safety
 /// As [`fmi3InstantiateCoSimulation`].
@@ -206,11 +207,22 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let _ = (instanceName, instantiationToken, resourcePath, visible, loggingOn);
-    let sink = sink_of(logMessage, instanceEnvironment);
-    let why =
-        "this FMU's FMI 3.0 interface is Co-Simulation only (its modelDescription.xml has no ModelExchange element)";
-    catch(|| refuse(&sink, "fmi3InstantiateModelExchange", why)).unwrap_or(std::ptr::null_mut())
+    const NAME: &str = "fmi3InstantiateModelExchange";
+    let _ = (resourcePath, visible);
+    let made = catch(|| {
+        inject_fault(NAME);
+        let sink = sink_of(logMessage, instanceEnvironment);
+        // SAFETY: the caller's strings.
+        let name = match unsafe { checked_name(instanceName, instantiationToken) } {
+            Ok(n) => n,
+            Err(why) => return refuse(&sink, NAME, &why),
+        };
+        match (registered().instantiate3_me)(name, sink, loggingOn) {
+            Ok(inst) => REGISTRY.insert(inst),
+            Err(_) => std::ptr::null_mut(),
+        }
+    });
+    made.unwrap_or(std::ptr::null_mut())
 }
 
 /// Not provided: NULL, with the reason logged.
@@ -945,27 +957,14 @@ macro_rules! not_provided {
 const NO_DERIVATIVES: &str = "not provided: this FMU declares providesDirectionalDerivatives=\"false\", providesAdjointDerivatives=\"false\" and maxOutputDerivativeOrder=\"0\"";
 const NO_DEPENDENCIES: &str = "not provided: providesPerElementDependencies=\"false\"; the ModelStructure of modelDescription.xml lists each output's dependencies";
 const NO_CLOCKS: &str = "not provided: this FMU has no clocks";
-const NO_EVENT_MODE: &str =
-    "not provided: this FMU declares hasEventMode=\"false\" (fmi3ExitInitializationMode enters Step Mode)";
 const NO_CONFIGURATION: &str = "not provided: this FMU has no structural parameters";
-const NOT_ME: &str =
-    "not provided: this is a Co-Simulation instance (the FMU's FMI 3.0 interface is Co-Simulation only)";
 const ONLY_IN_UNENTERED_MODES: &str = "only allowed in a mode this FMU never enters";
 
 not_provided! {
-    fmi3EnterEventMode() => Func::EnterEventMode, NO_EVENT_MODE;
     fmi3EnterStepMode() => Func::EnterStepMode, ONLY_IN_UNENTERED_MODES;
     fmi3EnterConfigurationMode() => Func::EnterConfigurationMode, NO_CONFIGURATION;
     fmi3ExitConfigurationMode() => Func::ExitConfigurationMode, ONLY_IN_UNENTERED_MODES;
     fmi3EvaluateDiscreteStates() => Func::EvaluateDiscreteStates, ONLY_IN_UNENTERED_MODES;
-    fmi3UpdateDiscreteStates(
-        discreteStatesNeedUpdate: *mut fmi3Boolean,
-        terminateSimulation: *mut fmi3Boolean,
-        nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-        valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-        nextEventTimeDefined: *mut fmi3Boolean,
-        nextEventTime: *mut fmi3Float64
-    ) => Func::UpdateDiscreteStates, ONLY_IN_UNENTERED_MODES;
     fmi3ActivateModelPartition(clockReference: fmi3ValueReference, activationTime: fmi3Float64)
         => Func::ActivateModelPartition, ONLY_IN_UNENTERED_MODES;
     fmi3GetNumberOfVariableDependencies(valueReference: fmi3ValueReference, nDependencies: *mut usize)
@@ -1042,25 +1041,258 @@ not_provided! {
         counters: *const fmi3UInt64,
         resolutions: *const fmi3UInt64
     ) => Func::Clock(ClockFunc::SetShiftFraction), NO_CLOCKS;
-    fmi3EnterContinuousTimeMode() => Func::ModelExchange(MeFunc::EnterContinuousTimeMode), NOT_ME;
-    fmi3CompletedIntegratorStep(
-        noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-        enterEventMode: *mut fmi3Boolean,
-        terminateSimulation: *mut fmi3Boolean
-    ) => Func::ModelExchange(MeFunc::CompletedIntegratorStep), NOT_ME;
-    fmi3SetTime(time: fmi3Float64) => Func::ModelExchange(MeFunc::SetTime), NOT_ME;
-    fmi3SetContinuousStates(continuousStates: *const fmi3Float64, nContinuousStates: usize)
-        => Func::ModelExchange(MeFunc::SetContinuousStates), NOT_ME;
-    fmi3GetContinuousStateDerivatives(derivatives: *mut fmi3Float64, nContinuousStates: usize)
-        => Func::ModelExchange(MeFunc::GetContinuousStateDerivatives), NOT_ME;
-    fmi3GetEventIndicators(eventIndicators: *mut fmi3Float64, nEventIndicators: usize)
-        => Func::ModelExchange(MeFunc::GetEventIndicators), NOT_ME;
-    fmi3GetContinuousStates(continuousStates: *mut fmi3Float64, nContinuousStates: usize)
-        => Func::ModelExchange(MeFunc::GetContinuousStates), NOT_ME;
-    fmi3GetNominalsOfContinuousStates(nominals: *mut fmi3Float64, nContinuousStates: usize)
-        => Func::ModelExchange(MeFunc::GetNominalsOfContinuousStates), NOT_ME;
-    fmi3GetNumberOfEventIndicators(nEventIndicators: *mut usize)
-        => Func::ModelExchange(MeFunc::GetNumberOfEventIndicators), NOT_ME;
-    fmi3GetNumberOfContinuousStates(nContinuousStates: *mut usize)
-        => Func::ModelExchange(MeFunc::GetNumberOfContinuousStates), NOT_ME;
+}
+
+// ---------------------------------------------------------------- Model Exchange
+
+/// Event Mode, from Continuous-Time Mode (Model Exchange; a Co-Simulation instance has no
+/// event mode: `hasEventMode="false"`).
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
+    guarded(instance, Func::EnterEventMode, |inst| inst.enter_event_mode())
+}
+
+/// The discrete update of Event Mode: the contact modes switch here, and nowhere else.
+///
+/// # Safety
+/// The six output pointers must be writable (each is checked for NULL first).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    instance: fmi3Instance,
+    discreteStatesNeedUpdate: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+    nextEventTimeDefined: *mut fmi3Boolean,
+    nextEventTime: *mut fmi3Float64,
+) -> fmi3Status {
+    const F: Func = Func::UpdateDiscreteStates;
+    guarded(instance, F, |inst| {
+        // SAFETY: the importer passes valid pointers to its outputs.
+        let again = need!(
+            inst,
+            F,
+            unsafe { discreteStatesNeedUpdate.as_mut() },
+            "discreteStatesNeedUpdate"
+        );
+        // SAFETY: as above.
+        let terminate = need!(inst, F, unsafe { terminateSimulation.as_mut() }, "terminateSimulation");
+        // SAFETY: as above.
+        let nominals = need!(
+            inst,
+            F,
+            unsafe { nominalsOfContinuousStatesChanged.as_mut() },
+            "nominalsOfContinuousStatesChanged"
+        );
+        // SAFETY: as above.
+        let values = need!(
+            inst,
+            F,
+            unsafe { valuesOfContinuousStatesChanged.as_mut() },
+            "valuesOfContinuousStatesChanged"
+        );
+        // SAFETY: as above.
+        let defined = need!(
+            inst,
+            F,
+            unsafe { nextEventTimeDefined.as_mut() },
+            "nextEventTimeDefined"
+        );
+        // SAFETY: as above.
+        let next = need!(inst, F, unsafe { nextEventTime.as_mut() }, "nextEventTime");
+        match inst.new_discrete_states() {
+            Ok(u) => {
+                (*again, *terminate, *nominals, *values) = (false, u.terminate, u.nominals_changed, u.values_changed);
+                (*defined, *next) = (u.next_time.is_some(), u.next_time.unwrap_or(0.0));
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
+    guarded(instance, Func::ModelExchange(MeFunc::EnterContinuousTimeMode), |inst| {
+        inst.enter_continuous_time_mode()
+    })
+}
+
+/// # Safety
+/// `enterEventMode` and `terminateSimulation` must point to writable booleans.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    instance: fmi3Instance,
+    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    enterEventMode: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    const F: Func = Func::ModelExchange(MeFunc::CompletedIntegratorStep);
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    guarded(instance, F, |inst| {
+        // SAFETY: the importer passes valid pointers.
+        let enter = need!(inst, F, unsafe { enterEventMode.as_mut() }, "enterEventMode");
+        // SAFETY: as above.
+        let terminate = need!(inst, F, unsafe { terminateSimulation.as_mut() }, "terminateSimulation");
+        match inst.completed_integrator_step() {
+            Ok(e) => {
+                (*enter, *terminate) = (e, false);
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
+    guarded(instance, Func::ModelExchange(MeFunc::SetTime), |inst| {
+        inst.set_time(time)
+    })
+}
+
+/// # Safety
+/// `continuousStates` must point to `nContinuousStates` readable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *const fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    const F: Func = Func::ModelExchange(MeFunc::SetContinuousStates);
+    guarded(instance, F, |inst| {
+        // SAFETY: an FMI array of nContinuousStates.
+        let x = unsafe { slice_in(continuousStates, nContinuousStates) };
+        let x = need!(inst, F, x, "continuousStates");
+        inst.set_continuous_states(x)
+    })
+}
+
+/// The four getters of the continuous part, one body.
+///
+/// # Safety
+/// `out` must point to `n` writable values.
+unsafe fn continuous(instance: fmi3Instance, which: MeFunc, out: *mut fmi3Float64, n: usize) -> fmi3Status {
+    let f = Func::ModelExchange(which);
+    guarded(instance, f, |inst| {
+        // SAFETY: an FMI array of n.
+        match unsafe { slice_out(out, n) } {
+            Some(out) => inst.get_continuous(which, out),
+            None => null(inst, f, "the array"),
+        }
+    })
+}
+
+/// # Safety
+/// `derivatives` must point to `nContinuousStates` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    derivatives: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: passed on.
+    unsafe {
+        continuous(
+            instance,
+            MeFunc::GetContinuousStateDerivatives,
+            derivatives,
+            nContinuousStates,
+        )
+    }
+}
+
+/// The switching functions as continuous residuals (never exactly 0).
+///
+/// # Safety
+/// `eventIndicators` must point to `nEventIndicators` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    eventIndicators: *mut fmi3Float64,
+    nEventIndicators: usize,
+) -> fmi3Status {
+    // SAFETY: passed on.
+    unsafe { continuous(instance, MeFunc::GetEventIndicators, eventIndicators, nEventIndicators) }
+}
+
+/// # Safety
+/// `continuousStates` must point to `nContinuousStates` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: passed on.
+    unsafe {
+        continuous(
+            instance,
+            MeFunc::GetContinuousStates,
+            continuousStates,
+            nContinuousStates,
+        )
+    }
+}
+
+/// # Safety
+/// `nominals` must point to `nContinuousStates` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    nominals: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: passed on.
+    unsafe {
+        continuous(
+            instance,
+            MeFunc::GetNominalsOfContinuousStates,
+            nominals,
+            nContinuousStates,
+        )
+    }
+}
+
+/// The two counts, one body.
+///
+/// # Safety
+/// `out` must point to a writable size_t.
+unsafe fn count(instance: fmi3Instance, which: MeFunc, out: *mut usize) -> fmi3Status {
+    let f = Func::ModelExchange(which);
+    guarded(instance, f, |inst| {
+        // SAFETY: the importer passes a valid size_t*.
+        let Some(out) = (unsafe { out.as_mut() }) else {
+            return null(inst, f, "the count");
+        };
+        match inst.number_of(which) {
+            Ok(n) => {
+                *out = n;
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
+}
+
+/// # Safety
+/// `nEventIndicators` must point to a writable size_t.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: fmi3Instance,
+    nEventIndicators: *mut usize,
+) -> fmi3Status {
+    // SAFETY: passed on.
+    unsafe { count(instance, MeFunc::GetNumberOfEventIndicators, nEventIndicators) }
+}
+
+/// # Safety
+/// `nContinuousStates` must point to a writable size_t.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: fmi3Instance,
+    nContinuousStates: *mut usize,
+) -> fmi3Status {
+    // SAFETY: passed on.
+    unsafe { count(instance, MeFunc::GetNumberOfContinuousStates, nContinuousStates) }
 }

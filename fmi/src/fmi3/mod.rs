@@ -10,4 +10,4 @@ pub mod description;
 pub mod ffi;
 pub mod states;
 
-pub use states::Fmi3;
+pub use states::{Fmi3, Fmi3Me};

@@ -212,3 +212,73 @@ fn me_name(m: MeFunc) -> &'static str {
         MeFunc::GetNumberOfContinuousStates => "fmi3GetNumberOfContinuousStates",
     }
 }
+
+/// FMI 3.0 Model Exchange: FMI 3.0's names, Model Exchange's states (Event Mode and
+/// Continuous-Time Mode, on FMI 2.0 Model Exchange's bits) and masks (FMI 3.0.2 §3.2 and the
+/// Model Exchange state machine). FMU states are not provided for Model Exchange instances
+/// (`canGetAndSetFMUState="false"` in the ModelExchange element): refused with the reason.
+pub struct Fmi3Me;
+
+use st::{CONTINUOUS_TIME_MODE, EVENT_MODE};
+/// Every state of a live Model Exchange instance (not Fatal).
+const ME_LIVE: u16 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED | ERROR;
+const ME_READABLE: u16 = ME_LIVE & !INSTANTIATED;
+const ME_SETTABLE: u16 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE;
+
+impl Standard for Fmi3Me {
+    const VERSION: &'static str = "3.0";
+    const STATE_TAG: u8 = 3;
+    const TYPED: bool = true;
+    const DECLARES_TIME: bool = true;
+    const MODEL_EXCHANGE: bool = true;
+    const INITIALIZED: u16 = EVENT_MODE;
+
+    fn name(func: Func) -> &'static str {
+        Fmi3::name(func)
+    }
+
+    fn allowed(func: Func) -> u16 {
+        match func {
+            Func::SetDebugLogging | Func::Reset => ME_LIVE,
+            Func::EnterInitializationMode => INSTANTIATED,
+            Func::ExitInitializationMode => INITIALIZATION_MODE,
+            Func::Terminate => EVENT_MODE | CONTINUOUS_TIME_MODE,
+            Func::GetReal
+            | Func::GetInteger
+            | Func::GetInt64
+            | Func::GetBoolean
+            | Func::GetString
+            | Func::GetOtherType(_) => ME_READABLE,
+            Func::SetReal
+            | Func::SetInteger
+            | Func::SetInt64
+            | Func::SetBoolean
+            | Func::SetString
+            | Func::SetOtherType(_) => ME_SETTABLE,
+            f if f.is_fmu_state() => ME_LIVE,
+            Func::GetNumberOfVariableDependencies | Func::GetVariableDependencies => ME_LIVE,
+            Func::GetDirectionalDerivative | Func::GetAdjointDerivative => ME_READABLE,
+            Func::EnterConfigurationMode => INSTANTIATED,
+            Func::Clock(_) => ME_LIVE,
+            Func::EnterEventMode => EVENT_MODE | CONTINUOUS_TIME_MODE,
+            Func::UpdateDiscreteStates => EVENT_MODE,
+            Func::ModelExchange(m) => match m {
+                MeFunc::EnterContinuousTimeMode => EVENT_MODE,
+                MeFunc::CompletedIntegratorStep | MeFunc::SetContinuousStates => CONTINUOUS_TIME_MODE,
+                MeFunc::SetTime => EVENT_MODE | CONTINUOUS_TIME_MODE,
+                MeFunc::GetNumberOfEventIndicators | MeFunc::GetNumberOfContinuousStates => ME_LIVE,
+                _ => ME_READABLE,
+            },
+            // Co-Simulation's, Scheduled Execution's and the unentered modes' functions.
+            _ => 0,
+        }
+    }
+
+    fn state_name(s: u16) -> &'static str {
+        st::name(s)
+    }
+
+    fn type_name(kind: Kind) -> &'static str {
+        Fmi3::type_name(kind)
+    }
+}
