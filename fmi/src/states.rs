@@ -371,6 +371,25 @@ fn me_name2(m: MeFunc) -> &'static str {
     }
 }
 
+/// The masks of Model Exchange's own functions, the same in FMI 2.0 and 3.0 (`readable`: the
+/// states the getters may be called in); `None` for any other function.
+pub fn exchange_mask(func: Func, readable: u16) -> Option<u16> {
+    use st::*;
+    Some(match func {
+        Func::EnterEventMode => EVENT_MODE | CONTINUOUS_TIME_MODE,
+        Func::UpdateDiscreteStates => EVENT_MODE,
+        Func::ModelExchange(m) => match m {
+            MeFunc::EnterContinuousTimeMode => EVENT_MODE,
+            MeFunc::CompletedIntegratorStep | MeFunc::SetContinuousStates => CONTINUOUS_TIME_MODE,
+            MeFunc::SetTime => EVENT_MODE | CONTINUOUS_TIME_MODE,
+            // The counts (FMI 3.0): known from instantiation on.
+            MeFunc::GetNumberOfEventIndicators | MeFunc::GetNumberOfContinuousStates => readable | INSTANTIATED,
+            _ => readable,
+        },
+        _ => return None,
+    })
+}
+
 /// FMI 2.0 Model Exchange (FMI 2.0.4 §3.2.3, the table of the Model Exchange state machine):
 /// FMI 2.0's names, and Model Exchange's states and masks. FMU states are not provided
 /// (`canGetAndSetFMUstate="false"` in the ModelExchange element): those functions are
@@ -394,6 +413,9 @@ impl Standard for Fmi2Me {
         const LIVE: u16 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE | TERMINATED | ERROR;
         const READABLE: u16 = LIVE & !INSTANTIATED;
         const SETTABLE: u16 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTINUOUS_TIME_MODE;
+        if let Some(mask) = exchange_mask(func, READABLE) {
+            return mask;
+        }
         match func {
             Func::SetDebugLogging | Func::Reset => LIVE,
             Func::SetupExperiment | Func::EnterInitializationMode => INSTANTIATED,
@@ -403,14 +425,6 @@ impl Standard for Fmi2Me {
             Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETTABLE,
             f if f.is_fmu_state() => LIVE,
             Func::GetDirectionalDerivative => READABLE,
-            Func::EnterEventMode => EVENT_MODE | CONTINUOUS_TIME_MODE,
-            Func::UpdateDiscreteStates => EVENT_MODE,
-            Func::ModelExchange(m) => match m {
-                MeFunc::EnterContinuousTimeMode => EVENT_MODE,
-                MeFunc::CompletedIntegratorStep | MeFunc::SetContinuousStates => CONTINUOUS_TIME_MODE,
-                MeFunc::SetTime => EVENT_MODE | CONTINUOUS_TIME_MODE,
-                _ => READABLE,
-            },
             // Co-Simulation's and FMI 3.0's functions.
             _ => 0,
         }

@@ -173,22 +173,51 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         requiredIntermediateVariables,
         intermediateUpdate,
     );
+    // SAFETY: the caller's strings and callback.
+    unsafe {
+        instantiate(
+            NAME,
+            (instanceName, instantiationToken),
+            (instanceEnvironment, logMessage),
+            |name, sink| {
+                if eventModeUsed {
+                    return Err((sink, "eventModeUsed: this FMU declares hasEventMode=\"false\""));
+                }
+                if nRequiredIntermediateVariables != 0 {
+                    let why = "requiredIntermediateVariables: this FMU declares providesIntermediateUpdate=\"false\"";
+                    return Err((sink, why));
+                }
+                Ok((registered().instantiate3)(name, sink, loggingOn))
+            },
+        )
+    }
+}
+
+/// What every fmi3Instantiate* does around `make`: the panic boundary, the logger, the name
+/// and token checks, the registry. `make` returns the instance, or the logger back with the
+/// reason it refused (logged here).
+///
+/// # Safety
+/// The strings NULL or NUL-terminated; the callback NULL or of the FMI type, valid with the
+/// environment for the instance's lifetime.
+unsafe fn instantiate(
+    func: &str,
+    (name, token): (fmi3String, fmi3String),
+    (env, log): (fmi3InstanceEnvironment, fmi3LogMessageCallback),
+    make: impl FnOnce(&str, Option<LogSink>) -> Result<Box<dyn Component>, (Option<LogSink>, &'static str)>,
+) -> fmi3Instance {
     let made = catch(|| {
-        inject_fault(NAME);
-        let sink = sink_of(logMessage, instanceEnvironment);
+        inject_fault(func);
+        let sink = sink_of(log, env);
         // SAFETY: the caller's strings.
-        let name = match unsafe { checked_name(instanceName, instantiationToken) } {
+        let name = match unsafe { checked_name(name, token) } {
             Ok(n) => n,
-            Err(why) => return refuse(&sink, NAME, &why),
+            Err(why) => return refuse(&sink, func, &why),
         };
-        if eventModeUsed {
-            return refuse(&sink, NAME, "eventModeUsed: this FMU declares hasEventMode=\"false\"");
+        match make(name, sink) {
+            Ok(inst) => REGISTRY.insert(inst),
+            Err((sink, why)) => refuse(&sink, func, why),
         }
-        if nRequiredIntermediateVariables != 0 {
-            let why = "requiredIntermediateVariables: this FMU declares providesIntermediateUpdate=\"false\"";
-            return refuse(&sink, NAME, why);
-        }
-        REGISTRY.insert((registered().instantiate3)(name, sink, loggingOn))
     });
     made.unwrap_or(std::ptr::null_mut())
 }
@@ -207,22 +236,17 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    const NAME: &str = "fmi3InstantiateModelExchange";
     let _ = (resourcePath, visible);
-    let made = catch(|| {
-        inject_fault(NAME);
-        let sink = sink_of(logMessage, instanceEnvironment);
-        // SAFETY: the caller's strings.
-        let name = match unsafe { checked_name(instanceName, instantiationToken) } {
-            Ok(n) => n,
-            Err(why) => return refuse(&sink, NAME, &why),
-        };
-        match (registered().instantiate3_me)(name, sink, loggingOn) {
-            Ok(inst) => REGISTRY.insert(inst),
-            Err(_) => std::ptr::null_mut(),
-        }
-    });
-    made.unwrap_or(std::ptr::null_mut())
+    // SAFETY: the caller's strings and callback.
+    unsafe {
+        instantiate(
+            "fmi3InstantiateModelExchange",
+            (instanceName, instantiationToken),
+            (instanceEnvironment, logMessage),
+            // The layer logs why a model has no Model Exchange interface.
+            |name, sink| (registered().instantiate3_me)(name, sink, loggingOn).map_err(|_| (None, "")),
+        )
+    }
 }
 
 /// Not provided: NULL, with the reason logged.

@@ -13,7 +13,7 @@
 //! them are refused as not provided.
 
 use crate::description::Kind;
-use crate::states::{ClockFunc, Func, MeFunc, OtherType, Standard, st};
+use crate::states::{ClockFunc, Func, MeFunc, OtherType, Standard, exchange_mask, st};
 
 /// FMI 3.0 Co-Simulation.
 pub struct Fmi3;
@@ -238,6 +238,9 @@ impl Standard for Fmi3Me {
     }
 
     fn allowed(func: Func) -> u16 {
+        if let Some(mask) = exchange_mask(func, ME_READABLE) {
+            return mask;
+        }
         match func {
             Func::SetDebugLogging | Func::Reset => ME_LIVE,
             Func::EnterInitializationMode => INSTANTIATED,
@@ -260,15 +263,6 @@ impl Standard for Fmi3Me {
             Func::GetDirectionalDerivative | Func::GetAdjointDerivative => ME_READABLE,
             Func::EnterConfigurationMode => INSTANTIATED,
             Func::Clock(_) => ME_LIVE,
-            Func::EnterEventMode => EVENT_MODE | CONTINUOUS_TIME_MODE,
-            Func::UpdateDiscreteStates => EVENT_MODE,
-            Func::ModelExchange(m) => match m {
-                MeFunc::EnterContinuousTimeMode => EVENT_MODE,
-                MeFunc::CompletedIntegratorStep | MeFunc::SetContinuousStates => CONTINUOUS_TIME_MODE,
-                MeFunc::SetTime => EVENT_MODE | CONTINUOUS_TIME_MODE,
-                MeFunc::GetNumberOfEventIndicators | MeFunc::GetNumberOfContinuousStates => ME_LIVE,
-                _ => ME_READABLE,
-            },
             // Co-Simulation's, Scheduled Execution's and the unentered modes' functions.
             _ => 0,
         }
