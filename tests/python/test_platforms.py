@@ -145,8 +145,9 @@ def test_the_dlls_import_only_system_dlls_and_export_what_the_linux_libraries_do
         assert imports and imports <= SYSTEM_DLLS, f"{dll.name} imports {imports - SYSTEM_DLLS}"
         names = exported(dll)
         assert names == exported(linux / f"lib{stem}.so"), stem
-        # FMI 2.0's 34 functions and FMI 3.0's 75 (and the native API's, in wormgear's).
-        assert sum(n.startswith("fmi2") for n in names) == 34, stem
+        # FMI 2.0's 44 functions (Co-Simulation and Model Exchange) and FMI 3.0's 75 (and the
+        # native API's, in wormgear's).
+        assert sum(n.startswith("fmi2") for n in names) == 44, stem
         assert sum(n.startswith("fmi3") for n in names) == 75, stem
 
 
