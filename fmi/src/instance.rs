@@ -116,6 +116,9 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
             if func == Func::CancelStep {
                 msg.push_str(" (fmi2DoStep is synchronous, so no step is ever in progress)");
             }
+            if S::MODEL_EXCHANGE && func.is_fmu_state() {
+                msg.push_str(" (a Model Exchange instance has no FMU states: canGetAndSetFMUstate is false)");
+            }
             Err(self.fail(S::name(func), &msg))
         }
     }
@@ -608,18 +611,8 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
         }
     }
 
-    /// A Model Exchange instance provides no FMU states (its description says so).
-    fn no_states_for_exchange(&mut self, func: Func) -> Result<(), Status> {
-        if S::MODEL_EXCHANGE {
-            let why = "not provided for Model Exchange instances (canGetAndSetFMUstate=\"false\" in the ModelExchange element)";
-            return Err(self.fail(S::name(func), why));
-        }
-        Ok(())
-    }
-
     pub fn get_fmu_state(&mut self) -> Result<Snapshot<M, S>, Status> {
         self.enter(Func::GetFmuState)?;
-        self.no_states_for_exchange(Func::GetFmuState)?;
         Ok(Snapshot {
             fmi_state: self.state,
             model: self.model.clone(),
@@ -632,9 +625,6 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     /// the list.
     pub fn set_fmu_state(&mut self, s: &Snapshot<M, S>) -> Status {
         enter!(self, Func::SetFmuState);
-        if let Err(status) = self.no_states_for_exchange(Func::SetFmuState) {
-            return status;
-        }
         if !valid_saved_state(s.fmi_state) {
             // Saved in Error: restoring it would only return to Error (and deserialization
             // refuses such a state too). A state saved before the error is the way back.
@@ -667,7 +657,6 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M, S>, Status> {
         const F: Func = Func::DeSerializeFmuState;
         self.enter(F)?;
-        self.no_states_for_exchange(F)?;
         deserialize(bytes).map_err(|e| self.fail(S::name(F), &e.to_string()))
     }
 }

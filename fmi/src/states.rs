@@ -392,8 +392,8 @@ pub fn exchange_mask(func: Func, readable: u16) -> Option<u16> {
 
 /// FMI 2.0 Model Exchange (FMI 2.0.4 §3.2.3, the table of the Model Exchange state machine):
 /// FMI 2.0's names, and Model Exchange's states and masks. FMU states are not provided
-/// (`canGetAndSetFMUstate="false"` in the ModelExchange element): those functions are
-/// refused with the reason where they may be called.
+/// (`canGetAndSetFMUstate="false"` in the ModelExchange element): those functions are an
+/// illegal call sequence in every state.
 pub struct Fmi2Me;
 
 impl Standard for Fmi2Me {
@@ -423,7 +423,6 @@ impl Standard for Fmi2Me {
             Func::Terminate => EVENT_MODE | CONTINUOUS_TIME_MODE,
             Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => READABLE,
             Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETTABLE,
-            f if f.is_fmu_state() => LIVE,
             Func::GetDirectionalDerivative => READABLE,
             // Co-Simulation's and FMI 3.0's functions.
             _ => 0,

@@ -67,8 +67,15 @@ impl ExchangeRun {
 const NOT_INITIALIZED: &str = "the model is built on entering initialization mode";
 
 impl Slave {
-    fn run(&self) -> Result<&ExchangeRun, String> {
-        self.exchange.as_ref().ok_or_else(|| NOT_INITIALIZED.to_string())
+    /// The running point, or before initialization (and in an Error state reached before it)
+    /// the equilibrium the current values give, not kept: a getter changes nothing.
+    fn run(&self) -> Result<std::borrow::Cow<'_, ExchangeRun>, String> {
+        match &self.exchange {
+            Some(r) => Ok(std::borrow::Cow::Borrowed(r)),
+            None => ExchangeRun::new(&self.params, self.start_time)
+                .map(std::borrow::Cow::Owned)
+                .map_err(|e| e.to_string()),
+        }
     }
 
     fn run_mut(&mut self) -> Result<&mut ExchangeRun, String> {

@@ -160,5 +160,7 @@ def test_bad_model_exchange_calls_are_refused_with_the_reason(me_instance):
     with pytest.raises(FMICallException):
         m.setTime(float("nan"))
     assert "time NaN must be finite" in m.messages[-1]
-    # A Co-Simulation step on a Model Exchange instance: there is no such function in ME.
-    assert not hasattr(m, "doStep")
+    # FMU states are Co-Simulation's only: refused as an illegal call, saying why.
+    with pytest.raises(FMICallException):
+        m.getFMUstate()
+    assert "a Model Exchange instance has no FMU states" in m.messages[-1], m.messages[-1]

@@ -216,7 +216,7 @@ fn me_name(m: MeFunc) -> &'static str {
 /// FMI 3.0 Model Exchange: FMI 3.0's names, Model Exchange's states (Event Mode and
 /// Continuous-Time Mode, on FMI 2.0 Model Exchange's bits) and masks (FMI 3.0.2 §3.2 and the
 /// Model Exchange state machine). FMU states are not provided for Model Exchange instances
-/// (`canGetAndSetFMUState="false"` in the ModelExchange element): refused with the reason.
+/// (`canGetAndSetFMUState="false"` in the ModelExchange element): an illegal call sequence.
 pub struct Fmi3Me;
 
 use st::{CONTINUOUS_TIME_MODE, EVENT_MODE};
@@ -258,7 +258,6 @@ impl Standard for Fmi3Me {
             | Func::SetBoolean
             | Func::SetString
             | Func::SetOtherType(_) => ME_SETTABLE,
-            f if f.is_fmu_state() => ME_LIVE,
             Func::GetNumberOfVariableDependencies | Func::GetVariableDependencies => ME_LIVE,
             Func::GetDirectionalDerivative | Func::GetAdjointDerivative => ME_READABLE,
             Func::EnterConfigurationMode => INSTANTIATED,
