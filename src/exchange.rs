@@ -158,6 +158,43 @@ impl Exchange {
         self.model.set_operating_point(params, self.tau(t))
     }
 
+    /// What a saved state needs beyond the parameters: the mesh phase's anchor (it moves
+    /// when the operating point changes) and the latched modes.
+    pub fn write(&self, w: &mut crate::codec::Writer) {
+        let (phase0, tau0, omega0) = self.model.phase_anchor();
+        w.f64(phase0);
+        w.f64(tau0);
+        w.f64(omega0);
+        for m in self.modes.0 {
+            w.i32(m.code());
+        }
+    }
+
+    /// The model of `params` from `t_start` with what [`write`](Self::write) wrote.
+    pub fn read(r: &mut crate::codec::Reader, params: &Params, t_start: f64) -> Result<Self> {
+        let mut me = Exchange::new(params, t_start)?;
+        let (phase0, tau0, omega0) = (r.finite()?, r.finite()?, r.finite()?);
+        if me.model.excitation() == crate::params::Excitation::PrescribedFrequency && omega0 != me.model.omega() {
+            return Err(crate::codec::invalid(
+                "the serialized state's mesh frequency is not its parameters'",
+            ));
+        }
+        me.model.set_phase_anchor(phase0, tau0, omega0);
+        for k in 0..crate::modes::ZONES {
+            me.modes.0[k] = match r.i32()? {
+                -1 => Contact::BackSide,
+                0 => Contact::Separated,
+                1 => Contact::DriveSide,
+                c => {
+                    return Err(crate::codec::invalid(format!(
+                        "invalid contact mode {c} in the serialized state"
+                    )));
+                }
+            };
+        }
+        Ok(me)
+    }
+
     /// The outputs' source: the dimensionless (τ, y) of (t, x).
     pub fn point(&self, t: f64, x: &[f64; STATES]) -> (f64, State) {
         (self.tau(t), self.scaled(x))

@@ -52,7 +52,8 @@ fn running_state() -> Vec<u8> {
 /// and the layers' own `write`: stepper, simulation, solver, controller): ..., t_start, t, tau, y[16], h, err_prev, last_rejected (1 byte), the
 /// number of switching functions (u32), their sides (f64 each), the two impact counters (u64),
 /// the phase anchor (3 f64), the shaft rotation's flag (1 byte: none with a prescribed
-/// frequency); then the 8-byte checksum.
+/// frequency), Model Exchange's two flags (1 byte each: a Co-Simulation instance has no
+/// Model Exchange point); then the 8-byte checksum.
 struct Tail {
     impacts: usize,
     signs: usize,
@@ -65,7 +66,7 @@ struct Tail {
 }
 
 fn tail(len: usize) -> Tail {
-    let end = len - 8;
+    let end = len - 8 - 2;
     let impacts = end - 1 - 24 - 16;
     let signs = impacts - 8 * EVENT_COUNT;
     let err_prev = signs - 4 - 1 - 8;

@@ -116,9 +116,6 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
             if func == Func::CancelStep {
                 msg.push_str(" (fmi2DoStep is synchronous, so no step is ever in progress)");
             }
-            if S::MODEL_EXCHANGE && func.is_fmu_state() {
-                msg.push_str(" (a Model Exchange instance has no FMU states: canGetAndSetFMUstate is false)");
-            }
             Err(self.fail(S::name(func), &msg))
         }
     }
@@ -625,7 +622,7 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     /// the list.
     pub fn set_fmu_state(&mut self, s: &Snapshot<M, S>) -> Status {
         enter!(self, Func::SetFmuState);
-        if !valid_saved_state(s.fmi_state) {
+        if S::saved_in(s.fmi_state).is_none() {
             // Saved in Error: restoring it would only return to Error (and deserialization
             // refuses such a state too). A state saved before the error is the way back.
             let msg = format!(

@@ -5,8 +5,9 @@
 //! ```text
 //! magic      8 bytes  the model's (`FmuModel::STATE_MAGIC`)
 //! version    u16      the model's payload format (`FmuModel::STATE_VERSION`) in the low
-//!                     byte, the API's tag (`Standard::STATE_TAG`: 0 for FMI 2.0, 3 for
-//!                     FMI 3.0) in the high byte
+//!                     byte, the API's tag (`Standard::STATE_TAG`: 0 for FMI 2.0
+//!                     Co-Simulation, 3 for FMI 3.0's, 0x12 and 0x13 for their Model
+//!                     Exchange) in the high byte
 //! fmi state  u16      bit of the FMI state machine
 //! length     u64      payload length in bytes
 //! payload    ...      the model's `FmuModel::write_state`
@@ -17,7 +18,7 @@
 //! model reads and checks its payload itself, each layer its own part.
 
 use crate::model::FmuModel;
-use crate::states::{Standard, saved_in};
+use crate::states::Standard;
 use std::marker::PhantomData;
 
 const HEADER: usize = 8 + 2 + 2 + 8;
@@ -114,8 +115,10 @@ impl std::error::Error for StateError {}
 
 fn api_name(tag: u8) -> String {
     match tag {
-        0 => "2.0".to_string(),
-        3 => "3.0".to_string(),
+        0 => "2.0 Co-Simulation".to_string(),
+        3 => "3.0 Co-Simulation".to_string(),
+        0x12 => "2.0 Model Exchange".to_string(),
+        0x13 => "3.0 Model Exchange".to_string(),
         t => format!("(unknown tag {t})"),
     }
 }
@@ -151,7 +154,7 @@ pub fn deserialize<M: FmuModel, S: Standard>(bytes: &[u8]) -> Result<Snapshot<M,
     if checksum(body).to_le_bytes() != sum {
         return Err(StateError::Checksum);
     }
-    let Some(saved) = saved_in(fmi_state) else {
+    let Some(saved) = S::saved_in(fmi_state) else {
         return Err(StateError::FmiState(fmi_state));
     };
     let model = M::read_state(payload, saved).map_err(StateError::Payload)?;

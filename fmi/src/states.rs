@@ -18,12 +18,15 @@ pub enum SavedIn {
     StepComplete,
     StepFailed,
     Terminated,
+    /// Model Exchange's modes.
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl SavedIn {
-    /// After fmi2ExitInitializationMode.
+    /// After ExitInitializationMode.
     pub fn initialized(self) -> bool {
-        matches!(self, SavedIn::StepComplete | SavedIn::StepFailed | SavedIn::Terminated)
+        !matches!(self, SavedIn::Instantiated | SavedIn::InitializationMode)
     }
 }
 
@@ -197,6 +200,22 @@ pub trait Standard: Send + 'static {
     const MODEL_EXCHANGE: bool = false;
     /// The state ExitInitializationMode enters: Step Mode, or Event Mode for Model Exchange.
     const INITIALIZED: u16 = st::STEP_COMPLETE;
+    /// The states a saved FMU state may restore (Co-Simulation's by default).
+    fn saved_in(bits: u16) -> Option<SavedIn> {
+        saved_in(bits)
+    }
+}
+
+/// The states a Model Exchange instance's saved state may restore.
+pub fn saved_in_exchange(bits: u16) -> Option<SavedIn> {
+    Some(match bits {
+        st::INSTANTIATED => SavedIn::Instantiated,
+        st::INITIALIZATION_MODE => SavedIn::InitializationMode,
+        st::EVENT_MODE => SavedIn::EventMode,
+        st::CONTINUOUS_TIME_MODE => SavedIn::ContinuousTimeMode,
+        st::TERMINATED => SavedIn::Terminated,
+        _ => return None,
+    })
 }
 
 /// FMI 2.0 Co-Simulation.
@@ -391,14 +410,14 @@ pub fn exchange_mask(func: Func, readable: u16) -> Option<u16> {
 }
 
 /// FMI 2.0 Model Exchange (FMI 2.0.4 §3.2.3, the table of the Model Exchange state machine):
-/// FMI 2.0's names, and Model Exchange's states and masks. FMU states are not provided
-/// (`canGetAndSetFMUstate="false"` in the ModelExchange element): those functions are an
-/// illegal call sequence in every state.
+/// FMI 2.0's names, and Model Exchange's states and masks. FMU states are provided as in
+/// Co-Simulation, under a tag of their own (a state restores only through the interface that
+/// saved it).
 pub struct Fmi2Me;
 
 impl Standard for Fmi2Me {
     const VERSION: &'static str = "2.0";
-    const STATE_TAG: u8 = 0;
+    const STATE_TAG: u8 = 0x12;
     const TYPED: bool = false;
     const DECLARES_TIME: bool = false;
     const MODEL_EXCHANGE: bool = true;
@@ -423,6 +442,7 @@ impl Standard for Fmi2Me {
             Func::Terminate => EVENT_MODE | CONTINUOUS_TIME_MODE,
             Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => READABLE,
             Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETTABLE,
+            f if f.is_fmu_state() => LIVE,
             Func::GetDirectionalDerivative => READABLE,
             // Co-Simulation's and FMI 3.0's functions.
             _ => 0,
@@ -435,6 +455,10 @@ impl Standard for Fmi2Me {
 
     fn type_name(kind: Kind) -> &'static str {
         kind.xml_element()
+    }
+
+    fn saved_in(bits: u16) -> Option<SavedIn> {
+        saved_in_exchange(bits)
     }
 }
 

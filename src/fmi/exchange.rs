@@ -33,6 +33,28 @@ impl ExchangeRun {
         })
     }
 
+    pub fn write(&self, w: &mut crate::codec::Writer) {
+        self.me.write(w);
+        w.f64(self.t);
+        for v in self.x {
+            w.f64(v);
+        }
+        w.u64(self.impacts);
+    }
+
+    /// Reads what [`write`](Self::write) wrote, every value checked (finite time and states,
+    /// valid modes).
+    pub fn read(r: &mut crate::codec::Reader, params: &Params, t_start: f64) -> crate::error::Result<Self> {
+        let me = Exchange::read(r, params, t_start)?;
+        let t = r.finite()?;
+        let mut x = [0.0; STATES];
+        for v in x.iter_mut() {
+            *v = r.finite()?;
+        }
+        let impacts = r.u64()?;
+        Ok(ExchangeRun { me, t, x, impacts })
+    }
+
     pub fn outputs(&self, params: &Params) -> SiOutputs {
         let (tau, y) = self.me.point(self.t, &self.x);
         let nominal = match params.excitation {

@@ -404,8 +404,9 @@ impl FmuModel for Slave {
     type Error = SlaveError;
     const LOG_CATEGORIES: &'static [(&'static str, &'static str)] = MODEL_LOG_CATEGORIES;
     const STATE_MAGIC: [u8; 8] = *b"WRMGEAR\0";
-    // 2: the excitation mode, the nominal mesh frequency and the shaft rotation.
-    const STATE_VERSION: u16 = 2;
+    // 2: the excitation mode, the nominal mesh frequency and the shaft rotation; 3: Model
+    // Exchange's point (the interface's flag, the phase anchor, the modes, t, x, impacts).
+    const STATE_VERSION: u16 = 3;
     const TIME_VALUE_REFERENCE: u32 = super::variables::VR_TIME;
 
     fn guid() -> &'static str {
@@ -717,6 +718,12 @@ impl Slave {
         if let Some(st) = &self.stepper {
             st.write(w);
         }
+        // 3: Model Exchange's point.
+        w.bool(self.model_exchange);
+        w.bool(self.exchange.is_some());
+        if let Some(run) = &self.exchange {
+            run.write(w);
+        }
     }
 
     /// Reads what `write_state` wrote, with every value checked as strictly as the setters
@@ -763,6 +770,18 @@ impl Slave {
         if !lst_ok {
             return Err(invalid("the serialized state's last successful time is out of range"));
         }
+        let model_exchange = r.bool()?;
+        let exchange = if r.bool()? {
+            Some(super::exchange::ExchangeRun::read(r, &params, start_time)?)
+        } else {
+            None
+        };
+        // The point exists from initialization mode on, and for Model Exchange only.
+        if exchange.is_some() != (model_exchange && has_model) {
+            return Err(invalid(
+                "the serialized state's Model Exchange point does not match its FMI state",
+            ));
+        }
         Ok(Slave {
             params,
             solver,
@@ -772,9 +791,8 @@ impl Slave {
             terminated,
             last_successful_time,
             initialized,
-            // Saved states are Co-Simulation's only (Model Exchange instances provide none).
-            model_exchange: false,
-            exchange: None,
+            model_exchange,
+            exchange,
         })
     }
 }

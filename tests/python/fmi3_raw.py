@@ -17,6 +17,8 @@ STATE_BITS = {
     1 << 4: "StepDiscarded",
     1 << 6: "Terminated",
     1 << 7: "Error",
+    1 << 9: "EventMode",
+    1 << 10: "ContinuousTimeMode",
 }
 
 LOG = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)
@@ -110,12 +112,12 @@ class Binary3:
         self.type = {v.get("name"): v.tag for v in variables}
         self.start = {v.get("name"): float(v.get("start")) for v in variables if v.tag == "Float64" and v.get("start")}
 
-    def instance(self, logging_on=False, event_mode=False, token=None):
-        return Instance3(self, logging_on, event_mode, token)
+    def instance(self, logging_on=False, event_mode=False, token=None, model_exchange=False):
+        return Instance3(self, logging_on, event_mode, token, model_exchange)
 
 
 class Instance3:
-    def __init__(self, binary: Binary3, logging_on=False, event_mode=False, token=None):
+    def __init__(self, binary: Binary3, logging_on=False, event_mode=False, token=None, model_exchange=False):
         self.b = binary
         self.lib = binary.lib
         self.messages = []
@@ -124,8 +126,12 @@ class Instance3:
             self.messages.append((status, category.decode(), message.decode()))
 
         self._log = LOG(log)
-        self.c = self.lib.fmi3InstantiateCoSimulation(b"raw3", token or binary.token, b"", False, logging_on,
-                                                      event_mode, False, None, 0, None, self._log, None)
+        if model_exchange:
+            self.c = self.lib.fmi3InstantiateModelExchange(b"raw3", token or binary.token, b"", False, logging_on,
+                                                           None, self._log)
+        else:
+            self.c = self.lib.fmi3InstantiateCoSimulation(b"raw3", token or binary.token, b"", False, logging_on,
+                                                          event_mode, False, None, 0, None, self._log, None)
 
     def __getattr__(self, name):
         """`inst.Terminate()` calls fmi3Terminate(instance)."""

@@ -82,24 +82,47 @@ SIGNATURES = {
 }
 
 
+class EventInfo(ctypes.Structure):
+    _fields_ = [("newDiscreteStatesNeeded", I), ("terminateSimulation", I), ("nominalsOfContinuousStatesChanged", I),
+                ("valuesOfContinuousStatesChanged", I), ("nextEventTimeDefined", I), ("nextEventTime", D)]
+
+
+# Model Exchange's ten functions (fmi2FunctionTypes.h).
+ME_SIGNATURES = {
+    "fmi2EnterEventMode": ([P], I),
+    "fmi2NewDiscreteStates": ([P, ctypes.POINTER(EventInfo)], I),
+    "fmi2EnterContinuousTimeMode": ([P], I),
+    "fmi2CompletedIntegratorStep": ([P, I, ctypes.POINTER(I), ctypes.POINTER(I)], I),
+    "fmi2SetTime": ([P, D], I),
+    "fmi2SetContinuousStates": ([P, ctypes.POINTER(D), SZ], I),
+    "fmi2GetDerivatives": ([P, ctypes.POINTER(D), SZ], I),
+    "fmi2GetEventIndicators": ([P, ctypes.POINTER(D), SZ], I),
+    "fmi2GetContinuousStates": ([P, ctypes.POINTER(D), SZ], I),
+    "fmi2GetNominalsOfContinuousStates": ([P, ctypes.POINTER(D), SZ], I),
+}
+
+# Model Exchange's states, on the bits fmi/src/states.rs gives them.
+STATE_BITS.update({1 << 9: "EventMode", 1 << 10: "ContinuousTimeMode"})
+
+
 class Binary:
     """A loaded WormGear binary and its model description (GUID, value references)."""
 
     def __init__(self, so: Path, model_description: Path):
         self.lib = ctypes.CDLL(str(so))
-        for name, (args, res) in SIGNATURES.items():
+        for name, (args, res) in {**SIGNATURES, **ME_SIGNATURES}.items():
             f = getattr(self.lib, name)
             f.argtypes, f.restype = args, res
         root = ET.parse(model_description).getroot()
         self.guid = root.get("guid").encode()
         self.vr = {v.get("name"): int(v.get("valueReference")) for v in root.iter("ScalarVariable")}
 
-    def instance(self, logging_on=False):
-        return Instance(self, logging_on)
+    def instance(self, logging_on=False, model_exchange=False):
+        return Instance(self, logging_on, model_exchange)
 
 
 class Instance:
-    def __init__(self, binary: Binary, logging_on=False):
+    def __init__(self, binary: Binary, logging_on=False, model_exchange=False):
         self.b = binary
         self.lib = binary.lib
         self.messages = []
@@ -109,8 +132,8 @@ class Instance:
 
         self._logger = LOGGER(log)
         self._callbacks = Callbacks(self._logger, _calloc, _free, STEP_FINISHED(), None)
-        self.c = self.lib.fmi2Instantiate(b"raw", 1, binary.guid, b"", ctypes.byref(self._callbacks), 0,
-                                          1 if logging_on else 0)
+        self.c = self.lib.fmi2Instantiate(b"raw", 0 if model_exchange else 1, binary.guid, b"",
+                                          ctypes.byref(self._callbacks), 0, 1 if logging_on else 0)
         assert self.c, self.messages
 
     def __getattr__(self, name):

@@ -47,3 +47,32 @@ def failures_in(state, table, reach, call, prefix):
                 failures.append(f"{name} in {state}: refused for the wrong reason: {last!r}")
         i.free()
     return failures
+
+
+def reach(i, state, path, fatal_function):
+    """Takes the new instance `i` to `state`: `path[state](i)` makes the calls that get there
+    (asserting their statuses; none for a state not in `path`), and Fatal is `path["Fatal"]`
+    with a panic injected into `fatal_function` (its last call). Checks the state it got to,
+    read back from a serialized state's header."""
+    import os
+
+    if state == "Fatal":
+        os.environ["FFI_FAULT_INJECT"] = fatal_function
+        try:
+            path["Fatal"](i)
+        finally:
+            del os.environ["FFI_FAULT_INJECT"]
+    elif state in path:
+        path[state](i)
+    observed = i.fmi_state()
+    assert observed == (None if state == "Fatal" else state), (state, observed, i.messages[-2:])
+    return i
+
+
+def returns(want, *statuses):
+    """Asserts that every call returned `want` (so that a path reads as a list of calls)."""
+    assert all(s == want for s in statuses), (want, statuses)
+
+
+def ok(*statuses):
+    returns(OK, *statuses)

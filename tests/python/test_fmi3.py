@@ -139,6 +139,7 @@ def test_an_fmi2_state_is_refused_with_the_reason(fmu, fmu3, md3, model_descript
     s3.instantiate(logMessage=lambda env, status, category, message: messages.append(message.decode()))
     with pytest.raises(FMICallException):
         s3.deserializeFMUState(raw2)
-    assert "serialized through the FMI 2.0 API and this instance is FMI 3.0" in messages[-1], messages
+    assert "serialized through the FMI 2.0 Co-Simulation API and this instance is FMI 3.0 Co-Simulation" in \
+        messages[-1], messages
     s3.freeInstance()
     s2.freeInstance()

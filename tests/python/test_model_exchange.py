@@ -160,7 +160,66 @@ def test_bad_model_exchange_calls_are_refused_with_the_reason(me_instance):
     with pytest.raises(FMICallException):
         m.setTime(float("nan"))
     assert "time NaN must be finite" in m.messages[-1]
-    # FMU states are Co-Simulation's only: refused as an illegal call, saying why.
+
+
+def test_fmu_states_of_model_exchange_restore_the_point_to_the_bit(fmu, model_description, me_instance):
+    """Get, set and serialize in Continuous-Time Mode: the states, the time and the latched
+    modes come back (the derivatives and indicators equal to the bit), in this instance and in
+    a fresh one; a Co-Simulation state is refused with the reason."""
+    import ctypes
+
+    from fmpy.fmi2 import FMU2Slave
+
+    m = me_instance
+    nx, nz = 16, 14
+    m.setupExperiment(startTime=0.0)
+    m.enterInitializationMode()
+    m.exitInitializationMode()
+    m.newDiscreteStates()
+    m.enterContinuousTimeMode()
+
+    def point(inst):
+        x, dx, z = (ctypes.c_double * nx)(), (ctypes.c_double * nx)(), (ctypes.c_double * nz)()
+        inst.getContinuousStates(x, nx)
+        inst.getDerivatives(dx, nx)
+        inst.getEventIndicators(z, nz)
+        return list(x), list(dx), list(z)
+
+    x0, dx0, _ = point(m)
+    # Move to another point: a step along the field, a later time, the modes switched there.
+    x1 = (ctypes.c_double * nx)(*[a + 2e-6 * d for a, d in zip(x0, dx0)])
+    m.setTime(2e-6)
+    m.setContinuousStates(x1, nx)
+    m.enterEventMode()
+    m.newDiscreteStates()
+    m.enterContinuousTimeMode()
+    saved_point = point(m)
+    state = m.getFMUstate()
+    raw = m.serializeFMUstate(state)
+    m.setTime(4e-6)
+    m.setContinuousStates((ctypes.c_double * nx)(*x0), nx)
+    assert point(m) != saved_point
+    m.setFMUstate(state)
+    assert point(m) == saved_point
+    other = FMU2Model(guid=model_description.guid, unzipDirectory=extract(fmu), modelIdentifier="WormGear",
+                      instanceName="me2")
+    other.instantiate(callbacks=m.callbacks)
+    restored = other.deSerializeFMUstate(raw)
+    assert other.serializeFMUstate(restored) == raw
+    other.setFMUstate(restored)
+    assert point(other) == saved_point
+    other.freeFMUstate(restored)
+    other.freeInstance()
+    m.freeFMUstate(state)
+    # A Co-Simulation instance's state is not this interface's.
+    cs = FMU2Slave(guid=model_description.guid, unzipDirectory=extract(fmu), modelIdentifier="WormGear",
+                   instanceName="cs")
+    cs.instantiate()
+    cs.setupExperiment(startTime=0.0)
+    cs.enterInitializationMode()
+    cs.exitInitializationMode()
+    cs_raw = cs.serializeFMUstate(cs.getFMUstate())
+    cs.freeInstance()
     with pytest.raises(FMICallException):
-        m.getFMUstate()
-    assert "a Model Exchange instance has no FMU states" in m.messages[-1], m.messages[-1]
+        m.deSerializeFMUstate(cs_raw)
+    assert "FMI 2.0 Co-Simulation API and this instance is FMI 2.0 Model Exchange" in m.messages[-1]

@@ -15,9 +15,10 @@ from pathlib import Path
 import pytest
 
 import state_tables
+from state_tables import ok, returns
 
-from fmi_raw import (DISCARD, DO_STEP_STATUS, ERROR, LAST_SUCCESSFUL_TIME, OK, PENDING_STATUS, TERMINATED, D, I,
-                     P, SZ)
+from fmi_raw import (DISCARD, DO_STEP_STATUS, ERROR, FATAL, LAST_SUCCESSFUL_TIME, OK, PENDING_STATUS, TERMINATED, D,
+                     I, P, SZ)
 
 ALL = {"Instantiated", "InitializationMode", "StepComplete", "StepFailed", "Terminated", "Error", "Fatal"}
 
@@ -100,35 +101,28 @@ def call(i, name, saved):
     return getattr(i, name)(KINDS[name], ctypes.byref(out))
 
 
+def _step_failed(i):
+    # A largest internal step of 1e-15 s needs more steps than the budget per forcing period
+    # allows: fmi2Discard (the default parameters, so that `saved` restores as is).
+    i.initialize()
+    ok(i.set_real("solver_max_step", 1e-15))
+    assert i.DoStep(0.0, 1e-5, 1) == DISCARD
+
+
+# How a new instance gets to each state (Instantiated: no call).
+PATHS = {
+    "InitializationMode": lambda i: ok(i.SetupExperiment(0, 0.0, 0.0, 0, 0.0), i.EnterInitializationMode()),
+    "StepComplete": lambda i: i.initialize(),
+    "Terminated": lambda i: (i.initialize(), ok(i.Terminate())),
+    "StepFailed": _step_failed,
+    "Error": lambda i: returns(ERROR, i.DoStep(0.0, 1e-5, 1)),  # illegal in Instantiated
+    "Fatal": lambda i: (i.initialize(), returns(FATAL, i.Terminate())),
+}
+
+
 def reach(b, state):
     """A new instance in `state`."""
-    i = b.instance()
-    if state == "Instantiated":
-        pass
-    elif state == "InitializationMode":
-        assert i.SetupExperiment(0, 0.0, 0.0, 0, 0.0) == OK and i.EnterInitializationMode() == OK
-    elif state in ("StepComplete", "Terminated"):
-        i.initialize()
-        if state == "Terminated":
-            assert i.Terminate() == OK
-    elif state == "StepFailed":
-        # A largest internal step of 1e-15 s needs more steps than the budget per forcing
-        # period allows: fmi2Discard (the default parameters, so that `saved` restores as is).
-        i.initialize()
-        assert i.set_real("solver_max_step", 1e-15) == OK
-        assert i.DoStep(0.0, 1e-5, 1) == DISCARD
-    elif state == "Error":
-        assert i.DoStep(0.0, 1e-5, 1) == ERROR  # illegal in Instantiated
-    elif state == "Fatal":
-        i.initialize()
-        os.environ["FFI_FAULT_INJECT"] = "fmi2Terminate"
-        try:
-            assert i.Terminate() == 4
-        finally:
-            del os.environ["FFI_FAULT_INJECT"]
-    observed = i.fmi_state()
-    assert observed == (None if state == "Fatal" else state), (state, observed, i.messages[-2:])
-    return i
+    return state_tables.reach(b.instance(), state, PATHS, "fmi2Terminate")
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
@@ -191,3 +185,71 @@ def test_a_panic_behind_the_native_api_is_internal_error_with_its_message(fault_
     # Without the fault the same call succeeds: the boundary, not the arguments, refused it.
     assert n.lib.wg_model_new(ctypes.byref(p), None, ctypes.byref(model)) == 0
     n.lib.wg_model_free(model)
+
+
+# ---------------------------------------------------------------- Model Exchange
+
+ME_TABLE = state_tables.load("fmi2_me_state_table.toml", saved_in="EventMode")
+ME_STATES = {"Instantiated", "InitializationMode", "EventMode", "ContinuousTimeMode", "Terminated", "Error", "Fatal"}
+
+
+def test_the_model_exchange_table_covers_every_function():
+    from fmi_raw import ME_SIGNATURES, SIGNATURES
+
+    names = {n[len("fmi2"):] for n in {**SIGNATURES, **ME_SIGNATURES}}
+    assert set(ME_TABLE) == names - {"Instantiate", "FreeInstance"}
+    assert len(SIGNATURES) + len(ME_SIGNATURES) + 2 == 44
+
+
+@pytest.fixture(scope="module")
+def me_saved(fault_binary):
+    """A Model Exchange state saved in Event Mode, and its serialized bytes."""
+    i = fault_binary.instance(model_exchange=True)
+    i.initialize()
+    raw = i.serialized()
+    s = i.save()
+    yield s, raw
+    i.FreeFMUstate(ctypes.byref(s))
+    i.free()
+
+
+def me_call(i, name, saved):
+    """`name` with valid arguments, on a Model Exchange instance."""
+    from fmi_raw import EventInfo
+
+    x = (D * 16)()
+    if name == "NewDiscreteStates":
+        return i.NewDiscreteStates(ctypes.byref(EventInfo()))
+    if name == "CompletedIntegratorStep":
+        return i.CompletedIntegratorStep(1, ctypes.byref(I()), ctypes.byref(I()))
+    if name == "SetTime":
+        return i.SetTime(0.0)
+    if name in ("SetContinuousStates", "GetDerivatives", "GetContinuousStates", "GetNominalsOfContinuousStates"):
+        return getattr(i, name)(x, 16)
+    if name == "GetEventIndicators":
+        return i.GetEventIndicators((D * 14)(), 14)
+    if name in ("EnterEventMode", "EnterContinuousTimeMode"):
+        return getattr(i, name)()
+    return call(i, name, saved)
+
+
+ME_PATHS = {
+    "InitializationMode": PATHS["InitializationMode"],
+    "EventMode": lambda i: i.initialize(),
+    "ContinuousTimeMode": lambda i: (i.initialize(), ok(i.EnterContinuousTimeMode())),
+    "Terminated": PATHS["Terminated"],
+    "Error": PATHS["Error"],  # no such step in Model Exchange
+    "Fatal": PATHS["Fatal"],
+}
+
+
+def me_reach(b, state):
+    """A new Model Exchange instance in `state`."""
+    return state_tables.reach(b.instance(model_exchange=True), state, ME_PATHS, "fmi2Terminate")
+
+
+@pytest.mark.parametrize("state", sorted(ME_STATES))
+def test_every_model_exchange_function_in_every_reachable_state(fault_binary, me_saved, state):
+    failures = state_tables.failures_in(state, ME_TABLE, lambda s: me_reach(fault_binary, s),
+                                        lambda i, n: me_call(i, n, me_saved), "fmi2")
+    assert not failures, "\n".join(failures)

@@ -15,11 +15,13 @@ from pathlib import Path
 
 import pytest
 
-from fmi3_raw import LOG, SIGNATURES, STATE_BITS, TYPES, Binary3, B, D, P, S, SZ
+from fmi3_raw import LOG, SIGNATURES, TYPES, Binary3, B, D, P, S, SZ
 import state_tables
-from fmi_raw import DISCARD, ERROR, OK
+from state_tables import ok, returns
+from fmi_raw import DISCARD, ERROR, FATAL, OK
 
-ALL = set(STATE_BITS.values()) | {"Fatal"}
+# Co-Simulation's reachable states (Model Exchange's are below).
+ALL = {"Instantiated", "InitializationMode", "StepMode", "StepDiscarded", "Terminated", "Error", "Fatal"}
 INSTANCE_FREE = {"GetVersion", "InstantiateModelExchange", "InstantiateCoSimulation",
                  "InstantiateScheduledExecution", "FreeInstance"}
 
@@ -131,36 +133,32 @@ def call(i, name, saved):
     return getattr(i, name)(*default_args(name))
 
 
+def _step_discarded(i):
+    # A largest internal step of 1e-15 s needs more steps than the budget per forcing period
+    # allows: fmi3Discard, with terminateSimulation.
+    i.initialize()
+    ok(i.set("Float64", solver_max_step=1e-15))
+    s, event, terminate, early, last = i.step(0.0, 1e-5)
+    assert (s, event, terminate, early) == (DISCARD, False, True, False), i.messages[-1:]
+    assert 0.0 <= last < 1e-5  # where the model stays
+
+
+# How a new instance gets to each state (Instantiated: no call).
+PATHS = {
+    "InitializationMode": lambda i: ok(i.EnterInitializationMode(False, 0.0, 0.0, False, 0.0)),
+    "StepMode": lambda i: i.initialize(),
+    "Terminated": lambda i: (i.initialize(), ok(i.Terminate())),
+    "StepDiscarded": _step_discarded,
+    "Error": lambda i: returns(ERROR, i.step(0.0, 1e-5)[0]),  # illegal in Instantiated
+    "Fatal": lambda i: (i.initialize(), returns(FATAL, i.Terminate())),
+}
+
+
 def reach(b, state):
     """A new instance in `state`."""
     i = b.instance()
     assert i.c, i.messages
-    if state == "InitializationMode":
-        assert i.EnterInitializationMode(False, 0.0, 0.0, False, 0.0) == OK
-    elif state in ("StepMode", "Terminated"):
-        i.initialize()
-        if state == "Terminated":
-            assert i.Terminate() == OK
-    elif state == "StepDiscarded":
-        # A largest internal step of 1e-15 s needs more steps than the budget per forcing
-        # period allows: fmi3Discard, with terminateSimulation.
-        i.initialize()
-        assert i.set("Float64", solver_max_step=1e-15) == OK
-        s, event, terminate, early, last = i.step(0.0, 1e-5)
-        assert (s, event, terminate, early) == (DISCARD, False, True, False), i.messages[-1:]
-        assert 0.0 <= last < 1e-5  # where the model stays
-    elif state == "Error":
-        assert i.step(0.0, 1e-5)[0] == ERROR  # illegal in Instantiated
-    elif state == "Fatal":
-        i.initialize()
-        os.environ["FFI_FAULT_INJECT"] = "fmi3Terminate"
-        try:
-            assert i.Terminate() == 4
-        finally:
-            del os.environ["FFI_FAULT_INJECT"]
-    observed = i.fmi_state()
-    assert observed == (None if state == "Fatal" else state), (state, observed, i.messages[-2:])
-    return i
+    return state_tables.reach(i, state, PATHS, "fmi3Terminate")
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
@@ -222,3 +220,64 @@ def test_instantiation_refuses_event_mode_and_a_wrong_token(fault3):
     me = fault3.lib.fmi3InstantiateModelExchange(b"me", fault3.token, b"", False, False, None, log)
     assert me
     fault3.lib.fmi3FreeInstance(me)
+
+
+# ---------------------------------------------------------------- Model Exchange
+
+ME_TABLE = state_tables.load("fmi3_me_state_table.toml", saved_in="EventMode")
+ME_STATES = {"Instantiated", "InitializationMode", "EventMode", "ContinuousTimeMode", "Terminated", "Error", "Fatal"}
+
+
+def test_the_model_exchange_table_covers_every_function_of_the_standard():
+    assert set(ME_TABLE) == standard_functions() - INSTANCE_FREE
+
+
+@pytest.fixture(scope="module")
+def me_saved(fault3):
+    """A Model Exchange state saved in Event Mode, and its serialized bytes."""
+    i = fault3.instance(model_exchange=True)
+    i.initialize()
+    raw = i.serialized()
+    s = P()
+    assert i.GetFMUState(ctypes.byref(s)) == OK
+    yield s, raw
+    i.FreeFMUState(ctypes.byref(s))
+    i.free()
+
+
+def me_call(i, name, saved):
+    """`name` with valid arguments, on a Model Exchange instance."""
+    if name in ("SetContinuousStates", "GetContinuousStateDerivatives", "GetContinuousStates",
+                "GetNominalsOfContinuousStates"):
+        return getattr(i, name)((D * 16)(), 16)
+    if name == "GetEventIndicators":
+        return i.GetEventIndicators((D * 14)(), 14)
+    if name == "SetTime":
+        return i.SetTime(0.0)
+    if name == "CompletedIntegratorStep":
+        return i.CompletedIntegratorStep(True, ctypes.byref(B()), ctypes.byref(B()))
+    return call(i, name, saved)
+
+
+ME_PATHS = {
+    "InitializationMode": PATHS["InitializationMode"],
+    "EventMode": lambda i: i.initialize(),
+    "ContinuousTimeMode": lambda i: (i.initialize(), ok(i.EnterContinuousTimeMode())),
+    "Terminated": PATHS["Terminated"],
+    "Error": PATHS["Error"],  # no such step in Model Exchange
+    "Fatal": PATHS["Fatal"],
+}
+
+
+def me_reach(b, state):
+    """A new Model Exchange instance in `state`."""
+    i = b.instance(model_exchange=True)
+    assert i.c, i.messages
+    return state_tables.reach(i, state, ME_PATHS, "fmi3Terminate")
+
+
+@pytest.mark.parametrize("state", sorted(ME_STATES))
+def test_every_model_exchange_function_in_every_reachable_state(fault3, me_saved, state):
+    failures = state_tables.failures_in(state, ME_TABLE, lambda s: me_reach(fault3, s),
+                                        lambda i, n: me_call(i, n, me_saved), "fmi3")
+    assert not failures, "\n".join(failures)

@@ -13,7 +13,7 @@
 //! them are refused as not provided.
 
 use crate::description::Kind;
-use crate::states::{ClockFunc, Func, MeFunc, OtherType, Standard, exchange_mask, st};
+use crate::states::{ClockFunc, Func, MeFunc, OtherType, SavedIn, Standard, exchange_mask, saved_in_exchange, st};
 
 /// FMI 3.0 Co-Simulation.
 pub struct Fmi3;
@@ -215,8 +215,7 @@ fn me_name(m: MeFunc) -> &'static str {
 
 /// FMI 3.0 Model Exchange: FMI 3.0's names, Model Exchange's states (Event Mode and
 /// Continuous-Time Mode, on FMI 2.0 Model Exchange's bits) and masks (FMI 3.0.2 §3.2 and the
-/// Model Exchange state machine). FMU states are not provided for Model Exchange instances
-/// (`canGetAndSetFMUState="false"` in the ModelExchange element): an illegal call sequence.
+/// Model Exchange state machine). FMU states as in Co-Simulation, under a tag of their own.
 pub struct Fmi3Me;
 
 use st::{CONTINUOUS_TIME_MODE, EVENT_MODE};
@@ -227,7 +226,7 @@ const ME_SETTABLE: u16 = INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | CONTI
 
 impl Standard for Fmi3Me {
     const VERSION: &'static str = "3.0";
-    const STATE_TAG: u8 = 3;
+    const STATE_TAG: u8 = 0x13;
     const TYPED: bool = true;
     const DECLARES_TIME: bool = true;
     const MODEL_EXCHANGE: bool = true;
@@ -258,6 +257,7 @@ impl Standard for Fmi3Me {
             | Func::SetBoolean
             | Func::SetString
             | Func::SetOtherType(_) => ME_SETTABLE,
+            f if f.is_fmu_state() => ME_LIVE,
             Func::GetNumberOfVariableDependencies | Func::GetVariableDependencies => ME_LIVE,
             Func::GetDirectionalDerivative | Func::GetAdjointDerivative => ME_READABLE,
             Func::EnterConfigurationMode => INSTANTIATED,
@@ -273,5 +273,9 @@ impl Standard for Fmi3Me {
 
     fn type_name(kind: Kind) -> &'static str {
         Fmi3::type_name(kind)
+    }
+
+    fn saved_in(bits: u16) -> Option<SavedIn> {
+        saved_in_exchange(bits)
     }
 }
