@@ -47,6 +47,7 @@ stage "the Python example's documented run (the wheel was installed by .ci/setup
 stage "fuzz: random FMI call sequences, fixed seed (fuzz/)"
 "$target/fmi-fuzz" --seed 1 --sequences 3000
 "$target/fmi-fuzz" --api 3 --seed 1 --sequences 3000
+"$target/fmi-fuzz" --api 3 --interface me --seed 1 --sequences 3000
 
 stage "valgrind memcheck: C/C++ examples, bad calls, a fuzz seed"
 bash tests/valgrind.sh

@@ -1,4 +1,4 @@
-//! One random FMI 3.0 call sequence on one Co-Simulation instance, through the real
+//! One random FMI 3.0 call sequence on one Co-Simulation or Model Exchange instance, through the real
 //! `extern "C"` entry points of `fmi3Functions.h` (all 75), checked after every call:
 //! - the status is one of the enum and never fmi3Fatal (no fault is injected here);
 //! - the FMI state, read back from a serialized state's header, is what the FMI 3.0 state
@@ -81,11 +81,14 @@ pub struct Sequence3<'a> {
     restored: Option<(State, Option<f64>)>,
     /// loggingOn at instantiation, which fmi3Reset restores.
     logging_on: bool,
+    /// The instance is a Model Exchange one (`--interface me`).
+    model_exchange: bool,
     report: Report,
 }
 
-/// Runs one FMI 3.0 sequence from `data`.
-pub fn run3(data: &[u8], config: &Config, table: &Table) -> Report {
+/// Runs one FMI 3.0 sequence from `data` on a Co-Simulation instance (`table`: FMI 3.0
+/// Co-Simulation's), or on a Model Exchange one (`model_exchange`, with its table).
+pub fn run3(data: &[u8], config: &Config, table: &Table, model_exchange: bool) -> Report {
     static NAMES: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
     let names: Vec<&'static str> = NAMES
         .get_or_init(|| {
@@ -109,6 +112,7 @@ pub fn run3(data: &[u8], config: &Config, table: &Table) -> Report {
         names,
         restored: None,
         logging_on: false,
+        model_exchange,
         report: Report {
             statuses: vec![[0; 5]; FUNCTIONS3.len() + table.functions().count()],
             ..Report::default()
@@ -185,6 +189,24 @@ impl Sequence3<'_> {
                 unsafe { fmi3FreeInstance(p) };
                 return;
             }
+        }
+        if self.model_exchange {
+            // SAFETY: valid strings, a callback of the FMI type.
+            self.inst = unsafe {
+                fmi3InstantiateModelExchange(
+                    name.as_ptr(),
+                    token.as_ptr(),
+                    std::ptr::null(),
+                    false,
+                    logging_on,
+                    env as *mut c_void,
+                    log,
+                )
+            };
+            if self.inst.is_null() {
+                self.fail("fmi3InstantiateModelExchange returned NULL for valid arguments".into());
+            }
+            return;
         }
         // SAFETY: as above.
         self.inst = unsafe {
@@ -263,6 +285,20 @@ impl Sequence3<'_> {
             "ExitInitializationMode"
         } else if self.state == State::StepComplete && self.input.percent(35) {
             "DoStep"
+        } else if self.state == State::EventMode && self.input.percent(30) {
+            if self.input.percent(50) {
+                "UpdateDiscreteStates"
+            } else {
+                "EnterContinuousTimeMode"
+            }
+        } else if self.state == State::ContinuousTimeMode && self.input.percent(40) {
+            self.input.pick(&[
+                "SetTime",
+                "SetContinuousStates",
+                "GetContinuousStateDerivatives",
+                "CompletedIntegratorStep",
+                "EnterEventMode",
+            ])
         } else if self.input.percent(3) {
             FUNCTIONS3[self.input.below(4)]
         } else {
@@ -428,7 +464,9 @@ impl Sequence3<'_> {
     fn settable(&self, v: &Variable) -> bool {
         match self.state {
             State::Instantiated | State::InitializationMode => v.causality != Causality::Output,
-            State::StepComplete => v.causality == Causality::Input || v.variability == Variability::Tunable,
+            State::StepComplete | State::EventMode | State::ContinuousTimeMode => {
+                v.causality == Causality::Input || v.variability == Variability::Tunable
+            }
             _ => false,
         }
     }
@@ -470,6 +508,16 @@ impl Sequence3<'_> {
             "GetFMUState" | "SetFMUState" | "FreeFMUState" => self.fmu_state(c, name),
             "SerializedFMUStateSize" | "SerializeFMUState" | "DeserializeFMUState" => self.serialized(c, name),
             "SetDebugLogging" => self.debug_logging(c),
+            "SetTime"
+            | "SetContinuousStates"
+            | "GetContinuousStateDerivatives"
+            | "GetEventIndicators"
+            | "GetContinuousStates"
+            | "GetNominalsOfContinuousStates"
+                if self.model_exchange =>
+            {
+                self.continuous(c, name)
+            }
             "Reset" => {
                 let s = fmi3Reset(c);
                 if s == OK && c == self.inst {
@@ -863,6 +911,68 @@ impl Sequence3<'_> {
         )
     }
 
+    /// Model Exchange's continuous part with the model's lengths (sometimes a wrong one, a
+    /// NULL array or a non-finite value: refused).
+    fn continuous(&mut self, c: fmi3Instance, name: &str) -> (Option<i32>, Expect, String) {
+        let n = if name == "GetEventIndicators" { 14 } else { 16 };
+        let (len, right) = match self.input.below(12) {
+            0 => (n - 1, false),
+            1 => (n + 1, false),
+            _ => (n, true),
+        };
+        let null = self.input.percent(4);
+        let mut buf = vec![0.0f64; n + 1];
+        if name == "SetContinuousStates" {
+            // The states the instance has (read where that is legal, so the probe changes
+            // nothing), moved a little, or made non-finite.
+            if !matches!(self.state, State::Instantiated | State::Fatal) {
+                // SAFETY: a read of 16 states into a buffer of 17.
+                let _ = unsafe { fmi3GetContinuousStates(self.inst, buf.as_mut_ptr(), 16) };
+                self.report.probe_calls += 1;
+            }
+            let k = self.input.below(16);
+            buf[k] = if self.input.percent(8) {
+                f64::NAN
+            } else {
+                buf[k] * (1.0 + 1e-3 * self.input.unit())
+            };
+        }
+        let finite = buf[..n].iter().all(|v| v.is_finite());
+        let p = if null { std::ptr::null_mut() } else { buf.as_mut_ptr() };
+        let t = if self.input.percent(5) {
+            f64::INFINITY
+        } else {
+            self.time.unwrap_or(0.0) + 1e-7 * self.input.unit()
+        };
+        // SAFETY: arrays of at least `len` elements (n + 1), or NULL with a length to refuse.
+        let s = unsafe {
+            match name {
+                "SetTime" => fmi3SetTime(c, t),
+                "SetContinuousStates" => fmi3SetContinuousStates(c, p, len),
+                "GetContinuousStateDerivatives" => fmi3GetContinuousStateDerivatives(c, p, len),
+                "GetEventIndicators" => fmi3GetEventIndicators(c, p, len),
+                "GetContinuousStates" => fmi3GetContinuousStates(c, p, len),
+                _ => fmi3GetNominalsOfContinuousStates(c, p, len),
+            }
+        };
+        if s == OK && name.starts_with("Get") && buf[..n].iter().any(|v| !v.is_finite()) {
+            self.fail(format!("fmi3{name} returned a non-finite value with fmi3OK"));
+        }
+        let valid = if name == "SetTime" {
+            t.is_finite()
+        } else {
+            right && !null && finite
+        };
+        if name == "SetTime" && s == OK {
+            self.time = Some(t);
+        }
+        (
+            Some(s),
+            if valid { Expect::Table } else { Expect::Refused },
+            format!("n {len}, null {null}"),
+        )
+    }
+
     /// A function whose outcome the table alone decides (with empty lists, zero counts and
     /// NULL optional outputs): the life cycle, the types without variables, and everything
     /// not provided.
@@ -953,5 +1063,7 @@ fn state_name(s: State) -> &'static str {
         State::Terminated => "Terminated",
         State::Error => "Error",
         State::Fatal => "Fatal",
+        State::EventMode => "EventMode",
+        State::ContinuousTimeMode => "ContinuousTimeMode",
     }
 }

@@ -17,6 +17,9 @@ struct Args {
     /// The API to fuzz: 2 (FMI 2.0, the 34 fmi2* functions) or 3 (FMI 3.0, the 75 fmi3*).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
     api: u8,
+    /// With --api 3: the interface of the fuzzed instance, `cs` or `me` (Model Exchange).
+    #[arg(long, default_value = "cs", value_parser = ["cs", "me"])]
+    interface: String,
     /// Seed of the sequences (the same seed gives the same calls on every machine).
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -43,7 +46,16 @@ struct Args {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let table = if args.api == 3 { Table::fmi3() } else { Table::load() };
+    let me = args.interface == "me";
+    if me && args.api != 3 {
+        eprintln!("fmi-fuzz: --interface me needs --api 3");
+        return ExitCode::FAILURE;
+    }
+    let table = match (args.api, me) {
+        (3, true) => Table::fmi3_me(),
+        (3, false) => Table::fmi3(),
+        _ => Table::load(),
+    };
     let names: Vec<String> = if args.api == 3 {
         function_names3(&table)
     } else {
@@ -82,7 +94,7 @@ fn main() -> ExitCode {
         }
         let bytes = sequence_bytes(args.seed, k, args.bytes);
         let report = if args.api == 3 {
-            run3(&bytes, &config, &table)
+            run3(&bytes, &config, &table, me)
         } else {
             run(&bytes, &config, &table)
         };
@@ -101,8 +113,8 @@ fn main() -> ExitCode {
                 eprintln!("  {line}");
             }
             eprintln!(
-                "replay: cargo run --release -p wormgear-fuzz -- --api {} --seed {} --replay {k}",
-                args.api, args.seed
+                "replay: cargo run --release -p wormgear-fuzz -- --api {} --interface {} --seed {} --replay {k}",
+                args.api, args.interface, args.seed
             );
             return ExitCode::FAILURE;
         }

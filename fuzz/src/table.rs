@@ -14,6 +14,9 @@ pub enum State {
     Terminated,
     Error,
     Fatal,
+    /// Model Exchange's modes.
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl State {
@@ -26,6 +29,8 @@ impl State {
             "Terminated" => State::Terminated,
             "Error" => State::Error,
             "Fatal" => State::Fatal,
+            "EventMode" => State::EventMode,
+            "ContinuousTimeMode" => State::ContinuousTimeMode,
             _ => return None,
         })
     }
@@ -40,6 +45,8 @@ impl State {
             0x040 => State::Terminated,
             0x080 => State::Error,
             0x100 => State::Fatal,
+            0x200 => State::EventMode,
+            0x400 => State::ContinuousTimeMode,
             _ => return None,
         })
     }
@@ -73,6 +80,11 @@ impl Table {
     /// FMI 3.0's table.
     pub fn fmi3() -> Table {
         Self::parse(include_str!("../../tests/data/fmi3_cs_state_table.toml"))
+    }
+
+    /// FMI 3.0 Model Exchange's table.
+    pub fn fmi3_me() -> Table {
+        Self::parse(include_str!("../../tests/data/fmi3_me_state_table.toml"))
     }
 
     fn parse(text: &str) -> Table {
