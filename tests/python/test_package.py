@@ -8,7 +8,6 @@ import math
 import pickle
 import subprocess
 import threading
-import time
 from pathlib import Path
 
 import numpy as np
@@ -510,12 +509,18 @@ def test_ctrl_c_stops_a_call_between_points_and_a_map_keeps_its_finished_columns
     assert 5 <= len(calls) < 2 * len(grid), len(calls)
 
     def from_inside(call):
-        """Runs `call` with a thread that interrupts it once it has released the GIL."""
+        """Runs `call` with a thread that interrupts it once it has released the GIL. The
+        thread is started first and waits on an event: Thread.start itself waits for the
+        thread (releasing the GIL), and an interrupt could land in that wait. Once the event
+        is set the thread needs the GIL, which the main thread keeps (the switch interval is
+        too long for anything else) until the call releases it."""
+        ready = threading.Event()
+        helper = threading.Thread(target=lambda: (ready.wait(), _thread.interrupt_main()))
+        helper.start()
         previous = sys.getswitchinterval()
         sys.setswitchinterval(1000.0)
         try:
-            helper = threading.Thread(target=lambda: (time.sleep(0), _thread.interrupt_main()))
-            helper.start()
+            ready.set()
             e = interrupted(call)
             helper.join()
             return e
