@@ -110,6 +110,36 @@ def test_win64_under_wine_gives_the_bits_of_linux64_with_the_same_state_and_refu
     assert on_windows.stdout == on_linux.stdout, "win64 and linux64 differ"
 
 
+def test_fmi3_under_wine_gives_the_bits_of_linux64_and_of_fmi2(binaries, harness, wine, tmp_path):
+    """tests/c/platform_run3.c (the standard's fmi3Functions.h, fmpy's copy) drives the same DLL
+    through FMI 3.0: Co-Simulation's rows are FMI 2.0's to the bit, on both platforms, and Model
+    Exchange's states, derivatives and indicators at the start are the same bits too."""
+    import fmpy
+
+    headers = Path(fmpy.__file__).parent / "c-code"
+    src = ROOT / "tests/c/platform_run3.c"
+    linux3, windows3 = tmp_path / "platform_run3", harness[1].parent / "platform_run3.exe"
+    flags = ["-std=c11", "-Wall", "-Wextra", "-Werror", f"-I{headers}"]
+    subprocess.run(["cc", *flags, src, "-ldl", "-lm", "-o", linux3], check=True)
+    subprocess.run([tool("x86_64-w64-mingw32-gcc"), *flags, "-static-libgcc", src, "-o", windows3], check=True)
+    args = experiment_args()  # the FMI 2.0 GUID is FMI 3.0's instantiationToken
+    dll = windows3.parent / "WormGear.dll"
+    shutil.copy(binaries / "win64" / "WormGear.dll", dll)
+    on_windows = wine(windows3, dll.name, *args)
+    assert on_windows.returncode == 0, on_windows.stderr.decode(errors="replace")
+    so = binaries / "linux64" / "WormGear.so"
+    on_linux = subprocess.run([linux3, so, *map(str, args)], capture_output=True, check=True)
+    assert on_windows.stdout == on_linux.stdout, "win64 and linux64 differ through FMI 3.0"
+    text = on_linux.stdout.decode()
+    rows3 = [line for line in text.splitlines() if re.match(r"\d+ ", line)]
+    fmi2 = subprocess.run([harness[0], so, *map(str, args)], capture_output=True, check=True).stdout.decode()
+    rows2 = [line for line in fmi2.splitlines() if re.match(r"\d+ ", line)]
+    assert len(rows3) == 5001 and rows3 == rows2[:5001]
+    for label, n in (("states", 16), ("derivatives", 16), ("indicators", 14)):
+        line = next(line for line in text.splitlines() if line.startswith(label + " "))
+        assert len(line.split()) == n + 1, line
+
+
 def test_the_glibc_2_17_build_is_the_hosts_bit_for_bit_and_needs_no_newer_glibc(binaries, harness):
     so = binaries / "linux64" / "WormGear.so"
     symbols = subprocess.run(["objdump", "-T", so], capture_output=True, text=True, check=True).stdout
