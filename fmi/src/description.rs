@@ -247,21 +247,37 @@ impl ModelDescription<'_> {
     }
 
     fn type_definitions(&self, x: &mut String) {
+        let wrap = |name: &str| {
+            let open = format!("    <SimpleType name=\"{}\">\n      <Enumeration>", esc(name));
+            (open, "      </Enumeration>\n    </SimpleType>\n")
+        };
+        self.enumeration_types(x, wrap, "        ");
+    }
+
+    /// TypeDefinitions of the enumerations (none: no element): each type between the lines
+    /// `wrap(name)` gives, its items indented by `indent`. FMI 2.0 and 3.0 differ only there.
+    pub(crate) fn enumeration_types(
+        &self,
+        x: &mut String,
+        wrap: impl Fn(&str) -> (String, &'static str),
+        indent: &str,
+    ) {
         if self.enumerations.is_empty() {
             return;
         }
         x.push_str("  <TypeDefinitions>\n");
         for t in self.enumerations {
-            let _ = writeln!(x, "    <SimpleType name=\"{}\">\n      <Enumeration>", esc(t.name));
+            let (open, close) = wrap(t.name);
+            let _ = writeln!(x, "{open}");
             for (name, value, desc) in t.items {
                 let _ = writeln!(
                     x,
-                    "        <Item name=\"{}\" value=\"{value}\" description=\"{}\"/>",
+                    "{indent}<Item name=\"{}\" value=\"{value}\" description=\"{}\"/>",
                     esc(name),
                     esc(desc)
                 );
             }
-            x.push_str("      </Enumeration>\n    </SimpleType>\n");
+            x.push_str(close);
         }
         x.push_str("  </TypeDefinitions>\n");
     }

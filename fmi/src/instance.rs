@@ -19,7 +19,7 @@ use crate::logger::{Logger, log_categories};
 use crate::model::{EventUpdate, FmuModel, Kind, StepLog, StepOutcome};
 use crate::state::{Snapshot, deserialize, serialize};
 use crate::states::MeFunc;
-pub use crate::states::{Fmi2, Func, Standard, Status, StatusKind, saved_in, st, valid_saved_state};
+pub use crate::states::{Fmi2, Func, Standard, Status, StatusKind, saved_in, st};
 use std::marker::PhantomData;
 
 /// The first line of every call on an instance: checks the call sequence for `func` and

@@ -496,7 +496,3 @@ pub fn saved_in(s: u16) -> Option<SavedIn> {
         _ => return None,
     })
 }
-
-pub fn valid_saved_state(s: u16) -> bool {
-    saved_in(s).is_some()
-}

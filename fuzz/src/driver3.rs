@@ -331,7 +331,12 @@ impl Sequence3<'_> {
             self.fail(format!("{line}: {:.3} s CPU, over the budget", dt.as_secs_f64()));
         }
         // The instance-free functions count as OK (void, or checked by the driver).
-        if let Some(k) = function_names3(self.table).iter().position(|n| n == name)
+        // Report::statuses is in function_names3's order: FUNCTIONS3, then the sorted table.
+        let row = FUNCTIONS3
+            .iter()
+            .position(|n| *n == name)
+            .or_else(|| self.names.iter().position(|n| *n == name).map(|k| FUNCTIONS3.len() + k));
+        if let Some(k) = row
             && (0..5).contains(&status.unwrap_or(OK))
         {
             self.report.statuses[k][status.unwrap_or(OK) as usize] += 1;

@@ -4,7 +4,9 @@
 //! value reference. The `CoSimulation` capabilities are this layer's, as in FMI 2.0: FMU
 //! states and their serialization, variable communication steps, nothing else.
 
+use super::Fmi3;
 use crate::description::{Causality, Kind, ModelDescription, ScalarVariable, esc, num};
+use crate::states::Standard;
 use std::fmt::Write;
 
 impl ModelDescription<'_> {
@@ -63,23 +65,13 @@ impl ModelDescription<'_> {
     }
 
     fn type_definitions3(&self, x: &mut String) {
-        if self.enumerations.is_empty() {
-            return;
-        }
-        x.push_str("  <TypeDefinitions>\n");
-        for t in self.enumerations {
-            let _ = writeln!(x, "    <EnumerationType name=\"{}\">", esc(t.name));
-            for (name, value, desc) in t.items {
-                let _ = writeln!(
-                    x,
-                    "      <Item name=\"{}\" value=\"{value}\" description=\"{}\"/>",
-                    esc(name),
-                    esc(desc)
-                );
-            }
-            x.push_str("    </EnumerationType>\n");
-        }
-        x.push_str("  </TypeDefinitions>\n");
+        let wrap = |name: &str| {
+            (
+                format!("    <EnumerationType name=\"{}\">", esc(name)),
+                "    </EnumerationType>\n",
+            )
+        };
+        self.enumeration_types(x, wrap, "      ");
     }
 
     /// Every output with the inputs it depends on directly (by value reference; empty: none,
@@ -126,16 +118,6 @@ impl ModelDescription<'_> {
     }
 }
 
-/// The FMI 3.0 element of a variable's type.
-fn element3(kind: Kind) -> &'static str {
-    match kind {
-        Kind::Real => "Float64",
-        Kind::Integer => "Int32",
-        Kind::Boolean => "Boolean",
-        Kind::Enumeration => "Enumeration",
-    }
-}
-
 fn variable3(x: &mut String, v: &ScalarVariable, derivative: Option<u32>) {
     let mut attrs = format!(
         " name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
@@ -168,5 +150,5 @@ fn variable3(x: &mut String, v: &ScalarVariable, derivative: Option<u32>) {
         };
         let _ = write!(attrs, " start=\"{s}\"");
     }
-    let _ = writeln!(x, "    <{}{attrs}/>", element3(v.kind));
+    let _ = writeln!(x, "    <{}{attrs}/>", Fmi3::type_name(v.kind));
 }

@@ -53,8 +53,8 @@ impl Standard for Fmi3 {
             Func::SetInt64 => "fmi3SetInt64",
             Func::SetBoolean => "fmi3SetBoolean",
             Func::SetString => "fmi3SetString",
-            Func::GetOtherType(t) => other_getter(t),
-            Func::SetOtherType(t) => other_setter(t),
+            Func::GetOtherType(t) => other_names(t).0,
+            Func::SetOtherType(t) => other_names(t).1,
             Func::GetNumberOfVariableDependencies => "fmi3GetNumberOfVariableDependencies",
             Func::GetVariableDependencies => "fmi3GetVariableDependencies",
             Func::GetFmuState => "fmi3GetFMUState",
@@ -157,31 +157,18 @@ impl Standard for Fmi3 {
     }
 }
 
-fn other_getter(t: OtherType) -> &'static str {
+/// The getter and the setter of a type no variable of this layer has.
+fn other_names(t: OtherType) -> (&'static str, &'static str) {
     match t {
-        OtherType::Float32 => "fmi3GetFloat32",
-        OtherType::Int8 => "fmi3GetInt8",
-        OtherType::UInt8 => "fmi3GetUInt8",
-        OtherType::Int16 => "fmi3GetInt16",
-        OtherType::UInt16 => "fmi3GetUInt16",
-        OtherType::UInt32 => "fmi3GetUInt32",
-        OtherType::UInt64 => "fmi3GetUInt64",
-        OtherType::Binary => "fmi3GetBinary",
-        OtherType::Clock => "fmi3GetClock",
-    }
-}
-
-fn other_setter(t: OtherType) -> &'static str {
-    match t {
-        OtherType::Float32 => "fmi3SetFloat32",
-        OtherType::Int8 => "fmi3SetInt8",
-        OtherType::UInt8 => "fmi3SetUInt8",
-        OtherType::Int16 => "fmi3SetInt16",
-        OtherType::UInt16 => "fmi3SetUInt16",
-        OtherType::UInt32 => "fmi3SetUInt32",
-        OtherType::UInt64 => "fmi3SetUInt64",
-        OtherType::Binary => "fmi3SetBinary",
-        OtherType::Clock => "fmi3SetClock",
+        OtherType::Float32 => ("fmi3GetFloat32", "fmi3SetFloat32"),
+        OtherType::Int8 => ("fmi3GetInt8", "fmi3SetInt8"),
+        OtherType::UInt8 => ("fmi3GetUInt8", "fmi3SetUInt8"),
+        OtherType::Int16 => ("fmi3GetInt16", "fmi3SetInt16"),
+        OtherType::UInt16 => ("fmi3GetUInt16", "fmi3SetUInt16"),
+        OtherType::UInt32 => ("fmi3GetUInt32", "fmi3SetUInt32"),
+        OtherType::UInt64 => ("fmi3GetUInt64", "fmi3SetUInt64"),
+        OtherType::Binary => ("fmi3GetBinary", "fmi3SetBinary"),
+        OtherType::Clock => ("fmi3GetClock", "fmi3SetClock"),
     }
 }
 
