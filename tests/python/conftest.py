@@ -130,3 +130,27 @@ def fault_binary():
         raise FileNotFoundError(
             f"{path} is missing: run `bash .ci/fault-build.sh` first")
     return Binary(path, ROOT / "modelDescription.xml")
+
+
+_DEFAULT_LOGGER = []
+
+
+@pytest.fixture(autouse=True)
+def fmpy_default_logger():
+    """After every test, points fmpy's default FMI 2.0 logger back at its own printer.
+
+    fmpy formats variadic log messages through one process-wide native proxy: every
+    `simulate_fmu(logger=...)` re-aims it at that call's logger, which is freed when the call
+    returns, and the next FMU object on fmpy's default callbacks that logs anything crashes the
+    process. Re-installing the proxy on the default callbacks (with a logger kept alive here)
+    undoes that, so no test depends on which ran before it."""
+    yield
+    from ctypes import byref
+
+    from fmpy import fmi2
+    from fmpy.logging import addLoggerProxy
+
+    if not _DEFAULT_LOGGER:
+        _DEFAULT_LOGGER.append(fmi2.fmi2CallbackLoggerTYPE(fmi2.printLogMessage))
+    fmi2.defaultCallbacks.logger = _DEFAULT_LOGGER[0]
+    addLoggerProxy(byref(fmi2.defaultCallbacks))
