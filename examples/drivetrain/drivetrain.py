@@ -45,7 +45,9 @@ def run(step=1e-4, stop=1.6, ssp=SSP):
                         input={"speed_setpoint": setpoint})
 
 
-def plot(result, path):
+def plot(result, path, title=None):
+    """Speeds, mesh force, contact state, impacts and torques over time (drivetrain_me.py's
+    result has the same fields)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -66,15 +68,26 @@ def plot(result, path):
     ax[2].set_ylim(-1.3, 1.3)
     ax[3].step(t, result["WormGear.impact_count"], where="post", color="C3", lw=1)
     ax[3].set_ylabel("impacts")
-    ax[4].plot(t, result["Motor.torque"], label="motor torque")
+    if "Motor.air_gap_torque" in result.dtype.names:
+        # The rotor in the motor (Model Exchange): its inertia takes the difference.
+        ax[4].plot(t, result["Motor.air_gap_torque"], color="C2", lw=0.8, label="air-gap torque k i (on the rotor)")
+    ax[4].plot(t, result["Motor.torque"], label="motor torque (on the worm shaft)")
     ax[4].plot(t, result["Load.torque"] / ratio, label="load torque x z1/z2", lw=0.8)
     ax[4].set_ylabel("torque [N.m]")
     ax[4].set_xlabel("time [s]")
     ax[4].legend(loc="lower right", fontsize=8)
-    fig.suptitle("Drivetrain.ssp: DC motor, worm gear (shaft-angle mode), load; "
-                 f"set-point step at {STEP_TIME} s, load step at 1.2 s", fontsize=10)
+    fig.suptitle(title or ("Drivetrain.ssp: DC motor, worm gear (shaft-angle mode), load; "
+                           f"set-point step at {STEP_TIME} s, load step at 1.2 s"), fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def write_csv(path, header, result):
+    """`result`'s fields as CSV under the `header` line, every value to the bit."""
+    with open(path, "w") as f:
+        f.write(header)
+        f.write(",".join(result.dtype.names) + "\n")
+        np.savetxt(f, np.column_stack([result[n] for n in result.dtype.names]), delimiter=",", fmt="%.17g")
 
 
 def main():
@@ -90,10 +103,7 @@ def main():
     csv = os.path.join(args.out, "drivetrain.csv")
     header = (f"# Drivetrain.ssp run by examples/drivetrain/drivetrain.py with fmpy.ssp: step {args.step} s, "
               f"stop {args.stop} s, set-point {SPEED_0:.6g} -> {SPEED_1:.6g} rad/s at {STEP_TIME} s; SI units\n")
-    with open(csv, "w") as f:
-        f.write(header)
-        f.write(",".join(result.dtype.names) + "\n")
-        np.savetxt(f, np.column_stack([result[n] for n in result.dtype.names]), delimiter=",", fmt="%.17g")
+    write_csv(csv, header, result)
     png = os.path.join(args.out, "drivetrain.png")
     plot(result, png)
     print(csv)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The drivetrain example in one command (README, "Using it in a drivetrain"): packs
-# WormGear.fmu, Motor.fmu, Load.fmu and Drivetrain.ssp, then runs the SSP with fmpy's
-# simulate_ssp and prints where its CSV and plot are.
+# WormGear.fmu, Motor.fmu, Load.fmu and Drivetrain.ssp, runs the SSP with fmpy's simulate_ssp
+# (Co-Simulation), then the three FMUs in Model Exchange as one system with fmpy's CVode
+# (drivetrain_me.py), and prints where each CSV and plot are. Arguments go to both scripts
+# (--out DIR, --stop T).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, numpy, matplotlib" 2>/dev/null; then
@@ -10,3 +12,4 @@ if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, numpy, matpl
 fi
 cargo run --release -q -p fmu-pack -- --drivetrain >/dev/null
 .venv/bin/python examples/drivetrain/drivetrain.py "$@"
+.venv/bin/python examples/drivetrain/drivetrain_me.py "$@"

@@ -359,12 +359,14 @@ impl ModelDescription<'_> {
             .collect()
     }
 
-    /// ModelStructure's InitialUnknowns: the outputs and the local derivatives, in order.
+    /// ModelStructure's InitialUnknowns: the outputs, the states and the derivatives (all
+    /// calculated at the start), in order.
     pub fn initial_unknown_indices(&self) -> Vec<usize> {
         (1..=self.variables.len())
             .filter(|&k| {
                 let v = &self.variables[k - 1];
-                v.causality == Causality::Output || (v.causality == Causality::Local && v.derivative_of.is_some())
+                v.causality == Causality::Output
+                    || (v.causality == Causality::Local && (v.derivative_of.is_some() || self.states.contains(&v.name)))
             })
             .collect()
     }

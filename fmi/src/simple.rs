@@ -2,11 +2,18 @@
 //! table and gives its derivatives and outputs as pure functions; [`Simple`] implements
 //! [`FmuModel`] for it (values by value reference with the causality and variability
 //! rules, all-or-nothing setters, fixed-step RK4 over each communication step, the state
-//! as bytes) and [`model_description`] writes its modelDescription.xml from the same table.
-//! The drivetrain's Motor and Load FMUs are built this way.
+//! as bytes, and Model Exchange over the same derivatives) and [`model_description`] writes
+//! its modelDescription.xml from the same table. The drivetrain's Motor and Load FMUs are
+//! built this way.
+//!
+//! Model Exchange: every state is a variable of the table, and each state's derivative is a
+//! local variable that names it in `derivative_of`; the states are in the order of their
+//! derivatives in the table. Time events come from [`RealModel::next_time_event`]. A small
+//! model has no event indicators: a kink of its right-hand side is left to the importer's
+//! error control (say so in the model's docs).
 
 use crate::description::{DefaultExperiment, Kind, ModelDescription, ScalarVariable, Unit};
-use crate::model::{FmuModel, SavedIn, StepLog, StepOutcome};
+use crate::model::{EventUpdate, FmuModel, SavedIn, StepLog, StepOutcome};
 
 pub use crate::description::{Causality, Variability};
 
@@ -23,6 +30,8 @@ pub struct RealVar {
     pub description: &'static str,
     /// Outputs: the inputs they depend on directly (ModelStructure's `dependencies`).
     pub depends_on: &'static [&'static str],
+    /// A state's derivative: the state variable's name (Model Exchange).
+    pub derivative_of: Option<&'static str>,
 }
 
 impl RealVar {
@@ -46,6 +55,20 @@ impl RealVar {
             start,
             description,
             depends_on: &[],
+            derivative_of: None,
+        }
+    }
+
+    /// The derivative of the state variable `state`: a continuous local.
+    pub const fn derivative(
+        name: &'static str,
+        state: &'static str,
+        unit: &'static str,
+        description: &'static str,
+    ) -> RealVar {
+        RealVar {
+            derivative_of: Some(state),
+            ..RealVar::new(name, Causality::Local, unit, 0.0, description)
         }
     }
 }
@@ -63,6 +86,8 @@ pub const UNITS: &[Unit] = &[
     unit("kg.m2", &[("kg", 1), ("m", 2)]),
     unit("V", &[("kg", 1), ("m", 2), ("s", -3), ("A", -1)]),
     unit("A", &[("A", 1)]),
+    unit("A/s", &[("s", -1), ("A", 1)]),
+    unit("rad/s2", &[("s", -2), ("rad", 1)]),
     unit("Ohm", &[("kg", 1), ("m", 2), ("s", -3), ("A", -2)]),
     unit("H", &[("kg", 1), ("m", 2), ("s", -2), ("A", -2)]),
     unit("V.s/rad", &[("kg", 1), ("m", 2), ("s", -2), ("A", -1), ("rad", -1)]),
@@ -102,6 +127,27 @@ pub trait RealModel: Clone + Send + 'static {
     fn outputs(v: &mut [f64], t: f64, x: &[f64]);
     /// The largest RK4 substep (s) that resolves the model's fastest time constant.
     fn max_substep(v: &[f64]) -> f64;
+    /// Model Exchange: the states' nominal magnitudes (the importer scales its absolute
+    /// tolerances by them).
+    fn nominals(_v: &[f64], n: &mut [f64]) {
+        n.fill(1.0);
+    }
+    /// Model Exchange: the first time event after `t` (a step in an input schedule), if any.
+    fn next_time_event(_v: &[f64], _t: f64) -> Option<f64> {
+        None
+    }
+}
+
+/// Each state's variable and its derivative's variable, by table index, in state order.
+fn state_variables<M: RealModel>() -> impl Iterator<Item = (usize, usize)> {
+    M::VARIABLES.iter().enumerate().filter_map(|(d, v)| {
+        let state = v.derivative_of?;
+        let s = M::VARIABLES.iter().position(|u| u.name == state);
+        Some((
+            s.unwrap_or_else(|| panic!("`{}` is the derivative of `{state}`, which is no variable", v.name)),
+            d,
+        ))
+    })
 }
 
 /// The FMU of a [`RealModel`].
@@ -130,8 +176,17 @@ impl<M: RealModel> Simple<M> {
         &self.values
     }
 
+    /// The outputs, and the state and derivative variables, from the states.
     fn refresh_outputs(&mut self) {
         M::outputs(&mut self.values, self.t, &self.states);
+        if M::VARIABLES.iter().any(|v| v.derivative_of.is_some()) {
+            let mut dx = vec![0.0; M::STATES];
+            M::derivatives(&self.values, self.t, &self.states, &mut dx);
+            for (k, (s, d)) in state_variables::<M>().enumerate() {
+                self.values[s] = self.states[k];
+                self.values[d] = dx[k];
+            }
+        }
     }
 
     fn rk4(v: &[f64], t: f64, x: &mut [f64], h: f64) {
@@ -241,7 +296,9 @@ impl<M: RealModel> FmuModel for Simple<M> {
             let k = index_of::<M>(vr)?;
             let var = &M::VARIABLES[k];
             match (var.causality, var.variability) {
-                (Causality::Output, _) => return Err(format!("`{}` is an output and cannot be set", var.name)),
+                (Causality::Output | Causality::Local, _) => {
+                    return Err(format!("`{}` is computed by the model and cannot be set", var.name));
+                }
                 (Causality::Parameter, Variability::Fixed) if self.initialized => {
                     return Err(format!(
                         "`{}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode",
@@ -315,6 +372,61 @@ impl<M: RealModel> FmuModel for Simple<M> {
 
     fn terminated(&self) -> bool {
         self.terminated
+    }
+
+    const CONTINUOUS_STATES: usize = M::STATES;
+
+    fn model_exchange(&mut self) -> Result<(), String> {
+        if state_variables::<M>().count() == M::STATES && M::STATES > 0 {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} declares no state variables: it has no Model Exchange interface",
+                M::NAME
+            ))
+        }
+    }
+
+    fn set_time(&mut self, t: f64) -> Result<(), String> {
+        self.t = t;
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        self.states.copy_from_slice(x);
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    fn continuous_states(&mut self, x: &mut [f64]) -> Result<(), String> {
+        x.copy_from_slice(&self.states);
+        Ok(())
+    }
+
+    fn derivatives(&mut self, dx: &mut [f64]) -> Result<(), String> {
+        M::derivatives(&self.values, self.t, &self.states, dx);
+        Ok(())
+    }
+
+    fn event_indicators(&mut self, _z: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn nominals(&mut self, n: &mut [f64]) -> Result<(), String> {
+        M::nominals(&self.values, n);
+        Ok(())
+    }
+
+    fn update_discrete_states(&mut self) -> Result<EventUpdate, String> {
+        Ok(EventUpdate {
+            next_time: M::next_time_event(&self.values, self.t),
+            ..EventUpdate::default()
+        })
+    }
+
+    fn completed_integrator_step(&mut self) -> Result<bool, String> {
+        Ok(false)
     }
 
     fn fixed_parameter_changes(&self, other: &Self) -> Vec<String> {
@@ -403,12 +515,12 @@ pub fn description<M: RealModel>(version: &'static str) -> ModelDescription<'sta
                 declared_type: None,
                 unit: v.unit,
                 display_unit: None,
-                start: (v.causality != Causality::Output).then_some(v.start),
+                start: matches!(v.causality, Causality::Parameter | Causality::Input).then_some(v.start),
                 depends_on: v.depends_on,
-                derivative_of: None,
+                derivative_of: v.derivative_of,
             })
             .collect(),
-        states: Vec::new(),
+        states: state_variables::<M>().map(|(s, _)| M::VARIABLES[s].name).collect(),
         indicators: Vec::new(),
     }
 }

@@ -1,10 +1,15 @@
-"""The three-FMU drivetrain (issue 10, part 3): Motor.fmu -> WormGear.fmu -> Load.fmu, run
-from examples/drivetrain/Drivetrain.ssp by fmpy's simulate_ssp.
+"""The three-FMU drivetrain: Motor.fmu -> WormGear.fmu -> Load.fmu, run two ways:
+  - Co-Simulation: examples/drivetrain/Drivetrain.ssp by fmpy's simulate_ssp (the motor's
+    rotor lumped into the gear's worm inertia, the explicit coupling's way to stay stable);
+  - Model Exchange: examples/drivetrain/drivetrain_me.py, the three FMUs integrated as one
+    system by fmpy's CVode, with the rotor in the motor behind its compliant coupling.
 
 The scenario is examples/drivetrain/drivetrain.py's: 1500 rpm against the load's drag, a
 set-point step to 1000 rpm at 0.6 s (the controller brakes: the torque reverses), a 100 N.m
-load step at 1.2 s. Expectations are physics: the mesh's kinematic ratio, the torque and
-power balances of a gear without friction losses, and a first-order coupling error.
+load step at 1.2 s. Expectations are physics, the same for both runs: the mesh's kinematic
+ratio, the torque and power balances of a gear without friction losses; then the motor's own
+energy balance with its rotor, the two runs against each other, and a first-order coupling
+error of the Co-Simulation.
 """
 
 import math
@@ -13,12 +18,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVETRAIN = ROOT / "examples" / "drivetrain"
 sys.path.insert(0, str(DRIVETRAIN))
 import drivetrain  # noqa: E402
+import drivetrain_me  # noqa: E402
 
 Z1, Z2 = 3.0, 37.0
 RATIO = Z1 / Z2
@@ -33,8 +40,22 @@ def ssp():
 
 
 @pytest.fixture(scope="module")
-def run(ssp):
+def cs_run(ssp):
     return drivetrain.run(step=1e-4, stop=1.6, ssp=ssp)
+
+
+@pytest.fixture(scope="module")
+def me_run():
+    """The Model Exchange run (CVode at rtol 1e-7, outputs every 1e-4 s) and its event count."""
+    return drivetrain_me.run(stop=1.6, rtol=1e-7, interval=1e-4)
+
+
+@pytest.fixture(params=["co-simulation", "model-exchange"])
+def run(request):
+    """Each run: the physics tests hold for both."""
+    if request.param == "co-simulation":
+        return request.getfixturevalue("cs_run")
+    return request.getfixturevalue("me_run")[0]
 
 
 def window(result, a, b):
@@ -96,7 +117,11 @@ def test_power_balance_over_the_set_point_step(run):
     work = np.trapezoid(net, t)
     stored = run["WormGear.stored_energy"][m]
     change = stored[-1] - stored[0]
-    assert abs(change) > 100, "the window must hold the deceleration"
+    speed = run["WormGear.worm_shaft_speed"][m]
+    assert speed[-1] < 0.7 * speed[0], "the window must hold the deceleration"
+    # The gear's kinetic energy drops with it (by about 2.8 J with the worm's own inertia,
+    # by about 230 J with the motor's rotor lumped into it).
+    assert change < -2, change
     assert abs(work - change) < 1e-3 * abs(change), (work, change)
 
 
@@ -113,6 +138,52 @@ def test_the_set_point_step_drives_the_mesh_frequency_and_the_impacts(run):
     contact = run["WormGear.contact_state"]
     assert (contact[(t > 0.6) & (t < 0.9)] == -1).any(), "the back flank takes the braking torque"
     assert (contact[after] == 1).all(), "and the drive flank the load again"
+
+
+def motor_parameter(name):
+    md = read_model_description(str(DRIVETRAIN / "Motor.fmu"))
+    return next(float(v.start) for v in md.modelVariables if v.name == name)
+
+
+def test_with_the_rotor_in_the_motor_the_motors_energy_balances_over_the_braking(me_run):
+    # Electrical input u i = R i² + d/dt(L i²/2 + J_r ω_r²/2 + k_c θ²/2) + c_c (ω_r - ω)² + T ω:
+    # the rotor's kinetic energy is the motor's, released through the coupling into the worm.
+    run, _ = me_run
+    R, L = motor_parameter("armature_resistance"), motor_parameter("armature_inductance")
+    kc, cc = motor_parameter("coupling_stiffness"), motor_parameter("coupling_damping")
+    J = drivetrain_me.ROTOR_INERTIA
+    m = window(run, 0.55, 0.75)
+    t, i, u = run["time"][m], run["Motor.current"][m], run["Motor.voltage"][m]
+    wr, twist, torque = run["Motor.rotor_speed"][m], run["Motor.coupling_twist"][m], run["Motor.torque"][m]
+    w = run["WormGear.worm_shaft_speed"][m]
+    stored = 0.5 * L * i**2 + 0.5 * J * wr**2 + 0.5 * kc * twist**2
+    change = stored[-1] - stored[0]
+    # The rotor slows from 1500 to about 1000 rpm: J (ω0² - ω1²)/2 is about 220 J.
+    assert change < -200, change
+    net = np.trapezoid(u * i - R * i**2 - cc * (wr - w) ** 2 - torque * w, t)
+    assert abs(net - change) < 1e-3 * abs(change), (net, change)
+
+
+def test_model_exchange_and_co_simulation_agree_where_the_coupling_does_not_matter(cs_run, me_run):
+    me, events = me_run
+    assert events > 10, "contacts, the set-point step and the load step are events"
+    # The steady states are the drag's equilibria: the lumped rotor and the rotor behind a
+    # coupling give the same speeds and torques (means over 0.2-0.3 s: whole ripple periods
+    # up to a few 1e-5).
+    for a, b in [(0.3, 0.59), (0.9, 1.19), (1.4, 1.6)]:
+        for name in ["WormGear.worm_shaft_speed", "WormGear.wheel_shaft_speed", "Load.torque",
+                     "WormGear.mesh_force"]:
+            x, y = me[name][window(me, a, b)].mean(), cs_run[name][window(cs_run, a, b)].mean()
+            assert abs(x / y - 1) < 1e-4, (name, a, b, x, y)
+    # The braking transient (tens of ms) is slow against the rotor's coupling mode (about
+    # 115 Hz): the air-gap torque's peak is the lumped run's motor torque peak within 3 %,
+    # while the coupling passes on only what the worm needs.
+    m_me, m_cs = window(me, 0.55, 0.75), window(cs_run, 0.55, 0.75)
+    peak_me, peak_cs = me["Motor.air_gap_torque"][m_me].min(), cs_run["Motor.torque"][m_cs].min()
+    assert peak_cs < -40, peak_cs
+    assert abs(peak_me / peak_cs - 1) < 0.03, (peak_me, peak_cs)
+    assert me["Motor.torque"][m_me].min() > 0.5 * peak_cs
+    assert me["WormGear.impact_count"][-1] == cs_run["WormGear.impact_count"][-1]
 
 
 def test_two_communication_steps_agree_to_the_coupling_error(ssp):

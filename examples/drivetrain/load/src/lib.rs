@@ -11,6 +11,9 @@
 //! T = k θ + c (ω_in - ω)      (the torque on the driving shaft, positive when it resists)
 //! ```
 //!
+//! Model Exchange: the states are `coupling_twist` and `load_speed`; the load step is a time
+//! event at `step_time`.
+//!
 //! Defaults: a 2 kg·m² drum taking 320 N·m at 122 rpm (12.7 rad/s: 127 N·m viscous, 193 N·m
 //! quadratic), a 100 N·m step at 1.2 s, and a coupling of 20 kN·m/rad (a flexible jaw
 //! coupling) with 40 N·m·s/rad of damping.
@@ -122,6 +125,13 @@ impl RealModel for Load {
             12.736186433472135,
             "Load speed at the start; the coupling starts twisted by the drag there",
         ),
+        RealVar::derivative(
+            "der(coupling_twist)",
+            "coupling_twist",
+            "rad/s",
+            "Rate of the coupling's twist",
+        ),
+        RealVar::derivative("der(load_speed)", "load_speed", "rad/s2", "The load's acceleration"),
     ];
     const STATES: usize = 2;
     const STATE_MAGIC: [u8; 8] = *b"DRIVLOAD";
@@ -171,6 +181,18 @@ impl RealModel for Load {
         let period = std::f64::consts::TAU * (v[J] / v[K]).sqrt();
         let damping = if v[C] > 0.0 { v[J] / v[C] } else { f64::INFINITY };
         (period / 50.0).min(damping / 10.0)
+    }
+
+    fn nominals(v: &[f64], n: &mut [f64]) {
+        // The twist that carries the drag and the step at the start speed, and that speed.
+        let torque = drag(v, v[SPEED0]).abs() + v[STEP].abs();
+        let speed = v[SPEED0].abs().max(1.0);
+        n.copy_from_slice(&[(torque / v[K]).max(1e-9), speed]);
+    }
+
+    fn next_time_event(v: &[f64], t: f64) -> Option<f64> {
+        // The load step: the importer stops there, so no step straddles the jump.
+        (t < v[STEP_TIME]).then_some(v[STEP_TIME])
     }
 }
 
