@@ -38,14 +38,16 @@ bash .ci/fault-build.sh
 stage "Python tests: fmpy, C and C++ (the state table, the ports, the drivetrain SSP), every platform's binary (win64 under Wine), the wormgear package's wheel (against the CLI, bit for bit) and regime maps on a 2-process Dask cluster"
 .venv/bin/python -m pytest -q tests/python
 
-stage "the drivetrain example's documented run"
+stage "the drivetrain example's documented runs (the SSP in Co-Simulation, the three FMUs in Model Exchange)"
 .venv/bin/python examples/drivetrain/drivetrain.py --out out/drivetrain
+.venv/bin/python examples/drivetrain/drivetrain_me.py --out out/drivetrain
 
 stage "the Python example's documented run (the wheel was installed by .ci/setup.sh)"
 .venv/bin/python examples/python/regime_map.py --out out/python-map
 
 stage "fuzz: random FMI call sequences, fixed seed (fuzz/)"
 "$target/fmi-fuzz" --seed 1 --sequences 3000
+"$target/fmi-fuzz" --interface me --seed 1 --sequences 3000
 "$target/fmi-fuzz" --api 3 --seed 1 --sequences 3000
 "$target/fmi-fuzz" --api 3 --interface me --seed 1 --sequences 3000
 

@@ -39,5 +39,6 @@ run bad_calls "$OUT/bad_calls" "$GUID"
 run cosim3 "$OUT/cosim3" "$OUT/fmi3/modelDescription.xml"
 # Under valgrind a call runs ~50 times slower: the per-call CPU budget is widened to match.
 run fuzz "$TARGET/fmi-fuzz" --seed 1 --sequences 60 --budget-ms 120000
+run fuzzme "$TARGET/fmi-fuzz" --interface me --seed 1 --sequences 60 --budget-ms 120000
 run fuzz3 "$TARGET/fmi-fuzz" --api 3 --seed 1 --sequences 60 --budget-ms 120000
 run fuzz3me "$TARGET/fmi-fuzz" --api 3 --interface me --seed 1 --sequences 60 --budget-ms 120000

@@ -1,4 +1,5 @@
-//! One random call sequence on one instance, through the real `extern "C"` entry points.
+//! One random call sequence on one FMI 2.0 instance, Co-Simulation or Model Exchange, through
+//! the real `extern "C"` entry points.
 //!
 //! The bytes of the input make every choice (which function, which arguments: valid ones,
 //! NULLs, huge counts, NaN/Inf/denormal/huge values, unknown value references, wrong times
@@ -74,8 +75,34 @@ pub const FUNCTIONS: [&str; 34] = [
     "GetStringStatus",
 ];
 
+/// The 10 functions Model Exchange adds; a Model Exchange sequence calls these too.
+pub const ME_FUNCTIONS: [&str; 10] = [
+    "EnterEventMode",
+    "NewDiscreteStates",
+    "EnterContinuousTimeMode",
+    "CompletedIntegratorStep",
+    "SetTime",
+    "SetContinuousStates",
+    "GetDerivatives",
+    "GetEventIndicators",
+    "GetContinuousStates",
+    "GetNominalsOfContinuousStates",
+];
+
+/// The functions a sequence calls: Co-Simulation's 34, or those and Model Exchange's 10
+/// (the indices of the first 34 are the same in both).
+pub fn functions(model_exchange: bool) -> Vec<&'static str> {
+    let extra: &[&str] = if model_exchange { &ME_FUNCTIONS } else { &[] };
+    FUNCTIONS.iter().chain(extra).copied().collect()
+}
+
 /// Calls that change nothing when they succeed (the serialized state stays the same).
-const PURE: [&str; 18] = [
+const PURE: [&str; 23] = [
+    "GetDerivatives",
+    "GetEventIndicators",
+    "GetContinuousStates",
+    "GetNominalsOfContinuousStates",
+    "CompletedIntegratorStep",
     "GetTypesPlatform",
     "GetVersion",
     "SetDebugLogging",
@@ -127,7 +154,7 @@ pub struct Report {
     pub calls: u64,
     /// Calls the driver made to observe the instance (state saving and serialization).
     pub probe_calls: u64,
-    /// Per function of [`FUNCTIONS`], the number of calls per status (void functions: OK).
+    /// Per function of [`functions`], the number of calls per status (void functions: OK).
     pub statuses: Vec<[u64; 5]>,
     pub failure: Option<String>,
     /// The calls made, one line each (the last 400).
@@ -273,6 +300,8 @@ pub struct Sequence<'a> {
     input: Input<'a>,
     config: &'a Config,
     table: &'a Table,
+    /// [`functions`] of this sequence's interface.
+    functions: Vec<&'static str>,
     c: fmi2Component,
     /// Must outlive the instance (FMI 2.0: the FMU keeps the pointer).
     _callbacks: Box<fmi2CallbackFunctions>,
@@ -296,14 +325,15 @@ pub struct Sequence<'a> {
     report: Report,
 }
 
-/// Runs one sequence from `data`.
-pub fn run(data: &[u8], config: &Config, table: &Table) -> Report {
+/// Runs one sequence from `data` on a Co-Simulation instance, or on a Model Exchange one
+/// (`model_exchange`, with its table).
+pub fn run(data: &[u8], config: &Config, table: &Table, model_exchange: bool) -> Report {
     let mut input = Input::new(data);
     let mut report = Report {
-        statuses: vec![[0; 5]; FUNCTIONS.len()],
+        statuses: vec![[0; 5]; functions(model_exchange).len()],
         ..Report::default()
     };
-    let Some(mut seq) = Sequence::instantiate(&mut input, config, table, &mut report) else {
+    let Some(mut seq) = Sequence::instantiate(&mut input, config, table, model_exchange, &mut report) else {
         return report;
     };
     seq.report = report;
@@ -370,6 +400,7 @@ impl<'a> Sequence<'a> {
         input: &mut Input<'a>,
         config: &'a Config,
         table: &'a Table,
+        model_exchange: bool,
         report: &mut Report,
     ) -> Option<Sequence<'a>> {
         let variant = input.below(24);
@@ -385,13 +416,15 @@ impl<'a> Sequence<'a> {
             componentEnvironment: env as *mut c_void,
         });
         install_logger(env, variant == 0, logging_on);
+        // fmi2ModelExchange is 0, fmi2CoSimulation 1.
+        let kind = c_int::from(!model_exchange);
         let (name_ptr, fmu_type, guid_ptr, functions): (*const c_char, c_int, *const c_char, *const _) = match variant {
-            0 => (std::ptr::null(), 1, guid.as_ptr(), &*callbacks),
-            1 => (name.as_ptr(), 1, c"{not-this-fmu}".as_ptr(), &*callbacks),
+            0 => (std::ptr::null(), kind, guid.as_ptr(), &*callbacks),
+            1 => (name.as_ptr(), kind, c"{not-this-fmu}".as_ptr(), &*callbacks),
             // An fmuType that is neither Model Exchange (0) nor Co-Simulation (1).
             2 => (name.as_ptr(), 7, guid.as_ptr(), &*callbacks),
-            3 => (name.as_ptr(), 1, guid.as_ptr(), std::ptr::null()),
-            _ => (name.as_ptr(), 1, guid.as_ptr(), &*callbacks),
+            3 => (name.as_ptr(), kind, guid.as_ptr(), std::ptr::null()),
+            _ => (name.as_ptr(), kind, guid.as_ptr(), &*callbacks),
         };
         let what = format!("Instantiate(variant {variant}, loggingOn {logging_on})");
         let c = Self::call_instantiate(
@@ -429,6 +462,7 @@ impl<'a> Sequence<'a> {
             },
             config,
             table,
+            functions: self::functions(model_exchange),
             c,
             _callbacks: callbacks,
             has_logger: variant != 4,
@@ -492,7 +526,7 @@ impl<'a> Sequence<'a> {
         self.sane = self.input.percent(45);
         let index = if self.sane {
             let name = self.happy_path();
-            FUNCTIONS
+            self.functions
                 .iter()
                 .position(|f| *f == name)
                 .expect("a function of the API")
@@ -508,6 +542,25 @@ impl<'a> Sequence<'a> {
         let r = self.input.below(100);
         let restorable = self.held.iter().any(|h| h.clean && h.saved_in != State::Error);
         match self.state {
+            // Model Exchange: an integrator's calls between events, and the event iteration.
+            State::ContinuousTimeMode if r < 20 => "SetTime",
+            State::ContinuousTimeMode if r < 36 => "SetContinuousStates",
+            State::ContinuousTimeMode if r < 56 => "GetDerivatives",
+            State::ContinuousTimeMode if r < 66 => "GetEventIndicators",
+            State::ContinuousTimeMode if r < 72 => "GetContinuousStates",
+            State::ContinuousTimeMode if r < 75 => "GetNominalsOfContinuousStates",
+            State::ContinuousTimeMode if r < 83 => "CompletedIntegratorStep",
+            State::ContinuousTimeMode if r < 90 => "EnterEventMode",
+            State::ContinuousTimeMode if r < 93 => "SetReal",
+            State::ContinuousTimeMode if r < 96 => "GetFMUstate",
+            State::ContinuousTimeMode if r < 98 => "SetFMUstate",
+            State::EventMode if r < 40 => "NewDiscreteStates",
+            State::EventMode if r < 75 => "EnterContinuousTimeMode",
+            State::EventMode if r < 82 => "GetReal",
+            State::EventMode if r < 88 => "SetReal",
+            State::EventMode if r < 93 => "GetFMUstate",
+            State::EventMode if r < 97 => "SetFMUstate",
+            State::EventMode | State::ContinuousTimeMode => "Terminate",
             State::StepFailed | State::Error if r < 50 && restorable => "SetFMUstate",
             State::Instantiated if r < 40 => "SetupExperiment",
             State::Instantiated if r < 55 => "SetReal",
@@ -530,8 +583,8 @@ impl<'a> Sequence<'a> {
 
     fn random_function(&mut self, legal_only: bool) -> usize {
         loop {
-            let i = self.input.below(FUNCTIONS.len());
-            let name = FUNCTIONS[i];
+            let i = self.input.below(self.functions.len());
+            let name = self.functions[i];
             let legal = i < 4 || self.table.row(name).states.contains(&self.state);
             if i != 2 && (i != 3 || self.input.percent(5)) && (legal || !legal_only) {
                 break i;
@@ -540,7 +593,7 @@ impl<'a> Sequence<'a> {
     }
 
     fn step_with(&mut self, index: usize) -> bool {
-        let name = FUNCTIONS[index];
+        let name = self.functions[index];
         if name == "FreeInstance" {
             return false;
         }
@@ -882,8 +935,137 @@ impl<'a> Sequence<'a> {
                 self.derivatives(c, name)
             }
             "DoStep" => self.do_step(c),
+            "EnterEventMode" | "EnterContinuousTimeMode" => {
+                let s = if name == "EnterEventMode" {
+                    fmi2EnterEventMode(c)
+                } else {
+                    fmi2EnterContinuousTimeMode(c)
+                };
+                Outcome::new(s, true, format!("{name}()"))
+            }
+            "NewDiscreteStates" | "CompletedIntegratorStep" => self.event_call(c, name),
+            "SetTime"
+            | "SetContinuousStates"
+            | "GetDerivatives"
+            | "GetEventIndicators"
+            | "GetContinuousStates"
+            | "GetNominalsOfContinuousStates" => self.continuous(c, name),
             _ => self.status_getter(c, name),
         }
+    }
+
+    /// fmi2NewDiscreteStates and fmi2CompletedIntegratorStep, with their out-pointers (NULL,
+    /// sometimes: refused).
+    fn event_call(&mut self, c: fmi2Component, name: &str) -> Outcome {
+        let null = !self.sane && self.input.percent(8);
+        // Not a boolean: an output left unwritten shows.
+        let mut info = fmi2EventInfo {
+            newDiscreteStatesNeeded: 7,
+            terminateSimulation: 7,
+            nominalsOfContinuousStatesChanged: 7,
+            valuesOfContinuousStatesChanged: 7,
+            nextEventTimeDefined: 7,
+            nextEventTime: f64::NAN,
+        };
+        let mut flags: [fmi2Boolean; 2] = [7, 7];
+        let s = if name == "NewDiscreteStates" {
+            let p = if null { std::ptr::null_mut() } else { &mut info };
+            // SAFETY: a writable event info, or NULL.
+            unsafe { fmi2NewDiscreteStates(c, p) }
+        } else {
+            let p = if null { std::ptr::null_mut() } else { flags.as_mut_ptr() };
+            let q = if null { std::ptr::null_mut() } else { p.wrapping_add(1) };
+            let no_set_prior = c_int::from(self.input.percent(50));
+            // SAFETY: two writable booleans, or NULL.
+            unsafe { fmi2CompletedIntegratorStep(c, no_set_prior, p, q) }
+        };
+        let mut out = Outcome::new(s, !null, format!("{name}(null {null})"));
+        if s == OK && !null {
+            let booleans = if name == "NewDiscreteStates" {
+                vec![
+                    info.newDiscreteStatesNeeded,
+                    info.terminateSimulation,
+                    info.nominalsOfContinuousStatesChanged,
+                    info.valuesOfContinuousStatesChanged,
+                    info.nextEventTimeDefined,
+                ]
+            } else {
+                flags.to_vec()
+            };
+            if booleans.iter().any(|&b| b != 0 && b != 1) {
+                out.problem = Some(format!(
+                    "fmi2OK with booleans {booleans:?} that are neither fmi2True nor fmi2False"
+                ));
+            } else if name == "NewDiscreteStates" && info.nextEventTimeDefined == 1 && !info.nextEventTime.is_finite() {
+                out.problem = Some(format!("nextEventTime {} is not finite", info.nextEventTime));
+            }
+        }
+        out
+    }
+
+    /// Model Exchange's continuous part with the model's lengths (sometimes a wrong one, a
+    /// NULL array or a non-finite value: refused). The states are only moved a little, so
+    /// that the derivatives stay finite and the table's status is expected.
+    fn continuous(&mut self, c: fmi2Component, name: &str) -> Outcome {
+        let n = if name == "GetEventIndicators" { 14 } else { 16 };
+        let (len, right) = match if self.sane { 9 } else { self.input.below(12) } {
+            0 => (n - 1, false),
+            1 => (n + 1, false),
+            2 if !self.table.row(name).states.contains(&self.state) => (HUGE_N, false),
+            _ => (n, true),
+        };
+        let null = !self.sane && self.input.percent(4);
+        let mut buf = vec![0.0f64; n + 1];
+        if name == "SetContinuousStates" {
+            if self.table.row("GetContinuousStates").states.contains(&self.state) {
+                self.report.probe_calls += 1;
+                // SAFETY: a read of 16 states into a buffer of 17 (a pure call).
+                let _ = unsafe { fmi2GetContinuousStates(self.c, buf.as_mut_ptr(), 16) };
+            }
+            let k = self.input.below(16);
+            buf[k] = if !self.sane && self.input.percent(8) {
+                self.input.pick(&SPECIAL_REALS[..3])
+            } else {
+                buf[k] * (1.0 + 1e-3 * self.input.unit())
+            };
+        }
+        let finite = buf[..n].iter().all(|v| v.is_finite());
+        let p = if null { std::ptr::null_mut() } else { buf.as_mut_ptr() };
+        let t = if !self.sane && self.input.percent(5) {
+            self.input.pick(&SPECIAL_REALS[..3])
+        } else {
+            self.time.unwrap_or(0.0) + 1e-7 * self.input.unit()
+        };
+        // SAFETY: arrays of at least `len` elements (n + 1), or NULL, or a huge length on a
+        // call that must be refused before it reads anything.
+        let s = unsafe {
+            match name {
+                "SetTime" => fmi2SetTime(c, t),
+                "SetContinuousStates" => fmi2SetContinuousStates(c, p, len),
+                "GetDerivatives" => fmi2GetDerivatives(c, p, len),
+                "GetEventIndicators" => fmi2GetEventIndicators(c, p, len),
+                "GetContinuousStates" => fmi2GetContinuousStates(c, p, len),
+                _ => fmi2GetNominalsOfContinuousStates(c, p, len),
+            }
+        };
+        let valid = if name == "SetTime" {
+            t.is_finite()
+        } else {
+            right && !null && finite
+        };
+        if name == "SetTime" && s == OK && c == self.c {
+            self.time = Some(t);
+        }
+        let what = if name == "SetTime" {
+            format!("{name}({t:e})")
+        } else {
+            format!("{name}(n {len}, null {null})")
+        };
+        let mut out = Outcome::new(s, valid, what);
+        if s == OK && name.starts_with("Get") && buf[..n].iter().any(|v| !v.is_finite()) {
+            out.problem = Some("a non-finite value with fmi2OK".into());
+        }
+        out
     }
 
     fn set_debug_logging(&mut self, c: fmi2Component) -> Outcome {
@@ -1244,10 +1426,12 @@ impl<'a> Sequence<'a> {
         o
     }
 
-    /// The instance time, from fmi2LastSuccessfulTime where it may be asked.
+    /// The instance time, from fmi2LastSuccessfulTime where it may be asked (Co-Simulation:
+    /// Model Exchange has no status getters, and its time is the importer's).
     fn sync_time(&mut self) {
         let mut t = f64::NAN;
-        if matches!(self.state, State::StepComplete | State::StepFailed | State::Terminated) {
+        let co_simulation = self.functions.len() == FUNCTIONS.len();
+        if co_simulation && matches!(self.state, State::StepComplete | State::StepFailed | State::Terminated) {
             self.report.probe_calls += 1;
             // SAFETY: a writable double.
             let s = unsafe { fmi2GetRealStatus(self.c, 2, &mut t) };

@@ -1,4 +1,4 @@
-//! Random FMI 2.0 Co-Simulation call sequences through wormgear's `extern "C"` entry points,
+//! Random FMI 2.0 and 3.0 call sequences (Co-Simulation or Model Exchange instances) through wormgear's `extern "C"` entry points,
 //! each call checked against the standard (see `driver`). Two front ends share the driver:
 //! the stable runner `fmi-fuzz` (a fixed seed and count in CI, or a time limit) and the
 //! coverage-guided cargo-fuzz target `fmi_sequence` (nightly).
@@ -8,7 +8,7 @@ pub mod driver3;
 pub mod logger;
 pub mod table;
 
-pub use driver::{Config, FUNCTIONS, Report, run};
+pub use driver::{Config, FUNCTIONS, ME_FUNCTIONS, Report, functions, run};
 pub use driver3::{function_names3, run3};
 pub use table::Table;
 

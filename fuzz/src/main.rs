@@ -6,7 +6,7 @@
 use clap::Parser;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
-use wormgear_fuzz::{Config, FUNCTIONS, Table, function_names3, run, run3, sequence_bytes};
+use wormgear_fuzz::{Config, Table, function_names3, functions, run, run3, sequence_bytes};
 
 #[derive(Parser)]
 #[command(
@@ -14,10 +14,11 @@ use wormgear_fuzz::{Config, FUNCTIONS, Table, function_names3, run, run3, sequen
     about = "Random FMI 2.0 or 3.0 call sequences through wormgear's C entry points"
 )]
 struct Args {
-    /// The API to fuzz: 2 (FMI 2.0, the 34 fmi2* functions) or 3 (FMI 3.0, the 75 fmi3*).
+    /// The API to fuzz: 2 (FMI 2.0, the 44 fmi2* functions: 34 on a Co-Simulation instance,
+    /// and Model Exchange's 10 with them on a Model Exchange one) or 3 (FMI 3.0, the 75 fmi3*).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
     api: u8,
-    /// With --api 3: the interface of the fuzzed instance, `cs` or `me` (Model Exchange).
+    /// The interface of the fuzzed instance, `cs` or `me` (Model Exchange).
     #[arg(long, default_value = "cs", value_parser = ["cs", "me"])]
     interface: String,
     /// Seed of the sequences (the same seed gives the same calls on every machine).
@@ -47,19 +48,16 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     let me = args.interface == "me";
-    if me && args.api != 3 {
-        eprintln!("fmi-fuzz: --interface me needs --api 3");
-        return ExitCode::FAILURE;
-    }
     let table = match (args.api, me) {
         (3, true) => Table::fmi3_me(),
         (3, false) => Table::fmi3(),
+        (_, true) => Table::fmi2_me(),
         _ => Table::load(),
     };
     let names: Vec<String> = if args.api == 3 {
         function_names3(&table)
     } else {
-        FUNCTIONS.iter().map(|s| s.to_string()).collect()
+        functions(me).iter().map(|s| s.to_string()).collect()
     };
     let config = Config {
         max_calls: args.calls,
@@ -96,7 +94,7 @@ fn main() -> ExitCode {
         let report = if args.api == 3 {
             run3(&bytes, &config, &table, me)
         } else {
-            run(&bytes, &config, &table)
+            run(&bytes, &config, &table, me)
         };
         sequences += 1;
         calls += report.calls;

@@ -77,6 +77,11 @@ impl Table {
         Self::parse(include_str!("../../tests/data/fmi2_cs_state_table.toml"))
     }
 
+    /// FMI 2.0 Model Exchange's table.
+    pub fn fmi2_me() -> Table {
+        Self::parse(include_str!("../../tests/data/fmi2_me_state_table.toml"))
+    }
+
     /// FMI 3.0's table.
     pub fn fmi3() -> Table {
         Self::parse(include_str!("../../tests/data/fmi3_cs_state_table.toml"))

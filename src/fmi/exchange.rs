@@ -3,7 +3,7 @@
 //! [`crate::exchange::Exchange`], and the contact modes switched in event mode (counting
 //! impacts as Co-Simulation does: an entry into flank contact).
 
-use super::slave::{Slave, SlaveError};
+use super::slave::{Phase, Slave, SlaveError};
 use crate::exchange::{Exchange, INDICATORS, STATES};
 use crate::modes::Contact;
 use crate::outputs::SiOutputs;
@@ -113,9 +113,17 @@ impl Slave {
         Ok(())
     }
 
-    /// New parameters (inputs, tunables) while running: the model takes them at the current
-    /// point, keeping the mesh phase continuous (all or nothing).
-    pub(super) fn exchange_params(&mut self, params: &Params) -> Result<(), SlaveError> {
+    /// New parameters (all or nothing). While running (inputs, tunables) the model takes
+    /// them at the current point, keeping the mesh phase continuous. In initialization mode
+    /// the point is rebuilt: it is the equilibrium of the values set so far, so that its
+    /// states, and a state saved there, agree with the parameters.
+    pub(super) fn exchange_params(&mut self, params: &Params, phase: Phase) -> Result<(), SlaveError> {
+        if phase == Phase::Configuring {
+            if self.exchange.is_some() {
+                self.exchange = Some(ExchangeRun::new(params, self.start_time)?);
+            }
+            return Ok(());
+        }
         if let Some(run) = &self.exchange {
             if run.me.model().excitation() == Excitation::ShaftAngle
                 && params.worm_speed.to_bits() != self.params.worm_speed.to_bits()

@@ -544,9 +544,7 @@ impl FmuModel for Slave {
             }
         }
         self.check_usable(phase, &params, &solver)?;
-        if phase == Phase::Running {
-            self.exchange_params(&params)?;
-        }
+        self.exchange_params(&params, phase)?;
         self.params = params;
         self.solver = solver;
         self.pending = true;
@@ -577,6 +575,7 @@ impl FmuModel for Slave {
             }
         }
         self.check_usable(phase, &params, &self.solver)?;
+        self.exchange_params(&params, phase)?;
         self.params = params;
         self.pending = true;
         Ok(())

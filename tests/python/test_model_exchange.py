@@ -223,3 +223,45 @@ def test_fmu_states_of_model_exchange_restore_the_point_to_the_bit(fmu, model_de
     with pytest.raises(FMICallException):
         m.deSerializeFMUstate(cs_raw)
     assert "FMI 2.0 Co-Simulation API and this instance is FMI 2.0 Model Exchange" in m.messages[-1]
+
+
+def test_in_initialization_mode_the_point_follows_the_values_set_there(fmu, model_description, me_instance):
+    """The states an importer reads in Initialization Mode are the equilibrium of the values
+    set so far (here worm_speed and load_torque, set after EnterInitializationMode), the same
+    bits as with those values set before it; and a state saved there deserializes (the fuzzer
+    found it refused, the point kept from the entry into the mode)."""
+    import ctypes
+
+    nx = 16
+    vr = {v.name: v.valueReference for v in model_description.modelVariables}
+    changed = ([vr["worm_speed"], vr["load_torque"]], [150.1, 2500.0])
+
+    def states(inst):
+        x = (ctypes.c_double * nx)()
+        inst.getContinuousStates(x, nx)
+        return list(x)
+
+    m = me_instance
+    m.setupExperiment(startTime=0.0)
+    m.enterInitializationMode()
+    before = states(m)
+    m.setReal(*changed)
+    after = states(m)
+    assert after != before
+    other = FMU2Model(guid=model_description.guid, unzipDirectory=extract(fmu), modelIdentifier="WormGear",
+                      instanceName="me-set-first")
+    other.instantiate(callbacks=m.callbacks)
+    other.setupExperiment(startTime=0.0)
+    other.setReal(*changed)
+    other.enterInitializationMode()
+    assert states(other) == after
+    state = m.getFMUstate()
+    restored = other.deSerializeFMUstate(m.serializeFMUstate(state))
+    other.setFMUstate(restored)
+    assert states(other) == after
+    other.exitInitializationMode()
+    m.exitInitializationMode()
+    assert states(other) == states(m)
+    other.freeFMUstate(restored)
+    other.freeInstance()
+    m.freeFMUstate(state)
