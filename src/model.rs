@@ -735,6 +735,29 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
         }
     }
 
+    /// The supports' functions move as their coordinates do; the mesh's as Σ g_i y_i plus
+    /// the eccentricity term, which moves by at most em times the phase's travel.
+    #[inline]
+    fn event_travel(&self, dense: &crate::ode::DenseStep<STATE_DIM>, travel: &mut [f64]) -> bool {
+        let mut mesh = 0.0;
+        for i in 0..DOF {
+            let t = dense.travel(i);
+            mesh += self.g[i].abs() * t;
+            if i < 6 {
+                travel[2 + 2 * i] = t;
+                travel[3 + 2 * i] = t;
+            }
+        }
+        let mut phase = self.nominal_omega.abs() * dense.h.abs();
+        if self.shaft {
+            phase += self.kappa.abs() * dense.travel(6);
+        }
+        mesh += self.groups.em.abs() * phase.min(2.0);
+        travel[0] = mesh;
+        travel[1] = mesh;
+        true
+    }
+
     #[inline]
     fn event_functions(&self, tau: f64, y: &State, g: &mut [f64]) {
         let (xn, _) = self.mesh(y, self.cos_sin(tau, y));

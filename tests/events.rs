@@ -263,3 +263,75 @@ fn dop853s_look_ahead_does_not_stall_at_a_near_tangency() {
         assert!(steps < 200.0, "{method:?}: {steps} steps per period");
     }
 }
+
+/// A clearance oscillator x'' = -f(x; B) - 0.02 x' driven at ω = 1.3, whose switching functions
+/// count their evaluations; `bounded` gives the locator bounds on their travel.
+struct Counted {
+    bounded: bool,
+    evaluations: std::cell::Cell<u64>,
+}
+
+impl OdeSystem<2> for Counted {
+    fn rhs(&self, t: f64, y: &Vector<2>, dy: &mut Vector<2>) {
+        dy[0] = y[1];
+        dy[1] = -dead_zone(y[0], 0.5) - 0.02 * y[1] + 0.4 * (1.3 * t).cos();
+    }
+    fn event_count(&self) -> usize {
+        2
+    }
+    fn event_functions(&self, _t: f64, y: &Vector<2>, g: &mut [f64]) {
+        self.evaluations.set(self.evaluations.get() + 1);
+        g[0] = y[0] - 0.5;
+        g[1] = y[0] + 0.5;
+    }
+    fn event_travel(&self, dense: &wormgear::ode::DenseStep<2>, travel: &mut [f64]) -> bool {
+        travel.fill(dense.travel(0));
+        self.bounded
+    }
+}
+
+#[test]
+fn screening_skips_the_samples_of_steps_that_cannot_reach_a_surface_and_changes_no_bit() {
+    // The same run with and without the travel bounds: every located event, every step end
+    // and the end state are the same bits, and the bounded run evaluates the switching
+    // functions far less often (only the step ends of steps far from a surface).
+    let run = |bounded: bool| {
+        let sys = Counted {
+            bounded,
+            evaluations: std::cell::Cell::new(0),
+        };
+        let mut s = Solver::new(
+            &sys,
+            0.0,
+            Vector::<2>::new(1.2, 0.0),
+            SolverOptions::uniform(1e-9, 1e-11),
+        )
+        .unwrap();
+        let mut ends = Vec::new();
+        let mut events = Vec::new();
+        while s.t() < 300.0 {
+            let out = s.step(&sys, 300.0).unwrap();
+            ends.push(out.t_end.to_bits());
+            if let Some(set) = out.events {
+                events.push((set.t.to_bits(), set.switched));
+            }
+        }
+        (
+            ends,
+            events,
+            s.y()[0].to_bits(),
+            s.y()[1].to_bits(),
+            sys.evaluations.get(),
+        )
+    };
+    let (ends_a, events_a, x_a, v_a, calls_a) = run(false);
+    let (ends_b, events_b, x_b, v_b, calls_b) = run(true);
+    assert!(events_a.len() > 50, "{} events", events_a.len());
+    assert_eq!(events_a, events_b);
+    assert_eq!(ends_a, ends_b);
+    assert_eq!((x_a, v_a), (x_b, v_b));
+    assert!(
+        calls_b * 2 < calls_a,
+        "{calls_b} evaluations with the bounds, {calls_a} without"
+    );
+}

@@ -84,6 +84,14 @@ impl<const N: usize> DenseStep<N> {
         self.eval_theta((t - self.t0) / self.h)
     }
 
+    /// A bound on how far component `i` moves within the step: |y_i(θ) − y_i(0)| for every
+    /// θ in [0, 1] is at most the sum of the magnitudes of its coefficients past the first
+    /// (each factor θ and 1 − θ of the factorised form is at most 1).
+    #[inline]
+    pub fn travel(&self, i: usize) -> f64 {
+        self.coeff[1..self.len].iter().map(|c| c[i].abs()).sum()
+    }
+
     /// The interpolated state at the fraction `th` of the step.
     #[inline]
     pub fn eval_theta(&self, th: f64) -> Vector<N> {

@@ -103,6 +103,8 @@ pub(crate) struct EventLocator {
     g_buf: Vec<f64>,
     /// g at the left end of the current sample interval.
     g_left: Vec<f64>,
+    /// Bounds on each g's change within the step being screened.
+    travel: Vec<f64>,
     scratch: Vec<f64>,
     /// Consecutive event steps shorter than the resolvable time, and who fired in them.
     burst: u32,
@@ -120,6 +122,7 @@ impl EventLocator {
             g_now: vec![0.0; n],
             g_buf: vec![0.0; n],
             g_left: vec![0.0; n],
+            travel: vec![0.0; n],
             scratch: vec![0.0; n],
             burst: 0,
             burst_mask: 0,
@@ -174,6 +177,12 @@ impl EventLocator {
     ) -> Option<EventSet> {
         let n = self.sign.len();
         if n == 0 {
+            return None;
+        }
+        if self.out_of_reach(sys, dense) {
+            // No surface can be reached inside the step: the samples could not show a
+            // crossing, and only the end is needed (the next step's start).
+            sys.event_functions(dense.t_end(), y1, &mut self.g_buf);
             return None;
         }
         let tol = time_tol * dense.t0.abs().max(1.0);
@@ -237,6 +246,19 @@ impl EventLocator {
             return Some(set);
         }
         None
+    }
+
+    /// Whether every surface stays out of reach along `dense`: each g's distance from its
+    /// surface at the start exceeds the system's bound on its travel (with a margin for the
+    /// rounding of the samples, so that a skipped sample could not have shown a crossing).
+    fn out_of_reach<S: OdeSystem<N> + ?Sized, const N: usize>(&mut self, sys: &S, dense: &DenseStep<N>) -> bool {
+        if !sys.event_travel(dense, &mut self.travel) {
+            return false;
+        }
+        (0..self.sign.len()).all(|k| {
+            let distance = self.g_now[k] * self.sign[k];
+            self.masked >> k & 1 == 1 || distance > 1.000_001 * self.travel[k] + 1e-12 * (1.0 + self.g_now[k].abs())
+        })
     }
 
     /// Where the first surface crossed inside a rejected trial, as a fraction of the trial:

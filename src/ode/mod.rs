@@ -61,4 +61,11 @@ pub trait OdeSystem<const N: usize> {
         self.event_functions(t, y, scratch);
         scratch[k]
     }
+
+    /// Bounds on how far each switching function can move along the step `dense`:
+    /// `travel[k]` ≥ |g_k(t, y(t)) − g_k(t0, y(t0))| for every t of the step. `false`: no
+    /// bounds (the default), so the locator samples every step.
+    fn event_travel(&self, _dense: &DenseStep<N>, _travel: &mut [f64]) -> bool {
+        false
+    }
 }
