@@ -739,20 +739,17 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
     /// the eccentricity term, which moves by at most em times the phase's travel.
     #[inline]
     fn event_travel(&self, dense: &crate::ode::DenseStep<STATE_DIM>, travel: &mut [f64]) -> bool {
-        let mut mesh = 0.0;
-        for i in 0..DOF {
-            let t = dense.travel(i);
-            mesh += self.g[i].abs() * t;
-            if i < 6 {
-                travel[2 + 2 * i] = t;
-                travel[3 + 2 * i] = t;
-            }
+        let moved: [f64; DOF] = std::array::from_fn(|i| dense.travel(i));
+        for j in 0..6 {
+            travel[2 + 2 * j] = moved[j];
+            travel[3 + 2 * j] = moved[j];
         }
         let mut phase = self.nominal_omega.abs() * dense.h.abs();
         if self.shaft {
-            phase += self.kappa.abs() * dense.travel(6);
+            phase += self.kappa.abs() * moved[6];
         }
-        mesh += self.groups.em.abs() * phase.min(2.0);
+        let linear: f64 = self.g.iter().zip(&moved).map(|(g, m)| g.abs() * m).sum();
+        let mesh = linear + self.groups.em.abs() * phase.min(2.0);
         travel[0] = mesh;
         travel[1] = mesh;
         true

@@ -94,6 +94,8 @@ class Component:
         self.fmu.instantiate(callbacks=self.callbacks)
         self.nx = self.md.numberOfContinuousStates
         self.nz = self.md.numberOfEventIndicators
+        self.recorded = [self.vr[n] for n in RECORD.get(name, [])]
+        self.recorded_integers = [self.vr[n] for n in RECORD_INTEGERS.get(name, [])]
 
     def set(self, values):
         reals = {k: v for k, v in values.items() if isinstance(v, float)}
@@ -166,9 +168,11 @@ class Drivetrain:
             c.fmu.getNominalsOfContinuousStates(_at(nominal, k), c.nx)
 
     def apply(self, t, discrete=False, after_event=False):
-        """The system input (fmpy's Input protocol): the speed set-point. Its step is an event
-        of the master's, taken after the step (`after_event`), as fmpy does."""
-        if after_event or not math.isclose(t, drivetrain.STEP_TIME):
+        """The system input (fmpy's Input protocol): the speed set-point. It is constant
+        between events (the SSD's value sets it at the start), so only its step, an event of
+        the master's, sets it: after the step (`after_event`), as fmpy does. CVode's root
+        function calls this at every evaluation; it then has nothing to do."""
+        if after_event:
             self.by_name["Motor"].set({"speed_setpoint": drivetrain.setpoint(t)})
             self.connect()
 
@@ -205,9 +209,9 @@ class Drivetrain:
     def sample(self, t):
         row = [t, drivetrain.setpoint(t)]
         for c in self.parts:
-            row += c.fmu.getReal([c.vr[n] for n in RECORD.get(c.name, [])])
-            if c.name in RECORD_INTEGERS:
-                row += c.fmu.getInteger([c.vr[n] for n in RECORD_INTEGERS[c.name]])
+            row += c.fmu.getReal(c.recorded)
+            if c.recorded_integers:
+                row += c.fmu.getInteger(c.recorded_integers)
         return tuple(row)
 
     def names(self):

@@ -123,7 +123,8 @@ pub trait RealModel: Clone + Send + 'static {
     fn initial_states(v: &[f64]) -> Vec<f64>;
     /// dx/dt at time `t` with the inputs of `v` held.
     fn derivatives(v: &[f64], t: f64, x: &[f64], dx: &mut [f64]);
-    /// Writes the outputs into `v` from the states.
+    /// Writes the outputs into `v` from the states (the layer writes the state variables and
+    /// their derivatives itself).
     fn outputs(v: &mut [f64], t: f64, x: &[f64]);
     /// The largest RK4 substep (s) that resolves the model's fastest time constant.
     fn max_substep(v: &[f64]) -> f64;

@@ -21,6 +21,7 @@ use crate::logger::{self, Log};
 use crate::table::{After, State, Table};
 use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
 use std::time::Duration;
+use wormgear::exchange::{INDICATORS, STATES};
 use wormgear::fmi::ffi::*;
 use wormgear::fmi::state::checksum;
 use wormgear::fmi::variables::{self, Causality, Kind, Variability, Variable};
@@ -302,6 +303,7 @@ pub struct Sequence<'a> {
     table: &'a Table,
     /// [`functions`] of this sequence's interface.
     functions: Vec<&'static str>,
+    model_exchange: bool,
     c: fmi2Component,
     /// Must outlive the instance (FMI 2.0: the FMU keeps the pointer).
     _callbacks: Box<fmi2CallbackFunctions>,
@@ -463,6 +465,7 @@ impl<'a> Sequence<'a> {
             config,
             table,
             functions: self::functions(model_exchange),
+            model_exchange,
             c,
             _callbacks: callbacks,
             has_logger: variant != 4,
@@ -1007,7 +1010,11 @@ impl<'a> Sequence<'a> {
     /// NULL array or a non-finite value: refused). The states are only moved a little, so
     /// that the derivatives stay finite and the table's status is expected.
     fn continuous(&mut self, c: fmi2Component, name: &str) -> Outcome {
-        let n = if name == "GetEventIndicators" { 14 } else { 16 };
+        let n = if name == "GetEventIndicators" {
+            INDICATORS
+        } else {
+            STATES
+        };
         let (len, right) = match if self.sane { 9 } else { self.input.below(12) } {
             0 => (n - 1, false),
             1 => (n + 1, false),
@@ -1019,10 +1026,10 @@ impl<'a> Sequence<'a> {
         if name == "SetContinuousStates" {
             if self.table.row("GetContinuousStates").states.contains(&self.state) {
                 self.report.probe_calls += 1;
-                // SAFETY: a read of 16 states into a buffer of 17 (a pure call).
-                let _ = unsafe { fmi2GetContinuousStates(self.c, buf.as_mut_ptr(), 16) };
+                // SAFETY: a read of the states into a buffer one longer (a pure call).
+                let _ = unsafe { fmi2GetContinuousStates(self.c, buf.as_mut_ptr(), STATES) };
             }
-            let k = self.input.below(16);
+            let k = self.input.below(STATES);
             buf[k] = if !self.sane && self.input.percent(8) {
                 self.input.pick(&SPECIAL_REALS[..3])
             } else {
@@ -1430,8 +1437,7 @@ impl<'a> Sequence<'a> {
     /// Model Exchange has no status getters, and its time is the importer's).
     fn sync_time(&mut self) {
         let mut t = f64::NAN;
-        let co_simulation = self.functions.len() == FUNCTIONS.len();
-        if co_simulation && matches!(self.state, State::StepComplete | State::StepFailed | State::Terminated) {
+        if !self.model_exchange && matches!(self.state, State::StepComplete | State::StepFailed | State::Terminated) {
             self.report.probe_calls += 1;
             // SAFETY: a writable double.
             let s = unsafe { fmi2GetRealStatus(self.c, 2, &mut t) };

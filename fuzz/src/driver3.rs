@@ -22,6 +22,7 @@ use crate::driver::{
 use crate::logger::{self, Log};
 use crate::table::{After, State, Table};
 use std::ffi::{CString, c_char, c_void};
+use wormgear::exchange::{INDICATORS, STATES};
 use wormgear::fmi::fmi3::ffi::*;
 use wormgear::fmi::variables::{self, Causality, Kind, Variability, Variable};
 
@@ -919,7 +920,11 @@ impl Sequence3<'_> {
     /// Model Exchange's continuous part with the model's lengths (sometimes a wrong one, a
     /// NULL array or a non-finite value: refused).
     fn continuous(&mut self, c: fmi3Instance, name: &str) -> (Option<i32>, Expect, String) {
-        let n = if name == "GetEventIndicators" { 14 } else { 16 };
+        let n = if name == "GetEventIndicators" {
+            INDICATORS
+        } else {
+            STATES
+        };
         let (len, right) = match self.input.below(12) {
             0 => (n - 1, false),
             1 => (n + 1, false),
@@ -931,11 +936,11 @@ impl Sequence3<'_> {
             // The states the instance has (read where that is legal, so the probe changes
             // nothing), moved a little, or made non-finite.
             if !matches!(self.state, State::Instantiated | State::Fatal) {
-                // SAFETY: a read of 16 states into a buffer of 17.
-                let _ = unsafe { fmi3GetContinuousStates(self.inst, buf.as_mut_ptr(), 16) };
+                // SAFETY: a read of the states into a buffer one longer.
+                let _ = unsafe { fmi3GetContinuousStates(self.inst, buf.as_mut_ptr(), STATES) };
                 self.report.probe_calls += 1;
             }
-            let k = self.input.below(16);
+            let k = self.input.below(STATES);
             buf[k] = if self.input.percent(8) {
                 f64::NAN
             } else {

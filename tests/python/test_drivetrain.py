@@ -140,17 +140,18 @@ def test_the_set_point_step_drives_the_mesh_frequency_and_the_impacts(run):
     assert (contact[after] == 1).all(), "and the drive flank the load again"
 
 
-def motor_parameter(name):
-    md = read_model_description(str(DRIVETRAIN / "Motor.fmu"))
-    return next(float(v.start) for v in md.modelVariables if v.name == name)
+def motor_parameters(*names):
+    """Motor.fmu's start values of `names`, from its model description."""
+    start = {v.name: v.start for v in read_model_description(str(DRIVETRAIN / "Motor.fmu")).modelVariables}
+    return [float(start[n]) for n in names]
 
 
 def test_with_the_rotor_in_the_motor_the_motors_energy_balances_over_the_braking(me_run):
     # Electrical input u i = R i² + d/dt(L i²/2 + J_r ω_r²/2 + k_c θ²/2) + c_c (ω_r - ω)² + T ω:
     # the rotor's kinetic energy is the motor's, released through the coupling into the worm.
     run, _ = me_run
-    R, L = motor_parameter("armature_resistance"), motor_parameter("armature_inductance")
-    kc, cc = motor_parameter("coupling_stiffness"), motor_parameter("coupling_damping")
+    R, L, kc, cc = motor_parameters("armature_resistance", "armature_inductance", "coupling_stiffness",
+                                    "coupling_damping")
     J = drivetrain_me.ROTOR_INERTIA
     m = window(run, 0.55, 0.75)
     t, i, u = run["time"][m], run["Motor.current"][m], run["Motor.voltage"][m]
@@ -168,8 +169,8 @@ def test_model_exchange_and_co_simulation_agree_where_the_coupling_does_not_matt
     me, events = me_run
     assert events > 10, "contacts, the set-point step and the load step are events"
     # The steady states are the drag's equilibria: the lumped rotor and the rotor behind a
-    # coupling give the same speeds and torques (means over 0.2-0.3 s: whole ripple periods
-    # up to a few 1e-5).
+    # coupling give the same speeds and torques (means over 0.2-0.3 s windows, which hold
+    # whole ripple periods up to a few 1e-5).
     for a, b in [(0.3, 0.59), (0.9, 1.19), (1.4, 1.6)]:
         for name in ["WormGear.worm_shaft_speed", "WormGear.wheel_shaft_speed", "Load.torque",
                      "WormGear.mesh_force"]:

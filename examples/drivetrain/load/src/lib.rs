@@ -169,9 +169,8 @@ impl RealModel for Load {
 
     fn outputs(v: &mut [f64], _t: f64, x: &[f64]) {
         let torque = coupling_torque(v, x);
+        // The state variables (load_speed, coupling_twist) are written by the layer.
         v[TORQUE] = torque;
-        v[LOAD_SPEED] = x[1];
-        v[TWIST] = x[0];
         v[POWER] = torque * v[SPEED];
     }
 

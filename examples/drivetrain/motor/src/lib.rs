@@ -197,16 +197,13 @@ impl RealModel for Motor {
             2.0,
             "Torsional damping c_c of that coupling (rotor_inertia > 0)",
         ),
-        RealVar {
-            causality: Local,
-            ..RealVar::new(
-                "controller_integral",
-                Output,
-                "rad",
-                0.0,
-                "The PI controller's integrated speed error z",
-            )
-        },
+        RealVar::new(
+            "controller_integral",
+            Local,
+            "rad",
+            0.0,
+            "The PI controller's integrated speed error z",
+        ),
         RealVar::new(
             "coupling_twist",
             Output,
@@ -308,8 +305,8 @@ impl RealModel for Motor {
     }
 
     fn outputs(v: &mut [f64], _t: f64, x: &[f64]) {
+        // The state variables (current, ...) are written by the layer.
         let (u, _) = voltage(v, x);
-        v[CURRENT] = x[0];
         v[TORQUE] = shaft_torque(v, x);
         v[AIR_GAP_TORQUE] = v[K] * x[0];
         v[VOLTAGE] = u;
