@@ -7,8 +7,9 @@
 
 use std::sync::{Arc, Mutex};
 use wormgear::fmi::ffi::{
-    fmi2CallbackFunctions, fmi2Component, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FMUstate,
-    fmi2FreeInstance, fmi2GetFMUstate, fmi2Instantiate, fmu_states_of,
+    fmi2CallbackFunctions, fmi2Component, fmi2DeSerializeFMUstate, fmi2EnterInitializationMode,
+    fmi2ExitInitializationMode, fmi2FMUstate, fmi2FreeFMUstate, fmi2FreeInstance, fmi2GetFMUstate, fmi2Instantiate,
+    fmi2SerializeFMUstate, fmi2SerializedFMUstateSize, fmi2SetFMUstate, fmu_states_of,
 };
 use wormgear::fmi::instance::{LogSink, Status, st};
 
@@ -313,8 +314,9 @@ fn a_mutated_state_that_is_accepted_runs_like_any_valid_state() {
     assert!(accepted > 100, "only {accepted} of 2000 mutations accepted");
 }
 
-#[test]
-fn free_instance_frees_the_fmu_states_it_still_holds() {
+/// An initialized FMI 2.0 instance through the C API (no logger: the statuses are checked
+/// here, the logged reasons in tests/python/test_hardening.py).
+fn c_instance(name: &std::ffi::CStr) -> fmi2Component {
     let guid = std::ffi::CString::new(wormgear::fmi::xml::guid()).unwrap();
     let callbacks = fmi2CallbackFunctions {
         logger: None,
@@ -323,12 +325,17 @@ fn free_instance_frees_the_fmu_states_it_still_holds() {
         stepFinished: None,
         componentEnvironment: std::ptr::null_mut(),
     };
-    // SAFETY: valid strings and a callback struct that outlives the instance.
-    let c: fmi2Component =
-        unsafe { fmi2Instantiate(c"held".as_ptr(), 1, guid.as_ptr(), c"".as_ptr(), &callbacks, 0, 0) };
+    // SAFETY: valid strings and a callback struct (copied by fmi2Instantiate).
+    let c: fmi2Component = unsafe { fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), c"".as_ptr(), &callbacks, 0, 0) };
     assert!(!c.is_null());
     assert_eq!(fmi2EnterInitializationMode(c), 0);
     assert_eq!(fmi2ExitInitializationMode(c), 0);
+    c
+}
+
+#[test]
+fn free_instance_frees_the_fmu_states_it_still_holds() {
+    let c = c_instance(c"held");
     let mut held: [fmi2FMUstate; 3] = [std::ptr::null_mut(); 3];
     for s in &mut held {
         // SAFETY: a live instance and a writable slot holding NULL.
@@ -342,4 +349,42 @@ fn free_instance_frees_the_fmu_states_it_still_holds() {
         0,
         "the states held by a freed instance are freed with it"
     );
+}
+
+#[test]
+fn an_fmu_state_is_used_only_by_the_instance_that_saved_it() {
+    const ERROR: i32 = 3;
+    let (a, b) = (c_instance(c"a"), c_instance(c"b"));
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instances, writable slots and buffers of the stated sizes throughout.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(a, &mut s), 0);
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(a, s, &mut size), 0);
+        let mut raw = vec![0u8; size];
+        assert_eq!(fmi2SerializeFMUstate(a, s, raw.as_mut_ptr().cast(), size), 0);
+        // Every call of b on a's state is refused, and the state stays a's, unchanged.
+        let mut slot = s;
+        assert_eq!(fmi2SetFMUstate(b, s), ERROR);
+        assert_eq!(fmi2GetFMUstate(b, &mut slot), ERROR);
+        assert_eq!(fmi2FreeFMUstate(b, &mut slot), ERROR);
+        assert_eq!(slot, s, "a refused free leaves the importer's pointer");
+        assert_eq!(fmi2SerializedFMUstateSize(b, s, &mut size), ERROR);
+        assert_eq!(fmi2SerializeFMUstate(b, s, raw.as_mut_ptr().cast(), size), ERROR);
+        assert_eq!(fmi2DeSerializeFMUstate(b, raw.as_ptr().cast(), size, &mut slot), ERROR);
+        assert_eq!((fmu_states_of(a), fmu_states_of(b)), (1, 0));
+        let mut again = vec![0u8; size];
+        assert_eq!(fmi2SerializeFMUstate(a, s, again.as_mut_ptr().cast(), size), 0);
+        assert_eq!(again, raw, "b's refused calls left a's state as it was");
+        // The way to move a state: its bytes, deserialized by b into a state of b's own.
+        let mut mine: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2DeSerializeFMUstate(b, raw.as_ptr().cast(), size, &mut mine), 0);
+        assert_eq!(fmi2SetFMUstate(b, mine), 0);
+        assert_eq!((fmu_states_of(a), fmu_states_of(b)), (1, 1));
+        assert_eq!(fmi2SetFMUstate(a, s), 0);
+        assert_eq!(fmi2FreeFMUstate(a, &mut s), 0);
+        assert!(s.is_null());
+        fmi2FreeInstance(a);
+        fmi2FreeInstance(b);
+    }
 }

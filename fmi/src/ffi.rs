@@ -17,7 +17,7 @@
 
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
 use crate::instance::{Component, Fmi2, Func, LogSink, Standard, Status, StatusValue};
-use crate::registry::{Boxed, Registry, State};
+use crate::registry::{Boxed, NotOurs, Registry, State};
 use crate::states::MeFunc;
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 
@@ -208,17 +208,18 @@ fn new_state(owner: fmi2Component, snap: State) -> fmi2FMUstate {
     REGISTRY.new_state(owner, snap)
 }
 
-/// The snapshot behind a state pointer this FMU made and has not freed; `None` otherwise.
+/// The snapshot behind a state pointer that instance `c` made and has not freed.
 ///
 /// # Safety
 /// As [`Registry::state`].
-unsafe fn state<'a>(s: fmi2FMUstate) -> Option<&'a mut State> {
+unsafe fn state<'a>(c: fmi2Component, s: fmi2FMUstate) -> Result<&'a mut State, NotOurs> {
     // SAFETY: passed on.
-    unsafe { REGISTRY.state(s) }
+    unsafe { REGISTRY.state(c, s) }
 }
 
-fn free_state(s: fmi2FMUstate) {
-    REGISTRY.free_state(s)
+/// Refuses a state pointer with its reason: `what` names the argument.
+fn not_ours(inst: &mut dyn Component, f: Func, what: &str, why: NotOurs) -> Status {
+    inst.bad_argument(Fmi2::name(f), &format!("{what} {}", why.reason()))
 }
 
 /// [`Registry::guarded`] for the FMI 2.0 API.
@@ -577,9 +578,9 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
             *slot = new_state(c, snap);
         } else {
             // SAFETY: followed only if registered (this FMU made it and has not freed it).
-            match unsafe { state(*slot) } {
-                Some(b) => *b = snap,
-                None => return inst.bad_argument(Fmi2::name(F), "*FMUstate is not an FMU state of this FMU"),
+            match unsafe { state(c, *slot) } {
+                Ok(b) => *b = snap,
+                Err(why) => return not_ours(inst, F, "*FMUstate", why),
             }
         }
         Status::Ok
@@ -593,9 +594,9 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     const F: Func = Func::SetFmuState;
     guarded(c, F, |inst| {
         // SAFETY: followed only if registered.
-        match unsafe { state(FMUstate) } {
-            Some(b) => inst.set_fmu_state(&**b),
-            None => inst.bad_argument(Fmi2::name(F), "FMUstate is null or not an FMU state of this FMU"),
+        match unsafe { state(c, FMUstate) } {
+            Ok(b) => inst.set_fmu_state(&**b),
+            Err(why) => not_ours(inst, F, "FMUstate", why),
         }
     })
 }
@@ -614,10 +615,10 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
             return Status::Ok;
         }
         // SAFETY: only checks the registry.
-        if unsafe { state(*slot) }.is_none() {
-            return inst.bad_argument(Fmi2::name(F), "*FMUstate is not an FMU state of this FMU");
+        if let Err(why) = unsafe { state(c, *slot) } {
+            return not_ours(inst, F, "*FMUstate", why);
         }
-        free_state(*slot);
+        REGISTRY.free_state(c, *slot);
         *slot = std::ptr::null_mut();
         Status::Ok
     })
@@ -636,8 +637,9 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         // SAFETY: the importer passes a valid size_t*.
         let size = need!(inst, F, unsafe { size.as_mut() }, "size");
         // SAFETY: followed only if registered.
-        let Some(b) = (unsafe { state(FMUstate) }) else {
-            return inst.bad_argument(Fmi2::name(F), "FMUstate is null or not an FMU state of this FMU");
+        let b = match unsafe { state(c, FMUstate) } {
+            Ok(b) => b,
+            Err(why) => return not_ours(inst, F, "FMUstate", why),
         };
         *size = b.serialize().len();
         Status::Ok
@@ -657,8 +659,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     const F: Func = Func::SerializeFmuState;
     guarded(c, F, |inst| {
         // SAFETY: followed only if registered.
-        let Some(b) = (unsafe { state(FMUstate) }) else {
-            return inst.bad_argument(Fmi2::name(F), "FMUstate is null or not an FMU state of this FMU");
+        let b = match unsafe { state(c, FMUstate) } {
+            Ok(b) => b,
+            Err(why) => return not_ours(inst, F, "FMUstate", why),
         };
         let bytes = b.serialize();
         if size != bytes.len() {
@@ -703,14 +706,13 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         let slot = need!(inst, F, unsafe { FMUstate.as_mut() }, "FMUstate");
         match inst.deserialize(bytes) {
             Ok(snap) => {
-                if !slot.is_null() {
-                    // SAFETY: followed only if registered; reuse it.
-                    if let Some(b) = unsafe { state(*slot) } {
-                        *b = snap;
-                        return Status::Ok;
-                    }
+                // SAFETY: followed only if registered to this instance; reuse it. Any other
+                // value but another instance's state gets a new state (as NULL does).
+                match unsafe { state(c, *slot) } {
+                    Ok(b) => *b = snap,
+                    Err(NotOurs::OtherInstance) => return not_ours(inst, F, "*FMUstate", NotOurs::OtherInstance),
+                    Err(NotOurs::Unknown) => *slot = new_state(c, snap),
                 }
-                *slot = new_state(c, snap);
                 Status::Ok
             }
             Err(e) => e,

@@ -20,6 +20,30 @@ pub type Boxed = Box<dyn Component>;
 /// A saved state behind an FMU-state pointer.
 pub type State = Box<dyn SavedState>;
 
+/// Why a state pointer is not followed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NotOurs {
+    /// Null, freed, or never made by this FMU's API.
+    Unknown,
+    /// A live state of another instance.
+    OtherInstance,
+}
+
+impl NotOurs {
+    /// The reason, after the argument's name ("FMUstate is ...").
+    pub fn reason(self) -> &'static str {
+        match self {
+            Self::Unknown => {
+                "is null or not a live FMU state of this FMU (one made through this FMI version's functions and not freed)"
+            }
+            Self::OtherInstance => {
+                "is an FMU state of another instance (a state is set, freed and serialized by the \
+                 instance that saved it; serialize it to move it to another)"
+            }
+        }
+    }
+}
+
 pub struct Registry {
     /// The live instances (their addresses).
     instances: Mutex<Option<HashSet<usize>>>,
@@ -71,7 +95,7 @@ impl Registry {
             .map(|m| m.iter().filter(|(_, o)| **o == c as usize).map(|(s, _)| *s).collect())
             .unwrap_or_default();
         for s in held {
-            self.free_state(s as *mut c_void);
+            self.free_state(c, s as *mut c_void);
         }
         // SAFETY: `c` was registered, so it came from Box::into_raw in `insert`; it was just
         // removed from the registry, so this is the only free.
@@ -95,32 +119,35 @@ impl Registry {
         p
     }
 
-    /// The snapshot behind a state pointer this registry made and has not freed; `None`
-    /// otherwise.
+    /// The snapshot behind the state pointer `s`, if this registry made it for `owner` and
+    /// has not freed it. A state of another live instance is refused too: FMI pairs a state
+    /// with the instance that saved it, and calls on different instances may run on different
+    /// threads, so following it would alias that instance's state (serializing moves a state
+    /// between instances).
     ///
     /// # Safety
     /// The caller must not hold another reference to the same state (FMI serializes the
-    /// calls on one instance; a state belongs to one instance).
-    pub unsafe fn state<'a>(&self, s: *mut c_void) -> Option<&'a mut State> {
-        if !lock(&self.states)
-            .as_ref()
-            .is_some_and(|m| m.contains_key(&(s as usize)))
-        {
-            return None;
+    /// calls on one instance, and a state is only reached through its owner).
+    pub unsafe fn state<'a>(&self, owner: *mut c_void, s: *mut c_void) -> Result<&'a mut State, NotOurs> {
+        match lock(&self.states).as_ref().and_then(|m| m.get(&(s as usize))) {
+            None => return Err(NotOurs::Unknown),
+            Some(o) if *o != owner as usize => return Err(NotOurs::OtherInstance),
+            Some(_) => {}
         }
         // SAFETY: registered pointers come from Box::into_raw in `new_state` and are removed
-        // from the registry before they are freed.
-        Some(unsafe { &mut *s.cast::<State>() })
+        // from the registry before they are freed; this one belongs to the calling instance,
+        // whose calls FMI serializes.
+        Ok(unsafe { &mut *s.cast::<State>() })
     }
 
-    /// Frees a registered state (anything else is ignored).
-    pub fn free_state(&self, s: *mut c_void) {
-        if lock(&self.states)
-            .as_mut()
-            .expect("initialised")
-            .remove(&(s as usize))
-            .is_some()
-        {
+    /// Frees a state that `owner` made (anything else is ignored, and refused by the callers
+    /// through [`Registry::state`] first).
+    pub fn free_state(&self, owner: *mut c_void, s: *mut c_void) {
+        let mut states = lock(&self.states);
+        let map = states.as_mut().expect("initialised");
+        if map.get(&(s as usize)) == Some(&(owner as usize)) {
+            map.remove(&(s as usize));
+            drop(states);
             // SAFETY: it was registered, so it came from Box::into_raw in `new_state`, and it
             // was just removed from the registry, so this is the only free.
             drop(unsafe { Box::from_raw(s.cast::<State>()) });

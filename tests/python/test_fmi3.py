@@ -143,3 +143,40 @@ def test_an_fmi2_state_is_refused_with_the_reason(fmu, fmu3, md3, model_descript
         messages[-1], messages
     s3.freeInstance()
     s2.freeInstance()
+
+
+def test_a_state_of_another_instance_is_refused_with_the_reason(fmu3, md3):
+    """A state belongs to the instance that saved it (calls on two instances may run on two
+    threads: following another's state would alias it). Its bytes move it."""
+    from fmpy.fmi1 import FMICallException
+
+    # One unzipped copy, so one shared library (a second extract() would load a second
+    # library, whose registry knows neither instance's states).
+    unzipped = extract(fmu3)
+    a = FMU3Slave(guid=md3.instantiationToken, unzipDirectory=unzipped, modelIdentifier="WormGear",
+                  instanceName="wg3-owner")
+    a.instantiate()
+    a.enterInitializationMode()
+    a.exitInitializationMode()
+    state = a.getFMUState()
+    raw = a.serializeFMUState(state)
+    messages = []
+    b = FMU3Slave(guid=md3.instantiationToken, unzipDirectory=unzipped, modelIdentifier="WormGear",
+                  instanceName="wg3-other")
+    b.instantiate(logMessage=lambda env, status, category, message: messages.append(message.decode()))
+    b.enterInitializationMode()
+    b.exitInitializationMode()
+    for call in (lambda: b.setFMUState(state), lambda: b.serializeFMUState(state), lambda: b.freeFMUState(state)):
+        messages.clear()
+        with pytest.raises(FMICallException):
+            call()
+        assert "is an FMU state of another instance" in messages[-1], messages
+    assert a.serializeFMUState(state) == raw
+    mine = b.deserializeFMUState(raw)
+    b.setFMUState(mine)
+    b.freeFMUState(mine)
+    a.setFMUState(state)
+    a.freeFMUState(state)
+    for i in (a, b):
+        i.terminate()
+        i.freeInstance()

@@ -127,6 +127,23 @@ def test_6_the_event_log_is_drained_every_step_and_states_stay_small(binary):
     i.free()
 
 
+def test_a_state_of_another_instance_is_refused_with_the_reason(binary):
+    """Found in review: the registry recorded a state's instance and did not check it, so b
+    could set, serialize or free a's state (an alias across threads)."""
+    a, b = binary.instance(), binary.instance(logging_on=True)
+    a.initialize()
+    b.initialize()
+    s = a.save()
+    for name, args in (("SetFMUstate", (s,)), ("FreeFMUstate", (ctypes.byref(s),)),
+                       ("SerializedFMUstateSize", (s, ctypes.byref(ctypes.c_size_t())))):
+        assert getattr(b, name)(*args) == ERROR, name
+        assert "FMUstate is an FMU state of another instance" in b.messages[-1][2], b.messages[-1]
+    assert a.SetFMUstate(s) == OK
+    assert a.FreeFMUstate(ctypes.byref(s)) == OK
+    a.free()
+    b.free()
+
+
 def test_9_a_state_from_another_parameterization_warns_and_restores_its_parameters(binary):
     a, b = binary.instance(logging_on=True), binary.instance(logging_on=True)
     assert a.set_real("mesh_stiffness", 3e9) == OK

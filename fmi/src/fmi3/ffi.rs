@@ -21,7 +21,7 @@ use super::Fmi3;
 use crate::ffi::{c_text, guid, registered};
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
 use crate::instance::{Component, Func, LogSink, Standard, Status};
-use crate::registry::{Registry, State};
+use crate::registry::{NotOurs, Registry, State};
 use crate::states::{ClockFunc, MeFunc, OtherType};
 use std::ffi::{c_char, c_int, c_void};
 
@@ -788,16 +788,19 @@ fn store(inst: &mut dyn Component, f: Func, owner: fmi3Instance, slot: &mut fmi3
         return Status::Ok;
     }
     // SAFETY: followed only if registered (this FMU made it and has not freed it).
-    match unsafe { REGISTRY.state(*slot) } {
-        Some(b) => {
+    match unsafe { REGISTRY.state(owner, *slot) } {
+        Ok(b) => {
             *b = snap;
             Status::Ok
         }
-        None => inst.bad_argument(Fmi3::name(f), "*FMUState is not an FMI 3.0 FMU state of this FMU"),
+        Err(why) => not_ours(inst, f, "*FMUState", why),
     }
 }
 
-const NOT_A_STATE: &str = "FMUState is null or not an FMI 3.0 FMU state of this FMU";
+/// Refuses a state pointer with its reason: `what` names the argument.
+fn not_ours(inst: &mut dyn Component, f: Func, what: &str, why: NotOurs) -> Status {
+    inst.bad_argument(Fmi3::name(f), &format!("{what} {}", why.reason()))
+}
 
 /// # Safety
 /// `FMUState` NULL or a value this FMU returned (anything else is refused).
@@ -806,9 +809,9 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3F
     const F: Func = Func::SetFmuState;
     guarded(instance, F, |inst| {
         // SAFETY: followed only if registered.
-        match unsafe { REGISTRY.state(FMUState) } {
-            Some(b) => inst.set_fmu_state(&**b),
-            None => inst.bad_argument(Fmi3::name(F), NOT_A_STATE),
+        match unsafe { REGISTRY.state(instance, FMUState) } {
+            Ok(b) => inst.set_fmu_state(&**b),
+            Err(why) => not_ours(inst, F, "FMUState", why),
         }
     })
 }
@@ -828,10 +831,10 @@ pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, FMUState: *mut
             return Status::Ok;
         }
         // SAFETY: only checks the registry.
-        if unsafe { REGISTRY.state(*slot) }.is_none() {
-            return inst.bad_argument(Fmi3::name(F), "*FMUState is not an FMI 3.0 FMU state of this FMU");
+        if let Err(why) = unsafe { REGISTRY.state(instance, *slot) } {
+            return not_ours(inst, F, "*FMUState", why);
         }
-        REGISTRY.free_state(*slot);
+        REGISTRY.free_state(instance, *slot);
         *slot = std::ptr::null_mut();
         Status::Ok
     })
@@ -851,8 +854,9 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
         let size = unsafe { size.as_mut() };
         let size = need!(inst, F, size, "size");
         // SAFETY: followed only if registered.
-        let Some(b) = (unsafe { REGISTRY.state(FMUState) }) else {
-            return inst.bad_argument(Fmi3::name(F), NOT_A_STATE);
+        let b = match unsafe { REGISTRY.state(instance, FMUState) } {
+            Ok(b) => b,
+            Err(why) => return not_ours(inst, F, "FMUState", why),
         };
         *size = b.serialize().len();
         Status::Ok
@@ -874,8 +878,9 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     const F: Func = Func::SerializeFmuState;
     guarded(instance, F, |inst| {
         // SAFETY: followed only if registered.
-        let Some(b) = (unsafe { REGISTRY.state(FMUState) }) else {
-            return inst.bad_argument(Fmi3::name(F), NOT_A_STATE);
+        let b = match unsafe { REGISTRY.state(instance, FMUState) } {
+            Ok(b) => b,
+            Err(why) => return not_ours(inst, F, "FMUState", why),
         };
         let bytes = b.serialize();
         if size != bytes.len() {
