@@ -237,7 +237,7 @@ fn the_undamped_unloaded_variant_conserves_energy_through_the_coincident_configu
 }
 
 #[test]
-fn dop853s_look_ahead_does_not_stall_at_a_near_tangency() {
+fn the_look_ahead_does_not_stall_at_a_near_tangency() {
     // The seed preset at ω = 0.95 and rtol 1e-9: near τ = 124 the mesh approaches its surface
     // tangentially; a look-ahead that cut every step short of the predicted crossing shrank
     // the steps geometrically until the step size underflowed.
@@ -334,4 +334,115 @@ fn screening_skips_the_samples_of_steps_that_cannot_reach_a_surface_and_changes_
         calls_b * 2 < calls_a,
         "{calls_b} evaluations with the bounds, {calls_a} without"
     );
+}
+
+/// The crossing times of the defaults at `omega` over `periods` forcing periods from the
+/// static equilibrium, with the solver's counters.
+fn crossings(
+    omega: f64,
+    periods: f64,
+    rtol: f64,
+    method: wormgear::ode::Method,
+) -> (Vec<f64>, wormgear::ode::SolverStats) {
+    let mut p = Params::default();
+    p.set_omega(omega).unwrap();
+    let opts = SimOptions {
+        rtol,
+        atol: rtol * 1e-2,
+        method: Some(method),
+        ..SimOptions::default()
+    };
+    let mut sim = Simulation::new(&p, &opts).unwrap();
+    sim.advance_to(periods * sim.forcing_period()).unwrap();
+    (sim.events().iter().map(|e| e.tau).collect(), sim.stats())
+}
+
+#[test]
+fn a_step_retaken_to_a_crossing_passes_its_own_error_test() {
+    // Defaults at ω = 1.454, DOP853 at rtol 1e-10: the trial across the separation near
+    // τ = 37.9 had an order-8 estimate (err5²/err3) of 0.23, as the stages past the kink
+    // shrank it, while the retake that ends on the kink had 18, and was never tested:
+    // the impact that followed was 4.6e-8 late. Every crossing time now agrees with
+    // Dormand–Prince at rtol 1e-13 to the tolerance's order.
+    use wormgear::ode::Method;
+    let (reference, _) = crossings(1.454, 15.0, 1e-13, Method::Dopri5);
+    let (times, _) = crossings(1.454, 15.0, 1e-10, Method::Dop853);
+    assert!(reference.len() > 20, "{} crossings", reference.len());
+    assert_eq!(times.len(), reference.len());
+    let worst = times
+        .iter()
+        .zip(&reference)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "a crossing time is {worst:e} off");
+}
+
+#[test]
+fn steps_land_on_predicted_crossings_instead_of_being_rejected_across_them() {
+    // A trial across a kink is rejected however little of it lies past the kink (the slope's
+    // jump enters every stage there); the solver ends the step before such a trial on the
+    // crossing its last interpolant predicts. Defaults at ω = 1.2 (two crossings a period):
+    // before, each crossing cost Dormand–Prince 5.6 rejected steps at rtol 1e-7 and DOP853
+    // 8.7 at 1e-10; now the rejections left are mostly the controller's own (DOP853's
+    // estimate rises steeply with the step in contact), and the crossing times are as
+    // accurate as the tolerance asks (DOP853's within a few hundred times its rtol: its
+    // order-8 estimate, err5²/err3, runs low in contact; before, 1.3e-8 to 1.6e-8 at
+    // ω = 1.2, 1.454 and 1.638).
+    use wormgear::ode::Method;
+    let (reference, _) = crossings(1.2, 100.0, 1e-13, Method::Dopri5);
+    for (method, rtol, bound, per_crossing) in [(Method::Dopri5, 1e-7, 1e-6, 0.5), (Method::Dop853, 1e-10, 3e-8, 2.0)] {
+        let (times, stats) = crossings(1.2, 100.0, rtol, method);
+        assert_eq!(times.len(), reference.len(), "{method:?}");
+        assert!(times.len() > 150, "{method:?}: {} crossings", times.len());
+        assert!(
+            (stats.rejected as f64) < per_crossing * stats.events as f64,
+            "{method:?}: {} rejected steps for {} crossings",
+            stats.rejected,
+            stats.events
+        );
+        let worst = times
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < bound, "{method:?}: a crossing time is {worst:e} off");
+    }
+}
+
+#[test]
+fn a_restored_snapshot_continues_a_landing_run_bit_for_bit() {
+    // A landing is decided when a step ends and lives in the proposed step alone, so a solver
+    // rebuilt from a snapshot (which holds no interpolant) every few steps takes the same
+    // steps to the bit as one that runs on (DOP853's earlier look-ahead kept a flag outside
+    // the snapshot).
+    use wormgear::ode::Method;
+    let sys = Counted {
+        bounded: true,
+        evaluations: std::cell::Cell::new(0),
+    };
+    for method in [Method::Dopri5, Method::Dop853] {
+        let opts = SolverOptions::uniform(1e-9, 1e-11).with_method(method);
+        let run = |restore_every: Option<usize>| {
+            let mut s = Solver::new(&sys, 0.0, Vector::<2>::new(1.2, 0.0), opts.clone()).unwrap();
+            let mut ends = Vec::new();
+            let mut events = 0;
+            while s.t() < 200.0 {
+                let out = s.step(&sys, 200.0).unwrap();
+                ends.push((out.t_end.to_bits(), out.events.map(|e| e.switched)));
+                events += u64::from(out.events.is_some());
+                if let Some(k) = restore_every
+                    && ends.len() % k == 0
+                {
+                    let snap = s.snapshot();
+                    let mut fresh = Solver::new(&sys, snap.t, snap.y, opts.clone()).unwrap();
+                    fresh.restore(&sys, &snap).unwrap();
+                    s = fresh;
+                }
+            }
+            (ends, s.y().map(f64::to_bits), events)
+        };
+        let (ends, y, events) = run(None);
+        assert!(events > 50, "{method:?}: {events} events");
+        assert!(ends == run(Some(7)).0 && y == run(Some(7)).1, "{method:?}");
+    }
 }

@@ -214,7 +214,9 @@ fn every_state_the_fmu_saves_deserializes_even_with_a_proposed_step_above_h_max(
         Status::Ok
     );
     assert_eq!(i.do_step(0.0, 1.0940943336619898e-6), Status::Ok);
-    assert_eq!(i.do_step(1.0940943336619898e-6, 4.163943081280085e-5), Status::Ok);
+    // (The fuzzer's second step was 4.163943081280085e-5; since the solver lands its steps on
+    // predicted crossings, that one ends with a shortened proposal, so a quarter longer.)
+    assert_eq!(i.do_step(1.0940943336619898e-6, 5.2049288516001064e-5), Status::Ok);
     let bytes = Instance::serialize(&i.get_fmu_state().unwrap());
     let at = tail(bytes.len());
     let h_max = 0.1 * std::f64::consts::TAU / 1.2; // a tenth of the forcing period at ω = 1.2

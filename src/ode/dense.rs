@@ -99,12 +99,34 @@ impl<const N: usize> DenseStep<N> {
         let c = &self.coeff;
         // Unrolled per degree: this runs at every event sample and Illinois iteration.
         match self.len {
+            // DOP853's cubic Hermite stand-in, until its own interpolant is built.
+            4 => c[0] + (c[1] + (c[2] + c[3] * th) * th1) * th,
             5 => c[0] + (c[1] + (c[2] + (c[3] + c[4] * th1) * th) * th1) * th,
             8 => {
                 let inner = c[4] + (c[5] + (c[6] + c[7] * th) * th1) * th;
                 c[0] + (c[1] + (c[2] + (c[3] + inner * th1) * th) * th1) * th
             }
             _ => c[0],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cubic_hermite_stand_in_is_exact_on_cubics() {
+        // y = 1 - 2t + 3t² + t³ on [0.5, 0.5 + 0.8] (found returning y0 inside the step: the
+        // DOP853 stand-in's samples then never showed a crossing inside a step).
+        let y = |t: f64| Vector::<1>::new(1.0 - 2.0 * t + 3.0 * t * t + t * t * t);
+        let f = |t: f64| Vector::<1>::new(-2.0 + 6.0 * t + 3.0 * t * t);
+        let (t0, h) = (0.5, 0.8);
+        let mut d = DenseStep::point(t0, &y(t0));
+        d.set_hermite_based(t0, h, &y(t0), &f(t0), &y(t0 + h), &f(t0 + h), &[]);
+        for k in 0..=8 {
+            let t = t0 + h * k as f64 / 8.0;
+            assert!((d.eval(t)[0] - y(t)[0]).abs() < 1e-13, "t = {t}");
         }
     }
 }

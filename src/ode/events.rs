@@ -10,6 +10,10 @@
 //! the first sample interval that shows a sign change, every surface that changed sign is
 //! located by the Illinois iteration; the earliest root t* ends the step.
 //!
+//! After a step, [`EventLocator::predicted_crossing`] looks ahead on its interpolant,
+//! extrapolated, for the solver to end the next step on the first crossing (a trial across a
+//! kink is rejected however little of it lies past the kink).
+//!
 //! Rules that keep this finite:
 //! - **Simultaneous crossings switch together.** Every surface whose root lies within the
 //!   resolvable time `Δ = 16 · time_tol` of t* switches at t*, in one [`EventSet`].
@@ -105,6 +109,9 @@ pub(crate) struct EventLocator {
     g_left: Vec<f64>,
     /// Bounds on each g's change within the step being screened.
     travel: Vec<f64>,
+    /// `g_buf` holds g at the start of the step that ended at the current point (after
+    /// [`EventLocator::finish_step`]), so that the look-ahead can see which surfaces close in.
+    secant: bool,
     scratch: Vec<f64>,
     /// Consecutive event steps shorter than the resolvable time, and who fired in them.
     burst: u32,
@@ -123,6 +130,7 @@ impl EventLocator {
             g_buf: vec![0.0; n],
             g_left: vec![0.0; n],
             travel: vec![0.0; n],
+            secant: false,
             scratch: vec![0.0; n],
             burst: 0,
             burst_mask: 0,
@@ -161,6 +169,7 @@ impl EventLocator {
 
     /// g at `(t, y)` into `g_now`, sides unchanged (a renormalised twin keeps its sides).
     pub fn evaluate<S: OdeSystem<N> + ?Sized, const N: usize>(&mut self, sys: &S, t: f64, y: &Vector<N>) {
+        self.secant = false;
         if !self.sign.is_empty() {
             sys.event_functions(t, y, &mut self.g_now);
         }
@@ -186,7 +195,6 @@ impl EventLocator {
             return None;
         }
         let tol = time_tol * dense.t0.abs().max(1.0);
-        let window = RESOLVABLE * tol;
         self.g_left.copy_from_slice(&self.g_now);
         let mut th_left = 0.0;
         for &th in &SAMPLES {
@@ -230,20 +238,7 @@ impl EventLocator {
                 first = first.min(*root);
             }
             // Roots in later sample intervals cannot be earlier than these.
-            let mut set = EventSet {
-                t: first,
-                switched: 0,
-                rising: 0,
-            };
-            for (k, r) in roots.iter().enumerate().take(n) {
-                if *r <= first + window {
-                    set.switched |= 1 << k;
-                    if self.sign[k] < 0.0 {
-                        set.rising |= 1 << k;
-                    }
-                }
-            }
-            return Some(set);
+            return Some(self.event_set(&roots[..n], first, tol));
         }
         None
     }
@@ -309,47 +304,109 @@ impl EventLocator {
         None
     }
 
-    /// The first crossing predicted on `[t0, t0 + h]` by extrapolating `last`, the
-    /// interpolant of the step that ended at `t0` (sampled at half and all of h); `None` if
-    /// none is predicted or there is no previous step.
-    pub fn predicted_kink<S: OdeSystem<N> + ?Sized, const N: usize>(
+    /// The first crossing predicted on `[t1, t1 + h]` by extrapolating `last`, the
+    /// interpolant of the step that ended at `t1`: sampled at half and all of `h`, and the
+    /// root refined on the extrapolation to `time_tol`. `None` if no crossing is predicted,
+    /// there is no previous step, or (after a step without event) no surface is closing in
+    /// fast enough to be reached within `h` (then nothing is sampled).
+    pub fn predicted_crossing<S: OdeSystem<N> + ?Sized, const N: usize>(
         &mut self,
         sys: &S,
         last: &DenseStep<N>,
         h: f64,
-    ) -> Option<f64> {
+        time_tol: f64,
+    ) -> Option<EventSet> {
         let n = self.sign.len();
-        if n == 0 || last.h <= 0.0 {
+        if n == 0 || last.h <= 0.0 || h <= 0.0 {
             return None;
         }
-        let t0 = last.t_end();
-        // g at the left end of the current sample interval: the current point first.
-        self.g_left.copy_from_slice(&self.g_now);
-        let mut t_left = t0;
-        for frac in [0.5, 1.0] {
-            let t = t0 + frac * h;
-            sys.event_functions(t, &last.eval(t), &mut self.scratch);
-            let mut first: Option<f64> = None;
+        // Fractions of `h` to sample: half and all of it, and first, where the closing rates
+        // put the earliest crossing, half as far again (a sample only at half the step would
+        // miss a crossing near its start where the extrapolation crosses back).
+        let mut samples = [0.5, 0.5, 1.0];
+        if self.secant {
+            // g at the step's start is in g_buf: a surface is near when its distance is
+            // within twice what its closing rate over the last step covers in `h` (the
+            // prediction is an economy: one it misses costs the rejection it would save).
+            let scale = h / last.h;
+            let closes_in = |(g1, g0, side): (f64, f64, f64)| g1 * side <= 2.0 * scale * (g0 - g1) * side;
+            // First a plain pass the optimizer vectorizes (this runs after every step), then
+            // the rare near case in detail.
+            let (g1, g0, sides) = (&self.g_now[..n], &self.g_buf[..n], &self.sign[..n]);
+            let mut any = false;
             for k in 0..n {
-                let (g_a, g1, side) = (self.g_left[k], self.scratch[k], self.sign[k]);
+                any |= closes_in((g1[k], g0[k], sides[k]));
+            }
+            if !any {
+                return None;
+            }
+            let mut soonest = f64::INFINITY;
+            for k in 0..n {
+                let (g1, g0, side) = (self.g_now[k], self.g_buf[k], self.sign[k]);
+                if self.masked >> k & 1 == 0 && closes_in((g1, g0, side)) {
+                    soonest = soonest.min(g1 * side / ((g0 - g1) * side * scale));
+                }
+            }
+            if soonest == f64::INFINITY {
+                return None;
+            }
+            samples[0] = (1.5 * soonest).min(0.5);
+        }
+        let t1 = last.t_end();
+        let at = |th: f64| t1 + th * h;
+        self.g_left.copy_from_slice(&self.g_now);
+        let mut th_left = 0.0;
+        for th in samples {
+            if th <= th_left {
+                continue;
+            }
+            sys.event_functions(at(th), &last.eval(at(th)), &mut self.scratch);
+            let mut roots = [f64::INFINITY; MAX_SURFACES];
+            let mut first = f64::INFINITY;
+            for (k, root) in roots.iter_mut().enumerate().take(n) {
+                let (g0, g1, side) = (self.g_left[k], self.scratch[k], self.sign[k]);
                 if self.masked >> k & 1 == 1 || g1 * side >= 0.0 {
                     continue;
                 }
-                // Linear interpolation inside the sample interval.
-                let tk = if g_a * side > 0.0 {
-                    t_left + (t - t_left) * g_a / (g_a - g1)
-                } else {
-                    t_left
-                };
-                first = Some(first.map_or(tk, |f: f64| f.min(tk)));
+                let gl = if g0 * side > 0.0 { g0 } else { side * f64::MIN_POSITIVE };
+                let buf = &mut self.g_buf;
+                let theta = illinois(
+                    |x| sys.event_function(k, at(x), &last.eval(at(x)), buf),
+                    th_left,
+                    gl,
+                    th,
+                    g1,
+                    time_tol / h,
+                );
+                *root = at(theta);
+                first = first.min(*root);
             }
-            if first.is_some() {
-                return first;
+            if first.is_finite() {
+                return Some(self.event_set(&roots[..n], first, time_tol));
             }
             std::mem::swap(&mut self.g_left, &mut self.scratch);
-            t_left = t;
+            th_left = th;
         }
         None
+    }
+
+    /// The surfaces whose roots lie within the resolvable time of the earliest, `first`, as
+    /// one set (they switch together).
+    fn event_set(&self, roots: &[f64], first: f64, tol: f64) -> EventSet {
+        let mut set = EventSet {
+            t: first,
+            switched: 0,
+            rising: 0,
+        };
+        for (k, r) in roots.iter().enumerate() {
+            if *r <= first + RESOLVABLE * tol {
+                set.switched |= 1 << k;
+                if self.sign[k] < 0.0 {
+                    set.rising |= 1 << k;
+                }
+            }
+        }
+        set
     }
 
     /// Ends a step without a located event at `(t1, y1)`: `g_buf` (from [`locate`]) becomes
@@ -357,6 +414,7 @@ impl EventLocator {
     /// reported as a crossing at `t1`.
     pub fn finish_step(&mut self, t1: f64) -> Option<EventSet> {
         std::mem::swap(&mut self.g_now, &mut self.g_buf);
+        self.secant = true;
         self.burst = 0;
         self.burst_mask = 0;
         self.take_masked(t1)

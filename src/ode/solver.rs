@@ -227,6 +227,15 @@ impl<const N: usize> SolverSnapshot<N> {
     }
 }
 
+/// A landing step ends past the predicted crossing by this fraction of the way there (the
+/// extrapolation's error), so that the crossing is inside it and located.
+const LANDING_MARGIN: f64 = 1e-7;
+/// No landing on a crossing predicted closer than this fraction of the planned step.
+const LANDING_MIN: f64 = 1e-6;
+/// A crossing predicted within this fraction of the step just taken is reached by
+/// extrapolating that step's interpolant.
+const SNAP_MAX: f64 = 1e-3;
+
 /// A trial step of either method.
 enum Trial<const N: usize> {
     Dopri5(dopri5::Dp5Step<N>),
@@ -277,8 +286,6 @@ pub struct Solver<const N: usize> {
     pending: Option<PendingDense<N>>,
     /// A DOP853 step's storage for the next trial (the last pending or rejected one).
     spare: Option<Box<dop853::Dop853Step<N>>>,
-    /// The last step was shortened by DOP853's look-ahead to a predicted crossing.
-    cut_by_lookahead: bool,
     events: EventLocator,
     stats: SolverStats,
 }
@@ -313,7 +320,6 @@ impl<const N: usize> Solver<N> {
             dense: DenseStep::point(t0, &y0),
             pending: None,
             spare: None,
-            cut_by_lookahead: false,
             events: EventLocator::new(n_ev),
             stats: SolverStats::default(),
         };
@@ -571,7 +577,6 @@ impl<const N: usize> Solver<N> {
             return Ok(self.snap_to(t_limit));
         }
         let h_floor = self.opts.h_min.max(ulp_floor);
-        self.look_ahead(sys, t0, t_limit);
         let mut cut_at_kink = false;
         loop {
             let remaining = t_limit - t0;
@@ -606,7 +611,18 @@ impl<const N: usize> Solver<N> {
                 continue;
             }
             let t1 = if last { t_limit } else { t0 + h };
-            return self.accept(sys, trial, (t0, h, err), t1);
+            match self.accept(sys, trial, (t0, h, err), t1, t_limit)? {
+                Some(outcome) => return Ok(outcome),
+                // The retake to a located crossing failed its own error test.
+                None if self.h < h_floor => {
+                    return Err(Error::StepSizeUnderflow {
+                        t: t0,
+                        h: self.h,
+                        h_min: h_floor,
+                    });
+                }
+                None => continue,
+            }
         }
     }
 
@@ -620,28 +636,6 @@ impl<const N: usize> Solver<N> {
             t_start: t0,
             t_end: t_limit,
             events: None,
-        }
-    }
-
-    /// DOP853 takes long steps, and a kink inside one costs several rejections of 12
-    /// evaluations each: it looks ahead on the last interpolant and ends the trial just past
-    /// a predicted crossing (the locator then finds it near the step's end). Not twice in a
-    /// row: a prediction that did not come true (a near-tangency) would otherwise shorten
-    /// every following step too.
-    fn look_ahead<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t0: f64, t_limit: f64) {
-        let lookahead = self.opts.method == Method::Dop853 && !self.cut_by_lookahead;
-        self.cut_by_lookahead = false;
-        if !lookahead {
-            return;
-        }
-        let h = self.h.min(self.opts.h_max).min(t_limit - t0);
-        // A crossing predicted within the first 5 % is left to the locator: it is most
-        // likely a tangency at the start.
-        if let Some(tk) = self.events.predicted_kink(sys, &self.dense, h)
-            && tk > t0 + 0.05 * h
-        {
-            self.h = self.h.min((tk - t0) * 1.02 + 1e-3 * h);
-            self.cut_by_lookahead = true;
         }
     }
 
@@ -669,21 +663,25 @@ impl<const N: usize> Solver<N> {
         {
             *cut_at_kink = true;
             let past = (1.0 - theta) * (0.25 / err).sqrt().min(0.5);
-            self.h = self.h.max(h * (theta + past));
+            // (A kink at the very end gives the same trial back, and the same rejection.)
+            let cut = h * (theta + past);
+            if cut < h {
+                self.h = self.h.max(cut);
+            }
         }
     }
 
     /// Accepts the trial `(t0, h)` with error `err` ending at `t1`: it ends there, or at the
-    /// first crossing located inside it, where the step is retaken.
+    /// first crossing located inside it, where the step is retaken. `None` when that retake
+    /// fails its own error test (then nothing moved, and `self.h` is the retry's size).
     fn accept<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &S,
         trial: Trial<N>,
         (t0, h, err): (f64, f64, f64),
         t1: f64,
-    ) -> Result<StepOutcome, Error> {
-        let h_new = self.controller.accepted(h, err);
-        self.stats.accepted += 1;
+        t_limit: f64,
+    ) -> Result<Option<StepOutcome>, Error> {
         let (y1, k_end) = (*trial.y1(), *trial.k_end());
         self.fill_interpolant(trial, t0, h, t1 - t0);
         let tol = self.opts.event_time_tol;
@@ -696,7 +694,7 @@ impl<const N: usize> Solver<N> {
         let outcome = match found {
             None => {
                 if let Err(e) = check_divergence(self.opts.divergence_bound, t1, &y1) {
-                    return self.refuse(e);
+                    return self.refuse(e).map(Some);
                 }
                 self.t = t1;
                 self.y = y1;
@@ -707,26 +705,119 @@ impl<const N: usize> Solver<N> {
                     events: self.events.finish_step(t1),
                 }
             }
-            Some(set) => self.end_at_event(sys, t0, set)?,
+            Some(set) => match self.end_at_event(sys, t0, set)? {
+                Some(outcome) => outcome,
+                None => return Ok(None),
+            },
         };
-        self.h = h_new;
+        self.stats.accepted += 1;
+        self.h = self.controller.accepted(h, err);
+        self.land_on_crossing(sys, outcome, t_limit).map(Some)
+    }
+
+    /// Looks ahead from the step just taken (`outcome`) on its extrapolated interpolant, and
+    /// shortens the proposed next step to end just past the first crossing predicted inside
+    /// it. A trial across a kink is rejected again and again (its error estimate sees the
+    /// slope's jump at every stage past the kink, however short that part is); landing on it
+    /// costs one short step and the retake at the located crossing. The decision is in the
+    /// proposed step alone, so a snapshot continues bit for bit.
+    ///
+    /// A crossing predicted within a thousandth of the step just taken (a landing that
+    /// stopped that short of its crossing) is reached at once instead: the step ends there,
+    /// on the interpolant extrapolated by that sliver (its error grows with the sliver's
+    /// square, as the interpolant matches f at the step's end), and the next step starts on
+    /// the kink at the full proposed size. A step of that sliver would cost a step's
+    /// evaluations and the controller's climb back from a tiny size.
+    fn land_on_crossing<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        outcome: StepOutcome,
+        t_limit: f64,
+    ) -> Result<StepOutcome, Error> {
+        if self.dense.t_end() != self.t {
+            return Ok(outcome); // a crossing at the step's start: no interpolant ends here
+        }
+        let h = self.h.min(self.opts.h_max);
+        // Located as precisely as the locator would (a snapped crossing is reported there).
+        let tol = self.opts.event_time_tol * self.t.abs().max(1.0);
+        let Some(mut set) = self.events.predicted_crossing(sys, &self.dense, h, tol) else {
+            return Ok(outcome);
+        };
+        if self.pending.is_some() {
+            // Predicted on DOP853's cubic stand-in: predict again on its own interpolant.
+            self.finish_dense(sys);
+            match self.events.predicted_crossing(sys, &self.dense, h, tol) {
+                Some(s) => set = s,
+                None => return Ok(outcome),
+            }
+        }
+        let d = set.t - self.t;
+        let taken = self.t - outcome.t_start;
+        if outcome.events.is_none() && d <= SNAP_MAX * taken && set.t <= t_limit {
+            return self.snap_to_crossing(sys, outcome.t_start, set);
+        }
+        // A crossing predicted a hair ahead just after a crossing (the old side's
+        // interpolant, extrapolated past its kink) is left to the trial's own locator.
+        if d > LANDING_MIN * h {
+            self.h = self.h.min(d * (1.0 + LANDING_MARGIN) + tol);
+        }
         Ok(outcome)
     }
 
-    /// Ends the step at the located crossings `set`: the step is retaken from `t0` to end
-    /// there exactly, so that no stage samples the far side of the kink.
-    fn end_at_event<S: OdeSystem<N> + ?Sized>(
+    /// Ends the step that started at `t0` at the predicted crossings `set`, a sliver past
+    /// the interpolant's end: the state there is the interpolant's, f is evaluated anew.
+    fn snap_to_crossing<S: OdeSystem<N> + ?Sized>(
         &mut self,
         sys: &S,
         t0: f64,
         set: EventSet,
     ) -> Result<StepOutcome, Error> {
+        let y = self.dense.eval(set.t);
+        if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, &y) {
+            return self.refuse(e);
+        }
+        self.t = set.t;
+        self.y = y;
+        sys.rhs(self.t, &self.y, &mut self.k1);
+        self.stats.rhs_evals += 1;
         self.stats.events += 1;
+        let set = self
+            .events
+            .finish_event(sys, &self.y, set, self.t - t0, self.opts.event_time_tol);
+        Ok(StepOutcome {
+            t_start: t0,
+            t_end: self.t,
+            events: Some(set),
+        })
+    }
+
+    /// Ends the step at the located crossings `set`: the step is retaken from `t0` to end
+    /// there exactly, so that no stage samples the far side of the kink. The retake passes
+    /// the error test too (`None`, a rejection, when it does not): the trial's estimate is
+    /// not its own, as the stages past the kink can make the trial's estimate smaller than
+    /// the retake's (DOP853's order-8 estimate, err5²/err3, most of all).
+    fn end_at_event<S: OdeSystem<N> + ?Sized>(
+        &mut self,
+        sys: &S,
+        t0: f64,
+        set: EventSet,
+    ) -> Result<Option<StepOutcome>, Error> {
         let he = set.t - t0;
         if he > 0.0 {
             let retake = self.attempt(sys, t0, he);
+            let err = self.error_norm(&retake, he);
+            if err.is_nan() || err > 1.0 {
+                self.stats.rejected += 1;
+                self.h = self.controller.rejected(he, err);
+                self.dense.set_point(t0, &self.y);
+                self.clear_pending();
+                if let Trial::Dop853(s) = retake {
+                    self.spare = Some(s);
+                }
+                return Ok(None);
+            }
             if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, retake.y1()) {
-                return self.refuse(e);
+                return self.refuse(e).map(Some);
             }
             let (y, k) = (*retake.y1(), *retake.k_end());
             self.fill_interpolant(retake, t0, he, he);
@@ -734,14 +825,15 @@ impl<const N: usize> Solver<N> {
             self.y = y;
             self.k1 = k;
         }
+        self.stats.events += 1;
         let set = self
             .events
             .finish_event(sys, &self.y, set, he, self.opts.event_time_tol);
-        Ok(StepOutcome {
+        Ok(Some(StepOutcome {
             t_start: t0,
             t_end: self.t,
             events: Some(set),
-        })
+        }))
     }
 }
 
