@@ -195,7 +195,7 @@ def instructions(base, exe, seed_file):
                 long = count(str(exe_), tol, ["--transient", "1000"])
                 short = count(str(exe_), tol, ["--transient", "0"])
                 per[name] = (long - short) / 1000
-            method = "dop853" if rtol < 3e-10 else "dopri5"
+            method = "dop853" if rtol < 3e-9 else "dopri5"
             print(f"{problem:>9} {rtol:7.0e} {per['baseline']:12.0f} {per['tree']:12.0f} {method:>8} "
                   f"{per['baseline'] / per['tree']:6.2f}x")
 

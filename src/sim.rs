@@ -39,12 +39,18 @@ pub struct SimOptions {
     pub method: Option<Method>,
 }
 
-/// Below this relative tolerance DOP853 costs less per forcing period than Dormand–Prince
-/// 5(4) on the gear. Measured in instructions per period (callgrind) on the defaults at
-/// ω = 1.2 and the seed preset at ω = 0.95, both with impacts: at 5e-10 the two split
-/// (DOP853 2 % cheaper on one, 8 % dearer on the other), at 2e-10 and 1e-10 DOP853 is 2–8 %
-/// cheaper on both. `benches/sweep.py` prints the work-precision table.
-pub const DOP853_BELOW_RTOL: f64 = 3e-10;
+/// Below this relative tolerance DOP853 costs less than Dormand–Prince 5(4) on the gear's
+/// sweeps. Measured in instructions (callgrind) since both pairs land their steps on
+/// predicted crossings (2026-12-22): the fixed-work sweep of the defaults (20 points,
+/// 300 + 100 periods) costs DOP853 4 %, 17 % and 31 % less at rtol 1e-7, 1e-8 and 1e-9; the
+/// seed preset's adaptive two-way sweep (200 points) 20 % more at 1e-7, 2 % more at 1e-8 and
+/// 18 % less at 1e-9. Not at 1e-8, though it is cheaper on balance: DOP853's order-8 error
+/// estimate (err5²/err3) runs low in contact, and near a period doubling (ω = 0.867 on the
+/// seed preset, a multiplier at −0.97) its sections at 1e-8 were 1.5e-6 of the xn range off
+/// the shooting orbit, where Dormand–Prince's are within 1e-6 (study/tests/orbits.rs). 1e-8
+/// is the library's, `simulate`'s and the FMU's default. Before the landing the split was at
+/// 3e-10.
+pub const DOP853_BELOW_RTOL: f64 = 3e-9;
 
 /// The tolerances a user asked for, after defaults: `atol` defaults to `rtol / 100` (units of
 /// b_c). `rtol` must be in (0, 1) and `atol` finite and > 0.

@@ -35,7 +35,7 @@ pub const SETTINGS: &[Setting] = &[
     Setting {
         name: "method",
         default: "auto",
-        help: "The Runge-Kutta pair: auto (DOP853 below rtol 3e-10, where it is cheaper; else Dormand-Prince 5(4)), dopri5 or dop853",
+        help: "The Runge-Kutta pair: auto (DOP853 below rtol 3e-9, where it is cheaper; else Dormand-Prince 5(4)), dopri5 or dop853",
         choices: &["auto", "dopri5", "dop853"],
     },
     Setting {

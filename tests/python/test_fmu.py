@@ -364,7 +364,7 @@ def test_model_description_declares_units_and_structure(model_description):
 
 
 def test_a_tight_experiment_tolerance_selects_dop853_and_agrees(fmu):
-    """fmi2SetupExperiment's tolerance sets rtol; below 3e-10 the FMU integrates with DOP853."""
+    """fmi2SetupExperiment's tolerance sets rtol; below 3e-9 the FMU integrates with DOP853."""
     runs = {}
     for tol in (1e-8, 1e-11):
         msgs = []
