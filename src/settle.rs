@@ -375,32 +375,57 @@ struct PeriodData {
 
 /// Section features and their per-period ranges, oldest first.
 #[derive(Default)]
-struct History(Vec<PeriodData>);
+struct History {
+    periods: Vec<PeriodData>,
+    /// The lowest and highest value of each feature over the last w periods, at index w − 1
+    /// (rebuilt by [`History::settled`] at each call: every candidate period's window is one
+    /// lookup, where a scan of the window per candidate was a few percent of a sweep).
+    extremes: Vec<([f64; FEATURES], [f64; FEATURES])>,
+}
+
+/// The attractor's size from the features' extremes: the largest feature range.
+fn size_of((lo, hi): &([f64; FEATURES], [f64; FEATURES])) -> f64 {
+    let mut size = 0.0f64;
+    let mut magnitude = 0.0f64;
+    for j in 0..FEATURES {
+        size = size.max(hi[j] - lo[j]);
+        magnitude = magnitude.max(lo[j].abs()).max(hi[j].abs());
+    }
+    size.max(1e-6 * magnitude).max(1e-12)
+}
 
 impl History {
+    fn push(&mut self, data: PeriodData) {
+        self.periods.push(data);
+    }
+
+    fn len(&self) -> usize {
+        self.periods.len()
+    }
+
     /// The attractor's size over the last `len` periods: the largest feature range.
     fn scale(&self, len: usize) -> f64 {
-        let w = &self.0[self.0.len() - len..];
-        let mut size = 0.0f64;
-        let mut magnitude = 0.0f64;
-        for j in 0..FEATURES {
-            let lo = w.iter().map(|d| d.lo[j]).fold(f64::INFINITY, f64::min);
-            let hi = w.iter().map(|d| d.hi[j]).fold(f64::NEG_INFINITY, f64::max);
-            size = size.max(hi - lo);
-            magnitude = magnitude.max(lo.abs()).max(hi.abs());
+        let w = &self.periods[self.periods.len() - len..];
+        let mut lo = [f64::INFINITY; FEATURES];
+        let mut hi = [f64::NEG_INFINITY; FEATURES];
+        for d in w {
+            for j in 0..FEATURES {
+                lo[j] = lo[j].min(d.lo[j]);
+                hi[j] = hi[j].max(d.hi[j]);
+            }
         }
-        size.max(1e-6 * magnitude).max(1e-12)
+        size_of(&(lo, hi))
     }
 
     /// max_j |p_k − p_{k−n}| / scale.
     fn residual(&self, k: usize, n: usize, scale: f64) -> f64 {
-        let (a, b) = (&self.0[k].section, &self.0[k - n].section);
+        let (a, b) = (&self.periods[k].section, &self.periods[k - n].section);
         (0..FEATURES).map(|j| (a[j] - b[j]).abs()).fold(0.0, f64::max) / scale
     }
 
     /// The smallest period n at which the last periods have settled (module docs).
-    fn settled(&self, max_period: u32, settle_tol: f64, noise: f64) -> Option<u32> {
-        let len = self.0.len();
+    fn settled(&mut self, max_period: u32, settle_tol: f64, noise: f64) -> Option<u32> {
+        let len = self.len();
         // The largest window's scale bounds every smaller one's from above, so a last
         // residual beyond the tolerance on it rules a candidate out cheaply.
         let window = |n: usize| 2 * n * 4usize.div_ceil(n) + n;
@@ -408,13 +433,22 @@ impl History {
         if widest < 2 {
             return None;
         }
-        let coarse = self.scale(widest);
+        self.extremes.clear();
+        let mut acc = ([f64::INFINITY; FEATURES], [f64::NEG_INFINITY; FEATURES]);
+        for d in self.periods[len - widest..].iter().rev() {
+            for j in 0..FEATURES {
+                acc.0[j] = acc.0[j].min(d.lo[j]);
+                acc.1[j] = acc.1[j].max(d.hi[j]);
+            }
+            self.extremes.push(acc);
+        }
+        let coarse = size_of(&self.extremes[widest - 1]);
         (1..=max_period as usize).find_map(|n| {
             let block = n * 4usize.div_ceil(n);
             if len < window(n) || self.residual(len - 1, n, coarse) > settle_tol.max(noise) {
                 return None;
             }
-            let scale = self.scale(window(n));
+            let scale = size_of(&self.extremes[window(n) - 1]);
             let max_over = |from: usize| {
                 (from..from + block)
                     .map(|k| self.residual(k, n, scale))
@@ -443,7 +477,7 @@ impl History {
     /// windows falls by at least 10 % from one window to the next (a decay, not the scatter
     /// of chaos).
     fn converging_at(&self, n: usize) -> bool {
-        let len = self.0.len();
+        let len = self.len();
         TREND_WINDOWS.iter().any(|&w| {
             if len < 3 * w + n {
                 return false;
@@ -463,7 +497,7 @@ impl History {
     /// periods, of the largest residual.
     fn nearest_recurrence(&self, max_period: u32) -> f64 {
         let w = TREND_WINDOWS[0];
-        let len = self.0.len();
+        let len = self.len();
         (1..=max_period as usize)
             .filter(|n| len >= w + n)
             .map(|n| {
@@ -752,7 +786,7 @@ impl<'a> Settler<'a> {
         let t_end = f64::from(self.k) * self.period;
         let samples = self.opts.samples_per_period as usize;
         let data = advance_period(&mut self.sim, &self.model, t_end, self.period, samples)?;
-        self.history.0.push(data);
+        self.history.push(data);
         if let Some(rec) = self.record.as_mut() {
             rec.data.push(data);
             if let Some(tw) = self.twin.as_mut() {
