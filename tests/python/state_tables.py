@@ -49,13 +49,17 @@ def failures_in(state, table, reach, call, prefix):
     return failures
 
 
-def reach(i, state, path, fatal_function):
+def reach(i, state, path, fatal_function, own=None):
     """Takes the new instance `i` to `state`: `path[state](i)` makes the calls that get there
     (asserting their statuses; none for a state not in `path`), and Fatal is `path["Fatal"]`
     with a panic injected into `fatal_function` (its last call). Checks the state it got to,
-    read back from a serialized state's header."""
+    read back from a serialized state's header. `own(i)`, called first (in Instantiated),
+    makes the FMU state the calls under test use, as `i.own_state`: a state is used only by
+    the instance that saved it, so each instance deserializes its own copy."""
     import os
 
+    if own is not None:
+        i.own_state = own(i)
     if state == "Fatal":
         os.environ["FFI_FAULT_INJECT"] = fatal_function
         try:

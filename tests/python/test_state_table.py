@@ -50,9 +50,19 @@ def saved(fault_binary):
     i.free()
 
 
+def owned(raw):
+    """`raw` deserialized into a state of the instance itself (state_tables.reach)."""
+    def make(i):
+        s = P()
+        assert i.DeSerializeFMUstate(raw, len(raw), ctypes.byref(s)) == OK, i.messages[-1:]
+        return s
+    return make
+
+
 def call(i, name, saved):
     """`name` with valid arguments for every state in which it may be called."""
-    state, raw = saved
+    raw = saved[1]
+    state = i.own_state
     vr = i.vrs(i.b.vr["mesh_damping_ratio"])
     none = i.vrs(0)
     if name == "SetDebugLogging":
@@ -120,14 +130,14 @@ PATHS = {
 }
 
 
-def reach(b, state):
-    """A new instance in `state`."""
-    return state_tables.reach(b.instance(), state, PATHS, "fmi2Terminate")
+def reach(b, state, saved):
+    """A new instance in `state`, holding its own copy of the saved state."""
+    return state_tables.reach(b.instance(), state, PATHS, "fmi2Terminate", owned(saved[1]))
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
 def test_every_function_in_every_reachable_state(fault_binary, saved, state):
-    failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault_binary, s),
+    failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault_binary, s, saved),
                                         lambda i, n: call(i, n, saved), "fmi2")
     assert not failures, "\n".join(failures)
 
@@ -243,13 +253,13 @@ ME_PATHS = {
 }
 
 
-def me_reach(b, state):
-    """A new Model Exchange instance in `state`."""
-    return state_tables.reach(b.instance(model_exchange=True), state, ME_PATHS, "fmi2Terminate")
+def me_reach(b, state, saved):
+    """A new Model Exchange instance in `state`, holding its own copy of the saved state."""
+    return state_tables.reach(b.instance(model_exchange=True), state, ME_PATHS, "fmi2Terminate", owned(saved[1]))
 
 
 @pytest.mark.parametrize("state", sorted(ME_STATES))
 def test_every_model_exchange_function_in_every_reachable_state(fault_binary, me_saved, state):
-    failures = state_tables.failures_in(state, ME_TABLE, lambda s: me_reach(fault_binary, s),
+    failures = state_tables.failures_in(state, ME_TABLE, lambda s: me_reach(fault_binary, s, me_saved),
                                         lambda i, n: me_call(i, n, me_saved), "fmi2")
     assert not failures, "\n".join(failures)

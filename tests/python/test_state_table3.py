@@ -94,9 +94,19 @@ def default_args(name):
     return args
 
 
+def owned(raw):
+    """`raw` deserialized into a state of the instance itself (state_tables.reach)."""
+    def make(i):
+        s = P()
+        assert i.DeserializeFMUState(raw, len(raw), ctypes.byref(s)) == OK, i.messages[-1:]
+        return s
+    return make
+
+
 def call(i, name, saved):
     """`name` with valid arguments for every state in which it may be called."""
-    state, raw = saved
+    raw = saved[1]
+    state = i.own_state
     vr = i.vrs(i.b.vr["mesh_damping_ratio"])
     if name == "SetDebugLogging":
         return i.SetDebugLogging(True, 0, None)
@@ -154,16 +164,16 @@ PATHS = {
 }
 
 
-def reach(b, state):
-    """A new instance in `state`."""
+def reach(b, state, saved):
+    """A new instance in `state`, holding its own copy of the saved state."""
     i = b.instance()
     assert i.c, i.messages
-    return state_tables.reach(i, state, PATHS, "fmi3Terminate")
+    return state_tables.reach(i, state, PATHS, "fmi3Terminate", owned(saved[1]))
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
 def test_every_function_in_every_reachable_state(fault3, saved, state):
-    failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault3, s), lambda i, n: call(i, n, saved),
+    failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault3, s, saved), lambda i, n: call(i, n, saved),
                                         "fmi3")
     assert not failures, "\n".join(failures)
 
@@ -269,15 +279,15 @@ ME_PATHS = {
 }
 
 
-def me_reach(b, state):
-    """A new Model Exchange instance in `state`."""
+def me_reach(b, state, saved):
+    """A new Model Exchange instance in `state`, holding its own copy of the saved state."""
     i = b.instance(model_exchange=True)
     assert i.c, i.messages
-    return state_tables.reach(i, state, ME_PATHS, "fmi3Terminate")
+    return state_tables.reach(i, state, ME_PATHS, "fmi3Terminate", owned(saved[1]))
 
 
 @pytest.mark.parametrize("state", sorted(ME_STATES))
 def test_every_model_exchange_function_in_every_reachable_state(fault3, me_saved, state):
-    failures = state_tables.failures_in(state, ME_TABLE, lambda s: me_reach(fault3, s),
+    failures = state_tables.failures_in(state, ME_TABLE, lambda s: me_reach(fault3, s, me_saved),
                                         lambda i, n: me_call(i, n, me_saved), "fmi3")
     assert not failures, "\n".join(failures)
