@@ -27,7 +27,7 @@ class SweepSettings(TypedDict, total=False):
     atol: Optional[float]
     """Absolute tolerance of the solver (units of b_c) (default rtol / 100)."""
     method: Optional[Literal["auto", "dopri5", "dop853"]]
-    """The Runge-Kutta pair: auto (DOP853 below rtol 3e-10, where it is cheaper; else Dormand-Prince 5(4)), dopri5 or dop853 (default auto)."""
+    """The Runge-Kutta pair: auto (DOP853 below rtol 3e-9, where it is cheaper; else Dormand-Prince 5(4)), dopri5 or dop853 (default auto)."""
     settling: Optional[Literal["adaptive", "fixed"]]
     """adaptive (each point runs until its answer is known) or fixed (exactly --transient then --record periods) (default adaptive)."""
     transient: Optional[int]
