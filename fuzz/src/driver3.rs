@@ -27,6 +27,7 @@ use wormgear::fmi::fmi3::ffi::*;
 use wormgear::fmi::variables::{self, Causality, Kind, Variability, Variable};
 
 const OK: i32 = 0;
+const WARNING: i32 = 1;
 const DISCARD: i32 = 2;
 const ERROR: i32 = 3;
 const FATAL: i32 = 4;
@@ -370,7 +371,13 @@ impl Sequence3<'_> {
         let refused = status == ERROR;
         let ok = match (allowed, expect) {
             (false, _) | (true, Expect::Refused) => status == ERROR,
-            (true, Expect::Table) => status == row.status || (name == "DoStep" && status == DISCARD),
+            // fmi3SetFMUState warns when the state holds other fixed parameters and restores
+            // them (as the FMI 2.0 driver accepts; seed 7, sequence 5797 found it missing here).
+            (true, Expect::Table) => {
+                status == row.status
+                    || (name == "DoStep" && status == DISCARD)
+                    || (name == "SetFMUState" && status == WARNING)
+            }
             (true, Expect::Either) => status == row.status || status == ERROR,
         };
         if !ok {
