@@ -49,6 +49,18 @@ def failures_in(state, table, reach, call, prefix):
     return failures
 
 
+def owned(raw, deserialize):
+    """For `reach`'s `own`: `raw` deserialized by the instance itself through its
+    `deserialize` function (fmi2DeSerializeFMUstate or fmi3DeserializeFMUState)."""
+    import ctypes
+
+    def make(i):
+        s = ctypes.c_void_p()
+        assert getattr(i, deserialize)(raw, len(raw), ctypes.byref(s)) == OK, i.messages[-1:]
+        return s
+    return make
+
+
 def reach(i, state, path, fatal_function, own=None):
     """Takes the new instance `i` to `state`: `path[state](i)` makes the calls that get there
     (asserting their statuses; none for a state not in `path`), and Fatal is `path["Fatal"]`

@@ -50,15 +50,6 @@ def saved(fault_binary):
     i.free()
 
 
-def owned(raw):
-    """`raw` deserialized into a state of the instance itself (state_tables.reach)."""
-    def make(i):
-        s = P()
-        assert i.DeSerializeFMUstate(raw, len(raw), ctypes.byref(s)) == OK, i.messages[-1:]
-        return s
-    return make
-
-
 def call(i, name, saved):
     """`name` with valid arguments for every state in which it may be called."""
     raw = saved[1]
@@ -132,7 +123,7 @@ PATHS = {
 
 def reach(b, state, saved):
     """A new instance in `state`, holding its own copy of the saved state."""
-    return state_tables.reach(b.instance(), state, PATHS, "fmi2Terminate", owned(saved[1]))
+    return state_tables.reach(b.instance(), state, PATHS, "fmi2Terminate", state_tables.owned(saved[1], "DeSerializeFMUstate"))
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
@@ -255,7 +246,7 @@ ME_PATHS = {
 
 def me_reach(b, state, saved):
     """A new Model Exchange instance in `state`, holding its own copy of the saved state."""
-    return state_tables.reach(b.instance(model_exchange=True), state, ME_PATHS, "fmi2Terminate", owned(saved[1]))
+    return state_tables.reach(b.instance(model_exchange=True), state, ME_PATHS, "fmi2Terminate", state_tables.owned(saved[1], "DeSerializeFMUstate"))
 
 
 @pytest.mark.parametrize("state", sorted(ME_STATES))

@@ -94,15 +94,6 @@ def default_args(name):
     return args
 
 
-def owned(raw):
-    """`raw` deserialized into a state of the instance itself (state_tables.reach)."""
-    def make(i):
-        s = P()
-        assert i.DeserializeFMUState(raw, len(raw), ctypes.byref(s)) == OK, i.messages[-1:]
-        return s
-    return make
-
-
 def call(i, name, saved):
     """`name` with valid arguments for every state in which it may be called."""
     raw = saved[1]
@@ -168,7 +159,7 @@ def reach(b, state, saved):
     """A new instance in `state`, holding its own copy of the saved state."""
     i = b.instance()
     assert i.c, i.messages
-    return state_tables.reach(i, state, PATHS, "fmi3Terminate", owned(saved[1]))
+    return state_tables.reach(i, state, PATHS, "fmi3Terminate", state_tables.owned(saved[1], "DeserializeFMUState"))
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
@@ -283,7 +274,7 @@ def me_reach(b, state, saved):
     """A new Model Exchange instance in `state`, holding its own copy of the saved state."""
     i = b.instance(model_exchange=True)
     assert i.c, i.messages
-    return state_tables.reach(i, state, ME_PATHS, "fmi3Terminate", owned(saved[1]))
+    return state_tables.reach(i, state, ME_PATHS, "fmi3Terminate", state_tables.owned(saved[1], "DeserializeFMUState"))
 
 
 @pytest.mark.parametrize("state", sorted(ME_STATES))
