@@ -9,15 +9,15 @@
 //! trajectory only by how late an event is handled.
 
 /// Dead zone f(X; B) (docs/model.md §2): the spring force of a clearance of half-width B.
+///
+/// Written as x minus x clamped to [−B, B], without a branch, so that the right-hand side is
+/// straight-line code that vectorizes. It is the three-case formula to the bit for every
+/// finite x: x − B beyond B, x − (−B) = x + B below −B, and x − x = +0 inside.
 #[inline]
 pub fn dead_zone(x: f64, b: f64) -> f64 {
-    if x > b {
-        x - b
-    } else if x < -b {
-        x + b
-    } else {
-        0.0
-    }
+    let above = if x < -b { -b } else { x };
+    let clamped = if above > b { b } else { above };
+    x - clamped
 }
 
 /// Potential of the dead-zone spring, V(X; B) = (|X| - B)² / 2 outside the clearance.

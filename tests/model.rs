@@ -22,6 +22,29 @@ fn f(x: f64, b: f64) -> f64 {
     }
 }
 
+#[test]
+fn the_branch_free_dead_zone_is_the_three_case_formula_to_the_bit() {
+    // The library computes x − clamp(x, −b, b); the corners, both zeros, the neighbours of
+    // the corners and infinities must give the same bits as the cases written out.
+    let mut rng = Rng::new(29);
+    for b in [0.0, 1e-300, 0.05, 0.5, 1.0, 3.7e4] {
+        let mut xs = vec![0.0, -0.0, b, -b, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300];
+        for c in [b, -b] {
+            xs.extend([
+                c.next_up(),
+                c.next_down(),
+                c.next_up().next_up(),
+                c.next_down().next_down(),
+            ]);
+        }
+        let w = 2.0 * b.max(1e-3);
+        xs.extend((0..2000).map(|_| rng.uniform(-w, w)));
+        for x in xs {
+            assert_eq!(dead_zone(x, b).to_bits(), f(x, b).to_bits(), "x = {x:e}, b = {b:e}");
+        }
+    }
+}
+
 /// Parameters with every group non-trivial (phases, fluctuations) so that no term hides.
 fn rich_params(formulation: Formulation) -> Params {
     Params {

@@ -89,7 +89,20 @@ impl<const N: usize> DenseStep<N> {
     /// (each factor θ and 1 − θ of the factorised form is at most 1).
     #[inline]
     pub fn travel(&self, i: usize) -> f64 {
-        self.coeff[1..self.len].iter().map(|c| c[i].abs()).sum()
+        self.travels()[i]
+    }
+
+    /// [`travel`](Self::travel) of every component at once, in the same order of summation
+    /// (whole vectors, so that it vectorizes: the event screening asks after every step).
+    #[inline]
+    pub fn travels(&self) -> Vector<N> {
+        let mut sum = Vector::<N>::zeros();
+        for c in &self.coeff[1..self.len.max(1)] {
+            for (s, x) in sum.iter_mut().zip(c.iter()) {
+                *s += x.abs();
+            }
+        }
+        sum
     }
 
     /// The interpolated state at the fraction `th` of the step.

@@ -850,9 +850,9 @@ fn hermite<const N: usize>(y0: &Vector<N>, f0: &Vector<N>, trial: &Trial<N>, h: 
 /// Refuses a candidate step end that left every physical bound; the solver then keeps
 /// the last good point.
 fn check_divergence<const N: usize>(bound: f64, t: f64, y: &Vector<N>) -> Result<(), Error> {
-    // One comparison per component on the hot path (NaN fails it too); the reason is
-    // worked out only on failure.
-    if y.iter().all(|v| v.abs() <= bound) {
+    // One comparison per component on the hot path (NaN fails it too), all of them without
+    // an early exit so that they vectorize; the reason is worked out only on failure.
+    if y.iter().fold(true, |ok, v| ok & (v.abs() <= bound)) {
         return Ok(());
     }
     let worst = y
