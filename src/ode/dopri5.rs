@@ -50,6 +50,7 @@ pub mod tableau {
 pub(crate) const ERROR_ORDER: u32 = 4;
 
 /// The result of one stage sweep from `(t, y)` with slope `k1 = f(t, y)`.
+#[derive(Clone, Debug)]
 pub(crate) struct Dp5Step<const N: usize> {
     pub y1: Vector<N>,
     /// `f(t + h, y1)`: the next step's first stage.
@@ -68,13 +69,28 @@ pub(crate) fn step<S: OdeSystem<N> + ?Sized, const N: usize>(
     k1: &Vector<N>,
     h: f64,
 ) -> Dp5Step<N> {
+    let mut out = Dp5Step::zeros();
+    step_into(sys, t, y, k1, h, &mut out);
+    out
+}
+
+/// [`step`] into `out`: the adaptive solver keeps one boxed trial and writes every step
+/// into it, as moving the 512-byte result by value (twice a step) cost 3 % of a sweep's
+/// instructions.
+pub(crate) fn step_into<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t: f64,
+    y: &Vector<N>,
+    k1: &Vector<N>,
+    h: f64,
+    out: &mut Dp5Step<N>,
+) {
     use tableau::*;
     let mut k2 = Vector::<N>::zeros();
     let mut k3 = Vector::<N>::zeros();
     let mut k4 = Vector::<N>::zeros();
     let mut k5 = Vector::<N>::zeros();
     let mut k6 = Vector::<N>::zeros();
-    let mut k7 = Vector::<N>::zeros();
     sys.rhs(t + C2 * h, &(y + k1 * (h * A21)), &mut k2);
     sys.rhs(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h), &mut k3);
     sys.rhs(t + C4 * h, &(y + (k1 * A41 + k2 * A42 + k3 * A43) * h), &mut k4);
@@ -89,14 +105,27 @@ pub(crate) fn step<S: OdeSystem<N> + ?Sized, const N: usize>(
         &(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
         &mut k6,
     );
-    let y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
-    sys.rhs(t1, &y1, &mut k7);
-    let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
-    let dense5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
-    Dp5Step { y1, k7, err, dense5 }
+    out.y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+    sys.rhs(t1, &out.y1, &mut out.k7);
+    let k7 = &out.k7;
+    out.err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+    out.dense5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
 }
 
 impl<const N: usize> Dp5Step<N> {
+    fn zeros() -> Self {
+        Self {
+            y1: Vector::<N>::zeros(),
+            k7: Vector::<N>::zeros(),
+            err: Vector::<N>::zeros(),
+            dense5: Vector::<N>::zeros(),
+        }
+    }
+
+    pub fn boxed() -> Box<Self> {
+        Box::new(Self::zeros())
+    }
+
     /// Makes `d` Shampine's interpolant on `[t0, t0 + h]`.
     pub fn fill_dense(&self, d: &mut DenseStep<N>, t0: f64, h: f64, y0: &Vector<N>, k1: &Vector<N>) {
         d.set_hermite_based(t0, h, y0, k1, &self.y1, &self.k7, &[self.dense5]);

@@ -250,10 +250,15 @@ impl EventLocator {
         if !sys.event_travel(dense, &mut self.travel) {
             return false;
         }
-        (0..self.sign.len()).all(|k| {
-            let distance = self.g_now[k] * self.sign[k];
-            self.masked >> k & 1 == 1 || distance > 1.000_001 * self.travel[k] + 1e-12 * (1.0 + self.g_now[k].abs())
-        })
+        let n = self.sign.len();
+        let (g, sides, travel) = (&self.g_now[..n], &self.sign[..n], &self.travel[..n]);
+        let clear = |k: usize| g[k] * sides[k] > 1.000_001 * travel[k] + 1e-12 * (1.0 + g[k].abs());
+        if self.masked == 0 {
+            // Every surface, without an early exit, so that it vectorizes (after every step).
+            (0..n).fold(true, |all, k| all & clear(k))
+        } else {
+            (0..n).all(|k| self.masked >> k & 1 == 1 || clear(k))
+        }
     }
 
     /// Where the first surface crossed inside a rejected trial, as a fraction of the trial:

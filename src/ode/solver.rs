@@ -238,7 +238,7 @@ const SNAP_MAX: f64 = 1e-3;
 
 /// A trial step of either method.
 enum Trial<const N: usize> {
-    Dopri5(dopri5::Dp5Step<N>),
+    Dopri5(Box<dopri5::Dp5Step<N>>),
     Dop853(Box<dop853::Dop853Step<N>>),
 }
 
@@ -286,6 +286,8 @@ pub struct Solver<const N: usize> {
     pending: Option<PendingDense<N>>,
     /// A DOP853 step's storage for the next trial (the last pending or rejected one).
     spare: Option<Box<dop853::Dop853Step<N>>>,
+    /// A Dormand–Prince step's storage for the next trial (the last one).
+    spare5: Option<Box<dopri5::Dp5Step<N>>>,
     events: EventLocator,
     stats: SolverStats,
 }
@@ -320,6 +322,7 @@ impl<const N: usize> Solver<N> {
             dense: DenseStep::point(t0, &y0),
             pending: None,
             spare: None,
+            spare5: None,
             events: EventLocator::new(n_ev),
             stats: SolverStats::default(),
         };
@@ -499,7 +502,9 @@ impl<const N: usize> Solver<N> {
         match self.opts.method {
             Method::Dopri5 => {
                 self.stats.rhs_evals += 6;
-                Trial::Dopri5(dopri5::step(sys, t0, &self.y, &self.k1, h))
+                let mut s = self.spare5.take().unwrap_or_else(dopri5::Dp5Step::boxed);
+                dopri5::step_into(sys, t0, &self.y, &self.k1, h, &mut s);
+                Trial::Dopri5(s)
             }
             Method::Dop853 => {
                 self.stats.rhs_evals += 12;
@@ -532,7 +537,10 @@ impl<const N: usize> Solver<N> {
     fn fill_interpolant(&mut self, trial: Trial<N>, t0: f64, h: f64, span: f64) {
         self.clear_pending();
         match trial {
-            Trial::Dopri5(s) => s.fill_dense(&mut self.dense, t0, h, &self.y, &self.k1),
+            Trial::Dopri5(s) => {
+                s.fill_dense(&mut self.dense, t0, h, &self.y, &self.k1);
+                self.spare5 = Some(s);
+            }
             Trial::Dop853(s) => {
                 self.dense
                     .set_hermite_based(t0, h, &self.y, &self.k1, &s.y1, s.k_end(), &[]);
@@ -552,6 +560,14 @@ impl<const N: usize> Solver<N> {
     fn clear_pending(&mut self) {
         if let Some(p) = self.pending.take() {
             self.spare = Some(p.step);
+        }
+    }
+
+    /// Keeps a trial's storage for the next one.
+    fn recycle(&mut self, trial: Trial<N>) {
+        match trial {
+            Trial::Dopri5(s) => self.spare5 = Some(s),
+            Trial::Dop853(s) => self.spare = Some(s),
         }
     }
 
@@ -598,9 +614,7 @@ impl<const N: usize> Solver<N> {
             // Rejected: err > 1, or NaN from an overflowing trial.
             if err.is_nan() || err > 1.0 {
                 self.reject(sys, (t0, h, err), &trial, &mut cut_at_kink);
-                if let Trial::Dop853(s) = trial {
-                    self.spare = Some(s);
-                }
+                self.recycle(trial);
                 if self.h < h_floor {
                     return Err(Error::StepSizeUnderflow {
                         t: t0,
@@ -811,9 +825,7 @@ impl<const N: usize> Solver<N> {
                 self.h = self.controller.rejected(he, err);
                 self.dense.set_point(t0, &self.y);
                 self.clear_pending();
-                if let Trial::Dop853(s) = retake {
-                    self.spare = Some(s);
-                }
+                self.recycle(retake);
                 return Ok(None);
             }
             if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, retake.y1()) {
