@@ -5,6 +5,10 @@ integrated by numbalsoda's DOP853, which steps through the kinks under its own e
 control (no event location).
 
     python3 benches/peer.py [--rtols 1e-7,1e-8,1e-9,1e-10] [--repeats 2] [--points 200]
+                            [--method auto|dopri5|dop853]
+
+(--method is our pair, as `wormgear --method`: auto picks by rtol; the references at rtol
+1e-13 are always auto, that is DOP853.)
 
 It sets up what it needs itself: target/peer-venv with numpy, numba and numbalsoda
 (which builds its DOP853 and LSODA from Fortran and C++: gfortran and cmake come from apt
@@ -40,6 +44,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 VENV = ROOT / "target" / "peer-venv"
 CLI = ROOT / "target" / "release" / "wormgear"
+# Our pair (`--method`), for the timed runs; the references are always auto.
+METHOD = ["--method", "auto"]
 REFERENCE_RTOL = 1e-13
 # The peer's tighter runs, for its error curve: without event location its error falls
 # slowly with the tolerance, and our errors are matched along this curve.
@@ -133,6 +139,8 @@ def our_sweep(points, rtol, tmp):
     out = Path(tmp) / f"ours-{rtol:g}"
     args = [str(CLI), "bifurcation", "--omega", f"0.1:2.5:{points}", "--settling", "fixed", "--transient", "300",
             "--record", "100", "--lyapunov", "never", "--rtol", repr(rtol), "--out", str(out)]
+    if rtol != REFERENCE_RTOL:
+        args += METHOD
     t0 = time.perf_counter()
     r = subprocess.run(args, capture_output=True, text=True, env={**os.environ, "RAYON_NUM_THREADS": "1"})
     seconds = time.perf_counter() - t0
@@ -149,6 +157,8 @@ def our_single(omega, periods, rtol, tmp):
     out = Path(tmp) / f"single-{rtol:g}"
     args = [str(CLI), "simulate", "--omega", repr(omega), "--transient", "0", "--periods", str(periods),
             "--section-only", "--rtol", repr(rtol), "--out", str(out)]
+    if rtol != REFERENCE_RTOL:
+        args += METHOD
     t0 = time.perf_counter()
     r = subprocess.run(args, capture_output=True, text=True)
     seconds = time.perf_counter() - t0
@@ -224,7 +234,9 @@ def main():
     ap.add_argument("--rtols", default="1e-7,1e-8,1e-9,1e-10")
     ap.add_argument("--points", type=int, default=200)
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--method", choices=["auto", "dopri5", "dop853"], default="auto")
     a = ap.parse_args()
+    METHOD[1] = a.method
     ensure_venv()
     sys.path.insert(0, str(ROOT / "benches"))
     import numpy as np
@@ -234,7 +246,8 @@ def main():
     subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "wormgear-cli"], cwd=ROOT, check=True)
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
     version = subprocess.run([str(CLI), "--version"], capture_output=True, text=True).stdout.strip()
-    print(f"{version}; {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; {date.today()}")
+    print(f"{version}; {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; {date.today()}; "
+          f"our method: {a.method}")
     G = groups({})
     integrate = peer(G)
     integrate(np.zeros(16), 1.0, [0.0, 1.0], 1e-6)  # compile the cfunc before timing

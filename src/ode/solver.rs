@@ -284,8 +284,11 @@ pub struct Solver<const N: usize> {
     dense: DenseStep<N>,
     /// Set while `dense` holds only the cubic Hermite stand-in of a DOP853 step.
     pending: Option<PendingDense<N>>,
-    /// A DOP853 step's storage for the next trial (the last pending or rejected one).
-    spare: Option<Box<dop853::Dop853Step<N>>>,
+    /// DOP853 steps' storage for the next trials (pending, rejected and retaken ones come
+    /// back here; a single slot dropped one whenever a put-off interpolant was built while
+    /// it was full, and the next trial allocated anew: 111 000 allocations in a 20-point
+    /// sweep at rtol 1e-10). At most three exist at once.
+    spare: Vec<Box<dop853::Dop853Step<N>>>,
     /// A Dormand–Prince step's storage for the next trial (the last one).
     spare5: Option<Box<dopri5::Dp5Step<N>>>,
     events: EventLocator,
@@ -321,7 +324,7 @@ impl<const N: usize> Solver<N> {
             h: 0.0,
             dense: DenseStep::point(t0, &y0),
             pending: None,
-            spare: None,
+            spare: Vec::new(),
             spare5: None,
             events: EventLocator::new(n_ev),
             stats: SolverStats::default(),
@@ -448,7 +451,7 @@ impl<const N: usize> Solver<N> {
             self.stats.rhs_evals += 3;
             p.step.fill_dense(sys, &mut self.dense, p.t0, p.h, &p.y0);
             self.dense.h = p.span;
-            self.spare = Some(p.step);
+            self.spare.push(p.step);
         }
     }
     pub fn stats(&self) -> SolverStats {
@@ -508,7 +511,7 @@ impl<const N: usize> Solver<N> {
             }
             Method::Dop853 => {
                 self.stats.rhs_evals += 12;
-                let mut s = self.spare.take().unwrap_or_else(dop853::Dop853Step::boxed);
+                let mut s = self.spare.pop().unwrap_or_else(dop853::Dop853Step::boxed);
                 dop853::step_into(sys, t0, &self.y, &self.k1, h, &mut s);
                 Trial::Dop853(s)
             }
@@ -559,7 +562,7 @@ impl<const N: usize> Solver<N> {
     /// Drops the put-off interpolant, keeping its storage for the next trial.
     fn clear_pending(&mut self) {
         if let Some(p) = self.pending.take() {
-            self.spare = Some(p.step);
+            self.spare.push(p.step);
         }
     }
 
@@ -567,7 +570,7 @@ impl<const N: usize> Solver<N> {
     fn recycle(&mut self, trial: Trial<N>) {
         match trial {
             Trial::Dopri5(s) => self.spare5 = Some(s),
-            Trial::Dop853(s) => self.spare = Some(s),
+            Trial::Dop853(s) => self.spare.push(s),
         }
     }
 
