@@ -187,6 +187,9 @@ def instructions(base, exe, seed_file):
                 sys.exit(r.stderr[-2000:])
         return int(re.search(r"Collected : (\d+)", r.stderr).group(1))
 
+    # The automatic choice's switch, as this tree's CLI states it (`--method`'s help).
+    help_text = subprocess.run([str(exe), "simulate", "--help"], capture_output=True, text=True).stdout
+    switch = float(re.search(r"DOP853 below rtol ([0-9.e+-]+)", help_text).group(1))
     for problem, omega, over in [("defaults", 1.2, []), ("seed", 0.95, ["--params", str(seed_file)])]:
         for rtol in [1e-9, 1e-10]:
             tol = ["--omega", str(omega), "--rtol", str(rtol), "--atol", str(rtol / 100), *over]
@@ -195,7 +198,7 @@ def instructions(base, exe, seed_file):
                 long = count(str(exe_), tol, ["--transient", "1000"])
                 short = count(str(exe_), tol, ["--transient", "0"])
                 per[name] = (long - short) / 1000
-            method = "dop853" if rtol < 3e-9 else "dopri5"
+            method = "dop853" if rtol < switch else "dopri5"
             print(f"{problem:>9} {rtol:7.0e} {per['baseline']:12.0f} {per['tree']:12.0f} {method:>8} "
                   f"{per['baseline'] / per['tree']:6.2f}x")
 

@@ -739,8 +739,7 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
     /// the eccentricity term, which moves by at most em times the phase's travel.
     #[inline]
     fn event_travel(&self, dense: &crate::ode::DenseStep<STATE_DIM>, travel: &mut [f64]) -> bool {
-        let travels = dense.travels();
-        let moved: [f64; DOF] = std::array::from_fn(|i| travels[i]);
+        let moved = dense.travels();
         for j in 0..6 {
             travel[2 + 2 * j] = moved[j];
             travel[3 + 2 * j] = moved[j];

@@ -383,6 +383,17 @@ struct History {
     extremes: Vec<([f64; FEATURES], [f64; FEATURES])>,
 }
 
+/// The lowest and highest value of each feature, none yet.
+const NO_EXTREMES: ([f64; FEATURES], [f64; FEATURES]) = ([f64::INFINITY; FEATURES], [f64::NEG_INFINITY; FEATURES]);
+
+/// Widens `(lo, hi)` to take in the values from `low` to `high`.
+fn widen((lo, hi): &mut ([f64; FEATURES], [f64; FEATURES]), low: &[f64; FEATURES], high: &[f64; FEATURES]) {
+    for j in 0..FEATURES {
+        lo[j] = lo[j].min(low[j]);
+        hi[j] = hi[j].max(high[j]);
+    }
+}
+
 /// The attractor's size from the features' extremes: the largest feature range.
 fn size_of((lo, hi): &([f64; FEATURES], [f64; FEATURES])) -> f64 {
     let mut size = 0.0f64;
@@ -405,16 +416,11 @@ impl History {
 
     /// The attractor's size over the last `len` periods: the largest feature range.
     fn scale(&self, len: usize) -> f64 {
-        let w = &self.periods[self.periods.len() - len..];
-        let mut lo = [f64::INFINITY; FEATURES];
-        let mut hi = [f64::NEG_INFINITY; FEATURES];
-        for d in w {
-            for j in 0..FEATURES {
-                lo[j] = lo[j].min(d.lo[j]);
-                hi[j] = hi[j].max(d.hi[j]);
-            }
+        let mut acc = NO_EXTREMES;
+        for d in &self.periods[self.periods.len() - len..] {
+            widen(&mut acc, &d.lo, &d.hi);
         }
-        size_of(&(lo, hi))
+        size_of(&acc)
     }
 
     /// max_j |p_k − p_{k−n}| / scale.
@@ -434,12 +440,9 @@ impl History {
             return None;
         }
         self.extremes.clear();
-        let mut acc = ([f64::INFINITY; FEATURES], [f64::NEG_INFINITY; FEATURES]);
+        let mut acc = NO_EXTREMES;
         for d in self.periods[len - widest..].iter().rev() {
-            for j in 0..FEATURES {
-                acc.0[j] = acc.0[j].min(d.lo[j]);
-                acc.1[j] = acc.1[j].max(d.hi[j]);
-            }
+            widen(&mut acc, &d.lo, &d.hi);
             self.extremes.push(acc);
         }
         let coarse = size_of(&self.extremes[widest - 1]);
@@ -614,15 +617,12 @@ fn advance_period(
             }
         })
         .collect();
-    let mut lo = [f64::INFINITY; FEATURES];
-    let mut hi = [f64::NEG_INFINITY; FEATURES];
+    let mut range = NO_EXTREMES;
     sim.sample_with(&times, t_end, |tau, y| {
         let f = features(model, tau, y);
-        for j in 0..FEATURES {
-            lo[j] = lo[j].min(f[j]);
-            hi[j] = hi[j].max(f[j]);
-        }
+        widen(&mut range, &f, &f);
     })?;
+    let (lo, hi) = range;
     Ok(PeriodData {
         section: features(model, t_end, sim.state()),
         lo,

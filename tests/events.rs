@@ -285,7 +285,7 @@ impl OdeSystem<2> for Counted {
         g[1] = y[0] + 0.5;
     }
     fn event_travel(&self, dense: &wormgear::ode::DenseStep<2>, travel: &mut [f64]) -> bool {
-        travel.fill(dense.travel(0));
+        travel.fill(dense.travels()[0]);
         self.bounded
     }
 }

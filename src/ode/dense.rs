@@ -84,16 +84,10 @@ impl<const N: usize> DenseStep<N> {
         self.eval_theta((t - self.t0) / self.h)
     }
 
-    /// A bound on how far component `i` moves within the step: |y_i(θ) − y_i(0)| for every
+    /// A bound on how far each component moves within the step: |y_i(θ) − y_i(0)| for every
     /// θ in [0, 1] is at most the sum of the magnitudes of its coefficients past the first
-    /// (each factor θ and 1 − θ of the factorised form is at most 1).
-    #[inline]
-    pub fn travel(&self, i: usize) -> f64 {
-        self.travels()[i]
-    }
-
-    /// [`travel`](Self::travel) of every component at once, in the same order of summation
-    /// (whole vectors, so that it vectorizes: the event screening asks after every step).
+    /// (each factor θ and 1 − θ of the factorised form is at most 1). Whole vectors, so that
+    /// it vectorizes: the event screening asks after every step.
     #[inline]
     pub fn travels(&self) -> Vector<N> {
         let mut sum = Vector::<N>::zeros();

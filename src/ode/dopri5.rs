@@ -61,22 +61,9 @@ pub(crate) struct Dp5Step<const N: usize> {
     pub dense5: Vector<N>,
 }
 
-/// One Dormand–Prince step of size `h` (six new right-hand-side evaluations).
-pub(crate) fn step<S: OdeSystem<N> + ?Sized, const N: usize>(
-    sys: &S,
-    t: f64,
-    y: &Vector<N>,
-    k1: &Vector<N>,
-    h: f64,
-) -> Dp5Step<N> {
-    let mut out = Dp5Step::zeros();
-    step_into(sys, t, y, k1, h, &mut out);
-    out
-}
-
-/// [`step`] into `out`: the adaptive solver keeps one boxed trial and writes every step
-/// into it, as moving the 512-byte result by value (twice a step) cost 3 % of a sweep's
-/// instructions.
+/// One Dormand–Prince step of size `h` (six new right-hand-side evaluations) into `out`.
+/// In place: the adaptive solver keeps one boxed trial and writes every step into it, as
+/// moving the 512-byte result by value (twice a step) cost 3 % of a sweep's instructions.
 pub(crate) fn step_into<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
     t: f64,
@@ -113,17 +100,13 @@ pub(crate) fn step_into<S: OdeSystem<N> + ?Sized, const N: usize>(
 }
 
 impl<const N: usize> Dp5Step<N> {
-    fn zeros() -> Self {
-        Self {
+    pub fn boxed() -> Box<Self> {
+        Box::new(Self {
             y1: Vector::<N>::zeros(),
             k7: Vector::<N>::zeros(),
             err: Vector::<N>::zeros(),
             dense5: Vector::<N>::zeros(),
-        }
-    }
-
-    pub fn boxed() -> Box<Self> {
-        Box::new(Self::zeros())
+        })
     }
 
     /// Makes `d` Shampine's interpolant on `[t0, t0 + h]`.

@@ -61,8 +61,9 @@ pub fn dp5_fixed<S: OdeSystem<N> + ?Sized, const N: usize>(
     t1: f64,
     steps: usize,
 ) -> Vector<N> {
+    let mut r = dopri5::Dp5Step::boxed();
     fixed_fsal(sys, t0, y0, t1, steps, |s, t, y, k, h| {
-        let r = dopri5::step(s, t, y, k, h);
+        dopri5::step_into(s, t, y, k, h, &mut r);
         (r.y1, r.k7)
     })
 }

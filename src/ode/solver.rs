@@ -797,15 +797,21 @@ impl<const N: usize> Solver<N> {
         self.y = y;
         sys.rhs(self.t, &self.y, &mut self.k1);
         self.stats.rhs_evals += 1;
+        Ok(self.switch_at(sys, t0, set))
+    }
+
+    /// The step from `t0` has ended on the crossings `set` (the current point): switches
+    /// their sides and reports them.
+    fn switch_at<S: OdeSystem<N> + ?Sized>(&mut self, sys: &S, t0: f64, set: EventSet) -> StepOutcome {
         self.stats.events += 1;
         let set = self
             .events
-            .finish_event(sys, &self.y, set, self.t - t0, self.opts.event_time_tol);
-        Ok(StepOutcome {
+            .finish_event(sys, &self.y, set, set.t - t0, self.opts.event_time_tol);
+        StepOutcome {
             t_start: t0,
             t_end: self.t,
             events: Some(set),
-        })
+        }
     }
 
     /// Ends the step at the located crossings `set`: the step is retaken from `t0` to end
@@ -840,15 +846,7 @@ impl<const N: usize> Solver<N> {
             self.y = y;
             self.k1 = k;
         }
-        self.stats.events += 1;
-        let set = self
-            .events
-            .finish_event(sys, &self.y, set, he, self.opts.event_time_tol);
-        Ok(Some(StepOutcome {
-            t_start: t0,
-            t_end: self.t,
-            events: Some(set),
-        }))
+        Ok(Some(self.switch_at(sys, t0, set)))
     }
 }
 
