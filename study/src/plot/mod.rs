@@ -487,7 +487,7 @@ fn draw_markers<DB: DrawingBackend>(
         chart
             .draw_series([Text::new(
                 format!("{label} {w}"),
-                (*w + 0.004 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
+                (*w + 0.014 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
                 ("sans-serif", 13).into_font().transform(FontTransform::Rotate90),
             )])
             .map_err(err)?;
