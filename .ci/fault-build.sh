@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fault-injection library for tests/python/test_state_table.py: the root crate built
+# The fault-injection libraries for tests/python/test_state_table.py: the FMU binary and the C library built
 # with `--features fault-injection` (FFI_FAULT_INJECT=<function> then panics inside that
 # function's boundary) in the same target directory as every other build, so that no
 # dependency is built twice, and copied to target/fault/release/; then the normal library
@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
-cargo build --release -q -p wormgear --lib --features fault-injection
+cargo build --release -q -p wormgear-fmu -p wormgear-capi --lib --features fault-injection
 mkdir -p "$target/fault/release"
-cp "$target/release/libwormgear.so" "$target/fault/release/libwormgear.so"
-cargo build --release -q -p wormgear --lib
+cp "$target/release/libwormgear_fmu.so" "$target/release/libwormgear.so" "$target/fault/release/"
+cargo build --release -q -p wormgear-fmu -p wormgear-capi --lib

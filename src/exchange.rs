@@ -195,6 +195,23 @@ impl Exchange {
         Ok(me)
     }
 
+    /// Why the model cannot go on from (t, x), or `None`: a state beyond the divergence
+    /// bound that Co-Simulation's solver applies (1e10 of its scale), or a state the model
+    /// cannot resolve ([`OdeSystem::out_of_range`]: in shaft-angle mode, a worm speed that
+    /// ran away). The importer's integrator holds the states here, so this is what Model
+    /// Exchange reports at each completed integrator step, where Co-Simulation ends its step
+    /// with a discard.
+    pub fn out_of_range(&self, t: f64, x: &[f64; STATES]) -> Option<String> {
+        let (tau, y) = self.point(t, x);
+        let bound = crate::sim::SimOptions::default().divergence_bound;
+        if let Some(worst) = y.iter().map(|v| v.abs()).find(|v| v.is_nan() || *v > bound) {
+            return Some(format!(
+                "a state reached {worst:.3e} of its scale, beyond the divergence bound {bound:.1e}: the motion diverged"
+            ));
+        }
+        self.model.out_of_range(tau, &y)
+    }
+
     /// The outputs' source: the dimensionless (τ, y) of (t, x).
     pub fn point(&self, t: f64, x: &[f64; STATES]) -> (f64, State) {
         (self.tau(t), self.scaled(x))

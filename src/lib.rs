@@ -3,10 +3,13 @@
 //! Nonlinear dynamics of a worm-gear transmission: an 8-DOF bending–torsional–axial
 //! lumped-parameter model with backlash, support clearances, time-varying mesh stiffness and
 //! transmission error (docs/model.md), integrated by adaptive Runge–Kutta pairs with dense
-//! output and event location at every kink, and shipped as an FMI 2.0 Co-Simulation FMU.
+//! output and event location at every kink, and shipped as FMI 2.0 and 3.0 FMUs (Co-Simulation and Model Exchange) and a C library.
 //!
 //! This crate is what the FMU and the C library are made of, and no more: its dependencies
-//! are the ones they need. The studies (sweeps, maps, figures, saved files) are the
+//! are the ones they need. The binaries are crates of their own, so that each exports its own
+//! API alone: the FMU's is `wormgear-fmu` (`fmu-binary/`: [`fmu::slave::Slave`] registered
+//! with the `fmi` crate, the standard's functions), the C library `wormgear-capi` (`capi/`:
+//! `libwormgear.so`, the `wg_*` API). The studies (sweeps, maps, figures, saved files) are the
 //! `wormgear-study` crate, the `wormgear` command the `wormgear-cli` crate.
 //!
 //! Every module uses only modules above it in this list:
@@ -27,21 +30,21 @@
 //!   so it lives here rather than in the study crate, which re-exports both).
 //! - [`outputs`]: every output declared once (the record, and the FMU's rows);
 //!   [`stepper`]: the simulation in SI time, what the C interfaces drive.
-//! - [`fmi`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
-//!   `fmi` crate (state machines, states, the `fmi2*` and `fmi3*` exports, the FFI
-//!   toolkit); [`capi`]: the native `wg_*` API on the same toolkit. `unsafe` is allowed only
-//!   in `capi` here (and in `fmi`'s FFI modules).
+//! - [`fmu`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
+//!   `fmi` crate (state machines, FMU states, the `fmi2*` and `fmi3*` functions, the FFI
+//!   toolkit). The native `wg_*` API is the `wormgear-capi` crate (`capi/`), on the same
+//!   toolkit. No `unsafe` here: it lives in the FFI crates (`fmi`'s FFI modules, `capi/`,
+//!   `fmu-binary/`).
 
-#![deny(unsafe_code)]
+#![forbid(unsafe_code)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod analysis;
-pub mod capi;
 pub mod codec;
 pub mod dof;
 pub mod error;
 pub mod exchange;
-pub mod fmi;
+pub mod fmu;
 pub mod model;
 pub mod modes;
 pub mod ode;

@@ -755,6 +755,25 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
         true
     }
 
+    /// In shaft-angle mode the mesh frequency is a state, ω = ω0 + κ u1′: beyond
+    /// [`MAX_OMEGA`](crate::params::limits::MAX_OMEGA), the bound `fmi2SetReal` puts on a
+    /// prescribed ω, the mesh excitation is unresolvable (each period takes more steps, and a
+    /// runaway under a torque nothing balances would go on until the step budget ran out,
+    /// ever slower). A prescribed frequency is checked when it is set.
+    #[inline]
+    fn out_of_range(&self, _tau: f64, y: &State) -> Option<String> {
+        if !self.shaft {
+            return None;
+        }
+        let omega = self.nominal_omega + self.kappa * y[DOF + 6];
+        let limit = crate::params::limits::MAX_OMEGA;
+        (omega.abs() > limit).then(|| {
+            format!(
+                "the worm's speed ran away: the mesh frequency reached omega = {omega:.6e} (z1 times the shaft speed over omega_n), beyond {limit:e}, where the mesh excitation is unresolvable (check the torques on the shafts: nothing balances them)"
+            )
+        })
+    }
+
     #[inline]
     fn event_functions(&self, tau: f64, y: &State, g: &mut [f64]) {
         let (xn, _) = self.mesh(y, self.cos_sin(tau, y));

@@ -747,7 +747,17 @@ impl Groups {
             // Without torsional damping only a balanced pair has a steady state: P = fg / a1.
             return self.fg / a1;
         }
-        (a1 * mu7 * self.fg / x7 + a3 * mu8 * self.fe / x8) / (a1 * a1 * mu7 / x7 + a3 * a3 * mu8 / x8)
+        let p = (a1 * mu7 * self.fg / x7 + a3 * mu8 * self.fe / x8) / (a1 * a1 * mu7 / x7 + a3 * a3 * mu8 / x8);
+        if p.is_finite() {
+            return p;
+        }
+        // A damping ratio so small (a subnormal one, or 1e-300 against a large torque) that
+        // a quotient above overflows: the same weighted mean with both weights divided by
+        // the larger ratio, whose quotients stay finite (and tend to fg / a1 as x7 → 0).
+        // The form above is kept wherever it is finite, so that no other result moves.
+        let m = x7.max(x8);
+        let (w7, w8) = (x8 / m, x7 / m);
+        (a1 * mu7 * self.fg * w7 + a3 * mu8 * self.fe * w8) / (a1 * a1 * mu7 * w7 + a3 * a3 * mu8 * w8)
     }
 }
 

@@ -105,6 +105,17 @@ impl SimOptions {
         if self.max_steps == 0 {
             return bad("max_steps", "must be >= 1");
         }
+        if self.max_step < self.smallest_max_step() {
+            return Err(Error::InvalidOption {
+                field: "max_step",
+                reason: format!(
+                    "{:e} is below the smallest usable value {:e} (2 pi over max_steps = {}): a step across one natural period would run out of its step budget from the largest step alone",
+                    self.max_step,
+                    self.smallest_max_step(),
+                    self.max_steps
+                ),
+            });
+        }
         self.solver_options(1.0).validate()
     }
 
@@ -126,6 +137,14 @@ impl SimOptions {
 }
 
 impl SimOptions {
+    /// The smallest `max_step` (in τ) a run can use: the step budget is counted per forcing
+    /// period of at most 2π ([`SimOptions::max_steps`]), so a largest step below 2π /
+    /// `max_steps` would exhaust the budget of a long interval by itself, and every long
+    /// step would end in a discarded step.
+    pub fn smallest_max_step(&self) -> f64 {
+        TAU / self.max_steps as f64
+    }
+
     /// The maximum step in τ at mesh frequency `omega`.
     pub fn h_max(&self, omega: f64) -> f64 {
         let by_period = if omega == 0.0 {

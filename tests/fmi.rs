@@ -1,17 +1,16 @@
 //! The FMI layer through its safe Rust API (the C boundary is tested from fmpy and C).
 
+use fmi::instance::{Func, Status, StatusValue, st};
 use std::sync::{Arc, Mutex};
-use wormgear::capi::WgParams;
-use wormgear::fmi::instance::{Func, Status, StatusValue, st};
 
-type Instance = wormgear::fmi::instance::Instance<wormgear::fmi::slave::Slave>;
+type Instance = fmi::instance::Instance<wormgear::fmu::slave::Slave>;
 
 /// fmi2StatusKind codes.
 const LAST_SUCCESSFUL_TIME: i32 = 2;
 const TERMINATED: i32 = 3;
-use wormgear::fmi::variables::{Causality, Kind, find, variables};
-use wormgear::fmi::xml::{check_model_description, model_description};
-use wormgear::{PARAMETERS, Params};
+use wormgear::PARAMETERS;
+use wormgear::fmu::variables::{Causality, Kind, find, variables};
+use wormgear::fmu::xml::{check_model_description, model_description};
 
 fn vr(name: &str) -> u32 {
     variables().iter().find(|v| v.name == name).unwrap().value_reference
@@ -40,7 +39,10 @@ fn initialized() -> (Instance, Log) {
     (i, log)
 }
 
-fn real(i: &mut Instance, name: &str) -> f64 {
+fn real<S: fmi::instance::Standard>(
+    i: &mut fmi::instance::Instance<wormgear::fmu::slave::Slave, S>,
+    name: &str,
+) -> f64 {
     let mut v = [0.0];
     assert_eq!(i.get_real(&[vr(name)], &mut v), Status::Ok);
     v[0]
@@ -342,33 +344,6 @@ fn debug_logging_is_restricted_to_the_categories_asked_for() {
 }
 
 #[test]
-fn native_parameter_struct_maps_every_field() {
-    // Give every parameter a distinct valid value, round-trip through the C struct.
-    let mut p = Params::default();
-    for (k, spec) in PARAMETERS.iter().enumerate() {
-        let v = match spec.rule {
-            wormgear::params::Rule::UnitFraction => 0.01 * (k + 1) as f64,
-            wormgear::params::Rule::AcuteAngle => 0.3 + 0.001 * k as f64,
-            wormgear::params::Rule::Count => 3.0 + k as f64,
-            // A speed that keeps the mesh frequency within range at omega_n = 30 rad/s.
-            _ if spec.name == "worm_speed" => 1000.0 + k as f64,
-            _ => spec.default * 1.1 + k as f64,
-        };
-        p.set(spec.name, v).unwrap();
-    }
-    // The time scale near sqrt(Km / M1) (distinct from the automatic 0), so that the
-    // frequencies stay within the model's range.
-    p.natural_frequency = 1.01 * (p.mesh_stiffness / p.worm_mass).sqrt();
-    p.formulation = wormgear::Formulation::SeedLiteral;
-    let c = WgParams::from(&p);
-    assert_eq!(c.to_params().unwrap(), p);
-    assert_eq!(std::mem::size_of::<WgParams>(), 8 * PARAMETERS.len() + 8);
-    let mut bad = c;
-    bad.worm_mass = 0.0;
-    assert!(bad.to_params().unwrap_err().to_string().contains("worm_mass"));
-}
-
-#[test]
 fn every_output_stays_finite_when_the_static_mesh_force_is_denormal() {
     // Found by the fuzzer: a denormal input torque with a huge wheel inertia left a static
     // mesh force too small to divide by, and the dynamic factor came out infinite. (Such an
@@ -406,4 +381,208 @@ fn every_output_stays_finite_when_the_static_mesh_force_is_denormal() {
     );
     assert!(out.iter().all(|v| v.is_finite()));
     assert_eq!(real(&mut i, "dynamic_factor"), 0.0);
+}
+
+/// An instance of the gear under standard `S` (FMI 2.0 or FMI 3.0 Co-Simulation), with its
+/// log, every category on.
+fn logged<S: fmi::instance::Standard>() -> (fmi::instance::Instance<wormgear::fmu::slave::Slave, S>, Log) {
+    let log: Log = Arc::default();
+    let sink = log.clone();
+    let inst = fmi::instance::Instance::new(
+        "edge",
+        Some(Box::new(move |s, c, m| {
+            sink.lock().unwrap().push((s, c.to_string(), m.to_string()))
+        })),
+        true,
+    );
+    (inst, log)
+}
+
+/// Issue 29, defect 2: shaft-angle mode under a torque nothing balances. On 543e885 every
+/// step said OK while the dimensionless ω passed 1210 at step 64 and 9529 at step 512 (the
+/// limit fmi2SetReal puts on a prescribed ω is 1e3), ever slower. Now the step that takes
+/// the speed beyond 1e3 ends in Discard, logs why, and the last good time is inside that
+/// step, where the state stays (ω there within the limit); FMI 2.0 and FMI 3.0 alike.
+fn runaway_ends_in_discard<S: fmi::instance::Standard>() {
+    let (mut i, log) = logged::<S>();
+    let fmi3 = S::VERSION.starts_with('3');
+    let shaft = if fmi3 {
+        i.set_enumeration(&[vr("excitation_mode")], &[2])
+    } else {
+        i.set_integer(&[vr("excitation_mode")], &[2])
+    };
+    assert_eq!(shaft, Status::Ok);
+    assert_eq!(i.set_real(&[vr("input_torque")], &[1e6]), Status::Ok);
+    // FMI 3.0 takes the start time with initialization mode (FMI 2.0: fmi2SetupExperiment).
+    let entered = if fmi3 {
+        i.enter_initialization_mode_with(None, 0.0, None)
+    } else {
+        assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+        i.enter_initialization_mode()
+    };
+    assert_eq!(entered, Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    let (h, mut t, mut steps) = (1e-4, 0.0, 0);
+    let mut omega_before = real(&mut i, "omega");
+    let status = loop {
+        let s = i.do_step(t, h);
+        if s != Status::Ok {
+            break s;
+        }
+        let omega = real(&mut i, "omega");
+        assert!(omega <= 1e3, "step {steps}: OK at omega = {omega}");
+        assert!(omega > omega_before, "the worm speeds up under the torque");
+        omega_before = omega;
+        t += h;
+        steps += 1;
+        assert!(
+            steps < 64,
+            "no discard before step 64, where 543e885 was at omega = 1210"
+        );
+    };
+    assert_eq!(status, Status::Discard);
+    // What fmi2GetRealStatus(fmi2LastSuccessfulTime) and fmi3DoStep's lastSuccessfulTime report.
+    let last = fmi::FmuModel::last_successful_time(i.model());
+    if !fmi3 {
+        assert_eq!(
+            i.get_status(Func::GetRealStatus, LAST_SUCCESSFUL_TIME),
+            Ok(StatusValue::Real(last))
+        );
+    }
+    assert!(t <= last && last < t + h, "last good time {last} in [{t}, {})", t + h);
+    let omega = real(&mut i, "omega");
+    assert!(
+        omega > omega_before && omega <= 1e3,
+        "the state stays at the last good point: omega {omega}"
+    );
+    let why = last_logged(&log, Status::Discard);
+    assert!(why.contains("ran away") && why.contains("omega"), "{why}");
+}
+
+/// The last message logged with `status`.
+fn last_logged(log: &Log, status: Status) -> String {
+    let log = log.lock().unwrap();
+    let found = log.iter().rev().find(|m| m.0 == status);
+    found
+        .unwrap_or_else(|| panic!("nothing logged with {status:?}"))
+        .2
+        .clone()
+}
+
+#[test]
+fn a_shaft_angle_runaway_ends_in_discard_with_its_reason_in_fmi2() {
+    runaway_ends_in_discard::<fmi::states::Fmi2>();
+}
+
+#[test]
+fn a_shaft_angle_runaway_ends_in_discard_with_its_reason_in_fmi3() {
+    runaway_ends_in_discard::<fmi::fmi3::Fmi3>();
+}
+
+/// Issue 29, defect 3: a largest step the solver cannot use. On 543e885 solver_max_step =
+/// 1e-12 (down to 1e-310) was accepted and every fmi2DoStep(1e-5) then discarded. Now it is
+/// refused when set, with the smallest usable value: 2π/ω_n over the step budget of 1e5
+/// steps, 1.539e-9 s at the defaults' ω_n = 40825 rad/s; that value itself is accepted, and
+/// steps with it.
+#[test]
+fn a_largest_step_the_solver_cannot_use_is_refused_when_set_with_the_smallest_usable_one() {
+    let smallest = std::f64::consts::TAU / (2e9f64 / 1.2).sqrt() / 1e5;
+    for bad in [1e-12, 1e-310, smallest * (1.0 - 1e-9)] {
+        let (mut i, log) = logged::<fmi::states::Fmi2>();
+        assert_eq!(i.set_real(&[vr("solver_max_step")], &[bad]), Status::Error, "{bad:e}");
+        let log = log.lock().unwrap();
+        let m = &log.last().expect("logged").2;
+        assert!(
+            m.contains("solver_max_step") && m.contains("smallest usable value 1.539e-9 s"),
+            "{m}"
+        );
+    }
+    let (mut i, _) = logged::<fmi::states::Fmi2>();
+    assert_eq!(
+        i.set_real(&[vr("solver_max_step")], &[smallest * (1.0 + 1e-9)]),
+        Status::Ok
+    );
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    // One forcing period and more in one step: within the budget at the smallest usable step.
+    assert_eq!(i.do_step(0.0, 2e-4), Status::Ok);
+    // A natural frequency set later that makes the set step unusable is refused too.
+    let mut i = Instance::new("again", None, false);
+    assert_eq!(i.set_real(&[vr("solver_max_step")], &[2e-9]), Status::Ok);
+    assert_eq!(i.set_real(&[vr("natural_frequency")], &[1e4]), Status::Error);
+}
+
+/// Issue 29, defect 2 in Model Exchange: the importer holds the states, so a runaway shows
+/// at its completed integrator step. A worm rotation rate that puts ω beyond 1e3 is told
+/// terminateSimulation (fmi2OK, the reason logged as a warning); at the speed before it, the
+/// simulation goes on. FMI 2.0's Model Exchange (FMI 3.0's is the same layer's call).
+#[test]
+fn a_shaft_angle_runaway_in_model_exchange_ends_the_simulation_at_the_integrator_step() {
+    let log: Log = Arc::default();
+    let sink = log.clone();
+    let sink: fmi::instance::LogSink =
+        Box::new(move |s, c, m| sink.lock().unwrap().push((s, c.to_string(), m.to_string())));
+    let Ok(mut i) = fmi::instance::Instance::<wormgear::fmu::slave::Slave, fmi::states::Fmi2Me>::new_exchange(
+        "me",
+        Some(sink),
+        true,
+    ) else {
+        panic!("the gear has a Model Exchange interface")
+    };
+    assert_eq!(i.set_integer(&[vr("excitation_mode")], &[2]), Status::Ok);
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    let _ = i.new_discrete_states().expect("event mode");
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    let mut x = [0.0; wormgear::exchange::STATES];
+    assert_eq!(
+        i.get_continuous(fmi::states::MeFunc::GetContinuousStates, &mut x),
+        Status::Ok
+    );
+    // θ1' = (ω − ω0) ω_n / z1 (rad/s) puts the mesh frequency at ω.
+    let (omega0, omega_n, z1) = (real(&mut i, "omega"), (2e9f64 / 1.2).sqrt(), 3.0);
+    let rate = |omega: f64| (omega - omega0) * omega_n / z1;
+    let worm_rate = wormgear::dof::DOF + 6;
+    for (omega, terminate) in [(999.0, false), (1001.0, true)] {
+        x[worm_rate] = rate(omega);
+        assert_eq!(i.set_continuous_states(&x), Status::Ok);
+        assert!(
+            (real(&mut i, "omega") - omega).abs() < 1e-6 * omega,
+            "the state puts omega at {omega}"
+        );
+        assert_eq!(
+            i.completed_integrator_step(),
+            Ok((false, terminate)),
+            "at omega = {omega}"
+        );
+    }
+    let why = last_logged(&log, Status::Warning);
+    assert!(why.contains("terminateSimulation") && why.contains("ran away"), "{why}");
+}
+
+/// Issue 29, defect 5: FMI 3.0's description names the statuses of its log categories by
+/// FMI 3.0's names (543e885 described them as fmi2Warning, fmi2Discard, fmi2Error and
+/// fmi2Fatal), and FMI 2.0's keeps its own.
+#[test]
+fn each_description_names_the_statuses_of_its_log_categories_by_its_own_standard() {
+    let categories = |xml: &str| {
+        let (a, b) = (
+            xml.find("<LogCategories>").unwrap(),
+            xml.find("</LogCategories>").unwrap(),
+        );
+        xml[a..b].to_string()
+    };
+    let three = categories(&wormgear::fmu::xml::model_description3());
+    let two = categories(&model_description());
+    for status in ["Warning", "Discard", "Error", "Fatal"] {
+        assert!(
+            three.contains(&format!("Messages returned with fmi3{status}")),
+            "{three}"
+        );
+        assert!(two.contains(&format!("Messages returned with fmi2{status}")), "{two}");
+    }
+    assert!(!three.contains("fmi2"), "{three}");
+    assert!(!two.contains("fmi3"), "{two}");
 }

@@ -2,8 +2,8 @@
 //! every FMU variable against the committed modelDescription.xml.
 
 use std::collections::{HashMap, HashSet};
-use wormgear::fmi::variables::{Kind, find, variables};
-use wormgear::fmi::xml::declared_variables;
+use wormgear::fmu::variables::{Kind, find, variables};
+use wormgear::fmu::xml::declared_variables;
 use wormgear::outputs::{OUTPUTS, OutputType, OutputValue, SiOutputs};
 
 /// A record with every slot distinct (a new field makes this literal fail to compile: then add

@@ -301,3 +301,47 @@ fn short_numbers() {
     assert_eq!(short(50.0), "50");
     assert_eq!(short(0.0), "0");
 }
+
+/// What a tiny value does to the model: `None` if accepted, else the refusal's message.
+fn tiny_outcome(p: &Params, name: &str, value: f64) -> Option<String> {
+    let mut q = p.clone();
+    q.set(name, value)
+        .and_then(|_| q.validate())
+        .err()
+        .map(|e| e.to_string())
+}
+
+/// A subnormal value is a tiny value like any other (issue 29, defect 4): for every
+/// parameter, and in both excitation modes, 1e-310 and the smallest subnormal are accepted
+/// where 1e-300 is and refused where it is, and a refusal says what it is (a quantity out of
+/// its range or not finite, never "= NaN" of something the value does not reach). On 543e885
+/// a subnormal torsional damping ratio was refused as "the static deflection of a support =
+/// NaN", naming a support and a cause that had nothing to do with it, while 1e-300 and 0
+/// were accepted.
+#[test]
+fn subnormal_values_are_treated_as_the_tiny_values_they_are() {
+    for excitation in [Excitation::PrescribedFrequency, Excitation::ShaftAngle] {
+        let p = Params {
+            excitation,
+            ..Params::default()
+        };
+        for spec in PARAMETERS {
+            let reference = tiny_outcome(&p, spec.name, 1e-300);
+            for v in [1e-310, 4.9e-324] {
+                let outcome = tiny_outcome(&p, spec.name, v);
+                let what = format!(
+                    "{} = {v:e} in {excitation:?} mode: {outcome:?} (1e-300: {reference:?})",
+                    spec.name
+                );
+                assert_eq!(outcome.is_some(), reference.is_some(), "{what}");
+                assert!(!outcome.unwrap_or_default().contains("NaN"), "{what}");
+            }
+        }
+    }
+    // The case the issue found: accepted, with the static mesh force of an undamped wheel
+    // (the worm's damper carries no share: P = fg / a1 in the limit).
+    let mut p = Params::default();
+    p.set("worm_torsional_damping_ratio", 1e-310).unwrap();
+    let g = p.groups().unwrap();
+    assert_relative_eq!(g.mean_mesh_force(), g.fg / g.a1, max_relative = 1e-12);
+}

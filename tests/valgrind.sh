@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 TARGET="${CARGO_TARGET_DIR:-target}/release"
 OUT="$(mktemp -d)"
 trap 'rm -rf "$OUT"' EXIT
-LINK=(-L"$TARGET" -lwormgear -Wl,-rpath,"$(cd "$TARGET" && pwd)" -lm)
+# The FMU's binary (fmi2*, fmi3*) and the C library (wg_*): each exports its own API alone.
+LINK=(-L"$TARGET" -lwormgear_fmu -lwormgear -Wl,-rpath,"$(cd "$TARGET" && pwd)" -lm)
 VALGRIND=(valgrind --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite
           --show-leak-kinds=definite)
 GUID="$(grep -o 'guid="[^"]*"' modelDescription.xml | head -1 | cut -d'"' -f2)"

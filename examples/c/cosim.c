@@ -1,9 +1,9 @@
 /*
  * A full FMI 2.0 Co-Simulation run of the WormGear FMU through its fmi2* functions,
- * linked against libwormgear (the same binary the FMU carries).
+ * linked against libwormgear_fmu (the same binary the FMU carries).
  *
  *   cc -std=c11 -Wall -Wextra -Werror -Iinclude examples/c/cosim.c \
- *      -Ltarget/release -lwormgear -Wl,-rpath,target/release -lm -o cosim
+ *      -Ltarget/release -lwormgear_fmu -Wl,-rpath,target/release -lm -o cosim
  *   ./cosim modelDescription.xml
  *
  * Reads the GUID and value references from modelDescription.xml, runs the default

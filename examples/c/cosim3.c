@@ -1,10 +1,10 @@
 /*
  * The run of cosim.c through FMI 3.0: the WormGear FMU's fmi3* functions, declared by the
  * standard's own header (fmi3Functions.h from the FMI 3.0 distribution; fmpy ships a copy
- * in fmpy/c-code), linked against libwormgear (the binary WormGear-fmi3.fmu carries).
+ * in fmpy/c-code), linked against libwormgear_fmu (the binary WormGear-fmi3.fmu carries).
  *
  *   cc -std=c11 -Wall -Wextra -Werror -I<FMI 3.0 headers> examples/c/cosim3.c \
- *      -Ltarget/release -lwormgear -Wl,-rpath,target/release -lm -o cosim3
+ *      -Ltarget/release -lwormgear_fmu -Wl,-rpath,target/release -lm -o cosim3
  *   ./cosim3 <the modelDescription.xml of WormGear-fmi3.fmu>
  *
  * Reads the instantiationToken and value references from the FMI 3.0 description, runs the

@@ -160,7 +160,7 @@ pub(crate) fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
-impl ModelDescription<'_> {
+impl<'a> ModelDescription<'a> {
     /// The complete file, with `guid` in the header (an FMU hashes the text written with the
     /// placeholder `{GUID}` for its GUID: [`crate::guid_of`]).
     pub fn xml(&self, guid: &str) -> String {
@@ -168,7 +168,7 @@ impl ModelDescription<'_> {
         self.header(&mut x, guid);
         self.unit_definitions(&mut x);
         self.type_definitions(&mut x);
-        self.log_categories(&mut x);
+        self.log_categories(&mut x, |_, d| d);
         self.default_experiment(&mut x);
         x.push_str("  <ModelVariables>\n");
         for v in &self.variables {
@@ -282,12 +282,15 @@ impl ModelDescription<'_> {
         x.push_str("  </TypeDefinitions>\n");
     }
 
-    pub(crate) fn log_categories(&self, x: &mut String) {
+    /// The LogCategories element; `describe` says how each category is described (FMI 3.0
+    /// names the statuses its own way).
+    pub(crate) fn log_categories(&self, x: &mut String, describe: fn(&str, &'a str) -> &'a str) {
         if self.log_categories.is_empty() {
             return;
         }
         x.push_str("  <LogCategories>\n");
-        for (name, desc) in &self.log_categories {
+        for &(name, desc) in &self.log_categories {
+            let desc = describe(name, desc);
             let _ = writeln!(
                 x,
                 "    <Category name=\"{}\" description=\"{}\"/>",

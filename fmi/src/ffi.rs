@@ -19,47 +19,56 @@ use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
 use crate::instance::{Component, Fmi2, Func, LogSink, Standard, Status, StatusValue};
 use crate::registry::{Boxed, NotOurs, Registry, State};
 use crate::states::MeFunc;
-use std::ffi::{CString, c_char, c_int, c_uint, c_void};
+use std::ffi::{CString, c_char};
 
-pub type fmi2Component = *mut c_void;
-pub type fmi2ComponentEnvironment = *mut c_void;
-pub type fmi2FMUstate = *mut c_void;
-pub type fmi2ValueReference = c_uint;
-pub type fmi2Real = f64;
-pub type fmi2Integer = c_int;
-pub type fmi2Boolean = c_int;
-pub type fmi2Char = c_char;
-pub type fmi2String = *const fmi2Char;
-pub type fmi2Byte = c_char;
-pub type fmi2Status = c_int;
-pub type fmi2Type = c_int;
-pub type fmi2StatusKind = c_int;
+/// The C types of FMI 2.0 (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), as this layer
+/// declares them: what an FMU binary's exports take ([`register_fmu!`](crate::register_fmu)
+/// re-exports them beside its functions).
+pub mod types {
+    #![allow(non_camel_case_types, non_snake_case, missing_docs)]
+    use std::ffi::{c_char, c_int, c_uint, c_void};
 
-pub type fmi2CallbackLogger =
-    Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>;
-pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
-pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
-pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>;
+    pub type fmi2Component = *mut c_void;
+    pub type fmi2ComponentEnvironment = *mut c_void;
+    pub type fmi2FMUstate = *mut c_void;
+    pub type fmi2ValueReference = c_uint;
+    pub type fmi2Real = f64;
+    pub type fmi2Integer = c_int;
+    pub type fmi2Boolean = c_int;
+    pub type fmi2Char = c_char;
+    pub type fmi2String = *const fmi2Char;
+    pub type fmi2Byte = c_char;
+    pub type fmi2Status = c_int;
+    pub type fmi2Type = c_int;
+    pub type fmi2StatusKind = c_int;
 
-/// What fmi2NewDiscreteStates reports.
-#[repr(C)]
-pub struct fmi2EventInfo {
-    pub newDiscreteStatesNeeded: fmi2Boolean,
-    pub terminateSimulation: fmi2Boolean,
-    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
-    pub valuesOfContinuousStatesChanged: fmi2Boolean,
-    pub nextEventTimeDefined: fmi2Boolean,
-    pub nextEventTime: fmi2Real,
+    pub type fmi2CallbackLogger =
+        Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>;
+    pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
+    pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
+    pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>;
+
+    /// What fmi2NewDiscreteStates reports.
+    #[repr(C)]
+    pub struct fmi2EventInfo {
+        pub newDiscreteStatesNeeded: fmi2Boolean,
+        pub terminateSimulation: fmi2Boolean,
+        pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+        pub valuesOfContinuousStatesChanged: fmi2Boolean,
+        pub nextEventTimeDefined: fmi2Boolean,
+        pub nextEventTime: fmi2Real,
+    }
+
+    #[repr(C)]
+    pub struct fmi2CallbackFunctions {
+        pub logger: fmi2CallbackLogger,
+        pub allocateMemory: fmi2CallbackAllocateMemory,
+        pub freeMemory: fmi2CallbackFreeMemory,
+        pub stepFinished: fmi2StepFinished,
+        pub componentEnvironment: fmi2ComponentEnvironment,
+    }
 }
-
-#[repr(C)]
-pub struct fmi2CallbackFunctions {
-    pub logger: fmi2CallbackLogger,
-    pub allocateMemory: fmi2CallbackAllocateMemory,
-    pub freeMemory: fmi2CallbackFreeMemory,
-    pub stepFinished: fmi2StepFinished,
-    pub componentEnvironment: fmi2ComponentEnvironment,
-}
+pub use types::*;
 
 const FMI2_TRUE: fmi2Boolean = 1;
 const FMI2_FALSE: fmi2Boolean = 0;
@@ -129,44 +138,33 @@ pub struct Fmu {
     pub instantiate3_me: InstantiateExchange,
 }
 
-unsafe extern "Rust" {
-    /// Defined once per binary by `register_fmu!` in the FMU's crate.
-    safe fn fmi_registered_fmu() -> &'static Fmu;
+impl Fmu {
+    /// The FMU of model `M`: what [`register_fmu!`](crate::register_fmu) passes to the
+    /// instantiate functions of the binary it builds.
+    pub const fn of<M: crate::FmuModel>() -> Fmu {
+        Fmu {
+            guid: M::guid,
+            instantiate: cs::<M, crate::states::Fmi2>,
+            instantiate3: cs::<M, crate::fmi3::Fmi3>,
+            instantiate_me: me2::<M>,
+            instantiate3_me: me3::<M>,
+        }
+    }
 }
 
-/// Registers `$model` (an [`FmuModel`](crate::FmuModel)) as the model behind this binary's
-/// fmi2* and fmi3* exports. Write it once, in the crate that builds the FMU.
-#[macro_export]
-macro_rules! register_fmu {
-    ($model:ty) => {
-        /// The model behind the fmi2* and fmi3* exports of this binary (see the `fmi` crate).
-        #[unsafe(no_mangle)]
-        pub fn fmi_registered_fmu() -> &'static $crate::ffi::Fmu {
-            static FMU: $crate::ffi::Fmu = $crate::ffi::Fmu {
-                guid: <$model as $crate::model::FmuModel>::guid,
-                instantiate: |name, sink, logging_on| {
-                    ::std::boxed::Box::new($crate::instance::Instance::<$model>::new(name, sink, logging_on))
-                },
-                instantiate3: |name, sink, logging_on| {
-                    ::std::boxed::Box::new($crate::instance::Instance::<$model, $crate::fmi3::Fmi3>::new(
-                        name, sink, logging_on,
-                    ))
-                },
-                instantiate_me: |name, sink, logging_on| {
-                    $crate::ffi::exchange::<$model, $crate::states::Fmi2Me>(name, sink, logging_on, "fmi2Instantiate")
-                },
-                instantiate3_me: |name, sink, logging_on| {
-                    $crate::ffi::exchange::<$model, $crate::fmi3::Fmi3Me>(
-                        name,
-                        sink,
-                        logging_on,
-                        "fmi3InstantiateModelExchange",
-                    )
-                },
-            };
-            &FMU
-        }
-    };
+/// A Co-Simulation instance of `M` under standard `S`.
+fn cs<M: crate::FmuModel, S: Standard>(name: &str, sink: Option<LogSink>, logging_on: bool) -> Box<dyn Component> {
+    Box::new(crate::instance::Instance::<M, S>::new(name, sink, logging_on))
+}
+
+/// An FMI 2.0 Model Exchange instance of `M`.
+fn me2<M: crate::FmuModel>(name: &str, sink: Option<LogSink>, on: bool) -> Result<Box<dyn Component>, String> {
+    exchange::<M, crate::states::Fmi2Me>(name, sink, on, "fmi2Instantiate")
+}
+
+/// An FMI 3.0 Model Exchange instance of `M`.
+fn me3<M: crate::FmuModel>(name: &str, sink: Option<LogSink>, on: bool) -> Result<Box<dyn Component>, String> {
+    exchange::<M, crate::fmi3::Fmi3Me>(name, sink, on, "fmi3InstantiateModelExchange")
 }
 
 /// A Model Exchange instance of `M` under standard `S`, or the reason (logged) it has none.
@@ -183,16 +181,6 @@ pub fn exchange<M: crate::FmuModel, S: Standard>(
             Err(why)
         }
     }
-}
-
-/// The GUID of the registered model's description (FMI 3.0's instantiationToken too).
-pub(crate) fn guid() -> &'static str {
-    (fmi_registered_fmu().guid)()
-}
-
-/// The model this binary registered.
-pub(crate) fn registered() -> &'static Fmu {
-    fmi_registered_fmu()
 }
 
 /// The FMI 2.0 instances and FMU states.
@@ -239,13 +227,11 @@ macro_rules! need {
 // ---------------------------------------------------------------- common functions
 
 /// "default": the FMI 2.0 standard types.
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
 /// "2.0".
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
@@ -257,8 +243,8 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 /// `instanceName` and `fmuGUID` must be NULL or NUL-terminated strings; `functions` must be
 /// NULL or point to a callback struct that stays valid for the instance's lifetime, whose
 /// logger (if any) is a function of the FMI logger type.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Instantiate(
+    fmu: &'static Fmu,
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -300,9 +286,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         // SAFETY: as above.
         match unsafe { text(fmuGUID) } {
-            Some(g) if g == guid() => {}
+            Some(g) if g == (fmu.guid)() => {}
             Some(g) => {
-                early_error(&format!("GUID {g} does not match this binary's {}", guid()));
+                early_error(&format!("GUID {g} does not match this binary's {}", (fmu.guid)()));
                 return None;
             }
             None => {
@@ -312,9 +298,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         let on = loggingOn != FMI2_FALSE;
         let inst: Boxed = if fmuType == FMI2_MODEL_EXCHANGE {
-            (fmi_registered_fmu().instantiate_me)(name, sink, on).ok()?
+            (fmu.instantiate_me)(name, sink, on).ok()?
         } else {
-            (fmi_registered_fmu().instantiate)(name, sink, on)
+            (fmu.instantiate)(name, sink, on)
         };
         Some(REGISTRY.insert(inst))
     });
@@ -326,7 +312,6 @@ pub unsafe extern "C" fn fmi2Instantiate(
 ///
 /// # Safety
 /// `c` must be NULL or a component from fmi2Instantiate; no other call may run on it.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let _ = catch(|| REGISTRY.free(c));
 }
@@ -334,7 +319,6 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 /// # Safety
 /// `categories` must be NULL (with `nCategories` = 0) or point to `nCategories` pointers,
 /// each NULL or a NUL-terminated string.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: fmi2Component,
     loggingOn: fmi2Boolean,
@@ -353,7 +337,6 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 }
 
 /// Sets the start time and the tolerance (the solver's relative tolerance).
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetupExperiment(
     c: fmi2Component,
     toleranceDefined: fmi2Boolean,
@@ -369,24 +352,20 @@ pub extern "C" fn fmi2SetupExperiment(
     })
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     guarded(c, Func::EnterInitializationMode, |inst| {
         inst.enter_initialization_mode()
     })
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     guarded(c, Func::ExitInitializationMode, |inst| inst.exit_initialization_mode())
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     guarded(c, Func::Terminate, |inst| inst.terminate())
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     guarded(c, Func::Reset, |inst| inst.reset())
 }
@@ -396,7 +375,6 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 /// # Safety
 /// `vr` must point to `nvr` value references and `value` to `nvr` writable doubles (either
 /// may be NULL when `nvr` is 0).
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetReal(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -415,7 +393,6 @@ pub unsafe extern "C" fn fmi2GetReal(
 
 /// # Safety
 /// As [`fmi2GetReal`], with `value` pointing to `nvr` writable ints.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetInteger(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -434,7 +411,6 @@ pub unsafe extern "C" fn fmi2GetInteger(
 
 /// # Safety
 /// As [`fmi2GetReal`], with `value` pointing to `nvr` writable fmi2Booleans.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBoolean(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -455,7 +431,6 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ///
 /// # Safety
 /// As [`fmi2GetReal`], with `value` pointing to `nvr` writable string pointers.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetString(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -478,7 +453,6 @@ pub unsafe extern "C" fn fmi2GetString(
 /// # Safety
 /// `vr` must point to `nvr` value references and `value` to `nvr` doubles (either may be
 /// NULL when `nvr` is 0).
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetReal(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -497,7 +471,6 @@ pub unsafe extern "C" fn fmi2SetReal(
 
 /// # Safety
 /// As [`fmi2SetReal`], with `value` pointing to `nvr` ints.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetInteger(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -519,7 +492,6 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ///
 /// # Safety
 /// As [`fmi2SetReal`], with `value` pointing to `nvr` fmi2Booleans.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetBoolean(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -540,7 +512,6 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ///
 /// # Safety
 /// As [`fmi2SetReal`], with `value` pointing to `nvr` string pointers.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -564,7 +535,6 @@ pub unsafe extern "C" fn fmi2SetString(
 ///
 /// # Safety
 /// `FMUstate` must point to a writable fmi2FMUstate.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     const F: Func = Func::GetFmuState;
     guarded(c, F, |inst| {
@@ -589,7 +559,6 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
 
 /// # Safety
 /// `FMUstate` must be NULL or a value this FMU returned (anything else is refused).
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     const F: Func = Func::SetFmuState;
     guarded(c, F, |inst| {
@@ -605,7 +574,6 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 ///
 /// # Safety
 /// `FMUstate` must point to a writable fmi2FMUstate.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     const F: Func = Func::FreeFmuState;
     guarded(c, F, |inst| {
@@ -626,7 +594,6 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
 
 /// # Safety
 /// `size` must point to a writable size_t; `FMUstate` as in [`fmi2SetFMUstate`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
@@ -649,7 +616,6 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 /// # Safety
 /// `serializedState` must point to `size` writable bytes; `FMUstate` as in
 /// [`fmi2SetFMUstate`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
@@ -686,7 +652,6 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 /// # Safety
 /// `serializedState` must point to `size` readable bytes; `FMUstate` to a writable
 /// fmi2FMUstate.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: fmi2Component,
     serializedState: *const fmi2Byte,
@@ -726,7 +691,6 @@ const NO_DERIVATIVES: &str =
     "not provided: this FMU declares providesDirectionalDerivative=\"false\" and maxOutputDerivativeOrder=\"0\"";
 
 /// Not provided (fmi2Error after the state check).
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
     vUnknown_ref: *const fmi2ValueReference,
@@ -742,7 +706,6 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
 }
 
 /// Not provided (fmi2Error after the state check).
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -761,7 +724,6 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
 }
 
 /// Not provided (fmi2Error after the state check).
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -778,7 +740,6 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
 
 /// Integrates from `currentCommunicationPoint` (which must be the instance's time) over
 /// `communicationStepSize` seconds, landing exactly on the end.
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2DoStep(
     c: fmi2Component,
     currentCommunicationPoint: fmi2Real,
@@ -792,7 +753,6 @@ pub extern "C" fn fmi2DoStep(
 }
 
 /// Never allowed: fmi2DoStep is synchronous, so no step is ever in progress.
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     const F: Func = Func::CancelStep;
     guarded(c, F, |inst| {
@@ -821,7 +781,6 @@ fn status_query(
 ///
 /// # Safety
 /// `value` must point to a writable fmi2Status.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     const F: Func = Func::GetStatus;
     status_query(c, F, s, |inst, v| {
@@ -839,7 +798,6 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, valu
 ///
 /// # Safety
 /// `value` must point to a writable fmi2Real.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     const F: Func = Func::GetRealStatus;
     status_query(c, F, s, |inst, v| {
@@ -856,7 +814,6 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
 ///
 /// # Safety
 /// `value` is not written.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
@@ -870,7 +827,6 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 ///
 /// # Safety
 /// `value` must point to a writable fmi2Boolean.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
@@ -891,7 +847,6 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 ///
 /// # Safety
 /// `value` is not written.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: fmi2Component,
     s: fmi2StatusKind,
@@ -908,7 +863,6 @@ fn flag(b: bool) -> fmi2Boolean {
 }
 
 /// Event Mode, from Continuous-Time Mode (a state, time or step event).
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     guarded(c, Func::EnterEventMode, |inst| inst.enter_event_mode())
 }
@@ -917,7 +871,6 @@ pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// `fmi2eventInfo` must point to a writable fmi2EventInfo.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
     const F: Func = Func::UpdateDiscreteStates;
     guarded(c, F, |inst| {
@@ -940,7 +893,6 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, fmi2eventInfo: 
     })
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
     guarded(c, Func::ModelExchange(MeFunc::EnterContinuousTimeMode), |inst| {
         inst.enter_continuous_time_mode()
@@ -949,7 +901,6 @@ pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
 
 /// # Safety
 /// `enterEventMode` and `terminateSimulation` must point to writable fmi2Booleans.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: fmi2Component,
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
@@ -964,9 +915,9 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
         // SAFETY: as above.
         let terminate = need!(inst, F, unsafe { terminateSimulation.as_mut() }, "terminateSimulation");
         match inst.completed_integrator_step() {
-            Ok(e) => {
+            Ok((e, t)) => {
                 *enter = flag(e);
-                *terminate = FMI2_FALSE;
+                *terminate = flag(t);
                 Status::Ok
             }
             Err(s) => s,
@@ -974,14 +925,12 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     })
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     guarded(c, Func::ModelExchange(MeFunc::SetTime), |inst| inst.set_time(time))
 }
 
 /// # Safety
 /// `x` must point to `nx` readable reals.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
     const F: Func = Func::ModelExchange(MeFunc::SetContinuousStates);
     guarded(c, F, |inst| {
@@ -1008,7 +957,6 @@ unsafe fn continuous(c: fmi2Component, which: MeFunc, out: *mut fmi2Real, n: usi
 
 /// # Safety
 /// `derivatives` must point to `nx` writable reals.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
     // SAFETY: passed on.
     unsafe { continuous(c, MeFunc::GetContinuousStateDerivatives, derivatives, nx) }
@@ -1018,7 +966,6 @@ pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut 
 ///
 /// # Safety
 /// `eventIndicators` must point to `ni` writable reals.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetEventIndicators(
     c: fmi2Component,
     eventIndicators: *mut fmi2Real,
@@ -1030,7 +977,6 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
 
 /// # Safety
 /// `x` must point to `nx` writable reals.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
     // SAFETY: passed on.
     unsafe { continuous(c, MeFunc::GetContinuousStates, x, nx) }
@@ -1038,7 +984,6 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2R
 
 /// # Safety
 /// `x_nominal` must point to `nx` writable reals.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     c: fmi2Component,
     x_nominal: *mut fmi2Real,

@@ -570,13 +570,24 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
         Status::Ok
     }
 
-    /// `Ok(enter event mode)`.
-    pub fn completed_integrator_step(&mut self) -> Result<bool, Status> {
+    /// `Ok((enter event mode, terminate simulation))`. A model that cannot go on from this
+    /// point says why: logged as a warning (category logStatusWarning), the call itself
+    /// succeeds and the importer is told to terminate.
+    pub fn completed_integrator_step(&mut self) -> Result<(bool, bool), Status> {
         const F: Func = Func::ModelExchange(MeFunc::CompletedIntegratorStep);
         self.exchange_call(F, 0, 0, "")?;
-        self.model
+        let step = self
+            .model
             .completed_integrator_step()
-            .map_err(|e| self.fail(S::name(F), &e))
+            .map_err(|e| self.fail(S::name(F), &e))?;
+        if let Some(why) = &step.terminate {
+            self.log(
+                Status::Warning,
+                "logStatusWarning",
+                &format!("{}: terminateSimulation: {why}", S::name(F)),
+            );
+        }
+        Ok((step.enter_event_mode, step.terminate.is_some()))
     }
 
     /// An fmi2Get*Status query. A kind the getter cannot provide (no step is ever pending,
@@ -723,7 +734,7 @@ pub trait Component: Send {
     fn number_of(&mut self, which: MeFunc) -> Result<usize, Status>;
     fn new_discrete_states(&mut self) -> Result<EventUpdate, Status>;
     fn enter_continuous_time_mode(&mut self) -> Status;
-    fn completed_integrator_step(&mut self) -> Result<bool, Status>;
+    fn completed_integrator_step(&mut self) -> Result<(bool, bool), Status>;
     fn set_fmu_state(&mut self, state: &dyn SavedState) -> Status;
     fn deserialize(&mut self, bytes: &[u8]) -> Result<Box<dyn SavedState>, Status>;
 }
@@ -831,7 +842,7 @@ impl<M: FmuModel, S: Standard> Component for Instance<M, S> {
     fn enter_continuous_time_mode(&mut self) -> Status {
         Instance::enter_continuous_time_mode(self)
     }
-    fn completed_integrator_step(&mut self) -> Result<bool, Status> {
+    fn completed_integrator_step(&mut self) -> Result<(bool, bool), Status> {
         Instance::completed_integrator_step(self)
     }
     fn set_fmu_state(&mut self, state: &dyn SavedState) -> Status {

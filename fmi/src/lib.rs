@@ -30,6 +30,7 @@
 
 pub mod check;
 pub mod description;
+pub mod exports;
 pub mod ffi;
 pub mod ffi_toolkit;
 pub mod fmi3;

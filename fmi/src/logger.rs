@@ -18,6 +18,26 @@ pub const STATUS_LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logStatusFatal", "Messages returned with fmi2Fatal"),
 ];
 
+/// The same categories as FMI 3.0 describes them: the statuses by FMI 3.0's names.
+pub const STATUS_LOG_CATEGORIES3: &[(&str, &str)] = &[
+    ("logStatusWarning", "Messages returned with fmi3Warning"),
+    ("logStatusDiscard", "Messages returned with fmi3Discard (divergence)"),
+    (
+        "logStatusError",
+        "Messages returned with fmi3Error (bad calls, bad values)",
+    ),
+    ("logStatusFatal", "Messages returned with fmi3Fatal"),
+];
+
+/// How FMI 3.0's description describes the category `name`: the layer's status categories
+/// by FMI 3.0's status names, any other category as `description` says.
+pub fn description3<'a>(name: &str, description: &'a str) -> &'a str {
+    STATUS_LOG_CATEGORIES3
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(description, |(_, d)| d)
+}
+
 /// Every log category of an FMU whose model has the categories `model`, in
 /// modelDescription.xml's order: the model's, then the layer's.
 pub fn categories(

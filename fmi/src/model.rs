@@ -35,6 +35,16 @@ pub struct EventUpdate {
     pub next_time: Option<f64>,
 }
 
+/// What fmi2CompletedIntegratorStep (fmi3CompletedIntegratorStep) reports.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CompletedStep {
+    /// The importer must enter event mode.
+    pub enter_event_mode: bool,
+    /// The model cannot go on from this point (its state left the range it can resolve):
+    /// the importer is told terminateSimulation, and the layer logs why.
+    pub terminate: Option<String>,
+}
+
 const NO_MODEL_EXCHANGE: &str = "this FMU has no Model Exchange interface";
 
 /// A model the FMI layer can wrap.
@@ -129,8 +139,9 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     fn update_discrete_states(&mut self) -> Result<EventUpdate, String> {
         Err(NO_MODEL_EXCHANGE.into())
     }
-    /// An accepted integrator step ended at the current point: `Ok(true)` asks for event mode.
-    fn completed_integrator_step(&mut self) -> Result<bool, String> {
+    /// An accepted integrator step ended at the current point: whether to enter event mode,
+    /// and whether the simulation must end here.
+    fn completed_integrator_step(&mut self) -> Result<CompletedStep, String> {
         Err(NO_MODEL_EXCHANGE.into())
     }
 }

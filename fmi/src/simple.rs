@@ -426,8 +426,8 @@ impl<M: RealModel> FmuModel for Simple<M> {
         })
     }
 
-    fn completed_integrator_step(&mut self) -> Result<bool, String> {
-        Ok(false)
+    fn completed_integrator_step(&mut self) -> Result<crate::model::CompletedStep, String> {
+        Ok(crate::model::CompletedStep::default())
     }
 
     fn fixed_parameter_changes(&self, other: &Self) -> Vec<String> {

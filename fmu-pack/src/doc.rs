@@ -3,7 +3,7 @@
 
 use crate::error::{PackError, Result};
 use pulldown_cmark::{Options, Parser, html};
-use wormgear::fmi::variables::variables;
+use wormgear::fmu::variables::variables;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")

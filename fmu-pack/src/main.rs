@@ -26,8 +26,8 @@ use error::{PackError, Result, io};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
-use wormgear::fmi::config::MODEL_IDENTIFIER;
-use wormgear::fmi::xml::{check_model_description, model_description3};
+use wormgear::fmu::config::MODEL_IDENTIFIER;
+use wormgear::fmu::xml::{check_model_description, model_description3};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -44,7 +44,7 @@ struct Args {
     /// Do not run `cargo build --release`; use the library as it is.
     #[arg(long)]
     no_build: bool,
-    /// The shared library to pack (default: target/release/libwormgear.so).
+    /// The shared library to pack (default: target/release/libwormgear_fmu.so).
     #[arg(long)]
     lib: Option<PathBuf>,
     /// After packing, run the default experiment from the packed binary.
@@ -101,7 +101,7 @@ pub(crate) fn cargo_build(root: &Path, args: &[&str], what: &str) -> Result<()> 
 }
 
 fn build_library(root: &Path) -> Result<()> {
-    cargo_build(root, &["--lib", "-p", "wormgear"], "the release library")
+    cargo_build(root, &["--lib", "-p", "wormgear-fmu"], "the FMU's release library")
 }
 
 /// The target directory of the workspace.
@@ -190,7 +190,7 @@ fn binary_entries(root: &Path, args: &Args, bins: &[platforms::Binaries]) -> Res
     if let Some(lib) = &args.lib {
         if !lib.is_file() {
             return Err(PackError::Build(format!(
-                "the shared library {} is missing: build it with `cargo build --release -p wormgear --lib` or pass --lib",
+                "the shared library {} is missing: build it with `cargo build --release -p wormgear-fmu --lib` or pass --lib",
                 lib.display()
             )));
         }
@@ -200,7 +200,12 @@ fn binary_entries(root: &Path, args: &Args, bins: &[platforms::Binaries]) -> Res
         )]);
     }
     bins.iter()
-        .map(|b| Ok((b.entry(MODEL_IDENTIFIER), platforms::read_library(b, "wormgear")?)))
+        .map(|b| {
+            Ok((
+                b.entry(MODEL_IDENTIFIER),
+                platforms::read_library(b, platforms::FMU_LIBRARY)?,
+            ))
+        })
         .collect()
 }
 

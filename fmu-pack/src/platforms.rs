@@ -82,8 +82,12 @@ fn win64_dir(target: &Path) -> PathBuf {
     target.join("win").join("x86_64-pc-windows-gnu").join("release")
 }
 
-/// The crates with an FMU binary: the worm gear, and the drivetrain's motor and load.
-const PACKAGES: [&str; 3] = ["wormgear", "drivetrain-motor", "drivetrain-load"];
+/// The crates built for every platform: the worm gear's FMU binary, the C library (its
+/// win64 import library links the C++ example), and the drivetrain's motor and load.
+const PACKAGES: [&str; 4] = ["wormgear-fmu", "wormgear-capi", "drivetrain-motor", "drivetrain-load"];
+
+/// The library stem of the worm gear's FMU binary (the `wormgear-fmu` crate).
+pub const FMU_LIBRARY: &str = "wormgear_fmu";
 
 fn cargo_args(extra: &[&str]) -> Vec<String> {
     let mut args = vec!["--release".to_string(), "--lib".to_string()];

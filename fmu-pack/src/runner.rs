@@ -8,9 +8,9 @@ use libloading::{Library, Symbol};
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use wormgear::fmi::config::{DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, DEFAULT_TOLERANCE};
-use wormgear::fmi::variables::{Causality, Kind, variables};
-use wormgear::fmi::xml::guid;
+use wormgear::fmu::config::{DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, DEFAULT_TOLERANCE};
+use wormgear::fmu::variables::{Causality, Kind, variables};
+use wormgear::fmu::xml::guid;
 
 type Component = *mut c_void;
 type InstantiateFn = unsafe extern "C" fn(

@@ -19,12 +19,13 @@
 
 use crate::logger::{self, Log};
 use crate::table::{After, State, Table};
+use fmi::state::checksum;
 use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
 use std::time::Duration;
+use wormgear::dof::DOF;
 use wormgear::exchange::{INDICATORS, STATES};
-use wormgear::fmi::ffi::*;
-use wormgear::fmi::state::checksum;
-use wormgear::fmi::variables::{self, Causality, Kind, Variability, Variable};
+use wormgear::fmu::variables::{self, Causality, Kind, Variability, Variable};
+use wormgear_fmu::*;
 
 const OK: i32 = 0;
 const WARNING: i32 = 1;
@@ -228,6 +229,85 @@ pub(crate) const SPECIAL_REALS: [f64; 12] = [
     1e-300,
 ];
 
+/// Values that take the model to the edges of its range, by variable (issue 29): a torque
+/// nothing balances (in shaft-angle mode the worm then runs away, and a step must end in
+/// fmi2Discard once the speed leaves what the model resolves), and largest steps the solver
+/// cannot use (refused when set, with the smallest usable value), or just can.
+pub(crate) fn edge_values(name: &str) -> &'static [f64] {
+    match name {
+        "input_torque" | "load_torque" => &[1e6, -1e6, 1e8],
+        "solver_max_step" => &[1e-12, 1e-310, 1.5e-9, 1e-6],
+        _ => &[],
+    }
+}
+
+/// The values a sequence sets first, on its happy path, to reach an edge of the model's range
+/// (issue 29): shaft-angle mode with a torque nothing balances (the worm runs away, and the
+/// step that takes it beyond the resolvable speed must end in a discard), or a largest step
+/// the solver cannot use (refused where it is set). Random values reach neither often enough:
+/// each needs two settings and steps after them.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Edge {
+    /// An Integer (FMI 3.0: Int64 enumeration) to set: excitation_mode = 2.
+    pub(crate) integer: Option<(c_uint, c_int)>,
+    /// A Real to set.
+    pub(crate) real: Option<(c_uint, f64)>,
+    /// A runaway: in Model Exchange the importer's states carry it (the worm's rotation
+    /// rate, state 14, set far beyond its scale now and then).
+    pub(crate) runaway: bool,
+}
+
+impl Edge {
+    /// One in eight sequences runs away, one in twenty-five sets a tiny largest step.
+    pub(crate) fn draw(input: &mut Input) -> Edge {
+        let vr = |name: &str| {
+            variables::variables()
+                .iter()
+                .find(|v| v.name == name)
+                .expect("a variable of the table")
+                .value_reference
+        };
+        match input.below(100) {
+            0..=11 => Edge {
+                integer: Some((variables::VR_EXCITATION, 2)),
+                real: Some((vr("input_torque"), input.pick(&[1e8, -1e8, 1e7]))),
+                runaway: true,
+            },
+            12..=15 => Edge {
+                integer: None,
+                real: Some((vr("solver_max_step"), input.pick(edge_values("solver_max_step")))),
+                runaway: false,
+            },
+            _ => Edge::default(),
+        }
+    }
+
+    /// The setter still to call, if any.
+    pub(crate) fn pending(&self, integer: &'static str, real: &'static str) -> Option<&'static str> {
+        if self.integer.is_some() {
+            Some(integer)
+        } else if self.real.is_some() {
+            Some(real)
+        } else {
+            None
+        }
+    }
+}
+
+/// A `solver_max_step` below the smallest any parameter set can use (2π / (ω_n 1e5) with
+/// ω_n at most 1e8 rad/s): it must be refused when set.
+pub(crate) fn unusable_max_step(vr: c_uint, value: f64) -> bool {
+    let name = variables::variables()
+        .iter()
+        .find(|v| v.value_reference == vr)
+        .map(|v| v.name.as_str());
+    name == Some("solver_max_step") && value > 0.0 && value < 1e-300
+}
+
+/// The largest mesh frequency the model resolves (`fmi2SetReal` refuses a prescribed one
+/// beyond it; a shaft-angle run that reaches it ends its step in fmi2Discard).
+pub(crate) const MAX_OMEGA: f64 = wormgear::params::limits::MAX_OMEGA;
+
 pub(crate) fn thread_cpu_time() -> Duration {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
     // SAFETY: clock_gettime writes one timespec to the pointer given.
@@ -312,6 +392,9 @@ pub struct Sequence<'a> {
     logging_on: bool,
     /// The call being made is on the happy path: its arguments are drawn valid.
     sane: bool,
+    /// What the happy path sets first (again after each fmi2Reset: `drawn`).
+    edge: Edge,
+    drawn: Edge,
     state: State,
     /// The instance time, when the driver knows it.
     time: Option<f64>,
@@ -409,7 +492,7 @@ impl<'a> Sequence<'a> {
         let logging_on = input.percent(50);
         let env = Box::into_raw(Box::new(0u8)) as usize;
         let name = c"fuzzed";
-        let guid = CString::new(wormgear::fmi::xml::guid()).expect("GUID has no NUL");
+        let guid = CString::new(wormgear::fmu::xml::guid()).expect("GUID has no NUL");
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: if variant == 4 { None } else { Some(logger::fuzz_logger) },
             allocateMemory: None,
@@ -457,7 +540,10 @@ impl<'a> Sequence<'a> {
                 .filter(|v| k.contains(&v.kind))
                 .collect::<Vec<_>>()
         };
+        let edge = Edge::draw(input);
         Some(Sequence {
+            edge,
+            drawn: edge,
             input: Input {
                 data: input.data,
                 at: input.at,
@@ -565,6 +651,9 @@ impl<'a> Sequence<'a> {
             State::EventMode if r < 97 => "SetFMUstate",
             State::EventMode | State::ContinuousTimeMode => "Terminate",
             State::StepFailed | State::Error if r < 50 && restorable => "SetFMUstate",
+            State::Instantiated | State::InitializationMode if self.edge.pending("", "").is_some() => {
+                self.edge.pending("SetInteger", "SetReal").expect("pending")
+            }
             State::Instantiated if r < 40 => "SetupExperiment",
             State::Instantiated if r < 55 => "SetReal",
             State::Instantiated => "EnterInitializationMode",
@@ -802,6 +891,13 @@ impl<'a> Sequence<'a> {
             self.fail(format!("{line}: fmi2GetReal of every real after the step returned {s}"));
         } else if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             self.fail(format!("{line}: {} = {} after the step", self.reals[i].name, values[i]));
+        } else if let Some(i) = self.reals.iter().position(|v| v.name == "omega")
+            && values[i].abs() > MAX_OMEGA
+        {
+            self.fail(format!(
+                "{line}: fmi2OK with omega = {:e}, beyond the {MAX_OMEGA:e} the model resolves (the step must end in fmi2Discard)",
+                values[i]
+            ));
         }
     }
 
@@ -847,15 +943,17 @@ impl<'a> Sequence<'a> {
     fn real_value(&mut self, v: Option<&Variable>) -> f64 {
         let start = v.and_then(|v| v.start).unwrap_or(1.0);
         let scale = if start == 0.0 { 1.0 } else { start };
+        let edges = v.map_or(&[][..], |v| edge_values(&v.name));
         match if self.sane {
-            2 + self.input.below(4)
+            2 + self.input.below(5)
         } else {
-            self.input.below(10)
+            self.input.below(11)
         } {
             0 | 1 => start,
-            2..=5 => scale * (1.0 + (self.input.unit() - 0.5)),
-            6 => scale * self.input.log_uniform(1e-3, 1e3),
-            7 => -scale,
+            6 | 10 if !edges.is_empty() => self.input.pick(edges),
+            2..=6 => scale * (1.0 + (self.input.unit() - 0.5)),
+            7 => scale * self.input.log_uniform(1e-3, 1e3),
+            8 => -scale,
             _ => self.input.pick(&SPECIAL_REALS),
         }
     }
@@ -915,6 +1013,7 @@ impl<'a> Sequence<'a> {
                         "Reset" => {
                             self.start_time = Some(0.0);
                             self.time = Some(0.0);
+                            self.edge = self.drawn;
                             // As after fmi2Instantiate: debug logging as loggingOn said.
                             let on = self.logging_on;
                             logger::with(|l| l.enabled.iter_mut().for_each(|e| *e = on));
@@ -1001,9 +1100,28 @@ impl<'a> Sequence<'a> {
                 ));
             } else if name == "NewDiscreteStates" && info.nextEventTimeDefined == 1 && !info.nextEventTime.is_finite() {
                 out.problem = Some(format!("nextEventTime {} is not finite", info.nextEventTime));
+            } else if name == "CompletedIntegratorStep" && c == self.c && flags[1] == 0 {
+                // A point the model cannot resolve (a worm speed that ran away, issue 29)
+                // must end the simulation.
+                if let Some(omega) = self.probe_real("omega")
+                    && omega.abs() > MAX_OMEGA
+                {
+                    out.problem = Some(format!(
+                        "terminateSimulation false at omega = {omega:e}, beyond the {MAX_OMEGA:e} the model resolves"
+                    ));
+                }
             }
         }
         out
+    }
+
+    /// One real variable of this instance by name, read as a pure call (`None`: refused).
+    fn probe_real(&mut self, name: &str) -> Option<f64> {
+        let vr = self.reals.iter().find(|v| v.name == name)?.value_reference;
+        let mut v = f64::NAN;
+        self.report.probe_calls += 1;
+        // SAFETY: one value reference and one writable value.
+        (unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) } == OK).then_some(v)
     }
 
     /// Model Exchange's continuous part with the model's lengths (sometimes a wrong one, a
@@ -1029,9 +1147,25 @@ impl<'a> Sequence<'a> {
                 // SAFETY: a read of the states into a buffer one longer (a pure call).
                 let _ = unsafe { fmi2GetContinuousStates(self.c, buf.as_mut_ptr(), STATES) };
             }
-            let k = self.input.below(STATES);
+            let runaway = self.edge.runaway && self.input.percent(30);
+            let k = if runaway { DOF + 6 } else { self.input.below(STATES) };
             buf[k] = if !self.sane && self.input.percent(8) {
                 self.input.pick(&SPECIAL_REALS[..3])
+            } else if (runaway || self.input.percent(5))
+                && self
+                    .table
+                    .row("GetNominalsOfContinuousStates")
+                    .states
+                    .contains(&self.state)
+            {
+                // Far beyond the state's scale: in shaft-angle mode the worm's rotation rate
+                // (state 14) makes a runaway speed, which must end the simulation.
+                let mut nominals = [0.0; STATES];
+                self.report.probe_calls += 1;
+                // SAFETY: a pure read of the nominals into STATES values, in a state where it
+                // is allowed.
+                let _ = unsafe { fmi2GetNominalsOfContinuousStates(self.c, nominals.as_mut_ptr(), STATES) };
+                nominals[k] * 1e6
             } else {
                 buf[k] * (1.0 + 1e-3 * self.input.unit())
             };
@@ -1287,6 +1421,17 @@ impl<'a> Sequence<'a> {
     }
 
     fn set_real(&mut self, c: fmi2Component) -> Outcome {
+        if self.sane
+            && let Some((vr, value)) = self.edge.real.take()
+        {
+            // SAFETY: one value reference and one value.
+            let s = unsafe { fmi2SetReal(c, &vr, 1, &value) };
+            let mut out = Outcome::new(s, false, format!("SetReal(edge: {vr}={value:e})"));
+            if s == OK && unusable_max_step(vr, value) {
+                out.problem = Some("a largest step no solver can use was accepted".into());
+            }
+            return out;
+        }
         let (n, null) = self.count("SetReal", 3);
         let pool = self.settable_reals();
         let vrs: Vec<c_uint> = (0..n.min(64)).map(|_| self.real_vr(&pool).0).collect();
@@ -1314,14 +1459,20 @@ impl<'a> Sequence<'a> {
     }
 
     fn set_integer_or_boolean(&mut self, c: fmi2Component, name: &str) -> Outcome {
+        if self.sane
+            && name == "SetInteger"
+            && let Some((vr, value)) = self.edge.integer.take()
+        {
+            // SAFETY: one value reference and one value.
+            let s = unsafe { fmi2SetInteger(c, &vr, 1, &value) };
+            return Outcome::new(s, false, format!("SetInteger(edge: {vr}={value})"));
+        }
         let (n, null) = self.count(name, 2);
         let vrs: Vec<c_uint> = (0..n.min(8))
-            .map(|_| {
-                if self.input.percent(70) {
-                    variables::VR_FORMULATION
-                } else {
-                    self.input.u32()
-                }
+            .map(|_| match self.input.below(10) {
+                0..=3 => variables::VR_FORMULATION,
+                4..=6 => variables::VR_EXCITATION,
+                _ => self.input.u32(),
             })
             .collect();
         let values: Vec<c_int> = vrs

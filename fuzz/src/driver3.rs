@@ -17,14 +17,14 @@
 //! whichever came.
 
 use crate::driver::{
-    Config, HUGE_N, Input, MAX_HELD, Report, SPECIAL_REALS, header_state, model_bytes, thread_cpu_time,
+    Config, Edge, HUGE_N, Input, MAX_HELD, MAX_OMEGA, Report, SPECIAL_REALS, header_state, model_bytes, thread_cpu_time,
 };
 use crate::logger::{self, Log};
 use crate::table::{After, State, Table};
 use std::ffi::{CString, c_char, c_void};
 use wormgear::exchange::{INDICATORS, STATES};
-use wormgear::fmi::fmi3::ffi::*;
-use wormgear::fmi::variables::{self, Causality, Kind, Variability, Variable};
+use wormgear::fmu::variables::{self, Causality, Kind, Variability, Variable};
+use wormgear_fmu::*;
 
 const OK: i32 = 0;
 const WARNING: i32 = 1;
@@ -85,6 +85,9 @@ pub struct Sequence3<'a> {
     logging_on: bool,
     /// The instance is a Model Exchange one (`--interface me`).
     model_exchange: bool,
+    /// What the sequence sets first (again after each fmi3Reset: `drawn`), as FMI 2.0's.
+    edge: Edge,
+    drawn: Edge,
     report: Report,
 }
 
@@ -115,12 +118,16 @@ pub fn run3(data: &[u8], config: &Config, table: &Table, model_exchange: bool) -
         restored: None,
         logging_on: false,
         model_exchange,
+        edge: Edge::default(),
+        drawn: Edge::default(),
         report: Report {
             statuses: vec![[0; 5]; FUNCTIONS3.len() + table.functions().count()],
             ..Report::default()
         },
     };
     seq.instantiate();
+    seq.drawn = Edge::draw(&mut seq.input);
+    seq.edge = seq.drawn;
     while seq.report.failure.is_none() && !seq.input.exhausted() && (seq.report.calls as usize) < config.max_calls {
         seq.step();
     }
@@ -136,7 +143,7 @@ pub fn function_names3(table: &Table) -> Vec<String> {
 }
 
 fn token() -> CString {
-    CString::new(wormgear::fmi::xml::guid()).expect("no NUL")
+    CString::new(wormgear::fmu::xml::guid()).expect("no NUL")
 }
 
 impl Sequence3<'_> {
@@ -279,7 +286,13 @@ impl Sequence3<'_> {
             return;
         }
         // In Error, mostly recover, so that sequences go deep.
-        let name: &'static str = if self.state == State::Error && self.input.percent(40) {
+        let name: &'static str = if let Some(setter) = self
+            .edge
+            .pending("SetInt64", "SetFloat64")
+            .filter(|_| matches!(self.state, State::Instantiated | State::InitializationMode))
+        {
+            setter
+        } else if self.state == State::Error && self.input.percent(40) {
             "Reset"
         } else if self.state == State::Instantiated && self.input.percent(30) {
             "EnterInitializationMode"
@@ -535,6 +548,7 @@ impl Sequence3<'_> {
                 let s = fmi3Reset(c);
                 if s == OK && c == self.inst {
                     self.time = None;
+                    self.edge = self.drawn;
                     let on = self.logging_on;
                     logger::with(|l| l.enabled.iter_mut().for_each(|e| *e = on));
                 }
@@ -652,6 +666,15 @@ impl Sequence3<'_> {
             if s == OK && last != t + h {
                 self.fail(format!("fmi3DoStep: lastSuccessfulTime {last}, expected {}", t + h));
             }
+            if s == OK
+                && c == self.inst
+                && let Some(omega) = self.probe_omega()
+                && omega.abs() > MAX_OMEGA
+            {
+                self.fail(format!(
+                    "fmi3DoStep: fmi3OK with omega = {omega:e}, beyond the {MAX_OMEGA:e} the model resolves (the step must end in fmi3Discard)"
+                ));
+            }
         }
         // With the time unknown (a deserialized state restored), the FMU judges the point.
         let expect = if !valid && self.time.is_none() && h.is_finite() && h > 0.0 && !null_out {
@@ -690,6 +713,16 @@ impl Sequence3<'_> {
     }
 
     fn set_float64(&mut self, c: fmi3Instance) -> (Option<i32>, Expect, String) {
+        if let Some((vr, value)) = self.edge.real.take() {
+            // SAFETY: one value reference and one value.
+            let s = unsafe { fmi3SetFloat64(c, &vr, 1, &value, 1) };
+            if s == OK && crate::driver::unusable_max_step(vr, value) {
+                self.fail(format!(
+                    "fmi3SetFloat64: a largest step of {value:e} s, which no solver can use, was accepted"
+                ));
+            }
+            return (Some(s), Expect::Either, format!("edge: [{vr}] = [{value:e}]"));
+        }
         let (vrs, valid) = self.vrs(Kind::Real, true);
         let mut special = false;
         let values: Vec<f64> = vrs
@@ -755,6 +788,12 @@ impl Sequence3<'_> {
     }
 
     fn set_int64(&mut self, c: fmi3Instance) -> (Option<i32>, Expect, String) {
+        if let Some((vr, value)) = self.edge.integer.take() {
+            let value = i64::from(value);
+            // SAFETY: one value reference and one value.
+            let s = unsafe { fmi3SetInt64(c, &vr, 1, &value, 1) };
+            return (Some(s), Expect::Either, format!("edge: [{vr}] = [{value}]"));
+        }
         let (vrs, valid) = self.vrs(Kind::Enumeration, true);
         let values: Vec<i64> = vrs.iter().map(|_| self.input.pick(&[1, 1, 2, 0, 3, 1 << 40])).collect();
         // SAFETY: arrays of their counts.
@@ -947,9 +986,21 @@ impl Sequence3<'_> {
                 let _ = unsafe { fmi3GetContinuousStates(self.inst, buf.as_mut_ptr(), STATES) };
                 self.report.probe_calls += 1;
             }
-            let k = self.input.below(STATES);
+            let runaway = self.edge.runaway && self.input.percent(30);
+            let k = if runaway {
+                wormgear::dof::DOF + 6
+            } else {
+                self.input.below(STATES)
+            };
             buf[k] = if self.input.percent(8) {
                 f64::NAN
+            } else if (runaway || self.input.percent(5)) && !matches!(self.state, State::Instantiated | State::Fatal) {
+                // Far beyond the state's scale (FMI 2.0's driver says why).
+                let mut nominals = [0.0; STATES];
+                self.report.probe_calls += 1;
+                // SAFETY: a pure read of the nominals into STATES values.
+                let _ = unsafe { fmi3GetNominalsOfContinuousStates(self.inst, nominals.as_mut_ptr(), STATES) };
+                nominals[k] * 1e6
             } else {
                 buf[k] * (1.0 + 1e-3 * self.input.unit())
             };
@@ -1067,7 +1118,30 @@ impl Sequence3<'_> {
                 other => panic!("no call for fmi3{other}"),
             }
         };
+        if name == "CompletedIntegratorStep"
+            && s == OK
+            && c == self.inst
+            && !b[1]
+            && let Some(omega) = self.probe_omega()
+            && omega.abs() > MAX_OMEGA
+        {
+            self.fail(format!(
+                "fmi3CompletedIntegratorStep: terminateSimulation false at omega = {omega:e}, beyond the {MAX_OMEGA:e} the model resolves"
+            ));
+        }
         (Some(s), Expect::Table, String::new())
+    }
+
+    /// The mesh frequency output, read as a pure call (`None`: refused).
+    fn probe_omega(&mut self) -> Option<f64> {
+        let vr = variables::variables()
+            .iter()
+            .find(|v| v.name == "omega")?
+            .value_reference;
+        let mut v = f64::NAN;
+        self.report.probe_calls += 1;
+        // SAFETY: one value reference and one writable value.
+        (unsafe { fmi3GetFloat64(self.inst, &vr, 1, &mut v, 1) } == OK).then_some(v)
     }
 }
 

@@ -70,7 +70,7 @@ fn main() -> ExitCode {
     println!(
         "fmi-fuzz {} on wormgear {} (FMI {}.0): seed {}, at most {} calls per sequence, {} ms CPU per call",
         env!("CARGO_PKG_VERSION"),
-        wormgear::fmi::xml::guid(),
+        wormgear::fmu::xml::guid(),
         args.api,
         args.seed,
         args.calls,

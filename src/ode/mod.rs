@@ -68,4 +68,13 @@ pub trait OdeSystem<const N: usize> {
     fn event_travel(&self, _dense: &DenseStep<N>, _travel: &mut [f64]) -> bool {
         false
     }
+
+    /// Why the system cannot be resolved at `(t, y)` (a state the model leaves its range at,
+    /// though every component is finite and within the divergence bound), or `None`. The
+    /// solver checks it at every accepted step end, as it checks the divergence bound, and
+    /// ends the run there with [`Error::Diverged`](crate::error::Error::Diverged) at the last
+    /// good point. The default: always resolvable.
+    fn out_of_range(&self, _t: f64, _y: &Vector<N>) -> Option<String> {
+        None
+    }
 }

@@ -710,7 +710,7 @@ impl<const N: usize> Solver<N> {
         }
         let outcome = match found {
             None => {
-                if let Err(e) = check_divergence(self.opts.divergence_bound, t1, &y1) {
+                if let Err(e) = check_divergence(sys, self.opts.divergence_bound, t1, &y1) {
                     return self.refuse(e).map(Some);
                 }
                 self.t = t1;
@@ -790,7 +790,7 @@ impl<const N: usize> Solver<N> {
         set: EventSet,
     ) -> Result<StepOutcome, Error> {
         let y = self.dense.eval(set.t);
-        if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, &y) {
+        if let Err(e) = check_divergence(sys, self.opts.divergence_bound, set.t, &y) {
             return self.refuse(e);
         }
         self.t = set.t;
@@ -837,7 +837,7 @@ impl<const N: usize> Solver<N> {
                 self.recycle(retake);
                 return Ok(None);
             }
-            if let Err(e) = check_divergence(self.opts.divergence_bound, set.t, retake.y1()) {
+            if let Err(e) = check_divergence(sys, self.opts.divergence_bound, set.t, retake.y1()) {
                 return self.refuse(e).map(Some);
             }
             let (y, k) = (*retake.y1(), *retake.k_end());
@@ -860,13 +860,21 @@ fn hermite<const N: usize>(y0: &Vector<N>, f0: &Vector<N>, trial: &Trial<N>, h: 
     move |th| y0 + (diff + (bspl + c3 * th) * (1.0 - th)) * th
 }
 
-/// Refuses a candidate step end that left every physical bound; the solver then keeps
-/// the last good point.
-fn check_divergence<const N: usize>(bound: f64, t: f64, y: &Vector<N>) -> Result<(), Error> {
+/// Refuses a candidate step end that left every physical bound, or the range the system
+/// can resolve ([`OdeSystem::out_of_range`]); the solver then keeps the last good point.
+fn check_divergence<const N: usize, S: OdeSystem<N> + ?Sized>(
+    sys: &S,
+    bound: f64,
+    t: f64,
+    y: &Vector<N>,
+) -> Result<(), Error> {
     // One comparison per component on the hot path (NaN fails it too), all of them without
     // an early exit so that they vectorize; the reason is worked out only on failure.
     if y.iter().fold(true, |ok, v| ok & (v.abs() <= bound)) {
-        return Ok(());
+        return match sys.out_of_range(t, y) {
+            None => Ok(()),
+            Some(reason) => Err(Error::Diverged { t, reason }),
+        };
     }
     let worst = y
         .iter()

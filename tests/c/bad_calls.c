@@ -2,7 +2,7 @@
  * Bad calls through the C boundary: null component, null arrays with n > 0, NaN values,
  * unknown value references, negative steps. Each must return fmi2Error (never crash) and
  * log a message; the instance must stay usable through fmi2Reset.
- * Build: cc -std=c11 -Wall -Wextra -Werror -Iinclude bad_calls.c -lwormgear
+ * Build: cc -std=c11 -Wall -Wextra -Werror -Iinclude bad_calls.c -lwormgear_fmu
  * Run:   ./bad_calls GUID
  */
 #include <math.h>

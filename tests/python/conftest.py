@@ -3,6 +3,8 @@
 import ctypes
 import os
 import re
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -102,7 +104,7 @@ def native() -> Native:
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     path = target / "release" / "libwormgear.so"
     if not path.is_file():
-        raise FileNotFoundError(f"{path} is missing: run `cargo build --release -p wormgear --lib` first")
+        raise FileNotFoundError(f"{path} is missing: run `cargo build --release -p wormgear-capi` first")
     return Native(path)
 
 
@@ -120,12 +122,13 @@ def binary(fmu, tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def fault_binary():
-    """The library built with the `fault-injection` feature (.ci/test.sh builds it): with
-    FFI_FAULT_INJECT=<fmi2 function> that function panics inside its boundary."""
+    """The FMU binary built with the `fault-injection` feature (.ci/test.sh builds it): with
+    FFI_FAULT_INJECT=<fmi2 function> that function panics inside its boundary (the C
+    library of the same build is beside it, `fault_native_path`)."""
     from fmi_raw import Binary
 
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-    path = target / "fault" / "release" / "libwormgear.so"
+    path = target / "fault" / "release" / "libwormgear_fmu.so"
     if not path.is_file():
         raise FileNotFoundError(
             f"{path} is missing: run `bash .ci/fault-build.sh` first")
@@ -133,6 +136,11 @@ def fault_binary():
 
 
 _DEFAULT_LOGGER = []
+
+
+def fault_native_path() -> Path:
+    """The C library built with the `fault-injection` feature (.ci/fault-build.sh)."""
+    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fault" / "release" / "libwormgear.so"
 
 
 @pytest.fixture(autouse=True)
@@ -154,3 +162,32 @@ def fmpy_default_logger():
         _DEFAULT_LOGGER.append(fmi2.fmi2CallbackLoggerTYPE(fmi2.printLogMessage))
     fmi2.defaultCallbacks.logger = _DEFAULT_LOGGER[0]
     addLoggerProxy(byref(fmi2.defaultCallbacks))
+
+
+def tool(name):
+    """The path of a program the tests need."""
+    path = shutil.which(name)
+    assert path, f"{name} is needed (.ci/setup.sh installs it: apt-get install gcc-mingw-w64-x86-64 wine64)"
+    return path
+
+
+@pytest.fixture(scope="module")
+def wine(tmp_path_factory):
+    """Runs a Windows program under Wine in a prefix of its own, with the stand-in for
+    ProcessPrng (Wine 8 lacks it; Windows 10 and later have it) beside the program."""
+    prefix = tmp_path_factory.mktemp("wineprefix")
+    wine_exe = tool("wine")
+    cc = tool("x86_64-w64-mingw32-gcc")
+
+    def run(exe, *args):
+        prng = exe.parent / "bcryptprimitives.dll"
+        if not prng.exists():
+            subprocess.run([cc, "-shared", "-static-libgcc", "-o", prng, ROOT / "tests/c/process_prng.c", "-ladvapi32"],
+                           check=True)
+        env = {**os.environ, "WINEPREFIX": str(prefix), "WINEDEBUG": "-all", "WINEDLLOVERRIDES": "bcryptprimitives=n"}
+        return subprocess.run([wine_exe, exe, *map(str, args)], cwd=exe.parent, env=env, capture_output=True,
+                              timeout=600)
+
+    return run
+
+

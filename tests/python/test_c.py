@@ -47,7 +47,7 @@ def test_header_compiles_alone_as_c_and_cpp(tmp_path):
 
 
 def link_flags():
-    return [f"-L{LIB_DIR}", "-lwormgear", f"-Wl,-rpath,{LIB_DIR}", "-lm"]
+    return [f"-L{LIB_DIR}", "-lwormgear_fmu", "-lwormgear", f"-Wl,-rpath,{LIB_DIR}", "-lm"]
 
 
 def test_c_cosimulation_example(tmp_path):

@@ -8,7 +8,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 RELEASE = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release"
-LIB = RELEASE / "libwormgear.so"
+LIB = RELEASE / "libwormgear_fmu.so"
 
 
 def pack(*args):

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import tool
 from fmpy import read_model_description, simulate_fmu
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -32,12 +33,6 @@ SYSTEM_DLLS = {"kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll", "ws2_32
 GLIBC_FLOOR = (2, 17)
 
 
-def tool(name):
-    path = shutil.which(name)
-    assert path, f"{name} is needed (.ci/setup.sh installs it: apt-get install gcc-mingw-w64-x86-64 wine64)"
-    return path
-
-
 @pytest.fixture(scope="module")
 def binaries(tmp_path_factory):
     """The FMU's two binaries, extracted."""
@@ -48,26 +43,6 @@ def binaries(tmp_path_factory):
         out = tmp_path_factory.mktemp("fmu")
         z.extractall(out)
     return out / "binaries"
-
-
-@pytest.fixture(scope="module")
-def wine(tmp_path_factory):
-    """Runs a Windows program under Wine in a prefix of its own, with the stand-in for
-    ProcessPrng (Wine 8 lacks it; Windows 10 and later have it) beside the program."""
-    prefix = tmp_path_factory.mktemp("wineprefix")
-    wine_exe = tool("wine")
-    cc = tool("x86_64-w64-mingw32-gcc")
-
-    def run(exe, *args):
-        prng = exe.parent / "bcryptprimitives.dll"
-        if not prng.exists():
-            subprocess.run([cc, "-shared", "-static-libgcc", "-o", prng, ROOT / "tests/c/process_prng.c", "-ladvapi32"],
-                           check=True)
-        env = {**os.environ, "WINEPREFIX": str(prefix), "WINEDEBUG": "-all", "WINEDLLOVERRIDES": "bcryptprimitives=n"}
-        return subprocess.run([wine_exe, exe, *map(str, args)], cwd=exe.parent, env=env, capture_output=True,
-                              timeout=600)
-
-    return run
 
 
 def experiment_args():
@@ -149,7 +124,7 @@ def test_the_glibc_2_17_build_is_the_hosts_bit_for_bit_and_needs_no_newer_glibc(
     assert not {"libm.so.6", "libgcc_s.so.1"} & set(needed), needed
     args = list(map(str, experiment_args()))
     fmu_run = subprocess.run([harness[0], so, *args], capture_output=True, check=True).stdout
-    host = subprocess.run([harness[0], TARGET / "release" / "libwormgear.so", *args], capture_output=True,
+    host = subprocess.run([harness[0], TARGET / "release" / "libwormgear_fmu.so", *args], capture_output=True,
                           check=True).stdout
     assert fmu_run == host
 
@@ -167,7 +142,7 @@ def exported(path):
 
 def test_the_dlls_import_only_system_dlls_and_export_what_the_linux_libraries_do():
     linux = TARGET / "x86_64-unknown-linux-gnu" / "release"
-    for stem in ["wormgear", "motor", "load"]:
+    for stem in ["wormgear_fmu", "motor", "load"]:
         dll = WIN / f"{stem}.dll"
         dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", dll], capture_output=True, text=True,
                               check=True).stdout
@@ -175,8 +150,8 @@ def test_the_dlls_import_only_system_dlls_and_export_what_the_linux_libraries_do
         assert imports and imports <= SYSTEM_DLLS, f"{dll.name} imports {imports - SYSTEM_DLLS}"
         names = exported(dll)
         assert names == exported(linux / f"lib{stem}.so"), stem
-        # FMI 2.0's 44 functions (Co-Simulation and Model Exchange) and FMI 3.0's 75 (and the
-        # native API's, in wormgear's).
+        # FMI 2.0's 44 functions (Co-Simulation and Model Exchange) and FMI 3.0's 75
+        # (test_exports.py: these and nothing else).
         assert sum(n.startswith("fmi2") for n in names) == 44, stem
         assert sum(n.startswith("fmi3") for n in names) == 75, stem
 
@@ -187,7 +162,7 @@ def test_the_dlls_carry_no_time_stamp_and_no_symbol_table_so_that_builds_repeat_
     by hand, and the export table's stamp."""
     import struct
 
-    for stem in ["wormgear", "motor", "load"]:
+    for stem in ["wormgear_fmu", "wormgear", "motor", "load"]:
         data = (WIN / f"{stem}.dll").read_bytes()
         pe = struct.unpack_from("<I", data, 0x3C)[0]
         assert data[pe:pe + 4] == b"PE\0\0", stem

@@ -37,14 +37,31 @@ def test_the_table_covers_every_function_of_the_api():
     assert len(SIGNATURES) + 2 == 34
 
 
-@pytest.fixture(scope="module")
-def saved(fault_binary):
-    """A state saved in StepComplete, and its serialized bytes."""
-    i = fault_binary.instance()
+def _saved(binary, shaft_angle):
+    """A state saved in StepComplete, and its serialized bytes (in shaft-angle mode if asked)."""
+    i = binary.instance()
+    if shaft_angle:
+        ok(i.SetInteger(i.vrs(binary.vr["excitation_mode"]), 1, (I * 1)(2)))
     i.initialize()
     assert i.DoStep(0.0, 1e-5, 1) == OK
     raw = i.serialized()
     s = i.save()
+    return i, s, raw
+
+
+@pytest.fixture(scope="module")
+def saved(fault_binary):
+    """A state saved in StepComplete with the default parameters, and its serialized bytes."""
+    i, s, raw = _saved(fault_binary, False)
+    yield s, raw
+    i.FreeFMUstate(ctypes.byref(s))
+    i.free()
+
+
+@pytest.fixture(scope="module")
+def saved_shaft(fault_binary):
+    """The same in shaft-angle mode: what StepFailed's instance (a runaway) restores."""
+    i, s, raw = _saved(fault_binary, True)
     yield s, raw
     i.FreeFMUstate(ctypes.byref(s))
     i.free()
@@ -103,11 +120,14 @@ def call(i, name, saved):
 
 
 def _step_failed(i):
-    # A largest internal step of 1e-15 s needs more steps than the budget per forcing period
-    # allows: fmi2Discard (the default parameters, so that `saved` restores as is).
+    # Shaft-angle mode under a torque nothing balances: the worm runs away, and the step that
+    # takes the mesh frequency beyond what the model resolves ends in fmi2Discard (issue 29;
+    # 543e885 reached StepFailed with a largest step of 1e-15 s, which is now refused when
+    # set). `saved_shaft` has the same fixed parameters, so that it restores as is.
+    ok(i.SetInteger(i.vrs(i.b.vr["excitation_mode"]), 1, (I * 1)(2)))
     i.initialize()
-    ok(i.set_real("solver_max_step", 1e-15))
-    assert i.DoStep(0.0, 1e-5, 1) == DISCARD
+    ok(i.set_real("input_torque", 1e8))
+    assert i.DoStep(0.0, 1e-2, 1) == DISCARD
 
 
 # How a new instance gets to each state (Instantiated: no call).
@@ -127,7 +147,8 @@ def reach(b, state, saved):
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
-def test_every_function_in_every_reachable_state(fault_binary, saved, state):
+def test_every_function_in_every_reachable_state(fault_binary, saved, saved_shaft, state):
+    saved = saved_shaft if state == "StepFailed" else saved
     failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault_binary, s, saved),
                                         lambda i, n: call(i, n, saved), "fmi2")
     assert not failures, "\n".join(failures)
@@ -170,9 +191,9 @@ def fault_binary_md():
 def test_a_panic_behind_the_native_api_is_internal_error_with_its_message(fault_binary):
     """The native wg_* API's boundary: a panic injected behind it is WG_STATUS_INTERNAL_ERROR
     (5), the model pointer stays NULL, and wg_last_error says what and where."""
-    from conftest import Native
+    from conftest import Native, fault_native_path
 
-    n = Native(Path(fault_binary.lib._name))
+    n = Native(fault_native_path())
     p = n.params()
     model = ctypes.c_void_p()
     os.environ["FFI_FAULT_INJECT"] = "wg_model_new"

@@ -62,15 +62,32 @@ def test_the_binary_exports_every_function_of_the_standard(fault3):
     assert not missing, missing
 
 
-@pytest.fixture(scope="module")
-def saved(fault3):
-    """A state saved in Step Mode, and its serialized bytes."""
-    i = fault3.instance()
+def _saved(binary, shaft_angle):
+    """A state saved in Step Mode, and its serialized bytes (in shaft-angle mode if asked)."""
+    i = binary.instance()
+    if shaft_angle:
+        ok(i.set("Int64", excitation_mode=2))
     i.initialize()
     assert i.step(0.0, 1e-5)[0] == OK
     raw = i.serialized()
     s = P()
     assert i.GetFMUState(ctypes.byref(s)) == OK
+    return i, s, raw
+
+
+@pytest.fixture(scope="module")
+def saved(fault3):
+    """A state saved in Step Mode with the default parameters, and its serialized bytes."""
+    i, s, raw = _saved(fault3, False)
+    yield s, raw
+    i.FreeFMUState(ctypes.byref(s))
+    i.free()
+
+
+@pytest.fixture(scope="module")
+def saved_shaft(fault3):
+    """The same in shaft-angle mode: what Step Discarded's instance (a runaway) restores."""
+    i, s, raw = _saved(fault3, True)
     yield s, raw
     i.FreeFMUState(ctypes.byref(s))
     i.free()
@@ -135,13 +152,16 @@ def call(i, name, saved):
 
 
 def _step_discarded(i):
-    # A largest internal step of 1e-15 s needs more steps than the budget per forcing period
-    # allows: fmi3Discard, with terminateSimulation.
+    # Shaft-angle mode under a torque nothing balances: the worm runs away, and the step that
+    # takes the mesh frequency beyond what the model resolves is fmi3Discard, with
+    # terminateSimulation (issue 29; 543e885 used a largest step of 1e-15 s, now refused when
+    # set). `saved_shaft` has the same fixed parameters, so that it restores as is.
+    ok(i.set("Int64", excitation_mode=2))
     i.initialize()
-    ok(i.set("Float64", solver_max_step=1e-15))
-    s, event, terminate, early, last = i.step(0.0, 1e-5)
+    ok(i.set("Float64", input_torque=1e8))
+    s, event, terminate, early, last = i.step(0.0, 1e-2)
     assert (s, event, terminate, early) == (DISCARD, False, True, False), i.messages[-1:]
-    assert 0.0 <= last < 1e-5  # where the model stays
+    assert 0.0 <= last < 1e-2  # where the model stays
 
 
 # How a new instance gets to each state (Instantiated: no call).
@@ -163,7 +183,8 @@ def reach(b, state, saved):
 
 
 @pytest.mark.parametrize("state", sorted(ALL))
-def test_every_function_in_every_reachable_state(fault3, saved, state):
+def test_every_function_in_every_reachable_state(fault3, saved, saved_shaft, state):
+    saved = saved_shaft if state == "StepDiscarded" else saved
     failures = state_tables.failures_in(state, TABLE, lambda s: reach(fault3, s, saved), lambda i, n: call(i, n, saved),
                                         "fmi3")
     assert not failures, "\n".join(failures)

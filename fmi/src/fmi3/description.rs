@@ -17,7 +17,7 @@ impl ModelDescription<'_> {
         self.header3(&mut x, token);
         self.unit_definitions(&mut x);
         self.type_definitions3(&mut x);
-        self.log_categories(&mut x);
+        self.log_categories(&mut x, crate::logger::description3);
         self.default_experiment(&mut x);
         x.push_str("  <ModelVariables>\n");
         let _ = writeln!(

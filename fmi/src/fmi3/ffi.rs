@@ -18,44 +18,52 @@
 #![allow(non_camel_case_types, non_snake_case)]
 
 use super::Fmi3;
-use crate::ffi::{c_text, guid, registered};
+use crate::ffi::{Fmu, c_text};
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
 use crate::instance::{Component, Func, LogSink, Standard, Status};
 use crate::registry::{NotOurs, Registry, State};
 use crate::states::{ClockFunc, MeFunc, OtherType};
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::c_char;
 
-pub type fmi3Instance = *mut c_void;
-pub type fmi3InstanceEnvironment = *mut c_void;
-pub type fmi3FMUState = *mut c_void;
-pub type fmi3ValueReference = u32;
-pub type fmi3Float32 = f32;
-pub type fmi3Float64 = f64;
-pub type fmi3Int8 = i8;
-pub type fmi3UInt8 = u8;
-pub type fmi3Int16 = i16;
-pub type fmi3UInt16 = u16;
-pub type fmi3Int32 = i32;
-pub type fmi3UInt32 = u32;
-pub type fmi3Int64 = i64;
-pub type fmi3UInt64 = u64;
-pub type fmi3Boolean = bool;
-pub type fmi3Char = c_char;
-pub type fmi3String = *const fmi3Char;
-pub type fmi3Byte = u8;
-pub type fmi3Binary = *const fmi3Byte;
-pub type fmi3Clock = bool;
-pub type fmi3Status = c_int;
-pub type fmi3DependencyKind = c_int;
-pub type fmi3IntervalQualifier = c_int;
+/// The C types of FMI 3.0 (`fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`), as this layer
+/// declares them (re-exported by [`register_fmu!`](crate::register_fmu) beside the exports).
+pub mod types {
+    #![allow(non_camel_case_types, missing_docs)]
+    use std::ffi::{c_char, c_int, c_void};
 
-pub type fmi3LogMessageCallback =
-    Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
-pub type fmi3IntermediateUpdateCallback =
-    Option<unsafe extern "C" fn(fmi3InstanceEnvironment, f64, bool, bool, bool, bool, *mut bool, *mut f64)>;
-pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
-pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
-pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
+    pub type fmi3Instance = *mut c_void;
+    pub type fmi3InstanceEnvironment = *mut c_void;
+    pub type fmi3FMUState = *mut c_void;
+    pub type fmi3ValueReference = u32;
+    pub type fmi3Float32 = f32;
+    pub type fmi3Float64 = f64;
+    pub type fmi3Int8 = i8;
+    pub type fmi3UInt8 = u8;
+    pub type fmi3Int16 = i16;
+    pub type fmi3UInt16 = u16;
+    pub type fmi3Int32 = i32;
+    pub type fmi3UInt32 = u32;
+    pub type fmi3Int64 = i64;
+    pub type fmi3UInt64 = u64;
+    pub type fmi3Boolean = bool;
+    pub type fmi3Char = c_char;
+    pub type fmi3String = *const fmi3Char;
+    pub type fmi3Byte = u8;
+    pub type fmi3Binary = *const fmi3Byte;
+    pub type fmi3Clock = bool;
+    pub type fmi3Status = c_int;
+    pub type fmi3DependencyKind = c_int;
+    pub type fmi3IntervalQualifier = c_int;
+
+    pub type fmi3LogMessageCallback =
+        Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
+    pub type fmi3IntermediateUpdateCallback =
+        Option<unsafe extern "C" fn(fmi3InstanceEnvironment, f64, bool, bool, bool, bool, *mut bool, *mut f64)>;
+    pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;
+    pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
+    pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
+}
+pub use types::*;
 
 /// The FMI 3.0 instances and FMU states (FMI 2.0's are another registry).
 static REGISTRY: Registry = Registry::new();
@@ -105,7 +113,6 @@ impl CLogger {
 // ---------------------------------------------------------------- instances
 
 /// "3.0".
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
@@ -115,18 +122,16 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
 ///
 /// # Safety
 /// Both strings NULL or NUL-terminated.
-unsafe fn checked_name<'a>(name: fmi3String, token: fmi3String) -> Result<&'a str, String> {
+unsafe fn checked_name<'a>(fmu: &Fmu, name: fmi3String, token: fmi3String) -> Result<&'a str, String> {
+    let guid = (fmu.guid)();
     // SAFETY: FMI strings are NUL-terminated and valid during the call.
     let Some(name) = (unsafe { text(name) }) else {
         return Err("instanceName is null or not UTF-8".into());
     };
     // SAFETY: as above.
     match unsafe { text(token) } {
-        Some(t) if t == guid() => Ok(name),
-        Some(t) => Err(format!(
-            "instantiationToken {t} does not match this binary's {}",
-            guid()
-        )),
+        Some(t) if t == guid => Ok(name),
+        Some(t) => Err(format!("instantiationToken {t} does not match this binary's {guid}")),
         None => Err("instantiationToken is null".into()),
     }
 }
@@ -150,8 +155,8 @@ fn refuse(sink: &Option<LogSink>, func: &str, why: &str) -> fmi3Instance {
 /// Strings NULL or NUL-terminated; `requiredIntermediateVariables` NULL or `n` value
 /// references; `logMessage` NULL or a function of the FMI type, valid with
 /// `instanceEnvironment` for the instance's lifetime.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+    fmu: &'static Fmu,
     instanceName: fmi3String,
     instantiationToken: fmi3String,
     resourcePath: fmi3String,
@@ -176,6 +181,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     // SAFETY: the caller's strings and callback.
     unsafe {
         instantiate(
+            fmu,
             NAME,
             (instanceName, instantiationToken),
             (instanceEnvironment, logMessage),
@@ -187,7 +193,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                     let why = "requiredIntermediateVariables: this FMU declares providesIntermediateUpdate=\"false\"";
                     return Err((sink, why));
                 }
-                Ok((registered().instantiate3)(name, sink, loggingOn))
+                Ok((fmu.instantiate3)(name, sink, loggingOn))
             },
         )
     }
@@ -201,6 +207,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 /// The strings NULL or NUL-terminated; the callback NULL or of the FMI type, valid with the
 /// environment for the instance's lifetime.
 unsafe fn instantiate(
+    fmu: &'static Fmu,
     func: &str,
     (name, token): (fmi3String, fmi3String),
     (env, log): (fmi3InstanceEnvironment, fmi3LogMessageCallback),
@@ -210,7 +217,7 @@ unsafe fn instantiate(
         inject_fault(func);
         let sink = sink_of(log, env);
         // SAFETY: the caller's strings.
-        let name = match unsafe { checked_name(name, token) } {
+        let name = match unsafe { checked_name(fmu, name, token) } {
             Ok(n) => n,
             Err(why) => return refuse(&sink, func, &why),
         };
@@ -226,8 +233,8 @@ unsafe fn instantiate(
 ///
 /// # Safety
 /// As [`fmi3InstantiateCoSimulation`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+    fmu: &'static Fmu,
     instanceName: fmi3String,
     instantiationToken: fmi3String,
     resourcePath: fmi3String,
@@ -240,11 +247,12 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     // SAFETY: the caller's strings and callback.
     unsafe {
         instantiate(
+            fmu,
             "fmi3InstantiateModelExchange",
             (instanceName, instantiationToken),
             (instanceEnvironment, logMessage),
             // The layer logs why a model has no Model Exchange interface.
-            |name, sink| (registered().instantiate3_me)(name, sink, loggingOn).map_err(|_| (None, "")),
+            |name, sink| (fmu.instantiate3_me)(name, sink, loggingOn).map_err(|_| (None, "")),
         )
     }
 }
@@ -253,8 +261,8 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 ///
 /// # Safety
 /// As [`fmi3InstantiateCoSimulation`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+    fmu: &'static Fmu,
     instanceName: fmi3String,
     instantiationToken: fmi3String,
     resourcePath: fmi3String,
@@ -266,7 +274,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     lockPreemption: fmi3LockPreemptionCallback,
     unlockPreemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
-    let _ = (instanceName, instantiationToken, resourcePath, visible, loggingOn);
+    let _ = (fmu, instanceName, instantiationToken, resourcePath, visible, loggingOn);
     let _ = (clockUpdate, lockPreemption, unlockPreemption);
     let sink = sink_of(logMessage, instanceEnvironment);
     let why = "this FMU has no Scheduled Execution interface (no clocks, no model partitions)";
@@ -278,7 +286,6 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
 ///
 /// # Safety
 /// `instance` NULL or from fmi3Instantiate*; no other call may run on it.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
     let _ = catch(|| REGISTRY.free(instance));
 }
@@ -286,7 +293,6 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
 /// # Safety
 /// `categories` NULL (with `nCategories` = 0) or `nCategories` pointers, each NULL or a
 /// NUL-terminated string.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetDebugLogging(
     instance: fmi3Instance,
     loggingOn: fmi3Boolean,
@@ -307,7 +313,6 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 // ---------------------------------------------------------------- the life cycle
 
 /// The experiment's set-up (FMI 2.0's fmi2SetupExperiment) and Initialization Mode.
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterInitializationMode(
     instance: fmi3Instance,
     toleranceDefined: fmi3Boolean,
@@ -324,19 +329,16 @@ pub extern "C" fn fmi3EnterInitializationMode(
 }
 
 /// Leaves Initialization Mode for Step Mode (no event mode).
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
     guarded(instance, Func::ExitInitializationMode, |inst| {
         inst.exit_initialization_mode()
     })
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
     guarded(instance, Func::Terminate, |inst| inst.terminate())
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
     guarded(instance, Func::Reset, |inst| inst.reset())
 }
@@ -401,7 +403,6 @@ fn scalars(inst: &mut dyn Component, f: Func, nvr: usize, nvalues: usize) -> Res
 ///
 /// # Safety
 /// `valueReferences` and `values` NULL (with a count of 0) or arrays of their counts.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFloat64(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -423,7 +424,6 @@ pub unsafe extern "C" fn fmi3GetFloat64(
 ///
 /// # Safety
 /// As [`fmi3GetFloat64`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFloat64(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -445,7 +445,6 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 ///
 /// # Safety
 /// `valueReferences` and `values` NULL (with a count of 0) or arrays of their counts.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetInt32(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -467,7 +466,6 @@ pub unsafe extern "C" fn fmi3GetInt32(
 ///
 /// # Safety
 /// As [`fmi3GetFloat64`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetInt32(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -489,7 +487,6 @@ pub unsafe extern "C" fn fmi3SetInt32(
 ///
 /// # Safety
 /// `valueReferences` and `values` NULL (with a count of 0) or arrays of their counts.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetInt64(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -511,7 +508,6 @@ pub unsafe extern "C" fn fmi3GetInt64(
 ///
 /// # Safety
 /// As [`fmi3GetFloat64`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetInt64(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -533,7 +529,6 @@ pub unsafe extern "C" fn fmi3SetInt64(
 ///
 /// # Safety
 /// `valueReferences` and `values` NULL (with a count of 0) or arrays of their counts.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetBoolean(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -556,7 +551,6 @@ pub unsafe extern "C" fn fmi3GetBoolean(
 ///
 /// # Safety
 /// As [`fmi3GetFloat64`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetBoolean(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -606,8 +600,7 @@ macro_rules! no_variables {
         ///
         /// # Safety
         /// As [`fmi3GetFloat64`].
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $get(
+                pub unsafe extern "C" fn $get(
             instance: fmi3Instance,
             valueReferences: *const fmi3ValueReference,
             nValueReferences: usize,
@@ -628,8 +621,7 @@ macro_rules! no_variables {
         ///
         /// # Safety
         /// As [`fmi3GetFloat64`].
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $set(
+                pub unsafe extern "C" fn $set(
             instance: fmi3Instance,
             valueReferences: *const fmi3ValueReference,
             nValueReferences: usize,
@@ -663,7 +655,6 @@ no_variables! {
 ///
 /// # Safety
 /// As [`fmi3GetFloat64`], with `valueSizes` of `nValues` too.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetBinary(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -690,7 +681,6 @@ pub unsafe extern "C" fn fmi3GetBinary(
 ///
 /// # Safety
 /// As [`fmi3GetBinary`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetBinary(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -718,7 +708,6 @@ pub unsafe extern "C" fn fmi3SetBinary(
 /// # Safety
 /// `valueReferences` and `values` NULL (with a count of 0) or arrays of
 /// `nValueReferences`.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetClock(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -740,7 +729,6 @@ pub unsafe extern "C" fn fmi3GetClock(
 ///
 /// # Safety
 /// As [`fmi3GetClock`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetClock(
     instance: fmi3Instance,
     valueReferences: *const fmi3ValueReference,
@@ -765,7 +753,6 @@ pub unsafe extern "C" fn fmi3SetClock(
 ///
 /// # Safety
 /// `FMUState` must point to a writable fmi3FMUState.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status {
     const F: Func = Func::GetFmuState;
     guarded(instance, F, |inst| {
@@ -804,7 +791,6 @@ fn not_ours(inst: &mut dyn Component, f: Func, what: &str, why: NotOurs) -> Stat
 
 /// # Safety
 /// `FMUState` NULL or a value this FMU returned (anything else is refused).
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status {
     const F: Func = Func::SetFmuState;
     guarded(instance, F, |inst| {
@@ -820,7 +806,6 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3F
 ///
 /// # Safety
 /// `FMUState` must point to a writable fmi3FMUState.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status {
     const F: Func = Func::FreeFmuState;
     guarded(instance, F, |inst| {
@@ -842,7 +827,6 @@ pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, FMUState: *mut
 
 /// # Safety
 /// `size` must point to a writable size_t; `FMUState` as in [`fmi3SetFMUState`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     instance: fmi3Instance,
     FMUState: fmi3FMUState,
@@ -868,7 +852,6 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
 /// # Safety
 /// `serializedState` must point to `size` writable bytes; `FMUState` as in
 /// [`fmi3SetFMUState`].
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SerializeFMUState(
     instance: fmi3Instance,
     FMUState: fmi3FMUState,
@@ -901,7 +884,6 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
 /// # Safety
 /// `serializedState` must point to `size` readable bytes; `FMUState` to a writable
 /// fmi3FMUState.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3DeserializeFMUState(
     instance: fmi3Instance,
     serializedState: *const fmi3Byte,
@@ -932,7 +914,6 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 ///
 /// # Safety
 /// The four output pointers must be writable (each is checked for NULL first).
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3DoStep(
     instance: fmi3Instance,
     currentCommunicationPoint: fmi3Float64,
@@ -974,8 +955,7 @@ pub unsafe extern "C" fn fmi3DoStep(
 macro_rules! not_provided {
     ($($name:ident ( $($arg:ident : $ty:ty),* ) => $func:expr, $why:expr;)*) => {$(
         /// Not provided: fmi3Error with the reason logged (after the state check).
-        #[unsafe(no_mangle)]
-        pub extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
+                pub extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
             let _ = ($($arg,)*);
             const F: Func = $func;
             guarded(instance, F, |inst| inst.unsupported(F, $why))
@@ -1076,7 +1056,6 @@ not_provided! {
 
 /// Event Mode, from Continuous-Time Mode (Model Exchange; a Co-Simulation instance has no
 /// event mode: `hasEventMode="false"`).
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
     guarded(instance, Func::EnterEventMode, |inst| inst.enter_event_mode())
 }
@@ -1085,7 +1064,6 @@ pub extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
 ///
 /// # Safety
 /// The six output pointers must be writable (each is checked for NULL first).
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     instance: fmi3Instance,
     discreteStatesNeedUpdate: *mut fmi3Boolean,
@@ -1140,7 +1118,6 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     })
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
     guarded(instance, Func::ModelExchange(MeFunc::EnterContinuousTimeMode), |inst| {
         inst.enter_continuous_time_mode()
@@ -1149,7 +1126,6 @@ pub extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Sta
 
 /// # Safety
 /// `enterEventMode` and `terminateSimulation` must point to writable booleans.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     instance: fmi3Instance,
     noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
@@ -1164,8 +1140,8 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
         // SAFETY: as above.
         let terminate = need!(inst, F, unsafe { terminateSimulation.as_mut() }, "terminateSimulation");
         match inst.completed_integrator_step() {
-            Ok(e) => {
-                (*enter, *terminate) = (e, false);
+            Ok((e, t)) => {
+                (*enter, *terminate) = (e, t);
                 Status::Ok
             }
             Err(s) => s,
@@ -1173,7 +1149,6 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     })
 }
 
-#[unsafe(no_mangle)]
 pub extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
     guarded(instance, Func::ModelExchange(MeFunc::SetTime), |inst| {
         inst.set_time(time)
@@ -1182,7 +1157,6 @@ pub extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3
 
 /// # Safety
 /// `continuousStates` must point to `nContinuousStates` readable values.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetContinuousStates(
     instance: fmi3Instance,
     continuousStates: *const fmi3Float64,
@@ -1214,7 +1188,6 @@ unsafe fn continuous(instance: fmi3Instance, which: MeFunc, out: *mut fmi3Float6
 
 /// # Safety
 /// `derivatives` must point to `nContinuousStates` writable values.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     instance: fmi3Instance,
     derivatives: *mut fmi3Float64,
@@ -1235,7 +1208,6 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
 ///
 /// # Safety
 /// `eventIndicators` must point to `nEventIndicators` writable values.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetEventIndicators(
     instance: fmi3Instance,
     eventIndicators: *mut fmi3Float64,
@@ -1247,7 +1219,6 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(
 
 /// # Safety
 /// `continuousStates` must point to `nContinuousStates` writable values.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetContinuousStates(
     instance: fmi3Instance,
     continuousStates: *mut fmi3Float64,
@@ -1266,7 +1237,6 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
 
 /// # Safety
 /// `nominals` must point to `nContinuousStates` writable values.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     instance: fmi3Instance,
     nominals: *mut fmi3Float64,
@@ -1306,7 +1276,6 @@ unsafe fn count(instance: fmi3Instance, which: MeFunc, out: *mut usize) -> fmi3S
 
 /// # Safety
 /// `nEventIndicators` must point to a writable size_t.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     instance: fmi3Instance,
     nEventIndicators: *mut usize,
@@ -1317,7 +1286,6 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
 
 /// # Safety
 /// `nContinuousStates` must point to a writable size_t.
-#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     instance: fmi3Instance,
     nContinuousStates: *mut usize,

@@ -7,17 +7,17 @@
 
 #![allow(unsafe_code)]
 
-use crate::analysis::Motion;
-use crate::error::Error;
-use crate::params::{Excitation, Formulation, Params};
-use crate::settle::{PointOptions, Status, run_point};
-use crate::sim::SimOptions;
-use crate::stepper::Stepper;
 use fmi::ffi_toolkit::{catch, inject_fault};
 use std::cell::RefCell;
 use std::ffi::{CString, c_char};
+use wormgear::analysis::Motion;
+use wormgear::error::Error;
+use wormgear::params::{Excitation, Formulation, Params};
+use wormgear::settle::{PointOptions, Status, run_point};
+use wormgear::sim::SimOptions;
+use wormgear::stepper::Stepper;
 
-pub use crate::error::WgStatus;
+pub use wormgear::error::WgStatus;
 
 /// SI parameters (see the README's parameter table; same names, same units).
 #[repr(C)]
@@ -142,7 +142,7 @@ pub struct WgSolverOptions {
 
 /// The outputs in SI units (the C struct `WgOutputs`: cbindgen.toml renames [`SiOutputs`],
 /// declared once in src/outputs.rs).
-pub use crate::outputs::{SiOutputs, SiOutputs as WgOutputs};
+pub use wormgear::outputs::{SiOutputs, SiOutputs as WgOutputs};
 
 /// Summary of one bifurcation point.
 #[repr(C)]
@@ -248,6 +248,17 @@ fn sim_options(opts: Option<&WgSolverOptions>, omega_n: f64) -> Result<SimOption
         } else {
             f64::INFINITY
         };
+        if s.max_step < s.smallest_max_step() {
+            return Err(Error::InvalidOption {
+                field: "max_step",
+                reason: format!(
+                    "{:e} s is below the smallest usable value {:e} s (one natural period 2 pi/omega_n over the step budget of {} steps); 0 lets the solver choose",
+                    o.max_step,
+                    s.smallest_max_step() / omega_n,
+                    s.max_steps
+                ),
+            });
+        }
     }
     s.validate()?;
     Ok(s)
@@ -503,5 +514,38 @@ pub extern "C" fn wg_status_name(status: std::ffi::c_int) -> *const c_char {
         4 => c"step budget exhausted".as_ptr(),
         5 => c"internal error".as_ptr(),
         _ => c"unknown status".as_ptr(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::WgParams;
+    use wormgear::{PARAMETERS, Params};
+
+    #[test]
+    fn native_parameter_struct_maps_every_field() {
+        // Give every parameter a distinct valid value, round-trip through the C struct.
+        let mut p = Params::default();
+        for (k, spec) in PARAMETERS.iter().enumerate() {
+            let v = match spec.rule {
+                wormgear::params::Rule::UnitFraction => 0.01 * (k + 1) as f64,
+                wormgear::params::Rule::AcuteAngle => 0.3 + 0.001 * k as f64,
+                wormgear::params::Rule::Count => 3.0 + k as f64,
+                // A speed that keeps the mesh frequency within range at omega_n = 30 rad/s.
+                _ if spec.name == "worm_speed" => 1000.0 + k as f64,
+                _ => spec.default * 1.1 + k as f64,
+            };
+            p.set(spec.name, v).unwrap();
+        }
+        // The time scale near sqrt(Km / M1) (distinct from the automatic 0), so that the
+        // frequencies stay within the model's range.
+        p.natural_frequency = 1.01 * (p.mesh_stiffness / p.worm_mass).sqrt();
+        p.formulation = wormgear::Formulation::SeedLiteral;
+        let c = WgParams::from(&p);
+        assert_eq!(c.to_params().unwrap(), p);
+        assert_eq!(std::mem::size_of::<WgParams>(), 8 * PARAMETERS.len() + 8);
+        let mut bad = c;
+        bad.worm_mass = 0.0;
+        assert!(bad.to_params().unwrap_err().to_string().contains("worm_mass"));
     }
 }

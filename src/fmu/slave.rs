@@ -314,6 +314,21 @@ impl Slave {
     fn check_usable(&self, phase: Phase, params: &Params, solver: &SolverSettings) -> R<()> {
         params.validate()?;
         let opts = solver.sim_options(params.omega_n());
+        if solver.max_step > 0.0 {
+            // Said in seconds here (SimOptions::validate says it in units of 1/omega_n).
+            let smallest = opts.smallest_max_step() / params.omega_n();
+            if solver.max_step < smallest {
+                return Err(bad_value(
+                    "solver_max_step",
+                    solver.max_step,
+                    format!(
+                        "below the smallest usable value {smallest:.3e} s (one natural period 2 pi/omega_n = {:.3e} s over the step budget of {} internal steps): every long step would end in fmi2Discard. 0 lets the solver choose",
+                        std::f64::consts::TAU / params.omega_n(),
+                        opts.max_steps
+                    ),
+                ));
+            }
+        }
         opts.validate()?;
         match (&self.stepper, phase) {
             (Some(current), Phase::Running) => {
@@ -629,8 +644,11 @@ impl FmuModel for Slave {
     fn update_discrete_states(&mut self) -> Result<fmi::model::EventUpdate, String> {
         self.me_update()
     }
-    fn completed_integrator_step(&mut self) -> Result<bool, String> {
-        Ok(false)
+    fn completed_integrator_step(&mut self) -> Result<fmi::model::CompletedStep, String> {
+        Ok(fmi::model::CompletedStep {
+            enter_event_mode: false,
+            terminate: self.me_out_of_range()?,
+        })
     }
 
     /// The fixed parameters (and the formulation) whose values differ in `other`, as

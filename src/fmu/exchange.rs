@@ -193,6 +193,12 @@ impl Slave {
         Ok(())
     }
 
+    /// Why the importer's point cannot be continued from (see [`Exchange::out_of_range`]).
+    pub(super) fn me_out_of_range(&self) -> Result<Option<String>, String> {
+        let run = self.run()?;
+        Ok(run.me.out_of_range(run.t, &run.x))
+    }
+
     pub(super) fn me_update(&mut self) -> Result<EventUpdate, String> {
         Ok(self.run_mut()?.update())
     }

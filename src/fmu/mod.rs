@@ -1,4 +1,7 @@
-//! The worm-gear FMU on the generic FMI 2.0 layer (the `fmi` crate).
+//! The worm-gear FMU on the generic FMI layer (the `fmi` crate). The binary that exports it
+//! is the `wormgear-fmu` crate (`fmu-binary/`): it registers [`slave::Slave`] with
+//! `fmi::register_fmu!`, so that the standard's functions, and nothing else, are exported
+//! there (this crate's own `cdylib` is the C library's, with the `wg_*` API alone).
 //!
 //! - [`config`]: what the FMU says of itself besides its variables (names, log categories,
 //!   units, enumerations, the default experiment).
@@ -6,18 +9,10 @@
 //! - [`xml`]: modelDescription.xml generated from it by the generic layer's writer, and
 //!   checked against it.
 //! - [`slave`]: the worm-gear model as an [`fmi::FmuModel`] (values, step, state bytes); no
-//!   FMI state machine, no C.
-//! - [`instance`], [`model`], [`state`], [`ffi`]: the generic layer, re-exported: the state
-//!   machine with an allowed-state mask per function, the model trait, the framing of
-//!   serialized FMU states, and the 34 `fmi2*` exports (this crate registers the slave
-//!   below, so they drive it).
-
-pub use fmi::{ffi, fmi3, instance, model, state};
+//!   FMI state machine, no C. [`exchange`]: its Model Exchange point.
 
 pub mod config;
 pub mod exchange;
 pub mod slave;
 pub mod variables;
 pub mod xml;
-
-fmi::register_fmu!(slave::Slave);

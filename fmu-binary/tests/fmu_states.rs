@@ -5,17 +5,18 @@
 //! stand in the way. The byte format is documented at the top of fmi/src/state.rs; the fields
 //! changed here are found from the end of the payload, where the running model's state lies.
 
+use fmi::ffi::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmu_states_of};
+use fmi::instance::{LogSink, Status, st};
 use std::sync::{Arc, Mutex};
-use wormgear::fmi::ffi::{
-    fmi2CallbackFunctions, fmi2Component, fmi2DeSerializeFMUstate, fmi2EnterInitializationMode,
-    fmi2ExitInitializationMode, fmi2FMUstate, fmi2FreeFMUstate, fmi2FreeInstance, fmi2GetFMUstate, fmi2Instantiate,
-    fmi2SerializeFMUstate, fmi2SerializedFMUstateSize, fmi2SetFMUstate, fmu_states_of,
+use wormgear_fmu::{
+    fmi2DeSerializeFMUstate, fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FreeFMUstate,
+    fmi2FreeInstance, fmi2GetFMUstate, fmi2Instantiate, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize,
+    fmi2SetFMUstate,
 };
-use wormgear::fmi::instance::{LogSink, Status, st};
 
-type Instance = wormgear::fmi::instance::Instance<wormgear::fmi::slave::Slave>;
-use wormgear::fmi::state::checksum;
-use wormgear::fmi::variables::{Causality, Kind, variables};
+type Instance = fmi::instance::Instance<wormgear::fmu::slave::Slave>;
+use fmi::state::checksum;
+use wormgear::fmu::variables::{Causality, Kind, variables};
 use wormgear::model::{EVENT_COUNT, STATE_DIM};
 
 /// Recomputes the trailing checksum after a change.
@@ -291,8 +292,8 @@ fn a_mutated_state_that_is_accepted_runs_like_any_valid_state() {
             "a non-finite value from an accepted state"
         );
         if i.state() == st::STEP_COMPLETE {
-            let time = match i.get_status(wormgear::fmi::instance::Func::GetRealStatus, 2) {
-                Ok(wormgear::fmi::instance::StatusValue::Real(t)) => t,
+            let time = match i.get_status(fmi::instance::Func::GetRealStatus, 2) {
+                Ok(fmi::instance::StatusValue::Real(t)) => t,
                 other => panic!("{other:?}"),
             };
             let s = i.do_step(time, 1e-4);
@@ -319,7 +320,7 @@ fn a_mutated_state_that_is_accepted_runs_like_any_valid_state() {
 /// An initialized FMI 2.0 instance through the C API (no logger: the statuses are checked
 /// here, the logged reasons in tests/python/test_hardening.py).
 fn c_instance(name: &std::ffi::CStr) -> fmi2Component {
-    let guid = std::ffi::CString::new(wormgear::fmi::xml::guid()).unwrap();
+    let guid = std::ffi::CString::new(wormgear::fmu::xml::guid()).unwrap();
     let callbacks = fmi2CallbackFunctions {
         logger: None,
         allocateMemory: None,
