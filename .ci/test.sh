@@ -45,6 +45,9 @@ stage "the drivetrain example's documented runs (the SSP in Co-Simulation, the t
 stage "the Python example's documented run (the wheel was installed by .ci/setup.sh)"
 .venv/bin/python examples/python/regime_map.py --out out/python-map
 
+stage "the committed reproduction matches its script (docs/reproduce.py --check: the headline sweeps)"
+python3 docs/reproduce.py --check
+
 stage "fuzz: random FMI call sequences, fixed seed (fuzz/)"
 "$target/fmi-fuzz" --seed 1 --sequences 3000
 "$target/fmi-fuzz" --interface me --seed 1 --sequences 3000

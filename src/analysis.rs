@@ -185,6 +185,137 @@ pub(crate) fn renormalise<const N: usize>(
     (crate::trig::ln(d.max(f64::MIN_POSITIVE) / d0), next)
 }
 
+/// Whether the section points `points` (one per forcing period, in order) fill a closed
+/// curve, as a quasi-periodic motion's do: the invariant circle of a torus, which the
+/// section map turns by an irrational rotation, so that its points come to fill it densely
+/// and evenly, wherever it lies in the 14 features.
+///
+/// The features are scaled by their spreads, and the points joined by their minimum spanning
+/// tree (Prim's, O(n²), at most the last [`CURVE_POINTS`] points). The curve is:
+/// - **filled evenly**: no edge of the tree longer than 8 times its median edge (an
+///   irrational rotation leaves gaps of at most three lengths along the curve; the
+///   accumulation of a period-doubling cascade, a Cantor set, leaves gaps at every scale, and
+///   a periodic orbit, a few points visited again and again, leaves wide ones);
+/// - **one-dimensional**: for 90 % of the points, their 6 nearest neighbours lie along a line
+///   through them (each off the line by at most half its distance; a cloud's are anywhere);
+/// - **closed**: the two ends of the tree's longest path are within 8 median edges of each
+///   other (an open arc's ends are its length apart).
+///
+/// A Lyapunov exponent consistent with 0 alone is no such evidence: a period beyond the
+/// largest tested and the edge of chaos give it too, with points that fill no curve (issue
+/// 29, defect 7). Fewer than 50 points: `false`.
+pub fn fills_closed_curve<const K: usize>(points: &[[f64; K]]) -> bool {
+    let points = &points[points.len().saturating_sub(CURVE_POINTS)..];
+    let n = points.len();
+    if n < 50 {
+        return false;
+    }
+    let mut mean = [0.0; K];
+    let mut spread = [0.0; K];
+    for p in points {
+        for k in 0..K {
+            mean[k] += p[k] / n as f64;
+        }
+    }
+    for p in points {
+        for k in 0..K {
+            spread[k] += (p[k] - mean[k]).powi(2) / n as f64;
+        }
+    }
+    let largest = spread.iter().copied().fold(0.0, f64::max);
+    if !(largest > 0.0 && largest.is_finite()) {
+        return false;
+    }
+    let scale: [f64; K] = std::array::from_fn(|k| {
+        if spread[k] > 1e-18 * largest {
+            1.0 / spread[k].sqrt()
+        } else {
+            0.0
+        }
+    });
+    let z: Vec<[f64; K]> = points
+        .iter()
+        .map(|p| std::array::from_fn(|k| (p[k] - mean[k]) * scale[k]))
+        .collect();
+    let dist = |a: usize, b: usize| -> f64 { (0..K).map(|k| (z[a][k] - z[b][k]).powi(2)).sum::<f64>().sqrt() };
+    // Prim's minimum spanning tree.
+    let mut in_tree = vec![false; n];
+    let mut best = vec![f64::INFINITY; n];
+    let mut parent = vec![usize::MAX; n];
+    let mut adjacent: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    let mut edges = Vec::with_capacity(n - 1);
+    best[0] = 0.0;
+    for _ in 0..n {
+        let i = (0..n)
+            .filter(|&i| !in_tree[i])
+            .min_by(|&a, &b| best[a].total_cmp(&best[b]))
+            .expect("a point left");
+        in_tree[i] = true;
+        if parent[i] != usize::MAX {
+            edges.push(best[i]);
+            adjacent[i].push((parent[i], best[i]));
+            adjacent[parent[i]].push((i, best[i]));
+        }
+        for j in 0..n {
+            if !in_tree[j] {
+                let d = dist(i, j);
+                if d < best[j] {
+                    best[j] = d;
+                    parent[j] = i;
+                }
+            }
+        }
+    }
+    let mut sorted = edges.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    let longest = sorted[sorted.len() - 1];
+    if !(median > 0.0 && longest <= 8.0 * median) {
+        return false;
+    }
+    // One-dimensional: each point's six nearest neighbours along one line through it.
+    let mut straight = 0;
+    for i in 0..n {
+        let mut near: Vec<(f64, usize)> = (0..n).filter(|&j| j != i).map(|j| (dist(i, j), j)).collect();
+        near.select_nth_unstable_by(5, |a, b| a.0.total_cmp(&b.0));
+        let near = &near[..6];
+        let &(far_d, far) = near.iter().max_by(|a, b| a.0.total_cmp(&b.0)).expect("six");
+        let u: [f64; K] = std::array::from_fn(|k| (z[far][k] - z[i][k]) / far_d);
+        let off_line = near.iter().all(|&(d, j)| {
+            let v: [f64; K] = std::array::from_fn(|k| z[j][k] - z[i][k]);
+            let along: f64 = (0..K).map(|k| v[k] * u[k]).sum();
+            let off = (0..K).map(|k| (v[k] - along * u[k]).powi(2)).sum::<f64>().sqrt();
+            off <= 0.5 * d
+        });
+        straight += usize::from(off_line);
+    }
+    if (straight as f64) < 0.9 * n as f64 {
+        return false;
+    }
+    // Closed: the ends of the tree's longest path lie close together.
+    let farthest = |from: usize| -> usize {
+        let mut reach = vec![f64::NAN; n];
+        reach[from] = 0.0;
+        let mut stack = vec![from];
+        while let Some(x) = stack.pop() {
+            for &(y, w) in &adjacent[x] {
+                if reach[y].is_nan() {
+                    reach[y] = reach[x] + w;
+                    stack.push(y);
+                }
+            }
+        }
+        (0..n).max_by(|&a, &b| reach[a].total_cmp(&reach[b])).expect("points")
+    };
+    let a = farthest(0);
+    let b = farthest(a);
+    dist(a, b) <= 8.0 * median
+}
+
+/// The most section points [`fills_closed_curve`] looks at (the last ones): its tree costs
+/// O(n²).
+pub const CURVE_POINTS: usize = 1000;
+
 /// How a response is classified.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Motion {

@@ -534,6 +534,14 @@ struct Record {
 }
 
 impl Record {
+    /// The section points fill a closed curve ([`analysis::fills_closed_curve`]): with λ
+    /// consistent with 0, the evidence for a torus. Without it such a record is undetermined
+    /// (a period beyond the largest tested, a cascade's accumulation, the edge of chaos).
+    fn fills_closed_curve(&self) -> bool {
+        let points: Vec<[f64; FEATURES]> = self.data.iter().map(|d| d.section).collect();
+        analysis::fills_closed_curve(&points)
+    }
+
     fn new(start_period: u32) -> Self {
         Self {
             start_period,
@@ -876,8 +884,8 @@ impl<'a> Settler<'a> {
         } else {
             match lyap {
                 Some(l) if l.mean > CHAOS_THRESHOLD => Motion::Chaotic,
-                Some(_) => Motion::QuasiPeriodic,
-                None => Motion::Undetermined,
+                Some(_) if rec.fills_closed_curve() => Motion::QuasiPeriodic,
+                _ => Motion::Undetermined,
             }
         })
     }
@@ -914,7 +922,9 @@ impl<'a> Settler<'a> {
             Motion::Undetermined
         } else {
             match lyap {
-                Some(l) if l.mean + l.half_width < CHAOS_THRESHOLD && !converging => Motion::QuasiPeriodic,
+                Some(l) if l.mean + l.half_width < CHAOS_THRESHOLD && !converging && rec.fills_closed_curve() => {
+                    Motion::QuasiPeriodic
+                }
                 _ => Motion::Undetermined,
             }
         }))

@@ -48,6 +48,12 @@ pub fn pow(x: f64, y: f64) -> f64 {
     libm::pow(x, y)
 }
 
+/// The angle of (x, y), in (−π, π].
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
 pub fn atan(x: f64) -> f64 {
     libm::atan(x)
 }

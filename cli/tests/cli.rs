@@ -1478,3 +1478,53 @@ fn continue_refuses_bad_intervals_and_parameters_before_any_work() {
         assert!(!dir.join("branch.csv").exists());
     }
 }
+
+/// Issue 29, defects 6 and 7, on the seed preset's headline job. Between the period-16 point
+/// at 1.3156 and the first chaotic one at 1.3252 lie points that settle on no period with λ
+/// consistent with 0: the accumulation of the period-doubling cascade. 543e885 labelled the
+/// first of them quasi-periodic (no torus exists there: the continuation finds no
+/// Neimark–Sacker point) and, seeing no period turn directly into chaos, reported no chaos
+/// onset ("here not found" against the seed's 1.3). Now they are undetermined, and the onset
+/// is reported across them, with a ± that covers them.
+#[test]
+fn the_seed_presets_chaos_onset_is_found_across_the_cascades_accumulation() {
+    let dir = tmp("seed-onset");
+    let o = wormgear(&[
+        "bifurcation",
+        "--preset",
+        "seed",
+        "--omega",
+        "0.1:2.5:1000",
+        "--both-directions",
+        "--compare-seed",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = std::fs::read_to_string(dir.join("bifurcations.txt")).unwrap();
+    let onset = table
+        .lines()
+        .find(|l| l.trim_start().starts_with("chaos onset") && l.contains(" up "))
+        .unwrap_or_else(|| panic!("no chaos onset on the up branch:\n{table}"));
+    assert!(
+        onset.contains("1.3252")
+            && onset.contains("0.0096")
+            && onset.contains("period 16 -> chaos (3 unsettled points between)"),
+        "{onset}"
+    );
+    let seed = table
+        .lines()
+        .find(|l| l.contains("chaos onset") && l.contains("seed"))
+        .unwrap();
+    assert!(!seed.contains("not found") && seed.contains("here 1.32"), "{seed}");
+    let (header, rows) = csv(&dir.join("summary.csv"));
+    let col = |name: &str| header.split(',').position(|c| c == name).unwrap();
+    let (omega, motion) = (col("omega"), col("motion"));
+    assert!(
+        rows.iter().all(|r| r[motion] != "quasi-periodic"),
+        "no torus on this preset"
+    );
+    let at_1318: Vec<&Vec<String>> = rows.iter().filter(|r| r[omega].starts_with("1.31801")).collect();
+    assert_eq!(at_1318.len(), 2, "both branches");
+    assert!(at_1318.iter().all(|r| r[motion] == "undetermined"), "{at_1318:?}");
+}

@@ -441,18 +441,60 @@ pub fn detect(points: &[SweepPoint], b: f64, jump_threshold: f64) -> Vec<Bifurca
                     );
                     push(&mut found, Kind::Jump, c.omega, detail)
                 }
-                (Motion::Periodic(p), Motion::Chaotic) => {
-                    push(&mut found, Kind::ChaosOnset, c.omega, format!("period {p} -> chaos"))
-                }
-                (Motion::Chaotic, Motion::Periodic(q)) => {
-                    push(&mut found, Kind::ChaosEnd, c.omega, format!("chaos -> period {q}"))
-                }
                 _ => {}
             }
         }
+        found.extend(chaos_transitions(points, branch));
     }
     found.extend(hysteresis(points, jump_threshold));
     found.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+    found
+}
+
+/// Where chaos begins and ends along `branch`: a run of chaotic points and the classified
+/// motion on each side of it, however many points between them did not settle (the
+/// accumulation of a period-doubling cascade, where λ → 0 and no period up to the largest
+/// tested recurs, is such a gap: issue 29, defect 6). Unsettled and failed points inside a
+/// run do not end it. Each transition is located at its first point past the change, to ±
+/// the distance from the last classified point before it.
+fn chaos_transitions(points: &[SweepPoint], branch: Branch) -> Vec<Bifurcation> {
+    let pts: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == branch).collect();
+    // The classified points (index into pts), chaotic or not.
+    let classified: Vec<usize> = (0..pts.len()).filter(|&i| pts[i].is_ok()).collect();
+    let chaotic = |i: usize| pts[i].motion() == Motion::Chaotic;
+    let mut found = Vec::new();
+    for (k, w) in classified.windows(2).enumerate() {
+        let (a, c) = (w[0], w[1]);
+        if chaotic(a) == chaotic(c) {
+            continue;
+        }
+        let between = c - a - 1;
+        let gap = if between > 0 {
+            format!(
+                " ({between} unsettled point{} between)",
+                if between == 1 { "" } else { "s" }
+            )
+        } else {
+            String::new()
+        };
+        let name = |m: Motion| match m {
+            Motion::Periodic(n) => format!("period {n}"),
+            other => other.label(),
+        };
+        let (kind, detail) = if chaotic(c) {
+            (Kind::ChaosOnset, format!("{} -> chaos{gap}", name(pts[a].motion())))
+        } else {
+            (Kind::ChaosEnd, format!("chaos -> {}{gap}", name(pts[c].motion())))
+        };
+        found.push(Bifurcation {
+            kind,
+            omega: pts[c].omega(),
+            branch,
+            detail,
+            resolution: pts[c].omega() - pts[a].omega(),
+            coarse: k + 1 < 3 || classified.len() - k - 1 < 3,
+        });
+    }
     found
 }
 

@@ -255,3 +255,110 @@ fn jumps_between_synthetic_branches_and_period_doubling_are_detected() {
     assert_eq!(at(Kind::ChaosEnd), vec![1.7]);
     assert_eq!(chaotic_intervals(&pd, Branch::Up), vec![(1.5, 1.6)]);
 }
+
+/// 14 features of a point (u, v) of a plane curve, through a fixed linear map, with noise.
+fn embedded(u: f64, v: f64, rng: &mut Rng, noise: f64) -> [f64; 14] {
+    std::array::from_fn(|k| {
+        let (a, b) = (((k + 1) as f64).sin(), ((2 * k + 3) as f64).cos());
+        3.0 + a * u + b * v + 0.3 * (k as f64) * u * v + noise * rng.uniform(-1.0, 1.0)
+    })
+}
+
+/// Issue 29, defect 7: "quasi-periodic" only where the section points fill a closed curve.
+/// A torus's section (an irrational rotation on a closed, not circular, curve) fills one;
+/// a periodic orbit on the same curve (period 23, beyond the largest period tested), a
+/// period-16 orbit, a chaotic cloud, the accumulation of a period-doubling cascade (the
+/// logistic map at Feigenbaum's point) and a short record do not.
+#[test]
+fn only_points_that_fill_a_closed_curve_count_as_quasi_periodic() {
+    use wormgear::analysis::fills_closed_curve;
+    let mut rng = Rng::new(29);
+    let tau = std::f64::consts::TAU;
+    let curve = |x: f64| (x.cos() + 0.2 * (2.0 * x).cos(), 0.6 * x.sin() + 0.1 * (3.0 * x).sin());
+    let on_curve = |rho: f64, n: usize, rng: &mut Rng| -> Vec<[f64; 14]> {
+        (0..n)
+            .map(|k| {
+                let (u, v) = curve(tau * rho * k as f64);
+                embedded(u, v, rng, 1e-4)
+            })
+            .collect()
+    };
+    let golden = (5f64.sqrt() - 1.0) / 2.0;
+    assert!(fills_closed_curve(&on_curve(golden, 400, &mut rng)), "a torus");
+    assert!(
+        fills_closed_curve(&on_curve(2f64.sqrt() - 1.0, 400, &mut rng)),
+        "another rotation"
+    );
+    // 0.1234567 is within 1e-6 of 10/81: 400 periods see a period-81 orbit, not a curve yet.
+    assert!(
+        !fills_closed_curve(&on_curve(0.1234567, 400, &mut rng)),
+        "near a resonance"
+    );
+    assert!(
+        !fills_closed_curve(&on_curve(3.0 / 23.0, 400, &mut rng)),
+        "period 23 on the curve"
+    );
+    assert!(!fills_closed_curve(&on_curve(golden, 40, &mut rng)), "too few points");
+    let period16: Vec<[f64; 14]> = (0..400)
+        .map(|k| {
+            let (u, v) = curve(tau * ((k * 5) % 16) as f64 / 16.0);
+            embedded(u, v, &mut rng, 1e-3)
+        })
+        .collect();
+    assert!(!fills_closed_curve(&period16), "period 16");
+    let cloud: Vec<[f64; 14]> = (0..400)
+        .map(|_| embedded(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), &mut rng, 0.0))
+        .collect();
+    assert!(!fills_closed_curve(&cloud), "a chaotic cloud");
+    // x -> r x (1 - x) at the accumulation of its period doubling, (x_k, x_{k+1}) as the plane.
+    let r = 3.569_945_672;
+    let mut x = 0.3;
+    for _ in 0..10_000 {
+        x = r * x * (1.0 - x);
+    }
+    let feigenbaum: Vec<[f64; 14]> = (0..400)
+        .map(|_| {
+            let next = r * x * (1.0 - x);
+            let p = embedded(x, next, &mut rng, 1e-6);
+            x = next;
+            p
+        })
+        .collect();
+    assert!(!fills_closed_curve(&feigenbaum), "a cascade's accumulation");
+}
+
+/// x'' − 0.2 (1 − x²) x' + x = 0.3 cos(1.7 t): weakly forced off resonance, a torus.
+struct ForcedVanDerPol;
+
+impl OdeSystem<2> for ForcedVanDerPol {
+    fn rhs(&self, t: f64, y: &Vector<2>, dy: &mut Vector<2>) {
+        dy[0] = y[1];
+        dy[1] = 0.2 * (1.0 - y[0] * y[0]) * y[1] - y[0] + 0.3 * (1.7 * t).cos();
+    }
+}
+
+/// A real torus: the forced Van der Pol oscillator's stroboscopic section, integrated by the
+/// project's own solver, fills a closed curve; the Duffing oscillator's chaotic one does not.
+#[test]
+fn a_forced_van_der_pol_torus_fills_a_closed_curve_and_duffing_chaos_does_not() {
+    use wormgear::analysis::fills_closed_curve;
+    let opts = SolverOptions::uniform(1e-10, 1e-12);
+    let period = std::f64::consts::TAU / 1.7;
+    let (sec, _) = poincare_section(
+        &ForcedVanDerPol,
+        0.0,
+        Vector::<2>::new(1.0, 0.0),
+        period,
+        300,
+        400,
+        opts.clone(),
+    )
+    .unwrap();
+    let torus: Vec<[f64; 2]> = sec.iter().map(|y| [y[0], y[1]]).collect();
+    assert!(fills_closed_curve(&torus));
+    let duffing = Duffing { gamma: 0.5 };
+    let period = std::f64::consts::TAU / 1.2;
+    let (sec, _) = poincare_section(&duffing, 0.0, Vector::<2>::new(1.0, 0.0), period, 100, 400, opts).unwrap();
+    let chaos: Vec<[f64; 2]> = sec.iter().map(|y| [y[0], y[1]]).collect();
+    assert!(!fills_closed_curve(&chaos));
+}
