@@ -267,7 +267,8 @@ def check():
     global OUT
     OUT = ROOT / "target" / "reproduction-check"
     shutil.rmtree(OUT, ignore_errors=True)
-    sh("cargo", "build", "--release", "--quiet", "-p", "wormgear-cli")
+    if not W.exists():  # CI built it with the workspace (a build of the CLI alone would rebuild its dependencies)
+        sh("cargo", "build", "--release", "--quiet", "-p", "wormgear-cli")
     page = (ROOT / "docs" / "reproduction.md").read_text()
     stale = []
     for name, extra in (("seed", ["--preset", "seed"]), ("defaults", [])):

@@ -206,25 +206,43 @@ pub(crate) fn renormalise<const N: usize>(
 /// 29, defect 7). Fewer than 50 points: `false`.
 pub fn fills_closed_curve<const K: usize>(points: &[[f64; K]]) -> bool {
     let points = &points[points.len().saturating_sub(CURVE_POINTS)..];
-    let n = points.len();
-    if n < 50 {
+    if points.len() < 50 {
         return false;
     }
+    let Some(z) = standardized(points) else {
+        return false;
+    };
+    let tree = SpanningTree::of(&z);
+    let mut sorted = tree.edges.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    let longest = sorted[sorted.len() - 1];
+    if !(median > 0.0 && longest <= 8.0 * median && one_dimensional(&z)) {
+        return false;
+    }
+    let (a, b) = tree.ends();
+    distance(&z[a], &z[b]) <= 8.0 * median
+}
+
+/// The points centred and each feature scaled by its spread (a feature without spread
+/// dropped); `None` if none has any.
+fn standardized<const K: usize>(points: &[[f64; K]]) -> Option<Vec<[f64; K]>> {
+    let n = points.len() as f64;
     let mut mean = [0.0; K];
     let mut spread = [0.0; K];
     for p in points {
         for k in 0..K {
-            mean[k] += p[k] / n as f64;
+            mean[k] += p[k] / n;
         }
     }
     for p in points {
         for k in 0..K {
-            spread[k] += (p[k] - mean[k]).powi(2) / n as f64;
+            spread[k] += (p[k] - mean[k]).powi(2) / n;
         }
     }
     let largest = spread.iter().copied().fold(0.0, f64::max);
     if !(largest > 0.0 && largest.is_finite()) {
-        return false;
+        return None;
     }
     let scale: [f64; K] = std::array::from_fn(|k| {
         if spread[k] > 1e-18 * largest {
@@ -233,83 +251,105 @@ pub fn fills_closed_curve<const K: usize>(points: &[[f64; K]]) -> bool {
             0.0
         }
     });
-    let z: Vec<[f64; K]> = points
-        .iter()
-        .map(|p| std::array::from_fn(|k| (p[k] - mean[k]) * scale[k]))
-        .collect();
-    let dist = |a: usize, b: usize| -> f64 { (0..K).map(|k| (z[a][k] - z[b][k]).powi(2)).sum::<f64>().sqrt() };
-    // Prim's minimum spanning tree.
-    let mut in_tree = vec![false; n];
-    let mut best = vec![f64::INFINITY; n];
-    let mut parent = vec![usize::MAX; n];
-    let mut adjacent: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-    let mut edges = Vec::with_capacity(n - 1);
-    best[0] = 0.0;
-    for _ in 0..n {
-        let i = (0..n)
-            .filter(|&i| !in_tree[i])
-            .min_by(|&a, &b| best[a].total_cmp(&best[b]))
-            .expect("a point left");
-        in_tree[i] = true;
-        if parent[i] != usize::MAX {
-            edges.push(best[i]);
-            adjacent[i].push((parent[i], best[i]));
-            adjacent[parent[i]].push((i, best[i]));
-        }
-        for j in 0..n {
-            if !in_tree[j] {
-                let d = dist(i, j);
+    Some(
+        points
+            .iter()
+            .map(|p| std::array::from_fn(|k| (p[k] - mean[k]) * scale[k]))
+            .collect(),
+    )
+}
+
+fn distance<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
+    (0..K).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// A minimum spanning tree (Prim's, O(n²)): its edges' lengths and each point's neighbours.
+struct SpanningTree {
+    edges: Vec<f64>,
+    adjacent: Vec<Vec<(usize, f64)>>,
+}
+
+impl SpanningTree {
+    fn of<const K: usize>(z: &[[f64; K]]) -> Self {
+        let n = z.len();
+        let mut in_tree = vec![false; n];
+        let mut best = vec![f64::INFINITY; n];
+        let mut parent = vec![usize::MAX; n];
+        let mut tree = SpanningTree {
+            edges: Vec::with_capacity(n - 1),
+            adjacent: vec![Vec::new(); n],
+        };
+        best[0] = 0.0;
+        for _ in 0..n {
+            let i = (0..n)
+                .filter(|&i| !in_tree[i])
+                .min_by(|&a, &b| best[a].total_cmp(&best[b]))
+                .expect("a point left");
+            in_tree[i] = true;
+            if parent[i] != usize::MAX {
+                tree.edges.push(best[i]);
+                tree.adjacent[i].push((parent[i], best[i]));
+                tree.adjacent[parent[i]].push((i, best[i]));
+            }
+            for j in (0..n).filter(|&j| !in_tree[j]) {
+                let d = distance(&z[i], &z[j]);
                 if d < best[j] {
                     best[j] = d;
                     parent[j] = i;
                 }
             }
         }
+        tree
     }
-    let mut sorted = edges.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median = sorted[sorted.len() / 2];
-    let longest = sorted[sorted.len() - 1];
-    if !(median > 0.0 && longest <= 8.0 * median) {
-        return false;
-    }
-    // One-dimensional: each point's six nearest neighbours along one line through it.
-    let mut straight = 0;
-    for i in 0..n {
-        let mut near: Vec<(f64, usize)> = (0..n).filter(|&j| j != i).map(|j| (dist(i, j), j)).collect();
-        near.select_nth_unstable_by(5, |a, b| a.0.total_cmp(&b.0));
-        let near = &near[..6];
-        let &(far_d, far) = near.iter().max_by(|a, b| a.0.total_cmp(&b.0)).expect("six");
-        let u: [f64; K] = std::array::from_fn(|k| (z[far][k] - z[i][k]) / far_d);
-        let off_line = near.iter().all(|&(d, j)| {
-            let v: [f64; K] = std::array::from_fn(|k| z[j][k] - z[i][k]);
-            let along: f64 = (0..K).map(|k| v[k] * u[k]).sum();
-            let off = (0..K).map(|k| (v[k] - along * u[k]).powi(2)).sum::<f64>().sqrt();
-            off <= 0.5 * d
-        });
-        straight += usize::from(off_line);
-    }
-    if (straight as f64) < 0.9 * n as f64 {
-        return false;
-    }
-    // Closed: the ends of the tree's longest path lie close together.
-    let farthest = |from: usize| -> usize {
-        let mut reach = vec![f64::NAN; n];
+
+    /// The point farthest from `from` along the tree.
+    fn farthest(&self, from: usize) -> usize {
+        let mut reach = vec![f64::NAN; self.adjacent.len()];
         reach[from] = 0.0;
         let mut stack = vec![from];
         while let Some(x) = stack.pop() {
-            for &(y, w) in &adjacent[x] {
+            for &(y, w) in &self.adjacent[x] {
                 if reach[y].is_nan() {
                     reach[y] = reach[x] + w;
                     stack.push(y);
                 }
             }
         }
-        (0..n).max_by(|&a, &b| reach[a].total_cmp(&reach[b])).expect("points")
-    };
-    let a = farthest(0);
-    let b = farthest(a);
-    dist(a, b) <= 8.0 * median
+        (0..reach.len())
+            .max_by(|&a, &b| reach[a].total_cmp(&reach[b]))
+            .expect("points")
+    }
+
+    /// The two ends of the tree's longest path.
+    fn ends(&self) -> (usize, usize) {
+        let a = self.farthest(0);
+        (a, self.farthest(a))
+    }
+}
+
+/// For 90 % of the points, their six nearest neighbours lie along one line through them:
+/// each off it by at most half its distance.
+fn one_dimensional<const K: usize>(z: &[[f64; K]]) -> bool {
+    let n = z.len();
+    let straight = (0..n)
+        .filter(|&i| {
+            let mut near: Vec<(f64, usize)> = (0..n)
+                .filter(|&j| j != i)
+                .map(|j| (distance(&z[i], &z[j]), j))
+                .collect();
+            near.select_nth_unstable_by(5, |a, b| a.0.total_cmp(&b.0));
+            let near = &near[..6];
+            let &(far_d, far) = near.iter().max_by(|a, b| a.0.total_cmp(&b.0)).expect("six");
+            let u: [f64; K] = std::array::from_fn(|k| (z[far][k] - z[i][k]) / far_d);
+            near.iter().all(|&(d, j)| {
+                let v: [f64; K] = std::array::from_fn(|k| z[j][k] - z[i][k]);
+                let along: f64 = (0..K).map(|k| v[k] * u[k]).sum();
+                let off = (0..K).map(|k| (v[k] - along * u[k]).powi(2)).sum::<f64>().sqrt();
+                off <= 0.5 * d
+            })
+        })
+        .count();
+    straight as f64 >= 0.9 * n as f64
 }
 
 /// The most section points [`fills_closed_curve`] looks at (the last ones): its tree costs

@@ -1,7 +1,7 @@
 //! Little-endian bytes for saved states: each layer writes and reads its own part (the
 //! controller its memory, the solver its snapshot, the simulation, the stepper, the FMU
 //! slave), and checks what it reads as strictly as its setters would. The FMU layer only
-//! frames the payload (fmi/src/state.rs).
+//! frames the payload (fmi/src/saved_state.rs).
 
 use crate::error::{Error, Result};
 

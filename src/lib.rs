@@ -22,14 +22,14 @@
 //! - [`params`]: the SI parameter table, validation, the dimensionless groups and their
 //!   ranges; [`modes`]: the dead zones, their regions and branches (latched for Model
 //!   Exchange); [`model`]: the right-hand side of both formulations, outputs, energy;
-//!   [`exchange`]: the model as FMI Model Exchange integrates it (SI states, derivatives,
+//!   [`me_point`]: the model as FMI Model Exchange integrates it at the importer's point (SI states, derivatives,
 //!   event indicators, nominals, latched contact modes).
-//! - [`sim`]: the simulation API in dimensionless time (advance, sample, events, snapshots).
+//! - [`simulation`]: the simulation API in dimensionless time (advance, sample, events, snapshots).
 //! - [`analysis`]: sections, period and chaos classification; [`settle`]: one point of a
 //!   bifurcation diagram run until its answer is known (the C API's `wg_bifurcation_point`,
 //!   so it lives here rather than in the study crate, which re-exports both).
 //! - [`outputs`]: every output declared once (the record, and the FMU's rows);
-//!   [`stepper`]: the simulation in SI time, what the C interfaces drive.
+//!   [`si_simulation`]: the simulation in SI time (the `Stepper`), what the C interfaces drive.
 //! - [`fmu`]: the worm-gear FMU (variable table, XML, the slave) on the generic layer of the
 //!   `fmi` crate (state machines, FMU states, the `fmi2*` and `fmi3*` functions, the FFI
 //!   toolkit). The native `wg_*` API is the `wormgear-capi` crate (`capi/`), on the same
@@ -43,16 +43,16 @@ pub mod analysis;
 pub mod codec;
 pub mod dof;
 pub mod error;
-pub mod exchange;
 pub mod fmu;
+pub mod me_point;
 pub mod model;
 pub mod modes;
 pub mod ode;
 pub mod outputs;
 pub mod params;
 pub mod settle;
-pub mod sim;
-pub mod stepper;
+pub mod si_simulation;
+pub mod simulation;
 pub mod trig;
 
 /// The library's version (every output says which produced it).
@@ -61,7 +61,7 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 pub use error::{Error, Result};
 pub use model::{Contact, Outputs, State, Surface, WormGearModel};
 pub use params::{Formulation, Groups, PARAMETERS, Params};
-pub use sim::{ContactEvent, ImpactCount, SimOptions, Simulation};
+pub use simulation::{ContactEvent, ImpactCount, SimOptions, Simulation};
 
 /// The README's Rust example runs as a doctest, so that it cannot go stale.
 #[cfg(doctest)]

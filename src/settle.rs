@@ -47,7 +47,7 @@ use crate::analysis::{self, CHAOS_THRESHOLD, Motion, features, renormalise, twin
 use crate::error::{Error, ErrorKind, Result};
 use crate::model::{State, WormGearModel};
 use crate::params::Params;
-use crate::sim::{SimOptions, Simulation};
+use crate::simulation::{SimOptions, Simulation};
 
 /// Number of features compared per section point.
 pub const FEATURES: usize = 14;

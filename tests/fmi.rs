@@ -471,7 +471,7 @@ fn last_logged(log: &Log, status: Status) -> String {
 
 #[test]
 fn a_shaft_angle_runaway_ends_in_discard_with_its_reason_in_fmi2() {
-    runaway_ends_in_discard::<fmi::states::Fmi2>();
+    runaway_ends_in_discard::<fmi::fmi2::Fmi2>();
 }
 
 #[test]
@@ -488,7 +488,7 @@ fn a_shaft_angle_runaway_ends_in_discard_with_its_reason_in_fmi3() {
 fn a_largest_step_the_solver_cannot_use_is_refused_when_set_with_the_smallest_usable_one() {
     let smallest = std::f64::consts::TAU / (2e9f64 / 1.2).sqrt() / 1e5;
     for bad in [1e-12, 1e-310, smallest * (1.0 - 1e-9)] {
-        let (mut i, log) = logged::<fmi::states::Fmi2>();
+        let (mut i, log) = logged::<fmi::fmi2::Fmi2>();
         assert_eq!(i.set_real(&[vr("solver_max_step")], &[bad]), Status::Error, "{bad:e}");
         let log = log.lock().unwrap();
         let m = &log.last().expect("logged").2;
@@ -497,7 +497,7 @@ fn a_largest_step_the_solver_cannot_use_is_refused_when_set_with_the_smallest_us
             "{m}"
         );
     }
-    let (mut i, _) = logged::<fmi::states::Fmi2>();
+    let (mut i, _) = logged::<fmi::fmi2::Fmi2>();
     assert_eq!(
         i.set_real(&[vr("solver_max_step")], &[smallest * (1.0 + 1e-9)]),
         Status::Ok
@@ -523,11 +523,9 @@ fn a_shaft_angle_runaway_in_model_exchange_ends_the_simulation_at_the_integrator
     let sink = log.clone();
     let sink: fmi::instance::LogSink =
         Box::new(move |s, c, m| sink.lock().unwrap().push((s, c.to_string(), m.to_string())));
-    let Ok(mut i) = fmi::instance::Instance::<wormgear::fmu::slave::Slave, fmi::states::Fmi2Me>::new_exchange(
-        "me",
-        Some(sink),
-        true,
-    ) else {
+    let Ok(mut i) =
+        fmi::instance::Instance::<wormgear::fmu::slave::Slave, fmi::fmi2::Fmi2Me>::new_exchange("me", Some(sink), true)
+    else {
         panic!("the gear has a Model Exchange interface")
     };
     assert_eq!(i.set_integer(&[vr("excitation_mode")], &[2]), Status::Ok);
@@ -536,9 +534,9 @@ fn a_shaft_angle_runaway_in_model_exchange_ends_the_simulation_at_the_integrator
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     let _ = i.new_discrete_states().expect("event mode");
     assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
-    let mut x = [0.0; wormgear::exchange::STATES];
+    let mut x = [0.0; wormgear::me_point::STATES];
     assert_eq!(
-        i.get_continuous(fmi::states::MeFunc::GetContinuousStates, &mut x),
+        i.get_continuous(fmi::state_machine::MeFunc::GetContinuousStates, &mut x),
         Status::Ok
     );
     // θ1' = (ω − ω0) ω_n / z1 (rad/s) puts the mesh frequency at ω.

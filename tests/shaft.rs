@@ -5,7 +5,7 @@
 use approx::assert_relative_eq;
 use std::f64::consts::TAU;
 use wormgear::params::Excitation;
-use wormgear::stepper::Stepper;
+use wormgear::si_simulation::Stepper;
 use wormgear::{Params, SimOptions};
 
 fn shaft_params() -> Params {

@@ -14,8 +14,8 @@ use wormgear::analysis::Motion;
 use wormgear::error::Error;
 use wormgear::params::{Excitation, Formulation, Params};
 use wormgear::settle::{PointOptions, Status, run_point};
-use wormgear::sim::SimOptions;
-use wormgear::stepper::Stepper;
+use wormgear::si_simulation::Stepper;
+use wormgear::simulation::SimOptions;
 
 pub use wormgear::error::WgStatus;
 

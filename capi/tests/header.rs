@@ -8,7 +8,7 @@
 //! - the `fmi2*` prototypes of the FMU's binary. Its exports are defined by the `fmi`
 //!   crate's `register_fmu!` (a macro cbindgen does not expand), so they are written here from
 //!   the same list the macro expands (fmi/src/exports.rs), each documented by the first
-//!   paragraphs of its implementation's doc comment (fmi/src/ffi.rs). tests/c/header_check.c
+//!   paragraphs of its implementation's doc comment (fmi/src/fmi2/ffi.rs). tests/c/header_check.c
 //!   compiles them against the standard's own headers.
 
 use std::collections::HashMap;
@@ -62,7 +62,8 @@ fn doc_comments(source: &str) -> HashMap<String, Vec<String>> {
 /// The FMI 2.0 prototypes of the FMU's binary, from the export list.
 fn fmi2_prototypes(root: &Path) -> String {
     let exports = std::fs::read_to_string(root.join("fmi/src/exports.rs")).expect("reads fmi/src/exports.rs");
-    let docs = doc_comments(&std::fs::read_to_string(root.join("fmi/src/ffi.rs")).expect("reads fmi/src/ffi.rs"));
+    let docs =
+        doc_comments(&std::fs::read_to_string(root.join("fmi/src/fmi2/ffi.rs")).expect("reads fmi/src/fmi2/ffi.rs"));
     let mut out = String::from(
         "\n/*\n * The FMI 2.0 functions of the FMU's binary (WormGear.so, libwormgear_fmu), in the order of\n * the standard's fmi2FunctionTypes.h.\n */\n\n#ifdef __cplusplus\nextern \"C\" {\n#endif  // __cplusplus\n",
     );

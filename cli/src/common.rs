@@ -59,7 +59,7 @@ impl Common {
     }
 
     pub fn tolerances(&self, default_rtol: f64) -> Result<(f64, f64), CliError> {
-        wormgear::sim::tolerances(self.rtol, self.atol, default_rtol).map_err(flag_error)
+        wormgear::simulation::tolerances(self.rtol, self.atol, default_rtol).map_err(flag_error)
     }
 
     /// The library's settings of the settling flags with the tolerances and method of this

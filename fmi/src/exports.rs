@@ -15,14 +15,14 @@
 #[doc(hidden)]
 #[allow(ambiguous_glob_reexports)]
 pub mod imp {
-    pub use crate::ffi::*;
+    pub use crate::fmi2::ffi::*;
     pub use crate::fmi3::ffi::*;
 }
 
 /// The C types of both versions, which the exports take (and [`register_fmu!`](crate::register_fmu)
 /// re-exports beside them).
 pub mod types {
-    pub use crate::ffi::types::*;
+    pub use crate::fmi2::ffi::types::*;
     pub use crate::fmi3::ffi::types::*;
     pub use std::ffi::c_char;
 }
@@ -64,7 +64,7 @@ macro_rules! __fmi_export {
 }
 
 /// Every function of FMI 2.0 and FMI 3.0, exported over the model `$fmu` (a static
-/// [`Fmu`](crate::ffi::Fmu)).
+/// [`Fmu`](crate::fmi2::ffi::Fmu)).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi_exports {
@@ -199,7 +199,7 @@ macro_rules! __fmi_exports {
 macro_rules! register_fmu {
     ($model:ty) => {
         /// The model behind this binary's exports.
-        static FMI_REGISTERED_FMU: $crate::ffi::Fmu = $crate::ffi::Fmu::of::<$model>();
+        static FMI_REGISTERED_FMU: $crate::fmi2::ffi::Fmu = $crate::fmi2::ffi::Fmu::of::<$model>();
 
         /// The standard's functions of this FMU binary (see the `fmi` crate's `exports`).
         #[doc(hidden)]

@@ -14,12 +14,13 @@
 //! - optional functions this FMU declares it does not provide (directional and input/output
 //!   derivatives, asynchronous stepping) return fmi2Error with a reason and change nothing.
 
+pub use crate::fmi2::state_machine::{Fmi2, StatusKind};
 pub use crate::logger::{LogSink, STATUS_LOG_CATEGORIES};
 use crate::logger::{Logger, log_categories};
 use crate::model::{EventUpdate, FmuModel, Kind, StepLog, StepOutcome};
-use crate::state::{Snapshot, deserialize, serialize};
-use crate::states::MeFunc;
-pub use crate::states::{Fmi2, Func, Standard, Status, StatusKind, saved_in, st};
+use crate::saved_state::{Snapshot, deserialize, serialize};
+use crate::state_machine::MeFunc;
+pub use crate::state_machine::{Func, Standard, Status, saved_in, st};
 use std::marker::PhantomData;
 
 /// The first line of every call on an instance: checks the call sequence for `func` and

@@ -1,7 +1,7 @@
 //! Where an instance's messages go, and which log categories are on.
 
 use crate::model::FmuModel;
-use crate::states::Status;
+use crate::state_machine::Status;
 
 /// A message sink: (status, category, message). Built by the C layer around the
 /// importer's logger callback.

@@ -1,10 +1,10 @@
-//! What the generic FMI layer (`instance.rs`, `state.rs`, `ffi.rs`) needs of a model: values
+//! What the generic FMI layer (`instance.rs`, `saved_state.rs`, the `ffi.rs` of each version) needs of a model: values
 //! by value reference, the experiment set-up, the step, and its state as bytes. A model
 //! knows nothing of the state machine, the statuses, the logging rules or the C types; it
 //! is to this layer what `model.h` is to Reference-FMUs' `fmi2Functions.c`.
 
 pub use crate::description::Kind;
-pub use crate::states::SavedIn;
+pub use crate::state_machine::SavedIn;
 
 /// How a communication step ended.
 #[derive(Debug)]

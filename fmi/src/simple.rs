@@ -549,7 +549,7 @@ pub fn guid<M: RealModel>() -> &'static str {
 /// instance accepts that `xml` does not declare (empty: the file is `M`'s).
 pub fn check_description<M: RealModel>(xml: &str) -> Vec<String> {
     let want = description::<M>(env!("CARGO_PKG_VERSION"));
-    let mut diffs = crate::check::differences(xml, &want, guid::<M>());
+    let mut diffs = crate::fmi2::check::differences(xml, &want, guid::<M>());
     for (name, _) in crate::logger::log_categories::<Simple<M>>() {
         if !xml.contains(&format!("<Category name=\"{name}\"")) {
             diffs.push(format!("log category {name} is not declared"));

@@ -6,7 +6,7 @@
 // not the one implementation the model computes with (clippy.toml).
 #![allow(clippy::disallowed_methods)]
 
-use fmi::ffi::fmu_states_of;
+use fmi::fmi2::ffi::fmu_states_of;
 use fmi::{FmuModel, SavedIn, StepLog, StepOutcome};
 use std::ffi::CString;
 

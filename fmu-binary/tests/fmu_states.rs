@@ -2,10 +2,10 @@
 //!
 //! The deserializer is tested as an attacker would use it: a field of a real serialized state
 //! is changed and the checksum recomputed, so that only the checks of the values themselves
-//! stand in the way. The byte format is documented at the top of fmi/src/state.rs; the fields
+//! stand in the way. The byte format is documented at the top of fmi/src/saved_state.rs; the fields
 //! changed here are found from the end of the payload, where the running model's state lies.
 
-use fmi::ffi::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmu_states_of};
+use fmi::fmi2::ffi::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmu_states_of};
 use fmi::instance::{LogSink, Status, st};
 use std::sync::{Arc, Mutex};
 use wormgear_fmu::{
@@ -15,7 +15,7 @@ use wormgear_fmu::{
 };
 
 type Instance = fmi::instance::Instance<wormgear::fmu::slave::Slave>;
-use fmi::state::checksum;
+use fmi::saved_state::checksum;
 use wormgear::fmu::variables::{Causality, Kind, variables};
 use wormgear::model::{EVENT_COUNT, STATE_DIM};
 

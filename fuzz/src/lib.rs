@@ -3,13 +3,17 @@
 //! the stable runner `fmi-fuzz` (a fixed seed and count in CI, or a time limit) and the
 //! coverage-guided cargo-fuzz target `fmi_sequence` (nightly).
 
-pub mod driver;
-pub mod driver3;
+pub mod fmi2;
+pub mod fmi3;
+pub mod input;
 pub mod logger;
+pub mod report;
+pub mod snapshot;
 pub mod table;
 
-pub use driver::{Config, FUNCTIONS, ME_FUNCTIONS, Report, functions, run};
-pub use driver3::{function_names3, run3};
+pub use fmi2::{FUNCTIONS, ME_FUNCTIONS, functions, run};
+pub use fmi3::{function_names3, run3};
+pub use report::{Config, Report};
 pub use table::Table;
 
 /// SplitMix64: the stable runner's bytes for sequence `index` of `seed` (the same bytes on

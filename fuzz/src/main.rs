@@ -6,7 +6,7 @@
 use clap::Parser;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
-use wormgear_fuzz::{Config, Table, function_names3, functions, run, run3, sequence_bytes};
+use wormgear_fuzz::{Config, Report, Table, function_names3, functions, run, run3, sequence_bytes};
 
 #[derive(Parser)]
 #[command(
@@ -45,28 +45,87 @@ struct Args {
     bytes: usize,
 }
 
+impl Args {
+    /// The state table of the API and interface asked for.
+    fn table(&self) -> Table {
+        match (self.api, self.interface == "me") {
+            (3, true) => Table::fmi3_me(),
+            (3, false) => Table::fmi3(),
+            (_, true) => Table::fmi2_me(),
+            _ => Table::load(),
+        }
+    }
+
+    /// The CPU budgets, scaled by --budget-ms.
+    fn config(&self) -> Config {
+        Config {
+            max_calls: self.calls,
+            call_budget: Duration::from_millis(self.budget_ms),
+            per_period_budget: Config::default()
+                .per_period_budget
+                .mul_f64(self.budget_ms as f64 / 2000.0),
+            trace: self.replay.is_some(),
+        }
+    }
+}
+
+/// What the sequences run so far add up to.
+struct Totals {
+    sequences: u64,
+    calls: u64,
+    probes: u64,
+    /// Per function, the calls by status.
+    statuses: Vec<[u64; 5]>,
+    slowest: (Duration, String),
+}
+
+impl Totals {
+    fn add(&mut self, report: &Report) {
+        self.sequences += 1;
+        self.calls += report.calls;
+        self.probes += report.probe_calls;
+        for (total, s) in self.statuses.iter_mut().zip(&report.statuses) {
+            total.iter_mut().zip(s).for_each(|(t, n)| *t += n);
+        }
+        if report.slowest > self.slowest.0 {
+            self.slowest = (report.slowest, report.slowest_call.clone());
+        }
+    }
+
+    /// The table of statuses per function, the slowest call and the totals.
+    fn print(&self, names: &[String], started: Instant) {
+        println!(
+            "{:<28} {:>9} {:>9} {:>9} {:>9}",
+            "function", "OK", "Warning", "Discard", "Error"
+        );
+        for (name, s) in names.iter().zip(&self.statuses) {
+            println!("{name:<28} {:>9} {:>9} {:>9} {:>9}", s[0], s[1], s[2], s[3]);
+        }
+        println!(
+            "slowest call: {:.3} s CPU, {}",
+            self.slowest.0.as_secs_f64(),
+            self.slowest.1
+        );
+        println!(
+            "{} sequences, {} calls (and {} calls observing the instance) in {:.1} s: no failure",
+            self.sequences,
+            self.calls,
+            self.probes,
+            started.elapsed().as_secs_f64()
+        );
+    }
+}
+
 fn main() -> ExitCode {
     let args = Args::parse();
     let me = args.interface == "me";
-    let table = match (args.api, me) {
-        (3, true) => Table::fmi3_me(),
-        (3, false) => Table::fmi3(),
-        (_, true) => Table::fmi2_me(),
-        _ => Table::load(),
-    };
+    let table = args.table();
     let names: Vec<String> = if args.api == 3 {
         function_names3(&table)
     } else {
         functions(me).iter().map(|s| s.to_string()).collect()
     };
-    let config = Config {
-        max_calls: args.calls,
-        call_budget: Duration::from_millis(args.budget_ms),
-        per_period_budget: Config::default()
-            .per_period_budget
-            .mul_f64(args.budget_ms as f64 / 2000.0),
-        trace: args.replay.is_some(),
-    };
+    let config = args.config();
     println!(
         "fmi-fuzz {} on wormgear {} (FMI {}.0): seed {}, at most {} calls per sequence, {} ms CPU per call",
         env!("CARGO_PKG_VERSION"),
@@ -82,9 +141,13 @@ fn main() -> ExitCode {
         None if args.sequences == 0 => Box::new(0..),
         None => Box::new(0..args.sequences),
     };
-    let (mut sequences, mut calls, mut probes) = (0u64, 0u64, 0u64);
-    let mut statuses = vec![[0u64; 5]; names.len()];
-    let mut slowest = (Duration::ZERO, String::new());
+    let mut totals = Totals {
+        sequences: 0,
+        calls: 0,
+        probes: 0,
+        statuses: vec![[0u64; 5]; names.len()],
+        slowest: (Duration::ZERO, String::new()),
+    };
     let mut last_progress = Instant::now();
     for k in range {
         if args.seconds > 0.0 && started.elapsed().as_secs_f64() >= args.seconds {
@@ -96,15 +159,7 @@ fn main() -> ExitCode {
         } else {
             run(&bytes, &config, &table, me)
         };
-        sequences += 1;
-        calls += report.calls;
-        probes += report.probe_calls;
-        for (total, s) in statuses.iter_mut().zip(&report.statuses) {
-            total.iter_mut().zip(s).for_each(|(t, n)| *t += n);
-        }
-        if report.slowest > slowest.0 {
-            slowest = (report.slowest, report.slowest_call.clone());
-        }
+        totals.add(&report);
         if let Some(failure) = report.failure {
             eprintln!("FAILED in sequence {k}: {failure}\ncalls of the sequence:");
             for line in &report.trace {
@@ -118,23 +173,14 @@ fn main() -> ExitCode {
         }
         if last_progress.elapsed() >= Duration::from_secs(30) {
             eprintln!(
-                "  {sequences} sequences, {calls} calls, {:.0} s",
+                "  {} sequences, {} calls, {:.0} s",
+                totals.sequences,
+                totals.calls,
                 started.elapsed().as_secs_f64()
             );
             last_progress = Instant::now();
         }
     }
-    println!(
-        "{:<28} {:>9} {:>9} {:>9} {:>9}",
-        "function", "OK", "Warning", "Discard", "Error"
-    );
-    for (name, s) in names.iter().zip(&statuses) {
-        println!("{name:<28} {:>9} {:>9} {:>9} {:>9}", s[0], s[1], s[2], s[3]);
-    }
-    println!("slowest call: {:.3} s CPU, {}", slowest.0.as_secs_f64(), slowest.1);
-    println!(
-        "{sequences} sequences, {calls} calls (and {probes} calls observing the instance) in {:.1} s: no failure",
-        started.elapsed().as_secs_f64()
-    );
+    totals.print(&names, started);
     ExitCode::SUCCESS
 }

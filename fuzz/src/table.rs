@@ -1,7 +1,7 @@
 //! The Co-Simulation state tables, tests/data/fmi2_cs_state_table.toml and
 //! fmi3_cs_state_table.toml (written from the standards, cited there; the Python state-table
 //! tests read the same files). FMI 3.0's Step Mode and Step Discarded are FMI 2.0's
-//! StepComplete and StepFailed, as in the FMU (fmi/src/fmi3/states.rs).
+//! StepComplete and StepFailed, as in the FMU (fmi/src/fmi3/state_machine.rs).
 
 use std::collections::HashMap;
 
@@ -35,7 +35,7 @@ impl State {
         })
     }
 
-    /// The bit fmi/src/state.rs writes into a serialized state's header (bytes 10-11).
+    /// The bit fmi/src/saved_state.rs writes into a serialized state's header (bytes 10-11).
     pub fn from_bit(bit: u16) -> Option<State> {
         Some(match bit {
             0x001 => State::Instantiated,

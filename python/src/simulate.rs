@@ -12,7 +12,7 @@ use std::sync::atomic::Ordering;
 use std::sync::mpsc;
 use wormgear::error::Error;
 use wormgear::model::{COORDINATES, DOF};
-use wormgear::sim::{ContactEvent, ImpactCount, RecordEnd, SimOptions, Simulation};
+use wormgear::simulation::{ContactEvent, ImpactCount, RecordEnd, SimOptions, Simulation};
 
 /// Most samples one call returns (some 5 GB of arrays), as the CLI's timeseries.csv.
 const MAX_SAMPLES: u64 = 20_000_000;
@@ -113,7 +113,7 @@ pub fn simulate<'py>(
     }
     check(p.set_omega(omega))?;
     // The CLI's simulate defaults: rtol 1e-8, atol rtol / 100.
-    let (rtol, atol) = check(wormgear::sim::tolerances(rtol, atol, 1e-8))?;
+    let (rtol, atol) = check(wormgear::simulation::tolerances(rtol, atol, 1e-8))?;
     let opts = SimOptions {
         rtol,
         atol,

@@ -9,10 +9,11 @@
 //! - [`xml`]: modelDescription.xml generated from it by the generic layer's writer, and
 //!   checked against it.
 //! - [`slave`]: the worm-gear model as an [`fmi::FmuModel`] (values, step, state bytes); no
-//!   FMI state machine, no C. [`exchange`]: its Model Exchange point.
+//!   FMI state machine, no C; [`model_exchange`]: which interface an instance serves, and
+//!   Model Exchange's point (used by the slave, knowing nothing of it).
 
 pub mod config;
-pub mod exchange;
+pub mod model_exchange;
 pub mod slave;
 pub mod variables;
 pub mod xml;

@@ -2,6 +2,7 @@
 //! the snapshot. It knows the variable table but not the FMI state machine or C types; the
 //! generic wrapper in `instance.rs` enforces the call sequence.
 
+use super::model_exchange::{ExchangeRun, Mode};
 use super::variables::{
     Binding, Causality, DEFAULT_ABSOLUTE_TOLERANCE, DEFAULT_RELATIVE_TOLERANCE, Kind, Variability, Variable, find,
 };
@@ -9,8 +10,8 @@ use crate::codec::{Reader, Writer, invalid};
 use crate::ode::Direction;
 use crate::outputs::{OUTPUTS, OutputValue, SiOutputs};
 use crate::params::{Excitation, Formulation, PARAMETERS, Params};
-use crate::sim::{ContactEvent, SimOptions};
-use crate::stepper::Stepper;
+use crate::si_simulation::Stepper;
+use crate::simulation::{ContactEvent, SimOptions};
 use fmi::model::{FmuModel, SavedIn, StepLog, StepOutcome};
 
 /// Solver settings as the FMU exposes them.
@@ -99,9 +100,8 @@ pub struct Slave {
     pub(super) last_successful_time: f64,
     /// fmi2ExitInitializationMode has succeeded (fixed parameters are frozen from then on).
     pub(super) initialized: bool,
-    /// Instantiated for Model Exchange: the importer integrates `exchange`'s states.
-    pub(super) model_exchange: bool,
-    pub(super) exchange: Option<super::exchange::ExchangeRun>,
+    /// The interface: Co-Simulation, or Model Exchange with the importer's point.
+    pub(super) mode: Mode,
 }
 
 /// Most contact events logged per communication step; more are counted, not listed (a long
@@ -178,8 +178,7 @@ impl Slave {
             terminated: false,
             last_successful_time: 0.0,
             initialized: false,
-            model_exchange: false,
-            exchange: None,
+            mode: Mode::CoSimulation,
         }
     }
 
@@ -193,7 +192,7 @@ impl Slave {
     }
 
     pub fn time(&self) -> f64 {
-        if let Some(run) = &self.exchange {
+        if let Some(run) = self.mode.point() {
             return run.t;
         }
         self.stepper.as_ref().map_or(self.start_time, |s| s.time())
@@ -216,7 +215,7 @@ impl Slave {
     /// fresh stepper, after it on a copy that has taken up the pending values, neither of
     /// them kept: a getter changes nothing.
     fn outputs(&self, phase: Phase) -> R<SiOutputs> {
-        if let Some(o) = self.exchange_outputs() {
+        if let Some(o) = self.mode.outputs(&self.params) {
             return Ok(o);
         }
         match (&self.stepper, phase) {
@@ -233,13 +232,13 @@ impl Slave {
 
     /// The event indicators at the current point: the importer's under Model Exchange (with
     /// the latched modes' signs on a surface), else the switching functions of the stepper's.
-    fn indicators(&self, phase: Phase) -> R<[f64; crate::exchange::INDICATORS]> {
-        if let Some(z) = self.exchange_indicators() {
+    fn indicators(&self, phase: Phase) -> R<[f64; crate::me_point::INDICATORS]> {
+        if let Some(z) = self.mode.indicators() {
             return Ok(z);
         }
         let stepper = self.current_stepper(phase)?;
         let sim = stepper.simulation();
-        let mut z = [0.0; crate::exchange::INDICATORS];
+        let mut z = [0.0; crate::me_point::INDICATORS];
         crate::ode::OdeSystem::event_functions(sim.model(), sim.tau(), sim.state(), &mut z);
         Ok(z)
     }
@@ -262,7 +261,7 @@ impl Slave {
     /// The accelerations (the derivatives of the rates) at the current point: of the
     /// importer's point under Model Exchange, else of the stepper (with the pending values).
     fn accelerations(&self, phase: Phase) -> R<[f64; 8]> {
-        if let Some(a) = self.exchange_accelerations() {
+        if let Some(a) = self.mode.accelerations() {
             return Ok(a);
         }
         let d = self.current_stepper(phase)?.si_derivatives();
@@ -398,6 +397,11 @@ impl Slave {
         }
     }
 
+    /// Model Exchange's point, or before initialization the equilibrium of the current values.
+    fn me_run(&self) -> Result<std::borrow::Cow<'_, ExchangeRun>, String> {
+        self.mode.run(&self.params, self.start_time)
+    }
+
     /// The running model (from initialization mode on).
     pub fn stepper(&self) -> Option<&Stepper> {
         self.stepper.as_ref()
@@ -454,14 +458,14 @@ impl FmuModel for Slave {
 
     fn enter_initialization(&mut self) -> R<()> {
         self.build()?;
-        self.build_exchange()
+        Ok(self.mode.build(&self.params, self.start_time)?)
     }
 
     fn exit_initialization(&mut self) -> R<()> {
         if self.pending || self.stepper.is_none() {
             self.build()?;
         }
-        self.build_exchange()?;
+        self.mode.build(&self.params, self.start_time)?;
         self.last_successful_time = self.time();
         self.initialized = true;
         Ok(())
@@ -559,7 +563,8 @@ impl FmuModel for Slave {
             }
         }
         self.check_usable(phase, &params, &solver)?;
-        self.exchange_params(&params, phase)?;
+        self.mode
+            .set_params(&self.params, &params, phase == Phase::Configuring, self.start_time)?;
         self.params = params;
         self.solver = solver;
         self.pending = true;
@@ -590,7 +595,8 @@ impl FmuModel for Slave {
             }
         }
         self.check_usable(phase, &params, &self.solver)?;
-        self.exchange_params(&params, phase)?;
+        self.mode
+            .set_params(&self.params, &params, phase == Phase::Configuring, self.start_time)?;
         self.params = params;
         self.pending = true;
         Ok(())
@@ -610,44 +616,57 @@ impl FmuModel for Slave {
     }
 
     fn last_successful_time(&self) -> f64 {
-        match &self.exchange {
+        match self.mode.point() {
             Some(run) => run.t,
             None => self.last_successful_time,
         }
     }
 
-    const CONTINUOUS_STATES: usize = crate::exchange::STATES;
-    const EVENT_INDICATORS: usize = crate::exchange::INDICATORS;
+    const CONTINUOUS_STATES: usize = crate::me_point::STATES;
+    const EVENT_INDICATORS: usize = crate::me_point::INDICATORS;
 
     fn model_exchange(&mut self) -> Result<(), String> {
-        self.model_exchange = true;
+        self.mode = Mode::ModelExchange(None);
         Ok(())
     }
     fn set_time(&mut self, t: f64) -> Result<(), String> {
-        self.me_set_time(t)
+        self.mode.run_mut()?.t = t;
+        Ok(())
     }
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        self.me_set_states(x)
+        self.mode.run_mut()?.x.copy_from_slice(x);
+        Ok(())
     }
     fn continuous_states(&mut self, x: &mut [f64]) -> Result<(), String> {
-        self.me_states(x)
+        x.copy_from_slice(&self.me_run()?.x);
+        Ok(())
     }
     fn derivatives(&mut self, dx: &mut [f64]) -> Result<(), String> {
-        self.me_derivatives(dx)
+        dx.copy_from_slice(&self.me_run()?.derivatives());
+        Ok(())
     }
     fn event_indicators(&mut self, z: &mut [f64]) -> Result<(), String> {
-        self.me_indicators(z)
+        let run = self.me_run()?;
+        let mut all = [0.0; crate::me_point::INDICATORS];
+        run.me.event_indicators(run.t, &run.x, &mut all);
+        z.copy_from_slice(&all);
+        Ok(())
     }
     fn nominals(&mut self, n: &mut [f64]) -> Result<(), String> {
-        self.me_nominals(n)
+        n.copy_from_slice(&self.me_run()?.me.nominals());
+        Ok(())
     }
     fn update_discrete_states(&mut self) -> Result<fmi::model::EventUpdate, String> {
-        self.me_update()
+        Ok(self.mode.run_mut()?.update())
     }
     fn completed_integrator_step(&mut self) -> Result<fmi::model::CompletedStep, String> {
         Ok(fmi::model::CompletedStep {
             enter_event_mode: false,
-            terminate: self.me_out_of_range()?,
+            // Why the importer's point cannot be continued from (Exchange::out_of_range).
+            terminate: {
+                let run = self.me_run()?;
+                run.me.out_of_range(run.t, &run.x)
+            },
         })
     }
 
@@ -682,7 +701,7 @@ impl FmuModel for Slave {
         out
     }
 
-    /// The slave's state as bytes (the payload of a serialized FMU state, fmi/src/state.rs):
+    /// The slave's state as bytes (the payload of a serialized FMU state, fmi/src/saved_state.rs):
     /// parameters, solver settings, start time, terminated, last successful time, pending,
     /// and the running model if there is one.
     fn do_step(&mut self, t: f64, h: f64, log: &StepLog) -> StepOutcome<SlaveError> {
@@ -736,11 +755,7 @@ impl Slave {
             st.write(w);
         }
         // 3: Model Exchange's point.
-        w.bool(self.model_exchange);
-        w.bool(self.exchange.is_some());
-        if let Some(run) = &self.exchange {
-            run.write(w);
-        }
+        self.mode.write(w);
     }
 
     /// Reads what `write_state` wrote, with every value checked as strictly as the setters
@@ -787,18 +802,7 @@ impl Slave {
         if !lst_ok {
             return Err(invalid("the serialized state's last successful time is out of range"));
         }
-        let model_exchange = r.bool()?;
-        let exchange = if r.bool()? {
-            Some(super::exchange::ExchangeRun::read(r, &params, start_time)?)
-        } else {
-            None
-        };
-        // The point exists from initialization mode on, and for Model Exchange only.
-        if exchange.is_some() != (model_exchange && has_model) {
-            return Err(invalid(
-                "the serialized state's Model Exchange point does not match its FMI state",
-            ));
-        }
+        let mode = Mode::read(r, &params, start_time, has_model)?;
         Ok(Slave {
             params,
             solver,
@@ -808,8 +812,7 @@ impl Slave {
             terminated,
             last_successful_time,
             initialized,
-            model_exchange,
-            exchange,
+            mode,
         })
     }
 }

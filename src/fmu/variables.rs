@@ -140,7 +140,7 @@ pub const VR_INDICATORS: u32 = 200;
 /// xn ∓ b, then each support's q ∓ bj, in units of b_c.
 fn indicator_variables() -> Vec<Variable> {
     const SUPPORTS: [&str; 6] = ["worm_x", "worm_y", "worm_z", "wheel_x", "wheel_y", "wheel_z"];
-    (0..crate::exchange::INDICATORS)
+    (0..crate::me_point::INDICATORS)
         .map(|k| {
             let (name, what) = match k {
                 0 => ("indicator_mesh_drive".to_string(), "xn - b: positive in drive-side flank contact".to_string()),

@@ -9,7 +9,7 @@ use super::variables::variables;
 use fmi::description::{ModelDescription, ScalarVariable};
 use std::sync::OnceLock;
 
-pub use fmi::check::{Declared, declared_variables};
+pub use fmi::fmi2::check::{Declared, declared_variables};
 
 /// The model description of the table.
 pub fn description() -> ModelDescription<'static> {
@@ -71,5 +71,5 @@ pub fn model_description3() -> String {
 
 /// Parses `xml` and lists every way it differs from the variable table (empty: identical).
 pub fn check_model_description(xml: &str) -> Vec<String> {
-    fmi::check::differences(xml, &description(), guid())
+    fmi::fmi2::check::differences(xml, &description(), guid())
 }

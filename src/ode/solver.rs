@@ -23,7 +23,7 @@ pub enum Method {
 
 impl Method {
     /// A user's choice of pair by name: `auto` (None: chosen by the tolerance, see
-    /// [`crate::sim::SimOptions::method`]), `dopri5` or `dop853`.
+    /// [`crate::simulation::SimOptions::method`]), `dopri5` or `dop853`.
     pub fn choice(name: &str) -> crate::error::Result<Option<Method>> {
         match name {
             "auto" => Ok(None),

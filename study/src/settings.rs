@@ -6,7 +6,7 @@
 use wormgear::error::{Error, Result};
 use wormgear::ode::Method;
 use wormgear::settle::{LyapunovMode, PointOptions, Settling};
-use wormgear::sim::SimOptions;
+use wormgear::simulation::SimOptions;
 
 /// One setting: its name, its default as the CLI and Python show it, its help, and its
 /// choices (empty: a number).
@@ -115,7 +115,7 @@ pub struct SweepSettings {
     /// None: rtol / 100 (units of b_c).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub atol: Option<f64>,
-    /// None: DOP853 below [`wormgear::sim::DOP853_BELOW_RTOL`], else Dormand-Prince 5(4).
+    /// None: DOP853 below [`wormgear::simulation::DOP853_BELOW_RTOL`], else Dormand-Prince 5(4).
     #[serde(with = "method_choice")]
     pub method: Option<Method>,
     pub settling: Settling,
@@ -200,7 +200,7 @@ impl SweepSettings {
 
     /// The options of a sweep in one seamless continuation per branch (`chunks` = 1).
     pub fn options(&self) -> Result<SweepOptions> {
-        let (rtol, atol) = wormgear::sim::tolerances(self.rtol, self.atol, Self::RTOL)?;
+        let (rtol, atol) = wormgear::simulation::tolerances(self.rtol, self.atol, Self::RTOL)?;
         let mut base = SweepOptions::default().point;
         base.sim.rtol = rtol;
         base.sim.atol = atol;
@@ -278,7 +278,7 @@ mod tests {
         assert!(
             setting("method")
                 .help
-                .contains(&format!("{:e}", wormgear::sim::DOP853_BELOW_RTOL))
+                .contains(&format!("{:e}", wormgear::simulation::DOP853_BELOW_RTOL))
         );
         let s = SweepSettings {
             rtol: Some(0.1 + 0.2),

@@ -8,8 +8,8 @@ from pathlib import Path
 
 from fmi_raw import ERROR, OK  # noqa: F401 (the statuses are FMI 2.0's numbers)
 
-# The FMI 3.0 states as this FMU's serialized states record them (fmi/src/state.rs, the
-# header's "fmi state" field, on FMI 2.0's bits: fmi/src/fmi3/states.rs).
+# The FMI 3.0 states as this FMU's serialized states record them (fmi/src/saved_state.rs, the
+# header's "fmi state" field, on FMI 2.0's bits: fmi/src/fmi3/state_machine.rs).
 STATE_BITS = {
     1 << 0: "Instantiated",
     1 << 1: "InitializationMode",

@@ -8,7 +8,7 @@ from pathlib import Path
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED = 0, 1, 2, 3
 
-# The FMI states as this FMU's serialized states record them (fmi/src/state.rs, the header's
+# The FMI states as this FMU's serialized states record them (fmi/src/saved_state.rs, the header's
 # "fmi state" field): one bit each.
 STATE_BITS = {
     1 << 0: "Instantiated",
@@ -101,7 +101,7 @@ ME_SIGNATURES = {
     "fmi2GetNominalsOfContinuousStates": ([P, ctypes.POINTER(D), SZ], I),
 }
 
-# Model Exchange's states, on the bits fmi/src/states.rs gives them.
+# Model Exchange's states, on the bits fmi/src/state_machine.rs gives them.
 STATE_BITS.update({1 << 9: "EventMode", 1 << 10: "ContinuousTimeMode"})
 
 

@@ -12,7 +12,7 @@ use wormgear::analysis::{detect_period, features};
 use wormgear::model::{COORDINATES, Contact, DOF, WormGearModel};
 use wormgear::params::Params;
 use wormgear::settle::{FEATURES, PointOptions};
-use wormgear::sim::{RecordEnd, SimOptions, Simulation};
+use wormgear::simulation::{RecordEnd, SimOptions, Simulation};
 use wormgear_study::files::run_record::{Job, RunStatus, SimulateJob};
 use wormgear_study::plot;
 

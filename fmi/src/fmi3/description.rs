@@ -6,7 +6,7 @@
 
 use super::Fmi3;
 use crate::description::{Causality, Kind, ModelDescription, ScalarVariable, esc, num};
-use crate::states::Standard;
+use crate::state_machine::Standard;
 use std::fmt::Write;
 
 impl ModelDescription<'_> {

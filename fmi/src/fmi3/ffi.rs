@@ -18,11 +18,11 @@
 #![allow(non_camel_case_types, non_snake_case)]
 
 use super::Fmi3;
-use crate::ffi::{Fmu, c_text};
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
+use crate::fmi2::ffi::{Fmu, c_text};
 use crate::instance::{Component, Func, LogSink, Standard, Status};
 use crate::registry::{NotOurs, Registry, State};
-use crate::states::{ClockFunc, MeFunc, OtherType};
+use crate::state_machine::{ClockFunc, MeFunc, OtherType};
 use std::ffi::c_char;
 
 /// The C types of FMI 3.0 (`fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`), as this layer
@@ -847,7 +847,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     })
 }
 
-/// The state's bytes: FMI 2.0's framing with FMI 3.0's tag (`state.rs`).
+/// The state's bytes: FMI 2.0's framing with FMI 3.0's tag (`saved_state.rs`).
 ///
 /// # Safety
 /// `serializedState` must point to `size` writable bytes; `FMUState` as in

@@ -4,11 +4,11 @@
 //! the latched contact modes reproduces the Co-Simulation stepper's trajectory and its
 //! contact events.
 
-use wormgear::exchange::{Exchange, INDICATORS, STATES};
+use wormgear::me_point::{Exchange, INDICATORS, STATES};
 use wormgear::model::{DOF, Surface};
 use wormgear::ode::OdeSystem;
 use wormgear::params::Excitation;
-use wormgear::stepper::Stepper;
+use wormgear::si_simulation::Stepper;
 use wormgear::{Params, SimOptions, State};
 
 #[test]

@@ -16,9 +16,10 @@
 #![allow(non_camel_case_types, non_snake_case)]
 
 use crate::ffi_toolkit::{catch, inject_fault, slice_in, slice_out, text};
-use crate::instance::{Component, Fmi2, Func, LogSink, Standard, Status, StatusValue};
+use crate::fmi2::Fmi2;
+use crate::instance::{Component, Func, LogSink, Standard, Status, StatusValue};
 use crate::registry::{Boxed, NotOurs, Registry, State};
-use crate::states::MeFunc;
+use crate::state_machine::MeFunc;
 use std::ffi::{CString, c_char};
 
 /// The C types of FMI 2.0 (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), as this layer
@@ -144,7 +145,7 @@ impl Fmu {
     pub const fn of<M: crate::FmuModel>() -> Fmu {
         Fmu {
             guid: M::guid,
-            instantiate: cs::<M, crate::states::Fmi2>,
+            instantiate: cs::<M, crate::fmi2::Fmi2>,
             instantiate3: cs::<M, crate::fmi3::Fmi3>,
             instantiate_me: me2::<M>,
             instantiate3_me: me3::<M>,
@@ -159,7 +160,7 @@ fn cs<M: crate::FmuModel, S: Standard>(name: &str, sink: Option<LogSink>, loggin
 
 /// An FMI 2.0 Model Exchange instance of `M`.
 fn me2<M: crate::FmuModel>(name: &str, sink: Option<LogSink>, on: bool) -> Result<Box<dyn Component>, String> {
-    exchange::<M, crate::states::Fmi2Me>(name, sink, on, "fmi2Instantiate")
+    exchange::<M, crate::fmi2::Fmi2Me>(name, sink, on, "fmi2Instantiate")
 }
 
 /// An FMI 3.0 Model Exchange instance of `M`.

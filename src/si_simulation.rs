@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::model::{DOF, State};
 pub use crate::outputs::SiOutputs;
 use crate::params::{Excitation, Params};
-use crate::sim::{ContactEvent, SimOptions, SimSnapshot, Simulation};
+use crate::simulation::{ContactEvent, SimOptions, SimSnapshot, Simulation};
 use std::f64::consts::TAU;
 
 /// 2π as an unevaluated sum TAU + TAU_LO (to about 107 bits).

@@ -13,7 +13,9 @@
 //! them are refused as not provided.
 
 use crate::description::Kind;
-use crate::states::{ClockFunc, Func, MeFunc, OtherType, SavedIn, Standard, exchange_mask, saved_in_exchange, st};
+use crate::state_machine::{
+    ClockFunc, Func, MeFunc, OtherType, SavedIn, Standard, exchange_mask, saved_in_exchange, st,
+};
 
 /// FMI 3.0 Co-Simulation.
 pub struct Fmi3;

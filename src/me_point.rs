@@ -203,7 +203,7 @@ impl Exchange {
     /// with a discard.
     pub fn out_of_range(&self, t: f64, x: &[f64; STATES]) -> Option<String> {
         let (tau, y) = self.point(t, x);
-        let bound = crate::sim::SimOptions::default().divergence_bound;
+        let bound = crate::simulation::SimOptions::default().divergence_bound;
         if let Some(worst) = y.iter().map(|v| v.abs()).find(|v| v.is_nan() || *v > bound) {
             return Some(format!(
                 "a state reached {worst:.3e} of its scale, beyond the divergence bound {bound:.1e}: the motion diverged"

@@ -18,7 +18,7 @@
 //! model reads and checks its payload itself, each layer its own part.
 
 use crate::model::FmuModel;
-use crate::states::Standard;
+use crate::state_machine::Standard;
 use std::marker::PhantomData;
 
 const HEADER: usize = 8 + 2 + 2 + 8;
