@@ -106,7 +106,7 @@ pub fn sweep<'py>(
             let on_point = |_: &SweepPoint| {
                 let _ = tx.lock().map(|t| t.send(()));
             };
-            bifurcation::sweep_until(&p, &omega, branches, &opts, &on_point, stop)
+            bifurcation::sweep(&p, &omega, branches, &opts, &on_point, stop)
         },
         |_, ()| {
             done += 1;

@@ -204,39 +204,19 @@ impl EventLocator {
                 (dense.t0 + th * dense.h, dense.eval_theta(th))
             };
             sys.event_functions(t, &y, &mut self.g_buf);
-            let crossed = |k: usize| self.masked >> k & 1 == 0 && self.g_buf[k] * self.sign[k] < 0.0;
-            if !(0..n).any(crossed) {
+            let bracket = Bracket {
+                masked: self.masked,
+                sign: &self.sign,
+                left: (th_left, &self.g_left),
+                right: (th, &self.g_buf),
+            };
+            let state = |x: f64| (dense.t0 + x * dense.h, dense.eval_theta(x));
+            let Some(thetas) = bracket.refine(sys, state, &mut self.scratch, tol / dense.h) else {
                 self.g_left.copy_from_slice(&self.g_buf);
                 th_left = th;
                 continue;
-            }
-            let mut roots = [f64::INFINITY; MAX_SURFACES];
-            let mut first = f64::INFINITY;
-            for (k, root) in roots.iter_mut().enumerate().take(n) {
-                let g = self.g_buf[k];
-                let expected = self.sign[k];
-                if self.masked >> k & 1 == 1 || g * expected >= 0.0 {
-                    continue;
-                }
-                // The left end is on the recorded side by the invariant, even when g there
-                // is a rounding error short of (or exactly on) the surface.
-                let gl = if self.g_left[k] * expected > 0.0 {
-                    self.g_left[k]
-                } else {
-                    expected * f64::MIN_POSITIVE
-                };
-                let scratch = &mut self.scratch;
-                let th_root = illinois(
-                    |x| sys.event_function(k, dense.t0 + x * dense.h, &dense.eval_theta(x), scratch),
-                    th_left,
-                    gl,
-                    th,
-                    g,
-                    tol / dense.h,
-                );
-                *root = dense.t0 + th_root * dense.h;
-                first = first.min(*root);
-            }
+            };
+            let (roots, first) = times(&thetas[..n], |x| dense.t0 + x * dense.h);
             // Roots in later sample intervals cannot be earlier than these.
             return Some(self.event_set(&roots[..n], first, tol));
         }
@@ -282,26 +262,14 @@ impl EventLocator {
         let mut th_left = 0.0;
         for th in [0.25, 0.5, 0.75, 1.0] {
             sys.event_functions(t0 + th * h, &guess(th), &mut self.scratch);
-            let mut first: Option<f64> = None;
-            for k in 0..n {
-                let (g0, g1, side) = (self.g_left[k], self.scratch[k], self.sign[k]);
-                if self.masked >> k & 1 == 1 || g1 * side >= 0.0 {
-                    continue;
-                }
-                let gl = if g0 * side > 0.0 { g0 } else { side * f64::MIN_POSITIVE };
-                let buf = &mut self.g_buf;
-                let theta = illinois(
-                    |x| sys.event_function(k, t0 + x * h, &guess(x), buf),
-                    th_left,
-                    gl,
-                    th,
-                    g1,
-                    1e-6,
-                );
-                first = Some(first.map_or(theta, |f: f64| f.min(theta)));
-            }
-            if first.is_some() {
-                return first;
+            let bracket = Bracket {
+                masked: self.masked,
+                sign: &self.sign,
+                left: (th_left, &self.g_left),
+                right: (th, &self.scratch),
+            };
+            if let Some(thetas) = bracket.refine(sys, |x| (t0 + x * h, guess(x)), &mut self.g_buf, 1e-6) {
+                return thetas[..n].iter().copied().filter(|x| x.is_finite()).reduce(f64::min);
             }
             self.g_left.copy_from_slice(&self.scratch);
             th_left = th;
@@ -366,27 +334,14 @@ impl EventLocator {
                 continue;
             }
             sys.event_functions(at(th), &last.eval(at(th)), &mut self.scratch);
-            let mut roots = [f64::INFINITY; MAX_SURFACES];
-            let mut first = f64::INFINITY;
-            for (k, root) in roots.iter_mut().enumerate().take(n) {
-                let (g0, g1, side) = (self.g_left[k], self.scratch[k], self.sign[k]);
-                if self.masked >> k & 1 == 1 || g1 * side >= 0.0 {
-                    continue;
-                }
-                let gl = if g0 * side > 0.0 { g0 } else { side * f64::MIN_POSITIVE };
-                let buf = &mut self.g_buf;
-                let theta = illinois(
-                    |x| sys.event_function(k, at(x), &last.eval(at(x)), buf),
-                    th_left,
-                    gl,
-                    th,
-                    g1,
-                    time_tol / h,
-                );
-                *root = at(theta);
-                first = first.min(*root);
-            }
-            if first.is_finite() {
+            let bracket = Bracket {
+                masked: self.masked,
+                sign: &self.sign,
+                left: (th_left, &self.g_left),
+                right: (th, &self.scratch),
+            };
+            if let Some(thetas) = bracket.refine(sys, |x| (at(x), last.eval(at(x))), &mut self.g_buf, time_tol / h) {
+                let (roots, first) = times(&thetas[..n], at);
                 return Some(self.event_set(&roots[..n], first, time_tol));
             }
             std::mem::swap(&mut self.g_left, &mut self.scratch);
@@ -487,6 +442,68 @@ impl EventLocator {
         self.masked = 0;
         (!set.is_empty()).then_some(set)
     }
+}
+
+/// Two samples of the switching functions along a step, at fractions `left.0` and `right.0`:
+/// what the three locators (inside a step, predicted beyond it, and a rejected trial's kink)
+/// bracket their roots between.
+struct Bracket<'a> {
+    masked: u64,
+    /// The side each surface is recorded on.
+    sign: &'a [f64],
+    left: (f64, &'a [f64]),
+    right: (f64, &'a [f64]),
+}
+
+impl Bracket<'_> {
+    /// The root (a fraction of the step) of every unmasked surface that left its recorded
+    /// side between the samples, refined by Illinois to `tol` on `g_k(state(x))` (`state`:
+    /// the time and state at fraction `x`; `scratch`: room for every g); infinite for the
+    /// others. `None` if no surface crossed.
+    fn refine<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &self,
+        sys: &S,
+        state: impl Fn(f64) -> (f64, Vector<N>),
+        scratch: &mut [f64],
+        tol: f64,
+    ) -> Option<[f64; MAX_SURFACES]> {
+        let ((th0, g0), (th1, g1)) = (self.left, self.right);
+        let mut thetas = [f64::INFINITY; MAX_SURFACES];
+        let mut any = false;
+        for (k, theta) in thetas.iter_mut().enumerate().take(self.sign.len()) {
+            let side = self.sign[k];
+            if self.masked >> k & 1 == 1 || g1[k] * side >= 0.0 {
+                continue;
+            }
+            // The left end is on the recorded side by the invariant, even when g there is a
+            // rounding error short of (or exactly on) the surface.
+            let gl = if g0[k] * side > 0.0 {
+                g0[k]
+            } else {
+                side * f64::MIN_POSITIVE
+            };
+            let g = |x: f64| {
+                let (t, y) = state(x);
+                sys.event_function(k, t, &y, scratch)
+            };
+            *theta = illinois(g, th0, gl, th1, g1[k], tol);
+            any = true;
+        }
+        any.then_some(thetas)
+    }
+}
+
+/// The roots' times (`time` of each fraction; the uncrossed stay infinite) and the first.
+fn times(thetas: &[f64], time: impl Fn(f64) -> f64) -> ([f64; MAX_SURFACES], f64) {
+    let mut roots = [f64::INFINITY; MAX_SURFACES];
+    let mut first = f64::INFINITY;
+    for (root, &x) in roots.iter_mut().zip(thetas) {
+        if x.is_finite() {
+            *root = time(x);
+            first = first.min(*root);
+        }
+    }
+    (roots, first)
 }
 
 /// Illinois (modified regula falsi) on a bracket `[a, b]` with `fa`, `fb` of opposite

@@ -23,7 +23,15 @@ fn seed_preset() -> Params {
 
 fn summary(p: &Params, points: usize) -> String {
     let grid = omega_grid(0.1, 2.5, points).unwrap();
-    let pts = sweep(p, &grid, &[Branch::Up], &SweepOptions::default(), &|_| {}).unwrap();
+    let pts = sweep(
+        p,
+        &grid,
+        &[Branch::Up],
+        &SweepOptions::default(),
+        &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
     let b = p.groups().unwrap().b;
     let found = detect(&pts, b, 0.05 * b);
     // The detection of each kind nearest to the seed's value, as the CLI's table matches them.

@@ -108,108 +108,98 @@ pub fn linear_grid(min: f64, max: f64, points: usize) -> Vec<f64> {
     (0..points).map(|i| min + (max - min) * i as f64 / last).collect()
 }
 
-/// Runs `omegas` in order as one continuation. A failed point is kept (status failed) and
-/// the next one starts from the static equilibrium, with the transient bound doubled as for
-/// any start from equilibrium.
-pub fn continuation(
-    params: &Params,
-    branch: Branch,
-    omegas: &[f64],
-    opts: &PointOptions,
-    progress: &(dyn Fn(&SweepPoint) + Sync),
-) -> Vec<SweepPoint> {
-    continuation_until(params, branch, omegas, opts, progress, &AtomicBool::new(false))
+/// How a continuation runs: its point options, who sees each point as it finishes, when it
+/// stops, and where its first point starts. One context for every way a continuation is
+/// run (along ω or a parameter; stoppable by Ctrl-C; resumed from a saved end state):
+///
+/// ```ignore
+/// let pts = Run::new(&opts.point).progress(&on_point).stop(&STOP).along_omega(&p, Branch::Up, &omegas);
+/// ```
+#[derive(Clone, Copy)]
+pub struct Run<'a> {
+    opts: &'a PointOptions,
+    progress: &'a (dyn Fn(&SweepPoint) + Sync),
+    stop: &'a AtomicBool,
+    initial: Option<&'a State>,
 }
 
-/// [`continuation`] that stops before the next point once `stop` is set (the points in
-/// flight finish; the result holds the points that ran, in sweep order).
-pub fn continuation_until(
-    params: &Params,
-    branch: Branch,
-    omegas: &[f64],
-    opts: &PointOptions,
-    progress: &(dyn Fn(&SweepPoint) + Sync),
-    stop: &AtomicBool,
-) -> Vec<SweepPoint> {
-    continuation_resumed(params, branch, omegas, opts, progress, stop, None)
-}
+/// A stop flag that is never set.
+static NEVER: AtomicBool = AtomicBool::new(false);
 
-/// [`continuation_until`] whose first point starts from `initial` (the end state of the
-/// point before it, as a resumed sweep has it) instead of the static equilibrium: with the
-/// end state of an interrupted continuation's last point, the points that follow are those
-/// the uninterrupted continuation would have computed, bit for bit.
-pub fn continuation_resumed(
-    params: &Params,
-    branch: Branch,
-    omegas: &[f64],
-    opts: &PointOptions,
-    progress: &(dyn Fn(&SweepPoint) + Sync),
-    stop: &AtomicBool,
-    initial: Option<State>,
-) -> Vec<SweepPoint> {
-    continue_along(
-        omegas.iter().map(|&w| Ok((params.clone(), w))),
-        branch,
-        opts,
-        progress,
-        stop,
-        initial,
-    )
-}
-
-/// One continuation along `values` of the parameter `name` at the fixed mesh frequency
-/// `omega`: each point starts from the previous one's end state, as along ω. A value the
-/// parameter refuses is an error before anything runs. Stops as [`continuation_until`] does.
-#[allow(clippy::too_many_arguments)]
-pub fn parameter_continuation_until(
-    params: &Params,
-    name: &str,
-    omega: f64,
-    branch: Branch,
-    values: &[f64],
-    opts: &PointOptions,
-    progress: &(dyn Fn(&SweepPoint) + Sync),
-    stop: &AtomicBool,
-) -> Result<Vec<SweepPoint>> {
-    parameter_continuation_resumed(params, name, omega, branch, values, opts, progress, stop, None)
-}
-
-/// [`parameter_continuation_until`] whose first point starts from `initial` (as
-/// [`continuation_resumed`] does along ω).
-#[allow(clippy::too_many_arguments)]
-pub fn parameter_continuation_resumed(
-    params: &Params,
-    name: &str,
-    omega: f64,
-    branch: Branch,
-    values: &[f64],
-    opts: &PointOptions,
-    progress: &(dyn Fn(&SweepPoint) + Sync),
-    stop: &AtomicBool,
-    initial: Option<State>,
-) -> Result<Vec<SweepPoint>> {
-    let mut steps = Vec::with_capacity(values.len());
-    for &v in values {
-        let mut p = params.clone();
-        p.set(name, v)?;
-        p.validate()?;
-        steps.push((p, omega));
+impl<'a> Run<'a> {
+    /// With `opts`, seen by no one, never stopped, from the static equilibrium.
+    pub fn new(opts: &'a PointOptions) -> Self {
+        Run {
+            opts,
+            progress: &|_| {},
+            stop: &NEVER,
+            initial: None,
+        }
     }
-    Ok(continue_along(
-        steps.into_iter().map(Ok),
-        branch,
-        opts,
-        progress,
-        stop,
-        initial,
-    ))
+
+    /// `progress` sees every point as it finishes.
+    pub fn progress(self, progress: &'a (dyn Fn(&SweepPoint) + Sync)) -> Self {
+        Run { progress, ..self }
+    }
+
+    /// Stops before the next point once `stop` is set (the points in flight finish; the
+    /// result holds the points that ran, in sweep order).
+    pub fn stop(self, stop: &'a AtomicBool) -> Self {
+        Run { stop, ..self }
+    }
+
+    /// The first point starts from `initial` (the end state of the point before it, as a
+    /// resumed sweep has it) instead of the static equilibrium: with the end state of an
+    /// interrupted continuation's last point, the points that follow are those the
+    /// uninterrupted continuation would have computed, bit for bit.
+    pub fn from(self, initial: Option<&'a State>) -> Self {
+        Run { initial, ..self }
+    }
+
+    /// Runs `omegas` in order as one continuation. A failed point is kept (status failed)
+    /// and the next one starts from the static equilibrium, with the transient bound doubled
+    /// as for any start from equilibrium.
+    pub fn along_omega(&self, params: &Params, branch: Branch, omegas: &[f64]) -> Vec<SweepPoint> {
+        self.along(omegas.iter().map(|&w| (params.clone(), w)), branch)
+    }
+
+    /// One continuation along `values` of the parameter `name` at the fixed mesh frequency
+    /// `omega`: each point starts from the previous one's end state, as along ω. A value
+    /// the parameter refuses is an error before anything runs.
+    pub fn along_parameter(
+        &self,
+        params: &Params,
+        (name, omega): (&str, f64),
+        branch: Branch,
+        values: &[f64],
+    ) -> Result<Vec<SweepPoint>> {
+        let mut steps = Vec::with_capacity(values.len());
+        for &v in values {
+            let mut p = params.clone();
+            p.set(name, v)?;
+            p.validate()?;
+            steps.push((p, omega));
+        }
+        Ok(self.along(steps.into_iter(), branch))
+    }
+
+    fn along(&self, steps: impl Iterator<Item = (Params, f64)>, branch: Branch) -> Vec<SweepPoint> {
+        continue_along(
+            steps,
+            branch,
+            self.opts,
+            self.progress,
+            self.stop,
+            self.initial.copied(),
+        )
+    }
 }
 
 /// The continuation loop: runs `(parameters, ω)` in order, each from the previous end state.
 /// A failed point is kept (status failed) and the next one starts from the static
 /// equilibrium, with the transient bound doubled as for any start from equilibrium.
 fn continue_along(
-    steps: impl Iterator<Item = Result<(Params, f64)>>,
+    steps: impl Iterator<Item = (Params, f64)>,
     branch: Branch,
     opts: &PointOptions,
     progress: &(dyn Fn(&SweepPoint) + Sync),
@@ -222,7 +212,7 @@ fn continue_along(
         if stop.load(Ordering::Relaxed) {
             break;
         }
-        let Ok((params, omega)) = step else { break };
+        let (params, omega) = step;
         let start = if state.is_some() {
             Start::Continued
         } else {
@@ -253,21 +243,11 @@ fn continue_along(
 }
 
 /// Sweeps `grid` (ascending) along each of `branches`; `progress` sees every point as it
-/// finishes. The result holds every branch's points in ascending ω, branches in the order
-/// asked for. Only invalid options or grids are errors; failed points are in the result.
+/// finishes, and every continuation stops before its next point once `stop` is set (the
+/// result then holds the points that ran, each branch a prefix of its sweep order). The
+/// result holds every branch's points in ascending ω, branches in the order asked for. Only
+/// invalid options or grids are errors; failed points are in the result.
 pub fn sweep(
-    params: &Params,
-    grid: &[f64],
-    branches: &[Branch],
-    opts: &SweepOptions,
-    progress: &(dyn Fn(&SweepPoint) + Sync),
-) -> Result<Vec<SweepPoint>> {
-    sweep_until(params, grid, branches, opts, progress, &AtomicBool::new(false))
-}
-
-/// [`sweep`] that stops every continuation before its next point once `stop` is set: the
-/// result holds the points that ran (each branch a prefix of its sweep order).
-pub fn sweep_until(
     params: &Params,
     grid: &[f64],
     branches: &[Branch],
@@ -307,7 +287,12 @@ pub fn sweep_until(
     }
     let results: Vec<Vec<SweepPoint>> = tasks
         .par_iter()
-        .map(|(branch, omegas)| continuation_until(params, *branch, omegas, &opts.point, progress, stop))
+        .map(|(branch, omegas)| {
+            Run::new(&opts.point)
+                .progress(progress)
+                .stop(stop)
+                .along_omega(params, *branch, omegas)
+        })
         .collect();
     let mut ordered = Vec::with_capacity(grid.len() * branches.len());
     for &b in branches {

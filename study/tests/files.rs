@@ -290,6 +290,7 @@ fn a_failed_point_reads_back_with_its_kind_and_the_message_of_run_toml() {
         &[Branch::Up],
         &SweepOptions { chunks: 1, ..opts },
         &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
     assert!(pts.iter().all(|q| q.result.status.failed()));

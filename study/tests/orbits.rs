@@ -239,7 +239,15 @@ fn seed_diagram(range: (f64, f64)) -> Diagram {
 
 fn two_way(grid: &[f64], point: PointOptions) -> Vec<SweepPoint> {
     let opts = SweepOptions { point, chunks: 1 };
-    sweep(&seed(), grid, &[SweepBranch::Up, SweepBranch::Down], &opts, &|_| {}).unwrap()
+    sweep(
+        &seed(),
+        grid,
+        &[SweepBranch::Up, SweepBranch::Down],
+        &opts,
+        &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
 }
 
 fn grid(lo: f64, hi: f64, step: f64) -> Vec<f64> {

@@ -25,7 +25,15 @@ fn run(p: &Params, grid: &[f64], point: PointOptions) -> Vec<SweepPoint> {
         },
         chunks: 1,
     };
-    sweep(p, grid, &[Branch::Up, Branch::Down], &opts, &|_| {}).unwrap()
+    sweep(
+        p,
+        grid,
+        &[Branch::Up, Branch::Down],
+        &opts,
+        &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
 }
 
 /// What a reference run and an adaptive run are compared on: the period, or chaos.

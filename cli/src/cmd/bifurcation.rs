@@ -70,7 +70,7 @@ pub fn run(a: &BifurcationArgs, unit: SpeedUnit, range: &str) -> Result<RunEnd, 
         count(pt);
         stream.push(pt);
     };
-    let pts = bifurcation::sweep_until(&p, &grid, branches, &opts, &on_point, &STOP)?;
+    let pts = bifurcation::sweep(&p, &grid, branches, &opts, &on_point, &STOP)?;
     drop(stream);
     pb.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();

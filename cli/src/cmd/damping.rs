@@ -10,7 +10,8 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use wormgear::analysis::Motion;
 use wormgear::params::Params;
-use wormgear_study::bifurcation::{self, Branch, SweepPoint};
+use wormgear::settle::PointOptions;
+use wormgear_study::bifurcation::{self, Branch, Run, SweepPoint};
 use wormgear_study::files::resume::SweepResume;
 use wormgear_study::files::run_record::{DampingJob, Job, RunRecord};
 use wormgear_study::files::sweep_csv::{self, Abscissa};
@@ -55,7 +56,6 @@ pub fn run(a: &DampingArgs) -> Result<RunEnd, CliError> {
     });
     let mut record = start_record(&c.out, &base, job)?;
     let grid = bifurcation::omega_grid(range.0, range.1, a.points)?;
-    let pb = progress((a.points * 2 * a.values.len()) as u64, "omega points");
     // Each damping value's two continuations, all of them in parallel.
     let mut groups = Vec::new();
     for &xi in &a.values {
@@ -64,32 +64,10 @@ pub fn run(a: &DampingArgs) -> Result<RunEnd, CliError> {
         groups.push((xi, p));
     }
     opts.point.validate()?;
-    let streams = groups
-        .iter()
-        .map(|(xi, p)| Streamed::open(&c.out.join(value_dir(*xi)), p, Abscissa::Omega, false))
-        .collect::<Result<Vec<_>, _>>()?;
-    let count = counting(&pb);
     let lanes: Vec<(usize, Branch)> = (0..groups.len())
         .flat_map(|g| [(g, Branch::Up), (g, Branch::Down)])
         .collect();
-    let runs: Vec<Vec<SweepPoint>> = lanes
-        .par_iter()
-        .map(|&(g, branch)| {
-            let mut omegas = grid.clone();
-            if branch == Branch::Down {
-                omegas.reverse();
-            }
-            let on_point = |pt: &SweepPoint| {
-                count(pt);
-                streams[g].push(pt);
-            };
-            let mut pts = bifurcation::continuation_until(&groups[g].1, branch, &omegas, &opts.point, &on_point, &STOP);
-            pts.sort_by(|a, b| a.omega().total_cmp(&b.omega()));
-            pts
-        })
-        .collect();
-    drop(streams);
-    pb.finish_and_clear();
+    let runs = run_lanes(&c, &groups, &lanes, &grid, &opts.point)?;
     if interrupted() {
         let state = lanes.iter().zip(&runs).map(|(&(g, b), pts)| {
             (
@@ -109,6 +87,45 @@ pub fn run(a: &DampingArgs) -> Result<RunEnd, CliError> {
         total: a.points * 2 * a.values.len(),
     };
     finish(&c, &base, &study, &per_xi, &mut record)
+}
+
+/// Every lane (a damping value's up or down continuation) in parallel, each point streamed
+/// into its value's files as it finishes; each lane's points in ascending ω.
+fn run_lanes(
+    c: &Common,
+    groups: &[(f64, Params)],
+    lanes: &[(usize, Branch)],
+    grid: &[f64],
+    point: &PointOptions,
+) -> Result<Vec<Vec<SweepPoint>>, CliError> {
+    let pb = progress((grid.len() * lanes.len()) as u64, "omega points");
+    let streams = groups
+        .iter()
+        .map(|(xi, p)| Streamed::open(&c.out.join(value_dir(*xi)), p, Abscissa::Omega, false))
+        .collect::<Result<Vec<_>, _>>()?;
+    let count = counting(&pb);
+    let runs: Vec<Vec<SweepPoint>> = lanes
+        .par_iter()
+        .map(|&(g, branch)| {
+            let mut omegas = grid.to_vec();
+            if branch == Branch::Down {
+                omegas.reverse();
+            }
+            let on_point = |pt: &SweepPoint| {
+                count(pt);
+                streams[g].push(pt);
+            };
+            let mut pts = Run::new(point)
+                .progress(&on_point)
+                .stop(&STOP)
+                .along_omega(&groups[g].1, branch, &omegas);
+            pts.sort_by(|a, b| a.omega().total_cmp(&b.omega()));
+            pts
+        })
+        .collect();
+    drop(streams);
+    pb.finish_and_clear();
+    Ok(runs)
 }
 
 /// What a damping study's files need besides its points.

@@ -11,7 +11,7 @@ use crate::sweeps::{self, Streamed, SweepFiles, TableOf, along_values, counting}
 use rayon::prelude::*;
 use std::time::Instant;
 use wormgear::params::Params;
-use wormgear_study::bifurcation::{self, Branch, SweepPoint};
+use wormgear_study::bifurcation::{self, Branch, Run, SweepPoint};
 use wormgear_study::files::resume::SweepResume;
 use wormgear_study::files::run_record::{Job, ParameterSweepJob, RunRecord};
 use wormgear_study::files::sweep_csv::{self, Abscissa};
@@ -76,15 +76,11 @@ pub fn run(a: &BifurcationArgs, spec: &str) -> Result<RunEnd, CliError> {
                 vals.reverse();
             }
             let on_point = stream.along(&vals, counting(&pb));
-            let pts = bifurcation::parameter_continuation_until(
+            let pts = Run::new(&opts.point).progress(&on_point).stop(&STOP).along_parameter(
                 &p,
-                name,
-                omega,
+                (name, omega),
                 branch,
                 &vals,
-                &opts.point,
-                &on_point,
-                &STOP,
             )?;
             // The points with the parameter's value as their abscissa (in the place of ω),
             // for the tables, the detection and the plots, which lay points out along it.

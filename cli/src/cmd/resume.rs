@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 use wormgear::params::Params;
-use wormgear_study::bifurcation::{self, Branch, SweepPoint};
+use wormgear_study::bifurcation::{self, Branch, Run, SweepPoint};
 use wormgear_study::files::resume::SweepResume;
 use wormgear_study::files::run_record::{self, Job, RunInfo, RunStatus};
 use wormgear_study::files::sweep_csv::{self, Abscissa};
@@ -252,20 +252,14 @@ fn continue_lanes(
         .map(|lane| {
             let xs = &lane.order[lane.done..];
             let stream = &streams[lane.group];
+            // Where the interrupted run stopped: its last point's end state.
+            let run = Run::new(&opts.point).stop(&STOP).from(lane.state.as_ref());
             match kind {
                 Kind::Parameter { name, omega, .. } => {
                     let on_point = stream.along(xs, &count);
-                    let real = bifurcation::parameter_continuation_resumed(
-                        &lane.params,
-                        name,
-                        *omega,
-                        lane.branch,
-                        xs,
-                        &opts.point,
-                        &on_point,
-                        &STOP,
-                        lane.state,
-                    )?;
+                    let real =
+                        run.progress(&on_point)
+                            .along_parameter(&lane.params, (name, *omega), lane.branch, xs)?;
                     Ok(along_values(&real, xs))
                 }
                 _ => {
@@ -273,15 +267,7 @@ fn continue_lanes(
                         count(pt);
                         stream.push(pt);
                     };
-                    Ok(bifurcation::continuation_resumed(
-                        &lane.params,
-                        lane.branch,
-                        xs,
-                        &opts.point,
-                        &on_point,
-                        &STOP,
-                        lane.state,
-                    ))
+                    Ok(run.progress(&on_point).along_omega(&lane.params, lane.branch, xs))
                 }
             }
         })

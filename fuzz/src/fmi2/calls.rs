@@ -247,33 +247,7 @@ impl Sequence<'_> {
         let null = !self.sane && self.input.percent(4);
         let mut buf = vec![0.0f64; n + 1];
         if name == "SetContinuousStates" {
-            if self.table.row("GetContinuousStates").states.contains(&self.state) {
-                self.report.probe_calls += 1;
-                // SAFETY: a read of the states into a buffer one longer (a pure call).
-                let _ = unsafe { fmi2GetContinuousStates(self.c, buf.as_mut_ptr(), STATES) };
-            }
-            let runaway = self.edge.runaway && self.input.percent(30);
-            let k = if runaway { DOF + 6 } else { self.input.below(STATES) };
-            buf[k] = if !self.sane && self.input.percent(8) {
-                self.input.pick(&SPECIAL_REALS[..3])
-            } else if (runaway || self.input.percent(5))
-                && self
-                    .table
-                    .row("GetNominalsOfContinuousStates")
-                    .states
-                    .contains(&self.state)
-            {
-                // Far beyond the state's scale: in shaft-angle mode the worm's rotation rate
-                // (state 14) makes a runaway speed, which must end the simulation.
-                let mut nominals = [0.0; STATES];
-                self.report.probe_calls += 1;
-                // SAFETY: a pure read of the nominals into STATES values, in a state where it
-                // is allowed.
-                let _ = unsafe { fmi2GetNominalsOfContinuousStates(self.c, nominals.as_mut_ptr(), STATES) };
-                nominals[k] * 1e6
-            } else {
-                buf[k] * (1.0 + 1e-3 * self.input.unit())
-            };
+            self.states_to_set(&mut buf);
         }
         let finite = buf[..n].iter().all(|v| v.is_finite());
         let p = if null { std::ptr::null_mut() } else { buf.as_mut_ptr() };
@@ -312,6 +286,38 @@ impl Sequence<'_> {
             out.problem = Some("a non-finite value with fmi2OK".into());
         }
         out
+    }
+
+    /// The states fmi2SetContinuousStates sets: the instance's own, one moved a little, made
+    /// non-finite, or set far beyond its scale (a runaway in shaft-angle mode).
+    fn states_to_set(&mut self, buf: &mut [f64]) {
+        if self.table.row("GetContinuousStates").states.contains(&self.state) {
+            self.report.probe_calls += 1;
+            // SAFETY: a read of the states into a buffer one longer (a pure call).
+            let _ = unsafe { fmi2GetContinuousStates(self.c, buf.as_mut_ptr(), STATES) };
+        }
+        let runaway = self.edge.runaway && self.input.percent(30);
+        let k = if runaway { DOF + 6 } else { self.input.below(STATES) };
+        buf[k] = if !self.sane && self.input.percent(8) {
+            self.input.pick(&SPECIAL_REALS[..3])
+        } else if (runaway || self.input.percent(5))
+            && self
+                .table
+                .row("GetNominalsOfContinuousStates")
+                .states
+                .contains(&self.state)
+        {
+            // Far beyond the state's scale: in shaft-angle mode the worm's rotation rate
+            // (state 14) makes a runaway speed, which must end the simulation.
+            let mut nominals = [0.0; STATES];
+            self.report.probe_calls += 1;
+            // SAFETY: a pure read of the nominals into STATES values, in a state where it
+            // is allowed.
+            let _ = unsafe { fmi2GetNominalsOfContinuousStates(self.c, nominals.as_mut_ptr(), STATES) };
+            nominals[k] * 1e6
+        } else {
+            buf[k] * (1.0 + 1e-3 * self.input.unit())
+        };
     }
 
     fn set_debug_logging(&mut self, c: fmi2Component) -> Outcome {

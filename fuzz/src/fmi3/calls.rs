@@ -682,10 +682,16 @@ impl Sequence3<'_> {
                 other => panic!("no call for fmi3{other}"),
             }
         };
-        if name == "CompletedIntegratorStep"
-            && s == OK
-            && c == self.inst
-            && !b[1]
+        if name == "CompletedIntegratorStep" && s == OK && c == self.inst {
+            self.check_terminate(b[1]);
+        }
+        (Some(s), Expect::Table, String::new())
+    }
+
+    /// After fmi3CompletedIntegratorStep: a point the model cannot resolve (a worm speed that
+    /// ran away, issue 29) must end the simulation.
+    fn check_terminate(&mut self, terminate: bool) {
+        if !terminate
             && let Some(omega) = self.probe_omega()
             && omega.abs() > MAX_OMEGA
         {
@@ -693,7 +699,6 @@ impl Sequence3<'_> {
                 "fmi3CompletedIntegratorStep: terminateSimulation false at omega = {omega:e}, beyond the {MAX_OMEGA:e} the model resolves"
             ));
         }
-        (Some(s), Expect::Table, String::new())
     }
 
     /// The mesh frequency output, read as a pure call (`None`: refused).

@@ -9,7 +9,7 @@ use crate::regime::{MapSpec, RegimeMap};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use wormgear::error::{Error, Result};
-use wormgear::params::PARAMETERS;
+use wormgear::params::{PARAMETERS, Params};
 
 /// map.toml's `[run]` table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -104,4 +104,41 @@ pub fn write_files(
         written.push(plot::svg_path(&png));
     }
     Ok(written)
+}
+
+impl RegimeMap {
+    /// map.csv: one row per cell, columns by value, the up branch then the down branch, in
+    /// ascending ω. Numbers are Rust's shortest round-trip form (read back to the same bits);
+    /// an empty field is "none" (no record, or no exponent computed).
+    pub fn csv(&self, params: &Params) -> String {
+        let mut out = format!(
+            "omega,{},branch,start,status,motion,period,impacts_per_period,lyapunov,lyapunov_err,xn_min,xn_max,transient_periods,record_periods,worm_rpm,mesh_hz\n",
+            self.parameter
+        );
+        let num = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
+        for (value, c) in self.cells() {
+            let units = self.engineering_units(params, value, c.omega);
+            let status = c.status.label();
+            out.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                c.omega,
+                value,
+                c.branch.name(),
+                c.start.name(),
+                status,
+                c.motion.label(),
+                c.period,
+                num(c.impacts_per_period),
+                num(c.lyapunov),
+                num(c.lyapunov_err),
+                num(c.xn_min),
+                num(c.xn_max),
+                c.transient_periods,
+                c.record_periods,
+                num(units.0),
+                num(units.1),
+            ));
+        }
+        out
+    }
 }

@@ -13,7 +13,7 @@ use super::corrector::{BranchPoint, branch_point, correct, tangent};
 use super::problem::{Parameter, Problem, Unknowns};
 use super::special::{Kind, SpecialPoint};
 use super::variational::{FlowOptions, flow_state};
-use crate::bifurcation::{Branch as SweepBranch, SweepPoint, parameter_continuation_until};
+use crate::bifurcation::{Branch as SweepBranch, Run, SweepPoint};
 use crate::settings::SweepOptions;
 use std::sync::atomic::AtomicBool;
 use wormgear::dof::{STATE_DIM, State};
@@ -354,7 +354,7 @@ pub fn two_way_sweep(
                 point: opts.clone(),
                 chunks: 1,
             };
-            crate::bifurcation::sweep_until(
+            crate::bifurcation::sweep(
                 params,
                 &grid,
                 &[SweepBranch::Up, SweepBranch::Down],
@@ -366,7 +366,10 @@ pub fn two_way_sweep(
         Parameter::Si { name, omega, .. } => {
             let down: Vec<f64> = grid.iter().rev().copied().collect();
             let run = |branch, values: &[f64]| {
-                parameter_continuation_until(params, name, *omega, branch, values, opts, progress, stop)
+                Run::new(opts)
+                    .progress(progress)
+                    .stop(stop)
+                    .along_parameter(params, (name, *omega), branch, values)
             };
             let (up_points, down_points) =
                 rayon::join(|| run(SweepBranch::Up, &grid), || run(SweepBranch::Down, &down));

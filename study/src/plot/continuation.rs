@@ -3,9 +3,9 @@
 //! brute-force two-way diagram, the special points marked and labelled; underneath, the
 //! largest multiplier's modulus along each branch, with the unit circle's |μ| = 1.
 
-use super::{
-    Chart, PanelAxes, PlotError, base_branch, bounds, draw_branch, draw_contact_line, draw_regions, err, init_font,
-    legend, panel, svg_path, with_legend_band,
+use super::bifurcation::{base_branch, draw_branch, draw_regions};
+use super::style::{
+    Chart, PanelAxes, PlotError, bounds, draw_contact_line, err, init_font, legend, panel, svg_path, with_legend_band,
 };
 use crate::bifurcation::SweepPoint;
 use crate::orbits::branch::Branch;
