@@ -19,9 +19,10 @@ stage() {
 stage "setup: the venv with fmpy, the toolchains, the Python package's wheel"
 bash .ci/setup.sh
 
-stage "format and lints"
+stage "format, lints and the API documentation (warning-free)"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 
 stage "build: every crate, test and tool of the workspace"
 cargo build --release --workspace --all-targets

@@ -15,7 +15,7 @@ const PERIODS: usize = 20;
 const REPEATS: usize = 7;
 
 fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
+    v.sort_by(f64::total_cmp);
     v[v.len() / 2]
 }
 
@@ -69,9 +69,9 @@ fn main() {
     while hi - lo > hi / 50 + 1 {
         let mid = (lo + hi) / 2;
         if err(&rk4(&model, mid).0) > e_dp {
-            lo = mid
+            lo = mid;
         } else {
-            hi = mid
+            hi = mid;
         }
     }
     let n_rk = hi;

@@ -10,7 +10,7 @@ fn main() -> Result<(), wormgear::Error> {
     sim.advance_to(300.0 * period)?;
     sim.reset_impacts();
     sim.take_events();
-    let times: Vec<f64> = (1..=50).map(|k| sim.tau() + k as f64 * period).collect();
+    let times: Vec<f64> = (1..=50).map(|k| sim.tau() + f64::from(k) * period).collect();
     let section = sim.sample(&times)?;
     let g = sim.model().groups().clone();
     println!(

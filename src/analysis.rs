@@ -107,8 +107,8 @@ pub fn poincare_section<S: OdeSystem<N> + ?Sized, const N: usize>(
     opts: SolverOptions<N>,
 ) -> Result<(Vec<Vector<N>>, Solver<N>)> {
     let mut s = Solver::new(sys, t0, y0, opts)?;
-    integrate_to(sys, &mut s, t0 + transient as f64 * period, u64::MAX)?;
-    let times: Vec<f64> = (1..=record).map(|k| t0 + (transient + k) as f64 * period).collect();
+    integrate_to(sys, &mut s, t0 + f64::from(transient) * period, u64::MAX)?;
+    let times: Vec<f64> = (1..=record).map(|k| t0 + f64::from(transient + k) * period).collect();
     let end = *times.last().unwrap_or(&s.t());
     let mut out = Vec::with_capacity(times.len());
     let mut next = 0;
@@ -145,14 +145,14 @@ pub fn lyapunov_exponent<S: OdeSystem<N> + ?Sized, const N: usize>(
     let mut b = Solver::new(sys, t0, y0 + dir * d0, opts.clone())?;
     let mut sum = 0.0;
     for k in 1..=periods {
-        let t = t0 + k as f64 * period;
+        let t = t0 + f64::from(k) * period;
         integrate_to(sys, &mut a, t, u64::MAX)?;
         integrate_to(sys, &mut b, t, u64::MAX)?;
         let (ln, next) = renormalise(a.y(), b.y(), d0, &dir, &project);
         sum += ln;
         b.jump_to(sys, t, next);
     }
-    Ok(sum / (periods as f64 * period))
+    Ok(sum / (f64::from(periods) * period))
 }
 
 /// The initial offset direction of a twin trajectory: all components, projected, unit length.

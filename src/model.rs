@@ -684,9 +684,9 @@ impl WormGearModel {
     /// the bit.
     pub fn rhs_in_modes(&self, tau: f64, y: &State, modes: &Modes, dy: &mut State) {
         if self.shaft {
-            self.rhs_k::<true>(tau, y, dy, modes)
+            self.rhs_k::<true>(tau, y, dy, modes);
         } else {
-            self.rhs_k::<false>(tau, y, dy, modes)
+            self.rhs_k::<false>(tau, y, dy, modes);
         }
     }
 
@@ -706,9 +706,9 @@ impl OdeSystem<STATE_DIM> for WormGearModel {
     #[inline]
     fn rhs(&self, tau: f64, y: &State, dy: &mut State) {
         if self.shaft {
-            self.rhs_k::<true>(tau, y, dy, &Actual)
+            self.rhs_k::<true>(tau, y, dy, &Actual);
         } else {
-            self.rhs_k::<false>(tau, y, dy, &Actual)
+            self.rhs_k::<false>(tau, y, dy, &Actual);
         }
     }
 

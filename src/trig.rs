@@ -165,7 +165,7 @@ mod tests {
             let x = if i % 4 == 0 {
                 (u * 2e4).round() * TAU / 64.0 + (u - 0.5) * 1e-9
             } else {
-                (u - 0.5) * 2e6 / (1.0 + (i % 7) as f64 * 100.0)
+                (u - 0.5) * 2e6 / (1.0 + f64::from(i % 7) * 100.0)
             };
             let (s, c) = sin_cos(x);
             let (s0, c0) = x.sin_cos();

@@ -227,7 +227,7 @@ fn the_undamped_unloaded_variant_conserves_energy_through_the_coincident_configu
         let h0 = sim.model().energy(tau0, &y0);
         let mut worst = 0.0f64;
         for k in 1..=50 {
-            sim.advance_to(tau0 + 20.0 * k as f64).unwrap();
+            sim.advance_to(tau0 + 20.0 * f64::from(k)).unwrap();
             let h = sim.model().energy(sim.tau(), sim.state());
             worst = worst.max(((h - h0) / h0).abs());
         }

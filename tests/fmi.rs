@@ -24,7 +24,7 @@ fn instance() -> (Instance, Log) {
     let inst = Instance::new(
         "test",
         Some(Box::new(move |s, c, m| {
-            sink.lock().unwrap().push((s, c.to_string(), m.to_string()))
+            sink.lock().unwrap().push((s, c.to_string(), m.to_string()));
         })),
         false,
     );
@@ -221,7 +221,7 @@ fn the_event_log_is_drained_after_a_discarded_step_too() {
     let mut i = Instance::new(
         "drain",
         Some(Box::new(move |s, c, m| {
-            sink.lock().unwrap().push((s, c.to_string(), m.to_string()))
+            sink.lock().unwrap().push((s, c.to_string(), m.to_string()));
         })),
         true,
     );
@@ -391,7 +391,7 @@ fn logged<S: fmi::instance::Standard>() -> (fmi::instance::Instance<wormgear::fm
     let inst = fmi::instance::Instance::new(
         "edge",
         Some(Box::new(move |s, c, m| {
-            sink.lock().unwrap().push((s, c.to_string(), m.to_string()))
+            sink.lock().unwrap().push((s, c.to_string(), m.to_string()));
         })),
         true,
     );

@@ -206,7 +206,7 @@ fn consistent_form_conserves_energy_across_kinks() {
     assert!(h0 > 1.0);
     let mut worst = 0.0f64;
     for k in 1..=100 {
-        sim.advance_to(10.0 * k as f64).unwrap();
+        sim.advance_to(10.0 * f64::from(k)).unwrap();
         let h = sim.model().energy(sim.tau(), sim.state());
         worst = worst.max(((h - h0) / h0).abs());
     }
@@ -307,7 +307,7 @@ fn dense_sampling_matches_integrating_to_each_time() {
     let p = Params::default();
     let mut a = Simulation::new(&p, &opts).unwrap();
     let period = a.forcing_period();
-    let times: Vec<f64> = (1..=40).map(|k| 0.37 * period * k as f64).collect();
+    let times: Vec<f64> = (1..=40).map(|k| 0.37 * period * f64::from(k)).collect();
     let sampled = a.sample(&times).unwrap();
     let mut b = Simulation::new(&p, &opts).unwrap();
     for (t, ys) in times.iter().zip(&sampled) {

@@ -59,7 +59,7 @@ fn every_slot_of_the_record_but_time_is_one_real_output() {
     // impact_count (u64): a field added without its row changes the size.
     let size = 8 * (1 + reals.len()) + 8 + 8;
     assert_eq!(
-        std::mem::size_of::<SiOutputs>(),
+        size_of::<SiOutputs>(),
         size,
         "a field of SiOutputs has no row in OUTPUTS"
     );

@@ -153,7 +153,7 @@ fn invalid_values_are_rejected_with_the_field_name() {
         assert!(msg.contains(name), "{msg}");
         // Through a field written directly: validate (and every constructor) refuses.
         let mut q = Params::default();
-        (wormgear::params::Params::spec(name).unwrap().set)(&mut q, value);
+        (Params::spec(name).unwrap().set)(&mut q, value);
         assert_eq!(field_of(q.validate().unwrap_err()), name);
         assert_eq!(field_of(wormgear::WormGearModel::new(&q).unwrap_err()), name);
     }

@@ -44,7 +44,7 @@ fn exact_phase_mod_tau(z1: f64, speed: f64, t: f64) -> f64 {
         // x = m · 2^e with an integer mantissa m.
         let bits = x.to_bits();
         let exp = ((bits >> 52) & 0x7ff) as i32;
-        let frac = (bits & ((1 << 52) - 1)) as u128;
+        let frac = u128::from(bits & ((1 << 52) - 1));
         assert!(x > 0.0 && exp > 0, "positive normal numbers only");
         (frac | (1 << 52), exp - 1075)
     }
@@ -244,11 +244,11 @@ fn the_mesh_keeps_the_shafts_at_the_ratio_on_average() {
     // steady state the mesh deflection is about the same at both ends (the pair is
     // autonomous, so not exactly periodic in time: the excitation draws on the rotation).
     for _ in 0..(1000 * per) {
-        s.step(mesh_period / per as f64).unwrap();
+        s.step(mesh_period / f64::from(per)).unwrap();
     }
     let o0 = s.outputs();
     for _ in 0..(2000 * per) {
-        s.step(mesh_period / per as f64).unwrap();
+        s.step(mesh_period / f64::from(per)).unwrap();
     }
     let o = s.outputs();
     let worm = o.worm_shaft_angle - o0.worm_shaft_angle;

@@ -291,7 +291,7 @@ fn a_step_never_straddles_a_kink() {
         // Inside the step the switching function keeps one sign (checked on the interpolant).
         let d = s.dense(&sys).clone();
         let signs: Vec<f64> = (1..20)
-            .map(|i| (d.eval(out.t_start + (out.t_end - out.t_start) * i as f64 / 20.0)[0] - 0.5).signum())
+            .map(|i| (d.eval(out.t_start + (out.t_end - out.t_start) * f64::from(i) / 20.0)[0] - 0.5).signum())
             .collect();
         assert!(
             signs.windows(2).all(|w| w[0] == w[1]),
@@ -303,7 +303,7 @@ fn a_step_never_straddles_a_kink() {
             assert_eq!(signs[0], prev_side);
         }
         prev_side = (s.y()[0] - 0.5).signum();
-        for ev in out.events.iter().flat_map(|set| set.hits()) {
+        for ev in out.events.iter().flat_map(wormgear::ode::EventSet::hits) {
             if ev.index == 0 {
                 prev_side = if ev.direction == Direction::Rising { 1.0 } else { -1.0 };
             }

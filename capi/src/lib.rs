@@ -543,7 +543,7 @@ mod tests {
         p.formulation = wormgear::Formulation::SeedLiteral;
         let c = WgParams::from(&p);
         assert_eq!(c.to_params().unwrap(), p);
-        assert_eq!(std::mem::size_of::<WgParams>(), 8 * PARAMETERS.len() + 8);
+        assert_eq!(size_of::<WgParams>(), 8 * PARAMETERS.len() + 8);
         let mut bad = c;
         bad.worm_mass = 0.0;
         assert!(bad.to_params().unwrap_err().to_string().contains("worm_mass"));

@@ -104,7 +104,7 @@ fn fmi2_prototypes(root: &Path) -> String {
             let _ = writeln!(out, " * {name}.");
         }
         out.push_str(" */\n");
-        let head = format!("{} {name}(", ret);
+        let head = format!("{ret} {name}(");
         let head = if ret.ends_with('*') {
             head.replacen("* ", "*", 1)
         } else {

@@ -73,10 +73,10 @@ where
     /// e.g. 0.1:2.5:1000).
     #[arg(long, allow_hyphen_values = true)]
     pub omega: Option<T>,
-    /// The worm's speed [rpm] (a sweep: MIN:MAX:POINTS, e.g. 500:20000:1000).
+    /// The worm's speed \[rpm\] (a sweep: MIN:MAX:POINTS, e.g. 500:20000:1000).
     #[arg(long, allow_hyphen_values = true)]
     pub worm_rpm: Option<T>,
-    /// The mesh frequency z1 * speed [Hz] (a sweep: MIN:MAX:POINTS).
+    /// The mesh frequency z1 * speed \[Hz\] (a sweep: MIN:MAX:POINTS).
     #[arg(long, allow_hyphen_values = true)]
     pub mesh_hz: Option<T>,
 }
@@ -336,7 +336,7 @@ mod tests {
                     .get_arguments()
                     .find(|a| a.get_long() == Some(flag.as_str()))
                     .unwrap_or_else(|| panic!("{name} has no --{flag}"));
-                let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+                let help = arg.get_help().map(ToString::to_string).unwrap_or_default();
                 assert!(help.starts_with(s.help), "{name} --{flag}: {help}");
                 let defaults: Vec<String> = arg
                     .get_default_values()

@@ -147,9 +147,9 @@ pub fn flag_error(e: wormgear::Error) -> CliError {
 pub enum SpeedUnit {
     /// The dimensionless mesh frequency ω = z1 n / ω_n.
     Omega,
-    /// The worm's speed n [rpm].
+    /// The worm's speed n \[rpm\].
     WormRpm,
-    /// The mesh frequency z1 n [Hz].
+    /// The mesh frequency z1 n \[Hz\].
     MeshHz,
 }
 

@@ -7,6 +7,8 @@
 //! [`common`] (parameters, progress, SIGINT, the run's record and end), [`sweeps`] (what
 //! the sweep commands share), [`cmd`] (one module per command). This file only dispatches.
 
+#![forbid(unsafe_code)]
+
 mod args;
 mod cmd;
 mod common;

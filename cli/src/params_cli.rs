@@ -157,7 +157,7 @@ pub fn parameter_range(flag: &str, spec: &str) -> Result<(String, f64, f64, usiz
         .split_once('=')
         .ok_or_else(|| usage(format!("{flag} `{spec}`: expected NAME=MIN:MAX:POINTS")))?;
     let name = name.trim();
-    wormgear::Params::spec(name).map_err(|_| {
+    Params::spec(name).map_err(|_| {
         let hint = did_you_mean(name)
             .map(|n| format!(" (did you mean `{n}`?)"))
             .unwrap_or_default();

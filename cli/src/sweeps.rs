@@ -69,7 +69,7 @@ impl Streamed {
         };
         let (p, s) = sweep_csv::write(&self.params, std::slice::from_ref(pt), x);
         let body = |t: &str| t.split_once('\n').map(|(_, rest)| rest.to_string()).unwrap_or_default();
-        let mut guard = self.files.lock().unwrap_or_else(|e| e.into_inner());
+        let mut guard = self.files.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Some((pf, sf)) = guard.as_mut()
             && (pf.write_all(body(&p).as_bytes()).is_err() || sf.write_all(body(&s).as_bytes()).is_err())
         {
@@ -128,7 +128,7 @@ fn report_failure(p: &SweepPoint, pb: &ProgressBar) {
                 p.branch.name(),
                 p.result.status.label(),
                 p.result.status.detail()
-            )
+            );
         });
     }
 }

@@ -368,7 +368,7 @@ fn the_damping_study_writes_three_diagrams_and_a_summary() {
     assert_eq!(&std::fs::read(dir.join("damping_study.png")).unwrap()[1..4], b"PNG");
 }
 
-fn run_toml(dir: &std::path::Path) -> toml::Table {
+fn run_toml(dir: &Path) -> toml::Table {
     std::fs::read_to_string(dir.join("run.toml")).unwrap().parse().unwrap()
 }
 

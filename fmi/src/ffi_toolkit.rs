@@ -1,5 +1,5 @@
 //! What every C interface built on this crate needs at the boundary (the `fmi2*` exports of
-//! [`crate::ffi`], and any native API an FMU crate adds beside them): one panic boundary
+//! `crate::ffi`, and any native API an FMU crate adds beside them): one panic boundary
 //! that keeps the panic's message and place for the log and prints nothing on the host's
 //! stderr, and the guards that turn C pointers into Rust slices and strings.
 
@@ -45,7 +45,7 @@ fn describe(info: &PanicHookInfo<'_>) -> String {
     let payload = info.payload();
     let text = payload
         .downcast_ref::<&str>()
-        .map(|s| s.to_string())
+        .map(ToString::to_string)
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "a panic".to_string());
     match info.location() {

@@ -54,7 +54,7 @@ pub struct Registry {
 /// A registry's set, even if a panic poisoned its lock (the sets stay consistent: every
 /// change is one insert or remove).
 fn lock<T: Default>(m: &Mutex<Option<T>>) -> MutexGuard<'_, Option<T>> {
-    let mut g = m.lock().unwrap_or_else(|e| e.into_inner());
+    let mut g = m.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     g.get_or_insert_with(T::default);
     g
 }

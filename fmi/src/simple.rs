@@ -538,7 +538,7 @@ pub fn guid<M: RealModel>() -> &'static str {
     let mut map = GUIDS
         .get_or_init(Default::default)
         .lock()
-        .unwrap_or_else(|e| e.into_inner());
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     map.entry(M::NAME).or_insert_with(|| {
         let g = crate::hash::guid_of(&body::<M>("{GUID}", env!("CARGO_PKG_VERSION")));
         Box::leak(g.into_boxed_str())

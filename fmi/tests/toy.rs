@@ -2,6 +2,8 @@
 //! exactly, behind the 34 exports of the layer. Nothing here belongs to any one product, which
 //! is the point: the layer serves any model.
 
+// This test calls the FMU binary through its C entry points (each block with its SAFETY line).
+#![allow(unsafe_code)]
 // Independent expectations (exact solutions, the geometry by hand) use the platform's libm,
 // not the one implementation the model computes with (clippy.toml).
 #![allow(clippy::disallowed_methods)]
@@ -213,10 +215,8 @@ fn the_layer_runs_a_model_it_knows_nothing_of() {
     assert_eq!(size, 20 + 33 + 8, "header, payload, checksum");
     let mut bytes = vec![0u8; size];
     // SAFETY: `size` writable bytes.
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr().cast(), size) },
-        0
-    );
+    let serialized = unsafe { fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr().cast(), size) };
+    assert_eq!(serialized, 0);
     assert_eq!(&bytes[..8], b"LAGTEST\0");
     assert_eq!(fmi2DoStep(c, t, 0.5, 1), 0);
     let mut t: fmi2FMUstate = std::ptr::null_mut();

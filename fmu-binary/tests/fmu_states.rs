@@ -5,6 +5,9 @@
 //! stand in the way. The byte format is documented at the top of fmi/src/saved_state.rs; the fields
 //! changed here are found from the end of the payload, where the running model's state lies.
 
+// This test calls the FMU binary through its C entry points (each block with its SAFETY line).
+#![allow(unsafe_code)]
+
 use fmi::fmi2::ffi::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmu_states_of};
 use fmi::instance::{LogSink, Status, st};
 use std::sync::{Arc, Mutex};
@@ -45,7 +48,7 @@ fn running_state() -> Vec<u8> {
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     for k in 0..300 {
-        assert_eq!(i.do_step(k as f64 * 1e-5, 1e-5), Status::Ok);
+        assert_eq!(i.do_step(f64::from(k) * 1e-5, 1e-5), Status::Ok);
     }
     Instance::serialize(&i.get_fmu_state().unwrap())
 }
@@ -167,7 +170,7 @@ fn a_recomputed_checksum_does_not_let_an_invalid_value_in() {
             "tau off the SI time",
             Box::new(move |b| {
                 let v = get_f64(b, at.tau);
-                put_f64(b, at.tau, v + 1.0)
+                put_f64(b, at.tau, v + 1.0);
             }),
             "dimensionless time",
         ),

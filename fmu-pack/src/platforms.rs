@@ -94,7 +94,7 @@ fn cargo_args(extra: &[&str]) -> Vec<String> {
     for p in PACKAGES {
         args.extend(["-p".to_string(), p.to_string()]);
     }
-    args.extend(extra.iter().map(|s| s.to_string()));
+    args.extend(extra.iter().map(ToString::to_string));
     args
 }
 

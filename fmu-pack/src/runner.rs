@@ -3,6 +3,10 @@
 //! DefaultExperiment grid, writing every output to CSV. This is FFI (loading a C library),
 //! so `unsafe` appears here, each block with its justification.
 
+// FFI: this module calls the C entry points of the FMU binary (each block with its
+// SAFETY line; clippy::undocumented_unsafe_blocks is denied workspace-wide).
+#![allow(unsafe_code)]
+
 use crate::error::{PackError, Result, io};
 use libloading::{Library, Symbol};
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
@@ -200,7 +204,7 @@ fn simulate(f: &Functions, c: Component, cols: &Columns, rows: &mut Vec<Row>) ->
                 check(
                     (f.do_step)(c, t, DEFAULT_STEP_SIZE, 1),
                     &format!("fmi2DoStep at t = {t}"),
-                )?
+                )?;
             };
         }
     }

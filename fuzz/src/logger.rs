@@ -3,6 +3,10 @@
 //! fmi2SetDebugLogging unless the status is fmi2Error or worse, and a message that is a
 //! printf format with no conversions (src/logger.c formats it).
 
+// FFI: this module calls the C entry points of the FMU binary (each block with its
+// SAFETY line; clippy::undocumented_unsafe_blocks is denied workspace-wide).
+#![allow(unsafe_code)]
+
 use std::cell::RefCell;
 use std::ffi::{CStr, c_char, c_int, c_void};
 

@@ -123,7 +123,7 @@ fn main() -> ExitCode {
     let names: Vec<String> = if args.api == 3 {
         function_names3(&table)
     } else {
-        functions(me).iter().map(|s| s.to_string()).collect()
+        functions(me).iter().map(ToString::to_string).collect()
     };
     let config = args.config();
     println!(

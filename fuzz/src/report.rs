@@ -1,6 +1,10 @@
 //! What a sequence reports, and how one call is judged: the run's [`Config`] (its CPU
-//! budgets), the [`Report`] of a sequence, the [`Outcome`] of one call (the one type both
+//! budgets), the [`Report`] of a sequence, the `Outcome` of one call (the one type both
 //! APIs' drivers judge), the statuses by name, and the calling thread's CPU time.
+
+// FFI: this module calls the C entry points of the FMU binary (each block with its
+// SAFETY line; clippy::undocumented_unsafe_blocks is denied workspace-wide).
+#![allow(unsafe_code)]
 
 use crate::table::State;
 use std::time::Duration;
@@ -46,7 +50,7 @@ pub struct Report {
     pub calls: u64,
     /// Calls the driver made to observe the instance (state saving and serialization).
     pub probe_calls: u64,
-    /// Per function of [`functions`], the number of calls per status (void functions: OK).
+    /// Per function of `functions`, the number of calls per status (void functions: OK).
     pub statuses: Vec<[u64; 5]>,
     pub failure: Option<String>,
     /// The calls made, one line each (the last 400).

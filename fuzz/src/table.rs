@@ -125,7 +125,7 @@ impl Table {
                 let provided_kinds = kinds
                     .and_then(|k| k.get(name))
                     .and_then(|v| v.as_array())
-                    .map(|a| a.iter().filter_map(|x| x.as_integer()).map(|x| x as i32).collect())
+                    .map(|a| a.iter().filter_map(toml::Value::as_integer).map(|x| x as i32).collect())
                     .unwrap_or_default();
                 let row = Row {
                     states: states(&row["states"]),

@@ -16,6 +16,9 @@ static CLASSES: PyOnceLock<Vec<Py<PyType>>> = PyOnceLock::new();
 type Builtin = fn(Python<'_>) -> Bound<'_, PyType>;
 
 /// A class's name, its built-in base (besides WormgearError) and its docstring.
+// The closures stay: `Python::get_type::<T>` as a path does not coerce to the higher-ranked
+// `Builtin` (its lifetimes are early-bound).
+#[allow(clippy::redundant_closure_for_method_calls)]
 fn spec(which: PythonException) -> (&'static str, Option<Builtin>, &'static str) {
     use PythonException as P;
     match which {

@@ -4,10 +4,12 @@
 //! give the same bits. The Python part of the package (`python/wormgear/`) shapes the
 //! results (DataFrames, result objects) and drives Dask.
 //!
-//! Modules, each using only those above it: [`errors`] (the exception classes of the one
-//! table of error kinds), [`detach`] (long calls without the GIL, Ctrl-C between points),
-//! [`options`] (counts, and the sweep settings by the table's names), [`params`],
-//! [`simulate`], [`sweep`], [`map`], [`continuation`].
+//! Modules, each using only those above it: `errors` (the exception classes of the one
+//! table of error kinds), `detach` (long calls without the GIL, Ctrl-C between points),
+//! `options` (counts, and the sweep settings by the table's names), `params`,
+//! `simulate`, `sweep`, `map`, `continuation`.
+
+#![forbid(unsafe_code)]
 
 mod continuation;
 mod detach;

@@ -159,7 +159,7 @@ fn result<'py>(py: Python<'py>, p: &wormgear::Params, omega: f64, run: Run) -> P
     d.set_item("states", array(py, s.states).reshape([n, 2 * DOF])?)?;
     let state_names: Vec<String> = COORDINATES
         .iter()
-        .map(|c| c.to_string())
+        .map(ToString::to_string)
         .chain(COORDINATES.iter().map(|c| format!("{c}_dot")))
         .collect();
     d.set_item("state_names", state_names)?;
@@ -178,8 +178,11 @@ fn result<'py>(py: Python<'py>, p: &wormgear::Params, omega: f64, run: Run) -> P
     let e = PyDict::new(py);
     e.set_item("tau", array(py, ev.iter().map(|x| x.tau).collect()))?;
     e.set_item("surface", ev.iter().map(|x| x.surface.label()).collect::<Vec<_>>())?;
-    e.set_item("direction", ev.iter().map(|x| x.direction_name()).collect::<Vec<_>>())?;
-    e.set_item("kind", ev.iter().map(|x| x.kind()).collect::<Vec<_>>())?;
+    e.set_item(
+        "direction",
+        ev.iter().map(ContactEvent::direction_name).collect::<Vec<_>>(),
+    )?;
+    e.set_item("kind", ev.iter().map(ContactEvent::kind).collect::<Vec<_>>())?;
     d.set_item("events", e)?;
     d.set_item("events_dropped", dropped)?;
     d.set_item("impacts_drive", impacts.drive_side)?;

@@ -50,7 +50,7 @@ impl ExchangeRun {
         let me = Exchange::read(r, params, t_start)?;
         let t = r.finite()?;
         let mut x = [0.0; STATES];
-        for v in x.iter_mut() {
+        for v in &mut x {
             *v = r.finite()?;
         }
         let impacts = r.u64()?;

@@ -195,7 +195,7 @@ impl Slave {
         if let Some(run) = self.mode.point() {
             return run.t;
         }
-        self.stepper.as_ref().map_or(self.start_time, |s| s.time())
+        self.stepper.as_ref().map_or(self.start_time, Stepper::time)
     }
 
     /// A stepper on the current values.
@@ -791,10 +791,10 @@ impl Slave {
         }
         // The last successful time is the instance time, except after a discarded step,
         // where it lies between the start and where the model got to.
-        let time = stepper.as_ref().map_or(start_time, |st| st.time());
+        let time = stepper.as_ref().map_or(start_time, Stepper::time);
         let lst_ok = if terminated {
             // Where the discarded step got to (the model stays there).
-            let reached = stepper.as_ref().map_or(start_time, |st| st.reached_time());
+            let reached = stepper.as_ref().map_or(start_time, Stepper::reached_time);
             last_successful_time >= start_time && last_successful_time <= reached
         } else {
             last_successful_time == time

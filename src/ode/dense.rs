@@ -132,7 +132,7 @@ mod tests {
         let mut d = DenseStep::point(t0, &y(t0));
         d.set_hermite_based(t0, h, &y(t0), &f(t0), &y(t0 + h), &f(t0 + h), &[]);
         for k in 0..=8 {
-            let t = t0 + h * k as f64 / 8.0;
+            let t = t0 + h * f64::from(k) / 8.0;
             assert!((d.eval(t)[0] - y(t)[0]).abs() < 1e-13, "t = {t}");
         }
     }

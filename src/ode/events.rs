@@ -10,7 +10,7 @@
 //! the first sample interval that shows a sign change, every surface that changed sign is
 //! located by the Illinois iteration; the earliest root t* ends the step.
 //!
-//! After a step, [`EventLocator::predicted_crossing`] looks ahead on its interpolant,
+//! After a step, `EventLocator::predicted_crossing` looks ahead on its interpolant,
 //! extrapolated, for the solver to end the next step on the first crossing (a trial across a
 //! kink is rejected however little of it lies past the kink).
 //!

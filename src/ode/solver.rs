@@ -29,7 +29,7 @@ impl Method {
             "auto" => Ok(None),
             "dopri5" => Ok(Some(Method::Dopri5)),
             "dop853" => Ok(Some(Method::Dop853)),
-            _ => Err(crate::error::Error::InvalidOption {
+            _ => Err(Error::InvalidOption {
                 field: "method",
                 reason: format!("`{name}`: auto, dopri5 or dop853"),
             }),

@@ -361,8 +361,8 @@ impl Params {
         }
     }
 
-    /// The dimensionless mesh frequency `omega` in engineers' units: (worm speed [rpm], mesh
-    /// frequency z1 * speed [Hz]).
+    /// The dimensionless mesh frequency `omega` in engineers' units: (worm speed \[rpm\], mesh
+    /// frequency z1 * speed \[Hz\]).
     pub fn engineering_units(&self, omega: f64) -> (f64, f64) {
         use std::f64::consts::TAU;
         let mesh = omega * self.omega_n();

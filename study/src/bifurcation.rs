@@ -395,7 +395,7 @@ pub fn detect(points: &[SweepPoint], b: f64, jump_threshold: f64) -> Vec<Bifurca
                     detail,
                     resolution,
                     coarse,
-                })
+                });
             };
             // Grazing: min xn crosses +b (either way), located by linear interpolation.
             let (ga, gc) = (a.xn_min - b, c.xn_min - b);
@@ -410,7 +410,7 @@ pub fn detect(points: &[SweepPoint], b: f64, jump_threshold: f64) -> Vec<Bifurca
             }
             match (ma, mc) {
                 (Motion::Periodic(p), Motion::Periodic(q)) if q == 2 * p => {
-                    push(&mut found, Kind::PeriodDoubling, c.omega, format!("period {p} -> {q}"))
+                    push(&mut found, Kind::PeriodDoubling, c.omega, format!("period {p} -> {q}"));
                 }
                 (Motion::Periodic(p), Motion::Periodic(q)) if p == 2 * q => push(
                     &mut found,
@@ -424,7 +424,7 @@ pub fn detect(points: &[SweepPoint], b: f64, jump_threshold: f64) -> Vec<Bifurca
                         section_mean(a),
                         section_mean(c)
                     );
-                    push(&mut found, Kind::Jump, c.omega, detail)
+                    push(&mut found, Kind::Jump, c.omega, detail);
                 }
                 _ => {}
             }

@@ -18,6 +18,8 @@
 //! - [`files`]: the saved files, one type each: run.toml, resume.toml, the sweep CSVs, the
 //!   map's files, a continuation's branch.csv and special_points.csv.
 
+#![forbid(unsafe_code)]
+
 pub use wormgear::{analysis, settle};
 
 pub mod bifurcation;

@@ -125,7 +125,7 @@ fn synthetic_periodic_sequences_with_noise_are_classified() {
     // Noise beyond it: no period.
     assert_eq!(detect_period(&noisy(1e-2, &mut rng), 16, 1e-3, None), 0);
     // A period-6 pattern is not reported as period 3.
-    let six: Vec<[f64; 2]> = (0..120).map(|k| [(k % 6) as f64, 0.0]).collect();
+    let six: Vec<[f64; 2]> = (0..120).map(|k| [f64::from(k % 6), 0.0]).collect();
     assert_eq!(detect_period(&six, 16, 1e-3, None), 6);
     // Longer than the limit: none.
     assert_eq!(detect_period(&six, 5, 1e-3, None), 0);
@@ -177,7 +177,7 @@ fn synthetic(branch: Branch, omega: f64, period: u32, mean: f64, xn_min: f64) ->
 #[test]
 fn jumps_between_synthetic_branches_and_period_doubling_are_detected() {
     // Up branch jumps down at ω = 1.50, down branch jumps up at ω = 1.30: hysteresis on (1.30, 1.50).
-    let grid: Vec<f64> = (0..41).map(|i| 1.0 + 0.025 * i as f64).collect();
+    let grid: Vec<f64> = (0..41).map(|i| 1.0 + 0.025 * f64::from(i)).collect();
     let mut pts = Vec::new();
     for &w in &grid {
         let upper = 2.0 + 0.1 * w;
@@ -301,7 +301,7 @@ fn only_points_that_fill_a_closed_curve_count_as_quasi_periodic() {
     assert!(!fills_closed_curve(&on_curve(golden, 40, &mut rng)), "too few points");
     let period16: Vec<[f64; 14]> = (0..400)
         .map(|k| {
-            let (u, v) = curve(tau * ((k * 5) % 16) as f64 / 16.0);
+            let (u, v) = curve(tau * f64::from((k * 5) % 16) / 16.0);
             embedded(u, v, &mut rng, 1e-3)
         })
         .collect();

@@ -95,7 +95,7 @@ fn adaptive_settling_agrees_with_long_fixed_runs_on_the_period() {
             .map(|p| p.result.transient_periods + p.result.record_periods)
             .sum();
         assert!(
-            (periods as f64) < 0.5 * 1900.0 * adaptive.len() as f64,
+            f64::from(periods) < 0.5 * 1900.0 * adaptive.len() as f64,
             "{name}: {periods} periods"
         );
     }

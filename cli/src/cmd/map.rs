@@ -356,7 +356,7 @@ fn collect_columns(
         child.wait()
     };
     if todo.len() < spec.columns() {
-        let list: Vec<String> = todo.iter().map(|j| j.to_string()).collect();
+        let list: Vec<String> = todo.iter().map(ToString::to_string).collect();
         if let Err(e) = writeln!(stdin, "{}", list.join(",")) {
             let _ = finish(child, true);
             return Err(usage(format!("cannot pass the columns to the Dask driver: {e}")));

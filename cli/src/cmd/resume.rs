@@ -153,7 +153,7 @@ fn lanes(
             if b == Branch::Down {
                 order.reverse();
             }
-            let mine: Vec<f64> = old.iter().filter(|q| q.branch == b).map(|q| q.omega()).collect();
+            let mine: Vec<f64> = old.iter().filter(|q| q.branch == b).map(SweepPoint::omega).collect();
             let mut expect: Vec<f64> = order.iter().take(lane.done).copied().collect();
             expect.sort_by(f64::total_cmp);
             if lane.done > order.len()

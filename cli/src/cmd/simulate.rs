@@ -67,7 +67,7 @@ struct Recorder {
 impl Recorder {
     fn header() -> impl Iterator<Item = String> {
         std::iter::once("tau".to_string())
-            .chain(COORDINATES.iter().map(|n| n.to_string()))
+            .chain(COORDINATES.iter().map(ToString::to_string))
             .chain(COORDINATES.iter().map(|n| format!("{n}_dot")))
             .chain(["xn", "xn_dot", "P", "contact"].map(String::from))
             .chain(["t_s", "mesh_force_N", "dynamic_factor"].map(String::from))
@@ -88,7 +88,7 @@ impl Recorder {
         let row = std::iter::once(tau.to_string())
             .chain((0..2 * DOF).map(|k| y[k].to_string()))
             .chain(outputs)
-            .chain(o.support_forces.iter().map(|f| f.to_string()));
+            .chain(o.support_forces.iter().map(ToString::to_string));
         if let Err(e) = self.file.write_record(row)
             && self.write_error.is_none()
         {
@@ -217,7 +217,7 @@ pub fn run(a: &SimulateArgs) -> Result<RunEnd, CliError> {
     w.0.push(record.path().to_path_buf());
     w.report();
     let imp = sim.impacts();
-    let n = plan.periods as f64;
+    let n = f64::from(plan.periods);
     println!(
         "omega = {omega}: {label}; {:.3} drive-side and {:.3} back-side impacts per period ({} during the transient); contact at the end: {}; {:.2} s",
         imp.drive_side as f64 / n,

@@ -2,7 +2,7 @@
 //! model the FMU's crate registers with [`register_fmu!`](crate::register_fmu). With
 //! `ffi_toolkit.rs` this is the only place with `unsafe` in this crate.
 //!
-//! Every call on an instance goes through [`guarded`]: the component must be a live instance
+//! Every call on an instance goes through `guarded`: the component must be a live instance
 //! of this FMU (a registry, so that a freed or foreign pointer is refused, not followed); the
 //! call sequence is checked **before** any array argument is looked at; the call runs inside
 //! the panic boundary of `ffi_toolkit` (a panic becomes fmi2Fatal with its message logged).
@@ -145,7 +145,7 @@ impl Fmu {
     pub const fn of<M: crate::FmuModel>() -> Fmu {
         Fmu {
             guid: M::guid,
-            instantiate: cs::<M, crate::fmi2::Fmi2>,
+            instantiate: cs::<M, Fmi2>,
             instantiate3: cs::<M, crate::fmi3::Fmi3>,
             instantiate_me: me2::<M>,
             instantiate3_me: me3::<M>,

@@ -3,7 +3,7 @@
 //! Exchange over the same instances as FMI 2.0 (`Instance<M, Fmi3>`, `Instance<M, Fmi3Me>`),
 //! behind a registry of their own.
 //!
-//! As in FMI 2.0's `ffi.rs`: every call on an instance goes through [`guarded`] (a live
+//! As in FMI 2.0's `ffi.rs`: every call on an instance goes through `guarded` (a live
 //! instance of this API, the call sequence checked before any argument, the panic
 //! boundary); null pointers and bad sizes are refused with fmi3Error and a logged message;
 //! a function for a capability this FMU lacks (Scheduled Execution, clocks, Co-Simulation's

@@ -3,6 +3,10 @@
 //! pointers, mutated blobs), the call through the real export, and what the driver makes of
 //! it ([`Outcome`]). The sequence and its judging are the parent module's.
 
+// FFI: this module calls the C entry points of the FMU binary (each block with its
+// SAFETY line; clippy::undocumented_unsafe_blocks is denied workspace-wide).
+#![allow(unsafe_code)]
+
 use super::*;
 
 impl Sequence<'_> {
@@ -1033,10 +1037,10 @@ impl Sequence<'_> {
                     }
                 }
                 "GetBooleanStatus" if status_value != 0 && status_value != 1 => {
-                    o.problem = Some(format!("a boolean of {status_value}"))
+                    o.problem = Some(format!("a boolean of {status_value}"));
                 }
                 "GetStatus" if !(0..=4).contains(&status_value) => {
-                    o.problem = Some(format!("a status of {status_value}"))
+                    o.problem = Some(format!("a status of {status_value}"));
                 }
                 _ => {}
             }

@@ -17,6 +17,10 @@
 //!   arguments pass the checks of `logger.rs`;
 //! - the call's CPU time stays within the budget.
 
+// FFI: this module calls the C entry points of the FMU binary (each block with its
+// SAFETY line; clippy::undocumented_unsafe_blocks is denied workspace-wide).
+#![allow(unsafe_code)]
+
 use crate::input::{Edge, HUGE_N, Input, MAX_OMEGA, SPECIAL_REALS, edge_values, unusable_max_step};
 use crate::logger::{self, Log};
 use crate::report::{
@@ -339,7 +343,7 @@ impl<'a> Sequence<'a> {
             input,
             config,
             table,
-            functions: self::functions(model_exchange),
+            functions: functions(model_exchange),
             model_exchange,
             c: made.c,
             _callbacks: made.callbacks,

@@ -2,6 +2,10 @@
 //! the call through the real export, and what the arguments let the driver expect. The
 //! sequence and its judging are the parent module's.
 
+// FFI: this module calls the C entry points of the FMU binary (each block with its
+// SAFETY line; clippy::undocumented_unsafe_blocks is denied workspace-wide).
+#![allow(unsafe_code)]
+
 use super::*;
 
 impl Sequence3<'_> {

@@ -16,6 +16,10 @@
 //! either the table's outcome or a logged refusal is accepted, and the state must match
 //! whichever came.
 
+// FFI: this module calls the C entry points of the FMU binary (each block with its
+// SAFETY line; clippy::undocumented_unsafe_blocks is denied workspace-wide).
+#![allow(unsafe_code)]
+
 use crate::input::{Edge, HUGE_N, Input, MAX_OMEGA, SPECIAL_REALS, unusable_max_step};
 use crate::logger::{self, Log};
 use crate::report::{Config, DISCARD, ERROR, Expect, FATAL, MAX_HELD, OK, Outcome, Report, WARNING, thread_cpu_time};
@@ -125,7 +129,7 @@ pub fn run3(data: &[u8], config: &Config, table: &Table, model_exchange: bool) -
 pub fn function_names3(table: &Table) -> Vec<String> {
     let mut names: Vec<String> = table.functions().map(str::to_owned).collect();
     names.sort_unstable();
-    FUNCTIONS3.iter().map(|s| s.to_string()).chain(names).collect()
+    FUNCTIONS3.iter().map(ToString::to_string).chain(names).collect()
 }
 
 fn token() -> CString {

@@ -65,10 +65,10 @@ fn branch_header(parameter: &Parameter) -> Vec<String> {
         "unstable_multipliers",
     ]
     .iter()
-    .map(|s| s.to_string())
+    .map(ToString::to_string)
     .collect();
     h.extend(["xn", "xn_min", "xn_max", "impacts_drive", "impacts_back"].map(String::from));
-    h.extend(COORDINATES.iter().map(|c| c.to_string()));
+    h.extend(COORDINATES.iter().map(ToString::to_string));
     h.extend(COORDINATES.iter().map(|c| format!("{c}_dot")));
     for i in 1..=MULTIPLIERS {
         h.push(format!("mu{i}_modulus"));
@@ -93,7 +93,7 @@ fn point_row(params: &Params, parameter: &Parameter, b: &Branch, p: &BranchPoint
         p.profile.impacts[0].to_string(),
         p.profile.impacts[1].to_string(),
     ];
-    v.extend(p.y().iter().map(|x| x.to_string()));
+    v.extend(p.y().iter().map(ToString::to_string));
     for m in &p.multipliers {
         v.push(m.norm().to_string());
         v.push(arg(m).to_string());
@@ -148,7 +148,7 @@ fn special_header(parameter: &Parameter) -> Vec<String> {
         "stable_after",
     ]
     .iter()
-    .map(|s| s.to_string())
+    .map(ToString::to_string)
     .collect();
     h.extend(units_header(parameter));
     h

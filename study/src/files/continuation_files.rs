@@ -42,7 +42,7 @@ pub fn write_files(
     p: &Params,
     spec: &Spec,
     (d, sweep, t): (&Diagram, &[SweepPoint], &Tables),
-) -> std::result::Result<Vec<PathBuf>, FileError> {
+) -> Result<Vec<PathBuf>, FileError> {
     let parameter = &spec.parameter;
     let mut written = vec![
         write(dir.join("branch.csv"), &t.branch)?,

@@ -51,7 +51,7 @@ pub enum FileError {
 }
 
 /// Writes `text` to `path`; returns the path.
-pub(crate) fn write(path: PathBuf, text: &str) -> std::result::Result<PathBuf, FileError> {
+pub(crate) fn write(path: PathBuf, text: &str) -> Result<PathBuf, FileError> {
     std::fs::write(&path, text).map_err(|source| FileError::Write {
         path: path.clone(),
         source,

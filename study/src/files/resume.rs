@@ -126,7 +126,7 @@ impl ColumnLog {
     pub fn push(&self, index: usize, bytes: &[u8]) -> bool {
         let hex: String = bytes.iter().map(|b| format!("{b:02x}")).collect();
         let line = toml::to_string(&BTreeMap::from([(format!("c{index}"), hex)])).expect("a column line is TOML");
-        let mut guard = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        let mut guard = self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         let ok = guard.as_mut().is_some_and(|f| f.write_all(line.as_bytes()).is_ok());
         if !ok {
             *guard = None;

@@ -58,7 +58,7 @@ const SUMMARY: &[&str] = &[
 /// engineers' units.
 fn header(x: Abscissa, columns: &[&str]) -> Vec<String> {
     let mut h = vec![x.name().to_string()];
-    h.extend(columns.iter().map(|c| c.to_string()));
+    h.extend(columns.iter().map(ToString::to_string));
     if let Abscissa::Parameter { .. } = x {
         h.push("omega".into());
     }

@@ -75,7 +75,7 @@ pub(super) fn sweep_panel<'a, 'p, DB: DrawingBackend + 'a>(
     axes: &PanelAxes,
     (y0, y1): (f64, f64),
 ) -> Result<(Chart<'a, DB>, Vec<&'p SweepPoint>), String> {
-    let mut chart = panel(area, axes, bounds(points.iter().map(|p| p.omega())), (y0, y1))?;
+    let mut chart = panel(area, axes, bounds(points.iter().map(SweepPoint::omega)), (y0, y1))?;
     let base = base_branch(points);
     let bp: Vec<&SweepPoint> = points.iter().filter(|p| p.branch == base).collect();
     draw_regions(&mut chart, &bp, (y0, y1))?;
@@ -104,7 +104,7 @@ pub(super) fn bifurcation_panel<DB: DrawingBackend>(
     (y0, y1): (f64, f64),
     with_x_desc: bool,
 ) -> Result<(), String> {
-    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+    let (x0, x1) = bounds(points.iter().map(SweepPoint::omega));
     let axes = PanelAxes {
         caption: Some(d.title),
         x_desc: with_x_desc.then_some(d.x_desc),
@@ -197,7 +197,7 @@ pub(super) fn draw_markers<DB: DrawingBackend>(
     let visible: Vec<&(String, f64)> = markers.iter().filter(|(_, w)| (x0..=x1).contains(w)).collect();
     for (label, w) in &visible {
         let dash = (0..40).map(|i| {
-            let a = y0 + (y1 - y0) * i as f64 / 40.0;
+            let a = y0 + (y1 - y0) * f64::from(i) / 40.0;
             PathElement::new(vec![(*w, a), (*w, a + 0.5 * (y1 - y0) / 40.0)], BLACK.mix(0.7))
         });
         chart.draw_series(dash).map_err(err)?;
@@ -229,7 +229,7 @@ pub(super) fn value_panel<DB: DrawingBackend>(
     zero_line: bool,
     when_empty: &str,
 ) -> Result<(), String> {
-    let (x0, x1) = bounds(points.iter().map(|p| p.omega()));
+    let (x0, x1) = bounds(points.iter().map(SweepPoint::omega));
     let vals: Vec<f64> = points.iter().filter_map(&value).collect();
     let (y0, y1) = if vals.is_empty() {
         (-1.0, 1.0)

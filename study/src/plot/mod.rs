@@ -3,7 +3,7 @@
 //! embedded in the binary (the `dejavu` crate), so the plots need no system font;
 //! `WORMGEAR_FONT` (a .ttf file) replaces it. One figure per file, over [`style`]:
 //! - [`trajectory`]: the phase portrait and the time series of one run;
-//! - [`bifurcation`]: bifurcation diagrams (one, or stacked);
+//! - [`bifurcation`](mod@bifurcation): bifurcation diagrams (one, or stacked);
 //! - [`map`]: the regime map;
 //! - [`continuation`]: the continued branches over the sweep.
 

@@ -272,8 +272,8 @@ pub fn column(spec: &MapSpec, j: usize) -> Result<MapColumn> {
     column_until(spec, j, &AtomicBool::new(false))
 }
 
-/// [`column`] that stops between points once `stop` is set (the column is then partial, and
-/// [`map_until`] leaves it out).
+/// [`column`](fn@column) that stops between points once `stop` is set (the column is then partial, and
+/// `map_until` leaves it out).
 /// A panic inside the column (a bug) becomes a column whose cells say `failed: internal
 /// error`, so that the map stays complete and the failure visible, in the CLI, in Python and
 /// on Dask alike.

@@ -110,7 +110,7 @@ impl RegimeMap {
         out
     }
 
-    /// A cell's ω as (worm speed [rpm], mesh frequency [Hz]). A parameter that scales ω_n (a
+    /// A cell's ω as (worm speed \[rpm\], mesh frequency \[Hz\]). A parameter that scales ω_n (a
     /// stiffness, an inertia) changes the real speed of a given ω: these are the units of the
     /// column's own parameters.
     pub fn engineering_units(&self, params: &Params, value: f64, omega: f64) -> (f64, f64) {

@@ -1,16 +1,16 @@
 //! Regime maps: the mesh frequency ω against one more parameter (load torque, damping,
 //! backlash, support stiffness, ...). Each column of the map is one value of the parameter
-//! and a two-way continuation along ω (up and down, as [`bifurcation::sweep`] runs them), so
+//! and a two-way continuation along ω (up and down, as `bifurcation::sweep` runs them), so
 //! that coexisting attractors and hysteresis show.
 //!
-//! A column is the unit of work: it runs in one call ([`column`]), its result travels as
+//! A column is the unit of work: it runs in one call ([`column`](fn@column)), its result travels as
 //! bytes ([`MapColumn::to_bytes`], exact to the bit, NaN included) and the map is assembled
 //! from columns in any order ([`RegimeMap::from_columns`]). On one machine [`map_until`] runs
 //! the columns on rayon; a Dask cluster runs them as tasks (the Python package). Every column
 //! depends only on its own inputs, so the map is the same bytes whatever ran it.
 //!
 //! - [`spec`]: the map's spec, as the text its tasks carry;
-//! - [`column`]: one column, its cells and their regimes, as bytes;
+//! - [`column`](mod@column): one column, its cells and their regimes, as bytes;
 //! - [`map`]: the columns run and assembled. Its files (map.csv, map.toml, the figure) are
 //!   `files/map_files.rs`'s.
 
