@@ -11,7 +11,7 @@
 # (The plots' font is embedded in the binary: no system font is needed.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, pytest, numpy, scipy, matplotlib, pandas, distributed, ziglang" 2>/dev/null; then
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, pytest, numpy, scipy, matplotlib, pandas, distributed, ziglang, mkdocs" 2>/dev/null; then
     python3 -m venv .venv
     .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
 fi
@@ -22,7 +22,10 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -gt 0 ]; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
-        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+        # A fresh machine's unattended upgrades hold apt's lock in its first minutes: wait for it
+        # (up to 10 minutes) rather than fail with "Could not get lock".
+        apt-get -o DPkg::Lock::Timeout=600 update -qq \
+            && DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=600 install -y -qq "${missing[@]}" >/dev/null
     else
         echo "error: the tests need ${missing[*]} (Debian: apt-get install ${missing[*]})" >&2
         exit 1

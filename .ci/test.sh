@@ -23,6 +23,8 @@ stage "format, lints and the API documentation (warning-free)"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+python3 .ci/imports.py >/dev/null
+.venv/bin/mkdocs build --strict --quiet
 
 stage "build: every crate, test and tool of the workspace"
 cargo build --release --workspace --all-targets

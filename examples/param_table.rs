@@ -1,4 +1,4 @@
-//! Prints the parameter table as Markdown (the README's table is this output).
+//! Prints the parameter table as Markdown (docs/parameters.md's table is this output).
 fn main() {
     print!("{}", wormgear::params::markdown_table());
 }

@@ -112,7 +112,7 @@ typedef enum {
 typedef struct WgModel WgModel;
 
 /**
- * SI parameters (see the README's parameter table; same names, same units).
+ * SI parameters (docs/parameters.md's table: same names, same units).
  */
 typedef struct {
   double characteristic_length;

@@ -67,3 +67,8 @@ pub use simulation::{ContactEvent, ImpactCount, SimOptions, Simulation};
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
+
+/// So does the book's chapter on the library.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/library.md")]
+struct LibraryChapterDoctests;

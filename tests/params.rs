@@ -246,12 +246,12 @@ fn formulation_codes_round_trip() {
 }
 
 #[test]
-fn readme_parameter_table_matches_the_code() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+fn the_books_parameter_table_matches_the_code() {
+    let chapter = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/parameters.md")).unwrap();
     let table = wormgear::params::markdown_table();
     assert!(
-        readme.contains(&table),
-        "README's parameter table is stale: run `cargo run --example param_table`"
+        chapter.contains(&table),
+        "docs/parameters.md's table is stale: run `cargo run --example param_table`"
     );
 }
 

@@ -19,7 +19,7 @@ use wormgear::simulation::SimOptions;
 
 pub use wormgear::error::WgStatus;
 
-/// SI parameters (see the README's parameter table; same names, same units).
+/// SI parameters (docs/parameters.md's table: same names, same units).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WgParams {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The drivetrain example in one command (README, "Using it in a drivetrain"): packs
+# The drivetrain example in one command (docs/drivetrain.md): packs
 # WormGear.fmu, Motor.fmu, Load.fmu and Drivetrain.ssp, runs the SSP with fmpy's simulate_ssp
 # (Co-Simulation), then the three FMUs in Model Exchange as one system with fmpy's CVode
 # (drivetrain_me.py), and prints where each CSV and plot are. Arguments go to both scripts

@@ -20,8 +20,8 @@ pub enum PackError {
     },
     #[error("{0} is not UTF-8")]
     NotUtf8(PathBuf),
-    #[error("README.md has no `## User guide` section")]
-    NoUserGuide,
+    #[error("{0} is empty: the FMU's documentation is made of the book's FMU chapters")]
+    NoDocumentation(PathBuf),
     #[error("zip: {0}")]
     Zip(#[from] zip::result::ZipError),
     #[error("unexpected FMU layout {found:?}, expected {expected:?}")]

@@ -3,7 +3,7 @@
 //! ```text
 //! binaries/linux64/WormGear.so   the cdylib, renamed to the model identifier
 //! modelDescription.xml           the repository's file, checked against the variable table
-//! documentation/index.html       the README's user guide and the variable table
+//! documentation/index.html       the book's FMU chapters (docs/fmu.md, model-exchange.md, drivetrain.md) and the variable table
 //! ```
 //!
 //! and `WormGear-fmi3.fmu` (FMI 3.0) beside it: the same binary (it exports the fmi2* and
@@ -224,8 +224,18 @@ fn run(args: &Args) -> Result<()> {
             hint,
         });
     }
-    let readme = read_text(&root.join("README.md"))?;
-    let html = doc::index_html(&readme)?;
+    let chapters = doc::CHAPTERS
+        .iter()
+        .map(|c| {
+            let path = root.join("docs").join(c);
+            let text = read_text(&path)?;
+            if text.trim().is_empty() {
+                return Err(PackError::NoDocumentation(path));
+            }
+            Ok(text)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let html = doc::index_html(&chapters)?;
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io("create", dir))?;
     }

@@ -391,7 +391,7 @@ impl Params {
     }
 }
 
-/// The parameter table as Markdown, as the README shows it.
+/// The parameter table as Markdown, as docs/parameters.md shows it.
 pub fn markdown_table() -> String {
     let mut s = String::from("| name | symbol | unit | default | description |\n|---|---|---|---|---|\n");
     for p in PARAMETERS {
