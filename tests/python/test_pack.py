@@ -36,7 +36,7 @@ def test_layout_and_contents(tmp_path):
         assert z.read("binaries/linux64/WormGear.so") == LIB.read_bytes()
         assert z.read("modelDescription.xml") == (ROOT / "modelDescription.xml").read_bytes()
         doc = z.read("documentation/index.html").decode()
-        assert "<h2>The FMU (FMI 2.0 Co-Simulation and Model Exchange)</h2>" in doc and "<h2>Model Exchange</h2>" in doc and "mesh_damping_ratio" in doc and "<table>" in doc
+        assert "<h2>The FMU (FMI 2.0 Co-Simulation and Model Exchange)</h2>" in doc and "<h2>Model Exchange (" in doc and "mesh_damping_ratio" in doc and "<table>" in doc
         assert {i.date_time for i in z.infolist()} == {(1980, 1, 1, 0, 0, 0)}
     # The FMI 3.0 archive: the same binary under FMI 3.0's platform name, the same documentation.
     with zipfile.ZipFile(tmp_path / "w-fmi3.fmu") as z, zipfile.ZipFile(out) as z2:
