@@ -33,13 +33,29 @@ run() {
     fi
     echo "valgrind: $name: 0 errors, 0 definite leaks"
 }
-run cosim "$OUT/cosim" modelDescription.xml
-run native "$OUT/native"
-run drivetrain "$OUT/drivetrain"
-run bad_calls "$OUT/bad_calls" "$GUID"
-run cosim3 "$OUT/cosim3" "$OUT/fmi3/modelDescription.xml"
+# Two at a time (each run is one thread; the machine has two cores): a failure is reported
+# when its pair ends.
+JOBS=${VALGRIND_JOBS:-2}
+running=0
+start() {
+    if [ "$running" -ge "$JOBS" ]; then
+        wait -n
+        running=$((running - 1))
+    fi
+    run "$@" &
+    running=$((running + 1))
+}
 # Under valgrind a call runs ~50 times slower: the per-call CPU budget is widened to match.
-run fuzz "$TARGET/fmi-fuzz" --seed 1 --sequences 60 --budget-ms 120000
-run fuzzme "$TARGET/fmi-fuzz" --interface me --seed 1 --sequences 60 --budget-ms 120000
-run fuzz3 "$TARGET/fmi-fuzz" --api 3 --seed 1 --sequences 60 --budget-ms 120000
-run fuzz3me "$TARGET/fmi-fuzz" --api 3 --interface me --seed 1 --sequences 60 --budget-ms 120000
+start fuzz "$TARGET/fmi-fuzz" --seed 1 --sequences 60 --budget-ms 120000
+start fuzzme "$TARGET/fmi-fuzz" --interface me --seed 1 --sequences 60 --budget-ms 120000
+start fuzz3 "$TARGET/fmi-fuzz" --api 3 --seed 1 --sequences 60 --budget-ms 120000
+start fuzz3me "$TARGET/fmi-fuzz" --api 3 --interface me --seed 1 --sequences 60 --budget-ms 120000
+start cosim "$OUT/cosim" modelDescription.xml
+start native "$OUT/native"
+start drivetrain "$OUT/drivetrain"
+start bad_calls "$OUT/bad_calls" "$GUID"
+start cosim3 "$OUT/cosim3" "$OUT/fmi3/modelDescription.xml"
+while [ "$running" -gt 0 ]; do
+    wait -n
+    running=$((running - 1))
+done

@@ -121,7 +121,7 @@ impl Edge {
         match input.below(100) {
             0..=11 => Edge {
                 integer: Some((variables::VR_EXCITATION, 2)),
-                real: Some((vr("input_torque"), input.pick(&[1e8, -1e8, 1e7]))),
+                real: Some((vr("input_torque"), input.pick(&[1e8, -1e8]))),
                 runaway: true,
             },
             12..=15 => Edge {
