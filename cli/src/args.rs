@@ -314,6 +314,23 @@ pub struct ContinueArgs {
     /// Points of the two-way brute-force sweep drawn under the branches (0: none).
     #[arg(long, default_value_t = 241)]
     pub sweep_points: usize,
+    /// Follow the curves of the special points in a plane instead: --omega MIN:MAX and
+    /// --param NAME=MIN:MAX (or --along NAME=MIN:MAX, --param NAME=MIN:MAX and a fixed
+    /// --omega); from the branches at the low end of --param. Writes curves.csv,
+    /// codim2_points.csv, curve_endings.csv, curves.png/.svg over a regime map, map.csv,
+    /// run.toml.
+    #[arg(long)]
+    pub curves: bool,
+    /// With --curves and a fixed --omega: the plane's first axis, NAME=MIN:MAX.
+    #[arg(long, value_name = "NAME=MIN:MAX", requires = "curves", allow_hyphen_values = true)]
+    pub along: Option<String>,
+    /// With --curves: points per curve, each way from its start, at the most.
+    #[arg(long, default_value_t = 2000, requires = "curves")]
+    pub curve_points: usize,
+    /// With --curves: the regime map drawn under the curves, NXxNY points (omega by the
+    /// parameter, each swept both ways), or `none`.
+    #[arg(long, default_value = "120x30", requires = "curves")]
+    pub map: String,
     /// How the sweep's points and the starting simulation settle.
     #[command(flatten)]
     pub settle: SettleArgs,

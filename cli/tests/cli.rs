@@ -1528,3 +1528,160 @@ fn the_seed_presets_chaos_onset_is_found_across_the_cascades_accumulation() {
     assert_eq!(at_1318.len(), 2, "both branches");
     assert!(at_1318.iter().all(|r| r[motion] == "undetermined"), "{at_1318:?}");
 }
+
+#[test]
+fn continue_curves_writes_the_curves_their_codim2_points_the_figure_over_a_map_and_its_record() {
+    let dir = tmp("curves");
+    let out = dir.to_str().unwrap();
+    let o = wormgear(&[
+        "continue",
+        "--curves",
+        "--preset",
+        "seed",
+        "--omega",
+        "0.75:1.9",
+        "--param",
+        "mesh_damping_ratio=0.02:0.3",
+        "--max-period",
+        "1",
+        "--map",
+        "8x4",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&dir.join("curves.csv"));
+    assert!(
+        header
+            .starts_with("kind,curve,period,omega,mesh_damping_ratio,worm_rpm,mesh_hz,surface,test_residual,residual"),
+        "{header}"
+    );
+    // One curve: the period doubling that opens the period-2 region at 0.791 and closes it
+    // at 1.853, over its turn in the damping; every point on the lower edge or inside.
+    assert!(
+        rows.iter().all(|r| r[0] == "PD" && r[1] == "0" && r[2] == "1"),
+        "{rows:?}"
+    );
+    let xi: Vec<f64> = rows.iter().map(|r| r[4].parse().unwrap()).collect();
+    assert_eq!((xi[0], xi[xi.len() - 1]), (0.02, 0.02));
+    assert!(xi.iter().all(|v| (0.02..=0.3).contains(v)));
+    assert!(
+        rows.iter().all(|r| r[8].parse::<f64>().unwrap() < 1e-8),
+        "the test function vanishes on the curve"
+    );
+    let (header, rows) = csv(&dir.join("codim2_points.csv"));
+    assert!(
+        header.starts_with("kind,curve,curve_kind,period,omega,mesh_damping_ratio"),
+        "{header}"
+    );
+    let turn = rows.iter().find(|r| r[0] == "TP").expect("the turn in xi_p");
+    assert!(turn.iter().any(|f| f == "max mesh_damping_ratio"), "{turn:?}");
+    let top: f64 = turn[5].parse().unwrap();
+    assert!(
+        xi.iter().all(|v| *v <= top + 1e-9) && (0.1..0.3).contains(&top),
+        "{top}"
+    );
+    assert_eq!(rows.iter().filter(|r| r[0] == "EP").count(), 2);
+    let (_, cells) = csv(&dir.join("map.csv"));
+    assert_eq!(cells.len(), 8 * 4 * 2);
+    for f in ["curves.png", "curves.svg", "curve_endings.csv"] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    let record = run_toml(&dir);
+    let run = record["run"].as_table().unwrap();
+    assert_eq!(run["status"].as_str(), Some("complete"));
+    // The record's kind (the command line is beside it, whole).
+    assert_eq!(run["run_command"].as_str(), Some("curves"));
+    assert_eq!(run["x_interval"].as_str(), Some("0.75:1.9"));
+    assert_eq!(run["y"].as_str(), Some("mesh_damping_ratio"));
+    assert_eq!(run["curves"].as_integer(), Some(1));
+    assert_eq!(run["map"].as_str(), Some("8x4"));
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(printed.contains("1 curve,"), "{printed}");
+}
+
+#[test]
+fn continue_curves_refuses_bad_planes_and_maps_before_any_work() {
+    for (args, says) in [
+        (vec!["--omega", "0.3:1.2"], "--curves needs --param"),
+        (
+            vec!["--omega", "0.3:1.2", "--param", "mesh_damping_ratio"],
+            "expected NAME=MIN:MAX",
+        ),
+        (
+            vec!["--omega", "0.3:1.2", "--param", "mesh_damping_ratio=0.5:0.1"],
+            "MAX must be larger",
+        ),
+        (
+            vec!["--omega", "0.3:1.2", "--param", "mesh_damping_ratio=-0.5:0.1"],
+            "mesh_damping_ratio",
+        ),
+        (
+            vec!["--omega", "0.3:1.2", "--param", "no_such=0.1:0.5"],
+            "unknown parameter",
+        ),
+        (
+            vec!["--omega", "0.3:1.2", "--param", "worm_speed=10:20"],
+            "use the omega axis",
+        ),
+        (
+            vec![
+                "--omega",
+                "0.3:1.2",
+                "--param",
+                "mesh_damping_ratio=0.1:0.5",
+                "--map",
+                "1x5",
+            ],
+            "--map",
+        ),
+        (
+            vec![
+                "--omega",
+                "0.3:1.2",
+                "--param",
+                "mesh_damping_ratio=0.1:0.5",
+                "--map",
+                "ten",
+            ],
+            "--map",
+        ),
+        (
+            vec![
+                "--omega",
+                "0.3:1.2",
+                "--param",
+                "mesh_damping_ratio=0.1:0.5",
+                "--curve-points",
+                "1",
+            ],
+            "--curve-points 1 must be >= 2",
+        ),
+        (
+            vec![
+                "--omega",
+                "0.3:1.2",
+                "--param",
+                "mesh_damping_ratio=0.1:0.5",
+                "--along",
+                "backlash=1e-4:2e-4",
+            ],
+            "with --along it is the plane's fixed omega",
+        ),
+    ] {
+        let dir = tmp("curves-bad");
+        let mut all = vec![
+            "continue",
+            "--curves",
+            "--preset",
+            "seed",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        all.extend(args.iter().copied());
+        let o = wormgear(&all);
+        assert!(!o.status.success(), "{args:?} ran");
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+        assert!(!dir.join("curves.csv").exists());
+    }
+}

@@ -23,7 +23,7 @@ use wormgear_study::settings::{SETTINGS, SweepSettings};
 
 /// The keywords split into the continuation settings and the sweep settings (which settle
 /// the starting simulation and run the two-way sweep).
-fn settings_of<'py>(
+pub(crate) fn settings_of<'py>(
     py: Python<'py>,
     kwargs: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<(ContinuationSettings, SweepSettings)> {

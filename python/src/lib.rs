@@ -7,11 +7,12 @@
 //! Modules, each using only those above it: `errors` (the exception classes of the one
 //! table of error kinds), `detach` (long calls without the GIL, Ctrl-C between points),
 //! `options` (counts, and the sweep settings by the table's names), `params`,
-//! `simulate`, `sweep`, `map`, `continuation`.
+//! `simulate`, `sweep`, `map`, `continuation`, `curves`.
 
 #![forbid(unsafe_code)]
 
 mod continuation;
+mod curves;
 mod detach;
 mod errors;
 mod map;
@@ -46,5 +47,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(map::map_tally, m)?)?;
     m.add_function(wrap_pyfunction!(map::write_map, m)?)?;
     m.add_function(wrap_pyfunction!(continuation::continuation, m)?)?;
+    m.add_function(wrap_pyfunction!(curves::curves, m)?)?;
     Ok(())
 }

@@ -52,11 +52,13 @@ __all__ = [
     "bifurcation",
     "regime_map",
     "continuation",
+    "curves",
     "grid",
     "SimulationResult",
     "Bifurcation",
     "RegimeMap",
     "Continuation",
+    "Curves",
     "WormgearError",
     "InvalidParameterError",
     "InvalidOptionError",
@@ -471,6 +473,90 @@ def continuation(
         table=d["table"],
         notes=d["notes"],
         orbits=d["orbits"],
+        files=d["files"],
+        complete=not d["interrupted"],
+    )
+    if d["interrupted"]:
+        raise ContinuationInterrupted(result) from None
+    return result
+
+
+@dataclass
+class Curves:
+    """Curves of special points in a plane (`wormgear continue --curves`'s results).
+
+    `curves`: one row per point of every curve (curves.csv: kind LP/PD/GR, curve, period, the
+    two axes by name, worm_rpm, mesh_hz, a grazing's surface, the test function's residual,
+    the orbit's residual, the unstable multipliers besides the critical one, Newton's
+    iterations); `codim2_points`: one row per codimension-two point (CP cusp, TP turning
+    point, LPPD fold-flip, PDNS, LPGR/PDGR/GRGR meeting a grazing, EP leaving the box);
+    `curve_endings`: each curve's ends and why, then the notes; `map`: the regime map drawn
+    under the curves (map.csv's columns; None without one). DataFrames with pandas, else
+    dicts of numpy arrays. `notes`: what started no curve; `files`: what `out=` wrote;
+    `complete`: False for the curves so far of an interrupted call
+    (`ContinuationInterrupted.partial`)."""
+
+    curves: Any
+    codim2_points: Any
+    curve_endings: Any
+    map: Any
+    notes: list
+    files: list
+    complete: bool = True
+
+
+@_with_settings(
+    ("Continuation settings (the seed branches' and the curves' corrector)", _native.CONTINUATION_SETTINGS),
+    ("Sweep settings, for the starting simulation and the regime map", _native.SWEEP_SETTINGS),
+)
+def curves(
+    params: ParamsLike,
+    omega: Union[float, Sequence[float]],
+    parameter: str,
+    range: Sequence[float],
+    *,
+    along: Optional[tuple] = None,
+    map: Optional[Sequence[int]] = (120, 30),
+    curve_points: int = 2000,
+    out: Optional[str] = None,
+    progress: Optional[Callable[[str, Optional[int], int, float, Optional[float]], None]] = None,
+    as_frame: Optional[bool] = None,
+    **settings: Any,
+) -> Curves:
+    """The curves of the folds (LP), period doublings (PD) and grazings (GR) found along the
+    plane's first axis at the low end of `range`, followed in the plane with their
+    codimension-two points: the twin of `wormgear continue --curves` (the same numbers and
+    files, bit for bit).
+
+    The plane is (omega, `parameter`) over `omega` = (min, max) by `range` = (min, max); or,
+    with `along` = (name, (min, max)), (that SI parameter, `parameter`) at the fixed `omega`.
+    map: the (omega points, parameter values) of the brute-force regime map drawn under the
+    curves (None: none; only in an (omega, parameter) plane). out: a directory for
+    curves.csv, codim2_points.csv, curve_endings.csv, map.csv, curves.png and .svg, and
+    run.toml. progress("seed", branch, period, x, None) is called after every orbit of the
+    seed branches, progress(kind, curve, period, x, y) after every point of a curve.
+
+    Ctrl-C stops the work between points and raises ContinuationInterrupted (a
+    KeyboardInterrupt) whose `partial` holds the curves so far, also written to `out`."""
+    p = params if isinstance(params, Params) else Params.from_dict(dict(params))
+    lo, hi = (float(v) for v in range)
+    w = float(omega) if isinstance(omega, (int, float)) else tuple(float(v) for v in omega)
+    ax = None if along is None else (str(along[0]), tuple(float(v) for v in along[1]))
+    m = None if map is None else tuple(int(v) for v in map)
+    d = _native.curves(
+        p, w, parameter, (lo, hi), ax, m, curve_points, None if out is None else str(out),
+        progress=progress, **settings
+    )
+    provenance = {
+        "params": p.to_dict(),
+        "options": dict(omega=w, parameter=parameter, range=(lo, hi), along=ax, map=m, curve_points=curve_points, **settings),
+    }
+    result = Curves(
+        curves=_csv_frame(d["curves"], as_frame, provenance),
+        codim2_points=_csv_frame(d["codim2_points"], as_frame, provenance),
+        curve_endings=_csv_frame(d["curve_endings"], as_frame, provenance),
+        map=_csv_frame(d["map"], as_frame, provenance),
+        notes=d["notes"],
         files=d["files"],
         complete=not d["interrupted"],
     )

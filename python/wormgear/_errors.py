@@ -26,13 +26,16 @@ class MapInterrupted(KeyboardInterrupt):
 
 
 class ContinuationInterrupted(KeyboardInterrupt):
-    """Ctrl-C during `continuation`: `partial` is the Continuation of the orbits found so far
-    (written to `out` if one was given, its run.toml saying `interrupted`)."""
+    """Ctrl-C during `continuation` or `curves`: `partial` is the Continuation of the orbits
+    found so far, or the Curves of the points so far (written to `out` if one was given, its
+    run.toml saying `interrupted`)."""
 
     def __init__(self, partial):
-        super().__init__(
-            f"continuation interrupted: {partial.orbits} orbits on {len(partial.branches)} branches so far"
-        )
+        if hasattr(partial, "orbits"):
+            done = f"{partial.orbits} orbits on {len(partial.branches)} branches"
+        else:
+            done = f"{len(partial.curves['curve'])} points of curves"
+        super().__init__(f"continuation interrupted: {done} so far")
         self.partial = partial
 
 

@@ -190,6 +190,23 @@ def continuation(
     (`sweep_summary`, `sweep_points`, None without one), `branches`, `table`, `notes`,
     `orbits` and `files` (what `out` got). `settings`: the continuation settings
     (CONTINUATION_SETTINGS) and the sweep settings (SWEEP_SETTINGS)."""
+def curves(
+    params: ParamsLike,
+    omega: Union[float, tuple[float, float]],
+    parameter: str,
+    range: tuple[float, float],
+    along: Optional[tuple[str, tuple[float, float]]] = None,
+    map: Optional[tuple[int, int]] = None,
+    curve_points: Optional[int] = None,
+    out: Optional[str] = None,
+    *,
+    progress: Optional[Callable[..., object]] = None,
+    **settings: Any,
+) -> dict[str, Any]:
+    """Curves of special points in a plane (`wormgear continue --curves`): the texts of
+    curves.csv, codim2_points.csv, curve_endings.csv and map.csv (`curves`,
+    `codim2_points`, `curve_endings`, `map`: None without one), `notes`, `files` (what
+    `out` got) and `interrupted`."""
 def grid(min: float, max: float, points: int) -> list[float]:
     """`points` values from min to max inclusive, as the CLI computes MIN:MAX:POINTS."""
 def run_column(spec_toml: str, index: int, threads: int = 1) -> bytes:

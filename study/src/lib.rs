@@ -23,6 +23,7 @@
 pub use wormgear::{analysis, settle};
 
 pub mod bifurcation;
+pub mod curves;
 pub mod files;
 pub mod orbits;
 pub mod params_file;

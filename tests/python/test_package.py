@@ -629,6 +629,93 @@ def test_continuation_refuses_bad_input_before_any_work():
     assert "max_period" in names and all(f"    {n}, default" in wormgear.continuation.__doc__ for n in names)
 
 
+def test_curves_are_the_cli_curves_bit_for_bit(tmp_path):
+    """`wormgear.curves` runs the CLI's `continue --curves`: the same files to the byte, and
+    tables that hold the files' numbers to the bit."""
+    cli_out, py_out = tmp_path / "cli", tmp_path / "py"
+    cli("continue", "--curves", "--preset", "seed", "--omega", "0.75:1.9", "--param",
+        "mesh_damping_ratio=0.02:0.3", "--max-period", "1", "--map", "6x3", "--out", cli_out)
+    seen = []
+    c = wormgear.curves(
+        wormgear.Params.preset("seed"), (0.75, 1.9), "mesh_damping_ratio", (0.02, 0.3),
+        map=(6, 3), max_period=1, out=py_out, as_frame=False,
+        progress=lambda *a: seen.append(a),
+    )
+    for name in ("curves.csv", "codim2_points.csv", "curve_endings.csv", "map.csv"):
+        assert (py_out / name).read_bytes() == (cli_out / name).read_bytes(), name
+    assert {Path(f).name for f in c.files} == {
+        "curves.csv", "codim2_points.csv", "curve_endings.csv", "map.csv", "curves.png", "curves.svg", "run.toml"
+    }
+    assert 'run_command = "curves"' in (py_out / "run.toml").read_text()
+    for table, name in ((c.curves, "curves.csv"), (c.codim2_points, "codim2_points.csv")):
+        rows = read_csv(cli_out / name)
+        for col in rows[0]:
+            got, want = table[col], [row[col] for row in rows]
+            if got.dtype == object:
+                assert list(got) == want, col
+            else:
+                assert same_bits(got, [number(w) for w in want]), col
+    # Progress: the seed branch's orbits, then the points of the curves from its two
+    # doublings, followed side by side; the second is the first's other end, dropped. Every
+    # point of the one kept is reported but its first (and each is a row of curves.csv).
+    seed = [a for a in seen if a[0] == "seed"]
+    points = [a for a in seen if a[0] == "PD"]
+    assert seed and len(seed) + len(points) == len(seen)
+    assert {a[1] for a in points} == {0, 1} and {a[2] for a in points} == {1}
+    kept = {(a[3], a[4]) for a in points if a[1] == 0}
+    rows = set(zip(c.curves["omega"], c.curves["mesh_damping_ratio"]))
+    assert kept <= rows and len(kept) == len(rows) - 1
+    assert set(c.codim2_points["kind"]) == {"TP", "EP"}
+
+
+def test_curves_refuse_bad_input_before_any_work():
+    p = wormgear.Params.preset("seed")
+    xi = "mesh_damping_ratio"
+    bad = [
+        dict(omega=(0.7, 0.45), parameter=xi, range=(0.02, 0.3)),
+        dict(omega=(0.45, 0.7), parameter=xi, range=(0.3, 0.02)),
+        dict(omega=(0.45, 0.7), parameter=xi, range=(-0.1, 0.3)),
+        dict(omega=(0.45, 0.7), parameter="no_such_parameter", range=(0.02, 0.3)),
+        dict(omega=0.5, parameter=xi, range=(0.02, 0.3)),
+        dict(omega=(0.45, 0.7), parameter=xi, range=(0.02, 0.3), along=("backlash", (1e-4, 2e-4))),
+        dict(omega=(0.45, 0.7), parameter=xi, range=(0.02, 0.3), map=(1, 4)),
+        dict(omega=(0.45, 0.7), parameter=xi, range=(0.02, 0.3), curve_points=1),
+        dict(omega=(0.45, 0.7), parameter=xi, range=(0.02, 0.3), max_period=0),
+        dict(omega=(0.45, 0.7), parameter=xi, range=(0.02, 0.3), no_such_setting=1),
+    ]
+    for kwargs in bad:
+        with pytest.raises(ValueError) as e:
+            wormgear.curves(p, progress=lambda *a: pytest.fail(f"work before the checks: {kwargs}"), **kwargs)
+        assert isinstance(e.value, wormgear.WormgearError), kwargs
+
+
+def test_ctrl_c_stops_the_curves_between_points_and_keeps_the_curves_so_far(tmp_path, sigint_raises):
+    """Interrupted from its progress callback at a curve's 10th point (observed, not
+    guessed), a run of curves raises ContinuationInterrupted whose `partial` holds the
+    curves so far, written to `out` with run.toml marked interrupted."""
+    import _thread
+
+    points = []
+
+    def progress(kind, curve, period, x, y):
+        if kind != "seed":
+            points.append((x, y))
+            if len(points) == 10:
+                _thread.interrupt_main()
+
+    with pytest.raises(wormgear.ContinuationInterrupted) as e:
+        wormgear.curves(wormgear.Params.preset("seed"), (0.45, 0.75), "mesh_damping_ratio", (0.02, 0.5),
+                        max_period=1, out=tmp_path, progress=progress, as_frame=False)
+    partial = e.value.partial
+    assert not partial.complete and partial.map is None
+    n = len(partial.curves["curve"])
+    # Stopped within the 100 ms the native code waits between its checks: the first curves'
+    # points so far, not the whole box's (about 250).
+    assert 10 <= n < 150, n
+    assert 'status = "interrupted"' in (tmp_path / "run.toml").read_text()
+    assert len(read_csv(tmp_path / "curves.csv")) == n
+
+
 def test_ctrl_c_stops_a_continuation_between_orbits_and_keeps_the_branches_so_far(tmp_path, sigint_raises):
     """Interrupted from its progress callback after the 30th orbit (observed, not guessed),
     a continuation raises ContinuationInterrupted, a KeyboardInterrupt whose `partial` holds

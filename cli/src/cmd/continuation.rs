@@ -16,7 +16,7 @@ use wormgear_study::orbits::problem::Parameter;
 use wormgear_study::orbits::settings::ContinuationSettings;
 
 /// `MIN:MAX` of `flag`.
-fn interval(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
+pub(crate) fn interval(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
     let bad = |why: &str| {
         usage(format!(
             "{flag} `{s}`: {why}; expected MIN:MAX, e.g. 0.3:1.2, with MIN < MAX"
@@ -35,6 +35,16 @@ fn interval(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
     Ok((a, b))
 }
 
+/// `--omega` as one value > 0 (`what`: what it is there).
+pub(crate) fn fixed_omega(omega: &str, what: &str) -> Result<f64, CliError> {
+    omega
+        .trim()
+        .parse()
+        .ok()
+        .filter(|w: &f64| w.is_finite() && *w > 0.0)
+        .ok_or_else(|| usage(format!("--omega `{omega}`: {what}, one value > 0")))
+}
+
 /// The parameter and its interval from `--omega` and `--param`.
 fn parameter(a: &ContinueArgs, p: &Params) -> Result<(Parameter, (f64, f64)), CliError> {
     let Some(spec) = &a.param else {
@@ -44,18 +54,7 @@ fn parameter(a: &ContinueArgs, p: &Params) -> Result<(Parameter, (f64, f64)), Cl
         }
         return Ok((Parameter::Omega, (lo, hi)));
     };
-    let omega: f64 = a
-        .omega
-        .trim()
-        .parse()
-        .ok()
-        .filter(|w: &f64| w.is_finite() && *w > 0.0)
-        .ok_or_else(|| {
-            usage(format!(
-                "--omega `{}`: with --param it is the fixed omega, one value > 0",
-                a.omega
-            ))
-        })?;
+    let omega = fixed_omega(&a.omega, "with --param it is the fixed omega")?;
     let (name, range) = spec
         .split_once('=')
         .ok_or_else(|| usage(format!("--param `{spec}`: expected NAME=MIN:MAX")))?;
@@ -69,7 +68,7 @@ fn parameter(a: &ContinueArgs, p: &Params) -> Result<(Parameter, (f64, f64)), Cl
     Ok((parameter, (lo, hi)))
 }
 
-fn settings(a: &ContinueArgs) -> ContinuationSettings {
+pub(crate) fn settings(a: &ContinueArgs) -> ContinuationSettings {
     ContinuationSettings {
         max_period: a.max_period,
         orbit_rtol: a.orbit_rtol,
@@ -84,7 +83,7 @@ fn settings(a: &ContinueArgs) -> ContinuationSettings {
 }
 
 /// A spinner with the branch and parameter being computed, on a terminal only.
-fn spinner() -> ProgressBar {
+pub(crate) fn spinner() -> ProgressBar {
     if std::io::stderr().is_terminal() {
         ProgressBar::new_spinner()
     } else {

@@ -3,6 +3,7 @@
 
 pub mod bifurcation;
 pub mod continuation;
+pub mod curves;
 pub mod damping;
 pub mod map;
 pub mod param_sweep;

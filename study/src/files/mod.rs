@@ -6,6 +6,7 @@
 
 pub mod branch_csv;
 pub mod continuation_files;
+pub mod curves_files;
 pub mod map_files;
 pub mod resume;
 pub mod run_record;

@@ -53,6 +53,8 @@ pub enum Job {
     Map(MapJob),
     #[serde(rename = "continue")]
     Continue(ContinueJob),
+    #[serde(rename = "curves")]
+    Curves(CurvesJob),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -194,6 +196,76 @@ impl ContinueJob {
     }
 }
 
+/// Curves of special points in a plane, drawn over a regime map of the same box.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurvesJob {
+    /// The plane's axes (`omega`, or SI parameters' names) over `MIN:MAX` each.
+    pub x: String,
+    pub x_interval: String,
+    pub y: String,
+    pub y_interval: String,
+    /// The fixed ω of a plane of two SI parameters.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<f64>,
+    /// The one-parameter continuation along x at the lower y edge that the curves start
+    /// from.
+    #[serde(flatten)]
+    pub continuation: ContinuationSettings,
+    /// Points per curve, each way from its start, at the most.
+    pub curve_points: usize,
+    /// The regime map under the curves, `NXxNY` (`none`: no map), and its sweep settings
+    /// (which also settle the seed's starting simulation).
+    pub map: String,
+    pub sweep: SweepSettings,
+    /// What was found.
+    pub seed_special_points: usize,
+    pub curves: usize,
+    pub points: usize,
+    pub codim2_points: usize,
+    /// What started no curve, and why.
+    #[serde(default)]
+    pub notes: Vec<String>,
+}
+
+impl CurvesJob {
+    /// The record of a run of curves before it runs (what it finds is filled in by
+    /// [`CurvesJob::found`]).
+    pub fn new(
+        plane: &crate::curves::plane::Plane,
+        continuation: ContinuationSettings,
+        curve_points: usize,
+        map: Option<(usize, usize)>,
+        sweep: SweepSettings,
+    ) -> Self {
+        let interval = |(lo, hi): (f64, f64)| format!("{lo:?}:{hi:?}");
+        CurvesJob {
+            x: plane.x.name().into(),
+            x_interval: interval(plane.x_range),
+            y: plane.y.name().into(),
+            y_interval: interval(plane.y_range),
+            omega: plane.omega,
+            continuation,
+            curve_points,
+            map: map.map_or("none".into(), |(nx, ny)| format!("{nx}x{ny}")),
+            sweep,
+            seed_special_points: 0,
+            curves: 0,
+            points: 0,
+            codim2_points: 0,
+            notes: Vec::new(),
+        }
+    }
+
+    /// Records what the run found.
+    pub fn found(&mut self, c: &crate::curves::run::Curves) {
+        self.seed_special_points = c.seed.special_points().count();
+        self.curves = c.curves.len();
+        self.points = c.point_count();
+        self.codim2_points = c.codim2_points().count();
+        self.notes = c.notes.clone();
+    }
+}
+
 impl Job {
     /// The settings of a sweep (none for `simulate`).
     pub fn settings(&self) -> Option<&SweepSettings> {
@@ -204,6 +276,7 @@ impl Job {
             Job::DampingStudy(j) => Some(&j.settings),
             Job::Map(j) => Some(&j.settings),
             Job::Continue(j) => Some(&j.sweep),
+            Job::Curves(j) => Some(&j.sweep),
         }
     }
 
@@ -213,7 +286,7 @@ impl Job {
             Job::OmegaSweep(j) => j.resumed = true,
             Job::ParameterSweep(j) => j.resumed = true,
             Job::DampingStudy(j) => j.resumed = true,
-            Job::Simulate(_) | Job::Map(_) | Job::Continue(_) => {}
+            Job::Simulate(_) | Job::Map(_) | Job::Continue(_) | Job::Curves(_) => {}
         }
         self
     }

@@ -7,6 +7,7 @@
 use super::corrector::{BranchPoint, CorrectorOptions, branch_point, correct, correct_near, tangent};
 use super::problem::{Problem, Unknowns};
 use super::special::{Kind, SpecialPoint, Tests, crossed, refine, tests};
+use nalgebra::Complex;
 use wormgear::dof::STATE_DIM;
 use wormgear::error::{Error, Result};
 
@@ -228,7 +229,9 @@ impl Follower<'_> {
         }
         // Multipliers that moved far may have crossed the unit circle twice (a narrow
         // window between two period doublings), which no sign change shows: shorter.
-        if multiplier_change(&a, &p) > MAX_MULTIPLIER_CHANGE && self.ds > 16.0 * self.o.ds_min && self.leaping.is_none()
+        if multiplier_change(&a.multipliers, &p.multipliers) > MAX_MULTIPLIER_CHANGE
+            && self.ds > 16.0 * self.o.ds_min
+            && self.leaping.is_none()
         {
             return Ok(self.shrink("the multipliers moved too far"));
         }
@@ -246,15 +249,7 @@ impl Follower<'_> {
         if let Some(ending) = self.accept(&a, p, &[])? {
             return Ok(Some(ending));
         }
-        // The chord corrector's iterations: three for a predictor close to the branch (it
-        // contracts linearly), more where the Jacobian changes fast.
-        self.ds = if it <= 3 {
-            (self.ds * 1.5).min(self.o.ds_max)
-        } else if it >= 7 {
-            self.ds * 0.7
-        } else {
-            self.ds
-        };
+        self.ds = next_step(self.ds, it, self.o.ds_max);
         let first = &self.points[0];
         if self.points.len() > 10 && (self.last().u - first.u).norm() < 0.5 * self.ds {
             return Ok(Some(Ending::Closed));
@@ -378,15 +373,22 @@ const MAX_MULTIPLIER_CHANGE: f64 = 0.1;
 
 /// How far the multipliers moved from `a` to `b`: the largest distance from one of `b`'s to
 /// the nearest of `a`'s.
-fn multiplier_change(a: &BranchPoint, b: &BranchPoint) -> f64 {
-    b.multipliers
-        .iter()
-        .map(|m| {
-            a.multipliers
-                .iter()
-                .map(|n| (m - n).norm())
-                .fold(f64::INFINITY, f64::min)
-        })
+/// The next arclength step after a point the chord corrector took `it` iterations for:
+/// three for a predictor close to the curve (it contracts linearly), more where the
+/// Jacobian changes fast. Branches and curves of special points adapt the same way.
+pub(crate) fn next_step(ds: f64, it: u32, ds_max: f64) -> f64 {
+    if it <= 3 {
+        (ds * 1.5).min(ds_max)
+    } else if it >= 7 {
+        ds * 0.7
+    } else {
+        ds
+    }
+}
+
+pub(crate) fn multiplier_change(a: &[Complex<f64>], b: &[Complex<f64>]) -> f64 {
+    b.iter()
+        .map(|m| a.iter().map(|n| (m - n).norm()).fold(f64::INFINITY, f64::min))
         .fold(0.0, f64::max)
 }
 

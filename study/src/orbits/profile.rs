@@ -35,6 +35,8 @@ pub struct Profile {
     /// xn at the orbit's k section points τ = jT, j = 0..k (its points on the Poincaré
     /// section, as a sweep's points.csv has them).
     pub section_xn: Vec<f64>,
+    /// The state at the end of the duration (the orbit's residual is `end − y0`).
+    pub end: State,
 }
 
 /// The best sample of one function so far, with the step it lies in.
@@ -155,5 +157,6 @@ pub fn profile(model: &WormGearModel, y0: &State, duration: f64, sections: u32, 
         impacts,
         crossings,
         section_xn,
+        end: *solver.y(),
     })
 }

@@ -190,6 +190,16 @@ fn point_at(problem: &Problem, a: &BranchPoint, s: f64, o: &CorrectorOptions) ->
     branch_point(problem, u, ev, t, it)
 }
 
+/// The trials of one step of Illinois' regula falsi on the bracket (s_lo, f_lo), (s_hi,
+/// f_hi): the secant's zero (the midpoint where it falls outside), then the midpoint, for
+/// when the corrector fails at the first. Special points along a branch and
+/// codimension-two points along a curve are refined the same way.
+pub(crate) fn falsi_trials((s_lo, f_lo): (f64, f64), (s_hi, f_hi): (f64, f64)) -> [f64; 2] {
+    let mid = 0.5 * (s_lo + s_hi);
+    let s = (s_lo * f_hi - s_hi * f_lo) / (f_hi - f_lo);
+    [if s.is_finite() && s > s_lo && s < s_hi { s } else { mid }, mid]
+}
+
 /// Refines the zero of `kind`'s test function between `a` and `b` (arclength `s_b` apart).
 pub fn refine(
     problem: &Problem,
@@ -210,16 +220,9 @@ pub fn refine(
         if closed {
             break;
         }
-        let s = (s_lo * f_hi - s_hi * f_lo) / (f_hi - f_lo);
-        let s = if s.is_finite() && s > s_lo && s < s_hi {
-            s
-        } else {
-            0.5 * (s_lo + s_hi)
-        };
         // Where the corrector fails (near a branch point, say), the bisection point; where
         // that fails too, the bracket so far is the answer (its width says how good).
-        let mid = 0.5 * (s_lo + s_hi);
-        let Some((s, p)) = [s, mid]
+        let Some((s, p)) = falsi_trials((s_lo, f_lo), (s_hi, f_hi))
             .into_iter()
             .find_map(|s| point_at(problem, a, s, o).ok().map(|p| (s, p)))
         else {

@@ -2,6 +2,7 @@
 //! side by side, with the key.
 
 use super::bifurcation::OMEGA_AXIS;
+use super::style::Chart;
 use super::style::*;
 use crate::bifurcation::Branch;
 use crate::regime::{Regime, RegimeMap};
@@ -46,16 +47,16 @@ pub struct MapFigure<'a> {
 /// spaced; else one row per value, since a geometric or hand-picked list would squash its
 /// small values), and the cells' edges.
 pub(super) struct MapGrid {
-    values: Vec<f64>,
+    pub(super) values: Vec<f64>,
     omegas: Vec<f64>,
-    even: bool,
+    pub(super) even: bool,
     rows: Vec<f64>,
     xe: Vec<f64>,
     ye: Vec<f64>,
 }
 
 impl MapGrid {
-    fn of(map: &RegimeMap) -> Result<Self, String> {
+    pub(super) fn of(map: &RegimeMap) -> Result<Self, String> {
         let values: Vec<f64> = map.columns.iter().map(|c| c.value).collect();
         let omegas: Vec<f64> = map
             .columns
@@ -123,14 +124,16 @@ pub(super) fn draw_regime_map<DB: DrawingBackend>(
     for (k, (area, branch)) in panels.iter().zip([Branch::Up, Branch::Down]).enumerate() {
         draw_map_panel(area, k == 1, branch, map, &grid, f, &hysteresis, &mut present)?;
     }
-    draw_map_key(&key, &present, !hysteresis.is_empty())
+    draw_map_key(&key, &present, !hysteresis.is_empty()).map(|_| ())
 }
 
 /// One branch's panel of the map: every cell coloured by its regime, the hysteresis
 /// region (cells whose two branches settle to different regimes) crossed.
+/// Returns the panel's chart, in (ω, the parameter's value) when the values are evenly
+/// spaced, for what a figure draws over the map.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn draw_map_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+pub(super) fn draw_map_panel<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
     bottom: bool,
     branch: Branch,
     map: &RegimeMap,
@@ -138,7 +141,7 @@ pub(super) fn draw_map_panel<DB: DrawingBackend>(
     f: &MapFigure,
     hysteresis: &[(usize, usize)],
     present: &mut std::collections::BTreeSet<usize>,
-) -> Result<(), String> {
+) -> Result<Chart<'a, DB>, String> {
     let caption = format!(
         "{} branch (omega swept {})",
         branch.name(),
@@ -183,15 +186,15 @@ pub(super) fn draw_map_panel<DB: DrawingBackend>(
                 .map(|&(j, i)| Cross::new((grid.omegas[i], grid.rows[j]), 4, BLACK.stroke_width(1))),
         )
         .map_err(err)?;
-    Ok(())
+    Ok(chart)
 }
 
-/// The key: every class drawn, then the hysteresis mark.
+/// The key: every class drawn, then the hysteresis mark. Returns the height it filled.
 pub(super) fn draw_map_key<DB: DrawingBackend>(
     key: &DrawingArea<DB, Shift>,
     present: &std::collections::BTreeSet<usize>,
     hysteresis: bool,
-) -> Result<(), String> {
+) -> Result<i32, String> {
     let font = ("sans-serif", 15).into_font();
     let mut y = 60;
     for &i in present {
@@ -210,8 +213,9 @@ pub(super) fn draw_map_key<DB: DrawingBackend>(
             .map_err(err)?;
         key.draw(&Text::new("(hysteresis)", (40, y + 17), font.clone()))
             .map_err(err)?;
+        y += 44;
     }
-    Ok(())
+    Ok(y)
 }
 
 /// The regime map's figure: one panel per branch, cells coloured by regime, the hysteresis

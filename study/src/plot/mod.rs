@@ -5,12 +5,14 @@
 //! - [`trajectory`]: the phase portrait and the time series of one run;
 //! - [`bifurcation`](mod@bifurcation): bifurcation diagrams (one, or stacked);
 //! - [`map`]: the regime map;
-//! - [`continuation`]: the continued branches over the sweep.
+//! - [`continuation`]: the continued branches over the sweep;
+//! - [`curves`](mod@curves): curves of special points in a plane, over the regime map.
 
 #[macro_use]
 pub mod style;
 pub mod bifurcation;
 pub mod continuation;
+pub mod curves;
 pub mod map;
 pub mod trajectory;
 
