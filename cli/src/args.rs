@@ -114,6 +114,12 @@ pub enum Command {
     /// brute-force sweep, and run.toml.
     #[command(name = "continue", allow_negative_numbers = true)]
     Continue(ContinueArgs),
+    /// Design margins of the operating point (worm_speed and the parameter's value): the
+    /// nearest impact onset, jump, period doubling and torus along omega and along the
+    /// parameter, and the parameter values that keep the speed range free of each; writes
+    /// margins.csv, the curves of the box and run.toml.
+    #[command(allow_negative_numbers = true)]
+    Margins(MarginsArgs),
     /// Print a shell completion script: wormgear completions bash > /etc/bash_completion.d/wormgear.
     Completions {
         /// bash, zsh, fish, elvish or powershell.
@@ -332,6 +338,30 @@ pub struct ContinueArgs {
     #[arg(long, default_value = "120x30", requires = "curves")]
     pub map: String,
     /// How the sweep's points and the starting simulation settle.
+    #[command(flatten)]
+    pub settle: SettleArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct MarginsArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// The parameter whose margins are asked, NAME or NAME=MIN:MAX (default range: a
+    /// quarter to four times its value).
+    #[arg(long, value_name = "NAME[=MIN:MAX]", allow_hyphen_values = true)]
+    pub param: String,
+    /// The speed range, as omega MIN:MAX.
+    #[arg(long, default_value = "0.1:2.5", allow_hyphen_values = true)]
+    pub omega: String,
+    /// Period doublings are followed onto the doubled branch up to this period.
+    #[arg(long, default_value_t = 2)]
+    pub max_period: u32,
+    /// Points per curve, each way from its start, at the most.
+    #[arg(long, default_value_t = 2000)]
+    pub curve_points: usize,
+    /// How the starting simulations settle.
     #[command(flatten)]
     pub settle: SettleArgs,
 }

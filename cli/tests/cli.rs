@@ -1685,3 +1685,84 @@ fn continue_curves_refuses_bad_planes_and_maps_before_any_work() {
         assert!(!dir.join("curves.csv").exists());
     }
 }
+
+#[test]
+fn margins_writes_each_boundarys_distance_and_what_keeps_the_speed_range_free() {
+    let dir = tmp("margins");
+    let out = dir.to_str().unwrap();
+    // The preset's operating point: omega = 1.2, xi_p = 0.08 (on the period-2 branch).
+    let o = wormgear(&[
+        "margins",
+        "--preset",
+        "seed",
+        "--param",
+        "mesh_damping_ratio=0.02:0.3",
+        "--omega",
+        "0.45:1.9",
+        "--max-period",
+        "1",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&dir.join("margins.csv"));
+    assert_eq!(
+        header,
+        "kind,along,side,value,distance,unit,worm_rpm,distance_rpm,period,surface,detail"
+    );
+    let row = |kind: &str, along: &str, side: &str| {
+        rows.iter()
+            .find(|r| r[0] == kind && r[1] == along && r[2] == side)
+            .unwrap_or_else(|| panic!("no {kind} {along} {side}: {rows:?}"))
+    };
+    // The next doubling above 1.2 along omega, in omega and in rpm, positive distances.
+    let pd = row("period doubling", "omega", "above");
+    let (v, d): (f64, f64) = (pd[3].parse().unwrap(), pd[4].parse().unwrap());
+    assert!(v > 1.2 && (d - (v - 1.2)).abs() < 1e-12, "{pd:?}");
+    assert!(pd[7].parse::<f64>().unwrap() > 0.0);
+    // Along the damping at omega = 1.2.
+    let along = row("period doubling", "mesh_damping_ratio", "below");
+    assert!(along[3].parse::<f64>().unwrap() < 0.08 && along[5] == "1");
+    // The range answers: no doubling anywhere on 0.45-1.9 above the PD curve's turn.
+    let free = row("period doubling", "range", "free above");
+    let top: f64 = free[3].parse().unwrap();
+    assert!((0.15..0.25).contains(&top), "{free:?}");
+    assert!(
+        free[10].contains("keeps omega 0.45:1.9 free of period doubling"),
+        "{free:?}"
+    );
+    assert!(row("torus", "range", "free above")[10].contains("not known"));
+    for f in ["curves.csv", "codim2_points.csv", "curves.png", "run.toml"] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    let record = run_toml(&dir);
+    assert_eq!(record["run"]["run_command"].as_str(), Some("margins"));
+    assert_eq!(record["run"]["value"].as_float(), Some(0.08));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("free of period doubling: mesh_damping_ratio > "));
+}
+
+#[test]
+fn margins_refuse_bad_input_before_any_work() {
+    for (args, says) in [
+        (vec!["--param", "no_such"], "unknown parameter"),
+        (vec!["--param", "mesh_damping_ratio=0.1:0.5"], "outside the box"),
+        (
+            vec!["--param", "mesh_damping_ratio", "--omega", "1.5:2.5"],
+            "outside the box",
+        ),
+        (vec!["--param", "mesh_damping_ratio=0.5:0.1"], "MAX must be larger"),
+        (vec!["--param", "worm_speed"], "use the omega axis"),
+        (
+            vec!["--param", "mesh_damping_ratio", "--set", "mesh_damping_ratio=0"],
+            "give the range",
+        ),
+    ] {
+        let dir = tmp("margins-bad");
+        let mut all = vec!["margins", "--preset", "seed", "--out", dir.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let o = wormgear(&all);
+        assert!(!o.status.success(), "{args:?} ran");
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+        assert!(!dir.join("margins.csv").exists());
+    }
+}

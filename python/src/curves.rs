@@ -14,11 +14,11 @@ use wormgear::error::Error;
 use wormgear::params::Params;
 use wormgear_study::curves::plane::{Axis, Plane};
 use wormgear_study::curves::point::CurvePoint;
-use wormgear_study::curves::run::{Curves, CurvesSpec, Progress, run_with_map};
+use wormgear_study::curves::run::{CurvesSpec, Progress, run_with_map};
 use wormgear_study::files::curves_files::{Tables, write_files};
 use wormgear_study::files::run_record::{CurvesJob, Job, RunRecord, RunStatus};
 use wormgear_study::orbits::special::Kind;
-use wormgear_study::regime::{MAX_MAP_POINTS, MapSpec, RegimeMap};
+use wormgear_study::regime::MAX_MAP_POINTS;
 use wormgear_study::settings::SweepSettings;
 
 /// A progress report: the seed's (branch, period, x) or a curve's (id, kind, period, x, y).
@@ -27,14 +27,14 @@ enum Report {
     Curve(usize, &'static str, u32, f64, f64),
 }
 
-/// The run on a worker thread. Returns what it found and whether Ctrl-C stopped it (it then
-/// holds what was done).
-fn compute(
+/// `work` on a worker thread with a [`Progress`] that reports to the Python `progress`
+/// callback. Returns what it found and whether Ctrl-C stopped it (it then holds what was
+/// done).
+fn compute<T: Send>(
     py: Python<'_>,
-    p: &Params,
-    (spec, map): (&CurvesSpec, Option<&MapSpec>),
     progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<(Curves, Option<RegimeMap>, bool)> {
+    work: impl FnOnce(&Progress) -> wormgear::error::Result<T> + Send,
+) -> PyResult<(T, bool)> {
     let (out, pending) = run_detached_keeping(
         py,
         |stop, tx: &std::sync::mpsc::Sender<Report>| {
@@ -44,16 +44,11 @@ fn compute(
             let curve = |id, kind: Kind, k, pt: &CurvePoint| {
                 let _ = tx.send(Report::Curve(id, kind.label(), k, pt.x, pt.y));
             };
-            run_with_map(
-                p,
-                spec,
-                map,
-                &Progress {
-                    seed: &seed,
-                    curve: &curve,
-                    stop,
-                },
-            )
+            work(&Progress {
+                seed: &seed,
+                curve: &curve,
+                stop,
+            })
         },
         |_, r| match (&progress, r) {
             (Some(f), Report::Seed(b, k, x)) => f.call1(("seed", b, k, x, py.None())).map(|_| ()),
@@ -62,13 +57,28 @@ fn compute(
         },
     );
     match pending {
-        None => check(out?).map(|(c, m)| (c, m, false)),
+        None => check(out?).map(|found| (found, false)),
         Some(e) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => match out {
-            Ok(Ok((c, m))) => Ok((c, m, true)),
+            Ok(Ok(found)) => Ok((found, true)),
             _ => Err(e),
         },
         Some(e) => Err(e),
     }
+}
+
+/// Writes run.toml (with `status`) and what `files` writes into `dir`; returns the paths.
+fn write_out(
+    dir: &PathBuf,
+    (p, job, status): (&Params, Job, RunStatus),
+    files: impl FnOnce(&std::path::Path) -> Result<Vec<PathBuf>, wormgear_study::files::FileError>,
+) -> PyResult<Vec<String>> {
+    let os = |e: &dyn std::fmt::Display| PyOSError::new_err(format!("{}: {e}", dir.display()));
+    std::fs::create_dir_all(dir).map_err(|e| os(&e))?;
+    let record = RunRecord::start(dir, p, job).map_err(|e| os(&e))?;
+    let mut paths = files(dir).map_err(|e| PyOSError::new_err(e.to_string()))?;
+    record.write(status).map_err(|e| os(&e))?;
+    paths.push(record.path().to_path_buf());
+    Ok(paths.iter().map(|q| q.display().to_string()).collect())
 }
 
 /// The plane: (omega, `parameter`) over `omega` × `range`, or (`along`, `parameter`) at
@@ -152,7 +162,7 @@ pub fn curves<'py>(
         ..ss
     };
     let mut job = CurvesJob::new(&plane, cs, curve_points, map, ran);
-    let (c, m, interrupted) = compute(py, &p, (&spec, map_spec.as_ref()), progress)?;
+    let ((c, m), interrupted) = compute(py, progress, |pr| run_with_map(&p, &spec, map_spec.as_ref(), pr))?;
     job.found(&c);
     let tables = Tables::of(&p, &plane, &c, m.as_ref());
     let result = PyDict::new(py);
@@ -167,19 +177,97 @@ pub fn curves<'py>(
         RunStatus::Complete
     };
     let files = match &out {
-        Some(dir) => {
-            let os = |e: &dyn std::fmt::Display| PyOSError::new_err(format!("{}: {e}", dir.display()));
-            std::fs::create_dir_all(dir).map_err(|e| os(&e))?;
-            let record = RunRecord::start(dir, &p, Job::Curves(job)).map_err(|e| os(&e))?;
-            let mut paths = write_files(dir, &p, &plane, (&c, m.as_ref(), &tables))
-                .map_err(|e| PyOSError::new_err(e.to_string()))?;
-            record.write(status).map_err(|e| os(&e))?;
-            paths.push(record.path().to_path_buf());
-            paths.iter().map(|q| q.display().to_string()).collect()
-        }
+        Some(dir) => write_out(dir, (&p, Job::Curves(job), status), |d| {
+            write_files(d, &p, &plane, (&c, m.as_ref(), &tables))
+        })?,
         None => Vec::new(),
     };
     result.set_item("files", files)?;
     result.set_item("interrupted", status == RunStatus::Interrupted)?;
+    Ok(result)
+}
+
+/// Design margins of the operating point of `params` (its worm_speed and `parameter`'s
+/// value) in the box `omega` × `range` (None: a quarter to four times the value); returns a
+/// dict of margins.csv's text (`margins`), the printed `table`, the curves' tables
+/// (`curves`, `codim2_points`, `curve_endings`), `at` (ω0, p0), `files` and
+/// `interrupted`.
+#[pyfunction]
+#[pyo3(signature = (params, parameter, range=None, omega=(0.1, 2.5), curve_points=None, out=None, *, progress=None, **settings))]
+#[allow(clippy::too_many_arguments)] // the Python signature, keyword by keyword
+pub fn margins<'py>(
+    py: Python<'py>,
+    params: &Bound<'py, PyAny>,
+    parameter: &str,
+    range: Option<(f64, f64)>,
+    omega: (f64, f64),
+    curve_points: Option<Bound<'py, PyAny>>,
+    out: Option<PathBuf>,
+    progress: Option<Bound<'py, PyAny>>,
+    settings: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use wormgear_study::curves::margins::{Margins, MarginsSpec, default_range, margins as run_margins};
+    use wormgear_study::files::margins_files::{margins_csv, margins_table, write_files as write_margins};
+    use wormgear_study::files::run_record::MarginsJob;
+    let p = crate::params::params_of(params)?;
+    check(p.validate())?;
+    let range = match range {
+        Some(r) => r,
+        None => check(default_range(&p, parameter))?,
+    };
+    let plane = check(Plane::new(
+        Axis::Omega,
+        check(Axis::named(parameter))?,
+        (omega, range),
+        None,
+    ))?;
+    let curve_points = count("curve_points", curve_points.as_ref(), 2000, (2, 1_000_000))? as usize;
+    let (mut cs, ss) = settings_of(py, settings)?;
+    if !settings.is_some_and(|s| s.contains("max_period").unwrap_or(false)) {
+        cs.max_period = 2;
+    }
+    let sweep_opts = check(ss.options())?;
+    let spec = MarginsSpec {
+        curves: check(CurvesSpec::from_settings(
+            plane.clone(),
+            &cs,
+            curve_points,
+            sweep_opts.point.clone(),
+        ))?,
+    };
+    check(spec.curves.validate_for(&p))?;
+    let at = check(spec.operating_point(&p))?;
+    let ran = SweepSettings {
+        rtol: Some(sweep_opts.point.sim.rtol),
+        atol: Some(sweep_opts.point.sim.atol),
+        ..ss
+    };
+    let mut job = MarginsJob::new(&plane, at, cs, curve_points, ran);
+    let (m, interrupted): (Margins, bool) = compute(py, progress, |pr| run_margins(&p, &spec, pr))?;
+    job.found(&m);
+    let csv = margins_csv(&p, &plane, &m);
+    let tables = Tables::of(&p, &plane, &m.curves, None);
+    let result = PyDict::new(py);
+    result.set_item("margins", &csv)?;
+    result.set_item("table", margins_table(&p, &plane, &m))?;
+    result.set_item("curves", &tables.curves)?;
+    result.set_item("codim2_points", &tables.codim2)?;
+    result.set_item("curve_endings", &tables.endings)?;
+    result.set_item("at", m.at)?;
+    let interrupted =
+        interrupted || m.curves.interrupted() || m.along_omega.interrupted() || m.along_parameter.interrupted();
+    let status = if interrupted {
+        RunStatus::Interrupted
+    } else {
+        RunStatus::Complete
+    };
+    let files = match &out {
+        Some(dir) => write_out(dir, (&p, Job::Margins(job), status), |d| {
+            write_margins(d, &p, &plane, (&m, &csv, &tables))
+        })?,
+        None => Vec::new(),
+    };
+    result.set_item("files", files)?;
+    result.set_item("interrupted", interrupted)?;
     Ok(result)
 }

@@ -48,5 +48,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(map::write_map, m)?)?;
     m.add_function(wrap_pyfunction!(continuation::continuation, m)?)?;
     m.add_function(wrap_pyfunction!(curves::curves, m)?)?;
+    m.add_function(wrap_pyfunction!(curves::margins, m)?)?;
     Ok(())
 }

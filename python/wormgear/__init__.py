@@ -53,12 +53,14 @@ __all__ = [
     "regime_map",
     "continuation",
     "curves",
+    "margins",
     "grid",
     "SimulationResult",
     "Bifurcation",
     "RegimeMap",
     "Continuation",
     "Curves",
+    "Margins",
     "WormgearError",
     "InvalidParameterError",
     "InvalidOptionError",
@@ -557,6 +559,78 @@ def curves(
         curve_endings=_csv_frame(d["curve_endings"], as_frame, provenance),
         map=_csv_frame(d["map"], as_frame, provenance),
         notes=d["notes"],
+        files=d["files"],
+        complete=not d["interrupted"],
+    )
+    if d["interrupted"]:
+        raise ContinuationInterrupted(result) from None
+    return result
+
+
+@dataclass
+class Margins:
+    """Design margins of an operating point (`wormgear margins`'s results).
+
+    `margins`: one row per answer (margins.csv: kind impact onset / jump / period doubling /
+    torus; along omega, the parameter, or `range`; side below / above / free above; value,
+    distance and unit; worm_rpm and distance_rpm along omega; the branch's period; a
+    grazing's surface; the answer in words). `table`: as the CLI prints it. `at`: (omega,
+    the parameter's value). `curves`, `codim2_points`, `curve_endings`: the curves of the
+    box the range answers come from. DataFrames with pandas, else dicts of numpy arrays.
+    `files`: what `out=` wrote; `complete`: False for what an interrupted call had done
+    (`ContinuationInterrupted.partial`)."""
+
+    margins: Any
+    table: str
+    at: tuple
+    curves: Any
+    codim2_points: Any
+    curve_endings: Any
+    files: list
+    complete: bool = True
+
+
+@_with_settings(
+    ("Continuation settings (max_period defaults to 2 here)", _native.CONTINUATION_SETTINGS),
+    ("Sweep settings, for the starting simulations", _native.SWEEP_SETTINGS),
+)
+def margins(
+    params: ParamsLike,
+    parameter: str,
+    range: Optional[Sequence[float]] = None,
+    *,
+    omega: Sequence[float] = (0.1, 2.5),
+    curve_points: int = 2000,
+    out: Optional[str] = None,
+    progress: Optional[Callable[[str, Optional[int], int, float, Optional[float]], None]] = None,
+    as_frame: Optional[bool] = None,
+    **settings: Any,
+) -> Margins:
+    """The design margins of the operating point of `params` (its worm_speed, and the value
+    of `parameter`): the twin of `wormgear margins` (the same files, bit for bit).
+
+    For each kind of boundary (impact onset, jump, period doubling, torus): the nearest one
+    below and above the operating point along omega (at the parameter's value) and along
+    the parameter (at the operating omega), from the continuations through the operating
+    point; and the parameter value above which the speed range `omega` = (min, max) is free
+    of it, from the curves of the box `omega` x `range` (default: a quarter to four times
+    the value). progress is called as by `curves`. Ctrl-C raises ContinuationInterrupted."""
+    p = params if isinstance(params, Params) else Params.from_dict(dict(params))
+    r = None if range is None else tuple(float(v) for v in range)
+    w = tuple(float(v) for v in omega)
+    d = _native.margins(p, parameter, r, w, curve_points, None if out is None else str(out),
+                        progress=progress, **settings)
+    provenance = {
+        "params": p.to_dict(),
+        "options": dict(parameter=parameter, range=r, omega=w, curve_points=curve_points, **settings),
+    }
+    result = Margins(
+        margins=_csv_frame(d["margins"], as_frame, provenance),
+        table=d["table"],
+        at=tuple(d["at"]),
+        curves=_csv_frame(d["curves"], as_frame, provenance),
+        codim2_points=_csv_frame(d["codim2_points"], as_frame, provenance),
+        curve_endings=_csv_frame(d["curve_endings"], as_frame, provenance),
         files=d["files"],
         complete=not d["interrupted"],
     )

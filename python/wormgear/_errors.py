@@ -33,6 +33,8 @@ class ContinuationInterrupted(KeyboardInterrupt):
     def __init__(self, partial):
         if hasattr(partial, "orbits"):
             done = f"{partial.orbits} orbits on {len(partial.branches)} branches"
+        elif hasattr(partial, "margins"):
+            done = "margins"
         else:
             done = f"{len(partial.curves['curve'])} points of curves"
         super().__init__(f"continuation interrupted: {done} so far")

@@ -207,6 +207,19 @@ def curves(
     curves.csv, codim2_points.csv, curve_endings.csv and map.csv (`curves`,
     `codim2_points`, `curve_endings`, `map`: None without one), `notes`, `files` (what
     `out` got) and `interrupted`."""
+def margins(
+    params: ParamsLike,
+    parameter: str,
+    range: Optional[tuple[float, float]] = None,
+    omega: tuple[float, float] = (0.1, 2.5),
+    curve_points: Optional[int] = None,
+    out: Optional[str] = None,
+    *,
+    progress: Optional[Callable[..., object]] = None,
+    **settings: Any,
+) -> dict[str, Any]:
+    """Design margins of the operating point (`wormgear margins`): margins.csv's text
+    (`margins`), the printed `table`, the curves' tables, `at`, `files`, `interrupted`."""
 def grid(min: float, max: float, points: int) -> list[float]:
     """`points` values from min to max inclusive, as the CLI computes MIN:MAX:POINTS."""
 def run_column(spec_toml: str, index: int, threads: int = 1) -> bytes:

@@ -318,3 +318,101 @@ fn the_defining_systems_jacobian_matches_central_differences_of_its_residual() {
         }
     }
 }
+
+#[test]
+fn margins_along_each_axis_are_where_the_curves_cross_the_operating_points_lines() {
+    use wormgear_study::curves::margins::{Boundary, Free, MarginsSpec, margins};
+    let mut p = seed_at(0.08);
+    p.set_omega(0.7).unwrap();
+    let spec = MarginsSpec {
+        curves: spec((0.45, 1.9), (0.02, 0.3)),
+    };
+    let stop = AtomicBool::new(false);
+    let progress = Progress {
+        seed: &|_, _, _| {},
+        curve: &|_, _, _, _| {},
+        stop: &stop,
+    };
+    let m = margins(&p, &spec, &progress).unwrap();
+    assert!((m.at.0 - 0.7).abs() < 1e-12 && m.at.1 == 0.08, "{:?}", m.at);
+    let o = wormgear_study::orbits::corrector::CorrectorOptions::default();
+    let find = |b: Boundary, side: Side, above: bool| {
+        m.nearest
+            .iter()
+            .find(|n| n.boundary == b && n.along == side && n.above == above)
+            .unwrap_or_else(|| panic!("no {} {side:?} above={above}: {:?}", b.label(), m.nearest))
+    };
+    // Along omega at xi_p = 0.08: the next doubling above 0.7 is where the PD curve crosses
+    // xi_p = 0.08 first above it (another computation: the curve solved on that line).
+    let pd = find(Boundary::PeriodDoubling, Side::X, true);
+    let on_line = crossings(&m.curves, Kind::PeriodDoubling, 0.08);
+    let next = on_line.iter().copied().find(|x| *x > 0.7).unwrap();
+    assert!((pd.value - next).abs() <= 1e-6, "{} against {next}", pd.value);
+    assert!((pd.distance - (next - 0.7)).abs() <= 1e-6);
+    // Below it, the jump's fold, where the fold curve crosses the line.
+    let jump = find(Boundary::Jump, Side::X, false);
+    let folds = crossings(&m.curves, Kind::Fold, 0.08);
+    assert!(
+        folds.iter().any(|x| (x - jump.value).abs() <= 1e-6),
+        "{} not in {folds:?}",
+        jump.value
+    );
+    // Along xi_p at omega = 0.7, the nearest boundary of each kind is where a curve of that
+    // kind crosses omega = 0.7 nearest 0.08.
+    for n in m.nearest.iter().filter(|n| n.along == Side::Y) {
+        let kind = match n.boundary {
+            Boundary::ImpactOnset => continue,
+            Boundary::Jump => Kind::Fold,
+            Boundary::PeriodDoubling => Kind::PeriodDoubling,
+            Boundary::Torus => continue,
+        };
+        let ys: Vec<f64> = m
+            .curves
+            .curves
+            .iter()
+            .filter(|c| c.kind() == kind && c.period() == n.period)
+            .flat_map(|c| c.at(Side::X, 0.7, &o).unwrap())
+            .map(|q| q.y)
+            .collect();
+        assert!(
+            ys.iter().any(|y| (y - n.value).abs() <= 1e-6),
+            "{} along xi_p at {}: curves cross at {ys:?}",
+            n.boundary.label(),
+            n.value
+        );
+    }
+    // The range answers are the curves' extremes: the doublings' highest turn and the
+    // jump's cusp.
+    let free = |b: Boundary| m.free.iter().find(|(k, _)| *k == b).unwrap().1.clone();
+    let Free::Above { value: pd_free, .. } = free(Boundary::PeriodDoubling) else {
+        panic!("{:?}", free(Boundary::PeriodDoubling));
+    };
+    let top = m
+        .curves
+        .codim2_points()
+        .filter(|(c, cp)| {
+            c.kind() == Kind::PeriodDoubling
+                && matches!(
+                    cp.kind,
+                    Codim2::Turn {
+                        side: Side::Y,
+                        max: true
+                    }
+                )
+        })
+        .map(|(_, cp)| cp.point.y)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(pd_free, top);
+    let Free::Above { value: jump_free, .. } = free(Boundary::Jump) else {
+        panic!("{:?}", free(Boundary::Jump));
+    };
+    // Two jumps: the small one just above the grazing and the large one; the higher cusp.
+    let cusp = m
+        .curves
+        .codim2_points()
+        .filter(|(_, cp)| cp.kind == Codim2::Cusp)
+        .map(|(_, cp)| cp.point.y)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!((jump_free - cusp).abs() <= 1e-9, "{jump_free} against the cusp {cusp}");
+    assert_eq!(free(Boundary::Torus), Free::NotFollowed);
+}

@@ -716,6 +716,26 @@ def test_ctrl_c_stops_the_curves_between_points_and_keeps_the_curves_so_far(tmp_
     assert len(read_csv(tmp_path / "curves.csv")) == n
 
 
+def test_margins_are_the_cli_margins_bit_for_bit(tmp_path):
+    """`wormgear.margins` runs the CLI's `margins`: the same margins.csv and curves' files,
+    and a table holding the file's numbers."""
+    cli_out, py_out = tmp_path / "cli", tmp_path / "py"
+    cli("margins", "--preset", "seed", "--param", "mesh_damping_ratio=0.02:0.3", "--omega", "0.45:1.9",
+        "--max-period", "1", "--out", cli_out)
+    m = wormgear.margins(wormgear.Params.preset("seed"), "mesh_damping_ratio", (0.02, 0.3), omega=(0.45, 1.9),
+                         max_period=1, out=py_out, as_frame=False)
+    for name in ("margins.csv", "curves.csv", "codim2_points.csv", "curve_endings.csv"):
+        assert (py_out / name).read_bytes() == (cli_out / name).read_bytes(), name
+    assert 'run_command = "margins"' in (py_out / "run.toml").read_text()
+    assert m.at[1] == 0.08 and abs(m.at[0] - 1.2) < 1e-12
+    rows = read_csv(cli_out / "margins.csv")
+    assert list(m.margins["kind"]) == [r["kind"] for r in rows]
+    assert same_bits(m.margins["value"], [number(r["value"]) for r in rows])
+    assert "free of period doubling: mesh_damping_ratio > " in m.table
+    with pytest.raises(wormgear.InvalidOptionError, match="outside the box"):
+        wormgear.margins(wormgear.Params.preset("seed"), "mesh_damping_ratio", (0.1, 0.5))
+
+
 def test_ctrl_c_stops_a_continuation_between_orbits_and_keeps_the_branches_so_far(tmp_path, sigint_raises):
     """Interrupted from its progress callback after the 30th orbit (observed, not guessed),
     a continuation raises ContinuationInterrupted, a KeyboardInterrupt whose `partial` holds

@@ -6,6 +6,7 @@ pub mod continuation;
 pub mod curves;
 pub mod damping;
 pub mod map;
+pub mod margins;
 pub mod param_sweep;
 pub mod resume;
 pub mod simulate;

@@ -267,7 +267,7 @@ pub fn refine(
     let best = if f_lo.abs() <= f_hi.abs() { p_lo } else { p_hi };
     let kind = match c {
         Codim2::Cusp => {
-            let norm = |t: &Tests| t.planar[0].hypot(t.planar[1]);
+            let norm = |t: &Tests| (t.planar[0] * t.planar[0] + t.planar[1] * t.planar[1]).sqrt();
             let tb_ = tests(&best);
             if norm(&tb_) > 0.1 * norm(ta).max(norm(tb)) {
                 return Ok(None);

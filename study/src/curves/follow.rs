@@ -236,8 +236,13 @@ impl Follower<'_> {
             return Ok(self.shrink_to_leap("the curve stalls"));
         }
         self.ds = next_step(self.ds, it, self.o.ds_max);
+        // Closed: back at the first point, heading the same way (two ends of a curve can lie
+        // close together, a narrow window's two doublings, but they are passed in
+        // opposite directions).
         let first = &self.points[0];
-        if self.points.len() > 10 && (self.last().z - first.z).norm() < 0.5 * self.ds {
+        let last = self.last();
+        if self.points.len() > 10 && (last.z - first.z).norm() < 0.5 * self.ds && last.tangent.dot(&first.tangent) > 0.9
+        {
             return Ok(Some(CurveEnding::Closed));
         }
         Ok(None)

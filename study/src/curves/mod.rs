@@ -11,9 +11,12 @@
 //! - [`codim2`]: the codimension-two tests and their refinement.
 //! - [`follow`]: pseudo-arclength continuation of one curve.
 //! - [`run`]: every curve of a box from the one-parameter branches at its lower edge.
+//! - [`margins`]: an operating point's distances to each kind of boundary, and the
+//!   parameter values that keep a speed range free of each.
 
 pub mod codim2;
 pub mod follow;
+pub mod margins;
 pub mod plane;
 pub mod point;
 pub mod run;

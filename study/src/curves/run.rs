@@ -75,9 +75,8 @@ impl CurvesSpec {
         self.plane.validate_for(params)?;
         let o = &self.curve;
         let positive = |v: f64| v.is_finite() && v > 0.0;
-        if !(positive(o.ds_min) && positive(o.ds_initial) && positive(o.ds_max))
-            || !(o.ds_min <= o.ds_initial && o.ds_initial <= o.ds_max)
-        {
+        let ordered = o.ds_min <= o.ds_initial && o.ds_initial <= o.ds_max;
+        if !(positive(o.ds_min) && positive(o.ds_initial) && positive(o.ds_max) && ordered) {
             return Err(Error::InvalidOption {
                 field: "step",
                 reason: format!(
@@ -152,7 +151,9 @@ impl CurvesSpec {
 pub struct Curve {
     pub id: usize,
     pub system: System,
-    /// The seed's branch it started from, and the special point's x there.
+    /// The seed diagram (0: from the box's lower x end; 1: from its upper end) and its
+    /// branch it started from, and the special point's x there.
+    pub seed: usize,
     pub seed_branch: usize,
     pub seed_x: f64,
     pub points: Vec<CurvePoint>,
@@ -208,10 +209,13 @@ impl Curve {
     }
 }
 
-/// The seed diagram and every curve, in the order they were found.
+/// The seed diagrams and every curve, in the order they were found.
 #[derive(Clone, Debug)]
 pub struct Curves {
-    pub seed: Diagram,
+    /// The one-parameter continuation along x at the lower y edge from x's lower end, and,
+    /// when none of its branches reaches x's upper end (a branch that folds back to where it
+    /// started), a second one from there: a disconnected upper branch starts curves too.
+    pub seeds: Vec<Diagram>,
     pub curves: Vec<Curve>,
     /// What was not followed, and why.
     pub notes: Vec<String>,
@@ -220,7 +224,7 @@ pub struct Curves {
 impl Curves {
     /// Whether the run was stopped (the curves hold what was done).
     pub fn interrupted(&self) -> bool {
-        self.seed.interrupted()
+        self.seeds.iter().any(Diagram::interrupted)
             || self
                 .curves
                 .iter()
@@ -232,6 +236,11 @@ impl Curves {
         self.curves
             .iter()
             .flat_map(|c| c.codim2.iter().map(move |(_, p)| (c, p)))
+    }
+
+    /// Every special point of the seed diagrams.
+    pub fn seed_special_points(&self) -> usize {
+        self.seeds.iter().map(|d| d.special_points().count()).sum()
     }
 
     pub fn point_count(&self) -> usize {
@@ -247,6 +256,13 @@ pub struct Progress<'a> {
     pub stop: &'a AtomicBool,
 }
 
+/// Whether a branch of `d` reaches `x` (to a millionth of it).
+fn reaches(d: &Diagram, x: f64) -> bool {
+    d.branches
+        .iter()
+        .any(|b| b.points.iter().any(|p| (p.lambda - x).abs() <= 1e-6 * x.abs().max(1.0)))
+}
+
 /// The curves started two at a time.
 const PAIR: usize = 2;
 
@@ -254,48 +270,60 @@ const PAIR: usize = 2;
 /// continuation along its lower edge.
 pub fn run(params: &Params, spec: &CurvesSpec, progress: &Progress) -> Result<Curves> {
     spec.validate_for(params)?;
-    let (seed_params, seed_spec) = spec.seed_spec(params)?;
     let stop = progress.stop;
-    let seed = diagram::run(&seed_params, &seed_spec, &mut |b, k, p| {
-        (progress.seed)(b, k, p.lambda);
-        !stop.load(Ordering::Relaxed)
-    })?;
+    let mut seeds = Vec::new();
+    for start in [None, Some(spec.plane.x_range.1)] {
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
+        if start.is_some() && seeds.iter().any(|d: &Diagram| reaches(d, spec.plane.x_range.1)) {
+            break;
+        }
+        let (seed_params, mut seed_spec) = spec.seed_spec(params)?;
+        seed_spec.start = start;
+        seeds.push(diagram::run(&seed_params, &seed_spec, &mut |b, k, p| {
+            (progress.seed)(b, k, p.lambda);
+            !stop.load(Ordering::Relaxed)
+        })?);
+    }
     let mut out = Curves {
-        seed,
+        seeds,
         curves: Vec::new(),
         notes: Vec::new(),
     };
     let y0 = spec.plane.y_range.0;
-    let mut starts: Vec<(usize, u32, SpecialPoint)> = Vec::new();
-    for (b, sp) in out.seed.special_points() {
-        if matches!(sp.kind, Kind::NeimarkSacker) {
-            out.notes.push(format!(
-                "the NS point at {} = {:.8} (branch {}) starts no curve: torus curves are not followed",
-                spec.plane.x.name(),
-                sp.point.lambda,
-                b.id
-            ));
-            continue;
+    let mut starts: Vec<((usize, usize), u32, SpecialPoint)> = Vec::new();
+    for (s, d) in out.seeds.iter().enumerate() {
+        for (b, sp) in d.special_points() {
+            if matches!(sp.kind, Kind::NeimarkSacker) {
+                out.notes.push(format!(
+                    "the NS point at {} = {:.8} (seed {s}, branch {}) starts no curve: torus curves are not followed",
+                    spec.plane.x.name(),
+                    sp.point.lambda,
+                    b.id
+                ));
+                continue;
+            }
+            // Two surfaces grazed at the same point of a branch (the model's symmetry makes
+            // some pairs touch at once) are one curve.
+            let twin = starts.iter().find(|(tb, _, t)| {
+                *tb == (s, b.id)
+                    && matches!((t.kind, sp.kind), (Kind::Grazing { .. }, Kind::Grazing { .. }))
+                    && (t.point.lambda - sp.point.lambda).abs() <= 1e-9 * sp.point.lambda.abs().max(1.0)
+            });
+            if let Some((_, _, t)) = twin {
+                out.notes.push(format!(
+                    "the grazing of {} at {} = {:.8} (seed {s}, branch {}) is the grazing of {} there: one curve",
+                    sp.kind.surface_label(),
+                    spec.plane.x.name(),
+                    sp.point.lambda,
+                    b.id,
+                    t.kind.surface_label()
+                ));
+                continue;
+            }
+            starts.push(((s, b.id), b.period, sp.clone()));
         }
-        // Two surfaces grazed at the same point of a branch (the model's symmetry makes
-        // some pairs touch at once) are one curve.
-        let twin = starts.iter().find(|(tb, _, t)| {
-            *tb == b.id
-                && matches!((t.kind, sp.kind), (Kind::Grazing { .. }, Kind::Grazing { .. }))
-                && (t.point.lambda - sp.point.lambda).abs() <= 1e-9 * sp.point.lambda.abs().max(1.0)
-        });
-        if let Some((_, _, t)) = twin {
-            out.notes.push(format!(
-                "the grazing of {} at {} = {:.8} (branch {}) is the grazing of {} there: one curve",
-                sp.kind.surface_label(),
-                spec.plane.x.name(),
-                sp.point.lambda,
-                b.id,
-                t.kind.surface_label()
-            ));
-            continue;
-        }
-        starts.push((b.id, b.period, sp.clone()));
     }
     let mut next = 0;
     while next < starts.len() && !stop.load(Ordering::Relaxed) {
@@ -325,10 +353,12 @@ pub fn run(params: &Params, spec: &CurvesSpec, progress: &Progress) -> Result<Cu
                     out.curves.push(c);
                 }
                 Err(e) => out.notes.push(format!(
-                    "the {} at {} = {:.8} (branch {b}, period {k}) starts no curve: {e}",
+                    "the {} at {} = {:.8} (seed {}, branch {}, period {k}) starts no curve: {e}",
                     sp.kind.label(),
                     spec.plane.x.name(),
-                    sp.point.lambda
+                    sp.point.lambda,
+                    b.0,
+                    b.1
                 )),
             }
         }
@@ -382,7 +412,7 @@ fn start(system: &mut System, sp: &SpecialPoint, y0: f64, o: &CorrectorOptions) 
 fn one_curve(
     params: &Params,
     spec: &CurvesSpec,
-    (id, branch, period): (usize, usize, u32),
+    (id, (seed, branch), period): (usize, (usize, usize), u32),
     sp: &SpecialPoint,
     progress: &Progress,
 ) -> Result<Curve> {
@@ -446,6 +476,7 @@ fn one_curve(
     Ok(Curve {
         id,
         system,
+        seed,
         seed_branch: branch,
         seed_x: sp.point.lambda,
         points,

@@ -12,8 +12,9 @@
 //!   `period`, the two axes, `worm_rpm`, `mesh_hz`, `detail` (which extreme a turn is,
 //!   which surfaces meet, which edge is left) and `refined_to` (the last bracket, relative
 //!   to the box);
-//! - `curve_endings.csv`: each curve's two ends and why each ended, and the notes of what
-//!   started no curve;
+//! - `curve_endings.csv`: each curve's kind, period and surface, the seed diagram (0 from
+//!   the box's lower x end, 1 from its upper end) and branch it started from and where, its
+//!   points, its two ends and why each ended; then the notes of what started no curve;
 //! - `curves.png` and `.svg`, the curves over the regime map of the same box
 //!   ([`crate::plot::curves`]), and the map's cells as `map.csv` (the map command's columns).
 //!
@@ -158,6 +159,7 @@ pub fn endings_csv(plane: &Plane, c: &Curves) -> String {
         "kind",
         "period",
         "surface",
+        "seed",
         "seed_branch",
         "seed_x",
         "points",
@@ -173,6 +175,7 @@ pub fn endings_csv(plane: &Plane, c: &Curves) -> String {
             curve.kind().label().to_string(),
             curve.period().to_string(),
             surface(curve.kind()),
+            curve.seed.to_string(),
             curve.seed_branch.to_string(),
             curve.seed_x.to_string(),
             curve.points.len().to_string(),
@@ -181,7 +184,7 @@ pub fn endings_csv(plane: &Plane, c: &Curves) -> String {
         ]);
     }
     for note in &c.notes {
-        let mut r = vec![String::new(); 7];
+        let mut r = vec![String::new(); 8];
         r.extend([note.clone(), String::new()]);
         t.row(r);
     }

@@ -8,6 +8,7 @@ pub mod branch_csv;
 pub mod continuation_files;
 pub mod curves_files;
 pub mod map_files;
+pub mod margins_files;
 pub mod resume;
 pub mod run_record;
 pub mod sweep_csv;

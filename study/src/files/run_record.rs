@@ -55,6 +55,8 @@ pub enum Job {
     Continue(ContinueJob),
     #[serde(rename = "curves")]
     Curves(CurvesJob),
+    #[serde(rename = "margins")]
+    Margins(MarginsJob),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -258,11 +260,66 @@ impl CurvesJob {
 
     /// Records what the run found.
     pub fn found(&mut self, c: &crate::curves::run::Curves) {
-        self.seed_special_points = c.seed.special_points().count();
+        self.seed_special_points = c.seed_special_points();
         self.curves = c.curves.len();
         self.points = c.point_count();
         self.codim2_points = c.codim2_points().count();
         self.notes = c.notes.clone();
+    }
+}
+
+/// An operating point's design margins in a box (ω over the speed range, the parameter over
+/// its range).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MarginsJob {
+    pub parameter: String,
+    /// `MIN:MAX` of ω and of the parameter.
+    pub omega_range: String,
+    pub parameter_range: String,
+    /// The operating point (ω from worm_speed, and the parameter's value).
+    pub omega: f64,
+    pub value: f64,
+    #[serde(flatten)]
+    pub continuation: ContinuationSettings,
+    pub curve_points: usize,
+    pub sweep: SweepSettings,
+    /// What was found.
+    pub boundaries: usize,
+    pub curves: usize,
+    #[serde(default)]
+    pub notes: Vec<String>,
+}
+
+impl MarginsJob {
+    /// The record of the margins of `at` in `plane` before they are computed.
+    pub fn new(
+        plane: &crate::curves::plane::Plane,
+        at: (f64, f64),
+        continuation: ContinuationSettings,
+        curve_points: usize,
+        sweep: SweepSettings,
+    ) -> Self {
+        let interval = |(lo, hi): (f64, f64)| format!("{lo:?}:{hi:?}");
+        MarginsJob {
+            parameter: plane.y.name().into(),
+            omega_range: interval(plane.x_range),
+            parameter_range: interval(plane.y_range),
+            omega: at.0,
+            value: at.1,
+            continuation,
+            curve_points,
+            sweep,
+            boundaries: 0,
+            curves: 0,
+            notes: Vec::new(),
+        }
+    }
+
+    /// Records what was found.
+    pub fn found(&mut self, m: &crate::curves::margins::Margins) {
+        self.boundaries = m.nearest.len();
+        self.curves = m.curves.curves.len();
+        self.notes.clone_from(&m.curves.notes);
     }
 }
 
@@ -277,6 +334,7 @@ impl Job {
             Job::Map(j) => Some(&j.settings),
             Job::Continue(j) => Some(&j.sweep),
             Job::Curves(j) => Some(&j.sweep),
+            Job::Margins(j) => Some(&j.sweep),
         }
     }
 
@@ -286,7 +344,7 @@ impl Job {
             Job::OmegaSweep(j) => j.resumed = true,
             Job::ParameterSweep(j) => j.resumed = true,
             Job::DampingStudy(j) => j.resumed = true,
-            Job::Simulate(_) | Job::Map(_) | Job::Continue(_) | Job::Curves(_) => {}
+            Job::Simulate(_) | Job::Map(_) | Job::Continue(_) | Job::Curves(_) | Job::Margins(_) => {}
         }
         self
     }
