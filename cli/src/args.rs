@@ -120,6 +120,11 @@ pub enum Command {
     /// margins.csv, the curves of the box and run.toml.
     #[command(allow_negative_numbers = true)]
     Margins(MarginsArgs),
+    /// Fit free parameters so that the refined special points of the period-1 branches land
+    /// on targets (Levenberg-Marquardt); writes calibrated.toml, targets.csv,
+    /// free_parameters.csv, sensitivity.csv, iterations.csv and run.toml.
+    #[command(allow_negative_numbers = true)]
+    Calibrate(CalibrateArgs),
     /// Print a shell completion script: wormgear completions bash > /etc/bash_completion.d/wormgear.
     Completions {
         /// bash, zsh, fish, elvish or powershell.
@@ -361,6 +366,36 @@ pub struct MarginsArgs {
     /// Points per curve, each way from its start, at the most.
     #[arg(long, default_value_t = 2000)]
     pub curve_points: usize,
+    /// How the starting simulations settle.
+    #[command(flatten)]
+    pub settle: SettleArgs,
+}
+
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// A target, KIND[#N]=OMEGA: the N-th (default: the next of that kind given) grazing,
+    /// fold, pd or torus of the period-1 branches by ascending omega; repeat for each.
+    #[arg(long = "target", value_name = "KIND[#N]=OMEGA", required = true)]
+    pub targets: Vec<String>,
+    /// A free parameter, NAME:MIN:MAX (or NAME: a quarter to four times its value); repeat.
+    #[arg(long = "free", value_name = "NAME[:MIN:MAX]", required = true)]
+    pub free: Vec<String>,
+    /// A parameter set first and kept, NAME=VALUE; repeat.
+    #[arg(long = "hold", value_name = "NAME=VALUE")]
+    pub hold: Vec<String>,
+    /// The omega interval of the continuation, MIN:MAX.
+    #[arg(long, default_value = "0.1:2.5", allow_hyphen_values = true)]
+    pub omega: String,
+    /// Levenberg-Marquardt iterations at the most.
+    #[arg(long, default_value_t = 30)]
+    pub max_iterations: usize,
+    /// Converged when every relative residual is below this.
+    #[arg(long, default_value_t = 1e-9)]
+    pub tolerance: f64,
     /// How the starting simulations settle.
     #[command(flatten)]
     pub settle: SettleArgs,

@@ -58,6 +58,7 @@ fn run(cli: Cli) -> Result<RunEnd, CliError> {
         Command::Continue(a) if a.curves => cmd::curves::run_cmd(&a),
         Command::Continue(a) => cmd::continuation::run_cmd(&a),
         Command::Margins(a) => cmd::margins::run_cmd(&a),
+        Command::Calibrate(a) => cmd::calibrate::run_cmd(&a),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "wormgear", &mut std::io::stdout());
             Ok(RunEnd::Done)

@@ -1766,3 +1766,131 @@ fn margins_refuse_bad_input_before_any_work() {
         assert!(!dir.join("margins.csv").exists());
     }
 }
+
+#[test]
+fn calibrate_fits_the_free_parameters_and_writes_the_preset_targets_and_sensitivities() {
+    let dir = tmp("calibrate");
+    let out = dir.to_str().unwrap();
+    // The seed preset's own doublings at xi_p = 0.08 (0.865051, 1.789034 on its period-1
+    // branch), fitted back from xi_p = 0.088: a one-parameter fit.
+    let o = wormgear(&[
+        "calibrate",
+        "--preset",
+        "seed",
+        "--hold",
+        "mesh_stiffness_fluctuation=0.2",
+        "--set",
+        "mesh_damping_ratio=0.088",
+        "--target",
+        "pd=0.8650512",
+        "--target",
+        "pd#2=1.789034",
+        "--free",
+        "mesh_damping_ratio:0.04:0.16",
+        "--omega",
+        "0.7:1.9",
+        "--tolerance",
+        "1e-6",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv(&dir.join("free_parameters.csv"));
+    assert_eq!(header, "name,unit,start,fitted,lower,upper,active");
+    let fitted: f64 = rows[0][3].parse().unwrap();
+    assert!((fitted - 0.08).abs() < 1e-5, "{rows:?}");
+    assert_eq!(rows[0][2], "0.088");
+    let (header, rows) = csv(&dir.join("targets.csv"));
+    assert_eq!(header, "kind,order,target,achieved,residual");
+    assert_eq!((rows[0][0].as_str(), rows[1][1].as_str()), ("pd", "2"));
+    assert!(
+        rows.iter().all(|r| r[4].parse::<f64>().unwrap().abs() < 1e-6),
+        "{rows:?}"
+    );
+    let (header, _) = csv(&dir.join("sensitivity.csv"));
+    assert_eq!(header, "kind,order,mesh_damping_ratio");
+    // The fitted parameter file loads back and gives the same points.
+    let preset = std::fs::read_to_string(dir.join("calibrated.toml")).unwrap();
+    assert!(preset.starts_with("# Fitted by `wormgear calibrate`") && preset.contains("converged"));
+    let record = run_toml(&dir);
+    assert_eq!(record["run"]["run_command"].as_str(), Some("calibrate"));
+    assert_eq!(record["run"]["converged"].as_bool(), Some(true));
+    let back = tmp("calibrate-back");
+    let o = wormgear(&[
+        "continue",
+        "--params",
+        dir.join("calibrated.toml").to_str().unwrap(),
+        "--omega",
+        "0.7:1.9",
+        "--max-period",
+        "1",
+        "--sweep-points",
+        "0",
+        "--out",
+        back.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, sp) = csv(&back.join("special_points.csv"));
+    let pd: Vec<f64> = sp
+        .iter()
+        .filter(|r| r[0] == "PD")
+        .map(|r| r[1].parse().unwrap())
+        .collect();
+    assert!(
+        (pd[0] - 0.8650512).abs() < 1e-5 && (pd[1] - 1.789034).abs() < 1e-5,
+        "{pd:?}"
+    );
+}
+
+#[test]
+fn calibrate_refuses_bad_input_before_any_work() {
+    for (args, says) in [
+        (
+            vec!["--target", "bogus=0.5", "--free", "mesh_damping_ratio"],
+            "unknown kind",
+        ),
+        (
+            vec!["--target", "pd", "--free", "mesh_damping_ratio"],
+            "expected KIND[#N]=OMEGA",
+        ),
+        (
+            vec![
+                "--target",
+                "pd=0.9",
+                "--target",
+                "pd#1=0.8",
+                "--free",
+                "mesh_damping_ratio",
+            ],
+            "targeted twice",
+        ),
+        (vec!["--target", "pd=0.9", "--free", "no_such"], "unknown parameter"),
+        (
+            vec![
+                "--target",
+                "pd=0.9",
+                "--free",
+                "mesh_damping_ratio",
+                "--hold",
+                "mesh_damping_ratio=0.1",
+            ],
+            "both free and held",
+        ),
+        (
+            vec!["--target", "pd=0.9", "--free", "mesh_damping_ratio:0.1:0.2"],
+            "exclude the start",
+        ),
+        (
+            vec!["--target", "pd=3.0", "--free", "mesh_damping_ratio"],
+            "must lie inside omega",
+        ),
+    ] {
+        let dir = tmp("calibrate-bad");
+        let mut all = vec!["calibrate", "--preset", "seed", "--out", dir.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let o = wormgear(&all);
+        assert!(!o.status.success(), "{args:?} ran");
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+        assert!(!dir.join("calibrated.toml").exists());
+    }
+}

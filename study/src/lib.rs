@@ -14,6 +14,9 @@
 //! - [`regime`]: regime maps, ω against one more parameter, a column at a time.
 //! - [`orbits`]: periodic orbits by shooting, their Floquet multipliers, and their
 //!   continuation with folds, period doublings, Neimark–Sacker points and grazings.
+//! - [`curves`]: curves of special points in a plane of two parameters, and an operating
+//!   point's design margins.
+//! - [`calibrate`]: free parameters fitted so that special points land on targets.
 //! - [`plot`]: every figure, PNG and SVG from one drawing function.
 //! - [`files`]: the saved files, one type each: run.toml, resume.toml, the sweep CSVs, the
 //!   map's files, a continuation's branch.csv and special_points.csv.
@@ -23,6 +26,7 @@
 pub use wormgear::{analysis, settle};
 
 pub mod bifurcation;
+pub mod calibrate;
 pub mod curves;
 pub mod files;
 pub mod orbits;

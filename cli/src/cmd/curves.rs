@@ -106,6 +106,28 @@ fn codim2_table(c: &Curves, plane: &Plane) -> String {
     s
 }
 
+/// What will run, on stderr.
+fn announce(plane: &Plane, map: Option<&wormgear_study::regime::MapSpec>) {
+    eprintln!(
+        "curves in ({}, {}) over [{}, {}] x [{}, {}], from the branches at {} = {}",
+        plane.x.name(),
+        plane.y.name(),
+        plane.x_range.0,
+        plane.x_range.1,
+        plane.y_range.0,
+        plane.y_range.1,
+        plane.y.name(),
+        plane.y_range.0
+    );
+    if let Some(ms) = map {
+        eprintln!(
+            "then the regime map under the curves: {} x {} points, each swept both ways",
+            ms.omegas.len(),
+            ms.values.len()
+        );
+    }
+}
+
 pub fn run_cmd(a: &ContinueArgs) -> Result<RunEnd, CliError> {
     let c = Common::new(&a.params, Some(&a.run));
     let p: Params = c.load_params()?;
@@ -122,26 +144,9 @@ pub fn run_cmd(a: &ContinueArgs) -> Result<RunEnd, CliError> {
     };
     let mut job = CurvesJob::new(&plane, cs, a.curve_points, map, c.ran_settings(&a.settle, &sweep_opts));
     let mut record = start_record(&c.out, &p, Job::Curves(job.clone()))?;
-    eprintln!(
-        "curves in ({}, {}) over [{}, {}] x [{}, {}], from the branches at {} = {}",
-        plane.x.name(),
-        plane.y.name(),
-        plane.x_range.0,
-        plane.x_range.1,
-        plane.y_range.0,
-        plane.y_range.1,
-        plane.y.name(),
-        plane.y_range.0
-    );
+    announce(&plane, map_spec.as_ref());
     let started = Instant::now();
     let pb = spinner();
-    if let Some(ms) = &map_spec {
-        eprintln!(
-            "then the regime map under the curves: {} x {} points, each swept both ways",
-            ms.omegas.len(),
-            ms.values.len()
-        );
-    }
     let (curves, regime_map) = run_with_map(
         &p,
         &spec,

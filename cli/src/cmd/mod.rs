@@ -2,6 +2,7 @@
 //! crate's shared modules (`args`, `common`, `sweeps`).
 
 pub mod bifurcation;
+pub mod calibrate;
 pub mod continuation;
 pub mod curves;
 pub mod damping;

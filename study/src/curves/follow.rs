@@ -187,16 +187,7 @@ impl Follower<'_> {
             Ok(found) => found,
             // A prediction beyond the box (where a parameter may be out of its range, a
             // damping below zero): the curve is landed on the edge from the last point.
-            Err(e) => match self.edge_crossed(&a, &pred) {
-                Some((side, upper)) => match self.land(&a, &pred, side, upper) {
-                    Ok(end) => {
-                        self.accept(&a, end)?;
-                        return Ok(Some(CurveEnding::Exit { side, upper }));
-                    }
-                    Err(_) => return Ok(self.shrink(&e.to_string())),
-                },
-                None => return Ok(self.shrink(&e.to_string())),
-            },
+            Err(e) => return self.land_or_shrink(&a, &pred, &e.to_string()),
         };
         let far = (z - a.z).norm() > 2.0 * self.ds || t.dot(&a.tangent) < 0.8;
         if far && self.ds > 16.0 * self.o.ds_min {
@@ -246,6 +237,18 @@ impl Follower<'_> {
             return Ok(Some(CurveEnding::Closed));
         }
         Ok(None)
+    }
+
+    /// After a failed correction from `pred`: the landing on the box's edge when `pred` lies
+    /// beyond it, else a shorter step.
+    fn land_or_shrink(&mut self, a: &CurvePoint, pred: &Unknowns, why: &str) -> Result<Option<CurveEnding>> {
+        if let Some((side, upper)) = self.edge_crossed(a, pred)
+            && let Ok(end) = self.land(a, pred, side, upper)
+        {
+            self.accept(a, end)?;
+            return Ok(Some(CurveEnding::Exit { side, upper }));
+        }
+        Ok(self.shrink(why))
     }
 
     /// The edge the step from `a` (inside) to `p` (a point or a prediction) crossed first,

@@ -256,6 +256,23 @@ pub struct Progress<'a> {
     pub stop: &'a AtomicBool,
 }
 
+/// The one-parameter continuation over `spec`'s interval from its lower end and, when none
+/// of its branches reaches the upper end (a branch that folds back to where it started),
+/// a second one from there: the special points of a disconnected upper branch too.
+/// `on_point` returning false stops both.
+pub fn seed_diagrams(params: &Params, spec: &diagram::Spec, on_point: &mut diagram::Progress) -> Result<Vec<Diagram>> {
+    let mut seeds: Vec<Diagram> = Vec::new();
+    let hi = spec.range.1;
+    for start in [None, Some(hi)] {
+        if start.is_some() && (seeds.iter().any(|d| reaches(d, hi)) || seeds.iter().any(Diagram::interrupted)) {
+            break;
+        }
+        let one = diagram::Spec { start, ..spec.clone() };
+        seeds.push(diagram::run(params, &one, &mut *on_point)?);
+    }
+    Ok(seeds)
+}
+
 /// Whether a branch of `d` reaches `x` (to a millionth of it).
 fn reaches(d: &Diagram, x: f64) -> bool {
     d.branches
@@ -271,60 +288,18 @@ const PAIR: usize = 2;
 pub fn run(params: &Params, spec: &CurvesSpec, progress: &Progress) -> Result<Curves> {
     spec.validate_for(params)?;
     let stop = progress.stop;
-    let mut seeds = Vec::new();
-    for start in [None, Some(spec.plane.x_range.1)] {
-        if stop.load(Ordering::Relaxed) {
-            break;
-        }
-        if start.is_some() && seeds.iter().any(|d: &Diagram| reaches(d, spec.plane.x_range.1)) {
-            break;
-        }
-        let (seed_params, mut seed_spec) = spec.seed_spec(params)?;
-        seed_spec.start = start;
-        seeds.push(diagram::run(&seed_params, &seed_spec, &mut |b, k, p| {
-            (progress.seed)(b, k, p.lambda);
-            !stop.load(Ordering::Relaxed)
-        })?);
-    }
+    let (seed_params, seed_spec) = spec.seed_spec(params)?;
+    let seeds = seed_diagrams(&seed_params, &seed_spec, &mut |b, k, p| {
+        (progress.seed)(b, k, p.lambda);
+        !stop.load(Ordering::Relaxed)
+    })?;
     let mut out = Curves {
         seeds,
         curves: Vec::new(),
         notes: Vec::new(),
     };
     let y0 = spec.plane.y_range.0;
-    let mut starts: Vec<((usize, usize), u32, SpecialPoint)> = Vec::new();
-    for (s, d) in out.seeds.iter().enumerate() {
-        for (b, sp) in d.special_points() {
-            if matches!(sp.kind, Kind::NeimarkSacker) {
-                out.notes.push(format!(
-                    "the NS point at {} = {:.8} (seed {s}, branch {}) starts no curve: torus curves are not followed",
-                    spec.plane.x.name(),
-                    sp.point.lambda,
-                    b.id
-                ));
-                continue;
-            }
-            // Two surfaces grazed at the same point of a branch (the model's symmetry makes
-            // some pairs touch at once) are one curve.
-            let twin = starts.iter().find(|(tb, _, t)| {
-                *tb == (s, b.id)
-                    && matches!((t.kind, sp.kind), (Kind::Grazing { .. }, Kind::Grazing { .. }))
-                    && (t.point.lambda - sp.point.lambda).abs() <= 1e-9 * sp.point.lambda.abs().max(1.0)
-            });
-            if let Some((_, _, t)) = twin {
-                out.notes.push(format!(
-                    "the grazing of {} at {} = {:.8} (seed {s}, branch {}) is the grazing of {} there: one curve",
-                    sp.kind.surface_label(),
-                    spec.plane.x.name(),
-                    sp.point.lambda,
-                    b.id,
-                    t.kind.surface_label()
-                ));
-                continue;
-            }
-            starts.push(((s, b.id), b.period, sp.clone()));
-        }
-    }
+    let starts = curve_starts(&mut out, &spec.plane);
     let mut next = 0;
     while next < starts.len() && !stop.load(Ordering::Relaxed) {
         let mut pair = Vec::new();
@@ -364,6 +339,48 @@ pub fn run(params: &Params, spec: &CurvesSpec, progress: &Progress) -> Result<Cu
         }
     }
     Ok(out)
+}
+
+/// A seed's special point that starts a curve: (seed, branch), the branch's period, the point.
+type Start = ((usize, usize), u32, SpecialPoint);
+
+/// The special points of the seeds that start curves, in their order; what starts none
+/// (a torus point; a second surface grazed at the same point) is noted in `out`.
+fn curve_starts(out: &mut Curves, plane: &Plane) -> Vec<Start> {
+    let mut starts: Vec<Start> = Vec::new();
+    for (s, d) in out.seeds.iter().enumerate() {
+        for (b, sp) in d.special_points() {
+            if matches!(sp.kind, Kind::NeimarkSacker) {
+                out.notes.push(format!(
+                    "the NS point at {} = {:.8} (seed {s}, branch {}) starts no curve: torus curves are not followed",
+                    plane.x.name(),
+                    sp.point.lambda,
+                    b.id
+                ));
+                continue;
+            }
+            // Two surfaces grazed at the same point of a branch (the model's symmetry makes
+            // some pairs touch at once) are one curve.
+            let twin = starts.iter().find(|(tb, _, t)| {
+                *tb == (s, b.id)
+                    && matches!((t.kind, sp.kind), (Kind::Grazing { .. }, Kind::Grazing { .. }))
+                    && (t.point.lambda - sp.point.lambda).abs() <= 1e-9 * sp.point.lambda.abs().max(1.0)
+            });
+            if let Some((_, _, t)) = twin {
+                out.notes.push(format!(
+                    "the grazing of {} at {} = {:.8} (seed {s}, branch {}) is the grazing of {} there: one curve",
+                    sp.kind.surface_label(),
+                    plane.x.name(),
+                    sp.point.lambda,
+                    b.id,
+                    t.kind.surface_label()
+                ));
+                continue;
+            }
+            starts.push(((s, b.id), b.period, sp.clone()));
+        }
+    }
+    starts
 }
 
 /// [`run`], then the regime map of `map` (when given and not stopped): the map only when

@@ -5,6 +5,7 @@
 //! [`continuation_files`]).
 
 pub mod branch_csv;
+pub mod calibration_files;
 pub mod continuation_files;
 pub mod curves_files;
 pub mod map_files;

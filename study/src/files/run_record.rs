@@ -57,6 +57,8 @@ pub enum Job {
     Curves(CurvesJob),
     #[serde(rename = "margins")]
     Margins(MarginsJob),
+    #[serde(rename = "calibrate")]
+    Calibrate(CalibrateJob),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -290,6 +292,71 @@ pub struct MarginsJob {
     pub notes: Vec<String>,
 }
 
+/// A calibration: targets, free and held parameters, and what the fit reached.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CalibrateJob {
+    /// `KIND#ORDER=VALUE` each.
+    pub targets: Vec<String>,
+    /// `NAME:MIN:MAX` each.
+    pub free: Vec<String>,
+    /// `NAME=VALUE` each.
+    pub hold: Vec<String>,
+    pub omega_range: String,
+    #[serde(flatten)]
+    pub continuation: ContinuationSettings,
+    pub max_iterations: usize,
+    pub tolerance: f64,
+    pub sweep: SweepSettings,
+    /// What the fit reached.
+    pub converged: bool,
+    pub reason: String,
+    pub iterations: usize,
+    pub max_residual: f64,
+    /// The condition number of the sensitivities scaled by the bounds and the targets.
+    pub condition: f64,
+}
+
+impl CalibrateJob {
+    pub fn new(
+        spec: &crate::calibrate::CalibrationSpec,
+        continuation: ContinuationSettings,
+        sweep: SweepSettings,
+    ) -> Self {
+        CalibrateJob {
+            targets: spec
+                .targets
+                .iter()
+                .map(|t| format!("{}#{}={:?}", t.kind.label(), t.order, t.value))
+                .collect(),
+            free: spec
+                .free
+                .iter()
+                .map(|f| format!("{}:{:?}:{:?}", f.name, f.lo, f.hi))
+                .collect(),
+            hold: spec.hold.iter().map(|(n, v)| format!("{n}={v:?}")).collect(),
+            omega_range: format!("{:?}:{:?}", spec.omega.0, spec.omega.1),
+            continuation,
+            max_iterations: spec.max_iterations,
+            tolerance: spec.tolerance,
+            sweep,
+            converged: false,
+            reason: String::new(),
+            iterations: 0,
+            max_residual: f64::NAN,
+            condition: f64::NAN,
+        }
+    }
+
+    /// Records what the fit reached.
+    pub fn found(&mut self, c: &crate::calibrate::Calibration) {
+        self.converged = c.converged;
+        self.reason.clone_from(&c.reason);
+        self.iterations = c.iterations.len();
+        self.max_residual = c.residuals.iter().fold(0.0, |m, r| m.max(r.abs()));
+        self.condition = c.condition;
+    }
+}
+
 impl MarginsJob {
     /// The record of the margins of `at` in `plane` before they are computed.
     pub fn new(
@@ -335,6 +402,7 @@ impl Job {
             Job::Continue(j) => Some(&j.sweep),
             Job::Curves(j) => Some(&j.sweep),
             Job::Margins(j) => Some(&j.sweep),
+            Job::Calibrate(j) => Some(&j.sweep),
         }
     }
 
@@ -344,7 +412,12 @@ impl Job {
             Job::OmegaSweep(j) => j.resumed = true,
             Job::ParameterSweep(j) => j.resumed = true,
             Job::DampingStudy(j) => j.resumed = true,
-            Job::Simulate(_) | Job::Map(_) | Job::Continue(_) | Job::Curves(_) | Job::Margins(_) => {}
+            Job::Simulate(_)
+            | Job::Map(_)
+            | Job::Continue(_)
+            | Job::Curves(_)
+            | Job::Margins(_)
+            | Job::Calibrate(_) => {}
         }
         self
     }
