@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerates docs/reproduction.md and every figure and table in it (about 4 minutes on 2
+"""Regenerates docs/reproduction.md and every figure and table in it (about 8 minutes on 2
 cores; python3 standard library only). Run from anywhere: `python3 docs/reproduce.py`.
 
 Every number in the page comes from the runs below; the prose around them only says what they
@@ -250,6 +250,135 @@ section points (grey); the lower panel is the largest multiplier's modulus.
 """
 
 
+# The curves' box: the seed's damping study, from nearly undamped to overdamped.
+CURVES_OMEGA, CURVES_XI = "0.3:2.5", "0.02:1.5"
+
+
+def curves():
+    """`wormgear continue --curves` over the damping study's box: (codim-2 points, curve
+    points, curve endings, seconds)."""
+    out = OUT / "curves"
+    if not (REUSE and (out / "codim2_points.csv").exists()):
+        sh(W, "continue", "--curves", "--preset", "seed", "--omega", CURVES_OMEGA, "--param",
+           f"mesh_damping_ratio={CURVES_XI}", "--out", out)
+    shutil.copy(out / "curves.png", IMG / "seed_curves.png")
+    rows = lambda name: list(csv.DictReader(open(out / name)))
+    seconds = float(re.search(r"^seconds = ([\d.]+)", (out / "run.toml").read_text(), re.M).group(1))
+    return rows("codim2_points.csv"), rows("curves.csv"), rows("curve_endings.csv"), seconds
+
+
+def crossing(points, curve, xi):
+    """Where curve `curve` of curves.csv crosses xi_p = `xi` (linear between its points; the
+    library solves it exactly, `Curve::at`)."""
+    pts = [(float(r["omega"]), float(r["mesh_damping_ratio"])) for r in points if r["curve"] == curve]
+    for (x1, y1), (x2, y2) in zip(pts, pts[1:]):
+        if (y1 - xi) * (y2 - xi) <= 0 and y1 != y2:
+            return x1 + (x2 - x1) * (xi - y1) / (y2 - y1)
+    return None
+
+
+def curves_section(codim2, points, endings, seconds, damping):
+    """The page's damping study by continuation: the cusps, the doublings' turns and the
+    grazing curve, against the brute-force damping study."""
+    def pts(kind, curve_kind, period, detail=None):
+        return sorted((float(r["mesh_damping_ratio"]), float(r["omega"])) for r in codim2
+                      if r["kind"] == kind and r["curve_kind"] == curve_kind and r["period"] == period
+                      and (detail is None or r["detail"] == detail))
+
+    cusps = pts("CP", "LP", "1")
+    pd1 = pts("TP", "PD", "1", "max mesh_damping_ratio")
+    pd2 = pts("TP", "PD", "2", "max mesh_damping_ratio")
+    gr = next(e["curve"] for e in endings if e["kind"] == "GR" and e["period"] == "1")
+    gr_at = {xi: crossing(points, gr, xi) for xi in (0.02, 0.08, 1.0, 1.2, 1.5)}
+    bf = {xi: damping[k]["grazing"][0] for xi, k in ((0.08, "0.08"), (1.0, "1"), (1.2, "1.2"))}
+    n_curves = len(endings) - sum(1 for e in endings if not e["curve"])
+    (c_small, c_big), (w_small, w_big) = [cusps[0][0], cusps[-1][0]], [cusps[0][1], cusps[-1][1]]
+    window, main = min(pd1), max(pd1)
+    return f"""## The damping study by continuation
+
+Three diagrams answer "does more damping remove the chaos" to within a grid. The curves of
+special points answer where each feature ends, to 1e-7:
+
+```sh
+wormgear continue --curves --preset seed --omega {CURVES_OMEGA} --param mesh_damping_ratio={CURVES_XI} --out out/curves
+```
+
+![curves of special points over the regime map](img/seed_curves.png)
+
+It follows the {n_curves} curves that start from the folds, period doublings and grazings of
+the branches at ξp = 0.02 (up to period 8) and draws them over a 120 × 30 two-way regime
+map of the same box ({seconds:.0f} s here, the map included). What they say
+(codim2_points.csv):
+
+| question | answer | where |
+|---|---|---|
+| where the low-frequency jump (the folds at 0.506–0.625) vanishes | its cusp, ξp = {c_big:.6f} | ω = {w_big:.6f} |
+| the smaller jump just above the grazing | its cusp, ξp = {c_small:.6f} | ω = {w_small:.6f} |
+| above which ξp the period-2 window at 0.62 is gone | its PD curve turns at ξp = {window[0]:.6f} | ω = {window[1]:.6f} |
+| above which ξp no period-1 orbit doubles anywhere on [{CURVES_OMEGA.replace(":", ", ")}] | the main PD curve turns at ξp = {main[0]:.6f} | ω = {main[1]:.6f} |
+| above which ξp no period-2 orbit doubles (the cascade's second step) | ξp = {max(pd2)[0]:.6f} | ω = {max(pd2)[1]:.6f} |
+| where contact is first lost (impact onset, the GR curve) | ω = {gr_at[0.02]:.4f} at ξp = 0.02, {gr_at[0.08]:.4f} at 0.08, {gr_at[1.0]:.4f} at 1.0, {gr_at[1.2]:.4f} at 1.2, {gr_at[1.5]:.4f} at 1.5 | mesh+b |
+
+So the period-doubling cascade that leads into the chaos has lost its second step above
+ξp ≈ {max(pd2)[0]:.3f} (the period-2 doubling's turn) and its first above {main[0]:.4f}: the
+seed's ξp = 1.0 and 1.2 are far beyond both (other routes to chaos, through a torus, would
+show as NS curves, which are not followed yet). The grazing curve agrees with the brute-force
+damping study above ({bf[0.08]:.4f}, {bf[1.0]:.4f}, {bf[1.2]:.4f} on its 400-point grid) to
+within its grid spacing. A few period-4 and period-8 curves are lost where the corrector
+stalls at a kink (curve_endings.csv says which, and why).
+
+"""
+
+
+def preset_points(name):
+    """The period-1 branch's refined special points of preset `name` at its own xi_p."""
+    out = OUT / f"points_{name}"
+    if not (REUSE and (out / "special_points.csv").exists()):
+        sh(W, "continue", "--preset", name, "--omega", "0.1:2.5", "--max-period", "1", "--sweep-points", "0",
+           "--out", out)
+    rows = list(csv.DictReader(open(out / "special_points.csv")))
+    of = lambda kind: sorted(float(r["omega"]) for r in rows if r["kind"] == kind)
+    pd = of("PD")
+    main = [w for w in pd if w > 0.7]
+    return {"grazing": of("GR")[:1], "jump": of("LP")[:1], "period doubling": main[:1],
+            "period 1 from": main[1:2]}
+
+
+def table_section(fs):
+    """The seed's table kept: the seed, the `seed` preset and the `seed-table` preset."""
+    seed, kept = preset_points("seed"), preset_points("seed-table")
+
+    def cell(v, ref):
+        return f"{v[0]:.4f} ({100 * (v[0] - ref) / ref:+.1f} %)" if v else "none"
+
+    rows = "\n".join(f"| {k} | {SEED[k]} | {cell(seed[k], SEED[k])} | {cell(kept[k], SEED[k])} |"
+                     for k in ("grazing", "jump", "period doubling", "period 1 from"))
+    chaos = fmt_intervals(fs["_chaos_up"]) if fs.get("_chaos_up") else "none"
+    return f"""## The seed's table kept
+
+The `seed` preset sets the input torque to 50 N·m where the seed's table says 300 N·m. Can
+the table be kept, with only what it leaves open fitted? `wormgear calibrate` answers it
+(the command is in presets/seed-table.toml): with Tg = 300 N·m, Em, Km, b_c, B = Bj and
+ξp = 0.08 held, seven free parameters in the ranges real worm gears have (d1 for q = 7–20 of
+DIN 3976, α_n 15°–30°, the masses 0.25–4×, the inertias up to 100× the bare parts', ka
+0.05–0.5) fitted to the seed's grazing and jump. Every one of the seven ends on a bound:
+
+| feature | the seed | `seed` (Tg = 50 N·m) | `seed-table` (the table kept, best fit) |
+|---|---|---|---|
+{rows}
+| chaos | [1.3, 1.7195] | {chaos} (the sweep) | none (no doubling) |
+
+(The refined points of the period-1 branch at ξp = 0.08, `wormgear continue --preset NAME
+--omega 0.1:2.5 --max-period 1`.) With 300 N·m the static mesh deflection is too large a
+share of the transmission error for the teeth to separate below the main resonance,
+whatever the masses and the geometry within those ranges: 2 % cannot be reached with the
+seed's table, so `seed` stays the preset that reproduces the sequence, and `seed-table`
+ships as the table's best fit, its deviation stated in its file.
+
+"""
+
+
+
 def summary_sentence(fs, agree_seed, agree_def):
     """The page's sentence on the preset's sweep: its counts, and the agreement with the
     fixed-period references."""
@@ -334,8 +463,11 @@ def main():
     d_same, d_n = agreement(defaults, ref_def)
     print("continuation ...", flush=True)
     cont = continuation_section(*continuation(), fs)
+    print("curves (about 3 minutes) ...", flush=True)
+    cont_curves = curves_section(*curves(), damping) + table_section(fs)
     version = sh(W, "--version").strip()
-    write_page(fs, fv, fh, fd, damping, regimes, sens, (s_same, s_n), (d_same, d_n), tg_seed_rows, version, cont)
+    write_page(fs, fv, fh, fd, damping, regimes, sens, (s_same, s_n), (d_same, d_n), tg_seed_rows, version,
+               cont_curves + cont)
     print("wrote docs/reproduction.md")
 
 

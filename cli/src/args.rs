@@ -23,8 +23,9 @@ pub struct ParamArgs {
     /// Set a parameter by its SI name (repeatable), e.g. --set mesh_damping_ratio=1.0.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// A shipped parameter set, applied first: `seed` (presets/seed.toml, the calibrated set
-    /// that reproduces the seed's bifurcation sequence).
+    /// A shipped parameter set, applied first: `seed` (presets/seed.toml, the set that
+    /// reproduces the seed's bifurcation sequence) or `seed-table` (presets/seed-table.toml,
+    /// the seed's table kept, the rest fitted as closely as real worm gears allow).
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
     /// A TOML file of `name = value` parameter pairs (applied after --preset, before --set);

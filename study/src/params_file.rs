@@ -43,9 +43,14 @@ pub fn from_toml(text: &str) -> Result<Params> {
     Ok(p)
 }
 
-/// The shipped parameter sets, by name: `seed` is presets/seed.toml, the calibrated set that
-/// reproduces the seed's bifurcation sequence.
-pub const PRESETS: &[(&str, &str)] = &[("seed", include_str!("../../presets/seed.toml"))];
+/// The shipped parameter sets, by name: `seed` is presets/seed.toml, the set that reproduces
+/// the seed's bifurcation sequence (with 50 N.m where the seed's table says 300);
+/// `seed-table` keeps every value of the seed's table and fits the rest as closely as real
+/// worm gears allow (presets/seed-table.toml says how far that is).
+pub const PRESETS: &[(&str, &str)] = &[
+    ("seed", include_str!("../../presets/seed.toml")),
+    ("seed-table", include_str!("../../presets/seed-table.toml")),
+];
 
 /// The TOML text of a shipped set.
 pub fn preset_text(name: &str) -> Result<&'static str> {
@@ -62,4 +67,38 @@ pub fn preset_text(name: &str) -> Result<&'static str> {
 /// The parameters of a shipped set: the defaults, then the preset's values.
 pub fn preset(name: &str) -> Result<Params> {
     from_toml(preset_text(name)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `seed-table` keeps every value the seed's table gives (the defaults'), whatever else
+    /// it fits; `seed` departs from it in the input torque only among those.
+    #[test]
+    fn the_seed_table_preset_keeps_the_seeds_table() {
+        let table = [
+            ("input_torque", 300.0),
+            ("transmission_error_amplitude", 2e-5),
+            ("mesh_stiffness", 2e9),
+            ("characteristic_length", 1e-4),
+            ("backlash", 1e-4),
+            ("support_clearance", 1e-4),
+            ("mesh_damping_ratio", 0.08),
+        ];
+        let kept = preset("seed-table").unwrap();
+        let seed = preset("seed").unwrap();
+        for (name, v) in table {
+            assert_eq!(kept.get(name).unwrap(), v, "seed-table {name}");
+            if name != "input_torque" {
+                assert_eq!(seed.get(name).unwrap(), v, "seed {name}");
+            }
+        }
+        assert_eq!(seed.input_torque, 50.0);
+        // The load balances the input through the ratio in both.
+        for p in [&kept, &seed] {
+            assert!((p.load_torque - p.input_torque * p.wheel_teeth / p.worm_threads).abs() < 1e-9);
+        }
+        assert!(preset("no_such").unwrap_err().to_string().contains("seed, seed-table"));
+    }
 }
