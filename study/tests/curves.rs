@@ -416,3 +416,32 @@ fn margins_along_each_axis_are_where_the_curves_cross_the_operating_points_lines
     assert!((jump_free - cusp).abs() <= 1e-9, "{jump_free} against the cusp {cusp}");
     assert_eq!(free(Boundary::Torus), Free::NotFollowed);
 }
+
+#[test]
+fn the_grazing_curve_is_the_regime_maps_impact_onset_boundary_within_a_cell() {
+    use wormgear_study::regime::{RegimeMap, map_until};
+    let s = spec((0.45, 0.75), (0.02, 0.5));
+    let c = curves((0.45, 0.75), (0.02, 0.5));
+    let base = preset("seed").unwrap();
+    let ms = s.map_spec(&base, (31, 5), Default::default()).unwrap().unwrap();
+    let m = RegimeMap::from_columns(&ms, map_until(&ms, &|_| {}, &AtomicBool::new(false)).unwrap()).unwrap();
+    let cell = (0.75 - 0.45) / 30.0;
+    for col in &m.columns {
+        // The up sweep's first cell that impacts, and the grazing curve on that row.
+        let onset = col
+            .cells
+            .iter()
+            .filter(|x| x.branch == SweepBranch::Up)
+            .find(|x| x.impacts_per_period > 0.0)
+            .expect("impacts somewhere on the row")
+            .omega;
+        let x = crossings(&c, Kind::Grazing { surface: 0, max: false }, col.value);
+        assert_eq!(x.len(), 1, "xi_p = {}: {x:?}", col.value);
+        assert!(
+            onset >= x[0] && onset - x[0] <= cell,
+            "xi_p = {}: the map's first impacting cell {onset}, the grazing curve {}",
+            col.value,
+            x[0]
+        );
+    }
+}
