@@ -288,6 +288,7 @@ def curves_section(codim2, points, endings, seconds, damping):
     cusps = pts("CP", "LP", "1")
     pd1 = pts("TP", "PD", "1", "max mesh_damping_ratio")
     pd2 = pts("TP", "PD", "2", "max mesh_damping_ratio")
+    ns = [(float(r["mesh_damping_ratio"]), float(r["omega"])) for r in points if r["kind"] == "NS"] or [(0.0, 0.0)]
     gr = next(e["curve"] for e in endings if e["kind"] == "GR" and e["period"] == "1")
     gr_at = {xi: crossing(points, gr, xi) for xi in (0.02, 0.08, 1.0, 1.2, 1.5)}
     bf = {xi: damping[k]["grazing"][0] for xi, k in ((0.08, "0.08"), (1.0, "1"), (1.2, "1.2"))}
@@ -305,9 +306,9 @@ wormgear continue --curves --preset seed --omega {CURVES_OMEGA} --param mesh_dam
 
 ![curves of special points over the regime map](img/seed_curves.png)
 
-It follows the {n_curves} curves that start from the folds, period doublings and grazings of
-the branches at ξp = 0.02 (up to period 8) and draws them over a 120 × 30 two-way regime
-map of the same box ({seconds:.0f} s here, the map included). What they say
+It follows the {n_curves} curves that start from the folds, period doublings, torus points
+and grazings of the branches at ξp = 0.02 (up to period 8) and draws them over a 120 × 30
+two-way regime map of the same box ({seconds:.0f} s here, the map included). What they say
 (codim2_points.csv):
 
 | question | answer | where |
@@ -321,8 +322,8 @@ map of the same box ({seconds:.0f} s here, the map included). What they say
 
 So the period-doubling cascade that leads into the chaos has lost its second step above
 ξp ≈ {max(pd2)[0]:.3f} (the period-2 doubling's turn) and its first above {main[0]:.4f}: the
-seed's ξp = 1.0 and 1.2 are far beyond both (other routes to chaos, through a torus, would
-show as NS curves, which are not followed yet). The grazing curve agrees with the brute-force
+seed's ξp = 1.0 and 1.2 are far beyond both. The torus curves (the other route to chaos)
+stay below ξp = {max(ns)[0]:.4f}. The grazing curve agrees with the brute-force
 damping study above ({bf[0.08]:.4f}, {bf[1.0]:.4f}, {bf[1.2]:.4f} on its 400-point grid) to
 within its grid spacing. A few period-4 and period-8 curves are lost where the corrector
 stalls at a kink (curve_endings.csv says which, and why).

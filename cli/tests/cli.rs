@@ -1731,7 +1731,8 @@ fn margins_writes_each_boundarys_distance_and_what_keeps_the_speed_range_free() 
         free[10].contains("keeps omega 0.45:1.9 free of period doubling"),
         "{free:?}"
     );
-    assert!(row("torus", "range", "free above")[10].contains("not known"));
+    // The torus curves of the box (the period-1 branch's torus points near the jump).
+    assert!(row("torus", "range", "free above")[10].contains("keeps omega 0.45:1.9 free of torus"));
     for f in ["curves.csv", "codim2_points.csv", "curves.png", "run.toml"] {
         assert!(dir.join(f).exists(), "{f}");
     }
@@ -1892,5 +1893,42 @@ fn calibrate_refuses_bad_input_before_any_work() {
         assert!(!o.status.success(), "{args:?} ran");
         assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
         assert!(!dir.join("calibrated.toml").exists());
+    }
+}
+
+#[test]
+fn curves_are_the_same_bytes_on_one_and_three_threads() {
+    let run = |threads: &str| {
+        let dir = tmp(&format!("curves-threads-{threads}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_wormgear"))
+            .args([
+                "continue",
+                "--curves",
+                "--preset",
+                "seed",
+                "--omega",
+                "0.55:0.7",
+                "--param",
+                "mesh_damping_ratio=0.02:0.3",
+                "--max-period",
+                "1",
+                "--map",
+                "5x3",
+                "--out",
+                dir.to_str().unwrap(),
+            ])
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        dir
+    };
+    let (one, three) = (run("1"), run("3"));
+    for f in ["curves.csv", "codim2_points.csv", "curve_endings.csv", "map.csv"] {
+        assert_eq!(
+            std::fs::read(one.join(f)).unwrap(),
+            std::fs::read(three.join(f)).unwrap(),
+            "{f}"
+        );
     }
 }

@@ -50,13 +50,18 @@ fn curves(omega: (f64, f64), xi: (f64, f64)) -> Curves {
 
 /// The one-parameter continuation along ω at ξp = `xi`, period 1 only.
 fn diagram_at(xi: f64, omega: (f64, f64)) -> Diagram {
+    diagram_up_to(xi, omega, 1)
+}
+
+/// The one-parameter continuation along ω at ξp = `xi`, doublings followed to `max_period`.
+fn diagram_up_to(xi: f64, omega: (f64, f64), max_period: u32) -> Diagram {
     let spec = diagram::Spec {
         parameter: Parameter::Omega,
         range: omega,
         start: None,
         flow: Default::default(),
         options: ContinuationOptions {
-            max_period: 1,
+            max_period,
             ..ContinuationOptions::default()
         },
         settle: SweepOptions::default().point,
@@ -414,7 +419,12 @@ fn margins_along_each_axis_are_where_the_curves_cross_the_operating_points_lines
         .map(|(_, cp)| cp.point.y)
         .fold(f64::NEG_INFINITY, f64::max);
     assert!((jump_free - cusp).abs() <= 1e-9, "{jump_free} against the cusp {cusp}");
-    assert_eq!(free(Boundary::Torus), Free::NotFollowed);
+    // The torus: the range is free above the highest NS curve inside it, or everywhere.
+    assert!(
+        !matches!(free(Boundary::Torus), Free::NotWithinBox),
+        "{:?}",
+        free(Boundary::Torus)
+    );
 }
 
 #[test]
@@ -442,6 +452,80 @@ fn the_grazing_curve_is_the_regime_maps_impact_onset_boundary_within_a_cell() {
             "xi_p = {}: the map's first impacting cell {onset}, the grazing curve {}",
             col.value,
             x[0]
+        );
+    }
+}
+
+#[test]
+fn torus_curves_pass_through_the_one_parameter_ns_points_and_meet_the_doubling_curve_where_it_meets_them() {
+    use wormgear_study::curves::system::{EQUATIONS, UNKNOWNS};
+    let omega = (0.58, 0.64);
+    let plane = Plane::omega_and(XI, omega, (0.02, 0.08)).unwrap();
+    let two = ContinuationSettings {
+        max_period: 2,
+        ..ContinuationSettings::default()
+    };
+    let s = CurvesSpec::from_settings(plane, &two, 2000, SweepOptions::default().point).unwrap();
+    let stop = AtomicBool::new(false);
+    let progress = Progress {
+        seed: &|_, _, _| {},
+        curve: &|_, _, _, _| {},
+        stop: &stop,
+    };
+    let c = run(&preset("seed").unwrap(), &s, &progress).unwrap();
+    let ns = Kind::NeimarkSacker;
+    assert!(c.curves.iter().any(|cv| cv.kind() == ns), "no torus curve");
+    // At xi_p = 0.03, every torus point of the one-parameter continuation (periods 1 and 2)
+    // is where a torus curve crosses the line. (The curves cross it once more, at 0.62084,
+    // on a period-2 orbit the continuation at 0.03 does not reach: on its period-2 branch
+    // the complex pair has |mu| = 0.94 there, rising to 1 at its own torus point 0.62126.)
+    let d = diagram_up_to(0.03, omega, 2);
+    let (from_curves, from_branch) = (crossings(&c, ns, 0.03), specials(&d, ns));
+    assert!(from_branch.len() >= 3, "{from_branch:?}");
+    for b in &from_branch {
+        assert!(
+            from_curves.iter().any(|a| (a - b).abs() <= 1e-6),
+            "NS at xi_p = 0.03 on the branch at {b}: the curves cross at {from_curves:?}"
+        );
+    }
+    assert!(from_curves.len() <= from_branch.len() + 1, "{from_curves:?}");
+    // Where the torus curve meets the doubling curve, found from either: the torus test
+    // along the PD curve, the doubling test along the NS curve.
+    let meets = |on: Kind| -> Vec<(f64, f64)> {
+        c.codim2_points()
+            .filter(|(cv, cp)| cv.kind() == on && cp.kind.label(on) == "PDNS")
+            .map(|(_, cp)| (cp.point.x, cp.point.y))
+            .collect()
+    };
+    let (on_ns, on_pd) = (meets(ns), meets(Kind::PeriodDoubling));
+    assert!(!on_ns.is_empty(), "no PDNS point on a torus curve");
+    for (x, y) in &on_ns {
+        assert!(
+            on_pd
+                .iter()
+                .any(|(u, v)| (u - x).abs() <= 1e-6 && (v - y).abs() <= 1e-6),
+            "PDNS at ({x}, {y}) on the torus curve, {on_pd:?} on the doubling curves"
+        );
+    }
+    // The torus test function's row of the Jacobian against central differences.
+    let cv = c.curves.iter().find(|cv| cv.kind() == ns).unwrap();
+    for q in cv.points.iter().skip(5).step_by(25) {
+        let ev = cv.system.evaluate(&q.z, None).unwrap();
+        let (mut diff, mut size) = (0.0f64, 0.0f64);
+        for j in 0..UNKNOWNS {
+            let h = 1e-6;
+            let (mut zp, mut zm) = (q.z, q.z);
+            zp[j] += h;
+            zm[j] -= h;
+            let fd = (cv.system.residual(&zp, None).unwrap() - cv.system.residual(&zm, None).unwrap()) / (2.0 * h);
+            diff = diff.max((fd[EQUATIONS - 1] - ev.jacobian[(EQUATIONS - 1, j)]).abs());
+            size = size.max(fd[EQUATIONS - 1].abs());
+        }
+        assert!(
+            diff <= 1e-3 * size,
+            "torus row at ({}, {}): {diff:e} of {size:e}",
+            q.x,
+            q.y
         );
     }
 }

@@ -171,7 +171,8 @@ pub fn crossed(curve: Kind, a: &Tests, b: &Tests) -> Vec<Codim2> {
             candidates.push(Codim2::Meets(other));
         }
     }
-    if a.torus.1 == b.torus.1 && a.torus.1 > 0 {
+    // Along a torus curve the product vanishes all along: its own pair is on the circle.
+    if curve != Kind::NeimarkSacker && a.torus.1 == b.torus.1 && a.torus.1 > 0 {
         candidates.push(Codim2::Meets(Kind::NeimarkSacker));
     }
     for surface in 0..EVENT_COUNT {

@@ -84,8 +84,6 @@ pub enum Free {
     Above { value: f64, period: u32 },
     /// A curve of the kind still crosses the range at the box's upper edge.
     NotWithinBox,
-    /// Curves of this kind are not followed (torus curves): no answer.
-    NotFollowed,
 }
 
 impl Free {
@@ -95,7 +93,6 @@ impl Free {
             Free::Everywhere => "free everywhere in the box".into(),
             Free::Above { value, .. } => format!("{parameter} > {value}"),
             Free::NotWithinBox => "not within the box (a curve crosses the range at its upper edge)".into(),
-            Free::NotFollowed => "not known (torus curves are not followed)".into(),
         }
     }
 }
@@ -215,9 +212,6 @@ fn nearest(d: &Diagram, side: Side, at: f64) -> Vec<Nearest> {
 
 /// The smallest y that keeps the x range free of curves of `boundary`.
 fn free_above(c: &Curves, boundary: Boundary, plane: &Plane, o: &CorrectorOptions) -> Result<Free> {
-    if boundary == Boundary::Torus {
-        return Ok(Free::NotFollowed);
-    }
     let (x_lo, x_hi) = plane.x_range;
     let mut best: Option<(f64, u32)> = None;
     let mut top = false;

@@ -1,5 +1,5 @@
-//! Curves of special points in a plane of two parameters: the folds, period doublings and
-//! grazings that [`crate::orbits`] finds along one parameter, each followed as its
+//! Curves of special points in a plane of two parameters: the folds, period doublings,
+//! torus points and grazings that [`crate::orbits`] finds along one parameter, each followed as its
 //! parameter and a second one vary together, with the codimension-two points on the way
 //! (cusps, fold–flips, turning points, kinks where a curve meets a grazing, and where a
 //! curve leaves the box).

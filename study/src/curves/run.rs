@@ -1,6 +1,6 @@
 //! Every curve of a box: the one-parameter continuation along x at the box's lower y edge
-//! ([`crate::orbits::diagram`]), then the curve through each of its folds, period doublings
-//! and grazings, followed both ways across the box.
+//! ([`crate::orbits::diagram`]), then the curve through each of its folds, period
+//! doublings, torus points and grazings, followed both ways across the box.
 //!
 //! A curve often comes back to the lower edge at another special point of the same kind
 //! (the two folds of a jump are one curve, through its cusp; the two period doublings that
@@ -344,21 +344,12 @@ pub fn run(params: &Params, spec: &CurvesSpec, progress: &Progress) -> Result<Cu
 /// A seed's special point that starts a curve: (seed, branch), the branch's period, the point.
 type Start = ((usize, usize), u32, SpecialPoint);
 
-/// The special points of the seeds that start curves, in their order; what starts none
-/// (a torus point; a second surface grazed at the same point) is noted in `out`.
+/// The special points of the seeds that start curves, in their order; what starts none (a
+/// second surface grazed at the same point) is noted in `out`.
 fn curve_starts(out: &mut Curves, plane: &Plane) -> Vec<Start> {
     let mut starts: Vec<Start> = Vec::new();
     for (s, d) in out.seeds.iter().enumerate() {
         for (b, sp) in d.special_points() {
-            if matches!(sp.kind, Kind::NeimarkSacker) {
-                out.notes.push(format!(
-                    "the NS point at {} = {:.8} (seed {s}, branch {}) starts no curve: torus curves are not followed",
-                    plane.x.name(),
-                    sp.point.lambda,
-                    b.id
-                ));
-                continue;
-            }
             // Two surfaces grazed at the same point of a branch (the model's symmetry makes
             // some pairs touch at once) are one curve.
             let twin = starts.iter().find(|(tb, _, t)| {

@@ -24,15 +24,17 @@
 //!   theorem: the extreme's own shift adds nothing to first order), Φ(τ*) from the
 //!   variational equations up to τ*; in the two axes central differences of the profile.
 //!
-//! Torus (NS) curves are not followed (no preset has a Neimark–Sacker point to start one
-//! from); their crossings along the other curves are found (`super::codim2`).
+//! - **Torus (NS)**: ψ = |μ|² − 1 for the complex multiplier μ of B = QᵀMQ nearest the unit
+//!   circle (its pair's upper one). Its gradient is 2 Re(μ̄ ∂μ), ∂μ = aᵀ ∂B v / aᵀv with v
+//!   and a the right and left eigenvectors (inverse iteration); in y the same symmetric
+//!   trick as a fold's, along the real and the imaginary part of Qv: four monodromies.
 
 use super::plane::{Plane, Side};
 use crate::orbits::profile::{Profile, profile};
 use crate::orbits::shooting::{Basis, complement_basis};
 use crate::orbits::special::Kind;
 use crate::orbits::variational::{Flow, FlowOptions, Matrix, flow};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Complex, SMatrix, SVector};
 use wormgear::dof::{STATE_DIM, State};
 use wormgear::error::{Error, Result};
 use wormgear::model::{EVENT_COUNT, WormGearModel};
@@ -120,6 +122,16 @@ struct Local {
     null: Option<(ReducedVector, ReducedVector)>,
     /// A grazing's τ* (where the extreme is).
     extreme_at: f64,
+    /// A torus's critical multiplier μ, its right eigenvector v and its left one a (aᵀB = μaᵀ).
+    torus: Option<Torus>,
+}
+
+/// The critical pair's data of a torus (NS) point's test function.
+#[derive(Clone, Debug)]
+struct Torus {
+    mu: Complex<f64>,
+    v: SVector<Complex<f64>, REDUCED>,
+    a: SVector<Complex<f64>, REDUCED>,
 }
 
 /// A step of the central differences in the axes, in scaled units: far above the flow's
@@ -130,15 +142,14 @@ const AXIS_STEP: f64 = 1e-5;
 const STATE_STEP: f64 = 1e-5;
 
 impl System {
-    /// The system of `kind` at `period`, checked: NS curves are not followed.
+    /// The system of `kind` at `period`, checked (a collapse is followed as its parent's doubling).
     pub fn new(params: Params, plane: Plane, kind: Kind, period: u32, flow: FlowOptions) -> Result<Self> {
         match kind {
-            Kind::Fold | Kind::PeriodDoubling | Kind::Grazing { .. } => {}
-            Kind::NeimarkSacker | Kind::Collapse => {
-                return Err(Error::InvalidArgument(format!(
-                    "curves: a {} curve is not followed (folds, period doublings and grazings are)",
-                    kind.label()
-                )));
+            Kind::Fold | Kind::PeriodDoubling | Kind::Grazing { .. } | Kind::NeimarkSacker => {}
+            Kind::Collapse => {
+                return Err(Error::InvalidArgument(
+                    "curves: a collapse is its parent's period doubling, followed as that".into(),
+                ));
             }
         }
         if period == 0 {
@@ -219,6 +230,20 @@ impl System {
                     model,
                     null: None,
                     extreme_at: e.tau,
+                    torus: None,
+                })
+            }
+            Kind::NeimarkSacker => {
+                let f = flow(&model, 0.0, y, duration, &self.flow)?;
+                let t = critical_pair(&(q.transpose() * f.jacobian * q))?;
+                Ok(Local {
+                    g: self.periodicity(&q, &n, &f.end, y),
+                    psi: t.mu.norm_sqr() - 1.0,
+                    flow: Some(f),
+                    model,
+                    null: None,
+                    extreme_at: 0.0,
+                    torus: Some(t),
                 })
             }
             _ => {
@@ -232,6 +257,7 @@ impl System {
                     model,
                     null: Some((v, w)),
                     extreme_at: 0.0,
+                    torus: None,
                 })
             }
         }
@@ -259,7 +285,25 @@ impl System {
             Some(f) => f.jacobian,
             None => flow(&model, 0.0, &y, duration, &self.flow)?.jacobian,
         };
-        let psi_y = self.test_gradient(&y, (x, p), &base, &q)?;
+        // The gradient's flows and the axes' differences are independent: side by side
+        // (the same numbers on any number of threads).
+        let axis = |side: Side| -> Result<Equations> {
+            let h = AXIS_STEP * self.plane.scale(side);
+            let at = |d: f64| match side {
+                Side::X => self.local(&y, x + d, p, border),
+                Side::Y => self.local(&y, x, p + d, border),
+            };
+            let (plus, minus) = rayon::join(|| at(h), || at(-h));
+            let (plus, minus) = (plus?, minus?);
+            Ok((Self::stack(&plus.g, plus.psi) - Self::stack(&minus.g, minus.psi)) / (2.0 * AXIS_STEP))
+        };
+        // What the gradient needs of the point (the model, which is not Sync, stays here).
+        let critical = (base.extreme_at, base.null, base.torus.clone());
+        let (psi_y, (dx, dy)) = rayon::join(
+            || self.test_gradient(&y, (x, p), &critical, &q),
+            || rayon::join(|| axis(Side::X), || axis(Side::Y)),
+        );
+        let psi_y = psi_y?;
         let mut jacobian = Jacobian::zeros();
         let a = q.transpose() * (monodromy - Matrix::identity());
         for j in 0..STATE_DIM {
@@ -269,16 +313,8 @@ impl System {
             jacobian[(REDUCED, j)] = n[j];
             jacobian[(STATE_DIM, j)] = psi_y[j];
         }
-        for side in [Side::X, Side::Y] {
-            let h = AXIS_STEP * self.plane.scale(side);
-            let at = |d: f64| match side {
-                Side::X => self.local(&y, x + d, p, border),
-                Side::Y => self.local(&y, x, p + d, border),
-            };
-            let (plus, minus) = (at(h)?, at(-h)?);
-            let df = (Self::stack(&plus.g, plus.psi) - Self::stack(&minus.g, minus.psi)) / (2.0 * AXIS_STEP);
-            jacobian.set_column(index(side), &df);
-        }
+        jacobian.set_column(index(Side::X), &dx?);
+        jacobian.set_column(index(Side::Y), &dy?);
         Ok(Evaluation {
             f: Self::stack(&base.g, base.psi),
             jacobian,
@@ -288,18 +324,46 @@ impl System {
         })
     }
 
-    /// ∂ψ/∂y at the point whose local evaluation is `base`.
-    fn test_gradient(&self, y: &State, (x, p): (f64, f64), base: &Local, q: &Basis) -> Result<State> {
+    /// ∂ψ/∂y at the point whose local evaluation gave `critical`: a grazing's τ*, a fold's
+    /// or a doubling's null vectors, a torus's critical pair.
+    fn test_gradient(
+        &self,
+        y: &State,
+        (x, p): (f64, f64),
+        critical: &(f64, Option<(ReducedVector, ReducedVector)>, Option<Torus>),
+        q: &Basis,
+    ) -> Result<State> {
         let (model, duration) = self.model(x, p)?;
         match self.kind {
             Kind::Grazing { surface, .. } => {
-                let tau = base.extreme_at;
+                let tau = critical.0;
                 let at = flow(&model, 0.0, y, tau, &self.flow)?;
                 let grad = event_gradient(&model, surface, tau, &at.end);
                 Ok(at.jacobian.transpose() * grad)
             }
+            Kind::NeimarkSacker => {
+                // ψ = |μ|² − 1, ∂μ = aᵀ ∂B v / aᵀv with ∂B = Qᵀ ∂M Q; ∂(M ṽ)/∂y_j for the
+                // complex ṽ = Qv is column j of the derivative of M along Re ṽ, plus i times
+                // along Im ṽ: four monodromies.
+                let t = critical.2.as_ref().expect("a torus's local evaluation has its pair");
+                let (vt, at) = (q.map(Complex::from) * t.v, q.map(Complex::from) * t.a);
+                let along = |dir: &State| -> Result<Matrix> {
+                    let eps = STATE_STEP * y.amax().max(1.0) / dir.amax().max(f64::MIN_POSITIVE);
+                    let m_at = |d: f64| flow(&model, 0.0, &(y + dir * d), duration, &self.flow).map(|f| f.jacobian);
+                    Ok((m_at(eps)? - m_at(-eps)?) / (2.0 * eps))
+                };
+                let (re, im) = (vt.map(|c| c.re), vt.map(|c| c.im));
+                let (d_re, d_im) = (along(&re)?, along(&im)?);
+                let scale = t.a.dot(&t.v);
+                Ok(State::from_fn(|j, _| {
+                    let column =
+                        SVector::<Complex<f64>, STATE_DIM>::from_fn(|i, _| Complex::new(d_re[(i, j)], d_im[(i, j)]));
+                    let dmu = at.dot(&column) / scale;
+                    2.0 * (t.mu.conj() * dmu).re
+                }))
+            }
             _ => {
-                let (v, w) = base.null.expect("a fold's local evaluation has its null vectors");
+                let (v, w) = critical.1.expect("a fold's local evaluation has its null vectors");
                 let (vt, wt) = (q * v, q * w);
                 let eps = STATE_STEP * y.amax().max(1.0) / vt.amax().max(f64::MIN_POSITIVE);
                 let m_at = |d: f64| flow(&model, 0.0, &(y + vt * d), duration, &self.flow).map(|f| f.jacobian);
@@ -308,6 +372,35 @@ impl System {
             }
         }
     }
+}
+
+/// The complex multiplier of `b` nearest the unit circle (the upper one of its pair), with
+/// its right and left eigenvectors by inverse iteration.
+fn critical_pair(b: &Reduced) -> Result<Torus> {
+    let none = || Error::InvalidArgument("curves: no complex pair of multipliers (a torus curve needs one)".into());
+    let mu = b
+        .complex_eigenvalues()
+        .iter()
+        .filter(|m| m.im > 1e-9 * m.norm().max(1.0))
+        .min_by(|x, y| (x.norm() - 1.0).abs().total_cmp(&(y.norm() - 1.0).abs()))
+        .copied()
+        .ok_or_else(none)?;
+    let c = b.map(Complex::from);
+    let shifted = |m: &SMatrix<Complex<f64>, REDUCED, REDUCED>| {
+        // A shift just off μ keeps the solve regular; two steps converge to the eigenvector.
+        let lu = (m - SMatrix::<Complex<f64>, REDUCED, REDUCED>::identity() * (mu * (1.0 + 1e-10))).lu();
+        let mut x = SVector::<Complex<f64>, REDUCED>::from_fn(|i, _| Complex::new(1.0 + 0.1 * i as f64, 0.3));
+        for _ in 0..2 {
+            x = lu.solve(&x).ok_or_else(none)?;
+            x /= Complex::from(x.norm());
+        }
+        Ok::<_, Error>(x)
+    };
+    Ok(Torus {
+        mu,
+        v: shifted(&c)?,
+        a: shifted(&c.transpose())?,
+    })
 }
 
 /// σ, v and w of the bordered system of `b` with `border`.
