@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{21276780-2de8-6466-9bf3-69ec8540df93}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="14">
+<fmiModelDescription fmiVersion="2.0" modelName="WormGear" guid="{267d21cd-404c-d900-b4b4-fe20920f551f}" description="8-DOF bending-torsional-axial worm-gear pair with backlash, support clearances, time-varying mesh stiffness and transmission error" author="wormgear" version="0.1.0" generationTool="wormgear 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="14">
   <ModelExchange modelIdentifier="WormGear" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="WormGear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -174,7 +174,7 @@
     <ScalarVariable name="formulation" valueReference="40" description="Equations of motion: 1 = Newton-consistent, 2 = seed-literal (as printed, diverges); docs/model.md section 3" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Formulation" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="solver_relative_tolerance" valueReference="41" description="Relative tolerance of the Dormand-Prince solver (fmi2SetupExperiment's tolerance sets it too)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="solver_relative_tolerance" valueReference="41" description="Relative tolerance of the Dormand-Prince solver (the experiment's tolerance sets it too: fmi2SetupExperiment, fmi3EnterInitializationMode)" causality="parameter" variability="tunable" initial="exact">
       <Real start="1e-8"/>
     </ScalarVariable>
     <ScalarVariable name="solver_absolute_tolerance" valueReference="42" description="Absolute tolerance of the solver, in units of the characteristic length b_c" causality="parameter" variability="tunable" initial="exact">

@@ -267,7 +267,7 @@ fn setting_variables() -> Vec<Variable> {
         Variability::Tunable,
         None,
         DEFAULT_RELATIVE_TOLERANCE,
-        "Relative tolerance of the Dormand-Prince solver (fmi2SetupExperiment's tolerance sets it too)",
+        "Relative tolerance of the Dormand-Prince solver (the experiment's tolerance sets it too: fmi2SetupExperiment, fmi3EnterInitializationMode)",
         Binding::RelativeTolerance,
     ));
     v.push(param(
