@@ -7,6 +7,7 @@ use crate::common::{Common, RunEnd, STOP, Written, flag_error, interrupted, star
 use crate::error::{CliError, usage};
 use wormgear::params::Params;
 use wormgear_study::calibrate::{CalibrationSpec, FreeParameter, Target, TargetKind, calibrate, start_params};
+use wormgear_study::curves::margins::default_range;
 use wormgear_study::files::calibration_files;
 use wormgear_study::files::run_record::{CalibrateJob, Job, RunStatus};
 use wormgear_study::orbits::settings::ContinuationSettings;
@@ -50,13 +51,7 @@ fn free(list: &[String], p: &Params) -> Result<Vec<FreeParameter>, CliError> {
             let spec = Params::spec(name).map_err(|e| usage(format!("--free `{f}`: {e}")))?;
             let (lo, hi) = match range {
                 Some(r) => interval("--free", r)?,
-                None => {
-                    let v = p.get(name).map_err(|e| usage(format!("--free: {e}")))?;
-                    if !(v.is_finite() && v > 0.0) {
-                        return Err(usage(format!("--free {name}: its value is {v}; give NAME:MIN:MAX")));
-                    }
-                    (v / 4.0, v * 4.0)
-                }
+                None => default_range(p, name).map_err(|e| usage(format!("--free: {e}")))?,
             };
             Ok(FreeParameter {
                 name: spec.name,
